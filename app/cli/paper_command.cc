@@ -10,6 +10,7 @@
 
 #include "app/cli/report_command.h"
 #include "app/cli/run_output.h"
+#include "app/io/atomic_dir.h"
 #include "app/io/scenario_file.h"
 #include "core/common/error.h"
 #include "core/sim/simulate.h"
@@ -120,7 +121,7 @@ int RunPaper(const std::string& data_dir, const std::string& out_dir, std::ostre
   std::ostringstream table;
   table << "\n" << std::left << std::setw(52) << "quantity" << std::right << std::setw(10)
         << "paper" << std::setw(10) << "ours" << std::setw(9) << "ratio" << "  unit\n";
-  std::ofstream csv(out_dir + "/paper_comparison.csv");
+  std::ostringstream csv;  // written whole (WriteFileAtomically): never a half table
   csv << "quantity,paper,ours,ratio,unit\n";
   for (const Row& r : rows) {
     const double ratio = (std::isnan(r.paper) || r.paper == 0 || std::isnan(r.ours))
@@ -131,6 +132,7 @@ int RunPaper(const std::string& data_dir, const std::string& out_dir, std::ostre
     csv << "\"" << r.what << "\"," << Num(r.paper) << "," << Num(r.ours) << "," << Num(ratio)
         << "," << r.unit << "\n";
   }
+  WriteFileAtomically(out_dir + "/paper_comparison.csv", csv.str());
   out << table.str();
   out << "\nWhy we differ: README.md, section 'Paper comparison'.\n";
   RunReport(dirs, out_dir + "/report.html", out);

@@ -1,6 +1,5 @@
 #include "app/cli/run_output.h"
 
-#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -41,19 +40,54 @@ std::string MetricsJson(const SimulateOutcome& outcome) {
   return j.dump(2) + "\n";
 }
 
+const std::vector<std::string>& RunFolderFiles() {
+  static const std::vector<std::string> kFiles = {"trajectory.csv", "metrics.json", "config.yaml"};
+  return kFiles;
+}
+
+namespace {
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  out.close();
+  if (!out) throw InputError(path + ": cannot write");
+}
+
+}  // namespace
+
+RunFolderWriter::RunFolderWriter(const std::string& dir) : out_(dir, RunFolderFiles()) {
+  // What a reader of a stale staging folder (a killed writer) finds.
+  WriteText(out_.Path("metrics.json"),
+            "{\n  \"completed\": false,\n  \"error\": \"incomplete: the run was still being "
+            "written (or its writer was killed)\"\n}\n");
+}
+
+void RunFolderWriter::Begin(const std::vector<std::string>& columns) {
+  csv_ = std::make_unique<CsvWriter>(out_.Path("trajectory.csv"), columns);
+}
+
+void RunFolderWriter::Row(const std::vector<double>& row) { csv_->Row(row); }
+
+void RunFolderWriter::Finish(const Scenario& resolved, const SimulateOutcome& outcome) {
+  if (!csv_) Begin(outcome.result.trajectory.columns);
+  try {
+    csv_->Close();
+  } catch (const InputError&) {
+    if (outcome.ok()) throw;  // else the run's error already says what went wrong
+  }
+  WriteText(out_.Path("metrics.json"), MetricsJson(outcome));
+  WriteYamlFile(out_.Path("config.yaml"), resolved);
+  out_.Commit();
+}
+
 void WriteRunFolder(const std::string& dir, const Scenario& resolved,
                     const SimulateOutcome& outcome) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir + ": cannot create the run folder: " + ec.message());
-  const SimResult& r = outcome.result;
-  WriteCsv(dir + "/trajectory.csv", r.trajectory.columns, r.trajectory.rows);
-  {
-    std::ofstream out(dir + "/metrics.json");
-    if (!out) throw InputError(dir + "/metrics.json: cannot write");
-    out << MetricsJson(outcome);
-  }
-  WriteYamlFile(dir + "/config.yaml", resolved);
+  RunFolderWriter w(dir);
+  const Trajectory& tr = outcome.result.trajectory;
+  w.Begin(tr.columns);
+  for (const auto& row : tr.rows) w.Row(row);
+  w.Finish(resolved, outcome);
 }
 
 }  // namespace wedgeshift

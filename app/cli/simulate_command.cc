@@ -1,4 +1,8 @@
+#include <unistd.h>
+
+#include <chrono>
 #include <iomanip>
+#include <iostream>
 
 #include "app/cli/commands.h"
 #include "app/cli/run_output.h"
@@ -12,20 +16,60 @@
 
 namespace wedgeshift {
 
+namespace {
+
+// Forwards the rows to the run folder and, for runs longer than a few seconds of wall time,
+// shows how far the run is: a refreshing line on a terminal, a plain line every 10 s else.
+class ProgressSink : public RowSink {
+ public:
+  ProgressSink(RowSink* next, double t_end) : next_(next), t_end_(t_end), tty_(::isatty(2) != 0) {}
+  ~ProgressSink() override {
+    if (shown_ && tty_) std::cerr << "\n";
+  }
+  void Begin(const std::vector<std::string>& columns) override { next_->Begin(columns); }
+  void Row(const std::vector<double>& row) override {
+    next_->Row(row);
+    if ((++rows_ & 255) != 0) return;  // the clock every 256 rows
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::seconds(shown_ ? (tty_ ? 1 : 10) : 3)) return;
+    last_ = now;
+    shown_ = true;
+    std::cerr << (tty_ ? "\r" : "") << "simulate: t = " << std::setprecision(4) << row[0]
+              << " of " << t_end_ << " s (" << std::setprecision(3) << 100.0 * row[0] / t_end_
+              << " %), " << rows_ << " rows" << (tty_ ? "   " : "\n") << std::flush;
+  }
+
+ private:
+  RowSink* next_;
+  double t_end_;
+  bool tty_;
+  bool shown_ = false;
+  std::size_t rows_ = 0;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
 int RunSimulate(const SimulateArgs& args, std::ostream& out) {
   Scenario sc;
   LoadScenarioFile(args.scenario, &sc, Overrides::Parse(args.sets));
   const std::string dir = args.out_dir.empty() ? "runs/" + sc.name : args.out_dir;
+  // Locks the folder before the run: a second writer is refused at once, not after the run.
+  RunFolderWriter writer(dir);
+  ProgressSink progress(&writer, sc.t_end);
+  SimulateOptions options;
+  options.keep_rows = false;  // streamed to trajectory.csv: memory does not grow with t_end_s
+  options.sink = &progress;
   SimulateOutcome r;
   try {
-    r = Simulate(sc);
+    r = Simulate(sc, options);
   } catch (const InputError& e) {
     throw InputError(args.scenario + ": " + e.what());
   }
-  // Written whether or not the run finished: a partial trajectory is kept, not lost.
-  WriteRunFolder(dir, sc, r);
+  // Published whether or not the run finished: a partial trajectory is kept, not lost.
+  writer.Finish(sc, r);
   const SolverStats& s = r.result.stats;
-  out << sc.name << ": " << (r.ok() ? "done" : "FAILED") << ", " << r.result.trajectory.rows.size()
+  out << sc.name << ": " << (r.ok() ? "done" : "FAILED") << ", " << writer.rows()
       << " samples, " << s.steps << " steps, " << s.rhs_evals << " RHS, " << s.jac_evals
       << " Jacobians, " << s.events << " events, " << std::setprecision(3)
       << r.result.wall_time_s * 1e3 << " ms -> " << dir << "/\n";

@@ -133,7 +133,8 @@ Profile ReadProfile(const Source& s, const ProfileField& f) {
         throw InputError(Loc(s) + "." + k + ": missing required key; a profile map needs " +
                          "time_s and " + vk + " lists of equal length" + DocText(f.doc));
     const Source ts = child("time_s"), vs = child(vk);
-    p.time = ReadNumbers(ts, -HUGE_VAL, HUGE_VAL, "s", "a list of times in s", f.doc);
+    p.time = ReadNumbers(ts, -kProfileTimeMax, kProfileTimeMax, "s", "a list of times in s",
+                         f.doc);
     std::vector<double> v = ReadNumbers(vs, f.min, f.max, unit, "a list of numbers in " + range,
                                         f.doc);
     if (p.time.empty())
@@ -165,6 +166,12 @@ Profile ReadProfile(const Source& s, const ProfileField& f) {
     throw InputError(table.file + ": no data rows; profile " + Loc(s) + " needs at least one");
   table.CheckStrictlyIncreasing(time_col);
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const double tv = table.rows[i][tj];
+    if (!(std::abs(tv) <= kProfileTimeMax))
+      throw InputError(table.file + ": line " + std::to_string(table.lines[i]) + ": " +
+                       time_col + ": " + FormatNumber(tv) + " is out of range " +
+                       RangeText(-kProfileTimeMax, kProfileTimeMax, "s") + " (profile " +
+                       Loc(s) + ")");
     const double v = table.rows[i][vj];
     if (!(v >= f.min && v <= f.max))
       throw InputError(table.file + ": line " + std::to_string(table.lines[i]) + ": " +

@@ -9,6 +9,10 @@
 
 namespace wedgeshift {
 
+// Profile times (s) lie in [−kProfileTimeMax, kProfileTimeMax]: finite (an infinite or 1e308
+// time makes the interpolation weights NaN) and within the longest run (t_end_s ≤ 1e4 s).
+inline constexpr double kProfileTimeMax = 1e4;
+
 struct Profile {
   std::vector<double> time;   // s, strictly increasing (or one point: a constant)
   std::vector<double> value;  // SI

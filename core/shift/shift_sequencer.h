@@ -20,6 +20,9 @@
 namespace wedgeshift {
 
 inline constexpr int kShiftRoots = 3;
+// Phases shorter than this (s) are skipped: duration_s = 0 is allowed, and an optimiser that
+// drives a duration to 0 gets the shift without that phase.
+inline constexpr double kShortestPhase = 1e-9;
 
 class ShiftSequencer {
  public:
@@ -35,6 +38,7 @@ class ShiftSequencer {
     phase_start_ = 0.0;
     starts_.assign(cal_ ? cal_->phases.size() + 1 : 0, std::numeric_limits<double>::quiet_NaN());
     kinks_.clear();
+    skipped_.clear();
   }
 
   int phase() const { return phase_; }
@@ -51,6 +55,8 @@ class ShiftSequencer {
     return phase_ < n ? phase_start_ : starts_[n - 1];
   }
   double PhaseTime(double t) const { return t - command_phase_start(); }
+  // Phases the last Advance() skipped (indices into calibration().phases), for the events.
+  const std::vector<int>& skipped() const { return skipped_; }
   // Start time of phase i (NaN if not reached); index phases.size() = the end of the last.
   const std::vector<double>& phase_starts() const { return starts_; }
 
@@ -103,12 +109,21 @@ class ShiftSequencer {
     return sign * std::min(since, kinks_[i] - t);
   }
 
-  // Moves to the next phase at t (the command, a phase's end).
+  // Moves to the next phase at t (the command, a phase's end). A phase shorter than
+  // kShortestPhase is skipped (it starts and ends at t, see skipped()): its end root
+  // t − (start + duration) would be zero at the restart, where CVODE cannot see it cross,
+  // and the shift would stall in it to the end of the run.
   void Advance(double t) {
+    skipped_.clear();
     if (done()) return;
     ++phase_;
     phase_start_ = t;
     if (phase_ < static_cast<int>(starts_.size())) starts_[phase_] = t;
+    while (!done() && cal_->phases[phase_].duration < kShortestPhase) {
+      skipped_.push_back(phase_);
+      ++phase_;
+      starts_[phase_] = t;
+    }
     kinks_.clear();
     if (done()) return;
     for (double k = NextKink(t); std::isfinite(k); k = NextKink(k)) kinks_.push_back(k);
@@ -120,6 +135,7 @@ class ShiftSequencer {
   double phase_start_ = 0.0;
   std::vector<double> starts_;
   std::vector<double> kinks_;  // kinks of the current phase after its start, increasing
+  std::vector<int> skipped_;
 };
 
 }  // namespace wedgeshift

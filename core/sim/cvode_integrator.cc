@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <iomanip>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include <cvodes/cvodes.h>
@@ -119,6 +121,13 @@ void Check(int flag, const char* call, const CallbackData& data) {
   throw SimulationError(msg);
 }
 
+// Times in messages: 6 significant digits ("3.09", "0.0123", "1e+04").
+std::string FormatTime(double t) {
+  std::ostringstream o;
+  o << std::setprecision(6) << t;
+  return o.str();
+}
+
 void Accumulate(void* mem, SolverStats* s) {
   long v = 0;
   CVodeGetNumSteps(mem, &v); s->steps += v;
@@ -132,9 +141,10 @@ void Accumulate(void* mem, SolverStats* s) {
 
 }  // namespace
 
-SolverStats Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,
-                      const SolverOptions& options, double sample_dt,
-                      std::vector<double> breakpoints, const SampleObserver& observer) {
+void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,
+               const SolverOptions& options, double sample_dt, std::vector<double> breakpoints,
+               const SampleObserver& observer, SolverStats* stats_out) {
+  *stats_out = SolverStats{};
   const int n = system.size();
   if (static_cast<int>(x.size()) != n)
     throw SimulationError("initial state has " + std::to_string(x.size()) + " entries, model " +
@@ -199,25 +209,40 @@ SolverStats Integrate(OdeSystem& system, double t0, double t_end, std::vector<do
   std::vector<int> dirs(std::max(nroots, 1), 0);
   if (nroots > 0) Check(CVodeRootInit(s.mem, nroots, RootCallback), "CVodeRootInit", data);
 
-  SolverStats stats;
-  long steps_left = options.max_steps;
+  // The counters of the CVODE calls since the last CVodeReInit (which zeroes them) are added
+  // to `base`, the counters before it; events and restarts are counted in `base` directly.
+  SolverStats base;
+  auto current = [&]() {
+    SolverStats c = base;
+    Accumulate(s.mem, &c);
+    return c;
+  };
+  // solver.max_steps is the budget of the whole run: before every CVode call the call's own
+  // limit (CVODE's mxstep counts the steps of one call) is set to what is left of it.
+  auto budget_error = [&](double t) {
+    return SimulationError("solver.max_steps = " + std::to_string(options.max_steps) +
+                           " steps (the budget of the whole run) used up at t = " +
+                           FormatTime(t) + " s of t_end_s = " + FormatTime(t_end) +
+                           " s; raise solver.max_steps or loosen solver.rtol / max_step_s");
+  };
+  auto set_budget = [&](double t) {
+    long used = 0;
+    CVodeGetNumSteps(s.mem, &used);
+    const long left = static_cast<long>(options.max_steps) - base.steps - used;
+    if (left <= 0) throw budget_error(t);
+    Check(CVodeSetMaxNumSteps(s.mem, left), "CVodeSetMaxNumSteps", data);
+  };
   auto restart = [&](double t) {
-    Accumulate(s.mem, &stats);
-    steps_left = options.max_steps - stats.steps;
-    if (steps_left <= 0)
-      throw SimulationError("step budget solver.max_steps = " + std::to_string(options.max_steps) +
-                            " used up at t = " + std::to_string(t) + " s");
+    base = current();
     std::copy(data.full.begin(), data.full.begin() + m, N_VGetArrayPointer(s.y));
     Check(CVodeReInit(s.mem, t, s.y), "CVodeReInit", data);
     if (nq > 0) {
       std::copy(data.full.begin() + m, data.full.end(), N_VGetArrayPointer(s.yQ));
       Check(CVodeQuadReInit(s.mem, s.yQ), "CVodeQuadReInit", data);
     }
-    Check(CVodeSetMaxNumSteps(s.mem, steps_left), "CVodeSetMaxNumSteps", data);
     if (options.initial_step > 0) CVodeSetInitStep(s.mem, options.initial_step);
-    ++stats.restarts;
+    ++base.restarts;
   };
-  Check(CVodeSetMaxNumSteps(s.mem, steps_left), "CVodeSetMaxNumSteps", data);
 
   // The whole state at the current time: the ODE part from CVODE, the quadratures from
   // CVodeGetQuad (interpolated to the same time).
@@ -233,74 +258,103 @@ SolverStats Integrate(OdeSystem& system, double t0, double t_end, std::vector<do
     }
     return data.full.data();
   };
-  double* y = data.full.data();
-  const bool sampling = sample_dt > 0;
-  long sample_index = 0;
-  auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
-  double last_emitted = t0;
-  auto emit = [&](double te) {
-    if (observer) observer(te, y);
-    last_emitted = te;
-  };
-  emit(t0);
-  if (sampling) sample_index = 1;
+  // On a failure x gets the state at the last time CVODE reached (its y(t_n) after a failed
+  // call, else the last returned state), so final metrics of a failed run are of that time.
+  std::vector<double> last_good(data.full);
+  bool failed_at_tn = false;
+  try {
+    double* y = data.full.data();
+    const bool sampling = sample_dt > 0;
+    long sample_index = 0;
+    auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
+    double last_emitted = t0;
+    auto emit = [&](double te) {
+      if (observer) observer(te, y);
+      last_emitted = te;
+    };
+    emit(t0);
+    if (sampling) sample_index = 1;
 
-  double t = t0;
-  std::size_t next_bp = 0;
-  Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
-  while (true) {
-    const double stop = breakpoints[next_bp];
-    // Samples due at the current time (an event can land exactly on one): emit the state
-    // after the switch, so CVODE is never asked to integrate over a zero interval.
-    while (sampling && t > t0 && sample_time(sample_index) <= t + eps_t &&
-           sample_time(sample_index) < stop - eps_t) {
-      emit(t);
-      ++sample_index;
-    }
-    double tout = stop;
-    if (sampling) {
-      const double ts = sample_time(sample_index);
-      if (ts < stop - eps_t) tout = ts;
-    }
-    const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
-    stepped = true;
-    if (flag >= 0) sync();
-    if (flag < 0) {
-      Check(flag, ("at t = " + std::to_string(t) + " s: CVode").c_str(), data);
-    }
-    if (flag == CV_ROOT_RETURN) {
-      CVodeGetRootInfo(s.mem, dirs.data());
-      ++stats.events;
-      system.OnRoots(t, y, dirs.data());
-      restart(t);
-      Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", data);
-      continue;
-    }
-    // CV_SUCCESS at a sample time, or CV_TSTOP_RETURN at the stop time.
-    const bool at_stop = (flag == CV_TSTOP_RETURN) || std::abs(t - stop) <= eps_t;
-    if (sampling && !at_stop) {
-      emit(t);
-      ++sample_index;
-      continue;
-    }
-    // At a breakpoint or the end: emit the samples that coincide with it.
-    if (sampling) {
-      while (sample_time(sample_index) <= t + eps_t) {
+    double t = t0;
+    std::size_t next_bp = 0;
+    Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
+    while (true) {
+      const double stop = breakpoints[next_bp];
+      // Samples due at the current time (an event can land exactly on one): emit the state
+      // after the switch, so CVODE is never asked to integrate over a zero interval.
+      while (sampling && t > t0 && sample_time(sample_index) <= t + eps_t &&
+             sample_time(sample_index) < stop - eps_t) {
         emit(t);
         ++sample_index;
       }
+      double tout = stop;
+      if (sampling) {
+        const double ts = sample_time(sample_index);
+        if (ts < stop - eps_t) tout = ts;
+      }
+      set_budget(t);
+      const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
+      stepped = true;
+      if (flag < 0) {
+        failed_at_tn = true;
+        if (flag == CV_TOO_MUCH_WORK) throw budget_error(t);  // our mxstep: the budget's rest
+        Check(flag, ("at t = " + FormatTime(t) + " s: CVode").c_str(), data);
+      }
+      sync();
+      last_good.assign(data.full.begin(), data.full.end());
+      if (flag == CV_ROOT_RETURN) {
+        CVodeGetRootInfo(s.mem, dirs.data());
+        ++base.events;
+        system.OnRoots(t, y, dirs.data());
+        restart(t);
+        Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", data);
+        continue;
+      }
+      // CV_SUCCESS at a sample time, or CV_TSTOP_RETURN at the stop time.
+      const bool at_stop = (flag == CV_TSTOP_RETURN) || std::abs(t - stop) <= eps_t;
+      if (sampling && !at_stop) {
+        emit(t);
+        ++sample_index;
+        continue;
+      }
+      // At a breakpoint or the end: emit the samples that coincide with it.
+      if (sampling) {
+        while (sample_time(sample_index) <= t + eps_t) {
+          emit(t);
+          ++sample_index;
+        }
+      }
+      // The end is always the last row, even when sample_dt does not divide the duration.
+      if (next_bp + 1 == breakpoints.size() && last_emitted < t - eps_t) emit(t);
+      if (next_bp + 1 == breakpoints.size()) break;
+      ++next_bp;
+      system.OnBreakpoint(t, y);
+      restart(t);
+      Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
     }
-    // The end is always the last row, even when sample_dt does not divide the duration.
-    if (next_bp + 1 == breakpoints.size() && last_emitted < t - eps_t) emit(t);
-    if (next_bp + 1 == breakpoints.size()) break;
-    ++next_bp;
-    system.OnBreakpoint(t, y);
-    restart(t);
-    Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
+  } catch (...) {
+    *stats_out = current();
+    if (failed_at_tn) {
+      try {
+        sync();
+        last_good.assign(data.full.begin(), data.full.end());
+      } catch (const std::exception&) {
+        // keep the last returned state
+      }
+    }
+    std::copy(last_good.begin(), last_good.end(), x.begin());
+    throw;
   }
-  Accumulate(s.mem, &stats);
+  *stats_out = current();
   sync();
   std::copy(data.full.begin(), data.full.end(), x.begin());
+}
+
+SolverStats Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,
+                      const SolverOptions& options, double sample_dt,
+                      std::vector<double> breakpoints, const SampleObserver& observer) {
+  SolverStats stats;
+  Integrate(system, t0, t_end, x, options, sample_dt, std::move(breakpoints), observer, &stats);
   return stats;
 }
 

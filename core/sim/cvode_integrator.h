@@ -28,8 +28,18 @@ using SampleObserver = std::function<void(double t, const double* x)>;
 
 // Integrates from t0 to t_end. x holds x(t0) on entry and x(t_end) on return. Samples at
 // t0, t0 + dt, ... t_end (dt <= 0: only t_end). Breakpoints (any order, outside (t0, t_end)
-// ignored) are stop times with a restart. Throws SimulationError with CVODE's flag and the
-// time on failure.
+// ignored) are stop times with a restart. options.max_steps is the step budget of the whole
+// call (all CVode calls and restarts together).
+//
+// Throws SimulationError with CVODE's flag and the time on failure; a used-up budget says
+// "solver.max_steps = N used up at t = ... s". An exception thrown by the observer (e.g. a
+// full disk) propagates unchanged. Either way *stats holds the counters up to the failure and
+// x the state at the last time CVODE reached, so a failed run still reports what it did.
+void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,
+               const SolverOptions& options, double sample_dt, std::vector<double> breakpoints,
+               const SampleObserver& observer, SolverStats* stats);
+
+// The same, returning the counters (nothing of a failed run comes back but the exception).
 SolverStats Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,
                       const SolverOptions& options, double sample_dt,
                       std::vector<double> breakpoints, const SampleObserver& observer);

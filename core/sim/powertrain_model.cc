@@ -521,6 +521,9 @@ bool PowertrainModel::OnRoots(double t, double* x, const int* dirs) {
     if (timer || condition) {
       const bool was_commanded = seq_.commanded();
       seq_.Advance(t);
+      for (int i : seq_.skipped())  // zero-length phases (ShiftSequencer::Advance)
+        events_.push_back({t, "shift", "phase skipped (duration_s = 0): " +
+                                           c_.shift.phases[i].name, 0.0});
       if (!was_commanded) {
         // The slope rule of paper §4.1: W = sign of the on-coming slip in the actuator's frame
         // at the command; the off-going actuator keeps the slope it works. Position tracking

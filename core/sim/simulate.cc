@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
+#include <iomanip>
 #include <limits>
+#include <new>
+#include <sstream>
 
 #include "core/common/error.h"
 #include "core/sim/bench_model.h"
@@ -14,20 +18,71 @@
 namespace wedgeshift {
 namespace {
 
-// max / min / final of every signal column (metrics.json "max", "min", "final").
-void SignalMetrics(const Trajectory& tr, std::vector<Metric>* m) {
-  if (tr.rows.empty()) return;
-  for (std::size_t c = 1; c < tr.columns.size(); ++c) {
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto& r : tr.rows) {
-      lo = std::min(lo, r[c]);
-      hi = std::max(hi, r[c]);
-    }
-    m->push_back({"max." + tr.columns[c], hi});
-    m->push_back({"min." + tr.columns[c], lo});
-    m->push_back({"final." + tr.columns[c], tr.rows.back()[c]});
-  }
+std::string Num(double v) {
+  std::ostringstream o;
+  o << std::setprecision(6) << v;
+  return o.str();
 }
+
+// Bytes of one stored row: the doubles plus the vector and the heap block that hold them.
+double RowBytes(std::size_t columns) { return 8.0 * static_cast<double>(columns) + 40.0; }
+
+// The rows the shift metrics need (simulate.h): the last two samples before the command, then
+// every sample up to command + time_limit + after_lock.
+class ShiftWindow {
+ public:
+  ShiftWindow(double t_cmd, double t_cap) : t_cmd_(t_cmd), t_cap_(t_cap) {}
+  void Add(const std::vector<double>& row) {
+    const double t = row[0];
+    if (t < t_cmd_) {
+      before_.push_back(row);
+      if (before_.size() > 2) before_.pop_front();
+    } else if (t <= t_cap_) {
+      rows_.emplace_back(row.begin(), row.end());
+    }
+  }
+  Trajectory Take(const std::vector<std::string>& columns) {
+    Trajectory tr;
+    tr.columns = columns;
+    tr.rows.assign(before_.begin(), before_.end());
+    tr.rows.insert(tr.rows.end(), std::make_move_iterator(rows_.begin()),
+                   std::make_move_iterator(rows_.end()));
+    return tr;
+  }
+
+ private:
+  double t_cmd_, t_cap_;
+  std::deque<std::vector<double>> before_;
+  std::vector<std::vector<double>> rows_;
+};
+
+// max / min / final of every signal column (metrics.json "max", "min", "final"), one row at a
+// time. std::min / std::max as before: a NaN sample leaves the extremes as they were.
+class SignalExtremes {
+ public:
+  void Add(const std::vector<double>& r) {
+    if (lo_.empty()) {
+      lo_.assign(r.size(), std::numeric_limits<double>::infinity());
+      hi_.assign(r.size(), -std::numeric_limits<double>::infinity());
+    }
+    for (std::size_t c = 1; c < r.size(); ++c) {
+      lo_[c] = std::min(lo_[c], r[c]);
+      hi_[c] = std::max(hi_[c], r[c]);
+    }
+    last_ = r;
+  }
+  void Metrics(const std::vector<std::string>& columns, std::vector<Metric>* m) const {
+    if (lo_.empty()) return;
+    for (std::size_t c = 1; c < columns.size(); ++c) {
+      m->push_back({"max." + columns[c], hi_[c]});
+      m->push_back({"min." + columns[c], lo_[c]});
+      m->push_back({"final." + columns[c], last_[c]});
+    }
+  }
+
+ private:
+  std::vector<double> lo_, hi_, last_;
+};
 
 void SolverMetrics(const SolverStats& s, std::vector<Metric>* m) {
   m->push_back({"solver.steps", double(s.steps)});
@@ -41,20 +96,96 @@ void SolverMetrics(const SolverStats& s, std::vector<Metric>* m) {
   m->push_back({"solver.restarts", double(s.restarts)});
 }
 
+// The shift-metric window of a scenario, [t_cmd, t_cap]; inactive: t_cmd = +inf.
+struct WindowSpan {
+  double t_cmd = std::numeric_limits<double>::infinity();
+  double t_cap = -std::numeric_limits<double>::infinity();
+};
+
+WindowSpan ShiftSpan(const Scenario& sc) {
+  WindowSpan w;
+  if (sc.kind != "powertrain" || !sc.powertrain.shift.active()) return w;
+  w.t_cmd = sc.powertrain.shift.command_time;
+  w.t_cap = w.t_cmd + sc.powertrain.shift.time_limit + ShiftMetricInputs{}.after_lock;
+  return w;
+}
+
+// Up front: rows the run will hold against options.max_stored_bytes.
+void CheckMemory(const Scenario& sc, const SimulateOptions& opt, std::size_t columns,
+                 const WindowSpan& w) {
+  const double rows_all = sc.t_end * sc.sample_rate + 1.0;
+  double rows = opt.keep_rows ? rows_all : 0.0;
+  const double span = std::min(sc.t_end, w.t_cap) - w.t_cmd;
+  const double rows_window = span > 0 ? span * sc.sample_rate + 3.0 : 0.0;
+  rows += std::min(rows_window, rows_all);
+  const double bytes = rows * RowBytes(columns);
+  if (bytes <= static_cast<double>(opt.max_stored_bytes)) return;
+  const std::string limit = Num(static_cast<double>(opt.max_stored_bytes) / (1 << 30)) + " GiB";
+  if (opt.keep_rows)
+    throw InputError("t_end_s = " + Num(sc.t_end) + " s at sample_rate_Hz = " +
+                     Num(sc.sample_rate) + " is " + Num(rows_all) + " rows of " +
+                     std::to_string(columns) + " columns, about " + Num(bytes / (1 << 30)) +
+                     " GiB, more than the " + limit +
+                     " a run may keep in memory; lower sample_rate_Hz or t_end_s, or stream the "
+                     "rows (SimulateOptions::keep_rows = false; `simulate` streams)");
+  throw InputError("the shift window (powertrain.shift.time_limit_s = " +
+                   Num(sc.powertrain.shift.time_limit) + " s + " +
+                   Num(ShiftMetricInputs{}.after_lock) + " s) at sample_rate_Hz = " +
+                   Num(sc.sample_rate) + " is " + Num(rows_window) + " rows, about " +
+                   Num(bytes / (1 << 30)) + " GiB, more than the " + limit +
+                   " a run may keep in memory; lower sample_rate_Hz or time_limit_s");
+}
+
+// Scenario-level cross checks that no single section can make.
+void CheckScenario(const Scenario& sc) {
+  if (sc.kind == "powertrain" && sc.powertrain.shift.active()) {
+    const double t_cmd = sc.powertrain.shift.command_time;
+    if (!(t_cmd > 0.0))
+      throw InputError("powertrain.shift.command_time_s = " + Num(t_cmd) +
+                       " s: the command must come after the start (> 0 s; the slope rule of "
+                       "paper §4.1 reads the slip at the command)");
+    if (!(t_cmd < sc.t_end))
+      throw InputError("powertrain.shift.command_time_s = " + Num(t_cmd) +
+                       " s is not before t_end_s = " + Num(sc.t_end) +
+                       " s: the shift would never be commanded; lower command_time_s or raise "
+                       "t_end_s");
+  }
+}
+
 template <class Model>
-SimulateOutcome Run(Model& model, const Scenario& sc) {
+SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt,
+                    const WindowSpan& span, Trajectory* window) {
   SimulateOutcome out;
   SimResult& r = out.result;
   r.scenario = sc.name;
   r.trajectory.columns = model.SignalNames();
+  const std::vector<std::string>& columns = r.trajectory.columns;
+  CheckMemory(sc, opt, columns.size(), span);
   std::vector<double> x = model.InitialState();
+  SignalExtremes extremes;
+  ShiftWindow shift_rows(span.t_cmd, span.t_cap);
+  if (opt.keep_rows) r.trajectory.rows.reserve(static_cast<std::size_t>(
+      std::min(sc.t_end * sc.sample_rate + 2.0, 1e6)));
+  double t_last = 0.0;
   const auto start = std::chrono::steady_clock::now();
   try {
-    r.stats = Integrate(model, 0.0, sc.t_end, x, sc.solver, 1.0 / sc.sample_rate,
-                        model.Breakpoints(), [&](double t, const double* y) {
-                          r.trajectory.rows.push_back(model.Signals(t, y));
-                        });
-  } catch (const SimulationError& e) {
+    if (opt.sink) opt.sink->Begin(columns);
+    Integrate(model, 0.0, sc.t_end, x, sc.solver, 1.0 / sc.sample_rate, model.Breakpoints(),
+              [&](double t, const double* y) {
+                std::vector<double> row = model.Signals(t, y);
+                t_last = t;
+                extremes.Add(row);
+                shift_rows.Add(row);
+                if (opt.sink) opt.sink->Row(row);
+                // Exactly sized (Signals() reserves room for any model): 4× less memory.
+                if (opt.keep_rows) r.trajectory.rows.emplace_back(row.begin(), row.end());
+              },
+              &r.stats);
+  } catch (const std::bad_alloc&) {
+    out.error = "out of memory at t = " + Num(t_last) + " s (" +
+                std::to_string(r.trajectory.rows.size()) +
+                " rows kept); lower sample_rate_Hz or t_end_s";
+  } catch (const std::exception& e) {
     out.error = e.what();
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -62,21 +193,27 @@ SimulateOutcome Run(Model& model, const Scenario& sc) {
   r.metrics = model.FinalMetrics(x.data());
   r.metrics.push_back({"completed", out.ok() ? 1.0 : 0.0});
   r.metrics.push_back({"wall_time_s", r.wall_time_s});
-  SignalMetrics(r.trajectory, &r.metrics);
+  extremes.Metrics(columns, &r.metrics);
   SolverMetrics(r.stats, &r.metrics);
+  if (window) *window = shift_rows.Take(columns);
   return out;
 }
 
 }  // namespace
 
-SimulateOutcome Simulate(const Scenario& sc) {
+SimulateOutcome Simulate(const Scenario& sc) { return Simulate(sc, SimulateOptions{}); }
+
+SimulateOutcome Simulate(const Scenario& sc, const SimulateOptions& opt) {
+  CheckScenario(sc);
+  const WindowSpan span = ShiftSpan(sc);
   if (sc.kind == "bench") {
     BenchModel model(sc.bench);
-    return Run(model, sc);
+    return Run(model, sc, opt, span, nullptr);
   }
   if (sc.kind == "powertrain") {
     PowertrainModel model(sc.powertrain);
-    SimulateOutcome out = Run(model, sc);
+    Trajectory window;
+    SimulateOutcome out = Run(model, sc, opt, span, &window);
     const ShiftTimeline tl = model.timeline();
     if (tl.active) {
       const PowertrainConfig& pc = sc.powertrain;
@@ -85,8 +222,7 @@ SimulateOutcome Simulate(const Scenario& sc) {
       in.time_limit = pc.shift.time_limit;
       in.ratio_from = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
       in.ratio_to = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
-      for (Metric& m : ComputeShiftMetrics(out.result.trajectory, tl, in))
-        out.result.metrics.push_back(m);
+      for (Metric& m : ComputeShiftMetrics(window, tl, in)) out.result.metrics.push_back(m);
     }
     return out;
   }
