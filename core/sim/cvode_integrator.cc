@@ -223,7 +223,8 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     return SimulationError("solver.max_steps = " + std::to_string(options.max_steps) +
                            " steps (the budget of the whole run) used up at t = " +
                            FormatTime(t) + " s of t_end_s = " + FormatTime(t_end) +
-                           " s; raise solver.max_steps or loosen solver.rtol / max_step_s");
+                           " s; raise solver.max_steps, or loosen solver.rtol or "
+                           "solver.max_step_s");
   };
   auto set_budget = [&](double t) {
     long used = 0;
