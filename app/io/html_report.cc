@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/io/atomic_dir.h"
 #include "core/common/error.h"
 
 namespace wedgeshift {
@@ -596,11 +597,11 @@ std::size_t WriteHtmlReport(const std::vector<std::string>& run_dirs, const std:
   for (const std::string& d : run_dirs) runs.push_back(LoadRunFolder(d));
   std::size_t panels = 0;
   const std::string html = Render(runs, options, &panels);
-  std::ofstream out(out_file, std::ios::binary);
-  if (!out) throw InputError(out_file + ": cannot write the report");
-  out << html;
-  out.close();
-  if (!out) throw InputError(out_file + ": cannot write the report");
+  try {
+    WriteFileAtomically(out_file, html);  // a reader never sees half a report
+  } catch (const InputError&) {
+    throw InputError(out_file + ": cannot write the report");
+  }
   return panels;
 }
 

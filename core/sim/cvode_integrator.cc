@@ -226,11 +226,17 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
                            " s; raise solver.max_steps, or loosen solver.rtol or "
                            "solver.max_step_s");
   };
-  auto set_budget = [&](double t) {
+  auto set_budget = [&](double t, double tout) {
     long used = 0;
     CVodeGetNumSteps(s.mem, &used);
-    const long left = static_cast<long>(options.max_steps) - base.steps - used;
-    if (left <= 0) throw budget_error(t);
+    long left = static_cast<long>(options.max_steps) - base.steps - used;
+    if (left <= 0) {
+      // Budget spent: only a sample inside the last step (interpolated, no step) is allowed.
+      double tn = t;
+      CVodeGetCurrentTime(s.mem, &tn);
+      if (!(used > 0 && tout <= tn)) throw budget_error(t);
+      left = 1;  // CVODE takes no step for it
+    }
     Check(CVodeSetMaxNumSteps(s.mem, left), "CVodeSetMaxNumSteps", data);
   };
   auto restart = [&](double t) {
@@ -293,7 +299,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
         const double ts = sample_time(sample_index);
         if (ts < stop - eps_t) tout = ts;
       }
-      set_budget(t);
+      set_budget(t, tout);
       const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
       stepped = true;
       if (flag < 0) {
