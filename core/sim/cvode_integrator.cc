@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <iomanip>
 #include <memory>
 #include <sstream>
@@ -265,92 +266,98 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     }
     return data.full.data();
   };
-  // On a failure x gets the state at the last time CVODE reached (its y(t_n) after a failed
-  // call, else the last returned state), so final metrics of a failed run are of that time.
+  // On a failure (any exception out of the loop below: CVODE, the budget, the observer, a
+  // mode switch) the caller still gets the counters so far and, in x, the state at the last
+  // time CVODE reached (its y(t_n) after a failed call, else the last returned state), so the
+  // final metrics of a failed run are of that time.
   std::vector<double> last_good(data.full);
   bool failed_at_tn = false;
-  try {
-    double* y = data.full.data();
-    const bool sampling = sample_dt > 0;
-    long sample_index = 0;
-    auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
-    double last_emitted = t0;
-    auto emit = [&](double te) {
-      if (observer) observer(te, y);
-      last_emitted = te;
-    };
-    emit(t0);
-    if (sampling) sample_index = 1;
-
-    double t = t0;
-    std::size_t next_bp = 0;
-    Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
-    while (true) {
-      const double stop = breakpoints[next_bp];
-      // Samples due at the current time (an event can land exactly on one): emit the state
-      // after the switch, so CVODE is never asked to integrate over a zero interval.
-      while (sampling && t > t0 && sample_time(sample_index) <= t + eps_t &&
-             sample_time(sample_index) < stop - eps_t) {
-        emit(t);
-        ++sample_index;
-      }
-      double tout = stop;
-      if (sampling) {
-        const double ts = sample_time(sample_index);
-        if (ts < stop - eps_t) tout = ts;
-      }
-      set_budget(t, tout);
-      const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
-      stepped = true;
-      if (flag < 0) {
-        failed_at_tn = true;
-        if (flag == CV_TOO_MUCH_WORK) throw budget_error(t);  // our mxstep: the budget's rest
-        Check(flag, ("at t = " + FormatTime(t) + " s: CVode").c_str(), data);
-      }
-      sync();
-      last_good.assign(data.full.begin(), data.full.end());
-      if (flag == CV_ROOT_RETURN) {
-        CVodeGetRootInfo(s.mem, dirs.data());
-        ++base.events;
-        system.OnRoots(t, y, dirs.data());
-        restart(t);
-        Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", data);
-        continue;
-      }
-      // CV_SUCCESS at a sample time, or CV_TSTOP_RETURN at the stop time.
-      const bool at_stop = (flag == CV_TSTOP_RETURN) || std::abs(t - stop) <= eps_t;
-      if (sampling && !at_stop) {
-        emit(t);
-        ++sample_index;
-        continue;
-      }
-      // At a breakpoint or the end: emit the samples that coincide with it.
-      if (sampling) {
-        while (sample_time(sample_index) <= t + eps_t) {
-          emit(t);
-          ++sample_index;
-        }
-      }
-      // The end is always the last row, even when sample_dt does not divide the duration.
-      if (next_bp + 1 == breakpoints.size() && last_emitted < t - eps_t) emit(t);
-      if (next_bp + 1 == breakpoints.size()) break;
-      ++next_bp;
-      system.OnBreakpoint(t, y);
-      restart(t);
-      Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
+  struct OnFailure {
+    std::function<void()> report;
+    int uncaught = std::uncaught_exceptions();
+    ~OnFailure() {
+      if (std::uncaught_exceptions() > uncaught) report();
     }
-  } catch (...) {
+  } on_failure{[&]() noexcept {
     *stats_out = current();
     if (failed_at_tn) {
       try {
         sync();
         last_good.assign(data.full.begin(), data.full.end());
-      } catch (const std::exception&) {
+      } catch (...) {
         // keep the last returned state
       }
     }
     std::copy(last_good.begin(), last_good.end(), x.begin());
-    throw;
+  }};
+  double* y = data.full.data();
+  const bool sampling = sample_dt > 0;
+  long sample_index = 0;
+  auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
+  double last_emitted = t0;
+  auto emit = [&](double te) {
+    if (observer) observer(te, y);
+    last_emitted = te;
+  };
+  emit(t0);
+  if (sampling) sample_index = 1;
+
+  double t = t0;
+  std::size_t next_bp = 0;
+  Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
+  while (true) {
+    const double stop = breakpoints[next_bp];
+    // Samples due at the current time (an event can land exactly on one): emit the state
+    // after the switch, so CVODE is never asked to integrate over a zero interval.
+    while (sampling && t > t0 && sample_time(sample_index) <= t + eps_t &&
+           sample_time(sample_index) < stop - eps_t) {
+      emit(t);
+      ++sample_index;
+    }
+    double tout = stop;
+    if (sampling) {
+      const double ts = sample_time(sample_index);
+      if (ts < stop - eps_t) tout = ts;
+    }
+    set_budget(t, tout);
+    const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
+    stepped = true;
+    if (flag < 0) {
+      failed_at_tn = true;
+      if (flag == CV_TOO_MUCH_WORK) throw budget_error(t);  // our mxstep: the budget's rest
+      Check(flag, ("at t = " + FormatTime(t) + " s: CVode").c_str(), data);
+    }
+    sync();
+    last_good.assign(data.full.begin(), data.full.end());
+    if (flag == CV_ROOT_RETURN) {
+      CVodeGetRootInfo(s.mem, dirs.data());
+      ++base.events;
+      system.OnRoots(t, y, dirs.data());
+      restart(t);
+      Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", data);
+      continue;
+    }
+    // CV_SUCCESS at a sample time, or CV_TSTOP_RETURN at the stop time.
+    const bool at_stop = (flag == CV_TSTOP_RETURN) || std::abs(t - stop) <= eps_t;
+    if (sampling && !at_stop) {
+      emit(t);
+      ++sample_index;
+      continue;
+    }
+    // At a breakpoint or the end: emit the samples that coincide with it.
+    if (sampling) {
+      while (sample_time(sample_index) <= t + eps_t) {
+        emit(t);
+        ++sample_index;
+      }
+    }
+    // The end is always the last row, even when sample_dt does not divide the duration.
+    if (next_bp + 1 == breakpoints.size() && last_emitted < t - eps_t) emit(t);
+    if (next_bp + 1 == breakpoints.size()) break;
+    ++next_bp;
+    system.OnBreakpoint(t, y);
+    restart(t);
+    Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
   }
   *stats_out = current();
   sync();

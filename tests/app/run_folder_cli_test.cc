@@ -122,8 +122,8 @@ class RunFolderCli : public ::testing::Test {
 };
 
 TEST_F(RunFolderCli, ASecondWriterIsRefusedWhileTheFirstRuns) {
-  // 200 s of the fixed gear: 200001 rows, long enough to start the second writer mid-run.
-  const Proc first = Start({"simulate", Scenario("gear1_throttle_steps"), "--set", "t_end_s=200",
+  // 100 s of the fixed gear: 100001 rows, long enough to start the second writer mid-run.
+  const Proc first = Start({"simulate", Scenario("gear1_throttle_steps"), "--set", "t_end_s=100",
                             "--out", "run"});
   ASSERT_TRUE(WaitForFile(dir_ / (".run.tmp-" + std::to_string(first.pid)) / "trajectory.csv",
                           1));
@@ -133,7 +133,7 @@ TEST_F(RunFolderCli, ASecondWriterIsRefusedWhileTheFirstRuns) {
                      std::to_string(first.pid) + ")"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   EXPECT_EQ(Wait(first), 0) << ReadText(first.err);
-  ExpectCompleteFolder(dir_ / "run", "gear1_throttle_steps", 200001);
+  ExpectCompleteFolder(dir_ / "run", "gear1_throttle_steps", 100001);
 }
 
 TEST_F(RunFolderCli, WritersStartedTogetherNeverTearTheFolder) {
