@@ -64,7 +64,8 @@ RunFolderWriter::RunFolderWriter(const std::string& dir) : out_(dir, RunFolderFi
 }
 
 void RunFolderWriter::Begin(const std::vector<std::string>& columns) {
-  csv_ = std::make_unique<CsvWriter>(out_.Path("trajectory.csv"), columns);
+  csv_ = std::make_unique<CsvWriter>(out_.Path("trajectory.csv"), columns,
+                                     out_.dir() + "/trajectory.csv");
 }
 
 void RunFolderWriter::Row(const std::vector<double>& row) { csv_->Row(row); }

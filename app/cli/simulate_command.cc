@@ -67,7 +67,13 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
     throw InputError(args.scenario + ": " + e.what());
   }
   // Published whether or not the run finished: a partial trajectory is kept, not lost.
-  writer.Finish(sc, r);
+  try {
+    writer.Finish(sc, r);
+  } catch (const InputError& e) {
+    if (r.ok()) throw;
+    // e.g. a full disk stopped the run and now the folder: say both, keep the old folder.
+    throw SimulationError(r.error + "; the run folder was not replaced (" + e.what() + ")");
+  }
   const SolverStats& s = r.result.stats;
   out << sc.name << ": " << (r.ok() ? "done" : "FAILED") << ", " << writer.rows()
       << " samples, " << s.steps << " steps, " << s.rhs_evals << " RHS, " << s.jac_evals

@@ -7,11 +7,12 @@
 
 namespace wedgeshift {
 
-CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns)
-    : path_(path), columns_(columns.size()) {
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns,
+                     const std::string& shown_as)
+    : path_(shown_as.empty() ? path : shown_as), columns_(columns.size()) {
   f_ = std::fopen(path.c_str(), "w");
   if (f_ == nullptr)
-    throw InputError(path + ": cannot write CSV file (" + std::strerror(errno) + ")");
+    throw InputError(path_ + ": cannot write CSV file (" + std::strerror(errno) + ")");
   for (std::size_t j = 0; j < columns.size(); ++j)
     std::fprintf(f_, "%s%s", j ? "," : "", columns[j].c_str());
   std::fputc('\n', f_);

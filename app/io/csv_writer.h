@@ -10,8 +10,10 @@ namespace wedgeshift {
 
 class CsvWriter {
  public:
-  // Creates `path` and writes the header. Throws InputError naming the file.
-  CsvWriter(const std::string& path, const std::vector<std::string>& columns);
+  // Creates `path` and writes the header. Errors name `shown_as` (default: path), e.g. the
+  // file's final name when it is written in a staging folder. Throws InputError.
+  CsvWriter(const std::string& path, const std::vector<std::string>& columns,
+            const std::string& shown_as = "");
   ~CsvWriter();  // closes without the checks of Close()
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
@@ -22,7 +24,7 @@ class CsvWriter {
   // Flushes and closes; throws InputError naming the file on a write error.
   void Close();
   std::size_t rows() const { return rows_; }
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return path_; }  // as shown in messages
 
  private:
   std::string path_;

@@ -3,6 +3,7 @@
 // inputs that used to stall a run are refused on one line naming the key.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -59,7 +60,9 @@ class RunFolderCli : public ::testing::Test {
   }
 
   // Starts `wedgeshift <args>` in the scratch folder (the data/ of the source tree).
-  Proc Start(const std::vector<std::string>& args) {
+  // file_size_limit > 0: the child may write no file longer than that (RLIMIT_FSIZE, with
+  // SIGXFSZ ignored, so a write past it fails with EFBIG like on a full disk).
+  Proc Start(const std::vector<std::string>& args, rlim_t file_size_limit = 0) {
     Proc p;
     const std::string tag = std::to_string(serial_++);
     p.out = dir_ / ("stdout" + tag + ".txt");
@@ -71,6 +74,11 @@ class RunFolderCli : public ::testing::Test {
       const int e = ::open(p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(o, 1);
       ::dup2(e, 2);
+      if (file_size_limit > 0) {
+        ::signal(SIGXFSZ, SIG_IGN);
+        const rlimit lim{file_size_limit, file_size_limit};
+        ::setrlimit(RLIMIT_FSIZE, &lim);
+      }
       std::vector<std::string> all = {kCli};
       all.insert(all.end(), args.begin(), args.end());
       std::vector<char*> argv;
@@ -181,6 +189,25 @@ TEST_F(RunFolderCli, AWriterKilledMidWriteLeavesThePreviousFolder) {
   ASSERT_EQ(Run({"simulate", Scenario("gear1_throttle_steps"), "--out", "run"}), 0);
   ExpectCompleteFolder(dir_ / "run", "gear1_throttle_steps", 2001);
   EXPECT_FALSE(fs::exists(staging));
+}
+
+TEST_F(RunFolderCli, AWriteThatFailsPartWayGivesAFolderThatSaysSo) {
+  ASSERT_EQ(Run({"simulate", Scenario("a_shift_only_1_2"), "--out", "run"}), 0);
+  // 100 s of rows (~19 MB) into files of at most 1 MB.
+  const Proc p = Start({"simulate", Scenario("gear1_throttle_steps"), "--set", "t_end_s=100",
+                        "--out", "run"}, 1 << 20);
+  EXPECT_EQ(Wait(p), 1);
+  const std::string err = ReadText(p.err);
+  EXPECT_NE(err.find("run/trajectory.csv: error while writing CSV file (File too large)"),
+            std::string::npos) << err;
+  // Never the new truncated trajectory beside the previous run's metrics: the folder is the
+  // new run's, and its metrics.json says it is incomplete and why.
+  const nlohmann::json m = nlohmann::json::parse(ReadText(dir_ / "run/metrics.json"));
+  EXPECT_EQ(m["scenario"], "gear1_throttle_steps");
+  EXPECT_EQ(m["completed"], false);
+  EXPECT_NE(m["error"].get<std::string>().find("trajectory.csv"), std::string::npos);
+  EXPECT_GT(m["solver"]["steps"].get<double>(), 0.0);
+  EXPECT_NE(ReadText(dir_ / "run/config.yaml").find("t_end_s: 100"), std::string::npos);
 }
 
 TEST_F(RunFolderCli, AFailedRunPublishesItsPartialFolderWithTheRealCounters) {
