@@ -7,6 +7,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/paper_command.h"
 #include "app/cli/report_command.h"
+#include "app/cli/study_command.h"
 #include "core/common/error.h"
 
 int main(int argc, char** argv) {
@@ -69,12 +70,15 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   paper->add_option("--out", paper_out, "output folder (default runs/paper)");
 
+  StudyCommands studies = AddStudyCommands(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   try {
+    if (studies.Selected()) return studies.Run(std::cout);
     if (*simulate) return RunSimulate(sim, std::cout);
     if (*gears) return RunGears(gearbox_file, gears_json, std::cout);
     if (*statics) return RunStatics(actuator_file, statics_json, std::cout);

@@ -1,0 +1,64 @@
+#include "app/cli/study_command.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "studies/mpi_runner.h"
+#include "studies/study_report.h"
+#include "studies/study_runner.h"
+
+namespace wedgeshift {
+
+StudyCommands AddStudyCommands(CLI::App& app) {
+  StudyCommands c;
+  c.study = app.add_subcommand(
+      "study",
+      "Design trade study from a study file (data/studies/*.yaml): evaluate every point on "
+      "threads (--jobs) or MPI ranks (mpirun -np K wedgeshift study ...), store the results in "
+      "DIR/results.sqlite (resumable: rerun the same command), export results.csv, pareto.csv, "
+      "sensitivity.csv and report.html");
+  c.study->add_option("STUDY", c.study_file, "study YAML file (e.g. data/studies/alpha_n.yaml)")
+      ->required()->check(CLI::ExistingFile);
+  c.study->add_option("--out", c.out_dir, "output folder (default runs/<study file name>)");
+  c.study->add_option("--jobs", c.jobs,
+                      "worker threads (default: every core); under mpirun each rank uses one")
+      ->check(CLI::Range(1, 1024));
+  c.study->add_flag("--restart", c.restart,
+                    "discard the results already in DIR/results.sqlite and start again (needed "
+                    "when the study file changed)");
+  c.report = app.add_subcommand("study-report",
+                                "Rebuild results.csv, pareto.csv, sensitivity.csv and report.html "
+                                "of a study folder from its results.sqlite");
+  c.report->add_option("DIR", c.report_dir, "study output folder")->required()->check(CLI::ExistingDirectory);
+  return c;
+}
+
+int StudyCommands::Run(std::ostream& out) const {
+  if (report && *report) {
+    const std::vector<std::string> files = RebuildStudyReport(report_dir);
+    out << "study-report:";
+    for (std::size_t i = 0; i < files.size(); ++i) out << (i ? ", " : " ") << files[i];
+    out << "\n";
+    return 0;
+  }
+  StudyOptions opt;
+  opt.study_file = study_file;
+  opt.out_dir = out_dir.empty() ? "runs/" + std::filesystem::path(study_file).stem().string() : out_dir;
+  const unsigned cores = std::thread::hardware_concurrency();
+  opt.jobs = jobs > 0 ? jobs : static_cast<int>(cores > 0 ? cores : 1);
+  opt.restart = restart;
+  opt.log = &std::cerr;
+  opt.tty = ::isatty(2) != 0;
+  if (LaunchedByMpirun()) return RunStudyMpi(opt);
+  PreparedStudy p = PrepareStudy(opt, true);
+  std::cerr << "study " << p.spec.name << ": " << p.design.size() << " points, " << p.pending.size()
+            << " to evaluate on " << opt.jobs << " thread" << (opt.jobs > 1 ? "s" : "") << "\n";
+  const StudySummary s = RunStudyThreads(&p, opt);
+  FinishStudy(p, opt, s);
+  return 0;
+}
+
+}  // namespace wedgeshift

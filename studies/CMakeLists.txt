@@ -1,0 +1,26 @@
+# wedgeshift_studies: design trade studies (study files, samplers, evaluation, SQLite store,
+# analysis, report). Depends on core + io + SQLite. MPI lives in wedgeshift_studies_mpi (one
+# TU), so everything else builds without it.
+find_package(SQLite3 REQUIRED)
+file(GLOB STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(wedgeshift_studies STATIC ${STUDIES_SOURCES})
+target_include_directories(wedgeshift_studies PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(wedgeshift_studies PUBLIC wedgeshift_io wedgeshift_core PRIVATE SQLite::SQLite3)
+target_compile_options(wedgeshift_studies PRIVATE -Wall -Wextra)
+find_package(Threads REQUIRED)
+target_link_libraries(wedgeshift_studies PUBLIC Threads::Threads)
+
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_library(wedgeshift_studies_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_runner.cc)
+  target_link_libraries(wedgeshift_studies_mpi PUBLIC wedgeshift_studies PRIVATE MPI::MPI_CXX)
+  set(WEDGESHIFT_HAVE_MPI ON CACHE INTERNAL "studies built with MPI")
+else()
+  add_library(wedgeshift_studies_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_stub.cc)
+  target_link_libraries(wedgeshift_studies_mpi PUBLIC wedgeshift_studies)
+  set(WEDGESHIFT_HAVE_MPI OFF CACHE INTERNAL "studies built with MPI")
+endif()
+target_compile_options(wedgeshift_studies_mpi PRIVATE -Wall -Wextra)
+
+# The `study` and `study-report` subcommands (app/cli/study_command.cc) need these.
+target_link_libraries(wedgeshift PRIVATE wedgeshift_studies_mpi)

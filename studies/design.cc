@@ -1,0 +1,54 @@
+#include "studies/design.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wedgeshift {
+
+double VariableValue(const StudyVariable& v, double u) {
+  if (v.kind == "range") {
+    if (v.scale == "log") return v.min * std::pow(v.max / v.min, u);
+    return v.min + u * (v.max - v.min);
+  }
+  if (v.kind == "levels") {
+    const long L = static_cast<long>(v.levels.size());
+    const long i = std::min(L - 1, std::max(0L, static_cast<long>(std::floor(u * L))));
+    return v.levels[i];
+  }
+  if (v.distribution == "uniform") return v.min + u * (v.max - v.min);
+  if (v.distribution == "normal")
+    return v.mean + v.sd * NormalQuantile(std::min(1 - 1e-12, std::max(1e-12, u)));
+  // Truncated normal: inverse CDF between the bounds' CDF values.
+  const double pa = NormalCdf((v.min - v.mean) / v.sd), pb = NormalCdf((v.max - v.mean) / v.sd);
+  const double p = std::min(1 - 1e-15, std::max(1e-15, pa + u * (pb - pa)));
+  return std::min(v.max, std::max(v.min, v.mean + v.sd * NormalQuantile(p)));
+}
+
+StudyDesign BuildDesign(const StudySpec& spec) {
+  StudyDesign d;
+  const int dims = static_cast<int>(spec.variables.size());
+  const StudySampler& s = spec.sampler;
+  if (s.kind == "full_factorial") {
+    std::vector<int> counts;
+    std::vector<bool> endpoints;
+    for (const StudyVariable& v : spec.variables) {
+      counts.push_back(v.kind == "levels" ? static_cast<int>(v.levels.size()) : s.grid_levels);
+      endpoints.push_back(v.kind == "range");
+    }
+    d.u = FullFactorial(counts, endpoints);
+  } else if (s.kind == "lhs") {
+    d.u = LatinHypercube(dims, s.points, s.seed, s.maximin_candidates);
+  } else if (s.kind == "sobol") {
+    d.u = SobolPoints(dims, s.points, s.scramble, s.seed);
+  } else if (s.kind == "morris") {
+    d.u = MorrisTrajectories(dims, s.points, s.morris_levels, s.seed, &d.morris_changed);
+  } else {
+    d.u = SaltelliDesign(dims, s.points, s.scramble, s.seed);
+  }
+  d.values.resize(d.u.size(), std::vector<double>(dims));
+  for (std::size_t i = 0; i < d.u.size(); ++i)
+    for (int k = 0; k < dims; ++k) d.values[i][k] = VariableValue(spec.variables[k], d.u[i][k]);
+  return d;
+}
+
+}  // namespace wedgeshift

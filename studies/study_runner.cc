@@ -1,0 +1,137 @@
+#include "studies/study_runner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "core/common/error.h"
+#include "studies/progress.h"
+#include "studies/study_report.h"
+
+namespace wedgeshift {
+
+PreparedStudy PrepareStudy(const StudyOptions& opt, bool open_store) {
+  PreparedStudy p;
+  p.spec = LoadStudyFile(opt.study_file);
+  p.evaluator = std::make_unique<StudyEvaluator>(p.spec, open_store, opt.calibration);
+  p.design = BuildDesign(p.spec);
+  p.hash = HashText(p.spec.text + "\n---\n" + p.evaluator->CanonicalText());
+  if (!open_store) return p;
+  const std::string db = (std::filesystem::path(opt.out_dir) / "results.sqlite").string();
+  p.store = std::make_unique<StudyStore>(db);
+  const std::vector<std::string> in = p.spec.InputColumns(), out = p.spec.OutputColumns();
+  if (p.store->initialised()) {
+    const std::string old = p.store->Meta("study_hash");
+    if (old != p.hash && !opt.restart)
+      throw InputError(db + ": holds results of a different study (hash " + old + "; " +
+                       opt.study_file + " now gives " + p.hash +
+                       "): rerun with --restart to discard them, or use another --out folder");
+  }
+  if (!p.store->initialised() || opt.restart)
+    p.store->Initialise(p.hash, opt.study_file, p.spec.text, in, out, p.design.size());
+  const std::vector<long> done = p.store->DonePoints();
+  std::set<long> have(done.begin(), done.end());
+  for (long i = 0; i < p.design.size(); ++i)
+    if (!have.count(i)) p.pending.push_back(i);
+  p.done_before = static_cast<long>(done.size());
+  return p;
+}
+
+void CountStored(const StudyStore& store, long* failed, long* infeasible) {
+  *failed = *infeasible = 0;
+  for (const StoredRow& r : store.ReadAll()) {
+    if (r.status == "failed") ++*failed;
+    if (r.status == "infeasible") ++*infeasible;
+  }
+}
+
+StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StudySummary s;
+  s.total = study->design.size();
+  s.done_before = study->done_before;
+  CountStored(*study->store, &s.failed, &s.infeasible);
+  StudyProgress progress(opt.log, opt.tty, s.total, s.done_before, opt.progress_interval_s);
+
+  const std::vector<long>& pending = study->pending;
+  std::atomic<std::size_t> next{0};
+  std::mutex mu;
+  std::condition_variable cv;
+  std::vector<EvalResult> queue;
+  int running = std::max(1, opt.jobs);
+  std::string worker_error;
+
+  auto work = [&]() {
+    try {
+      EvalContext ctx(*study->evaluator);
+      for (;;) {
+        const std::size_t k = next.fetch_add(1);
+        if (k >= pending.size()) break;
+        const long point = pending[k];
+        EvalResult r = ctx.Evaluate(point, study->design.values[point]);
+        std::lock_guard<std::mutex> lock(mu);
+        queue.push_back(std::move(r));
+        cv.notify_one();
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (worker_error.empty()) worker_error = e.what();
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    --running;
+    cv.notify_one();
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::max(1, opt.jobs); ++j) threads.emplace_back(work);
+
+  long done = s.done_before;
+  for (;;) {
+    std::vector<EvalResult> batch;
+    bool finished = false;
+    {
+      std::unique_lock<std::mutex> lock(mu);
+      cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return !queue.empty() || running == 0; });
+      batch.swap(queue);
+      finished = running == 0 && batch.empty();
+    }
+    if (!batch.empty()) {
+      std::vector<std::vector<double>> inputs;
+      for (const EvalResult& r : batch) {
+        inputs.push_back(study->design.values[r.point]);
+        if (r.status == EvalStatus::kFailed) ++s.failed;
+        if (r.status == EvalStatus::kInfeasible) ++s.infeasible;
+      }
+      study->store->Write(batch, inputs);
+      done += static_cast<long>(batch.size());
+      s.evaluated += static_cast<long>(batch.size());
+    }
+    if (finished) break;
+    progress.Update(done, s.failed, s.infeasible);
+  }
+  for (std::thread& t : threads) t.join();
+  if (!worker_error.empty()) throw InputError(worker_error);
+  progress.Update(done, s.failed, s.infeasible, true);
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+void FinishStudy(const PreparedStudy& study, const StudyOptions& opt, const StudySummary& s) {
+  const std::filesystem::path dir(opt.out_dir);
+  ExportResultsCsv(*study.store, (dir / "results.csv").string());
+  const std::vector<std::string> files = WriteStudyAnalysis(study.spec, study.design, *study.store, opt.out_dir);
+  if (opt.log) {
+    *opt.log << "study " << study.spec.name << ": " << s.total << " points, " << s.evaluated
+             << " evaluated now (" << s.done_before << " from before), " << s.failed << " failed, "
+             << s.infeasible << " infeasible, " << FormatRounded(s.wall_s) << " s -> "
+             << (dir / "results.sqlite").string() << ", " << (dir / "results.csv").string();
+    for (const std::string& f : files) *opt.log << ", " << f;
+    *opt.log << "\n";
+  }
+}
+
+}  // namespace wedgeshift

@@ -1,0 +1,57 @@
+#pragma once
+// `wedgeshift study`: prepare (load, check, open or resume the store), evaluate the pending
+// points on threads (here) or MPI ranks (studies/mpi_runner.h), then export results.csv and
+// the analysis (report.html, pareto.csv, sensitivity.csv).
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "studies/design.h"
+#include "studies/evaluator.h"
+#include "studies/study_spec.h"
+#include "studies/study_store.h"
+
+namespace wedgeshift {
+
+struct StudyOptions {
+  std::string study_file;
+  std::string out_dir;
+  int jobs = 1;
+  bool restart = false;
+  std::ostream* log = nullptr;   // progress and summary lines (stderr in the CLI)
+  bool tty = false;              // refresh the progress line in place
+  double progress_interval_s = 5.0;
+  CalibrationHook calibration;   // per-point calibration (optim/), when linked
+};
+
+struct PreparedStudy {
+  StudySpec spec;
+  std::unique_ptr<StudyEvaluator> evaluator;
+  StudyDesign design;
+  std::string hash;
+  std::unique_ptr<StudyStore> store;  // rank 0 / the threaded run only
+  std::vector<long> pending;          // points not in the store, increasing
+  long done_before = 0;
+};
+
+// Loads and checks everything. With `open_store`: opens DIR/results.sqlite, refuses a store
+// of a different study (hash) unless restart, and lists the pending points.
+PreparedStudy PrepareStudy(const StudyOptions& opt, bool open_store);
+
+struct StudySummary {
+  long total = 0, done_before = 0, evaluated = 0, failed = 0, infeasible = 0;
+  double wall_s = 0;
+};
+
+// Counts failed / infeasible rows already in the store.
+void CountStored(const StudyStore& store, long* failed, long* infeasible);
+
+// Evaluates the pending points on opt.jobs threads; results are written to the store as they
+// arrive (one transaction per batch).
+StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt);
+
+// results.csv, then the analysis files and report.html; prints their names to opt.log.
+void FinishStudy(const PreparedStudy& study, const StudyOptions& opt, const StudySummary& s);
+
+}  // namespace wedgeshift

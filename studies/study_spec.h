@@ -1,0 +1,87 @@
+#pragma once
+// A design trade study read from a YAML file (data/studies/*.yaml): base scenarios, design or
+// uncertain variables by dotted parameter path, a sampler, the outputs to record, objectives
+// for the Pareto front, constraints that mark a point infeasible, and the hook for a per-point
+// calibration optimisation (optim/). The whole schema is documented in data/studies/README.md.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wedgeshift {
+
+// One base scenario; every point is evaluated on each of them.
+struct StudyScenario {
+  std::string label;               // column prefix, e.g. "up12_A"
+  std::string file;                // scenario YAML, resolved against the study file's folder
+  std::vector<std::string> sets;   // "path=value" overrides applied on load (as --set)
+};
+
+// How a variable's unit coordinate u in [0, 1) becomes a value.
+struct StudyVariable {
+  std::string name;                 // column name, e.g. "alpha_deg"
+  std::vector<std::string> paths;   // parameter paths (`wedgeshift params`) set to the value
+  std::string apply = "value";      // "value": the path takes the value; "factor": base * value
+  // Exactly one of: range, levels, distribution.
+  std::string kind;                 // "range" | "levels" | "distribution"
+  double min = 0, max = 0;          // range bounds; truncation bounds of a distribution
+  std::string scale = "linear";     // range: "linear" | "log"
+  std::vector<double> levels;       // levels
+  std::string distribution;         // "uniform" | "normal" | "truncated_normal"
+  double mean = 0, sd = 0;          // normal, truncated_normal
+  bool integer = false;             // levels only: the paths are integer counts
+};
+
+struct StudySampler {
+  std::string kind;        // full_factorial | lhs | sobol | morris | saltelli
+  long points = 0;         // lhs, sobol: points; saltelli: base samples N; morris: trajectories r
+  std::uint64_t seed = 1;
+  int maximin_candidates = 1;  // lhs: keep the best of this many designs (1: plain LHS)
+  int grid_levels = 5;         // full_factorial: values per range/distribution variable
+  int morris_levels = 4;       // morris: grid levels p (even)
+  bool scramble = true;        // sobol, saltelli
+  int bootstrap = 500;         // saltelli: bootstrap resamples for the intervals
+};
+
+struct StudyObjective {
+  std::string output;  // a column: "<label>.<output>"
+  std::string sense;   // "min" | "max"
+};
+
+struct StudyConstraint {
+  std::string output;           // a column
+  bool has_min = false, has_max = false;
+  double min = 0, max = 0;
+};
+
+// Per-point calibration (optim/): each design judged with its own best calibration.
+struct StudyCalibration {
+  bool enabled = false;
+  std::string problem;  // optim problem file, resolved against the study file's folder
+};
+
+struct StudySpec {
+  std::string file;   // as given (messages)
+  std::string dir;    // folder of the file
+  std::string text;   // the file's bytes (hashed, stored in results.sqlite)
+  std::string name;
+  std::vector<StudyScenario> scenarios;
+  std::vector<StudyVariable> variables;
+  StudySampler sampler;
+  std::vector<std::string> outputs;  // per-scenario output names (metrics, statics.*, sum.*)
+  double statics_mu_factor = 1.0;    // statics.* margins at mu_s * this factor
+  std::vector<StudyObjective> objectives;
+  std::vector<StudyConstraint> constraints;
+  StudyCalibration calibration;
+
+  // "<label>.<output>" for each scenario and output, in that order.
+  std::vector<std::string> OutputColumns() const;
+  std::vector<std::string> InputColumns() const;
+};
+
+// Parses and checks a study file. Throws InputError "<file>: <key>: <problem>" on one line.
+// Scenario files are not opened here (the evaluator does that).
+StudySpec LoadStudyFile(const std::string& path);
+// Same, from text held in memory (the copy kept in results.sqlite); `file` names it.
+StudySpec ParseStudyText(const std::string& text, const std::string& file);
+
+}  // namespace wedgeshift

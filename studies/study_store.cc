@@ -1,0 +1,252 @@
+#include "studies/study_store.h"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/error.h"
+
+namespace wedgeshift {
+namespace {
+
+std::string Ident(const std::string& name) {
+  std::string q = "\"";
+  for (char c : name) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::vector<std::string> JsonList(const std::string& text) {
+  if (text.empty()) return {};
+  return nlohmann::json::parse(text).get<std::vector<std::string>>();
+}
+
+}  // namespace
+
+struct StudyStore::Cache {
+  std::vector<std::string> inputs, outputs;
+};
+
+std::string HashText(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+StudyStore::StudyStore(const std::string& path) : path_(path), cache_(new Cache) {
+  const std::filesystem::path p(path);
+  std::error_code ec;
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
+  if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError(path + ": cannot open the results store: " + msg);
+  }
+  sqlite3_busy_timeout(db_, 5000);
+  Exec("PRAGMA journal_mode=WAL");
+  Exec("PRAGMA synchronous=NORMAL");
+  Exec("CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT)");
+  cache_->inputs = JsonList(Meta("inputs"));
+  cache_->outputs = JsonList(Meta("outputs"));
+}
+
+StudyStore::~StudyStore() {
+  if (db_) sqlite3_close(db_);
+}
+
+void StudyStore::Exec(const std::string& sql) const {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw InputError(path_ + ": results store: " + msg);
+  }
+}
+
+bool StudyStore::initialised() const { return !Meta("study_hash").empty(); }
+
+std::string StudyStore::Meta(const std::string& key) const {
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = ?", -1, &st, nullptr);
+  sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
+  std::string v;
+  if (sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0))
+    v = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+  sqlite3_finalize(st);
+  return v;
+}
+
+void StudyStore::Initialise(const std::string& hash, const std::string& study_file,
+                            const std::string& text, const std::vector<std::string>& inputs,
+                            const std::vector<std::string>& outputs, long points) {
+  Exec("BEGIN");
+  Exec("DROP TABLE IF EXISTS results");
+  std::string sql =
+      "CREATE TABLE results(point INTEGER PRIMARY KEY, status TEXT NOT NULL, reason TEXT, "
+      "wall_time_s REAL, rank INTEGER, evaluations INTEGER NOT NULL DEFAULT 1";
+  for (const std::string& c : inputs) sql += ", " + Ident(c) + " REAL";
+  for (const std::string& c : outputs) sql += ", " + Ident(c) + " REAL";
+  Exec(sql + ")");
+  Exec("DELETE FROM meta");
+  auto put = [&](const std::string& k, const std::string& v) {
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(db_, "INSERT INTO meta(key, value) VALUES(?, ?)", -1, &st, nullptr);
+    sqlite3_bind_text(st, 1, k.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, v.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_step(st);
+    sqlite3_finalize(st);
+  };
+  put("study_file", study_file);
+  put("study_text", text);
+  put("inputs", nlohmann::json(inputs).dump());
+  put("outputs", nlohmann::json(outputs).dump());
+  put("points", std::to_string(points));
+  put("evaluations_stored", "0");
+  put("study_hash", hash);  // last: a store without it is not initialised
+  Exec("COMMIT");
+  cache_->inputs = inputs;
+  cache_->outputs = outputs;
+}
+
+std::vector<long> StudyStore::DonePoints() const {
+  std::vector<long> out;
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db_, "SELECT point FROM results ORDER BY point", -1, &st, nullptr);
+  while (sqlite3_step(st) == SQLITE_ROW) out.push_back(sqlite3_column_int64(st, 0));
+  sqlite3_finalize(st);
+  return out;
+}
+
+void StudyStore::Write(const std::vector<EvalResult>& rows,
+                       const std::vector<std::vector<double>>& inputs) {
+  if (rows.empty()) return;
+  const std::vector<std::string>& in = cache_->inputs;
+  const std::vector<std::string>& out = cache_->outputs;
+  std::string cols = "point, status, reason, wall_time_s, rank", marks = "?, ?, ?, ?, ?";
+  for (const std::string& c : in) cols += ", " + Ident(c), marks += ", ?";
+  for (const std::string& c : out) cols += ", " + Ident(c), marks += ", ?";
+  const std::string sql = "INSERT INTO results(" + cols + ") VALUES(" + marks +
+                          ") ON CONFLICT(point) DO UPDATE SET evaluations = evaluations + 1, "
+                          "status = excluded.status, reason = excluded.reason, "
+                          "wall_time_s = excluded.wall_time_s, rank = excluded.rank";
+  Exec("BEGIN");
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
+    const std::string msg = sqlite3_errmsg(db_);
+    Exec("ROLLBACK");
+    throw InputError(path_ + ": results store: " + msg);
+  }
+  auto real = [&](int i, double v) {
+    if (std::isnan(v)) sqlite3_bind_null(st, i);
+    else sqlite3_bind_double(st, i, v);
+  };
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const EvalResult& e = rows[r];
+    sqlite3_bind_int64(st, 1, e.point);
+    sqlite3_bind_text(st, 2, StatusName(e.status), -1, SQLITE_STATIC);
+    if (e.reason.empty()) sqlite3_bind_null(st, 3);
+    else sqlite3_bind_text(st, 3, e.reason.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(st, 4, e.wall_time_s);
+    sqlite3_bind_int(st, 5, e.rank);
+    int i = 6;
+    for (double v : inputs[r]) real(i++, v);
+    for (double v : e.outputs) real(i++, v);
+    if (sqlite3_step(st) != SQLITE_DONE) {
+      const std::string msg = sqlite3_errmsg(db_);
+      sqlite3_finalize(st);
+      Exec("ROLLBACK");
+      throw InputError(path_ + ": results store: " + msg);
+    }
+    sqlite3_reset(st);
+    sqlite3_clear_bindings(st);
+  }
+  sqlite3_finalize(st);
+  Exec("UPDATE meta SET value = CAST(value AS INTEGER) + " + std::to_string(rows.size()) +
+       " WHERE key = 'evaluations_stored'");
+  Exec("COMMIT");
+}
+
+std::vector<std::string> StudyStore::InputNames() const { return cache_->inputs; }
+std::vector<std::string> StudyStore::OutputNames() const { return cache_->outputs; }
+
+std::vector<StoredRow> StudyStore::ReadAll() const {
+  std::vector<StoredRow> rows;
+  const std::vector<std::string>& in = cache_->inputs;
+  const std::vector<std::string>& out = cache_->outputs;
+  std::string sql = "SELECT point, status, reason, wall_time_s, rank, evaluations";
+  for (const std::string& c : in) sql += ", " + Ident(c);
+  for (const std::string& c : out) sql += ", " + Ident(c);
+  sql += " FROM results ORDER BY point";
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK)
+    throw InputError(path_ + ": results store: " + sqlite3_errmsg(db_));
+  auto real = [&](int i) {
+    return sqlite3_column_type(st, i) == SQLITE_NULL ? std::numeric_limits<double>::quiet_NaN()
+                                                     : sqlite3_column_double(st, i);
+  };
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    StoredRow r;
+    r.point = sqlite3_column_int64(st, 0);
+    r.status = reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
+    if (sqlite3_column_text(st, 2)) r.reason = reinterpret_cast<const char*>(sqlite3_column_text(st, 2));
+    r.wall_time_s = sqlite3_column_double(st, 3);
+    r.rank = sqlite3_column_int(st, 4);
+    r.evaluations = sqlite3_column_int(st, 5);
+    int i = 6;
+    for (std::size_t k = 0; k < in.size(); ++k) r.inputs.push_back(real(i++));
+    for (std::size_t k = 0; k < out.size(); ++k) r.outputs.push_back(real(i++));
+    rows.push_back(std::move(r));
+  }
+  sqlite3_finalize(st);
+  return rows;
+}
+
+namespace {
+std::string CsvNumber(double v) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+std::string CsvText(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return q + "\"";
+}
+}  // namespace
+
+void ExportResultsCsv(const StudyStore& store, const std::string& csv_path) {
+  const std::string tmp = csv_path + ".tmp";
+  {
+    std::ofstream o(tmp);
+    if (!o) throw InputError(csv_path + ": cannot write");
+    o << "point";
+    for (const std::string& c : store.InputNames()) o << "," << CsvText(c);
+    for (const std::string& c : store.OutputNames()) o << "," << CsvText(c);
+    o << ",status,reason,wall_time_s,rank,evaluations\n";
+    for (const StoredRow& r : store.ReadAll()) {
+      o << r.point;
+      for (double v : r.inputs) o << "," << CsvNumber(v);
+      for (double v : r.outputs) o << "," << CsvNumber(v);
+      o << "," << r.status << "," << CsvText(r.reason) << "," << CsvNumber(r.wall_time_s) << ","
+        << r.rank << "," << r.evaluations << "\n";
+    }
+    if (!o) throw InputError(csv_path + ": error while writing");
+  }
+  std::filesystem::rename(tmp, csv_path);
+}
+
+}  // namespace wedgeshift
