@@ -24,3 +24,19 @@ if(WEDGESHIFT_BUILD_BENCHMARKS)
   target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_io benchmark::benchmark)
   target_compile_definitions(wedgeshift_bench PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# studies/ (issue 9): samplers, analysis, study files, and the `study` command run as a user
+# runs it (threads, SIGKILL + resume, 2 MPI ranks).
+file(GLOB_RECURSE STUDIES_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*_test.cc)
+add_executable(studies_tests ${STUDIES_TESTS})
+target_link_libraries(studies_tests PRIVATE wedgeshift_studies GTest::gtest_main)
+if(WEDGESHIFT_HAVE_MPI)
+  set(STUDIES_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+else()
+  set(STUDIES_MPIEXEC "")
+endif()
+target_compile_definitions(studies_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>"
+                                                 WEDGESHIFT_MPIEXEC="${STUDIES_MPIEXEC}")
+add_dependencies(studies_tests wedgeshift)
+gtest_discover_tests(studies_tests DISCOVERY_TIMEOUT 60)
