@@ -7,15 +7,17 @@ namespace wedgeshift {
 
 double VariableValue(const StudyVariable& v, double u) {
   if (v.kind == "range") {
+    // Written so that u = 0 and u = 1 give the bounds exactly (grids include them).
+    if (u >= 1.0) return v.max;
     if (v.scale == "log") return v.min * std::pow(v.max / v.min, u);
-    return v.min + u * (v.max - v.min);
+    return (1.0 - u) * v.min + u * v.max;
   }
   if (v.kind == "levels") {
     const long L = static_cast<long>(v.levels.size());
     const long i = std::min(L - 1, std::max(0L, static_cast<long>(std::floor(u * L))));
     return v.levels[i];
   }
-  if (v.distribution == "uniform") return v.min + u * (v.max - v.min);
+  if (v.distribution == "uniform") return (1.0 - u) * v.min + u * v.max;
   if (v.distribution == "normal")
     return v.mean + v.sd * NormalQuantile(std::min(1 - 1e-12, std::max(1e-12, u)));
   // Truncated normal: inverse CDF between the bounds' CDF values.

@@ -40,9 +40,7 @@ std::string G(double v, int digits = 4) {
 std::string Csv(double v) {
   if (std::isnan(v)) return "";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+  return FormatNumber(v);
 }
 
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",

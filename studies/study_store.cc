@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
+#include "core/common/parameter_path.h"
 
 namespace wedgeshift {
 namespace {
@@ -216,9 +217,7 @@ namespace {
 std::string CsvNumber(double v) {
   if (std::isnan(v)) return "";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  return FormatNumber(v);  // shortest text that reads back as exactly v
 }
 std::string CsvText(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;

@@ -67,7 +67,7 @@ class StudyStore {
 std::string HashText(const std::string& text);
 
 // Writes results.csv from the store: point, inputs, outputs, status, reason, wall_time_s,
-// rank, evaluations; numbers at %.17g (bit-exact round trip), empty cells for NULL.
+// rank, evaluations; numbers as the shortest text that reads back bit-exactly, empty cells for NULL.
 void ExportResultsCsv(const StudyStore& store, const std::string& csv_path);
 
 }  // namespace wedgeshift

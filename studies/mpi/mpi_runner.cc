@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/common/error.h"
 #include "studies/progress.h"
 
 namespace wedgeshift {
@@ -63,8 +64,7 @@ EvalResult Unpack(const std::vector<char>& b) {
   return r;
 }
 
-void Worker(const StudyOptions& opt, int rank) {
-  PreparedStudy study = PrepareStudy(opt, false);
+void Worker(PreparedStudy& study, int rank) {
   EvalContext ctx(*study.evaluator);
   MPI_Send(nullptr, 0, MPI_BYTE, 0, kTagReady, MPI_COMM_WORLD);
   for (;;) {
@@ -191,14 +191,23 @@ int RunStudyMpi(const StudyOptions& opt) {
       MPI_Abort(MPI_COMM_WORLD, 1);
     }
   } else {
+    // Load while rank 0 prepares the store, so this rank is ready when the points start.
+    PreparedStudy study;
+    std::string error;
+    try {
+      study = PrepareStudy(opt, false);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
     int ok = 0;
     MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (!ok) {
+    if (!ok) {  // rank 0 reports the error
       MPI_Finalize();
       return 1;
     }
     try {
-      Worker(opt, rank);
+      if (!error.empty()) throw InputError(error);
+      Worker(study, rank);
     } catch (const std::exception& e) {
       std::cerr << "wedgeshift: error: rank " << rank << ": " << e.what() << "\n";
       MPI_Abort(MPI_COMM_WORLD, 1);
