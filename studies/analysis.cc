@@ -126,7 +126,7 @@ void SobolEstimate(const std::vector<double>& y, int dims, const std::vector<std
     double s1 = 0, st = 0;
     for (std::size_t b : blocks) {
       const double fA = y[b * w], fB = y[b * w + 1], fAB = y[b * w + 2 + k];
-      s1 += fB * (fAB - fA);
+      s1 += (fB - mean) * (fAB - fA);  // centred: same expectation, far less variance
       st += (fA - fAB) * (fA - fAB);
     }
     (*S1)[k] = s1 / n / var;

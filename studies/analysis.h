@@ -36,7 +36,8 @@ MorrisIndices ComputeMorris(const UnitPoints& u, const std::vector<int>& changed
                             const std::vector<double>& y, int dims);
 
 // Sobol' indices from a Saltelli design (blocks A, B, AB^0..AB^{d-1} per base row):
-// first order S_k = mean(f_B (f_ABk − f_A)) / V (Saltelli 2010), total ST_k = mean((f_A −
+// first order S_k = mean((f_B − f̄) (f_ABk − f_A)) / V (Saltelli 2010, centred on the mean f̄
+// of f_A and f_B as SALib does: the same expectation, far less variance when |f̄| >> σ), total ST_k = mean((f_A −
 // f_ABk)²) / (2 V) (Jansen 1999), V the variance of f_A and f_B together. Intervals: the
 // percentile bootstrap over base rows (`bootstrap` resamples, seeded), at `level`. Blocks with
 // a NaN are dropped.

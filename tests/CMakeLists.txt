@@ -40,3 +40,6 @@ target_compile_definitions(studies_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJEC
                                                  WEDGESHIFT_MPIEXEC="${STUDIES_MPIEXEC}")
 add_dependencies(studies_tests wedgeshift)
 gtest_discover_tests(studies_tests DISCOVERY_TIMEOUT 60)
+if(WEDGESHIFT_BUILD_BENCHMARKS)
+  target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_studies)  # tests/bench/study_bench.cc
+endif()
