@@ -20,7 +20,7 @@ StudyCommands AddStudyCommands(CLI::App& app) {
       "threads (--jobs) or MPI ranks (mpirun -np K wedgeshift study ...), store the results in "
       "DIR/results.sqlite (resumable: rerun the same command), export results.csv, pareto.csv, "
       "sensitivity.csv and report.html");
-  c.study->add_option("STUDY", c.study_file, "study YAML file (e.g. data/studies/alpha_n.yaml)")
+  c.study->add_option("STUDY", c.study_file, "study YAML file (e.g. data/studies/alpha_n_1_2_and_5_6.yaml; format in data/studies/README.md)")
       ->required()->check(CLI::ExistingFile);
   c.study->add_option("--out", c.out_dir, "output folder (default runs/<study file name>)");
   c.study->add_option("--jobs", c.jobs,
