@@ -99,8 +99,9 @@ std::vector<double> StudyEvaluator::Outputs(const Scenario& sc, const SimResult&
   return out;
 }
 
-StudyEvaluator::StudyEvaluator(const StudySpec& spec, bool check_outputs, CalibrationHook calibration)
-    : spec_(spec), calibration_(std::move(calibration)) {
+StudyEvaluator::StudyEvaluator(const StudySpec& spec, bool check_outputs, CalibrationHook calibration,
+                               RunFolderHook run_folder)
+    : spec_(spec), calibration_(std::move(calibration)), run_folder_(std::move(run_folder)) {
   if (spec_.calibration.enabled && !calibration_)
     throw InputError(Where(spec_, "calibration") +
                      ": per-point calibration needs the optim/ library, which this build does "
@@ -223,6 +224,7 @@ EvalResult EvalContext::Evaluate(long point, const std::vector<double>& values) 
     }
     try {
       const SimulateOutcome r = Simulate(scenarios_[j]);
+      if (ev_.run_folder_) ev_.run_folder_(point, label, scenarios_[j], r);
       const std::vector<double> o = ev_.Outputs(scenarios_[j], r.result);
       std::copy(o.begin(), o.end(), res.outputs.begin() + j * n_out);
       if (!r.ok()) {

@@ -12,6 +12,7 @@
 #include "core/common/parameter_path.h"
 #include "core/sim/scenario.h"
 #include "core/sim/sim_result.h"
+#include "core/sim/simulate.h"
 #include "studies/count_path.h"
 #include "studies/study_spec.h"
 
@@ -35,6 +36,12 @@ struct EvalResult {
 using CalibrationHook = std::function<std::string(const std::string& problem_file,
                                                   const std::string& scenario_label,
                                                   Scenario* scenario)>;
+
+// Per-point run folders, on request (`study --run-folders`): called after each scenario run
+// with the point, the scenario label, the resolved scenario and the outcome. The CLI binds it
+// to app/cli/run_output.h's WriteRunFolder (DIR/runs/<point>/<label>/).
+using RunFolderHook = std::function<void(long point, const std::string& scenario_label,
+                                         const Scenario& scenario, const SimulateOutcome& outcome)>;
 
 class StudyEvaluator;
 
@@ -61,7 +68,8 @@ class StudyEvaluator {
   // Loads the base scenarios (relative to the study file) and checks every variable path and
   // every output against them; `check_outputs` runs each base scenario once for the metric
   // names. Throws InputError "<study file>: <key>: ...".
-  StudyEvaluator(const StudySpec& spec, bool check_outputs, CalibrationHook calibration = {});
+  StudyEvaluator(const StudySpec& spec, bool check_outputs, CalibrationHook calibration = {},
+                 RunFolderHook run_folder = {});
 
   const StudySpec& spec() const { return spec_; }
   const std::vector<Scenario>& scenarios() const { return scenarios_; }
@@ -76,6 +84,7 @@ class StudyEvaluator {
   StudySpec spec_;
   std::vector<Scenario> scenarios_;
   CalibrationHook calibration_;
+  RunFolderHook run_folder_;
 };
 
 // Derived statics of a scenario's dual-wedge actuators (core/actuator/wedge_statics.h):

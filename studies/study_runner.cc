@@ -18,7 +18,7 @@ namespace wedgeshift {
 PreparedStudy PrepareStudy(const StudyOptions& opt, bool open_store) {
   PreparedStudy p;
   p.spec = LoadStudyFile(opt.study_file);
-  p.evaluator = std::make_unique<StudyEvaluator>(p.spec, open_store, opt.calibration);
+  p.evaluator = std::make_unique<StudyEvaluator>(p.spec, open_store, opt.calibration, opt.run_folder);
   p.design = BuildDesign(p.spec);
   p.hash = HashText(p.spec.text + "\n---\n" + p.evaluator->CanonicalText());
   if (!open_store) return p;

@@ -23,6 +23,7 @@ struct StudyOptions {
   bool tty = false;              // refresh the progress line in place
   double progress_interval_s = 5.0;
   CalibrationHook calibration;   // per-point calibration (optim/), when linked
+  RunFolderHook run_folder;      // per-point run folders, on request
 };
 
 struct PreparedStudy {

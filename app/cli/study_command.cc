@@ -6,6 +6,7 @@
 #include <iostream>
 #include <thread>
 
+#include "app/cli/run_output.h"
 #include "studies/mpi_runner.h"
 #include "studies/study_report.h"
 #include "studies/study_runner.h"
@@ -29,6 +30,9 @@ StudyCommands AddStudyCommands(CLI::App& app) {
   c.study->add_flag("--restart", c.restart,
                     "discard the results already in DIR/results.sqlite and start again (needed "
                     "when the study file changed)");
+  c.study->add_flag("--run-folders", c.run_folders,
+                    "also write each point's run folders, DIR/runs/<point>/<scenario label>/ "
+                    "(trajectory.csv, metrics.json, config.yaml, as `simulate`)");
   c.report = app.add_subcommand("study-report",
                                 "Rebuild results.csv, pareto.csv, sensitivity.csv and report.html "
                                 "of a study folder from its results.sqlite");
@@ -52,6 +56,13 @@ int StudyCommands::Run(std::ostream& out) const {
   opt.restart = restart;
   opt.log = &std::cerr;
   opt.tty = ::isatty(2) != 0;
+  if (run_folders) {
+    const std::filesystem::path runs = std::filesystem::path(opt.out_dir) / "runs";
+    opt.run_folder = [runs](long point, const std::string& label, const Scenario& sc,
+                            const SimulateOutcome& outcome) {
+      WriteRunFolder((runs / std::to_string(point) / label).string(), sc, outcome);
+    };
+  }
   if (LaunchedByMpirun()) return RunStudyMpi(opt);
   PreparedStudy p = PrepareStudy(opt, true);
   std::cerr << "study " << p.spec.name << ": " << p.design.size() << " points, " << p.pending.size()

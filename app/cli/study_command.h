@@ -17,6 +17,7 @@ struct StudyCommands {
   std::string study_file, out_dir, report_dir;
   int jobs = 0;
   bool restart = false;
+  bool run_folders = false;
   bool Selected() const { return (study && *study) || (report && *report); }
   int Run(std::ostream& out) const;
 };

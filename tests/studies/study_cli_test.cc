@@ -322,6 +322,21 @@ TEST_F(StudyCli, SaltelliStudyWritesSobolIndicesAndIntegerLevels) {
   EXPECT_NE(rows[4].find(",ok,"), std::string::npos);
 }
 
+TEST_F(StudyCli, RunFoldersOnRequest) {
+  WriteText(dir_ / "s.yaml", StudyText(2));
+  const CliRun r = Run("study s.yaml --out o --jobs 2 --run-folders");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* p : {"0", "1"})
+    for (const char* f : {"trajectory.csv", "metrics.json", "config.yaml"})
+      EXPECT_TRUE(fs::exists(dir_ / "o" / "runs" / p / "up12" / f)) << p << "/" << f;
+  // The run folder's config repeats the point: its alpha is the one in results.csv.
+  const std::vector<std::string> rows = Results(dir_ / "o");
+  const std::string alpha = rows[1].substr(2, rows[1].find(',', 2) - 2);
+  EXPECT_NE(ReadText(dir_ / "o" / "runs" / "0" / "up12" / "config.yaml").find("alpha_deg: " + alpha.substr(0, 6)),
+            std::string::npos) << alpha;
+  EXPECT_FALSE(fs::exists(dir_ / "plain" / "runs"));
+}
+
 // Every error a user can meet: exit code 1 and one line naming the file and the key.
 TEST_F(StudyCli, ErrorsAreOneLineNamingFileAndKey) {
   struct Case {
