@@ -90,6 +90,18 @@ StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
   for (int j = 0; j < std::max(1, opt.jobs); ++j) threads.emplace_back(work);
 
   long done = s.done_before;
+  // On an error here (the store cannot be written) stop the workers before unwinding: a
+  // joinable std::thread must not be destroyed.
+  struct JoinAll {
+    std::vector<std::thread>* threads;
+    std::atomic<std::size_t>* next;
+    std::size_t end;
+    ~JoinAll() {
+      next->store(end);
+      for (std::thread& t : *threads)
+        if (t.joinable()) t.join();
+    }
+  } join_all{&threads, &next, pending.size()};
   for (;;) {
     std::vector<EvalResult> batch;
     bool finished = false;

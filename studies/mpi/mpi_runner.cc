@@ -108,10 +108,24 @@ StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size
     }
     local_running = false;
   });
+  struct JoinOnExit {
+    std::thread* t;
+    std::atomic<std::size_t>* next;
+    std::size_t end;
+    ~JoinOnExit() {
+      next->store(end);
+      if (t->joinable()) t->join();
+    }
+  } join_on_exit{&evaluator, &next, pending.size()};
   int remote = size - 1;
   long done = s.done_before;
   std::vector<char> buf;
-  while (remote > 0 || local_running || !local.empty()) {
+  auto local_pending = [&] {
+    const bool running = local_running;  // read first: its last push happened before it ended
+    std::lock_guard<std::mutex> lock(mu);
+    return running || !local.empty();
+  };
+  while (remote > 0 || local_pending()) {
     std::vector<EvalResult> batch;
     int flag = 0;
     MPI_Status st;
