@@ -54,7 +54,7 @@ int StudyCommands::Run(std::ostream& out) const {
 #ifdef __GLIBC__
   // Thousands of simulations allocate and free the same few MB of trajectory: without this,
   // glibc hands the pages back after each one (madvise) and faults them in again (measured:
-  // 100 page faults and ~2 ms of system time per point, 95 % of it gone with these settings).
+  // 100 page faults and ~2 ms of system time per point, about 90 % of it gone with these settings).
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   mallopt(M_TOP_PAD, 64 << 20);
 #endif
