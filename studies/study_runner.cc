@@ -1,5 +1,9 @@
 #include "studies/study_runner.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -15,6 +19,19 @@
 
 namespace wedgeshift {
 
+PreparedStudy::Lock& PreparedStudy::Lock::operator=(Lock&& o) noexcept {
+  if (this != &o) {
+    if (fd >= 0) ::close(fd);
+    fd = o.fd;
+    o.fd = -1;
+  }
+  return *this;
+}
+
+PreparedStudy::Lock::~Lock() {
+  if (fd >= 0) ::close(fd);
+}
+
 PreparedStudy PrepareStudy(const StudyOptions& opt, bool open_store) {
   PreparedStudy p;
   p.spec = LoadStudyFile(opt.study_file);
@@ -23,6 +40,14 @@ PreparedStudy PrepareStudy(const StudyOptions& opt, bool open_store) {
   p.hash = HashText(p.spec.text + "\n---\n" + p.evaluator->CanonicalText());
   if (!open_store) return p;
   const std::string db = (std::filesystem::path(opt.out_dir) / "results.sqlite").string();
+  std::error_code ec;
+  std::filesystem::create_directories(opt.out_dir, ec);
+  const std::string lock = (std::filesystem::path(opt.out_dir) / "results.lock").string();
+  p.lock.fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (p.lock.fd < 0) throw InputError(lock + ": cannot create the lock file of the results store");
+  if (::flock(p.lock.fd, LOCK_EX | LOCK_NB) != 0)
+    throw InputError(db + ": another `wedgeshift study` run is using this folder; wait for it or "
+                     "use another --out folder");
   p.store = std::make_unique<StudyStore>(db);
   const std::vector<std::string> in = p.spec.InputColumns(), out = p.spec.OutputColumns();
   if (p.store->initialised()) {

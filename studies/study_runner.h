@@ -34,6 +34,16 @@ struct PreparedStudy {
   std::unique_ptr<StudyStore> store;  // rank 0 / the threaded run only
   std::vector<long> pending;          // points not in the store, increasing
   long done_before = 0;
+  // DIR/results.lock, held (flock) while this run owns the store: a second run on the same
+  // folder is refused instead of evaluating the same points twice. Released by the kernel
+  // when the process ends, however it ends.
+  struct Lock {
+    int fd = -1;
+    Lock() = default;
+    Lock(Lock&& o) noexcept : fd(o.fd) { o.fd = -1; }
+    Lock& operator=(Lock&& o) noexcept;
+    ~Lock();
+  } lock;
 };
 
 // Loads and checks everything. With `open_store`: opens DIR/results.sqlite, refuses a store

@@ -322,6 +322,34 @@ TEST_F(StudyCli, SaltelliStudyWritesSobolIndicesAndIntegerLevels) {
   EXPECT_NE(rows[4].find(",ok,"), std::string::npos);
 }
 
+TEST_F(StudyCli, ASecondRunOnTheSameFolderIsRefused) {
+  WriteText(dir_ / "s.yaml", StudyText(60));
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    execl(kCli.c_str(), kCli.c_str(), "study", (dir_ / "s.yaml").c_str(), "--out", (dir_ / "o").c_str(),
+          "--jobs", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until the first run holds the store (its lock file exists and rows start to arrive).
+  for (int i = 0; i < 400 && !fs::exists(dir_ / "o" / "results.sqlite-wal"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const CliRun second = Run("study s.yaml --out o --jobs 1");
+  int status = 0;
+  const bool first_still_running = waitpid(pid, &status, WNOHANG) == 0;
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  if (!first_still_running) GTEST_SKIP() << "the first run ended before the second started";
+  EXPECT_EQ(second.code, 1);
+  EXPECT_NE(second.err.find("results.sqlite: another `wedgeshift study` run is using this folder"), std::string::npos)
+      << second.err;
+  // Once the first is gone (killed), the folder is free again and the run resumes.
+  const CliRun third = Run("study s.yaml --out o --jobs 2");
+  EXPECT_EQ(third.code, 0) << third.err;
+}
+
 TEST_F(StudyCli, RunFoldersOnRequest) {
   WriteText(dir_ / "s.yaml", StudyText(2));
   const CliRun r = Run("study s.yaml --out o --jobs 2 --run-folders");
