@@ -79,6 +79,16 @@ std::vector<double> Ticks(Range r, int n = 5) {
   return t;
 }
 
+// Tick label with enough digits to tell neighbouring ticks apart (3.9990, 3.9995, 4.0000).
+std::string TickLabel(double v, const std::vector<double>& ticks) {
+  if (ticks.size() < 2) return G(v);
+  const double step = std::abs(ticks[1] - ticks[0]);
+  double big = 0;
+  for (double t : ticks) big = std::max(big, std::abs(t));
+  const int digits = step > 0 && big > 0 ? std::max(3, static_cast<int>(std::ceil(std::log10(big / step))) + 2) : 4;
+  return G(v, std::min(digits, 12));
+}
+
 // One plot area in an SVG: maps data to pixels and draws axes.
 struct Plot {
   double x0, y0, w, h;  // pixel box of the plotting area
@@ -89,12 +99,13 @@ struct Plot {
     o << "<rect class=\"frame\" x=\"" << G(x0, 6) << "\" y=\"" << G(y0, 6) << "\" width=\"" << G(w, 6)
       << "\" height=\"" << G(h, 6) << "\"/>\n";
     if (ticks) {
-      for (double t : Ticks(xr))
+      const std::vector<double> xt = Ticks(xr), yt = Ticks(yr);
+      for (double t : xt)
         o << "<text class=\"tick\" x=\"" << G(X(t), 6) << "\" y=\"" << G(y0 + h + 13, 6)
-          << "\" text-anchor=\"middle\">" << G(t) << "</text>\n";
-      for (double t : Ticks(yr))
+          << "\" text-anchor=\"middle\">" << TickLabel(t, xt) << "</text>\n";
+      for (double t : yt)
         o << "<text class=\"tick\" x=\"" << G(x0 - 4, 6) << "\" y=\"" << G(Y(t) + 4, 6)
-          << "\" text-anchor=\"end\">" << G(t) << "</text>\n";
+          << "\" text-anchor=\"end\">" << TickLabel(t, yt) << "</text>\n";
     }
     if (!xlabel.empty())
       o << "<text class=\"label\" x=\"" << G(x0 + w / 2, 6) << "\" y=\"" << G(y0 + h + 28, 6)
@@ -211,7 +222,8 @@ void ParetoPlots(const StudySpec& spec, const Data& d, const std::vector<std::si
 void MainEffectPlots(const Data& d, const std::vector<std::size_t>& outs, std::ostream& o) {
   o << "<p class=\"dim\">Mean of each output over the points in each bin of one variable (its "
        "levels, or five equal-count bins), the other variables averaged out; x is the variable's "
-       "position within its sampled range (0 = lowest, 1 = highest).</p>\n<p>";
+       "position within its sampled range (0 = lowest, 1 = highest). Infeasible points count (they keep "
+       "their outputs); failed points do not.</p>\n<p>";
   for (std::size_t v = 0; v < d.in.size(); ++v)
     o << "<span class=\"swatch\" style=\"background:" << Colour(v) << "\"></span>" << Esc(d.in[v]) << " &#160; ";
   o << "</p>\n<div class=\"grid-panels\">\n";
@@ -448,6 +460,17 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
     h << "<p class=\"dim\">" << front.size() << " non-dominated of " << n_ok
       << " feasible points (red; pareto.csv), grey the others.</p>\n";
     ParetoPlots(spec, d, front, h);
+    h << "<details><summary>The non-dominated points</summary>\n<table id=\"pareto\"><tr><th>point</th>";
+    for (const std::string& v : d.in) h << "<th>" << Esc(v) << "</th>";
+    for (const StudyObjective& ob : spec.objectives) h << "<th>" << Esc(ob.output) << " (" << ob.sense << ")</th>";
+    h << "</tr>\n";
+    for (std::size_t i : front) {
+      h << "<tr><td>" << d.rows[i].point << "</td>";
+      for (double v : d.rows[i].inputs) h << "<td>" << G(v, 6) << "</td>";
+      for (const StudyObjective& ob : spec.objectives) h << "<td>" << G(d.rows[i].outputs[IndexOf(d.out, ob.output)], 6) << "</td>";
+      h << "</tr>\n";
+    }
+    h << "</table>\n</details>\n";
   } else {
     h << "<p class=\"dim\">Needs two or more objectives in the study file (objectives:).</p>\n";
   }
