@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
+#include "core/common/parameter_path.h"
 
 namespace wedgeshift {
 
@@ -543,6 +544,20 @@ RunData LoadRunFolder(const std::string& dir) {
     for (std::size_t i = 0; i < run.trajectory.columns.size(); ++i)
       msg += (i ? ", " : "") + run.trajectory.columns[i];
     throw InputError(msg);
+  }
+  {
+    // Plots and the time-window metrics assume time runs forward (a hand-edited or
+    // concatenated file may not). Equal stamps are tolerated: %.10g can round two close
+    // samples of a long run to one text.
+    const std::size_t it = run.trajectory.ColumnIndex("time_s");
+    const auto& rows = run.trajectory.rows;
+    for (std::size_t i = 1; i < rows.size(); ++i)
+      if (rows[i][it] < rows[i - 1][it])
+        throw InputError(csv + ": line " + std::to_string(run.trajectory.lines[i]) +
+                         ": time_s " + FormatNumber(rows[i][it]) + " goes back from " +
+                         FormatNumber(rows[i - 1][it]) + " on line " +
+                         std::to_string(run.trajectory.lines[i - 1]) +
+                         "; a trajectory's time_s must not decrease");
   }
 
   std::ifstream in(json);

@@ -13,7 +13,7 @@ Override Overrides::ParseOne(const std::string& assignment) {
   if (eq == std::string::npos)
     throw InputError("--set '" + assignment +
                      "': expected key=value, e.g. --set actuator.alpha_deg=9.5");
-  Override o{TrimBlanks(assignment.substr(0, eq)), TrimBlanks(assignment.substr(eq + 1))};
+  Override o{TrimBlanks(assignment.substr(0, eq)), TrimBlanks(assignment.substr(eq + 1)), "", ""};
   if (o.path.empty())
     throw InputError("--set '" + assignment +
                      "': empty key before '='; expected key=value, e.g. actuator.alpha_deg=9.5");
@@ -28,7 +28,7 @@ Overrides Overrides::Parse(const std::vector<std::string>& assignments) {
 
 void Overrides::Set(const std::string& path, const std::string& yaml_value) {
   if (path.empty()) throw InputError("override with an empty key path (value '" + yaml_value + "')");
-  items.push_back(Override{path, yaml_value});
+  items.push_back(Override{path, yaml_value, "", ""});
 }
 
 void Overrides::Set(const std::string& path, double value) {

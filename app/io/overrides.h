@@ -20,6 +20,11 @@ namespace wedgeshift {
 struct Override {
   std::string path;   // dotted key path from the root of the loaded file
   std::string value;  // YAML text
+  // Where it was written, for messages: "" = the command line (shown as "--set"), else e.g.
+  // "data/scenarios/b.yaml: set" (a derived scenario's set: entry).
+  std::string origin;
+  // Base directory of a component file name in `value` ("" = the working directory).
+  std::string dir;
 };
 
 struct Overrides {

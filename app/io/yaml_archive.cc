@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include <yaml-cpp/depthguard.h>
+
 #include "app/io/csv.h"
 
 namespace wedgeshift {
@@ -232,24 +234,48 @@ std::string ResolveRelative(const std::string& dir, const std::string& name) {
   return (std::filesystem::path(dir) / p).lexically_normal().string();
 }
 
+std::string ParseErrorText(const YAML::ParserException& e) {
+  const std::string where = "line " + std::to_string(e.mark.line + 1) + ", column " +
+                            std::to_string(e.mark.column + 1);
+  if (const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&e))
+    return where + ": invalid YAML: nested more than " + std::to_string(deep->depth() - 1) +
+           " levels deep (the YAML parser's limit); a config needs only a few levels of maps "
+           "and lists";
+  return where + ": invalid YAML: " + e.msg;
+}
+
 YAML::Node LoadDocument(const std::string& path, const std::string& context,
                         const std::string& hint) {
-  std::ifstream in(path);
-  if (!in) {
-    const std::string why = std::strerror(errno);
-    if (context.empty()) throw InputError(path + ": cannot open YAML file (" + why + ")" + hint);
-    throw InputError(context + ": cannot open component file '" + path + "' (" + why + ")" +
-                     hint);
+  // Read the text first: a stream that fails inside yaml-cpp (a directory reads as EISDIR)
+  // escapes as std::ios_base::failure, without the file name, and leaks the parser.
+  const auto fail = [&](const std::string& why) -> InputError {
+    if (context.empty()) return InputError(path + ": cannot open YAML file (" + why + ")" + hint);
+    return InputError(context + ": cannot open component file '" + path + "' (" + why + ")" +
+                      hint);
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw fail("it is a directory; expected a YAML file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw fail(std::strerror(errno));
+  std::string text;
+  {
+    std::ostringstream buf;
+    buf << in.rdbuf();
+    if (in.bad()) throw fail(std::string("read error: ") + std::strerror(errno));
+    text = buf.str();
   }
+  if (text.find('\0') != std::string::npos)
+    throw InputError(path + ": not a text file (it holds a NUL byte); expected YAML text");
   try {
-    return YAML::Load(in);
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(path + ": line " + std::to_string(e.mark.line + 1) +
-                     ": invalid YAML: " + e.msg);
+    throw InputError(path + ": " + ParseErrorText(e));
   }
 }
 
-Source OpenComponent(LoadSession* session, const Source& ref, const std::string& expected) {
+Source OpenComponent(LoadSession* session, const Source& ref, const std::string& expected,
+                     const std::string& full) {
   if (ref.node.Tag() != "!" && !ref.node.IsNull()) {
     double v;
     if (AsNumber(ref.node, &v)) ThrowType(ref, expected, "");
@@ -262,12 +288,28 @@ Source OpenComponent(LoadSession* session, const Source& ref, const std::string&
   const std::string base = ref.dir.empty() ? std::string("the working directory") : ref.dir;
   YAML::Node node = LoadDocument(shown, Loc(ref), "; a file name is relative to " + base);
   session->open_files.push_back(key);
-  return Source{node, shown, DirOf(shown), ""};
+  // One file may serve several keys (both actuators): name the key too.
+  return Source{node, full.empty() ? shown : shown + " (for " + full + ")", DirOf(shown), ""};
 }
 
 void ThrowType(const Source& s, const std::string& expected, const char* doc) {
   throw InputError(Loc(s) + ": expected " + expected + ", got " + KindOf(s.node) +
                    DocText(doc));
+}
+
+bool IsOverrideFile(const std::string& file) {
+  return file == "--set" ||
+         (file.size() > 5 && file.compare(file.size() - 5, 5, ": set") == 0);
+}
+
+std::string OverrideText(const PendingOverride& o) {
+  if (o.origin.empty()) return "--set " + o.path + "=" + o.value;
+  const std::string derived = o.origin.substr(0, o.origin.rfind(": set"));
+  return "set: entry " + o.path + ": " + o.value + " of " + derived;
+}
+
+std::string OverrideFile(const PendingOverride& o) {
+  return o.origin.empty() ? std::string("--set") : o.origin;
 }
 
 bool HasNameField(const std::vector<std::string>& text_keys) {
@@ -282,10 +324,12 @@ LoadSession::LoadSession(const Overrides& o) {
     try {
       p.segs = SplitParameterPath(item.path);
     } catch (const InputError& e) {
-      throw InputError(std::string("--set: ") + e.what());
+      throw InputError(OverrideFile(p) + ": " + e.what());
     }
     p.path = item.path;
     p.value = item.value;
+    p.origin = item.origin;
+    p.dir = item.dir;
     overrides.push_back(std::move(p));
   }
   open_files.reserve(8);
@@ -294,7 +338,8 @@ LoadSession::LoadSession(const Overrides& o) {
 void LoadSession::CheckAllUsed(const std::string& file) const {
   for (const PendingOverride& o : overrides) {
     if (o.used) continue;
-    std::string msg = file + ": unknown key in --set: '" + o.path + "'";
+    std::string msg = o.origin.empty() ? file + ": unknown key in --set: '" + o.path + "'"
+                                       : o.origin + ": unknown key '" + o.path + "'";
     const std::string hint = DidYouMean(o.path, known_paths);
     if (!hint.empty()) {
       msg += hint;
@@ -310,6 +355,15 @@ void LoadSession::CheckAllUsed(const std::string& file) const {
   }
 }
 
+std::string LoadSession::NoteSince(std::size_t first) const {
+  if (first >= applied.size()) return "";
+  std::string list;
+  for (std::size_t i = first; i < applied.size(); ++i)
+    list += (list.empty() ? "" : ", ") + OverrideText(*applied[i]);
+  return std::string(applied.size() - first == 1 ? " (value from " : " (values from ") + list +
+         ")";
+}
+
 // ---- YamlReader -----------------------------------------------------------------------------
 
 Source YamlReader::OverrideSource(const PendingOverride& o, const std::string& full) const {
@@ -317,9 +371,10 @@ Source YamlReader::OverrideSource(const PendingOverride& o, const std::string& f
   try {
     node = YAML::Load(o.value);
   } catch (const YAML::ParserException& e) {
-    throw InputError("--set: " + full + ": cannot read '" + o.value + "' as YAML: " + e.msg);
+    throw InputError(OverrideFile(o) + ": " + full + ": cannot read '" + o.value +
+                     "' as YAML: " + ParseErrorText(e));
   }
-  return Source{node, "--set", "", full};
+  return Source{node, OverrideFile(o), o.dir, full};
 }
 
 bool YamlReader::Take(const char* key, bool required, const std::string& expected,
@@ -334,7 +389,9 @@ bool YamlReader::Take(const char* key, bool required, const std::string& expecte
       exact = m.o;  // the last one wins
     }
   if (exact != nullptr) {
+    session_->Apply(exact);
     *out = OverrideSource(*exact, full);
+    session_->Record(full, Loc(*out), true);
     return true;
   }
   const YAML::Node& map = src_.node;
@@ -342,6 +399,7 @@ bool YamlReader::Take(const char* key, bool required, const std::string& expecte
     const YAML::Node v = map[key];
     if (v.IsDefined()) {
       *out = Source{v, src_.file, src_.dir, JoinKey(src_.path, key)};
+      session_->Record(full, Loc(*out), IsOverrideFile(src_.file));
       return true;
     }
   }
@@ -373,6 +431,8 @@ void YamlReader::CheckKeys(const std::vector<std::string>& allowed) const {
     const std::string where = Loc(Source{YAML::Node(), src_.file, "", JoinKey(src_.path, k)});
     if (Contains(seen, k)) throw InputError(where + ": duplicate key; each key may appear once");
     seen.push_back(k);
+    if (allowed.empty())
+      throw InputError(where + ": unknown key; " + Loc(src_) + " takes no keys");
     if (!Contains(allowed, k))
       throw InputError(where + ": unknown key" + DidYouMean(k, allowed) +
                        "; allowed keys: " + JoinList(allowed));
@@ -395,7 +455,7 @@ std::vector<Match> YamlReader::ElementMatches(const std::vector<Match>& list_mat
     const bool hit = ParseIndex(sel, &k) ? k == index : (!name.empty() && sel == name);
     if (!hit) continue;
     if (m.pos + 1 == m.o->segs.size()) {
-      m.o->used = true;
+      session_->Apply(m.o);
       *exact = m.o;
     } else {
       out.push_back({m.o, m.pos + 1});
@@ -471,10 +531,11 @@ void YamlReader::Visit(const Series& f) {
     if (m.pos + 2 != m.o->segs.size() || m.o->segs[m.pos] != f.key ||
         !ParseIndex(m.o->segs[m.pos + 1], &i))
       continue;
-    m.o->used = true;
+    session_->Apply(m.o);
     const std::string full = IndexKey(JoinKey(full_, f.key), i);
+    session_->Record(full, OverrideFile(*m.o) + ": " + full, true);
     if (i >= f.value->size())
-      throw InputError("--set: " + full + ": index " + std::to_string(i) + " is out of range; " +
+      throw InputError(OverrideFile(*m.o) + ": " + full + ": index " + std::to_string(i) + " is out of range; " +
                        f.key + " has " + std::to_string(f.value->size()) + " values");
     const Source o = OverrideSource(*m.o, full);
     (*f.value)[i] = ReadNumber(o, f.min, f.max, unit, "a number in " +
@@ -514,6 +575,22 @@ void YamlReader::Visit(const TextList& f) {
     v.push_back(ReadText(Source{s.node[i], s.file, s.dir, IndexKey(s.path, i)}, "a word",
                          f.doc));
   *f.value = std::move(v);
+}
+
+void YamlReader::Visit(const Nested<NoKeys>& f) {
+  // Scenario reads only the section of its kind: content in the other one, or an override
+  // reaching into it, is an error that says so (not "unknown key" with no keys to offer).
+  const std::string hint = std::string(": this section is read ") + f.doc +
+                           "; remove it or change the scenario's kind";
+  for (const Match& m : matches_)
+    if (m.o->segs[m.pos] == f.key) {
+      m.o->used = true;
+      throw InputError(OverrideFile(*m.o) + ": " + m.o->path + hint);
+    }
+  if (!src_.node.IsMap()) return;
+  const YAML::Node v = src_.node[f.key];
+  if (!v.IsDefined() || v.IsNull()) return;
+  throw InputError(Loc(Source{v, src_.file, src_.dir, JoinKey(src_.path, f.key)}) + hint);
 }
 
 void YamlReader::Visit(const ProfileField& f) {
@@ -579,4 +656,60 @@ void YamlWriter::Visit(const ProfileField& f) {
 }
 
 }  // namespace yaml_internal
+
+// ---- LoadProvenance -------------------------------------------------------------------------
+
+namespace {
+
+std::vector<std::string> SplitOrEmpty(const std::string& path) {
+  try {
+    return SplitParameterPath(path);
+  } catch (const InputError&) {
+    return {};
+  }
+}
+
+}  // namespace
+
+std::string LoadProvenance::Locate(const std::string& message) const {
+  const Entry* best = nullptr;
+  for (const Entry& e : entries) {
+    if (e.full.empty() || message.compare(0, e.full.size(), e.full) != 0) continue;
+    if (message.size() > e.full.size()) {
+      const char c = message[e.full.size()];
+      if (c != ':' && c != '.' && c != '[' && c != ' ') continue;
+    }
+    if (best == nullptr || e.full.size() >= best->full.size()) best = &e;
+  }
+  if (best == nullptr) return root_file + ": " + message;
+  const std::string rest = message.substr(best->full.size());
+  std::string out;
+  if (!rest.empty() && (rest[0] == '.' || rest[0] == '[')) {
+    out = best->loc.find(": ") != std::string::npos
+              ? best->loc + rest
+              : best->loc + ": " + (rest[0] == '.' ? rest.substr(1) : rest);
+  } else {
+    out = best->loc + rest;
+  }
+  if (best->from_override || applied.empty()) return out;
+  // The overrides that changed the part of the config the message blames: below the parent of
+  // the blamed key (for a list element, below the list's owner: the other elements count).
+  const std::size_t key_end = message.find_first_of(": ", best->full.size());
+  std::vector<std::string> scope = SplitOrEmpty(message.substr(0, key_end));
+  if (!scope.empty()) scope.pop_back();
+  std::size_t index = 0;
+  while (!scope.empty() && ParseIndex(scope.back(), &index)) scope.pop_back();
+  std::string list;
+  std::size_t count = 0;
+  for (const Applied& a : applied) {
+    const std::vector<std::string> segs = SplitOrEmpty(a.path);
+    if (segs.size() < scope.size() || !std::equal(scope.begin(), scope.end(), segs.begin()))
+      continue;
+    list += (list.empty() ? "" : ", ") + a.text;
+    ++count;
+  }
+  if (count == 0) return out;
+  return out + (count == 1 ? " (value from " : " (values from ") + list + ")";
+}
+
 }  // namespace wedgeshift

@@ -24,7 +24,14 @@
 //   path, also when the key is absent from the file and inside referenced component files; an
 //   override that matches no field is an error.
 // Every error is one line: "<file>: <key.path>: <what is wrong>; <what is allowed>". Values
-// from an override report "--set" as their file and their full path.
+// from an override report "--set" (or "<derived.yaml>: set") as their file and their full
+// path; a component file is shown with the key that named it, "<file> (for <key.path>)", so
+// one file used twice (two actuators) names the one at fault; a cross-field (Validate) error in
+// a struct that an override changed says which override it was.
+//
+// LoadProvenance (optional output) records where each value came from, so that errors found
+// after the load (model assembly: core messages start with the full key path, e.g.
+// "powertrain.shift.to_gear: unknown gear '9'") can be reported against the file and key.
 #include <yaml-cpp/yaml.h>
 
 #include <cstddef>
@@ -40,6 +47,29 @@
 #include "core/common/parameter_path.h"
 
 namespace wedgeshift {
+
+// Where the values of one load came from (see above).
+struct LoadProvenance {
+  struct Entry {
+    std::string full;      // key path from the root of the load, list elements by index
+    std::string loc;       // "<file>: <key>" (or "<file>" for a file's root) as messages show it
+    bool from_override;    // the value was given by --set or a derived scenario's set:
+  };
+  struct Applied {
+    std::string path;      // as written
+    std::string text;      // "--set a.b=1" or "set: entry a.b=1 of <derived.yaml>"
+  };
+  std::string root_file;
+  std::vector<Entry> entries;    // in visit order; a later entry for one path wins
+  std::vector<Applied> applied;  // overrides that took effect
+
+  // Rewrites a message that starts with a full key path ("powertrain.shift.to_gear: ...") to
+  // start with its file and key ("data/shifts/x.yaml (for powertrain.shift): to_gear: ..."),
+  // adding the overrides that changed that part of the config; other messages get the root
+  // file in front.
+  std::string Locate(const std::string& message) const;
+};
+
 namespace yaml_internal {
 
 // An override being applied during one load; `used` catches those that match no field.
@@ -47,8 +77,15 @@ struct PendingOverride {
   std::vector<std::string> segs;
   std::string path;
   std::string value;
+  std::string origin;  // "" = --set
+  std::string dir;
   bool used = false;
 };
+
+// "--set a.b=1" or "set: entry a.b=1 of <derived.yaml>" (messages).
+std::string OverrideText(const PendingOverride& o);
+// "--set" or "<derived.yaml>: set" (the file part of a message about an override's value).
+std::string OverrideFile(const PendingOverride& o);
 
 // State shared by all readers of one load (the root file and its component files).
 struct LoadSession {
@@ -56,6 +93,17 @@ struct LoadSession {
   std::vector<PendingOverride> overrides;
   std::vector<std::string> known_paths;  // every field path seen, for "did you mean"
   std::vector<std::string> open_files;   // component include chain, to reject cycles
+  std::vector<const PendingOverride*> applied;  // in the order they took effect
+  LoadProvenance prov;
+  void Record(const std::string& full, const std::string& loc, bool from_override) {
+    prov.entries.push_back({full, loc, from_override});
+  }
+  void Apply(PendingOverride* o) {
+    o->used = true;
+    applied.push_back(o);
+  }
+  // " (value from --set a=1)" for the overrides applied since applied[first], or "".
+  std::string NoteSince(std::size_t first) const;
   // Throws "<file>: unknown key in --set: '<path>' (did you mean ...?)" for the first
   // override no field took.
   void CheckAllUsed(const std::string& file) const;
@@ -74,6 +122,8 @@ struct Source {
   std::string dir;   // base directory for relative file names ("" = working directory)
   std::string path;  // key path shown in messages: relative to `file`, full for --set
 };
+// True for the `file` of a value an override gave ("--set", "<derived.yaml>: set").
+bool IsOverrideFile(const std::string& file);
 
 std::string Loc(const Source& s);            // "<file>: <path>" or "<file>"
 std::string DocText(const char* doc);        // " (<doc>)" or ""
@@ -83,8 +133,12 @@ std::string ResolveRelative(const std::string& dir, const std::string& name);
 // `hint` ends them.
 YAML::Node LoadDocument(const std::string& path, const std::string& context,
                         const std::string& hint = "");
-// A Nested value that is a file name: loads it (pushing it on session->open_files).
-Source OpenComponent(LoadSession* session, const Source& ref, const std::string& expected);
+// One line for a YAML parse error: line, column and what ("nested deeper than ... levels").
+std::string ParseErrorText(const YAML::ParserException& e);
+// A Nested value that is a file name: loads it (pushing it on session->open_files); `full` is
+// the key path that names it (shown as "<file> (for <full>)").
+Source OpenComponent(LoadSession* session, const Source& ref, const std::string& expected,
+                     const std::string& full);
 [[noreturn]] void ThrowType(const Source& s, const std::string& expected, const char* doc);
 bool HasNameField(const std::vector<std::string>& text_keys);
 
@@ -134,10 +188,18 @@ class YamlReader {
     KeyCollector kc;
     out->Serialize(&kc);
     CheckKeys(kc.keys);
+    const std::size_t first_override = session_->applied.size();
     out->Serialize(this);
     static_assert(HasValidate<S>::value || !HasAnyValidate<S>::value,
                   "Validate(const std::string& where) must be a const member function");
-    if constexpr (HasValidate<S>::value) out->Validate(Loc(src_));
+    if constexpr (HasValidate<S>::value) {
+      try {
+        out->Validate(Loc(src_));
+      } catch (const InputError& e) {
+        // A cross-field check fails in a file's struct: say which override changed it.
+        throw InputError(std::string(e.what()) + session_->NoteSince(first_override));
+      }
+    }
   }
 
   void Visit(const Quantity& f);
@@ -149,6 +211,8 @@ class YamlReader {
   void Visit(const Grid& f);
   void Visit(const TextList& f);
   void Visit(const ProfileField& f);
+  // A section the scenario's kind does not read (core/common/field.h NoKeys).
+  void Visit(const Nested<NoKeys>& f);
 
   template <class S>
   void Visit(const Nested<S>& f) {
@@ -224,7 +288,8 @@ class YamlReader {
                   std::vector<Match> matches, const std::string& expected, const char* doc,
                   bool partial, S* out) {
     if (s.node.IsScalar()) {
-      Source c = OpenComponent(session_, s, expected);
+      Source c = OpenComponent(session_, s, expected, full);
+      session_->Record(full, Loc(c), false);
       struct Pop {
         LoadSession* session;
         ~Pop() { session->open_files.pop_back(); }
@@ -234,6 +299,7 @@ class YamlReader {
       return;
     }
     if (!s.node.IsMap()) ThrowType(s, expected, doc);
+    session_->Record(full, Loc(s), IsOverrideFile(s.file));
     YamlReader sub(session_, s, full, alias, std::move(matches), partial);
     sub.Read(out);
   }
@@ -247,7 +313,7 @@ class YamlReader {
       name = partial ? parameter_path_internal::ElementName(out) : PeekName(e);
       if (name.empty() && !partial && e.node.IsScalar()) {
         // A component file: its name is inside it.
-        Source c = OpenComponent(session_, e, expected);
+        Source c = OpenComponent(session_, e, expected, IndexKey(list_full, i));
         session_->open_files.pop_back();
         name = PeekName(c);
       }
@@ -328,9 +394,11 @@ class YamlWriter {
 // relative component/CSV file names.
 template <class S>
 void LoadYamlNode(const YAML::Node& node, const std::string& file, S* out,
-                  const Overrides& overrides = {}) {
+                  const Overrides& overrides = {}, LoadProvenance* provenance = nullptr) {
   using namespace yaml_internal;
   LoadSession session(overrides);
+  session.prov.root_file = file;
+  session.Record("", file, false);
   session.open_files.push_back(ResolveRelative("", file));
   std::vector<Match> all;
   for (PendingOverride& o : session.overrides) all.push_back(Match{&o, 0});
@@ -343,11 +411,17 @@ void LoadYamlNode(const YAML::Node& node, const std::string& file, S* out,
     throw InputError(file + ": " + e.what());
   }
   session.CheckAllUsed(file);
+  if (provenance != nullptr) {
+    for (const PendingOverride* o : session.applied)
+      session.prov.applied.push_back({o->path, OverrideText(*o)});
+    *provenance = std::move(session.prov);
+  }
 }
 
 template <class S>
-void LoadYamlFile(const std::string& path, S* out, const Overrides& overrides = {}) {
-  LoadYamlNode(yaml_internal::LoadDocument(path, ""), path, out, overrides);
+void LoadYamlFile(const std::string& path, S* out, const Overrides& overrides = {},
+                  LoadProvenance* provenance = nullptr) {
+  LoadYamlNode(yaml_internal::LoadDocument(path, ""), path, out, overrides, provenance);
 }
 
 // YAML text held in memory (tests, configs embedded in studies); `file` as for LoadYamlNode.
@@ -358,8 +432,7 @@ void LoadYamlString(const std::string& text, const std::string& file, S* out,
   try {
     node = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(file + ": line " + std::to_string(e.mark.line + 1) +
-                     ": invalid YAML: " + e.msg);
+    throw InputError(file + ": " + yaml_internal::ParseErrorText(e));
   }
   LoadYamlNode(node, file, out, overrides);
 }

@@ -17,7 +17,7 @@ void DualWedgeParams::Validate(const std::string& where) const {
   if (!(ReflectedInertia(*this, false) > 0.0))
     throw InputError(where + ": J_wg_kgm2 + n^2 (J_ws_kgm2 + J_m_kgm2) + J_wb_kgm2 + "
                      "m_wb_kg (R_wb_m tan alpha)^2 must be > 0 (eq 27)");
-  clutch.Validate(where + ".clutch");
+  clutch.Validate(FieldWhere(where, "clutch"));
 }
 
 double ReflectedInertia(const DualWedgeParams& p, bool contact) {

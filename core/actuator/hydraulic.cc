@@ -13,7 +13,7 @@ void HydraulicParams::Validate(const std::string& where) const {
                      " N) must exceed F_return_N + k_return_N_per_m * s_fill_m (" +
                      FormatRounded(spring) +
                      " N): the piston could never fill the clutch");
-  clutch.Validate(where + ".clutch");
+  clutch.Validate(FieldWhere(where, "clutch"));
 }
 
 HydraulicMode InitialHydraulicMode(const HydraulicParams& p, double pressure, double stroke) {

@@ -193,7 +193,16 @@ double ToKeyUnits(double si, double to_si) {
 }
 
 std::string FieldWhere(const std::string& where, const std::string& key) {
-  return where.find(": ") == std::string::npos ? where + ": " + key : where + "." + key;
+  if (where.empty()) return key;
+  if (where.find(": ") != std::string::npos) return where + "." + key;
+  // A bare key path ("bench.actuator", from a check run outside the YAML reader) continues
+  // with '.'; a file ("x.yaml", "x.yaml (for powertrain.gearbox)") gets ": ".
+  const auto ends = [&](const char* tail) {
+    const std::string t(tail);
+    return where.size() > t.size() && where.compare(where.size() - t.size(), t.size(), t) == 0;
+  };
+  const bool file = ends(".yaml") || ends(".yml") || where.find_first_of(" /") != std::string::npos;
+  return file ? where + ": " + key : where + "." + key;
 }
 
 void ParameterRef::SetInKeyUnits(double v) const {

@@ -57,7 +57,9 @@ std::string RangeText(double min, double max, const std::string& unit);
 double ToKeyUnits(double si, double to_si);
 // Extends a Validate() `where` ("<file>: <key path>" or just "<file>" for a file's root) by a
 // key: ("f.yaml: actuator", "alpha_deg") -> "f.yaml: actuator.alpha_deg";
-// ("f.yaml", "alpha_deg") -> "f.yaml: alpha_deg". Use it in Validate() messages.
+// ("f.yaml", "alpha_deg") -> "f.yaml: alpha_deg"; a bare key path (no file: no ".yaml", no
+// space or '/') continues with '.': ("bench.actuator", "clutch") -> "bench.actuator.clutch".
+// Use it in Validate() messages.
 std::string FieldWhere(const std::string& where, const std::string& key);
 
 // ---- ParameterRef ---------------------------------------------------------------------------

@@ -18,14 +18,21 @@ constexpr double kRankTol = 1e-10;
 // so that the slip rows of locked clutches are exactly zero.
 constexpr double kSnapTol = 1e-12;
 
-// "<file>: key" at a file's root, "<file>: a.key" deeper (core/common/parameter_path.h).
+// "<file>: key" at a file's root, "<file>: a.key" deeper (core/common/parameter_path.h); a
+// bare key path ("gearbox", from Build()) just gets ".key". A file's root may be shown as
+// "<file> (for powertrain.gearbox)" (app/io/yaml_archive.h).
 std::string Key(const std::string& where, const std::string& sub) {
   if (where.empty()) return sub;
-  const bool file_root = where.size() > 5 && (where.rfind(".yaml") == where.size() - 5 ||
-                                              where.rfind(".yml") == where.size() - 4);
+  const auto ends = [&](const char* tail) {
+    const std::string t(tail);
+    return where.size() > t.size() && where.compare(where.size() - t.size(), t.size(), t) == 0;
+  };
+  const bool file_root = ends(".yaml") || ends(".yml") || where.find(' ') != std::string::npos;
   return file_root || where.find(": ") != std::string::npos ? FieldWhere(where, sub)
                                                              : where + "." + sub;
 }
+
+GearAnalysis AnalyzeValidGear(const GearboxSpec& spec, const GearSpec& gear);
 
 std::string Indexed(const std::string& where, const char* list, std::size_t i) {
   return Key(where, std::string(list) + "[" + std::to_string(i) + "]");
@@ -249,6 +256,15 @@ void GearboxSpec::Validate(const std::string& where) const {
   if (input == output)
     throw InputError(Key(where, "output_member") + ": '" + output +
                      "' is also the input member; input and output must differ");
+  // Every gear must be a gear (DOF 1, a unique output torque), also those a run does not
+  // use: a gearbox file is data for every shift an optimiser or a study may pick.
+  for (std::size_t i = 0; i < gears.size(); ++i) {
+    try {
+      (void)AnalyzeValidGear(*this, gears[i]);
+    } catch (const InputError& e) {
+      throw InputError(Key(where, "gears[" + std::to_string(i) + "].locked") + ": " + e.what());
+    }
+  }
 }
 
 int MemberIndex(const GearboxSpec& spec, const std::string& name) {
@@ -276,6 +292,11 @@ const GearSpec& FindGear(const GearboxSpec& spec, const std::string& name) {
 GearboxKinematics GearboxKinematics::Build(const GearboxSpec& spec,
                                            const std::vector<std::string>& locked) {
   spec.Validate("gearbox");
+  return BuildUnchecked(spec, locked);
+}
+
+GearboxKinematics GearboxKinematics::BuildUnchecked(const GearboxSpec& spec,
+                                                    const std::vector<std::string>& locked) {
   const std::string what = "gearbox with locked " + LockedSet(locked);
   const std::vector<int> locked_idx = ResolveLocked(spec, locked, what);
   const int n = static_cast<int>(spec.members.size());
@@ -390,10 +411,16 @@ Eigen::VectorXd GearboxKinematics::ClutchTorqueForce(int clutch, double T) const
 // Static analysis of a gear
 
 GearAnalysis AnalyzeGear(const GearboxSpec& spec, const GearSpec& gear) {
+  spec.Validate("gearbox");
+  return AnalyzeValidGear(spec, gear);
+}
+
+namespace {
+GearAnalysis AnalyzeValidGear(const GearboxSpec& spec, const GearSpec& gear) {
   const std::string what = "gear '" + gear.name + "'";
   GearboxKinematics kin;
   try {
-    kin = GearboxKinematics::Build(spec, gear.locked);
+    kin = GearboxKinematics::BuildUnchecked(spec, gear.locked);
   } catch (const InputError& e) {
     throw InputError(what + ": " + e.what());
   }
@@ -432,11 +459,12 @@ GearAnalysis AnalyzeGear(const GearboxSpec& spec, const GearSpec& gear) {
   r.output_torque_per_input_torque = x(m);
   return r;
 }
+}  // namespace
 
 std::vector<GearAnalysis> AnalyzeAllGears(const GearboxSpec& spec) {
   spec.Validate("gearbox");
   std::vector<GearAnalysis> out;
-  for (const GearSpec& g : spec.gears) out.push_back(AnalyzeGear(spec, g));
+  for (const GearSpec& g : spec.gears) out.push_back(AnalyzeValidGear(spec, g));
   return out;
 }
 

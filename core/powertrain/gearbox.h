@@ -115,7 +115,8 @@ struct GearboxSpec {
     a->Visit(Text{"output_member", &output, "member driving the output shaft (6T40: C1)"});
   }
   // Unique names (members, sets, clutches, gears); every referenced member and clutch
-  // exists; no member named 'case'. Does not build the gears' kinematics (AnalyzeAllGears does).
+  // exists; no member named 'case'; every gear leaves DOF 1 with a static equilibrium
+  // (AnalyzeGear), the gears a run does not use too, the error naming gears[i].locked.
   void Validate(const std::string& where) const;
 };
 
@@ -132,6 +133,10 @@ class GearboxKinematics {
   // with no inertia: Gᵀ(diag J + unit inertia at input and output)G not positive definite).
   // Messages name the locked set and the DOF.
   static GearboxKinematics Build(const GearboxSpec& spec, const std::vector<std::string>& locked);
+  // The same without spec.Validate(): for a spec already validated (Validate itself analyses
+  // every gear with it).
+  static GearboxKinematics BuildUnchecked(const GearboxSpec& spec,
+                                          const std::vector<std::string>& locked);
 
   int dof() const { return static_cast<int>(G_.cols()); }  // 1 or 2
   const std::vector<std::string>& locked() const { return locked_; }

@@ -1,6 +1,7 @@
 #include "core/shift/shift_calibration.h"
 
 #include "core/common/error.h"
+#include "core/common/parameter_path.h"
 
 namespace wedgeshift {
 
@@ -18,23 +19,23 @@ void ShiftCalibration::Validate(const std::string& where) const {
   std::string got;
   for (const auto& p : phases) got += (got.empty() ? "" : ", ") + p.name;
   if (phases.size() != order.size())
-    throw InputError(where + ".phases: a " + kind + " has " + std::to_string(order.size()) +
+    throw InputError(FieldWhere(where, "phases") + ": a " + kind + " has " + std::to_string(order.size()) +
                      " phases (" + expected + "), got " + std::to_string(phases.size()) +
                      (got.empty() ? "" : " (" + got + ")"));
   for (std::size_t i = 0; i < order.size(); ++i)
     if (phases[i].name != order[i])
-      throw InputError(where + ".phases[" + std::to_string(i) + "].name: a " + kind +
+      throw InputError(FieldWhere(where, "phases[" + std::to_string(i) + "].name") + ": a " + kind +
                        " runs its phases in the order " + expected + "; got " + got);
   if (from_gear == to_gear)
-    throw InputError(where + ".to_gear: '" + to_gear + "' is the same gear as from_gear");
+    throw InputError(FieldWhere(where, "to_gear") + ": '" + to_gear + "' is the same gear as from_gear");
   for (std::size_t i = 0; i < phases.size(); ++i) {
     const ShiftPhase& p = phases[i];
     if (p.end_when == "offgoing_torque_zero" && p.name != "torque")
-      throw InputError(where + ".phases[" + std::to_string(i) +
-                       "].end_when: offgoing_torque_zero is for the torque phase");
+      throw InputError(FieldWhere(where, "phases[" + std::to_string(i) + "].end_when") +
+                       ": offgoing_torque_zero is for the torque phase");
     if (p.end_when == "oncoming_slip_below" && p.name != "inertia")
-      throw InputError(where + ".phases[" + std::to_string(i) +
-                       "].end_when: oncoming_slip_below is for the inertia phase");
+      throw InputError(FieldWhere(where, "phases[" + std::to_string(i) + "].end_when") +
+                       ": oncoming_slip_below is for the inertia phase");
   }
 }
 

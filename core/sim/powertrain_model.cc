@@ -161,8 +161,15 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config)
 
   if (c_.shift.active()) {
     const ShiftCalibration& sc = c_.shift;
-    const GearSpec& from = FindGear(c_.gearbox, sc.from_gear);
-    const GearSpec& to = FindGear(c_.gearbox, sc.to_gear);
+    const auto gear = [&](const std::string& name, const char* key) -> const GearSpec& {
+      try {
+        return FindGear(c_.gearbox, name);
+      } catch (const InputError& e) {
+        throw InputError(where + ".shift." + key + ": " + e.what());
+      }
+    };
+    const GearSpec& from = gear(sc.from_gear, "from_gear");
+    const GearSpec& to = gear(sc.to_gear, "to_gear");
     std::vector<std::string> on, off;
     for (const auto& k : to.locked)
       if (std::find(from.locked.begin(), from.locked.end(), k) == from.locked.end()) on.push_back(k);
@@ -177,8 +184,8 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config)
       if (k != off[0] && !locked.count(ClutchIndex(c_.gearbox, k)))
         throw InputError(where + ".locked: the shift " + sc.from_gear + " -> " + sc.to_gear +
                          " keeps '" + k + "' engaged: list it in powertrain.locked");
-    on_ = actuated_index(on[0], "shift (on-coming clutch)");
-    off_ = actuated_index(off[0], "shift (off-going clutch)");
+    on_ = actuated_index(on[0], "shift.to_gear (its on-coming clutch)");
+    off_ = actuated_index(off[0], "shift.from_gear (its off-going clutch)");
     seq_ = ShiftSequencer(&c_.shift);
   }
   W_cmd_.assign(wedges_.size(), 1);

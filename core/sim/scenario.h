@@ -7,7 +7,9 @@
 
 #include "core/actuator/dual_wedge.h"
 #include "core/actuator/hydraulic.h"
+#include "core/common/error.h"
 #include "core/common/field.h"
+#include "core/common/parameter_path.h"
 #include "core/common/profile.h"
 #include "core/powertrain/engine.h"
 #include "core/powertrain/gearbox.h"
@@ -39,6 +41,15 @@ struct WedgeActuatorSlot {
                       "initial wedge-block rotation (+ Slope A, - Slope B)", false});
     a->Visit(Quantity{"theta_wb_dot0_rad_s", &theta_wb_dot0, kUnit, -100.0, 100.0,
                       "initial wedge-block rate", false});
+  }
+  // orientation is a sign: Count's range [-1, 1] also admits 0, which would cut the actuator
+  // off its clutch's slip (MODEL.md §2).
+  void Validate(const std::string& where) const { ValidateOrientation(where, orientation); }
+  static void ValidateOrientation(const std::string& where, int orientation) {
+    if (orientation != 1 && orientation != -1)
+      throw InputError(FieldWhere(where, "orientation") + ": " + std::to_string(orientation) +
+                       " is not allowed; allowed: +1 or -1 (sign that maps the clutch slip "
+                       "into the actuator frame, MODEL.md §2)");
   }
 };
 
@@ -80,6 +91,9 @@ struct BenchConfig {
     a->Visit(Quantity{"theta_wb0_rad", &theta_wb0, kUnit, -1.0, 1.0, "initial rotation", false});
     a->Visit(Quantity{"theta_wb_dot0_rad_s", &theta_wb_dot0, kUnit, -100.0, 100.0,
                       "initial rate", false});
+  }
+  void Validate(const std::string& where) const {
+    WedgeActuatorSlot::ValidateOrientation(where, orientation);
   }
 };
 

@@ -209,8 +209,9 @@ TEST(YamlReader, ValidateIsCalledWithFileAndKeyPath) {
                      "  mode: current\n  K: [1.6, 2.1]\n  map_Nm: [[0, 1], [2, 3]]\n"
                      "  locked: [CB26]\n  motor: {name: M1, R_Ohm: 0.5}\n",
                      "actuator: components/current_mode_actuator.yaml\n"));
-  EXPECT_EQ(m, kData + "components/current_mode_actuator.yaml: n_plates: 10 plates in current "
-                       "mode; at most 8");
+  // ... and the key that named the file (one file may serve several keys).
+  EXPECT_EQ(m, kData + "components/current_mode_actuator.yaml (for actuator): n_plates: 10 "
+                       "plates in current mode; at most 8");
 }
 
 // ---- Every error a user can meet ------------------------------------------------------------
@@ -296,11 +297,12 @@ TEST(YamlReaderErrors, DuplicateKeyAndSyntax) {
 TEST(YamlReaderErrors, ErrorsInComponentFilesNameThatFile) {
   const std::string m =
       LoadError("actuator: components/bad_actuator.yaml\ngears: []\ncurrent: 1\nt_end_s: 1\n");
-  EXPECT_EQ(m, kData + "components/bad_actuator.yaml: alpha_deg: 60 is out of range [1, 45] deg "
-                       "(wedge angle α, Table 1)");
+  EXPECT_EQ(m, kData + "components/bad_actuator.yaml (for actuator): alpha_deg: 60 is out of "
+                       "range [1, 45] deg (wedge angle α, Table 1)");
   const std::string nested = LoadError(Edit("motor: {name: M1, R_Ohm: 0.5}",
                                             "motor: components/bad_motor.yaml"));
-  EXPECT_HAS(nested, kData + "components/bad_motor.yaml: L_mh: unknown key (did you mean L_mH?)");
+  EXPECT_HAS(nested, kData + "components/bad_motor.yaml (for actuator.motor): L_mh: unknown key "
+                             "(did you mean L_mH?)");
   const std::string missing = LoadError(Edit("motor: {name: M1, R_Ohm: 0.5}",
                                              "motor: components/none.yaml"));
   EXPECT_EQ(missing, kData + "bench.yaml: actuator.motor: cannot open component file '" + kData +

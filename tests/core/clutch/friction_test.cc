@@ -180,7 +180,7 @@ TEST(ClutchFriction, ValidateRejectsNonPositiveKinetic) {
   ClutchParams p;
   p.mu_k = 0.0;
   const std::string e = ErrorOf(p);
-  EXPECT_NE(e.find("clutch.yaml: mu_k must be > 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("clutch.yaml: mu_k: must be > 0, got 0"), std::string::npos) << e;
 }
 
 }  // namespace

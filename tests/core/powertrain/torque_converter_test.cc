@@ -250,26 +250,26 @@ TEST(TorqueConverter, ValidateRejectsTorqueRatioLength) {
 TEST(TorqueConverter, ValidateRejectsNegativeLambda) {
   TorqueConverterParams p = K15();
   p.lambda[0] = -0.1;
-  EXPECT_NE(ErrorOf(p).find("tc.yaml: lambda must start at >= 0"), std::string::npos);
+  EXPECT_NE(ErrorOf(p).find("tc.yaml: lambda[0]: must be >= 0, got -0.1"), std::string::npos);
 }
 
 TEST(TorqueConverter, ValidateRejectsLambdaReachingOne) {
   TorqueConverterParams p = K15();
   p.lambda.back() = 1.0;
-  EXPECT_NE(ErrorOf(p).find("tc.yaml: lambda must end below 1"), std::string::npos);
+  EXPECT_NE(ErrorOf(p).find("tc.yaml: lambda[12]: the last lambda must be below 1"), std::string::npos);
 }
 
 TEST(TorqueConverter, ValidateRejectsNonPositiveK) {
   TorqueConverterParams p = K15();
   p.K_factor[4] = 0.0;
-  EXPECT_NE(ErrorOf(p).find("tc.yaml: K_factor_rad_s_per_sqrtNm entry 4 must be > 0"),
+  EXPECT_NE(ErrorOf(p).find("tc.yaml: K_factor_rad_s_per_sqrtNm[4]: must be > 0"),
             std::string::npos);
 }
 
 TEST(TorqueConverter, ValidateRejectsNonPositiveTorqueRatio) {
   TorqueConverterParams p = K15();
   p.torque_ratio[2] = -1.0;
-  EXPECT_NE(ErrorOf(p).find("tc.yaml: torque_ratio entry 2 must be > 0"), std::string::npos);
+  EXPECT_NE(ErrorOf(p).find("tc.yaml: torque_ratio[2]: must be > 0"), std::string::npos);
 }
 
 }  // namespace

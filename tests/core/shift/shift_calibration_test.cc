@@ -42,8 +42,8 @@ TEST(ShiftCalibration, PhaseOrderDiffersForUpAndDownshift) {
 
 TEST(ShiftCalibration, WrongOrderCountAndConditionAreRejected) {
   ExpectError(Cal("downshift", PhaseOrder("upshift")),
-              {"shift.yaml.phases[1].name", "fill, inertia, torque, end"});
-  ExpectError(Cal("upshift", {"fill", "torque"}), {"shift.yaml.phases", "has 4 phases"});
+              {"shift.yaml: phases[1].name", "fill, inertia, torque, end"});
+  ExpectError(Cal("upshift", {"fill", "torque"}), {"shift.yaml: phases", "has 4 phases"});
   ShiftCalibration same = Cal("upshift", PhaseOrder("upshift"));
   same.to_gear = "1";
   ExpectError(same, {"to_gear", "same gear"});
