@@ -158,8 +158,9 @@ Profile ReadProfile(const Source& s, const ProfileField& f) {
     value_col = ReadText(child("value_column"), "a column name", f.doc);
   const std::string csv_path = ResolveRelative(s.dir, csv_name);
   if (!std::filesystem::is_regular_file(csv_path))
-    throw InputError(Loc(child("csv")) + ": cannot open CSV file '" + csv_path +
-                     "' (relative to " + (s.dir.empty() ? std::string("the working directory")
+    throw InputError(Loc(child("csv")) + ": cannot open CSV file '" + csv_path + "'" +
+                     (std::filesystem::is_directory(csv_path) ? " (it is a directory)" : "") +
+                     " (relative to " + (s.dir.empty() ? std::string("the working directory")
                                                          : s.dir) + ")");
   const CsvTable table = ReadCsv(csv_path);
   const std::size_t tj = table.ColumnIndex(time_col), vj = table.ColumnIndex(value_col);

@@ -1,0 +1,1 @@
+base: dv_cycle.yaml

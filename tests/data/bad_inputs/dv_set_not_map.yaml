@@ -1,0 +1,2 @@
+base: sc_ok_bench.yaml
+set: [1, 2]

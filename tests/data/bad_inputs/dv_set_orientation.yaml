@@ -1,0 +1,3 @@
+base: sc_ok_bench.yaml
+set:
+  bench.orientation: 0

@@ -1,0 +1,3 @@
+base: sc_ok_shift.yaml
+set:
+  powertrain.shift.to_gear: "9"
