@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -65,7 +66,19 @@ std::string KindOf(const YAML::Node& n) {
 double ReadNumber(const Source& s, double min, double max, const std::string& unit,
                   const std::string& expected, const char* doc) {
   double v = 0.0;
-  if (!AsNumber(s.node, &v)) ThrowType(s, expected, doc);
+  if (!AsNumber(s.node, &v)) {
+    // A plain number too large for a double (1e400) is a number out of range, not text.
+    if (s.node.IsScalar() && s.node.Tag() != "!") {
+      const std::string& t = s.node.Scalar();
+      char* end = nullptr;
+      errno = 0;
+      (void)std::strtod(t.c_str(), &end);
+      if (!t.empty() && end == t.c_str() + t.size() && errno == ERANGE)
+        throw InputError(Loc(s) + ": " + t + " is out of range " + RangeText(min, max, unit) +
+                         DocText(doc));
+    }
+    ThrowType(s, expected, doc);
+  }
   if (!(v >= min && v <= max))
     throw InputError(Loc(s) + ": " + FormatNumber(v) + " is out of range " +
                      RangeText(min, max, unit) + DocText(doc));
@@ -268,11 +281,17 @@ YAML::Node LoadDocument(const std::string& path, const std::string& context,
   }
   if (text.find('\0') != std::string::npos)
     throw InputError(path + ": not a text file (it holds a NUL byte); expected YAML text");
+  std::vector<YAML::Node> docs;
   try {
-    return YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ": " + ParseErrorText(e));
   }
+  // yaml-cpp's Load() would silently drop everything after a '---'.
+  if (docs.size() > 1)
+    throw InputError(path + ": holds " + std::to_string(docs.size()) +
+                     " YAML documents (separated by '---'); a config file holds one");
+  return docs.empty() ? YAML::Node() : docs[0];
 }
 
 Source OpenComponent(LoadSession* session, const Source& ref, const std::string& expected,
@@ -591,7 +610,10 @@ void YamlReader::Visit(const Nested<NoKeys>& f) {
   if (!src_.node.IsMap()) return;
   const YAML::Node v = src_.node[f.key];
   if (!v.IsDefined() || v.IsNull()) return;
-  throw InputError(Loc(Source{v, src_.file, src_.dir, JoinKey(src_.path, f.key)}) + hint);
+  std::string note;
+  for (const PendingOverride* o : session_->applied)
+    if (o->path == JoinKey(full_, "kind")) note = " (kind from " + OverrideText(*o) + ")";
+  throw InputError(Loc(Source{v, src_.file, src_.dir, JoinKey(src_.path, f.key)}) + hint + note);
 }
 
 void YamlReader::Visit(const ProfileField& f) {
