@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct BadInput {
   std::string fragment;
   int line = 0;          // in manifest.txt
 };
+
+// ctest's test list shows the case id, not the struct's bytes.
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.id; }
 
 std::string Trim(const std::string& s) {
   const std::size_t a = s.find_first_not_of(" \t");
