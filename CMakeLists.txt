@@ -21,6 +21,7 @@ find_package(nlohmann_json REQUIRED)
 # Libraries, one per top-level folder. core knows Eigen and SUNDIALS only.
 add_subdirectory(core)
 add_subdirectory(app)
+add_subdirectory(calib)
 # optim/, calib/, studies/ join here as their issues land (they depend on core only).
 
 if(WEDGESHIFT_BUILD_TESTS)

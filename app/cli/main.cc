@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli/commands.h"
+#include "app/cli/fit_command.h"
 #include "app/cli/paper_command.h"
 #include "app/cli/report_command.h"
 #include "core/common/error.h"
@@ -68,6 +69,8 @@ int main(int argc, char** argv) {
   paper->add_option("--data", paper_data, "data folder holding scenarios/ (default data)")
       ->check(CLI::ExistingDirectory);
   paper->add_option("--out", paper_out, "output folder (default runs/paper)");
+
+  AddCalibCommands(app);  // fit, synth-log (calib/)
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,109 @@
+#include "app/cli/fit_command.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <exception>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+
+#include "calib/fit.h"
+#include "calib/fit_model.h"
+#include "calib/fit_output.h"
+#include "calib/fit_problem.h"
+#include "calib/synth_log.h"
+#include "core/common/parameter_path.h"
+
+namespace wedgeshift {
+
+int RunFit(const FitArgs& args, std::ostream& out) {
+  FitProblem problem = LoadFitProblem(args.problem);
+  if (args.threads > 0) problem.solver.threads = args.threads;
+  const std::string dir = args.out_dir.empty() ? "runs/fit_" + problem.name : args.out_dir;
+  const PreparedFit fit = PrepareFit(problem);
+  out << problem.name << ": " << fit.logs.size() << " logs, " << fit.blocks.size()
+      << " residual blocks, " << fit.residual_count() << " residuals, " << fit.vars.size()
+      << " variables\n";
+  for (const std::string& w : fit.warnings) out << "warning: " << w << "\n";
+  out.flush();
+  const bool tty = isatty(fileno(stderr)) != 0;
+  FitProgressCallback progress;
+  if (!args.quiet && problem.solver.progress)
+    progress = [tty](const FitProgress& p) {
+      std::fprintf(stderr, "%sfit: iteration %d, cost %.6g, step %.3g, %ld simulations, %.1f s%s",
+                   tty ? "\r\033[K" : "", p.iteration, p.cost, p.step_norm, p.simulations,
+                   p.elapsed_s, tty ? "" : "\n");
+      std::fflush(stderr);
+    };
+  const FitResult r = RunFit(fit, progress);
+  if (progress && tty) std::fprintf(stderr, "\n");
+  WriteFitOutputs(fit, r, dir);
+  out << r.termination << " after " << r.iterations << " iterations: cost " << r.cost_initial
+      << " -> " << r.cost_final << ", s^2 = " << FormatRounded(r.residual_variance) << ", "
+      << r.simulations << " simulations, " << std::setprecision(3) << r.wall_time_s << " s\n";
+  out << std::setprecision(6);
+  for (const FitParameterResult& p : r.parameters)
+    out << "  " << p.label << " = " << p.value << " ± " << FormatRounded(p.sigma) << " " << p.unit
+        << "  95% [" << p.lo95 << ", " << p.hi95 << "]" << (p.identifiable ? "" : "  UNIDENTIFIABLE")
+        << (p.at_bound ? "  AT BOUND" : "") << "\n";
+  for (const std::string& w : r.warnings) out << "warning: " << w << "\n";
+  out << "-> " << dir << "/ (fitted.yaml, summary.json, residuals.csv, report.html)\n";
+  return r.termination == "FAILURE" ? 1 : 0;
+}
+
+int RunSynthLog(const std::string& spec, const std::string& out_dir, std::ostream& out) {
+  const SynthLogSummary s = WriteSynthLogs(spec, out_dir);
+  for (std::size_t i = 0; i < s.files.size(); ++i)
+    out << s.files[i] << (i < s.rows.size() ? ": " + std::to_string(s.rows[i]) + " rows" : "")
+        << "\n";
+  return 0;
+}
+
+namespace {
+
+// Runs a command inside a CLI11 callback: errors one line on stderr, the exit code through
+// CLI11's own exceptions (main's parse catches them).
+template <class F>
+void Finish(F&& run) {
+  int code = 1;
+  try {
+    code = run();
+  } catch (const std::exception& e) {
+    std::cerr << "wedgeshift: error: " << e.what() << "\n";
+    code = 1;
+  }
+  if (code == 0) throw CLI::Success();
+  throw CLI::RuntimeError(code);
+}
+
+}  // namespace
+
+void AddCalibCommands(CLI::App& app) {
+  auto fit = std::make_shared<FitArgs>();
+  CLI::App* f = app.add_subcommand(
+      "fit", "Fit model parameters to bench/dyno logs (Ceres) with confidence intervals; write "
+             "fitted.yaml, summary.json, residuals.csv, report.html");
+  f->add_option("PROBLEM", fit->problem, "fit problem YAML (e.g. data/fits/bench_fit.yaml)")
+      ->required()->check(CLI::ExistingFile);
+  f->add_option("--out", fit->out_dir, "output folder (default runs/fit_<problem name>)");
+  f->add_option("--threads", fit->threads, "simulations run in parallel (default: the problem's "
+                                           "solver.threads, 0 = all cores)");
+  f->add_flag("--quiet", fit->quiet, "no progress lines");
+  f->callback([fit]() { Finish([&]() { return RunFit(*fit, std::cout); }); });
+
+  auto spec = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>("logs");
+  CLI::App* s = app.add_subcommand(
+      "synth-log", "Write synthetic bench/dyno logs from the model at stated true parameters, "
+                   "with noise, spikes, jitter, a sensor offset, a gap, foreign column names "
+                   "and their mapping file");
+  s->add_option("SPEC", *spec, "synth-log spec YAML (e.g. data/logs/bench_synth.yaml)")
+      ->required()->check(CLI::ExistingFile);
+  s->add_option("--out", *out, "folder for the logs and the mapping file (default logs)");
+  s->callback([spec, out]() { Finish([&]() { return RunSynthLog(*spec, *out, std::cout); }); });
+}
+
+}  // namespace wedgeshift

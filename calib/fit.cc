@@ -1,0 +1,479 @@
+#include "calib/fit.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include <Eigen/Dense>
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+#include <ceres/evaluation_callback.h>
+
+#include "core/common/error.h"
+#include "core/common/parameter_path.h"
+
+namespace wedgeshift {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Series2 = std::vector<std::vector<double>>;  // [signal][sample]
+
+// Runs tasks on `threads` std::threads (work stealing from one counter).
+void RunParallel(std::vector<std::function<void()>>& tasks, int threads) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&]() {
+    for (std::size_t i; (i = next.fetch_add(1)) < tasks.size();) tasks[i]();
+  };
+  const int n = std::max(1, std::min<int>(threads, int(tasks.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+}
+
+// All simulations of one evaluation point: the nominal run of every log and, when Ceres asks
+// for Jacobians, the central-difference runs of every model variable of every log.
+class SimulationCache : public ceres::EvaluationCallback {
+ public:
+  SimulationCache(const PreparedFit& fit, const std::vector<double>* z, int threads, double h)
+      : fit_(fit), z_(z), threads_(threads), h_(h) {
+    const std::size_t nl = fit.logs.size();
+    pred_.resize(nl);
+    ok_.assign(nl, 0);
+    dpred_.resize(nl);
+    for (std::size_t l = 0; l < nl; ++l) dpred_[l].resize(fit.logs[l].model_vars.size());
+  }
+
+  // Ceres may announce Jacobians for a candidate point it then rejects, and announce a "new"
+  // point that equals the last one: runs are keyed by the parameter values, and the
+  // central-difference runs are made only when a residual block really asks for Jacobians.
+  void PrepareForEvaluation(bool, bool) override {
+    std::vector<double> x(z_->size());
+    for (std::size_t v = 0; v < x.size(); ++v) x[v] = (*z_)[v] * fit_.vars[v].scale;
+    if (have_point_ && x == x_) return;
+    x_ = x;
+    std::vector<std::function<void()>> tasks;
+    for (std::size_t l = 0; l < fit_.logs.size(); ++l)
+      tasks.push_back([this, l]() {
+        std::string err;
+        ok_[l] = PredictLog(fit_, int(l), x_, &pred_[l], &err) ? 1 : 0;
+        if (!ok_[l]) SetError(err);
+      });
+    RunParallel(tasks, threads_);
+    simulations_ += long(tasks.size());
+    have_point_ = true;
+    have_jacobian_ = false;
+  }
+
+  // Fills the Jacobians of the current point once (called from the cost functions).
+  void EnsureJacobians() const {
+    std::lock_guard<std::mutex> g(jac_mu_);
+    if (have_jacobian_) return;
+    const_cast<SimulationCache*>(this)->ComputeJacobians();
+    have_jacobian_ = true;
+    ++jacobian_evaluations_;
+  }
+  long jacobian_evaluations() const { return jacobian_evaluations_; }
+
+  bool ok(int log) const { return ok_[log] != 0; }
+  const Series2& pred(int log) const { return pred_[log]; }
+  // d pred / d z of the log's i-th model variable.
+  const Series2& dpred(int log, int i) const { return dpred_[log][i]; }
+  const std::vector<double>& x() const { return x_; }
+  long simulations() const { return simulations_; }
+  std::string error() const { return error_; }
+
+ private:
+  void SetError(const std::string& e) {
+    std::lock_guard<std::mutex> g(mu_);
+    error_ = e;
+  }
+
+  void ComputeJacobians() {
+    struct Job {
+      int log, i;     // log, index into its model_vars
+      int side;       // +1 / -1
+      Series2 out;
+      bool ok = false;
+      double dz = 0;  // actual step in z
+    };
+    std::vector<Job> jobs;
+    for (std::size_t l = 0; l < fit_.logs.size(); ++l)
+      for (std::size_t i = 0; i < fit_.logs[l].model_vars.size(); ++i)
+        for (int side : {+1, -1}) jobs.push_back({int(l), int(i), side, {}, false, 0.0});
+    std::vector<std::function<void()>> tasks;
+    for (Job& j : jobs)
+      tasks.push_back([this, &j]() {
+        const int v = fit_.logs[j.log].model_vars[j.i];
+        const FitVariable& var = fit_.vars[v];
+        const double z = (*z_)[v];
+        const double h = h_ * std::max(1.0, std::abs(z));
+        double zp = z + j.side * h;
+        // Stay inside the bounds: the side that would leave them becomes the nominal point.
+        if (zp * var.scale > var.upper || zp * var.scale < var.lower) zp = z;
+        j.dz = zp - z;
+        if (j.dz == 0.0) return;
+        std::vector<double> x = x_;
+        x[v] = zp * var.scale;
+        std::string err;
+        j.ok = PredictLog(fit_, j.log, x, &j.out, &err);
+      });
+    RunParallel(tasks, threads_);
+    for (const Job& j : jobs) simulations_ += j.dz != 0.0 ? 1 : 0;
+    for (std::size_t l = 0; l < fit_.logs.size(); ++l)
+      for (std::size_t i = 0; i < fit_.logs[l].model_vars.size(); ++i) {
+        const Job* plus = nullptr;
+        const Job* minus = nullptr;
+        for (const Job& j : jobs)
+          if (j.log == int(l) && j.i == int(i) && j.ok) (j.side > 0 ? plus : minus) = &j;
+        const Series2& nom = pred_[l];
+        Series2& d = dpred_[l][i];
+        d.assign(nom.size(), std::vector<double>(nom.empty() ? 0 : nom[0].size(), 0.0));
+        const Series2* a = plus ? &plus->out : &nom;
+        const Series2* b = minus ? &minus->out : &nom;
+        const double dz = (plus ? plus->dz : 0.0) - (minus ? minus->dz : 0.0);
+        if (dz == 0.0) continue;  // both sides failed: no information, zero column
+        for (std::size_t s = 0; s < nom.size(); ++s)
+          for (std::size_t k = 0; k < nom[s].size(); ++k) {
+            const double g = ((*a)[s][k] - (*b)[s][k]) / dz;
+            d[s][k] = std::isfinite(g) ? g : 0.0;
+          }
+      }
+  }
+
+  const PreparedFit& fit_;
+  const std::vector<double>* z_;
+  int threads_;
+  double h_;
+  std::vector<double> x_;
+  std::vector<Series2> pred_;
+  std::vector<char> ok_;
+  std::vector<std::vector<Series2>> dpred_;
+  bool have_point_ = false;
+  mutable bool have_jacobian_ = false;
+  mutable long jacobian_evaluations_ = 0;
+  mutable std::mutex jac_mu_;
+  long simulations_ = 0;
+  std::mutex mu_;
+  std::string error_;
+};
+
+// Residual block of one log × fitted signal; reads the cache filled for this point.
+class BlockCost : public ceres::CostFunction {
+ public:
+  BlockCost(const SimulationCache* cache, const PreparedFit* fit, const FitBlock* block)
+      : cache_(cache), fit_(fit), b_(block) {
+    set_num_residuals(int(b_->rows.size()));
+    for (int v : fit_->logs[b_->log].model_vars) {
+      vars_.push_back(v);
+      mutable_parameter_block_sizes()->push_back(1);
+    }
+    if (b_->offset_var >= 0) {
+      vars_.push_back(b_->offset_var);
+      mutable_parameter_block_sizes()->push_back(1);
+    }
+  }
+  const std::vector<int>& vars() const { return vars_; }
+
+  bool Evaluate(double const* const* params, double* residuals,
+                double** jacobians) const override {
+    if (!cache_->ok(b_->log)) return false;
+    const std::vector<double>& y = cache_->pred(b_->log)[b_->signal];
+    const int n_model = int(fit_->logs[b_->log].model_vars.size());
+    const double offset =
+        b_->offset_var >= 0 ? params[n_model][0] * fit_->vars[b_->offset_var].scale : 0.0;
+    const double w = b_->weight;
+    for (std::size_t i = 0; i < b_->rows.size(); ++i) {
+      const double r = w * (y[b_->rows[i]] + offset - b_->measured[i]);
+      if (!std::isfinite(r)) return false;
+      residuals[i] = r;
+    }
+    if (jacobians) {
+      cache_->EnsureJacobians();
+      for (int j = 0; j < n_model; ++j) {
+        if (!jacobians[j]) continue;
+        const std::vector<double>& d = cache_->dpred(b_->log, j)[b_->signal];
+        for (std::size_t i = 0; i < b_->rows.size(); ++i) jacobians[j][i] = w * d[b_->rows[i]];
+      }
+      if (b_->offset_var >= 0 && jacobians[n_model]) {
+        const double g = w * fit_->vars[b_->offset_var].scale;
+        for (std::size_t i = 0; i < b_->rows.size(); ++i) jacobians[n_model][i] = g;
+      }
+    }
+    return true;
+  }
+
+ private:
+  const SimulationCache* cache_;
+  const PreparedFit* fit_;
+  const FitBlock* b_;
+  std::vector<int> vars_;
+};
+
+class ProgressForwarder : public ceres::IterationCallback {
+ public:
+  ProgressForwarder(const FitProgressCallback& cb, const SimulationCache* cache, Clock::time_point t0)
+      : cb_(cb), cache_(cache), t0_(t0) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (cb_) {
+      FitProgress p;
+      p.iteration = s.iteration;
+      p.cost = s.cost;
+      p.step_norm = s.step_norm;
+      p.simulations = cache_->simulations();
+      p.elapsed_s = std::chrono::duration<double>(Clock::now() - t0_).count();
+      cb_(p);
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  FitProgressCallback cb_;
+  const SimulationCache* cache_;
+  Clock::time_point t0_;
+};
+
+ceres::LossFunction* MakeLoss(const FitLossSpec& l) {
+  if (l.kind == "huber") return new ceres::HuberLoss(l.scale);
+  if (l.kind == "cauchy") return new ceres::CauchyLoss(l.scale);
+  if (l.kind == "soft_l1") return new ceres::SoftLOneLoss(l.scale);
+  return nullptr;
+}
+
+std::string Fmt(double v) { return FormatRounded(v); }
+
+}  // namespace
+
+double StudentT975(int dof) {
+  const double z = 1.959963984540054;
+  if (dof <= 0) return std::numeric_limits<double>::quiet_NaN();
+  const double n = dof;
+  const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
+  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n) +
+         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
+}
+
+FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
+  const auto t_start = Clock::now();
+  const FitProblem& p = fit.problem;
+  const std::size_t n = fit.vars.size();
+  FitResult res;
+  res.warnings = fit.warnings;
+
+  std::vector<double> z(n);
+  for (std::size_t v = 0; v < n; ++v) z[v] = fit.vars[v].initial / fit.vars[v].scale;
+  const int threads = p.solver.threads > 0 ? p.solver.threads
+                                           : int(std::max(1u, std::thread::hardware_concurrency()));
+  SimulationCache cache(fit, &z, threads, p.solver.fd_step);
+
+  // The initial run, for the report and a clear error when the model cannot run at all.
+  cache.PrepareForEvaluation(false, true);
+  std::vector<Series2> initial_pred;
+  for (std::size_t l = 0; l < fit.logs.size(); ++l) {
+    if (!cache.ok(int(l)))
+      throw SimulationError(p.file + ": the model fails at the initial parameter values: " +
+                            cache.error());
+    initial_pred.push_back(cache.pred(int(l)));
+  }
+
+  ceres::Problem::Options po;
+  po.evaluation_callback = &cache;
+  ceres::Problem problem(po);
+  for (std::size_t v = 0; v < n; ++v) {
+    problem.AddParameterBlock(&z[v], 1);
+    problem.SetParameterLowerBound(&z[v], 0, fit.vars[v].lower / fit.vars[v].scale);
+    problem.SetParameterUpperBound(&z[v], 0, fit.vars[v].upper / fit.vars[v].scale);
+  }
+  for (const FitBlock& b : fit.blocks) {
+    auto* cost = new BlockCost(&cache, &fit, &b);
+    std::vector<double*> blocks;
+    for (int v : cost->vars()) blocks.push_back(&z[v]);
+    problem.AddResidualBlock(cost, MakeLoss(p.loss), blocks);
+  }
+
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = p.solver.max_iterations;
+  so.function_tolerance = p.solver.function_tolerance;
+  so.parameter_tolerance = p.solver.parameter_tolerance;
+  so.gradient_tolerance = p.solver.gradient_tolerance;
+  so.num_threads = 1;  // the simulations are the parallel part
+  so.logging_type = ceres::SILENT;
+  ProgressForwarder fwd(progress, &cache, t_start);
+  so.callbacks.push_back(&fwd);
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  res.cost_initial = summary.initial_cost;
+  res.cost_final = summary.final_cost;
+  res.iterations = int(summary.iterations.size()) - 1;
+  res.termination = ceres::TerminationTypeToString(summary.termination_type);
+  res.message = summary.message;
+  res.converged = summary.termination_type == ceres::CONVERGENCE;
+  if (summary.termination_type == ceres::FAILURE)
+    res.warnings.push_back("the solver failed: " + summary.message + " (" + cache.error() + ")");
+  else if (summary.termination_type == ceres::NO_CONVERGENCE)
+    res.warnings.push_back("the solver stopped after " + std::to_string(res.iterations) +
+                           " iterations without converging (solver.max_iterations)");
+
+  // Covariance at the solution (the cache is re-filled there, with Jacobians).
+  std::vector<double> C(n * n, std::numeric_limits<double>::quiet_NaN());
+  {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;  // pseudo-inverse: drop directions the logs do not see
+    co.min_reciprocal_condition_number = 1e-14;
+    co.apply_loss_function = true;
+    co.num_threads = 1;
+    ceres::Covariance cov(co);
+    std::vector<const double*> blocks;
+    for (std::size_t v = 0; v < n; ++v) blocks.push_back(&z[v]);
+    res.covariance_ok = cov.Compute(blocks, &problem) && cov.GetCovarianceMatrix(blocks, C.data());
+    if (!res.covariance_ok)
+      res.warnings.push_back("the covariance could not be computed (ceres::Covariance failed)");
+  }
+  cache.PrepareForEvaluation(true, true);  // the exact solution point, with Jacobians
+  cache.EnsureJacobians();
+
+  res.residuals = fit.residual_count();
+  res.dof = int(res.residuals) - int(n);
+  res.residual_variance = res.dof > 0 ? 2.0 * res.cost_final / res.dof : 1.0;
+  const double t975 = StudentT975(std::max(1, res.dof));
+
+  // Scaled, weighted Jacobian (no loss) for the singular values and null directions.
+  Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(int(n), int(n));
+  for (const FitBlock& b : fit.blocks) {
+    const PreparedLog& L = fit.logs[b.log];
+    std::vector<int> cols;
+    std::vector<const std::vector<double>*> d;
+    for (std::size_t i = 0; i < L.model_vars.size(); ++i) {
+      cols.push_back(L.model_vars[i]);
+      d.push_back(&cache.dpred(b.log, int(i))[b.signal]);
+    }
+    Eigen::VectorXd row(cols.size() + (b.offset_var >= 0 ? 1 : 0));
+    std::vector<int> all = cols;
+    if (b.offset_var >= 0) all.push_back(b.offset_var);
+    for (std::size_t r = 0; r < b.rows.size(); ++r) {
+      for (std::size_t i = 0; i < cols.size(); ++i) row[i] = b.weight * (*d[i])[b.rows[r]];
+      if (b.offset_var >= 0) row[cols.size()] = b.weight * fit.vars[b.offset_var].scale;
+      for (std::size_t a = 0; a < all.size(); ++a)
+        for (std::size_t c = 0; c < all.size(); ++c) JtJ(all[a], all[c]) += row[a] * row[c];
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(JtJ);
+  const Eigen::VectorXd lam = eig.eigenvalues().cwiseMax(0.0);
+  for (int i = int(n) - 1; i >= 0; --i) res.singular_values.push_back(std::sqrt(lam[i]));
+  const double smax = res.singular_values.empty() ? 0.0 : res.singular_values.front();
+
+  for (std::size_t v = 0; v < n; ++v) {
+    const FitVariable& var = fit.vars[v];
+    const FitParameterSpec& spec = p.parameters[var.param];
+    FitParameterResult r;
+    r.label = var.label;
+    r.name = spec.name;
+    r.log = var.log >= 0 ? fit.logs[var.log].name : "";
+    r.unit = spec.is_offset() ? UnitOfKey(spec.offset_signal()) : UnitOfKey(spec.name);
+    r.initial = var.initial;
+    r.value = z[v] * var.scale;
+    r.lower = var.lower;
+    r.upper = var.upper;
+    const double tol = 1e-6 * (var.upper - var.lower);
+    r.at_bound = r.value <= var.lower + tol || r.value >= var.upper - tol;
+    r.sigma = var.scale * std::sqrt(std::max(0.0, C[v * n + v]) * res.residual_variance);
+    r.lo95 = r.value - t975 * r.sigma;
+    r.hi95 = r.value + t975 * r.sigma;
+    res.parameters.push_back(r);
+  }
+  res.correlation.assign(n, std::vector<double>(n, std::numeric_limits<double>::quiet_NaN()));
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      const double d = std::sqrt(C[a * n + a] * C[b * n + b]);
+      if (d > 0 && std::isfinite(d)) res.correlation[a][b] = C[a * n + b] / d;
+    }
+
+  // Identifiability: null directions of J, then strong correlations.
+  for (int i = 0; i < int(n); ++i) {
+    const double s = std::sqrt(lam[i]);
+    if (smax > 0 && s > 1e-6 * smax) continue;
+    const Eigen::VectorXd dir = eig.eigenvectors().col(i);
+    int a = 0;
+    for (int k = 1; k < int(n); ++k)
+      if (std::abs(dir[k]) > std::abs(dir[a])) a = k;
+    int b = a == 0 ? (n > 1 ? 1 : 0) : 0;
+    for (int k = 0; k < int(n); ++k)
+      if (k != a && std::abs(dir[k]) > std::abs(dir[b])) b = k;
+    res.parameters[a].identifiable = false;
+    if (b != a) res.parameters[b].identifiable = false;
+    res.warnings.push_back(
+        "unidentifiable: " + res.parameters[a].label +
+        (b != a ? " with partner " + res.parameters[b].label : std::string()) +
+        ": the logs do not change along this combination (singular value " +
+        Fmt(smax > 0 ? s / smax : 0.0) + " of the largest); fix one of them or add a log "
+        "that separates them");
+  }
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const double r = res.correlation[a][b];
+      if (!(std::abs(r) > p.correlation_warning)) continue;
+      res.parameters[a].identifiable = false;
+      res.parameters[b].identifiable = false;
+      res.warnings.push_back("unidentifiable: " + res.parameters[a].label + " with partner " +
+                             res.parameters[b].label + ": correlation " + Fmt(r) +
+                             " (|r| > " + Fmt(p.correlation_warning) +
+                             "); the logs hardly tell them apart");
+    }
+  for (const FitParameterResult& r : res.parameters)
+    if (r.at_bound)
+      res.warnings.push_back(r.label + " = " + Fmt(r.value) + " is at its bound [" +
+                             Fmt(r.lower) + ", " + Fmt(r.upper) + "]: its interval is not "
+                             "meaningful; widen the bound if it is physical");
+
+  // Blocks: traces and residual statistics.
+  for (const FitBlock& b : fit.blocks) {
+    FitBlockResult br;
+    br.log = fit.logs[b.log].name;
+    br.signal = p.fit[b.signal].signal;
+    br.sigma = p.fit[b.signal].sigma;
+    const double off = b.offset_var >= 0 ? res.parameters[b.offset_var].value : 0.0;
+    const double off0 = b.offset_var >= 0 ? fit.vars[b.offset_var].initial : 0.0;
+    double ss = 0, s0 = 0, s1 = 0;
+    std::vector<double> e;
+    for (std::size_t i = 0; i < b.rows.size(); ++i) {
+      br.time.push_back(b.time[i]);
+      br.measured.push_back(b.measured[i]);
+      br.initial.push_back(initial_pred[b.log][b.signal][b.rows[i]] + off0);
+      br.fitted.push_back(cache.pred(b.log)[b.signal][b.rows[i]] + off);
+      e.push_back(br.measured.back() - br.fitted.back());
+      ss += e.back() * e.back();
+    }
+    double mean = 0;
+    for (double x : e) mean += x;
+    mean /= double(e.size());
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      s0 += (e[i] - mean) * (e[i] - mean);
+      if (i + 1 < e.size() && b.rows[i + 1] == b.rows[i] + 1)
+        s1 += (e[i] - mean) * (e[i + 1] - mean);
+    }
+    br.rms = std::sqrt(ss / double(e.size()));
+    br.rho1 = s0 > 0 ? s1 / s0 : 0.0;
+    if (br.rho1 > 0.5)
+      res.warnings.push_back(br.log + ": " + br.signal + ": lag-1 residual autocorrelation " +
+                             Fmt(br.rho1) + ": the residuals are not white noise (a model "
+                             "error or unmodelled dynamics); the intervals are optimistic");
+    res.blocks.push_back(std::move(br));
+  }
+  res.simulations = cache.simulations();
+  res.jacobian_evaluations = cache.jacobian_evaluations();
+  res.wall_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return res;
+}
+
+}  // namespace wedgeshift

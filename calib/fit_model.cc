@@ -1,0 +1,232 @@
+#include "calib/fit_model.h"
+
+#include <cmath>
+#include <limits>
+
+#include "app/io/overrides.h"
+#include "app/io/scenario_file.h"
+#include "calib/profile_path.h"
+#include "calib/resample.h"
+#include "core/common/error.h"
+#include "core/common/parameter_path.h"
+#include "core/sim/bench_model.h"
+#include "core/sim/powertrain_model.h"
+#include "core/sim/simulate.h"
+
+namespace wedgeshift {
+
+namespace {
+
+std::vector<std::string> ModelSignalNames(const Scenario& sc) {
+  if (sc.kind == "bench") {
+    BenchModel m(sc.bench);
+    return m.SignalNames();
+  }
+  PowertrainModel m(sc.powertrain);
+  return m.SignalNames();
+}
+
+std::string Key(const FitProblem& p, const std::string& list, std::size_t i,
+                const std::string& key) {
+  return p.file + ": " + list + "[" + std::to_string(i) + "]." + key;
+}
+
+}  // namespace
+
+std::size_t PreparedFit::residual_count() const {
+  std::size_t n = 0;
+  for (const FitBlock& b : blocks) n += b.rows.size();
+  return n;
+}
+
+PreparedFit PrepareFit(const FitProblem& problem) {
+  PreparedFit fit;
+  fit.problem = problem;
+  const FitProblem& p = fit.problem;
+  std::vector<std::string> wanted;
+  for (const FitDriveSpec& d : p.drive) wanted.push_back(d.signal);
+  for (const FitSignalSpec& s : p.fit) wanted.push_back(s.signal);
+
+  for (std::size_t i = 0; i < p.logs.size(); ++i) {
+    const FitLogSpec& spec = p.logs[i];
+    PreparedLog L;
+    L.name = spec.name;
+    const LogMapping mapping = LoadLogMapping(spec.mapping);
+    L.log = LoadMappedLog(spec.file, mapping, wanted);
+    for (const std::string& w : L.log.warnings) fit.warnings.push_back(w);
+
+    Overrides ov;
+    for (const auto& kv : spec.set) ov.Set(kv.first, kv.second);
+    try {
+      LoadScenarioFile(p.scenario, &L.scenario, ov);
+    } catch (const InputError& e) {
+      throw InputError(p.file + ": logs[" + std::to_string(i) + "] (scenario " + p.scenario_ref +
+                       "): " + e.what());
+    }
+    Scenario& sc = L.scenario;
+    const double t_last = L.log.time.back() - spec.t0;
+    const double t1 = spec.window1 > 0 ? spec.window1 : t_last;
+    if (t1 > t_last + 1e-9)
+      throw InputError(Key(p, "logs", i, "window_s") + ": ends at " + FormatNumber(t1) +
+                       " s but " + spec.file + " ends at " + FormatRounded(t_last) + " s");
+    if (L.log.time.front() - spec.t0 > spec.window0 + 1e-9)
+      throw InputError(Key(p, "logs", i, "window_s") + ": starts at " +
+                       FormatNumber(spec.window0) + " s but " + spec.file + " starts at " +
+                       FormatRounded(L.log.time.front() - spec.t0) + " s (model time)");
+    sc.t_end = t1;
+    sc.sample_rate = p.sample_rate;
+    if (p.rtol > 0) sc.solver.rtol = p.rtol;
+    L.n_samples = int(std::floor(t1 * p.sample_rate + 1e-9)) + 1;
+
+    std::vector<double> tm(L.log.time.size());
+    for (std::size_t r = 0; r < tm.size(); ++r) tm[r] = L.log.time[r] - spec.t0;
+
+    for (std::size_t d = 0; d < p.drive.size(); ++d) {
+      const FitDriveSpec& ds = p.drive[d];
+      ProfileRef ref;
+      try {
+        ref = ResolveProfile(&sc, ds.profile);
+      } catch (const InputError& e) {
+        throw InputError(Key(p, "drive", d, "profile") + ": " + e.what());
+      }
+      if (UnitOfKey(ds.signal) != UnitOfKey(ref.value_key))
+        throw InputError(Key(p, "drive", d, "signal") + ": '" + ds.signal + "' is in " +
+                         UnitOfKey(ds.signal) + " but profile " + ds.profile + " takes " +
+                         ref.value_key + " (" + UnitOfKey(ref.value_key) +
+                         "); map a signal in that unit");
+      const LogSignal& s = L.log.Signal(ds.signal);
+      if (s.missing == s.value.size())
+        throw InputError(spec.file + ": column '" + s.column + "' (" + ds.signal +
+                         ", drives " + ds.profile + "): every cell is missing; a driving "
+                         "signal needs data");
+      const std::vector<double> v = MedianFilter(s.value, ds.median_samples);
+      const std::vector<std::size_t> keep = SimplifyPolyline(tm, v, ds.tolerance);
+      Profile prof;
+      for (std::size_t k : keep) {
+        prof.time.push_back(tm[k]);
+        prof.value.push_back(v[k] * ref.to_si);
+      }
+      if (prof.time.size() == 1) prof = Profile::Constant(prof.value[0]);
+      *ref.value = prof;
+      L.drive_knots.push_back(int(prof.time.size()));
+    }
+
+    const std::vector<std::string> signals = ModelSignalNames(sc);
+    std::vector<double> tq(L.n_samples);
+    for (int k = 0; k < L.n_samples; ++k) tq[k] = k / p.sample_rate + spec.t0;
+    for (std::size_t s = 0; s < p.fit.size(); ++s) {
+      bool known = false;
+      for (const std::string& n : signals) known = known || n == p.fit[s].signal;
+      if (!known)
+        throw InputError(Key(p, "fit", s, "signal") + ": the " + sc.kind + " model has no signal '" +
+                         p.fit[s].signal + "'" + DidYouMean(p.fit[s].signal, signals) +
+                         "; signals: " + JoinList(signals));
+      const LogSignal& ls = L.log.Signal(p.fit[s].signal);
+      if (ls.dead) {
+        fit.warnings.push_back(ls.dead_note + "; left out of the fit");
+        continue;
+      }
+      FitBlock b;
+      b.log = int(i);
+      b.signal = int(s);
+      b.weight = p.fit[s].weight;
+      const std::vector<double> m = ResampleLinear(L.log.time, ls.value, tq);
+      for (int k = 0; k < L.n_samples; ++k) {
+        const double t = k / p.sample_rate;
+        if (t + 1e-12 < spec.window0 || std::isnan(m[k])) continue;
+        b.rows.push_back(k);
+        b.time.push_back(t);
+        b.measured.push_back(m[k]);
+      }
+      if (b.rows.empty()) {
+        fit.warnings.push_back(spec.file + ": " + p.fit[s].signal +
+                               ": no samples inside the window; left out of the fit");
+        continue;
+      }
+      fit.blocks.push_back(std::move(b));
+    }
+    fit.logs.push_back(std::move(L));
+  }
+  if (fit.blocks.empty())
+    throw InputError(p.file + ": fit: no log has data for any fitted signal");
+
+  // Variables: one per shared parameter, one per log for per-log ones.
+  for (std::size_t j = 0; j < p.parameters.size(); ++j) {
+    const FitParameterSpec& f = p.parameters[j];
+    if (!f.is_offset()) {
+      ParameterRef ref;
+      try {
+        ref = ResolveParameter(&fit.logs[0].scenario, f.name);
+      } catch (const InputError& e) {
+        throw InputError(Key(p, "parameters", j, "name") + ": " + e.what());
+      }
+      if (f.lower < ref.min || f.upper > ref.max)
+        throw InputError(Key(p, "parameters", j, f.lower < ref.min ? "lower" : "upper") + ": " +
+                         FormatNumber(f.lower < ref.min ? f.lower : f.upper) +
+                         " is outside the range of " + f.name + ", " +
+                         RangeText(ref.min, ref.max, ref.unit));
+    }
+    const int n_copies = f.per_log ? int(fit.logs.size()) : 1;
+    for (int c = 0; c < n_copies; ++c) {
+      FitVariable v;
+      v.param = int(j);
+      v.log = f.per_log ? c : -1;
+      v.label = f.per_log ? f.name + "@" + fit.logs[c].name : f.name;
+      v.scale = f.scale;
+      v.lower = f.lower;
+      v.upper = f.upper;
+      v.initial = f.initial;
+      fit.vars.push_back(v);
+    }
+  }
+  for (std::size_t i = 0; i < fit.logs.size(); ++i)
+    for (std::size_t v = 0; v < fit.vars.size(); ++v) {
+      const FitVariable& var = fit.vars[v];
+      if (p.parameters[var.param].is_offset()) continue;
+      if (var.log == -1 || var.log == int(i)) fit.logs[i].model_vars.push_back(int(v));
+    }
+  for (FitBlock& b : fit.blocks)
+    for (std::size_t v = 0; v < fit.vars.size(); ++v) {
+      const FitVariable& var = fit.vars[v];
+      const FitParameterSpec& f = p.parameters[var.param];
+      if (f.is_offset() && f.offset_signal() == p.fit[b.signal].signal &&
+          (var.log == -1 || var.log == b.log))
+        b.offset_var = int(v);
+    }
+  return fit;
+}
+
+bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
+                std::vector<std::vector<double>>* out, std::string* error) {
+  const PreparedLog& L = fit.logs[log];
+  const FitProblem& p = fit.problem;
+  Scenario sc = L.scenario;
+  SimulateOutcome r;
+  try {
+    for (int v : L.model_vars)
+      ResolveParameter(&sc, p.parameters[fit.vars[v].param].name).SetInKeyUnits(x[v]);
+    r = Simulate(sc);
+  } catch (const std::exception& e) {
+    *error = L.name + ": " + e.what();
+    return false;
+  }
+  const Trajectory& tr = r.result.trajectory;
+  out->assign(p.fit.size(),
+              std::vector<double>(L.n_samples, std::numeric_limits<double>::quiet_NaN()));
+  std::vector<int> cols;
+  for (const FitSignalSpec& s : p.fit) cols.push_back(tr.Column(s.signal));
+  int last = -1;
+  for (const std::vector<double>& row : tr.rows) {
+    const int k = int(std::lround(row[0] * p.sample_rate));
+    if (k <= last || k >= L.n_samples || std::abs(row[0] - k / p.sample_rate) > 1e-7) continue;
+    last = k;
+    for (std::size_t s = 0; s < cols.size(); ++s) (*out)[s][k] = row[cols[s]];
+  }
+  if (!r.ok()) {
+    *error = L.name + ": " + r.error;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace wedgeshift

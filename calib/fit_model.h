@@ -1,0 +1,63 @@
+#pragma once
+// A fit problem prepared against the model: every log loaded through its mapping, resampled
+// onto the model's sample times, its driving signals turned into profiles of its own copy of
+// the base scenario, and the free parameters resolved to solver variables. PredictLog() runs
+// one log's simulation at given parameter values; it shares nothing with other calls, so many
+// run at once on many threads.
+#include <string>
+#include <vector>
+
+#include "calib/fit_problem.h"
+#include "calib/log_mapping.h"
+#include "core/sim/scenario.h"
+
+namespace wedgeshift {
+
+// One solver variable: a free parameter, shared (log = -1) or one log's copy.
+struct FitVariable {
+  int param = 0;          // index into problem.parameters
+  int log = -1;           // -1: shared by all logs
+  std::string label;      // "bench.actuator.k_wp_N_per_m" or "offset.F_n_N@bench_a"
+  double scale = 1.0;     // key units per solver unit
+  double lower = 0.0, upper = 0.0, initial = 0.0;  // key units
+};
+
+// One residual block: one log × one fitted signal, the model sample rows it has data for.
+struct FitBlock {
+  int log = 0;
+  int signal = 0;                 // index into problem.fit
+  std::vector<int> rows;          // model sample index k (time k / sample_rate)
+  std::vector<double> time;       // s, model time of each row
+  std::vector<double> measured;   // log resampled onto those times (signal units)
+  double weight = 1.0;            // 1/σ
+  int offset_var = -1;            // variable of this block's sensor offset, or -1
+};
+
+struct PreparedLog {
+  std::string name;
+  Scenario scenario;              // base + log's set + drive profiles; t_end, sample_rate set
+  MappedLog log;
+  int n_samples = 0;              // model sample rows 0..n_samples-1
+  std::vector<int> model_vars;    // variables that change this log's simulation
+  std::vector<int> drive_knots;   // knots of each drive profile (for the report)
+};
+
+struct PreparedFit {
+  FitProblem problem;
+  std::vector<PreparedLog> logs;
+  std::vector<FitBlock> blocks;
+  std::vector<FitVariable> vars;
+  std::vector<std::string> warnings;  // gaps, dead sensors, one line each
+  std::size_t residual_count() const;
+};
+
+// Throws InputError naming the problem file and key (or the log file, column and row).
+PreparedFit PrepareFit(const FitProblem& problem);
+
+// The model's fitted signals for log `log` at the variables `x` (key units, all variables):
+// out[s][k] is signal problem.fit[s] at sample k (NaN where the run ended early). Returns
+// false with *error set when a value is out of its range or the simulation fails.
+bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
+                std::vector<std::vector<double>>* out, std::string* error);
+
+}  // namespace wedgeshift

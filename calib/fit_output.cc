@@ -1,0 +1,128 @@
+#include "calib/fit_output.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/fit_report.h"
+#include "core/common/error.h"
+#include "core/common/parameter_path.h"
+
+namespace wedgeshift {
+
+namespace {
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream o(path, std::ios::binary);
+  if (!o) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
+  o << text;
+  if (!o) throw InputError(path + ": error while writing");
+}
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+}  // namespace
+
+std::string FittedYaml(const PreparedFit& fit, const FitResult& result, const std::string& out_dir) {
+  const FitProblem& p = fit.problem;
+  namespace fs = std::filesystem;
+  const std::string base =
+      fs::relative(fs::absolute(p.scenario), fs::absolute(out_dir)).generic_string();
+  std::ostringstream o;
+  o << "# Fitted by `wedgeshift fit " << p.file << "`: the base scenario with the fitted\n"
+    << "# parameters (shared across logs). Run it with `wedgeshift simulate` from any folder.\n"
+    << "# Intervals and correlations: summary.json, report.html.\n";
+  for (const std::string& w : result.warnings)
+    if (w.rfind("unidentifiable", 0) == 0) o << "# WARNING " << w << "\n";
+  o << "base: " << base << "\nset:\n";
+  bool any = false;
+  for (const FitParameterResult& r : result.parameters) {
+    const FitParameterSpec* spec = nullptr;
+    for (const FitParameterSpec& s : p.parameters)
+      if (s.name == r.name) spec = &s;
+    if (spec->is_offset()) continue;
+    if (!r.log.empty()) {
+      o << "  # " << r.name << " per log: " << r.log << " = " << FormatNumber(r.value) << "\n";
+      continue;
+    }
+    o << "  " << r.name << ": " << FormatNumber(r.value) << "   # ± " << FormatRounded(r.sigma)
+      << " " << r.unit << " (1σ)\n";
+    any = true;
+  }
+  if (!any) o << "  {}\n";
+  return o.str();
+}
+
+std::string SummaryJson(const PreparedFit& fit, const FitResult& r) {
+  nlohmann::json j;
+  j["problem"] = fit.problem.file;
+  j["name"] = fit.problem.name;
+  j["status"] = r.termination;
+  j["converged"] = r.converged;
+  j["message"] = r.message;
+  j["iterations"] = r.iterations;
+  j["cost_initial"] = r.cost_initial;
+  j["cost_final"] = r.cost_final;
+  j["residuals"] = r.residuals;
+  j["dof"] = r.dof;
+  j["residual_variance"] = r.residual_variance;
+  j["simulations"] = r.simulations;
+  j["jacobian_evaluations"] = r.jacobian_evaluations;
+  j["wall_time_s"] = r.wall_time_s;
+  j["loss"] = {{"kind", fit.problem.loss.kind}, {"scale", fit.problem.loss.scale}};
+  nlohmann::json ps = nlohmann::json::array();
+  std::vector<std::string> labels;
+  for (const FitParameterResult& p : r.parameters) {
+    labels.push_back(p.label);
+    ps.push_back({{"label", p.label},       {"name", p.name},
+                  {"log", p.log},           {"unit", p.unit},
+                  {"initial", p.initial},   {"value", p.value},
+                  {"sigma", Num(p.sigma)},  {"ci95", {Num(p.lo95), Num(p.hi95)}},
+                  {"lower", p.lower},       {"upper", p.upper},
+                  {"at_bound", p.at_bound}, {"identifiable", p.identifiable}});
+  }
+  j["parameters"] = ps;
+  nlohmann::json corr = nlohmann::json::array();
+  for (const auto& row : r.correlation) {
+    nlohmann::json jr = nlohmann::json::array();
+    for (double v : row) jr.push_back(Num(v));
+    corr.push_back(jr);
+  }
+  j["correlation"] = {{"labels", labels}, {"matrix", corr}};
+  j["singular_values"] = r.singular_values;
+  nlohmann::json bs = nlohmann::json::array();
+  for (const FitBlockResult& b : r.blocks)
+    bs.push_back({{"log", b.log}, {"signal", b.signal}, {"samples", b.time.size()},
+                  {"sigma", b.sigma}, {"rms", b.rms}, {"rms_over_sigma", b.rms / b.sigma},
+                  {"autocorrelation_lag1", b.rho1}});
+  j["blocks"] = bs;
+  j["warnings"] = r.warnings;
+  return j.dump(2) + "\n";
+}
+
+void WriteFitOutputs(const PreparedFit& fit, const FitResult& result, const std::string& out_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir + ": cannot create the output folder (" + ec.message() + ")");
+  const auto path = [&](const char* name) { return (std::filesystem::path(out_dir) / name).string(); };
+  WriteText(path("fitted.yaml"), FittedYaml(fit, result, out_dir));
+  WriteText(path("summary.json"), SummaryJson(fit, result));
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "log,signal,time_s,measured,fitted,residual,weighted_residual\n";
+  for (const FitBlockResult& b : result.blocks)
+    for (std::size_t i = 0; i < b.time.size(); ++i) {
+      const double e = b.measured[i] - b.fitted[i];
+      csv << b.log << "," << b.signal << "," << b.time[i] << "," << b.measured[i] << ","
+          << b.fitted[i] << "," << e << "," << e / b.sigma << "\n";
+    }
+  WriteText(path("residuals.csv"), csv.str());
+  WriteText(path("report.html"), RenderFitReport(fit, result));
+}
+
+}  // namespace wedgeshift

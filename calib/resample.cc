@@ -1,0 +1,93 @@
+#include "calib/resample.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace wedgeshift {
+
+std::vector<double> ResampleLinear(const std::vector<double>& t, const std::vector<double>& v,
+                                   const std::vector<double>& tq) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> out(tq.size(), nan);
+  if (t.empty()) return out;
+  std::size_t j = 0;  // tq is usually increasing: walk forward, fall back to a search
+  for (std::size_t q = 0; q < tq.size(); ++q) {
+    const double x = tq[q];
+    if (x < t.front() || x > t.back()) continue;
+    if (j >= t.size() || t[j] > x) j = 0;
+    if (t[j] + 0.0 < x) {
+      const auto it = std::upper_bound(t.begin() + j, t.end(), x);
+      j = std::size_t(it - t.begin()) - 1;  // t[j] <= x < t[j+1]
+    }
+    if (t[j] == x) {
+      out[q] = v[j];
+      continue;
+    }
+    if (j + 1 >= t.size()) continue;
+    const double a = v[j], b = v[j + 1];
+    if (std::isnan(a) || std::isnan(b)) continue;
+    const double s = (x - t[j]) / (t[j + 1] - t[j]);
+    out[q] = a + s * (b - a);
+  }
+  return out;
+}
+
+std::vector<double> MedianFilter(const std::vector<double>& v, int window) {
+  if (window <= 1) return v;
+  const int h = window / 2;
+  const int n = int(v.size());
+  std::vector<double> out(v.size()), buf;
+  for (int i = 0; i < n; ++i) {
+    buf.clear();
+    for (int k = std::max(0, i - h); k <= std::min(n - 1, i + h); ++k)
+      if (!std::isnan(v[k])) buf.push_back(v[k]);
+    if (buf.empty()) {
+      out[i] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    std::nth_element(buf.begin(), buf.begin() + buf.size() / 2, buf.end());
+    out[i] = buf[buf.size() / 2];
+  }
+  return out;
+}
+
+std::vector<std::size_t> SimplifyPolyline(const std::vector<double>& t,
+                                          const std::vector<double>& v, double tolerance) {
+  std::vector<std::size_t> valid;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isnan(v[i])) valid.push_back(i);
+  if (valid.size() <= 2) return valid;
+  std::vector<char> keep(valid.size(), 0);
+  keep.front() = keep.back() = 1;
+  // Iterative (an explicit stack): a 10^5-sample log must not recurse that deep.
+  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, valid.size() - 1}};
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    if (b <= a + 1) continue;
+    const double ta = t[valid[a]], va = v[valid[a]], tb = t[valid[b]], vb = v[valid[b]];
+    double worst = -1.0;
+    std::size_t at = a;
+    for (std::size_t k = a + 1; k < b; ++k) {
+      const double tk = t[valid[k]];
+      const double line = va + (vb - va) * (tk - ta) / (tb - ta);
+      const double d = std::abs(v[valid[k]] - line);
+      if (d > worst) {
+        worst = d;
+        at = k;
+      }
+    }
+    if (worst > tolerance) {
+      keep[at] = 1;
+      stack.push_back({a, at});
+      stack.push_back({at, b});
+    }
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < valid.size(); ++k)
+    if (keep[k]) out.push_back(valid[k]);
+  return out;
+}
+
+}  // namespace wedgeshift

@@ -1,0 +1,25 @@
+#pragma once
+// Logs onto model time: linear resampling with gap masks, and logged inputs turned into the
+// piecewise-linear profiles that drive the model (few knots: every knot is an integrator
+// restart, core/common/profile.h).
+#include <cstddef>
+#include <vector>
+
+namespace wedgeshift {
+
+// Linear interpolation of (t, v) at each tq. NaN where tq lies outside [t.front(), t.back()]
+// or where one of the two samples around tq is NaN (a gap). t strictly increasing.
+std::vector<double> ResampleLinear(const std::vector<double>& t, const std::vector<double>& v,
+                                   const std::vector<double>& tq);
+
+// Running median over an odd window (window 1: copy). NaNs are skipped inside the window; a
+// window of only NaNs gives NaN.
+std::vector<double> MedianFilter(const std::vector<double>& v, int window);
+
+// Douglas–Peucker: indices of the samples to keep so that the polyline through them misses no
+// sample by more than `tolerance` (first and last always kept). NaN samples are skipped (the
+// line bridges gaps). Returns the kept indices, increasing.
+std::vector<std::size_t> SimplifyPolyline(const std::vector<double>& t,
+                                          const std::vector<double>& v, double tolerance);
+
+}  // namespace wedgeshift
