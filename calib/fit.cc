@@ -166,10 +166,14 @@ class SimulationCache : public ceres::EvaluationCallback {
 };
 
 // Residual block of one log × fitted signal; reads the cache filled for this point.
+// Ceres applies a LossFunction to a block's whole squared norm; a spike is one sample, so the
+// loss is applied here per residual instead: r̃ = sign(r) √ρ(r²), dr̃/dθ = ρ'(r²) |r| / √ρ(r²)
+// dr/dθ, which makes ½ Σ r̃² the robust cost ½ Σ ρ(r²) exactly (Gauss–Newton on r̃).
 class BlockCost : public ceres::CostFunction {
  public:
-  BlockCost(const SimulationCache* cache, const PreparedFit* fit, const FitBlock* block)
-      : cache_(cache), fit_(fit), b_(block) {
+  BlockCost(const SimulationCache* cache, const PreparedFit* fit, const FitBlock* block,
+            ceres::LossFunction* loss)
+      : cache_(cache), fit_(fit), b_(block), loss_(loss) {
     set_num_residuals(int(b_->rows.size()));
     for (int v : fit_->logs[b_->log].model_vars) {
       vars_.push_back(v);
@@ -190,21 +194,32 @@ class BlockCost : public ceres::CostFunction {
     const double offset =
         b_->offset_var >= 0 ? params[n_model][0] * fit_->vars[b_->offset_var].scale : 0.0;
     const double w = b_->weight;
-    for (std::size_t i = 0; i < b_->rows.size(); ++i) {
+    const std::size_t m = b_->rows.size();
+    if (factor_.size() != m) factor_.resize(m);
+    for (std::size_t i = 0; i < m; ++i) {
       const double r = w * (y[b_->rows[i]] + offset - b_->measured[i]);
       if (!std::isfinite(r)) return false;
-      residuals[i] = r;
+      if (loss_) {
+        double rho[3];
+        loss_->Evaluate(r * r, rho);
+        const double root = std::sqrt(rho[0]);
+        residuals[i] = r < 0 ? -root : root;
+        factor_[i] = root > 0 ? rho[1] * std::abs(r) / root : std::sqrt(rho[1]);
+      } else {
+        residuals[i] = r;
+        factor_[i] = 1.0;
+      }
     }
     if (jacobians) {
       cache_->EnsureJacobians();
       for (int j = 0; j < n_model; ++j) {
         if (!jacobians[j]) continue;
         const std::vector<double>& d = cache_->dpred(b_->log, j)[b_->signal];
-        for (std::size_t i = 0; i < b_->rows.size(); ++i) jacobians[j][i] = w * d[b_->rows[i]];
+        for (std::size_t i = 0; i < m; ++i) jacobians[j][i] = factor_[i] * w * d[b_->rows[i]];
       }
       if (b_->offset_var >= 0 && jacobians[n_model]) {
         const double g = w * fit_->vars[b_->offset_var].scale;
-        for (std::size_t i = 0; i < b_->rows.size(); ++i) jacobians[n_model][i] = g;
+        for (std::size_t i = 0; i < m; ++i) jacobians[n_model][i] = factor_[i] * g;
       }
     }
     return true;
@@ -214,6 +229,8 @@ class BlockCost : public ceres::CostFunction {
   const SimulationCache* cache_;
   const PreparedFit* fit_;
   const FitBlock* b_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+  mutable std::vector<double> factor_;  // Ceres evaluates the blocks on one thread
   std::vector<int> vars_;
 };
 
@@ -292,10 +309,10 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     problem.SetParameterUpperBound(&z[v], 0, fit.vars[v].upper / fit.vars[v].scale);
   }
   for (const FitBlock& b : fit.blocks) {
-    auto* cost = new BlockCost(&cache, &fit, &b);
+    auto* cost = new BlockCost(&cache, &fit, &b, MakeLoss(p.loss));
     std::vector<double*> blocks;
     for (int v : cost->vars()) blocks.push_back(&z[v]);
-    problem.AddResidualBlock(cost, MakeLoss(p.loss), blocks);
+    problem.AddResidualBlock(cost, nullptr, blocks);
   }
 
   ceres::Solver::Options so;
@@ -331,7 +348,6 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     co.algorithm_type = ceres::DENSE_SVD;
     co.null_space_rank = -1;  // pseudo-inverse: drop directions the logs do not see
     co.min_reciprocal_condition_number = 1e-14;
-    co.apply_loss_function = true;
     co.num_threads = 1;
     ceres::Covariance cov(co);
     std::vector<const double*> blocks;
@@ -346,6 +362,20 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   res.residuals = fit.residual_count();
   res.dof = int(res.residuals) - int(n);
   res.residual_variance = res.dof > 0 ? 2.0 * res.cost_final / res.dof : 1.0;
+  if (p.loss.kind != "squared" && res.dof > 0) {
+    // A robust loss expects outliers: their linear cost would inflate s². Take the scale
+    // of the bulk instead, s = 1.4826 MAD of the weighted residuals (the normal's σ).
+    std::vector<double> a;
+    for (const FitBlock& b : fit.blocks) {
+      const std::vector<double>& y = cache.pred(b.log)[b.signal];
+      const double off = b.offset_var >= 0 ? z[b.offset_var] * fit.vars[b.offset_var].scale : 0.0;
+      for (std::size_t i = 0; i < b.rows.size(); ++i)
+        a.push_back(std::abs(b.weight * (y[b.rows[i]] + off - b.measured[i])));
+    }
+    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+    const double mad = 1.4826 * a[a.size() / 2];
+    res.residual_variance = mad * mad * double(res.residuals) / res.dof;
+  }
   const double t975 = StudentT975(std::max(1, res.dof));
 
   // Scaled, weighted Jacobian (no loss) for the singular values and null directions.

@@ -2,14 +2,16 @@
 // The Ceres fit of a prepared problem (calib/fit_model.h) and its uncertainty.
 //
 // Residuals: r = w (y_model + offset − y_log) per model sample, one Ceres residual block per
-// log × fitted signal, robustified by the problem's loss (its scale in units of σ, since r is
-// already divided by σ). Variables are the parameters divided by their scale (so the solver
+// log × fitted signal, robustified per sample by the problem's loss (its scale in units of σ,
+// since r is already divided by σ; applied inside the block, as Ceres would apply it to the
+// block's whole norm). Variables are the parameters divided by their scale (so the solver
 // sees numbers of order 1), bounded. Jacobians: central differences of whole simulations, all
 // perturbed runs of one evaluation in parallel on std::threads (one-sided at a bound); sensor
 // offsets enter linearly and get their exact derivative.
 //
 // Uncertainty: ceres::Covariance with DENSE_SVD (a rank-deficient Jacobian gives the
-// pseudo-inverse instead of failing), scaled by the residual variance s² = 2 cost / (m − n);
+// pseudo-inverse instead of failing), scaled by the residual variance s² = 2 cost / (m − n)
+// (robust losses: s = 1.4826 MAD of the weighted residuals, so outliers do not inflate it);
 // σ_j = scale_j √(C_jj s²), 95 % interval value ± t(0.975, m − n) σ. Parameters the logs
 // cannot identify are named in the warnings with their partner: a singular value of the
 // scaled Jacobian below 1e-6 of the largest (the two variables that dominate its direction), or

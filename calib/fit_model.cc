@@ -51,9 +51,6 @@ PreparedFit PrepareFit(const FitProblem& problem) {
     const FitLogSpec& spec = p.logs[i];
     PreparedLog L;
     L.name = spec.name;
-    const LogMapping mapping = LoadLogMapping(spec.mapping);
-    L.log = LoadMappedLog(spec.file, mapping, wanted);
-    for (const std::string& w : L.log.warnings) fit.warnings.push_back(w);
 
     Overrides ov;
     for (const auto& kv : spec.set) ov.Set(kv.first, kv.second);
@@ -64,6 +61,18 @@ PreparedFit PrepareFit(const FitProblem& problem) {
                        "): " + e.what());
     }
     Scenario& sc = L.scenario;
+    const std::vector<std::string> signals = ModelSignalNames(sc);
+    for (std::size_t s = 0; s < p.fit.size(); ++s) {
+      bool known = false;
+      for (const std::string& n : signals) known = known || n == p.fit[s].signal;
+      if (!known)
+        throw InputError(Key(p, "fit", s, "signal") + ": the " + sc.kind + " model has no signal '" +
+                         p.fit[s].signal + "'" + DidYouMean(p.fit[s].signal, signals) +
+                         "; signals: " + JoinList(signals));
+    }
+    const LogMapping mapping = LoadLogMapping(spec.mapping);
+    L.log = LoadMappedLog(spec.file, mapping, wanted);
+    for (const std::string& w : L.log.warnings) fit.warnings.push_back(w);
     const double t_last = L.log.time.back() - spec.t0;
     const double t1 = spec.window1 > 0 ? spec.window1 : t_last;
     if (t1 > t_last + 1e-9)
@@ -111,16 +120,9 @@ PreparedFit PrepareFit(const FitProblem& problem) {
       L.drive_knots.push_back(int(prof.time.size()));
     }
 
-    const std::vector<std::string> signals = ModelSignalNames(sc);
     std::vector<double> tq(L.n_samples);
     for (int k = 0; k < L.n_samples; ++k) tq[k] = k / p.sample_rate + spec.t0;
     for (std::size_t s = 0; s < p.fit.size(); ++s) {
-      bool known = false;
-      for (const std::string& n : signals) known = known || n == p.fit[s].signal;
-      if (!known)
-        throw InputError(Key(p, "fit", s, "signal") + ": the " + sc.kind + " model has no signal '" +
-                         p.fit[s].signal + "'" + DidYouMean(p.fit[s].signal, signals) +
-                         "; signals: " + JoinList(signals));
       const LogSignal& ls = L.log.Signal(p.fit[s].signal);
       if (ls.dead) {
         fit.warnings.push_back(ls.dead_note + "; left out of the fit");
@@ -147,8 +149,6 @@ PreparedFit PrepareFit(const FitProblem& problem) {
     }
     fit.logs.push_back(std::move(L));
   }
-  if (fit.blocks.empty())
-    throw InputError(p.file + ": fit: no log has data for any fitted signal");
 
   // Variables: one per shared parameter, one per log for per-log ones.
   for (std::size_t j = 0; j < p.parameters.size(); ++j) {
@@ -185,6 +185,8 @@ PreparedFit PrepareFit(const FitProblem& problem) {
       if (p.parameters[var.param].is_offset()) continue;
       if (var.log == -1 || var.log == int(i)) fit.logs[i].model_vars.push_back(int(v));
     }
+  if (fit.blocks.empty())
+    throw InputError(p.file + ": fit: no log has data for any fitted signal");
   for (FitBlock& b : fit.blocks)
     for (std::size_t v = 0; v < fit.vars.size(); ++v) {
       const FitVariable& var = fit.vars[v];

@@ -55,7 +55,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
   const std::string& f = spec_file;
   if (!doc.IsMap()) throw InputError(f + ": expected a map (a synth-log spec)");
   CheckKeys(doc, f, {"scenario", "truth", "seed", "sample_rate_Hz", "jitter_s", "spike_fraction",
-                     "spike_size", "separator", "mapping", "time", "columns", "logs"});
+                     "spike_size", "spike_sign", "separator", "mapping", "time", "columns", "logs"});
   const std::string scenario = RelativeTo(f, ReadText(doc, "scenario", f));
   if (!std::filesystem::exists(scenario))
     throw InputError(f + ": scenario: no such file '" + scenario + "'");
@@ -67,6 +67,9 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
                      FormatNumber(rate) + " Hz; at most 0.2 of the sample interval");
   const double spike_fraction = ReadNumberOr(doc, "spike_fraction", f, 0.0, 0.5, 0.0);
   const double spike_size = ReadNumberOr(doc, "spike_size", f, 0.0, 1e6, 10.0);
+  const std::string spike_sign = ReadTextOr(doc, "spike_sign", f, "both");
+  if (spike_sign != "both" && spike_sign != "positive")
+    throw InputError(f + ": spike_sign: '" + spike_sign + "'; allowed: both, positive");
   const std::string sep = ReadTextOr(doc, "separator", f, ";");
   if (sep != ";" && sep != ",")
     throw InputError(f + ": separator: '" + sep + "'; allowed: \";\" (decimal commas) or \",\"");
@@ -131,7 +134,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
       throw InputError(w + " (scenario with truth and set): " + e.what());
     }
     sc.t_end = ReadNumberOr(ln, "t_end_s", w, 1e-3, 1e4, sc.t_end);
-    sc.sample_rate = 4.0 * rate;  // fine grid, interpolated at the jittered instants
+    sc.sample_rate = 20.0 * rate;  // fine grid, interpolated at the jittered instants
     const SimulateOutcome r = Simulate(sc);
     if (!r.ok()) throw SimulationError(w + ": the model failed: " + r.error);
     const Trajectory& tr = r.result.trajectory;
@@ -171,7 +174,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
       for (int k = 0; k < n; ++k) {
         double y = v[k] + sc_col.offset + sc_col.sigma * gauss(rng);
         if (sc_col.spikes && unif(rng) < spike_fraction)
-          y += (unif(rng) < 0.5 ? -1.0 : 1.0) * spike_size * sc_col.sigma;
+          y += (spike_sign == "positive" || unif(rng) < 0.5 ? 1.0 : -1.0) * spike_size * sc_col.sigma;
         double x = y / sc_col.scale;
         if (sc_col.resolution > 0) x = std::round(x / sc_col.resolution) * sc_col.resolution;
         raw[c][k] = x;

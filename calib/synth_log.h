@@ -11,7 +11,8 @@
 //   sample_rate_Hz: 1000
 //   jitter_s: 5.0e-5           # σ of the sampling instants (the stamps record them exactly)
 //   spike_fraction: 0.01       # share of samples of a `spikes: true` column hit by a spike
-//   spike_size: 10             # spike amplitude in units of that column's σ, random sign
+//   spike_size: 10             # spike amplitude in units of that column's σ
+//   spike_sign: both           # both (random sign) or positive (glitches one way)
 //   separator: ";"             # ";" (decimal commas) or ","
 //   mapping: bench_mapping.yaml
 //   time: {column: "Zeit [ms]", scale: 1.0e-3}   # model = raw × scale

@@ -24,3 +24,12 @@ if(WEDGESHIFT_BUILD_BENCHMARKS)
   target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_io benchmark::benchmark)
   target_compile_definitions(wedgeshift_bench PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# calib/ (fits to logs, Ceres): its own binary.
+file(GLOB_RECURSE CALIB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/calib/*_test.cc)
+add_executable(calib_tests ${CALIB_TESTS})
+target_link_libraries(calib_tests PRIVATE wedgeshift_calib GTest::gtest_main)
+target_compile_definitions(calib_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>")
+add_dependencies(calib_tests wedgeshift)
+gtest_discover_tests(calib_tests DISCOVERY_TIMEOUT 60)

@@ -14,7 +14,7 @@ logs:
   - {file: ../logs/bench_A_5rpm.csv, mapping: ../logs/bench_mapping.yaml}
   - {file: ../logs/bench_B_5rpm.csv, mapping: ../logs/bench_mapping.yaml}
 drive:
-  - {signal: current_cmd_A, profile: bench.current, tolerance: 0.002}
+  - {signal: current_cmd_A, profile: bench.current, tolerance: 0.0006}
   - {signal: plate_speed_rpm, profile: bench.plate_speed, tolerance: 2, median_samples: 5}
 fit:
   - {signal: F_n_N, sigma: 15}

@@ -1,0 +1,303 @@
+// The Ceres fit on synthetic logs (calib/fit.h): the truth inside the 95 % intervals, their
+// coverage over noise seeds, robust loss against spikes, an unidentifiable pair named with its
+// partner, a log with a gap, and the problem file's one-line errors.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "calib/fit.h"
+#include "calib/fit_model.h"
+#include "calib/fit_output.h"
+#include "calib/fit_problem.h"
+#include "calib/synth_log.h"
+#include "core/common/error.h"
+
+namespace wedgeshift {
+namespace {
+
+const std::string kSrc = WEDGESHIFT_SOURCE_DIR;
+const std::string kScenario = kSrc + "/tests/data/calib/bench_small.yaml";
+
+std::string Dir(const std::string& name) {
+  const std::string d =
+      (std::filesystem::temp_directory_path() / "wedgeshift_calib_fit" / name).string();
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+struct Synth {
+  int seed = 1;
+  double sigma_F = 15.0, sigma_theta = 0.02;
+  double spike_fraction = 0.0, spike_size = 0.0;
+  std::string spike_sign = "both";
+  double offset_F = 0.0;
+  std::string truth;  // extra "  key: value\n" lines
+  std::string gap;    // "gap: {...}" for the log, or ""
+};
+
+// Writes the spec, runs synth-log, returns the log folder (log.csv, map.yaml).
+std::string MakeLog(const std::string& dir, const Synth& s) {
+  std::ostringstream o;
+  o << "scenario: " << kScenario << "\n"
+    << "truth:\n  bench.actuator.k_wp_N_per_m: 1.2e+6\n  bench.actuator.S_wb0_m: 0.0021\n"
+    << s.truth << "seed: " << s.seed << "\nsample_rate_Hz: 1000\njitter_s: 5.0e-5\n"
+    << "spike_fraction: " << s.spike_fraction << "\nspike_size: " << s.spike_size
+    << "\nspike_sign: " << s.spike_sign << "\nseparator: \";\"\nmapping: map.yaml\n"
+    << "time: {column: \"t [ms]\", scale: 1.0e-3}\ncolumns:\n"
+    << "  - {signal: current_cmd_A, column: \"I_set [mA]\", scale: 1.0e-3, resolution: 1}\n"
+    << "  - {signal: theta_m_rad, column: \"enc [deg]\", scale: 0.017453292519943295, sigma: "
+    << s.sigma_theta << "}\n"
+    << "  - {signal: F_n_N, column: \"force [kN]\", scale: 1000, sigma: " << s.sigma_F
+    << ", offset: " << s.offset_F << ", spikes: true}\n"
+    << "logs:\n  - name: log\n" << (s.gap.empty() ? "" : "    " + s.gap + "\n");
+  Write(dir + "/spec.yaml", o.str());
+  WriteSynthLogs(dir + "/spec.yaml", dir);
+  return dir;
+}
+
+struct Problem {
+  std::string params =
+      "  - {name: bench.actuator.k_wp_N_per_m, initial: 1.25e+6, lower: 5.0e+5, upper: 3.0e+6}\n"
+      "  - {name: bench.actuator.S_wb0_m, initial: 0.00205, lower: 0.001, upper: 0.004}\n";
+  std::string loss = "squared";
+  double sigma_F = 15.0;
+  std::string extra;
+};
+
+std::string MakeProblem(const std::string& dir, const Problem& p) {
+  std::ostringstream o;
+  o << "name: test\nscenario: " << kScenario << "\nsample_rate_Hz: 500\n"
+    << "logs:\n  - {file: log.csv, mapping: map.yaml}\n"
+    << "drive:\n  - {signal: current_cmd_A, profile: bench.current, tolerance: 0.0006}\n"
+    << "fit:\n  - {signal: F_n_N, sigma: " << p.sigma_F << "}\n  - {signal: theta_m_rad, sigma: 0.02}\n"
+    << "parameters:\n" << p.params << "loss: {kind: " << p.loss << ", scale: 3}\n"
+    << "solver: {threads: 2, progress: false}\n" << p.extra;
+  Write(dir + "/problem.yaml", o.str());
+  return dir + "/problem.yaml";
+}
+
+FitResult Fit(const std::string& problem) { return RunFit(PrepareFit(LoadFitProblem(problem))); }
+
+const FitParameterResult& Param(const FitResult& r, const std::string& name) {
+  for (const FitParameterResult& p : r.parameters)
+    if (p.label == name) return p;
+  throw std::runtime_error("no parameter " + name);
+}
+
+bool Inside(const FitParameterResult& p, double truth) { return p.lo95 <= truth && truth <= p.hi95; }
+
+TEST(Fit, RecoversTheTruthInsideItsIntervals) {
+  const std::string d = Dir("truth");
+  Synth syn;
+  syn.seed = 2;
+  MakeLog(d, syn);
+  const FitResult r = Fit(MakeProblem(d, Problem{}));
+  EXPECT_TRUE(r.converged) << r.message;
+  const FitParameterResult& k = Param(r, "bench.actuator.k_wp_N_per_m");
+  const FitParameterResult& s = Param(r, "bench.actuator.S_wb0_m");
+  EXPECT_TRUE(k.identifiable);
+  EXPECT_TRUE(s.identifiable);
+  EXPECT_TRUE(Inside(k, 1.2e6)) << k.value << " ± " << k.sigma;
+  EXPECT_TRUE(Inside(s, 0.0021)) << s.value << " ± " << s.sigma;
+  EXPECT_LT(k.sigma, 0.01 * 1.2e6);  // the logs pin it well, not a vacuous interval
+  // The σ's of the problem are the synthetic noise: the residual variance is about 1 (the
+  // linear resampling of jittered samples averages a little noise away, hence below 1).
+  EXPECT_GT(r.residual_variance, 0.5);
+  EXPECT_LT(r.residual_variance, 1.3);
+  for (const FitBlockResult& b : r.blocks) EXPECT_LT(std::abs(b.rho1), 0.2) << b.signal;
+  EXPECT_LT(std::abs(r.correlation[0][1]), 0.95);
+  EXPECT_DOUBLE_EQ(r.correlation[0][0], 1.0);
+}
+
+TEST(Fit, IntervalCoverageOverTwentyNoiseSeeds) {
+  int k_in = 0, s_in = 0;
+  const int seeds = 20;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const std::string d = Dir("coverage");
+    Synth s;
+    s.seed = 100 + seed;
+    MakeLog(d, s);
+    const FitResult r = Fit(MakeProblem(d, Problem{}));
+    k_in += Inside(Param(r, "bench.actuator.k_wp_N_per_m"), 1.2e6);
+    s_in += Inside(Param(r, "bench.actuator.S_wb0_m"), 0.0021);
+  }
+  // 95 % intervals: 19 of 20 expected; 17..20 is plausible (binomial, P(X < 17) ≈ 1.6 %).
+  EXPECT_GE(k_in, 17) << "k_wp covered " << k_in << " of " << seeds;
+  EXPECT_GE(s_in, 17) << "S_wb0 covered " << s_in << " of " << seeds;
+  RecordProperty("coverage_k_wp", k_in);
+  RecordProperty("coverage_S_wb0", s_in);
+  std::printf("coverage over %d seeds: k_wp %d, S_wb0 %d\n", seeds, k_in, s_in);
+}
+
+TEST(Fit, RobustLossRecoversTheTruthWithSpikesWhereSquaredLossDoesNot) {
+  const std::string d = Dir("spikes");
+  Synth s;
+  s.seed = 4;
+  s.spike_fraction = 0.01;
+  s.spike_size = 200;  // 200 σ = 3 kN glitches, all upward (a sensor that jumps one way)
+  s.spike_sign = "positive";
+  MakeLog(d, s);
+  Problem p;
+  p.loss = "squared";
+  const FitResult sq = Fit(MakeProblem(d, p));
+  p.loss = "huber";
+  const FitResult hu = Fit(MakeProblem(d, p));
+  p.loss = "cauchy";
+  const FitResult ca = Fit(MakeProblem(d, p));
+  for (const FitResult* r : {&hu, &ca}) {
+    EXPECT_TRUE(Inside(Param(*r, "bench.actuator.k_wp_N_per_m"), 1.2e6))
+        << Param(*r, "bench.actuator.k_wp_N_per_m").value;
+    EXPECT_TRUE(Inside(Param(*r, "bench.actuator.S_wb0_m"), 0.0021))
+        << Param(*r, "bench.actuator.S_wb0_m").value;
+  }
+  // Squared loss: the spikes pull the estimate away by several of the robust fit's σ, and
+  // its own interval is many times wider (the spikes count as noise).
+  const FitParameterResult& ks = Param(sq, "bench.actuator.k_wp_N_per_m");
+  const FitParameterResult& kh = Param(hu, "bench.actuator.k_wp_N_per_m");
+  const FitParameterResult& ss = Param(sq, "bench.actuator.S_wb0_m");
+  const FitParameterResult& sh = Param(hu, "bench.actuator.S_wb0_m");
+  const double err_sq = std::max(std::abs(ks.value - 1.2e6) / kh.sigma,
+                                 std::abs(ss.value - 0.0021) / sh.sigma);
+  const double err_hu = std::max(std::abs(kh.value - 1.2e6) / kh.sigma,
+                                 std::abs(sh.value - 0.0021) / sh.sigma);
+  EXPECT_GT(err_sq, 3.0) << "k " << ks.value << ", S " << ss.value;
+  EXPECT_GT(err_sq, 2.0 * err_hu);
+  EXPECT_GT(ks.sigma, 5.0 * kh.sigma);
+  EXPECT_GT(sq.residual_variance, 20.0);          // squared: spikes inflate s²
+  EXPECT_LT(hu.residual_variance, 1.3);           // robust: the bulk's scale (MAD)
+}
+
+TEST(Fit, ProductPairIsFlaggedWithItsPartner) {
+  // J_m and J_ws only enter as n²(J_ws + J_m) (eq 25/27): the logs cannot separate them.
+  const std::string d = Dir("pair");
+  MakeLog(d, Synth{});
+  Problem p;
+  p.params +=
+      "  - {name: bench.actuator.J_m_kgm2, initial: 5.0e-7, lower: 1.0e-8, upper: 1.0e-5}\n"
+      "  - {name: bench.actuator.J_ws_kgm2, initial: 2.5e-6, lower: 1.0e-7, upper: 1.0e-5}\n";
+  const FitResult r = Fit(MakeProblem(d, p));
+  bool flagged = false;
+  for (const std::string& w : r.warnings)
+    flagged = flagged || (w.rfind("unidentifiable: ", 0) == 0 &&
+                          w.find("J_m_kgm2") != std::string::npos &&
+                          w.find("J_ws_kgm2") != std::string::npos &&
+                          w.find("with partner") != std::string::npos);
+  EXPECT_TRUE(flagged);
+  EXPECT_FALSE(Param(r, "bench.actuator.J_m_kgm2").identifiable);
+  EXPECT_FALSE(Param(r, "bench.actuator.J_ws_kgm2").identifiable);
+  EXPECT_TRUE(Param(r, "bench.actuator.k_wp_N_per_m").identifiable);
+  EXPECT_TRUE(Inside(Param(r, "bench.actuator.k_wp_N_per_m"), 1.2e6));
+}
+
+TEST(Fit, LogWithAGapAndASensorOffsetFits) {
+  const std::string d = Dir("gap");
+  Synth s;
+  s.seed = 3;
+  s.offset_F = 40.0;
+  s.gap = "gap: {signal: F_n_N, start_s: 0.2, end_s: 0.25}";
+  MakeLog(d, s);
+  Problem p;
+  p.params += "  - {name: offset.F_n_N, initial: 0, lower: -300, upper: 300, scale: 10}\n";
+  const PreparedFit fit = PrepareFit(LoadFitProblem(MakeProblem(d, p)));
+  ASSERT_EQ(fit.warnings.size(), 1u);
+  EXPECT_NE(fit.warnings[0].find("(F_n_N): 50 missing cells masked"), std::string::npos)
+      << fit.warnings[0];
+  const FitResult r = RunFit(fit);
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(Inside(Param(r, "offset.F_n_N"), 40.0)) << Param(r, "offset.F_n_N").value;
+  EXPECT_TRUE(Inside(Param(r, "bench.actuator.k_wp_N_per_m"), 1.2e6));
+  EXPECT_TRUE(Inside(Param(r, "bench.actuator.S_wb0_m"), 0.0021));
+  // No residual inside the gap (model time = log time here).
+  for (const FitBlockResult& b : r.blocks)
+    if (b.signal == "F_n_N")
+      for (double t : b.time) EXPECT_FALSE(t > 0.2005 && t < 0.2495) << t;
+}
+
+TEST(Fit, OutputsOpenAndFittedYamlIsADerivedScenario) {
+  const std::string d = Dir("outputs");
+  MakeLog(d, Synth{});
+  const PreparedFit fit = PrepareFit(LoadFitProblem(MakeProblem(d, Problem{})));
+  const FitResult r = RunFit(fit);
+  WriteFitOutputs(fit, r, d + "/out");
+  for (const char* f : {"fitted.yaml", "summary.json", "residuals.csv", "report.html"})
+    EXPECT_TRUE(std::filesystem::exists(d + "/out/" + f)) << f;
+  const std::string yaml = FittedYaml(fit, r, d + "/out");
+  EXPECT_NE(yaml.find("\nbase: "), std::string::npos);
+  EXPECT_NE(yaml.find("\n  bench.actuator.k_wp_N_per_m: "), std::string::npos);
+  // `simulate` runs the overlay from another folder.
+  const std::string cmd = std::string(WEDGESHIFT_CLI) + " simulate " + d + "/out/fitted.yaml --out " +
+                          d + "/sim > /dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(std::filesystem::exists(d + "/sim/trajectory.csv"));
+  std::ifstream html(d + "/out/report.html");
+  const std::string h((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(h.find("class=\"heatmap\""), std::string::npos);
+  EXPECT_NE(h.find("histogram F_n_N"), std::string::npos);
+  EXPECT_NE(h.find("</html>"), std::string::npos);
+}
+
+std::string ProblemError(const std::string& name, const std::string& text) {
+  const std::string d = Dir("errors");
+  Write(d + "/log.csv", "t;x\n0;0\n0,5;1\n1;2\n");
+  Write(d + "/map.yaml", "time: {column: t}\nsignals: {F_n_N: {column: x}}\n");
+  Write(d + "/" + name, text);
+  try {
+    PrepareFit(LoadFitProblem(d + "/" + name));
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+    const std::size_t at = m.find(name);
+    return at == std::string::npos ? m : m.substr(at);
+  }
+  return "(no error)";
+}
+
+TEST(FitProblem, OneLineErrorsNameFileAndKey) {
+  const std::string head = "scenario: " + kScenario +
+                           "\nlogs: [{file: log.csv, mapping: map.yaml}]\nfit: [{signal: F_n_N, sigma: 1}]\n";
+  const std::string par = "parameters: [{name: bench.actuator.k_wp_N_per_m, initial: 1e6, lower: 1e5, upper: 1e7}]\n";
+  EXPECT_EQ(ProblemError("p1.yaml", head + par + "los: {kind: huber}\n"),
+            "p1.yaml: los: unknown key (did you mean logs?); allowed keys: name, scenario, "
+            "sample_rate_Hz, rtol, logs, drive, fit, parameters, loss, solver, correlation_warning");
+  EXPECT_EQ(ProblemError("p2.yaml", head + par + "loss: {kind: tukey}\n"),
+            "p2.yaml: loss.kind: 'tukey' is not a loss; allowed: squared, huber, cauchy, soft_l1");
+  EXPECT_EQ(ProblemError("p3.yaml", head + "parameters: [{name: bench.actuator.k_wp, initial: 1, "
+                                           "lower: 0, upper: 2}]\n")
+                .rfind("p3.yaml: parameters[0].name: unknown parameter 'bench.actuator.k_wp'", 0),
+            0u);
+  EXPECT_EQ(ProblemError("p4.yaml", head + "parameters: [{name: bench.actuator.k_wp_N_per_m, "
+                                           "initial: 5, lower: 1, upper: 2}]\n"),
+            "p4.yaml: parameters[0].initial: 5 is outside [lower, upper] = [1, 2]");
+  EXPECT_EQ(ProblemError("p5.yaml", head + "parameters: [{name: bench.actuator.k_wp_N_per_m, "
+                                           "initial: 1e6, lower: 0, upper: 2e6}]\n"),
+            "p5.yaml: parameters[0].lower: 0 is outside the range of bench.actuator.k_wp_N_per_m, "
+            "[1, 1000000000] N/m");
+  EXPECT_EQ(ProblemError("p6.yaml", "scenario: " + kScenario +
+                                        "\nlogs: [{file: log.csv, mapping: map.yaml}]\nfit: "
+                                        "[{signal: F_n, sigma: 1}]\n" + par)
+                .rfind("p6.yaml: fit[0].signal: the bench model has no signal 'F_n'", 0),
+            0u);
+  EXPECT_EQ(ProblemError("p7.yaml", head + par + "drive: [{signal: F_n_N, profile: bench.curent}]\n")
+                .rfind("p7.yaml: fit[0].signal: 'F_n_N' also drives the model", 0),
+            0u);
+  EXPECT_EQ(ProblemError("p8.yaml", "scenario: " + kScenario +
+                                        "\nlogs: [{file: nolog.csv, mapping: map.yaml}]\n")
+                .rfind("p8.yaml: logs[0].file: no such file", 0),
+            0u);
+}
+
+TEST(FitProblem, StudentQuantile) {
+  EXPECT_NEAR(StudentT975(10), 2.228, 2e-3);
+  EXPECT_NEAR(StudentT975(30), 2.042, 1e-3);
+  EXPECT_NEAR(StudentT975(100000), 1.96, 1e-3);
+}
+
+}  // namespace
+}  // namespace wedgeshift
