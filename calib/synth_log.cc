@@ -116,7 +116,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
   for (std::size_t li = 0; li < logs.size(); ++li) {
     const std::string w = KeyWhere(f, "logs[" + std::to_string(li) + "]");
     const YAML::Node& ln = logs[li];
-    CheckKeys(ln, w, {"name", "set", "t_end_s", "gap"});
+    CheckKeys(ln, w, {"name", "set", "t_end_s", "start_s", "gap"});
     const std::string name = ReadText(ln, "name", w);
     Overrides ov = truth;
     if (ln["set"]) {
@@ -134,6 +134,8 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
       throw InputError(w + " (scenario with truth and set): " + e.what());
     }
     sc.t_end = ReadNumberOr(ln, "t_end_s", w, 1e-3, 1e4, sc.t_end);
+    // The logger may start late (a dyno log of the shift only); the model runs from 0.
+    const double start = ReadNumberOr(ln, "start_s", w, 0.0, sc.t_end, 0.0);
     sc.sample_rate = 20.0 * rate;  // fine grid, interpolated at the jittered instants
     const SimulateOutcome r = Simulate(sc);
     if (!r.ok()) throw SimulationError(w + ": the model failed: " + r.error);
@@ -148,12 +150,14 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
     std::mt19937_64 rng(std::uint64_t(seed) * 1000003u + li);
     std::normal_distribution<double> gauss(0.0, 1.0);
     std::uniform_real_distribution<double> unif(0.0, 1.0);
-    const int n = int(std::floor(sc.t_end * rate + 1e-9)) + 1;
+    const int k0 = int(std::ceil(start * rate - 1e-9));
+    const int n = int(std::floor(sc.t_end * rate + 1e-9)) + 1 - k0;
     std::vector<double> ts(n);
-    for (int k = 0; k < n; ++k) {
-      double t = k / rate + (k > 0 && k + 1 < n ? jitter * gauss(rng) : 0.0);
+    for (int i = 0; i < n; ++i) {
+      const int k = k0 + i;
+      double t = k / rate + (i > 0 && i + 1 < n ? jitter * gauss(rng) : 0.0);
       t = std::min(std::max(t, (k - 0.4) / rate), (k + 0.4) / rate);
-      ts[k] = std::round(std::max(0.0, std::min(t, sc.t_end)) * 1e7) / 1e7;  // 0.1 µs stamps
+      ts[i] = std::round(std::max(0.0, std::min(t, sc.t_end)) * 1e7) / 1e7;  // 0.1 µs stamps
     }
     std::vector<std::vector<double>> raw(cols.size());
     for (std::size_t c = 0; c < cols.size(); ++c) {

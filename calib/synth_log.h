@@ -23,6 +23,7 @@
 //     - name: bench_a_100rpm
 //       set: {bench.plate_speed: 100}             # per-log scenario overrides
 //       t_end_s: 1.5
+//       start_s: 0                                # first logged time (the model runs from 0)
 //       gap: {signal: F_n_N, start_s: 0.8, end_s: 0.85}   # cells left empty
 //
 // `offset` is the sensor's offset in the model signal's unit (the mapping file does not know

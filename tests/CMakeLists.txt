@@ -33,3 +33,6 @@ target_compile_definitions(calib_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_
                                                WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>")
 add_dependencies(calib_tests wedgeshift)
 gtest_discover_tests(calib_tests DISCOVERY_TIMEOUT 60)
+if(TARGET wedgeshift_bench)
+  target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_calib)  # tests/bench/fit_bench.cc
+endif()

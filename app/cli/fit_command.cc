@@ -14,6 +14,8 @@
 #include "calib/fit_model.h"
 #include "calib/fit_output.h"
 #include "calib/fit_problem.h"
+#include "calib/paper_losses.h"
+#include "app/io/scenario_file.h"
 #include "calib/synth_log.h"
 #include "core/common/parameter_path.h"
 
@@ -62,6 +64,38 @@ int RunSynthLog(const std::string& spec, const std::string& out_dir, std::ostrea
   return 0;
 }
 
+int RunFitPaperLosses(const std::string& data_dir, std::ostream& out) {
+  Scenario a, b;
+  LoadScenarioFile(data_dir + "/scenarios/f_bench_slope_a.yaml", &a);
+  LoadScenarioFile(data_dir + "/scenarios/f_bench_slope_b.yaml", &b);
+  const PaperLossTargets t;
+  struct Case {
+    const char* what;
+    std::vector<PaperLossParameter> params;
+  };
+  const std::vector<Case> cases = {
+      {"worm losses only (eta_worm, T_c_m)",
+       {{"bench.actuator.eta_worm", 0.95, 0.5, 1.0}, {"bench.actuator.T_c_m_Nm", 0.001, 0.0, 0.05}}},
+      {"eta_worm and the plate's kinetic friction mu_k",
+       {{"bench.actuator.eta_worm", 0.95, 0.5, 1.0}, {"bench.actuator.clutch.mu_k", 0.12, 0.03, 0.139}}},
+  };
+  out << "targets: Slope A/B mean F_n ratio " << t.force_ratio << " (paper §6.1), current ratio "
+      << t.current_ratio << " at constant speed (paper §4)\n";
+  for (const Case& c : cases) {
+    const PaperLossFit f = FitPaperLosses(a, b, c.params, t);
+    out << "\n" << c.what << ": " << (f.converged ? "converged" : "not converged") << ", cost "
+        << FormatRounded(f.cost) << "\n";
+    for (std::size_t i = 0; i < f.names.size(); ++i)
+      out << "  " << f.names[i] << ": " << f.initial[i] << " -> " << FormatRounded(f.value[i])
+          << " ± " << FormatRounded(f.sigma[i]) << "\n";
+    out << "  force ratio   " << FormatRounded(f.force_ratio0) << " -> "
+        << FormatRounded(f.force_ratio) << "  (target " << t.force_ratio << ")\n"
+        << "  current ratio " << FormatRounded(f.current_ratio0) << " -> "
+        << FormatRounded(f.current_ratio) << "  (target " << t.current_ratio << ")\n";
+  }
+  return 0;
+}
+
 namespace {
 
 // Runs a command inside a CLI11 callback: errors one line on stderr, the exit code through
@@ -104,6 +138,14 @@ void AddCalibCommands(CLI::App& app) {
       ->required()->check(CLI::ExistingFile);
   s->add_option("--out", *out, "folder for the logs and the mapping file (default logs)");
   s->callback([spec, out]() { Finish([&]() { return RunSynthLog(*spec, *out, std::cout); }); });
+
+  auto data = std::make_shared<std::string>("data");
+  CLI::App* pl = app.add_subcommand(
+      "fit-paper-losses", "Fit loss parameters to the paper's bench numbers: Slope A/B mean-force "
+                          "ratio 2.74 (§6.1) and 20 % current asymmetry (§4); prints what it takes");
+  pl->add_option("--data", *data, "data folder holding scenarios/ (default data)")
+      ->check(CLI::ExistingDirectory);
+  pl->callback([data]() { Finish([&]() { return RunFitPaperLosses(*data, std::cout); }); });
 }
 
 }  // namespace wedgeshift

@@ -1,6 +1,6 @@
 #pragma once
-// `wedgeshift fit PROBLEM.yaml --out DIR` and `wedgeshift synth-log SPEC.yaml --out DIR`
-// (calib/): registered on the app with one call from main.cc. Each subcommand runs from its
+// `wedgeshift fit PROBLEM.yaml --out DIR`, `wedgeshift synth-log SPEC.yaml --out DIR` and
+// `wedgeshift fit-paper-losses` (calib/): registered on the app with one call from main.cc. Each subcommand runs from its
 // own callback and ends the parse with its exit code (CLI::Success / CLI::RuntimeError), so
 // main's dispatch needs no entry for it.
 #include <ostream>
@@ -21,6 +21,8 @@ struct FitArgs {
   bool quiet = false;
 };
 int RunFit(const FitArgs& args, std::ostream& out);
+// The paper's bench numbers (calib/paper_losses.h), two parameter sets.
+int RunFitPaperLosses(const std::string& data_dir, std::ostream& out);
 int RunSynthLog(const std::string& spec, const std::string& out_dir, std::ostream& out);
 
 }  // namespace wedgeshift

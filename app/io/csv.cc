@@ -1,6 +1,7 @@
 #include "app/io/csv.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,22 +16,45 @@ namespace wedgeshift {
 
 namespace {
 
+// Splits at commas outside double quotes (a quoted "a,b" stays one cell; "" inside quotes is a
+// quote). The quotes are kept here and removed by Unquote, so a header can tell them apart.
 std::vector<std::string> SplitCells(const std::string& line) {
   std::vector<std::string> cells;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    const std::size_t len = comma == std::string::npos ? std::string::npos : comma - start;
-    cells.push_back(TrimBlanks(line.substr(start, len)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == '"') {
+      quoted = !quoted;
+      cell += c;
+    } else if (c == ',' && !quoted) {
+      cells.push_back(TrimBlanks(cell));
+      cell.clear();
+    } else {
+      cell += c;
+    }
   }
+  cells.push_back(TrimBlanks(cell));
   return cells;
 }
 
 std::string Unquote(const std::string& s) {
-  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
-  return s;
+  if (s.size() < 2 || s.front() != '"' || s.back() != '"') return s;
+  std::string out;
+  for (std::size_t i = 1; i + 1 < s.size(); ++i) {
+    out += s[i];
+    if (s[i] == '"' && s[i + 1] == '"') ++i;
+  }
+  return out;
+}
+
+// Locale-independent (strtod reads "1.5" as 1 under a decimal-comma locale).
+bool ParseNumber(const std::string& c, double* v) {
+  const char* b = c.data();
+  const char* e = b + c.size();
+  if (b != e && *b == '+') ++b;
+  const std::from_chars_result r = std::from_chars(b, e, *v, std::chars_format::general);
+  return r.ec == std::errc() && r.ptr == e && std::isfinite(*v);
 }
 
 std::string Line(const std::string& file, int line) {
@@ -109,12 +133,9 @@ CsvTable ReadCsv(const std::string& path) {
                        JoinList(t.columns) + ")");
     std::vector<double> row(cells.size());
     for (std::size_t j = 0; j < cells.size(); ++j) {
-      const std::string& c = cells[j];
-      const char* begin = c.c_str();
-      char* end = nullptr;
-      errno = 0;
-      const double v = c.empty() ? 0.0 : std::strtod(begin, &end);
-      if (c.empty() || end != begin + c.size() || !std::isfinite(v) || errno == ERANGE)
+      const std::string c = Unquote(cells[j]);
+      double v = 0.0;
+      if (c.empty() || !ParseNumber(c, &v))
         throw InputError(Line(path, line_no) + ": column " + t.columns[j] + ": " +
                          (c.empty() ? std::string("empty cell") : "'" + c + "' is not a finite number") +
                          "; every cell must be a number");

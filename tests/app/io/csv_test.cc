@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <clocale>
 #include <cstdio>
 #include <fstream>
 
@@ -87,6 +88,17 @@ TEST(Csv, TimeColumnMustIncrease) {
                                              "line 3; time_s must be strictly increasing");
   }
   EXPECT_THROW(ReadCsv(kData + "back_time.csv").CheckStrictlyIncreasing("time_s"), InputError);
+}
+
+TEST(Csv, QuotedFieldKeepsItsCommaAndLocaleDoesNotMatter) {
+  const std::string p = Temp("quoted.csv", "time_s,\"force, total [N]\"\n0,\"1.5\"\n1,2.25\n");
+  const char* set = std::setlocale(LC_NUMERIC, "de_DE.UTF-8");  // strtod would read 1.5 as 1
+  const CsvTable t = ReadCsv(p);
+  if (set) std::setlocale(LC_NUMERIC, "C");
+  ASSERT_EQ(t.columns.size(), 2u);
+  EXPECT_EQ(t.columns[1], "force, total [N]");
+  EXPECT_DOUBLE_EQ(t.rows[0][1], 1.5);
+  EXPECT_DOUBLE_EQ(t.rows[1][1], 2.25);
 }
 
 TEST(Csv, WriteThenRead) {

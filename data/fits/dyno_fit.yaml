@@ -1,0 +1,30 @@
+# Dyno fit (paper §6.2, scenario (g)): the on-coming CB26's friction law (μ_s, μ_k of eq 21),
+# the output shaft's stiffness and damping (k_v, c_v of A.31), the converter's capacity at its
+# operating point (K at λ = 0.95, eq A.2) and the turbine inertia J_t, plus the output-torque
+# sensor's offset, from the synthetic 1->2 dyno log of data/logs/ (written by
+# `wedgeshift synth-log data/logs/dyno_synth.yaml`, whose `truth:` the fit should recover).
+# The log covers 7.9-9.5 s; the model runs from the launch at 0 s with the scenario's own
+# throttle and shift calibration (the log does not cover the launch, so the throttle is not
+# driven from it: a profile held at the log's first value before 7.9 s would change the launch).
+# Run: wedgeshift fit data/fits/dyno_fit.yaml --out runs/dyno_fit
+name: dyno_fit
+scenario: ../scenarios/g_dyno_1_2_15pct.yaml
+sample_rate_Hz: 250
+logs:
+  - {file: ../logs/dyno_1_2_15pct.csv, mapping: ../logs/dyno_mapping.yaml, window_s: [7.9, 9.5]}
+fit:
+  - {signal: engine_speed_rpm, sigma: 3}
+  - {signal: input_speed_rpm, sigma: 3}
+  - {signal: output_speed_rpm, sigma: 1}
+  - {signal: output_torque_Nm, sigma: 2}
+  - {signal: CB26_F_n_N, sigma: 10}
+parameters:
+  - {name: "powertrain.wedge_actuators[0].hardware.clutch.mu_s", initial: 0.14, lower: 0.1, upper: 0.25}
+  - {name: "powertrain.wedge_actuators[0].hardware.clutch.mu_k", initial: 0.12, lower: 0.08, upper: 0.2}
+  - {name: powertrain.vehicle.k_v_Nm_per_rad, initial: 15000, lower: 3000, upper: 60000}
+  - {name: powertrain.vehicle.c_v_Nms_per_rad, initial: 150, lower: 10, upper: 1000}
+  - {name: "powertrain.converter.K_factor_rad_s_per_sqrtNm[12]", initial: 35, lower: 20, upper: 60}
+  - {name: powertrain.converter.J_t_kgm2, initial: 0.06, lower: 0.02, upper: 0.2}
+  - {name: offset.output_torque_Nm, initial: 0, lower: -50, upper: 50, scale: 1}
+loss: {kind: huber, scale: 3}
+solver: {max_iterations: 40, threads: 2}

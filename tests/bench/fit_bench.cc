@@ -1,0 +1,74 @@
+// Wall time of a bench fit (issue 8): 8 parameters (μ_s, μ_k, ς, ξ, k_wp, c_wp, S_wb0, K_t)
+// on one 10 s bench log at 1 kHz (10 001 samples, force and motor angle fitted at 1 kHz),
+// central differences on 2 threads, starting 3-8 % off the truth. The log is written once by
+// synth-log into a temporary folder. Run:
+//   build/tests/wedgeshift_bench --benchmark_filter=Fit
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "calib/fit.h"
+#include "calib/fit_model.h"
+#include "calib/fit_problem.h"
+#include "calib/synth_log.h"
+
+namespace wedgeshift {
+namespace {
+
+const std::string kTruth =
+    "  bench.actuator.clutch.mu_s: 0.15\n  bench.actuator.clutch.mu_k: 0.11\n"
+    "  bench.actuator.clutch.varsigma_s_per_rad: 5.0\n  bench.actuator.clutch.xi_s_per_m: 120\n"
+    "  bench.actuator.k_wp_N_per_m: 1.2e+6\n  bench.actuator.c_wp_Ns_per_m: 150\n"
+    "  bench.actuator.S_wb0_m: 0.0021\n  bench.actuator.K_t_Nm_per_A: 0.027\n";
+
+std::string Setup() {
+  const std::string d = (std::filesystem::temp_directory_path() / "wedgeshift_fit_bench").string();
+  std::filesystem::create_directories(d);
+  const std::string src = WEDGESHIFT_SOURCE_DIR;
+  std::ofstream(d + "/spec.yaml")
+      << "scenario: " << src << "/data/scenarios/f_bench_slope_a.yaml\ntruth:\n" << kTruth
+      << "  bench.actuator.eta_worm: 0.9\n  bench.actuator.T_c_m_Nm: 0.002\n"
+      << "seed: 5\nsample_rate_Hz: 1000\njitter_s: 5.0e-5\nseparator: \";\"\nmapping: map.yaml\n"
+         "time: {column: \"t [ms]\", scale: 1.0e-3}\ncolumns:\n"
+         "  - {signal: current_cmd_A, column: \"I [mA]\", scale: 1.0e-3, resolution: 1}\n"
+         "  - {signal: theta_m_rad, column: \"enc [rad]\", sigma: 0.02}\n"
+         "  - {signal: F_n_N, column: \"F [N]\", sigma: 15}\n"
+         "logs:\n  - name: log\n    t_end_s: 10\n    set:\n      bench.plate_speed: 5\n"
+         "      bench.current: {time_s: [0, 0.05, 2, 2.05, 4, 4.05, 6, 6.05, 8, 8.05], "
+         "current_A: [0, 1.5, 1.5, 3.0, 3.0, 1.0, 1.0, 2.5, 2.5, 0.5]}\n";
+  WriteSynthLogs(d + "/spec.yaml", d);
+  std::ofstream(d + "/problem.yaml")
+      << "scenario: " << src << "/data/scenarios/f_bench_slope_a.yaml\nsample_rate_Hz: 1000\n"
+      << "logs:\n  - {file: log.csv, mapping: map.yaml, set: {bench.actuator.eta_worm: 0.9, "
+         "bench.actuator.T_c_m_Nm: 0.002, bench.plate_speed: 5}}\n"
+         "drive:\n  - {signal: current_cmd_A, profile: bench.current, tolerance: 0.0006}\n"
+         "fit:\n  - {signal: F_n_N, sigma: 15}\n  - {signal: theta_m_rad, sigma: 0.02}\n"
+         "parameters:\n"
+         "  - {name: bench.actuator.clutch.mu_s, initial: 0.145, lower: 0.08, upper: 0.3}\n"
+         "  - {name: bench.actuator.clutch.mu_k, initial: 0.113, lower: 0.05, upper: 0.2}\n"
+         "  - {name: bench.actuator.clutch.varsigma_s_per_rad, initial: 5.3, lower: 0.5, upper: 50}\n"
+         "  - {name: bench.actuator.clutch.xi_s_per_m, initial: 115, lower: 10, upper: 1000}\n"
+         "  - {name: bench.actuator.k_wp_N_per_m, initial: 1.25e+6, lower: 3.0e+5, upper: 5.0e+6}\n"
+         "  - {name: bench.actuator.c_wp_Ns_per_m, initial: 140, lower: 1, upper: 2000}\n"
+         "  - {name: bench.actuator.S_wb0_m, initial: 0.00205, lower: 0.001, upper: 0.004}\n"
+         "  - {name: bench.actuator.K_t_Nm_per_A, initial: 0.026, lower: 0.01, upper: 0.06}\n"
+         "solver: {threads: 2, progress: false}\n";
+  return d + "/problem.yaml";
+}
+
+void BM_FitBench8Params10kSamples(benchmark::State& state) {
+  const PreparedFit fit = PrepareFit(LoadFitProblem(Setup()));
+  FitResult r;
+  for (auto _ : state) r = RunFit(fit);
+  state.counters["iterations"] = r.iterations;
+  state.counters["simulations"] = double(r.simulations);
+  state.counters["residuals"] = double(r.residuals);
+  state.counters["s2"] = r.residual_variance;
+  state.counters["converged"] = r.converged ? 1 : 0;
+}
+BENCHMARK(BM_FitBench8Params10kSamples)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+}  // namespace
+}  // namespace wedgeshift
