@@ -411,6 +411,9 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     r.name = spec.name;
     r.log = var.log >= 0 ? fit.logs[var.log].name : "";
     r.unit = spec.is_offset() ? UnitOfKey(spec.offset_signal()) : UnitOfKey(spec.name);
+    // μ_s is a coefficient, not a time: its "_s" is the paper's "static".
+    const std::string last = spec.name.substr(spec.name.find_last_of('.') + 1);
+    if (last == "mu_s") r.unit = "";
     r.initial = var.initial;
     r.value = z[v] * var.scale;
     r.lower = var.lower;

@@ -19,7 +19,7 @@ fit:
   - {signal: output_torque_Nm, sigma: 2}
   - {signal: CB26_F_n_N, sigma: 10}
 parameters:
-  - {name: "powertrain.wedge_actuators[0].hardware.clutch.mu_s", initial: 0.14, lower: 0.1, upper: 0.25}
+  - {name: "powertrain.wedge_actuators[0].hardware.clutch.mu_s", initial: 0.14, lower: 0.132, upper: 0.25}
   - {name: "powertrain.wedge_actuators[0].hardware.clutch.mu_k", initial: 0.12, lower: 0.08, upper: 0.2}
   - {name: powertrain.vehicle.k_v_Nm_per_rad, initial: 15000, lower: 3000, upper: 60000}
   - {name: powertrain.vehicle.c_v_Nms_per_rad, initial: 150, lower: 10, upper: 1000}
