@@ -59,6 +59,16 @@ class SimulationCache : public ceres::EvaluationCallback {
     for (std::size_t v = 0; v < x.size(); ++v) x[v] = (*z_)[v] * fit_.vars[v].scale;
     if (have_point_ && x == x_) return;
     x_ = x;
+    have_point_ = true;
+    have_jacobian_ = false;
+    // Outside the bounds: no run, the point is invalid (see the solver setup in RunFit).
+    bool inside = true;
+    for (std::size_t v = 0; v < x.size(); ++v)
+      inside = inside && x[v] >= fit_.vars[v].lower && x[v] <= fit_.vars[v].upper;
+    if (!inside) {
+      std::fill(ok_.begin(), ok_.end(), 0);
+      return;
+    }
     std::vector<std::function<void()>> tasks;
     for (std::size_t l = 0; l < fit_.logs.size(); ++l)
       tasks.push_back([this, l]() {
@@ -303,11 +313,10 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   ceres::Problem::Options po;
   po.evaluation_callback = &cache;
   ceres::Problem problem(po);
-  for (std::size_t v = 0; v < n; ++v) {
-    problem.AddParameterBlock(&z[v], 1);
-    problem.SetParameterLowerBound(&z[v], 0, fit.vars[v].lower / fit.vars[v].scale);
-    problem.SetParameterUpperBound(&z[v], 0, fit.vars[v].upper / fit.vars[v].scale);
-  }
+  // Bounds: a candidate outside them is an invalid step (the cost functions fail, the trust
+  // region shrinks) rather than a Ceres bound: with bounds Ceres follows every rejected step
+  // with a projected line search that needs Jacobians, i.e. 2n simulations per trial point.
+  for (std::size_t v = 0; v < n; ++v) problem.AddParameterBlock(&z[v], 1);
   for (const FitBlock& b : fit.blocks) {
     auto* cost = new BlockCost(&cache, &fit, &b, MakeLoss(p.loss));
     std::vector<double*> blocks;
@@ -324,6 +333,7 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   so.parameter_tolerance = p.solver.parameter_tolerance;
   so.gradient_tolerance = p.solver.gradient_tolerance;
   so.num_threads = 1;  // the simulations are the parallel part
+  so.max_num_consecutive_invalid_steps = 100;  // out-of-bound candidates cost no simulation
   so.logging_type = ceres::SILENT;
   ProgressForwarder fwd(progress, &cache, t_start);
   so.callbacks.push_back(&fwd);
@@ -418,7 +428,7 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     r.value = z[v] * var.scale;
     r.lower = var.lower;
     r.upper = var.upper;
-    const double tol = 1e-6 * (var.upper - var.lower);
+    const double tol = 1e-3 * (var.upper - var.lower);
     r.at_bound = r.value <= var.lower + tol || r.value >= var.upper - tol;
     r.sigma = var.scale * std::sqrt(std::max(0.0, C[v * n + v]) * res.residual_variance);
     r.lo95 = r.value - t975 * r.sigma;

@@ -45,7 +45,8 @@ int RunFit(const FitArgs& args, std::ostream& out) {
   WriteFitOutputs(fit, r, dir);
   out << r.termination << " after " << r.iterations << " iterations: cost " << r.cost_initial
       << " -> " << r.cost_final << ", s^2 = " << FormatRounded(r.residual_variance) << ", "
-      << r.simulations << " simulations, " << std::setprecision(3) << r.wall_time_s << " s\n";
+      << r.simulations << " simulations (" << r.jacobian_evaluations << " Jacobians), "
+      << std::setprecision(3) << r.wall_time_s << " s\n";
   out << std::setprecision(6);
   for (const FitParameterResult& p : r.parameters)
     out << "  " << p.label << " = " << p.value << " ± " << FormatRounded(p.sigma) << " " << p.unit

@@ -67,6 +67,7 @@ void BM_FitBench8Params10kSamples(benchmark::State& state) {
   state.counters["residuals"] = double(r.residuals);
   state.counters["s2"] = r.residual_variance;
   state.counters["converged"] = r.converged ? 1 : 0;
+  state.counters["jacobians"] = double(r.jacobian_evaluations);
 }
 BENCHMARK(BM_FitBench8Params10kSamples)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
