@@ -110,10 +110,14 @@ PreparedFit PrepareFit(const FitProblem& problem) {
                          "signal needs data");
       const std::vector<double> v = MedianFilter(s.value, ds.median_samples);
       const std::vector<std::size_t> keep = SimplifyPolyline(tm, v, ds.tolerance);
+      std::vector<double> kt;
+      for (std::size_t k : keep) kt.push_back(tm[k]);
+      // DP keeps noisy samples as knots; refit the knot values to all samples.
+      const std::vector<double> kv = FitPolylineValues(tm, v, kt);
       Profile prof;
-      for (std::size_t k : keep) {
-        prof.time.push_back(tm[k]);
-        prof.value.push_back(v[k] * ref.to_si);
+      for (std::size_t k = 0; k < kt.size(); ++k) {
+        prof.time.push_back(kt[k]);
+        prof.value.push_back(kv[k] * ref.to_si);
       }
       if (prof.time.size() == 1) prof = Profile::Constant(prof.value[0]);
       *ref.value = prof;

@@ -90,4 +90,44 @@ std::vector<std::size_t> SimplifyPolyline(const std::vector<double>& t,
   return out;
 }
 
+std::vector<double> FitPolylineValues(const std::vector<double>& t, const std::vector<double>& v,
+                                      const std::vector<double>& knot_t) {
+  const std::size_t K = knot_t.size();
+  if (K == 1) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (double x : v)
+      if (!std::isnan(x)) sum += x, ++n;
+    return {n ? sum / double(n) : 0.0};
+  }
+  // Normal equations of the hat-function basis: tridiagonal (a below, b diagonal, c above).
+  std::vector<double> a(K, 0.0), b(K, 0.0), c(K, 0.0), r(K, 0.0);
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (std::isnan(v[i])) continue;
+    const double x = std::min(std::max(t[i], knot_t.front()), knot_t.back());
+    while (j + 2 < K && x > knot_t[j + 1]) ++j;
+    const double s = (x - knot_t[j]) / (knot_t[j + 1] - knot_t[j]);
+    const double w0 = 1.0 - s, w1 = s;
+    b[j] += w0 * w0;
+    b[j + 1] += w1 * w1;
+    c[j] += w0 * w1;
+    a[j + 1] += w0 * w1;
+    r[j] += w0 * v[i];
+    r[j + 1] += w1 * v[i];
+  }
+  for (std::size_t k = 0; k < K; ++k)
+    if (b[k] <= 0) b[k] = 1e-300;  // a knot no sample touches keeps 0 (cannot happen for DP knots)
+  // Thomas algorithm.
+  for (std::size_t k = 1; k < K; ++k) {
+    const double m = a[k] / b[k - 1];
+    b[k] -= m * c[k - 1];
+    r[k] -= m * r[k - 1];
+  }
+  std::vector<double> out(K);
+  out[K - 1] = r[K - 1] / b[K - 1];
+  for (std::size_t k = K - 1; k-- > 0;) out[k] = (r[k] - c[k] * out[k + 1]) / b[k];
+  return out;
+}
+
 }  // namespace wedgeshift

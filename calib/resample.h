@@ -22,4 +22,11 @@ std::vector<double> MedianFilter(const std::vector<double>& v, int window);
 std::vector<std::size_t> SimplifyPolyline(const std::vector<double>& t,
                                           const std::vector<double>& v, double tolerance);
 
+// Least-squares values at the knot times of the piecewise-linear function through them that
+// best fits the samples (NaNs skipped): DP's knots sit on noisy samples, this puts them through
+// the data (a noisy constant becomes its mean). knot_t strictly increasing, each interval with
+// data.
+std::vector<double> FitPolylineValues(const std::vector<double>& t, const std::vector<double>& v,
+                                      const std::vector<double>& knot_t);
+
 }  // namespace wedgeshift

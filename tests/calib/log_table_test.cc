@@ -168,6 +168,20 @@ TEST(Resample, LinearWithGapsMasked) {
   EXPECT_TRUE(std::isnan(r[5]));
 }
 
+TEST(Resample, PolylineLeastSquaresThroughTheData) {
+  // A noisy constant becomes its mean; a clean ramp is reproduced exactly at its knots.
+  const std::vector<double> t{0, 1, 2, 3, 4}, noisy{1.1, 0.9, 1.2, 0.8, 1.0};
+  const std::vector<double> c = FitPolylineValues(t, noisy, {0, 4});
+  EXPECT_NEAR(c[0], 1.0, 0.2);
+  EXPECT_NEAR(0.5 * (c[0] + c[1]), 1.0, 1e-12);  // the line's mean is the data's mean
+  const std::vector<double> ramp{0, 2, 4, 4, 4};
+  const std::vector<double> r = FitPolylineValues(t, ramp, {0, 2, 4});
+  EXPECT_NEAR(r[0], 0.0, 1e-12);
+  EXPECT_NEAR(r[1], 4.0, 1e-12);
+  EXPECT_NEAR(r[2], 4.0, 1e-12);
+  EXPECT_NEAR(FitPolylineValues(t, noisy, {2})[0], 1.0, 1e-12);
+}
+
 TEST(Resample, SimplifyKeepsTheCornersOfAStaircase) {
   std::vector<double> t, v;
   for (int k = 0; k <= 100; ++k) {
