@@ -145,6 +145,7 @@ TEST(Fit, RobustLossRecoversTheTruthWithSpikesWhereSquaredLossDoesNot) {
   s.spike_sign = "positive";
   MakeLog(d, s);
   Problem p;
+  p.params += "  - {name: offset.F_n_N, initial: 0, lower: -300, upper: 300, scale: 10}\n";
   p.loss = "squared";
   const FitResult sq = Fit(MakeProblem(d, p));
   p.loss = "huber";
@@ -156,22 +157,19 @@ TEST(Fit, RobustLossRecoversTheTruthWithSpikesWhereSquaredLossDoesNot) {
         << Param(*r, "bench.actuator.k_wp_N_per_m").value;
     EXPECT_TRUE(Inside(Param(*r, "bench.actuator.S_wb0_m"), 0.0021))
         << Param(*r, "bench.actuator.S_wb0_m").value;
+    EXPECT_TRUE(Inside(Param(*r, "offset.F_n_N"), 0.0)) << Param(*r, "offset.F_n_N").value;
   }
-  // Squared loss: the spikes pull the estimate away by several of the robust fit's σ, and
-  // its own interval is many times wider (the spikes count as noise).
-  const FitParameterResult& ks = Param(sq, "bench.actuator.k_wp_N_per_m");
-  const FitParameterResult& kh = Param(hu, "bench.actuator.k_wp_N_per_m");
-  const FitParameterResult& ss = Param(sq, "bench.actuator.S_wb0_m");
-  const FitParameterResult& sh = Param(hu, "bench.actuator.S_wb0_m");
-  const double err_sq = std::max(std::abs(ks.value - 1.2e6) / kh.sigma,
-                                 std::abs(ss.value - 0.0021) / sh.sigma);
-  const double err_hu = std::max(std::abs(kh.value - 1.2e6) / kh.sigma,
-                                 std::abs(sh.value - 0.0021) / sh.sigma);
-  EXPECT_GT(err_sq, 3.0) << "k " << ks.value << ", S " << ss.value;
-  EXPECT_GT(err_sq, 2.0 * err_hu);
-  EXPECT_GT(ks.sigma, 5.0 * kh.sigma);
-  EXPECT_GT(sq.residual_variance, 20.0);          // squared: spikes inflate s²
-  EXPECT_LT(hu.residual_variance, 1.3);           // robust: the bulk's scale (MAD)
+  // Squared loss: the one-sided spikes (1 % × 3 kN ≈ +30 N on average) pull the sensor offset
+  // away by tens of the robust fit's σ; its own s² and interval are inflated by the spikes.
+  const FitParameterResult& os = Param(sq, "offset.F_n_N");
+  const FitParameterResult& oh = Param(hu, "offset.F_n_N");
+  EXPECT_GT(std::abs(os.value - 0.0), 10.0 * oh.sigma) << os.value << " vs σ " << oh.sigma;
+  EXPECT_GT(os.value, 15.0);
+  EXPECT_LT(std::abs(oh.value), 3.0 * oh.sigma);
+  EXPECT_GT(Param(sq, "bench.actuator.k_wp_N_per_m").sigma,
+            5.0 * Param(hu, "bench.actuator.k_wp_N_per_m").sigma);
+  EXPECT_GT(sq.residual_variance, 20.0);  // squared: spikes inflate s²
+  EXPECT_LT(hu.residual_variance, 1.3);   // robust: the bulk's scale (MAD)
 }
 
 TEST(Fit, ProductPairIsFlaggedWithItsPartner) {
