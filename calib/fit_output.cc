@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/io/atomic_dir.h"
 #include "calib/fit_report.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -106,12 +107,10 @@ std::string SummaryJson(const PreparedFit& fit, const FitResult& r) {
 }
 
 void WriteFitOutputs(const PreparedFit& fit, const FitResult& result, const std::string& out_dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw InputError(out_dir + ": cannot create the output folder (" + ec.message() + ")");
-  const auto path = [&](const char* name) { return (std::filesystem::path(out_dir) / name).string(); };
-  WriteText(path("fitted.yaml"), FittedYaml(fit, result, out_dir));
-  WriteText(path("summary.json"), SummaryJson(fit, result));
+  // All four files appear together or not at all (a killed fit leaves the previous folder).
+  AtomicDir dir(out_dir, {"fitted.yaml", "summary.json", "residuals.csv", "report.html"});
+  WriteText(dir.Path("fitted.yaml"), FittedYaml(fit, result, out_dir));
+  WriteText(dir.Path("summary.json"), SummaryJson(fit, result));
   std::ostringstream csv;
   csv.precision(10);
   csv << "log,signal,time_s,measured,fitted,residual,weighted_residual\n";
@@ -121,8 +120,9 @@ void WriteFitOutputs(const PreparedFit& fit, const FitResult& result, const std:
       csv << b.log << "," << b.signal << "," << b.time[i] << "," << b.measured[i] << ","
           << b.fitted[i] << "," << e << "," << e / b.sigma << "\n";
     }
-  WriteText(path("residuals.csv"), csv.str());
-  WriteText(path("report.html"), RenderFitReport(fit, result));
+  WriteText(dir.Path("residuals.csv"), csv.str());
+  WriteText(dir.Path("report.html"), RenderFitReport(fit, result));
+  dir.Commit();
 }
 
 }  // namespace wedgeshift

@@ -8,6 +8,7 @@
 #include "app/cli/fit_command.h"
 #include "app/cli/paper_command.h"
 #include "app/cli/report_command.h"
+#include "app/cli/study_command.h"
 #include "core/common/error.h"
 
 int main(int argc, char** argv) {
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
   paper->add_option("--out", paper_out, "output folder (default runs/paper)");
 
   AddCalibCommands(app);  // fit, synth-log (calib/)
+  StudyCommands studies = AddStudyCommands(app);
 
   try {
     app.parse(argc, argv);
@@ -78,6 +80,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    if (studies.Selected()) return studies.Run(std::cout);
     if (*simulate) return RunSimulate(sim, std::cout);
     if (*gears) return RunGears(gearbox_file, gears_json, std::cout);
     if (*statics) return RunStatics(actuator_file, statics_json, std::cout);
