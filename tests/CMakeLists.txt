@@ -25,6 +25,18 @@ if(WEDGESHIFT_BUILD_BENCHMARKS)
   target_compile_definitions(wedgeshift_bench PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
+# calib/ (fits to logs, Ceres): its own binary.
+file(GLOB_RECURSE CALIB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/calib/*_test.cc)
+add_executable(calib_tests ${CALIB_TESTS})
+target_link_libraries(calib_tests PRIVATE wedgeshift_calib GTest::gtest_main)
+target_compile_definitions(calib_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>")
+add_dependencies(calib_tests wedgeshift)
+gtest_discover_tests(calib_tests DISCOVERY_TIMEOUT 60)
+if(TARGET wedgeshift_bench)
+  target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_calib)  # tests/bench/fit_bench.cc
+endif()
+
 # studies/ (issue 9): samplers, analysis, study files, and the `study` command run as a user
 # runs it (threads, SIGKILL + resume, 2 MPI ranks).
 file(GLOB_RECURSE STUDIES_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*_test.cc)

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli/commands.h"
+#include "app/cli/fit_command.h"
 #include "app/cli/paper_command.h"
 #include "app/cli/report_command.h"
 #include "app/cli/study_command.h"
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   paper->add_option("--out", paper_out, "output folder (default runs/paper)");
 
+  AddCalibCommands(app);  // fit, synth-log (calib/)
   StudyCommands studies = AddStudyCommands(app);
 
   try {

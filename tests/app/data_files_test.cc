@@ -54,6 +54,7 @@ void ExpectLoads(const fs::path& file) {
 TEST(DataFiles, EveryYamlFileIsInAKnownFolder) {
   const std::vector<std::string> known = {"actuators", "clutch",  "converter", "engine",
                                           "gearbox",   "vehicle", "scenarios", "shifts",
+                                          "fits",      "logs",  // fits, logs: calib_tests
                                           "studies"};  // studies: tests/studies/shipped_studies_test.cc
   int n = 0;
   for (const auto& e : fs::recursive_directory_iterator(kData)) {
