@@ -22,6 +22,7 @@ find_package(nlohmann_json REQUIRED)
 add_subdirectory(core)
 add_subdirectory(app)
 # optim/, calib/, studies/ join here as their issues land (they depend on core only).
+add_subdirectory(optim)
 
 if(WEDGESHIFT_BUILD_TESTS)
   enable_testing()

@@ -36,10 +36,13 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
 int RunParams(const std::string& scenario_file, std::ostream& out) {
   Scenario sc;
   LoadScenarioFile(scenario_file, &sc);
-  for (const std::string& path : ListParameters(&sc)) {
+  // Every real parameter (profile knots and named phases included), then the integer counts.
+  std::vector<std::pair<std::string, int>> counts;
+  for (const std::string& path : ListAllParameters(&sc, &counts)) {
     const ParameterRef p = ResolveParameter(&sc, path);
     out << path << " = " << std::setprecision(10) << p.GetInKeyUnits() << "\n";
   }
+  for (const auto& [path, value] : counts) out << path << " = " << value << "  (integer)\n";
   return 0;
 }
 

@@ -520,9 +520,36 @@ void YamlReader::Visit(const ProfileField& f) {
   Source s;
   if (!Take(f.key, f.required, "a profile (a number, {time_s: [...], " +
                                    std::string(f.value_key) + ": [...]} or {csv: <file>})",
-            f.doc, &s))
-    return;
-  *f.value = ReadProfile(s, f);
+            f.doc, &s)) {
+    // No value here: knot overrides (below) still apply to the struct's default profile.
+  } else {
+    *f.value = ReadProfile(s, f);
+  }
+  // Knot overrides (issue 6): oncoming_force.F_n_N[1]=900, oncoming_force.time_s[1]=0.05;
+  // the result is checked like a profile in the file (range, finite, increasing time).
+  const std::string unit = UnitOfKey(f.value_key);
+  for (const Match& m : matches_) {
+    std::size_t i = 0;
+    if (m.pos + 3 != m.o->segs.size() || m.o->segs[m.pos] != f.key) continue;
+    const std::string& which = m.o->segs[m.pos + 1];
+    if ((which != "time_s" && which != f.value_key) || !ParseIndex(m.o->segs[m.pos + 2], &i))
+      continue;
+    m.o->used = true;
+    const std::string full = IndexKey(JoinKey(JoinKey(full_, f.key), which), i);
+    Profile& p = *f.value;
+    if (i >= p.time.size())
+      throw InputError("--set: " + full + ": index " + std::to_string(i) + " is out of range; " +
+                       f.key + " has " + std::to_string(p.time.size()) + " knots");
+    const Source o = OverrideSource(*m.o, full);
+    if (which == "time_s") {
+      p.time[i] = ReadNumber(o, -1e4, 1e4, "s", "a time in " + RangeText(-1e4, 1e4, "s"), f.doc);
+      CheckIncreasing(Source{YAML::Node(), "--set", "", JoinKey(JoinKey(full_, f.key), "time_s")},
+                      p.time);
+    } else {
+      p.value[i] = ReadNumber(o, f.min, f.max, unit, "a number in " +
+                              RangeText(f.min, f.max, unit), f.doc) * f.to_si;
+    }
+  }
 }
 
 // ---- YamlWriter -----------------------------------------------------------------------------

@@ -109,6 +109,11 @@ class KeyCollector {
     keys.push_back(f.key);
     text_keys.push_back(f.key);
   }
+  // A Choice called `name` (a shift phase's) names its list element too.
+  void Visit(const Choice& f) {
+    keys.push_back(f.key);
+    if (std::string(f.key) == "name") text_keys.push_back(f.key);
+  }
   template <class F>
   void Visit(const F& f) {
     keys.push_back(f.key);

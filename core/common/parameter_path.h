@@ -72,6 +72,10 @@ struct ParameterRef {
   double max = 0.0;
   std::string unit;       // e.g. "deg", for messages
   std::string doc;
+  // A profile knot (issue 6): the profile, the knot and whether `value` is its time.
+  Profile* profile = nullptr;
+  std::size_t knot_index = 0;
+  bool knot_time = false;
 
   // Throws InputError "<path>: <v> is out of range [min, max] <unit> (<doc>)" outside range.
   void SetInKeyUnits(double v) const;
@@ -85,15 +89,23 @@ class NameFinder {
  public:
   bool found = false;
   std::string name;
-  void Visit(const Text& t) {
-    if (std::string(t.key) == "name") {
-      found = true;
-      name = *t.value;
-    }
-  }
+  void Visit(const Text& t) { Take(t.key, *t.value); }
+  // A shift phase's name is a Choice (fill | torque | inertia | end).
+  void Visit(const Choice& c) { Take(c.key, *c.value); }
   template <class F>
   void Visit(const F&) {}
+
+ private:
+  void Take(const char* key, const std::string& value) {
+    if (found || std::string(key) != "name") return;
+    found = true;
+    name = value;
+  }
 };
+
+// Range of a profile knot time (s from the profile's start): finite, as in a file.
+inline constexpr double kKnotTimeMin = -1e4;
+inline constexpr double kKnotTimeMax = 1e4;
 
 template <class S>
 std::string ElementName(S* s) {
@@ -105,9 +117,18 @@ std::string ElementName(S* s) {
 // Lists the paths of every Quantity (and, optionally, every Series element).
 class Lister {
  public:
-  Lister(std::string prefix, bool series, bool names, std::vector<std::string>* out)
-      : prefix_(std::move(prefix)), series_(series), names_(names), out_(out) {}
+  // names: also list named elements by name; by_name_only: list them by name only.
+  Lister(std::string prefix, bool series, bool names, std::vector<std::string>* out,
+         bool by_name_only = false)
+      : prefix_(std::move(prefix)), series_(series), names_(names), by_name_only_(by_name_only),
+        out_(out) {}
   void Visit(const Quantity& q) { out_->push_back(JoinKey(prefix_, q.key)); }
+  // Integer counts (orientation, N_interfaces): listed only when asked (`params`), since
+  // they are not real-valued parameters.
+  void Visit(const Count& c) {
+    if (counts_) counts_->push_back({JoinKey(prefix_, c.key), *c.value});
+  }
+  void set_counts(std::vector<std::pair<std::string, int>>* counts) { counts_ = counts; }
   void Visit(const Series& s) {
     if (!series_) return;
     for (std::size_t i = 0; i < s.value->size(); ++i)
@@ -119,9 +140,19 @@ class Lister {
       for (std::size_t c = 0; c < (*g.value)[r].size(); ++c)
         out_->push_back(IndexKey(IndexKey(JoinKey(prefix_, g.key), r), c));
   }
+  // Every knot of a profile: its value and its time (issue 6).
+  void Visit(const ProfileField& f) {
+    if (!series_) return;
+    const std::string key = JoinKey(prefix_, f.key);
+    for (std::size_t i = 0; i < f.value->time.size(); ++i) {
+      out_->push_back(IndexKey(JoinKey(key, f.value_key), i));
+      out_->push_back(IndexKey(JoinKey(key, "time_s"), i));
+    }
+  }
   template <class S>
   void Visit(const Nested<S>& n) {
-    Lister sub(JoinKey(prefix_, n.key), series_, names_, out_);
+    Lister sub(JoinKey(prefix_, n.key), series_, names_, out_, by_name_only_);
+    sub.set_counts(counts_);
     n.value->Serialize(&sub);
   }
   template <class S>
@@ -129,11 +160,15 @@ class Lister {
     const std::string key = JoinKey(prefix_, n.key);
     for (std::size_t i = 0; i < n.value->size(); ++i) {
       S* e = &(*n.value)[i];
-      Lister sub(IndexKey(key, i), series_, names_, out_);
-      e->Serialize(&sub);
       const std::string name = names_ ? ElementName(e) : std::string();
+      if (name.empty() || !by_name_only_) {
+        Lister sub(IndexKey(key, i), series_, names_, out_, by_name_only_);
+        sub.set_counts(counts_);
+        e->Serialize(&sub);
+      }
       if (!name.empty()) {
-        Lister by_name(JoinKey(key, name), series_, false, out_);
+        Lister by_name(JoinKey(key, name), series_, by_name_only_, out_, by_name_only_);
+        if (by_name_only_) by_name.set_counts(counts_);
         e->Serialize(&by_name);
       }
     }
@@ -145,7 +180,9 @@ class Lister {
   std::string prefix_;
   bool series_;
   bool names_;
+  bool by_name_only_;
   std::vector<std::string>* out_;
+  std::vector<std::pair<std::string, int>>* counts_ = nullptr;
 };
 
 // Walks Serialize() along the path segments segs[pos...].
@@ -193,7 +230,39 @@ class Resolver {
   void Visit(const Text& f) { NotReal(f.key, "text"); }
   void Visit(const Choice& f) { NotReal(f.key, "a choice"); }
   void Visit(const TextList& f) { NotReal(f.key, "a list of words"); }
-  void Visit(const ProfileField& f) { NotReal(f.key, "a time profile"); }
+  // A knot of a profile: `key.<value_key>[i]` (its value) or `key.time_s[i]` (its time).
+  void Visit(const ProfileField& f) {
+    if (!Here(f.key)) return;
+    const std::string vk = f.value_key;
+    const std::string hint = "is a time profile; address one knot, e.g. " + std::string(f.key) +
+                             "." + vk + "[0] (value) or " + f.key + ".time_s[0] (time)";
+    if (Last()) {
+      *problem_ = hint;
+      return;
+    }
+    const std::string& which = (*segs_)[pos_ + 1];
+    std::size_t i = 0;
+    if (pos_ + 3 != segs_->size() || (which != vk && which != "time_s") ||
+        !ParseIndex((*segs_)[pos_ + 2], &i)) {
+      *problem_ = hint;
+      return;
+    }
+    Profile& p = *f.value;
+    if (i >= p.time.size()) {
+      *problem_ = "knot " + std::to_string(i) + " is out of range (" + f.key + " has " +
+                  std::to_string(p.time.size()) + " knots)";
+      return;
+    }
+    if (which == "time_s") {
+      Found(&p.time[i], kUnit, kKnotTimeMin, kKnotTimeMax, "time_s",
+            "knot time from the profile's start; knot times must stay strictly increasing");
+    } else {
+      Found(&p.value[i], f.to_si, f.min, f.max, f.value_key, f.doc);
+    }
+    out_->knot_time = which == "time_s";
+    out_->knot_index = i;
+    out_->profile = &p;
+  }
 
   template <class S>
   void Visit(const Nested<S>& n) {
@@ -270,6 +339,20 @@ template <class S>
 std::vector<std::string> ListParameters(S* config, bool include_series = false) {
   std::vector<std::string> out;
   parameter_path_internal::Lister lister("", include_series, false, &out);
+  config->Serialize(&lister);
+  return out;
+}
+
+// Every real parameter `--set` and ResolveParameter accept: Quantities, Series elements, Grid
+// cells and each profile knot (value and time), with named list elements (shift phases,
+// clutches) by name ("powertrain.shift.phases.inertia.oncoming_force.F_n_N[1]").
+// With `counts`, also the integer counts (orientation, N_interfaces) and their values.
+template <class S>
+std::vector<std::string> ListAllParameters(
+    S* config, std::vector<std::pair<std::string, int>>* counts = nullptr) {
+  std::vector<std::string> out;
+  parameter_path_internal::Lister lister("", true, true, &out, true);
+  lister.set_counts(counts);
   config->Serialize(&lister);
   return out;
 }

@@ -1,0 +1,110 @@
+#pragma once
+// Re-checks a config struct in memory as the strict reader checks a file (issue 11 §4, issue 6):
+// after parameters were changed through ParameterRef (an optimiser, a fit, a study), every
+// Quantity, Series element, Grid cell, Count and profile knot must lie in its range, profile
+// times must be finite and strictly increasing, and every struct's Validate() must pass, before
+// the next run. `converter.lambda[1]=0.99` passes its own range check but breaks the table's
+// increasing axis: this is what catches it, instead of a run that burns its step budget.
+//
+//   CheckConfig(&scenario, "--set");   // throws InputError "--set: powertrain.converter: ..."
+//
+// The walk is the struct's own Serialize(), so nothing is listed twice. Cost: one pass over the
+// fields plus the Validate() calls, a few µs for a powertrain scenario (tests/bench).
+#include <cmath>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "core/common/error.h"
+#include "core/common/field.h"
+#include "core/common/parameter_path.h"
+
+namespace wedgeshift {
+namespace config_check_internal {
+
+template <class S, class = void>
+struct HasValidate : std::false_type {};
+template <class S>
+struct HasValidate<S, std::void_t<decltype(std::declval<const S&>().Validate(
+                          std::declval<const std::string&>()))>> : std::true_type {};
+
+class Checker {
+ public:
+  // `where` as for Validate(): "<label>" at the root, "<label>: a.b" below it.
+  explicit Checker(std::string where) : where_(std::move(where)) {}
+
+  void Visit(const Quantity& q) { InRange(q.key, *q.value, q.to_si, q.min, q.max, q.doc); }
+  void Visit(const Count& c) {
+    if (*c.value < c.min || *c.value > c.max)
+      throw InputError(FieldWhere(where_, c.key) + ": " + std::to_string(*c.value) +
+                       " is out of range " + RangeText(c.min, c.max, "") + Doc(c.doc));
+  }
+  void Visit(const Series& s) {
+    for (std::size_t i = 0; i < s.value->size(); ++i)
+      InRange(IndexKey(s.key, i), (*s.value)[i], s.to_si, s.min, s.max, s.doc);
+  }
+  void Visit(const Grid& g) {
+    for (std::size_t r = 0; r < g.value->size(); ++r)
+      for (std::size_t c = 0; c < (*g.value)[r].size(); ++c)
+        InRange(IndexKey(IndexKey(g.key, r), c), (*g.value)[r][c], g.to_si, g.min, g.max, g.doc);
+  }
+  void Visit(const ProfileField& f) {
+    const Profile& p = *f.value;
+    const std::string key = f.key;
+    if (p.time.empty() || p.time.size() != p.value.size())
+      throw InputError(FieldWhere(where_, key) + ": a profile needs equally many times and "
+                       "values, at least one");
+    for (std::size_t i = 0; i < p.time.size(); ++i) {
+      const std::string tk = IndexKey(key + ".time_s", i);
+      InRange(tk, p.time[i], 1.0, parameter_path_internal::kKnotTimeMin,
+              parameter_path_internal::kKnotTimeMax, nullptr);
+      if (i > 0 && !(p.time[i] > p.time[i - 1]))
+        throw InputError(FieldWhere(where_, tk) + ": " + FormatNumber(p.time[i]) +
+                         (p.time[i] == p.time[i - 1] ? " repeats " : " goes back from ") +
+                         FormatNumber(p.time[i - 1]) + "; time must be strictly increasing");
+      InRange(IndexKey(key + "." + f.value_key, i), p.value[i], f.to_si, f.min, f.max, f.doc);
+    }
+  }
+  template <class S>
+  void Visit(const Nested<S>& n) {
+    Check(n.value, FieldWhere(where_, n.key));
+  }
+  void Visit(const Nested<NoKeys>&) {}
+  template <class S>
+  void Visit(const NestedList<S>& n) {
+    for (std::size_t i = 0; i < n.value->size(); ++i)
+      Check(&(*n.value)[i], FieldWhere(where_, IndexKey(n.key, i)));
+  }
+  template <class F>
+  void Visit(const F&) {}  // Text, Choice, Flag, TextList: not reachable by ParameterRef
+
+  template <class S>
+  static void Check(S* s, const std::string& where) {
+    Checker sub(where);
+    s->Serialize(&sub);
+    if constexpr (HasValidate<S>::value) s->Validate(where);
+  }
+
+ private:
+  static std::string Doc(const char* doc) {
+    return doc && *doc ? " (" + std::string(doc) + ")" : std::string();
+  }
+  void InRange(const std::string& key, double si, double to_si, double min, double max,
+               const char* doc) const {
+    const double v = ToKeyUnits(si, to_si);
+    if (v >= min && v <= max) return;  // false for NaN
+    throw InputError(FieldWhere(where_, key) + ": " + FormatNumber(v) + " is out of range " +
+                     RangeText(min, max, UnitOfKey(key.substr(0, key.find('[')))) + Doc(doc));
+  }
+  std::string where_;
+};
+
+}  // namespace config_check_internal
+
+// Throws InputError "<label>: <key.path>: <what>" for the first value a file could not hold.
+template <class S>
+void CheckConfig(S* config, const std::string& label) {
+  config_check_internal::Checker::Check(config, label);
+}
+
+}  // namespace wedgeshift

@@ -1,0 +1,14 @@
+# wedgeshift_optim: shift-calibration optimisation on Ipopt and NLopt (issue 6). Depends on core
+# and the config I/O library (problem files, scenarios); core never depends on it.
+find_package(NLopt 2.7 REQUIRED CONFIG
+             PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(Threads REQUIRED)
+
+file(GLOB OPTIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(wedgeshift_optim STATIC ${OPTIM_SOURCES})
+target_include_directories(wedgeshift_optim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(wedgeshift_optim PUBLIC wedgeshift_core wedgeshift_io
+                      PRIVATE PkgConfig::IPOPT NLopt::nlopt_cxx Threads::Threads)
+target_compile_options(wedgeshift_optim PRIVATE -Wall -Wextra)

@@ -1,0 +1,458 @@
+#include "optim/shift_problem.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "app/io/overrides.h"
+#include "app/io/scenario_file.h"
+#include "app/io/yaml_archive.h"
+#include "core/common/config_check.h"
+#include "core/common/error.h"
+
+namespace wedgeshift {
+
+// ---- Problem file checks ----------------------------------------------------------------------
+
+void FreeVariable::Validate(const std::string& where) const {
+  if (!(lower < upper))
+    throw InputError(FieldWhere(where, "upper") + ": " + FormatNumber(upper) +
+                     " must be above lower (" + FormatNumber(lower) + ")");
+  if (!std::isnan(initial) && !(initial >= lower && initial <= upper))
+    throw InputError(FieldWhere(where, "initial") + ": " + FormatNumber(initial) +
+                     " is outside [lower, upper] = " + RangeText(lower, upper, ""));
+}
+
+void MetricConstraint::Validate(const std::string& where) const {
+  if (std::isnan(max) && std::isnan(min))
+    throw InputError(FieldWhere(where, "max") + ": missing; a constraint needs max, min or both");
+  if (!std::isnan(max) && !std::isnan(min) && !(min <= max))
+    throw InputError(FieldWhere(where, "min") + ": " + FormatNumber(min) + " is above max (" +
+                     FormatNumber(max) + ")");
+}
+
+void ProblemFile::Validate(const std::string& where) const {
+  if (variables.empty())
+    throw InputError(FieldWhere(where, "variables") + ": empty; name at least one free variable");
+  if (objective.empty())
+    throw InputError(FieldWhere(where, "objective") + ": empty; name at least one metric");
+  for (std::size_t i = 0; i < variables.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (variables[i].parameter == variables[j].parameter)
+        throw InputError(FieldWhere(where, IndexKey("variables", i) + ".parameter") + ": '" +
+                         variables[i].parameter + "' is already variables[" + std::to_string(j) +
+                         "]");
+  for (std::size_t i = 0; i < operating_points.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (operating_points[i].name == operating_points[j].name)
+        throw InputError(FieldWhere(where, IndexKey("operating_points", i) + ".name") + ": '" +
+                         operating_points[i].name + "' is already operating_points[" +
+                         std::to_string(j) + "]");
+  if (solver.name != "ipopt" && solver.name.rfind("nlopt:", 0) != 0)
+    throw InputError(FieldWhere(where, "solver.name") + ": '" + solver.name +
+                     "' is not a solver; allowed: ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
+}
+
+namespace {
+
+std::string BaseScenarioPath(const ProblemFile& pf, const std::string& file) {
+  return (std::filesystem::path(file).parent_path() / pf.scenario).lexically_normal().string();
+}
+
+// Points of the problem: the operating points, or the scenario as is.
+std::vector<OperatingPoint> PointsOf(const ProblemFile& pf) {
+  if (!pf.operating_points.empty()) return pf.operating_points;
+  return {OperatingPoint{"base", {}}};
+}
+
+std::uint64_t Fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+const Metric* FindMetric(const std::vector<Metric>& ms, const std::string& key) {
+  for (const Metric& m : ms)
+    if (m.key == key) return &m;
+  return nullptr;
+}
+
+std::string LimitText(const MetricConstraint& c) {
+  std::string s;
+  if (!std::isnan(c.min)) s += FormatNumber(c.min) + " <= ";
+  s += c.metric;
+  if (!std::isnan(c.max)) s += " <= " + FormatNumber(c.max);
+  return s;
+}
+
+}  // namespace
+
+ProblemFile LoadProblemFile(const std::string& path) {
+  ProblemFile pf;
+  LoadYamlFile(path, &pf);
+  const std::string base = BaseScenarioPath(pf, path);
+  if (!std::filesystem::is_regular_file(base))
+    throw InputError(path + ": scenario: no such file '" + base + "' (relative to " + path + ")");
+  Scenario sc;
+  const std::vector<OperatingPoint> pts = PointsOf(pf);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    Scenario s;
+    try {
+      LoadScenarioFile(base, &s, Overrides::Parse(pts[k].set));
+    } catch (const InputError& e) {
+      throw InputError(path + ": " +
+                       (pf.operating_points.empty() ? std::string("scenario")
+                                                    : IndexKey("operating_points", k) + ".set") +
+                       ": " + e.what());
+    }
+    if (k == 0) sc = s;
+  }
+  for (std::size_t i = 0; i < pf.variables.size(); ++i) {
+    const FreeVariable& v = pf.variables[i];
+    const std::string key = path + ": " + IndexKey("variables", i);
+    ParameterRef r;
+    try {
+      r = ResolveParameter(&sc, v.parameter);
+    } catch (const InputError& e) {
+      throw InputError(key + ".parameter: " + e.what());
+    }
+    if (v.lower < r.min || v.upper > r.max)
+      throw InputError(key + (v.lower < r.min ? ".lower" : ".upper") + ": [" +
+                       FormatNumber(v.lower) + ", " + FormatNumber(v.upper) +
+                       "] leaves the range of " + v.parameter + ", " +
+                       RangeText(r.min, r.max, r.unit));
+    const double x0 = std::isnan(v.initial) ? r.GetInKeyUnits() : v.initial;
+    if (!(x0 >= v.lower && x0 <= v.upper))
+      throw InputError(key + ".lower: the scenario's value " + FormatNumber(x0) + " of " +
+                       v.parameter + " is outside [lower, upper]; widen them or give initial");
+  }
+  return pf;
+}
+
+// ---- ShiftProblem -----------------------------------------------------------------------------
+
+struct ShiftProblem::Slot {
+  std::vector<Scenario> scenarios;              // one per operating point
+  std::vector<std::vector<ParameterRef>> refs;  // [point][variable], into `scenarios`
+};
+
+ShiftProblem::ShiftProblem(const ProblemFile& pf, const std::string& file, std::size_t jobs)
+    : pf_(pf), file_(file) {
+  const std::string base = BaseScenarioPath(pf, file);
+  for (const OperatingPoint& p : PointsOf(pf)) {
+    points_.emplace_back();
+    LoadScenarioFile(base, &points_.back(), Overrides::Parse(p.set));
+    point_names_.push_back(p.name);
+  }
+  for (const FreeVariable& v : pf.variables) {
+    vars_.push_back(ResolveParameter(&points_[0], v.parameter));
+    initial_.push_back(std::isnan(v.initial) ? vars_.back().GetInKeyUnits() : v.initial);
+  }
+  // Metric constraints per point, then the order of free knot times.
+  for (std::size_t k = 0; k < points_.size(); ++k)
+    for (const MetricConstraint& c : pf.constraints)
+      constraint_names_.push_back(LimitText(c) +
+                                  (points_.size() > 1 ? " @ " + point_names_[k] : ""));
+  for (std::size_t i = 0; i < vars_.size(); ++i) {
+    const ParameterRef& r = vars_[i];
+    if (!r.knot_time) continue;
+    const std::string stem = r.path.substr(0, r.path.rfind('['));
+    for (std::size_t k : {r.knot_index, r.knot_index + 1}) {
+      if (k == 0 || k >= r.profile->time.size()) continue;  // pair (k-1, k)
+      OrderPair op;
+      op.ta = r.profile->time[k - 1];
+      op.tb = r.profile->time[k];
+      for (std::size_t j = 0; j < vars_.size(); ++j)
+        if (vars_[j].knot_time && vars_[j].profile == r.profile) {
+          if (vars_[j].knot_index == k - 1) op.a = static_cast<int>(j);
+          if (vars_[j].knot_index == k) op.b = static_cast<int>(j);
+        }
+      op.name = stem + "[" + std::to_string(k - 1) + "] + " + FormatNumber(pf.solver.min_knot_gap) +
+                " s <= " + stem + "[" + std::to_string(k) + "]";
+      bool dup = false;
+      for (const OrderPair& q : order_) dup = dup || q.name == op.name;
+      if (!dup) order_.push_back(op);
+    }
+  }
+  for (const OrderPair& op : order_) constraint_names_.push_back(op.name);
+  if (jobs < 1) jobs = 1;
+  for (std::size_t t = 0; t < jobs; ++t) {
+    auto s = std::make_unique<Slot>();
+    s->scenarios = points_;
+    for (Scenario& sc : s->scenarios) {
+      s->refs.emplace_back();
+      for (const FreeVariable& v : pf.variables)
+        s->refs.back().push_back(ResolveParameter(&sc, v.parameter));
+    }
+    slots_.push_back(std::move(s));
+  }
+}
+
+ShiftProblem::~ShiftProblem() = default;
+
+std::vector<std::string> ShiftProblem::variable_names() const {
+  std::vector<std::string> n;
+  for (const FreeVariable& v : pf_.variables) n.push_back(v.parameter);
+  return n;
+}
+std::vector<double> ShiftProblem::lower() const {
+  std::vector<double> b;
+  for (const FreeVariable& v : pf_.variables) b.push_back(v.lower);
+  return b;
+}
+std::vector<double> ShiftProblem::upper() const {
+  std::vector<double> b;
+  for (const FreeVariable& v : pf_.variables) b.push_back(v.upper);
+  return b;
+}
+std::vector<double> ShiftProblem::initial() const { return initial_; }
+std::vector<double> ShiftProblem::scale() const {
+  std::vector<double> s;
+  for (const FreeVariable& v : pf_.variables) s.push_back(v.scale > 0 ? v.scale : v.upper - v.lower);
+  return s;
+}
+
+PointValue ShiftProblem::EvaluateIn(Slot* slot, const std::vector<double>& x) const {
+  PointValue pv;
+  const std::size_t nc = pf_.constraints.size();
+  pv.g.assign(constraint_names_.size(), 0.0);
+  // Knot order first: it needs no simulation and holds even where the simulation fails.
+  for (std::size_t j = 0; j < order_.size(); ++j) {
+    const OrderPair& op = order_[j];
+    const double ta = op.a >= 0 ? x[op.a] : op.ta, tb = op.b >= 0 ? x[op.b] : op.tb;
+    pv.g[points_.size() * nc + j] = (ta + pf_.solver.min_knot_gap - tb) / 0.01;  // per 10 ms
+  }
+  double f = 0.0;
+  for (std::size_t k = 0; k < slot->scenarios.size(); ++k) {
+    Scenario& sc = slot->scenarios[k];
+    const std::string at = points_.size() > 1 ? " at " + point_names_[k] : "";
+    SimulateOutcome out;
+    try {
+      for (std::size_t i = 0; i < x.size(); ++i) slot->refs[k][i].SetInKeyUnits(x[i]);
+      CheckConfig(&sc, "point");  // a set is checked like a loaded file (issue 11 §4)
+      out = Simulate(sc);
+    } catch (const InputError& e) {
+      pv.reason = std::string("rejected") + at + ": " + e.what();
+      return pv;
+    } catch (const std::exception& e) {
+      pv.reason = std::string("simulation error") + at + ": " + e.what();
+      return pv;
+    }
+    if (!out.ok()) {
+      pv.reason = "simulation failed" + at + ": " + out.error;
+      return pv;
+    }
+    const std::vector<Metric>& ms = out.result.metrics;
+    const auto get = [&](const std::string& key, double* v) {
+      const Metric* m = FindMetric(ms, key);
+      if (m != nullptr) {
+        *v = m->value;
+        return true;
+      }
+      const Metric* done = FindMetric(ms, "shift.completed");
+      pv.reason = done != nullptr && done->value == 0.0
+                      ? "the shift did not complete" + at + " (no lock within time_limit_s), so " +
+                            key + " is undefined"
+                      : "metric " + key + " absent" + at;
+      return false;
+    };
+    for (const ObjectiveTerm& t : pf_.objective) {
+      double v = 0.0;
+      if (!get(t.metric, &v)) return pv;
+      f += t.weight * v / t.reference;
+    }
+    for (std::size_t c = 0; c < nc; ++c) {
+      const MetricConstraint& mc = pf_.constraints[c];
+      double v = 0.0;
+      if (!get(mc.metric, &v)) return pv;
+      double g = -HUGE_VAL;
+      if (!std::isnan(mc.max)) {
+        const double s = mc.scale > 0 ? mc.scale : (mc.max != 0 ? std::abs(mc.max) : 1.0);
+        g = std::max(g, (v - mc.max) / s);
+      }
+      if (!std::isnan(mc.min)) {
+        const double s = mc.scale > 0 ? mc.scale : (mc.min != 0 ? std::abs(mc.min) : 1.0);
+        g = std::max(g, (mc.min - v) / s);
+      }
+      pv.g[k * nc + c] = g;
+    }
+    if (!std::isfinite(f)) {
+      pv.reason = "objective is not finite" + at;
+      return pv;
+    }
+  }
+  pv.ok = true;
+  pv.f = f;
+  return pv;
+}
+
+std::string ShiftProblem::CacheKey(const std::vector<double>& x) const {
+  std::string k;
+  char buf[24];
+  for (double v : x) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(b));
+    k += (k.empty() ? "" : ":") + std::string(buf);
+  }
+  return k;
+}
+
+std::vector<PointValue> ShiftProblem::EvaluateMany(const std::vector<std::vector<double>>& xs) {
+  std::vector<PointValue> out(xs.size());
+  std::vector<std::size_t> todo;
+  std::vector<std::string> keys(xs.size());
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      keys[i] = CacheKey(xs[i]);
+      const auto it = cache_.find(keys[i]);
+      if (it != cache_.end()) {
+        out[i] = it->second;
+        ++cache_hits_;
+      } else {
+        bool dup = false;  // the same point twice in one batch: simulate it once
+        for (std::size_t j : todo) dup = dup || keys[j] == keys[i];
+        if (!dup) todo.push_back(i);
+      }
+    }
+  }
+  std::atomic<std::size_t> next{0};
+  const auto work = [&](Slot* slot) {
+    for (std::size_t w = next++; w < todo.size(); w = next++) out[todo[w]] = EvaluateIn(slot, xs[todo[w]]);
+  };
+  const std::size_t nt = std::min(slots_.size(), todo.size());
+  if (nt <= 1) {
+    work(slots_[0].get());
+  } else {
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < nt; ++t) threads.emplace_back(work, slots_[t].get());
+    for (std::thread& t : threads) t.join();
+  }
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  std::ofstream file;
+  if (!cache_path_.empty()) file.open(cache_path_, std::ios::app);
+  for (std::size_t i : todo) {
+    cache_[keys[i]] = out[i];
+    if (file) {
+      file << keys[i] << "," << (out[i].ok ? 1 : 0) << "," << FormatNumber(out[i].f);
+      for (double g : out[i].g) file << "," << FormatNumber(g);
+      std::string why = out[i].reason;
+      for (char& c : why)
+        if (c == '\n' || c == '\r') c = ' ';
+      file << "," << why << "\n";
+    }
+  }
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    if (out[i].g.empty() && !out[i].ok) out[i] = cache_[keys[i]];  // duplicates in the batch
+  return out;
+}
+
+std::string ShiftProblem::Fingerprint() const {
+  std::string s = ToYaml(pf_);
+  for (const Scenario& sc : points_) s += ToYaml(sc);
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(Fnv1a(s)));
+  return buf;
+}
+
+std::size_t ShiftProblem::UseCacheFile(const std::string& path) {
+  const std::string header = "# wedgeshift optimise evaluation cache, problem " + Fingerprint();
+  std::size_t loaded = 0;
+  std::ifstream in(path);
+  std::string line;
+  const std::size_t m = constraint_names_.size();
+  if (in && std::getline(in, line) && line == header) {
+    std::getline(in, line);  // column names
+    while (std::getline(in, line)) {
+      // key,ok,f,g_0..g_{m-1},reason   (the reason is the rest of the line)
+      std::vector<std::string> cells;
+      std::size_t start = 0;
+      while (cells.size() < 3 + m) {
+        const std::size_t comma = line.find(',', start);
+        if (comma == std::string::npos) break;
+        cells.push_back(line.substr(start, comma - start));
+        start = comma + 1;
+      }
+      if (cells.size() != 3 + m) break;  // a torn last line (killed mid-write): drop it
+      PointValue pv;
+      pv.ok = cells[1] == "1";
+      pv.f = std::strtod(cells[2].c_str(), nullptr);
+      for (std::size_t j = 0; j < m; ++j) pv.g.push_back(std::strtod(cells[3 + j].c_str(), nullptr));
+      pv.reason = line.substr(start);
+      cache_[cells[0]] = pv;
+      ++loaded;
+    }
+    in.close();
+  } else {
+    in.close();
+    std::ofstream out(path, std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot write the evaluation cache");
+    out << header << "\n" << "x_bits,ok,objective";
+    for (std::size_t j = 0; j < m; ++j) out << ",g" << j;
+    out << ",reason\n";
+  }
+  cache_path_ = path;
+  return loaded;
+}
+
+void ShiftProblem::CheckMetricNames() {
+  // Run the initial point (not counted: it is cached for the solver).
+  Slot* slot = slots_[0].get();
+  for (std::size_t k = 0; k < points_.size(); ++k) {
+    Scenario& sc = slot->scenarios[k];
+    for (std::size_t i = 0; i < vars_.size(); ++i) slot->refs[k][i].SetInKeyUnits(initial_[i]);
+    CheckConfig(&sc, file_ + ": initial point");
+    const SimulateOutcome out = Simulate(sc);
+    if (!out.ok()) return;  // the solver will report it as an infeasible start
+    std::vector<std::string> names;
+    for (const Metric& m : out.result.metrics) names.push_back(m.key);
+    // Present only when the shift locked / released / rose: not typos.
+    for (const char* c : {"shift.shift_time_s", "shift.offgoing_release_s",
+                          "shift.end_phase.rise_time_90_s"})
+      names.push_back(c);
+    const auto check = [&](const std::string& metric, const std::string& key) {
+      for (const std::string& n : names)
+        if (n == metric) return;
+      throw InputError(file_ + ": " + key + ": '" + metric + "' is not a metric of " +
+                       sc.name + DidYouMean(metric, names) +
+                       " (metrics.json of `wedgeshift simulate` lists them, dots for nesting)");
+    };
+    for (std::size_t i = 0; i < pf_.objective.size(); ++i)
+      check(pf_.objective[i].metric, IndexKey("objective", i) + ".metric");
+    for (std::size_t i = 0; i < pf_.constraints.size(); ++i)
+      check(pf_.constraints[i].metric, IndexKey("constraints", i) + ".metric");
+  }
+}
+
+Scenario ShiftProblem::ScenarioAt(const std::vector<double>& x, std::size_t k) const {
+  Scenario sc = points_[k];
+  for (std::size_t i = 0; i < x.size(); ++i)
+    ResolveParameter(&sc, pf_.variables[i].parameter).SetInKeyUnits(x[i]);
+  return sc;
+}
+
+ShiftProblem::Detail ShiftProblem::DetailAt(const std::vector<double>& x, std::size_t k) const {
+  Detail d;
+  try {
+    Scenario sc = ScenarioAt(x, k);
+    CheckConfig(&sc, "point");
+    SimulateOutcome out = Simulate(sc);
+    d.metrics = out.result.metrics;
+    d.error = out.error;
+  } catch (const std::exception& e) {
+    d.error = e.what();
+  }
+  return d;
+}
+
+}  // namespace wedgeshift

@@ -1,0 +1,93 @@
+#pragma once
+// A shift-calibration problem (optim/problem_file.h) as an NlpProblem: the base scenario at
+// each operating point, the free variables resolved once per thread-local scenario copy, then
+// x -> set -> re-check -> simulate -> metrics without YAML. Free knot times keep their order by
+// linear constraints t[k-1] + gap <= t[k] (the solvers see them like the metric constraints).
+//
+// A point whose set breaks the config (CheckConfig), whose simulation fails, or that lacks a
+// metric (a shift that did not lock has no shift time) comes back ok = false with the reason.
+// Every evaluation is cached by the exact bits of x and, with a cache file, appended to it as
+// one CSV line: a killed run, rerun with the same problem, replays the same solver path from
+// the cache without simulating again (the solvers are deterministic given the values).
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/common/parameter_path.h"
+#include "core/sim/scenario.h"
+#include "core/sim/simulate.h"
+#include "optim/nlp.h"
+#include "optim/problem_file.h"
+
+namespace wedgeshift {
+
+// Reads and checks a problem file: the strict reader, then every parameter resolved in the
+// base scenario (bounds inside the parameter's own range) and every operating point loaded.
+// Throws InputError "<file>: <key>: ...".
+ProblemFile LoadProblemFile(const std::string& path);
+
+class ShiftProblem : public NlpProblem {
+ public:
+  // `problem_file` for messages and relative paths; `jobs` threads for EvaluateMany.
+  ShiftProblem(const ProblemFile& problem, const std::string& problem_file, std::size_t jobs);
+  ~ShiftProblem() override;
+
+  std::size_t num_variables() const override { return vars_.size(); }
+  std::vector<std::string> variable_names() const override;
+  std::vector<std::string> constraint_names() const override { return constraint_names_; }
+  std::vector<double> lower() const override;
+  std::vector<double> upper() const override;
+  std::vector<double> initial() const override;
+  std::vector<double> scale() const override;
+  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override;
+
+  // Checks every objective and constraint metric against a run of the initial point (a name
+  // no run produces is an InputError naming the problem file and key).
+  void CheckMetricNames();
+  // Persists evaluations to `path` (CSV); loads the ones already there if the file belongs to
+  // this problem (same variables, objective and constraints). Returns how many were loaded.
+  std::size_t UseCacheFile(const std::string& path);
+
+  // The scenario of operating point `k` with x set, and its full simulation (report, summary).
+  Scenario ScenarioAt(const std::vector<double>& x, std::size_t k) const;
+  std::size_t num_points() const { return points_.size(); }
+  const std::string& point_name(std::size_t k) const { return point_names_[k]; }
+  // The metric values of the objective and constraints at x (for the summary): per point.
+  struct Detail {
+    std::vector<Metric> metrics;   // every metric of the run
+    std::string error;
+  };
+  Detail DetailAt(const std::vector<double>& x, std::size_t k) const;
+  const ProblemFile& problem() const { return pf_; }
+  std::size_t cache_hits() const { return cache_hits_; }
+
+ private:
+  struct Slot;
+  struct OrderPair {
+    int a = -1, b = -1;          // variable indices (-1: fixed knot)
+    double ta = 0.0, tb = 0.0;   // the fixed times
+    std::string name;
+  };
+  PointValue EvaluateIn(Slot* slot, const std::vector<double>& x) const;
+  std::string CacheKey(const std::vector<double>& x) const;
+  std::string Fingerprint() const;
+
+  ProblemFile pf_;
+  std::string file_;
+  std::vector<Scenario> points_;  // base scenario per operating point
+  std::vector<std::string> point_names_;
+  std::vector<ParameterRef> vars_;  // resolved in points_[0] (names, ranges, initial values)
+  std::vector<double> initial_;
+  std::vector<OrderPair> order_;
+  std::vector<std::string> constraint_names_;
+  std::vector<std::unique_ptr<Slot>> slots_;
+  std::mutex cache_mutex_;
+  std::map<std::string, PointValue> cache_;
+  std::string cache_path_;
+  std::size_t cache_hits_ = 0;
+};
+
+}  // namespace wedgeshift

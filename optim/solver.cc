@@ -1,0 +1,75 @@
+// Optimise(): the initial point, then one solver run per start (start 0 from the initial point,
+// the others from seeded Latin-hypercube points), the best feasible point of all kept.
+#include "optim/solver.h"
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "core/common/error.h"
+#include "optim/solver_internal.h"
+
+namespace wedgeshift {
+
+std::vector<std::vector<double>> LatinHypercube(std::size_t count, const std::vector<double>& lo,
+                                                const std::vector<double>& hi, unsigned seed) {
+  // One stratum per point and variable, the strata shuffled per variable (McKay et al. 1979);
+  // std::mt19937 and integer arithmetic only, so the points are the same on every platform.
+  std::mt19937 rng(seed);
+  const std::size_t n = lo.size();
+  std::vector<std::vector<double>> pts(count, std::vector<double>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::size_t> perm(count);
+    std::iota(perm.begin(), perm.end(), 0);
+    for (std::size_t k = count; k > 1; --k) std::swap(perm[k - 1], perm[rng() % k]);
+    for (std::size_t k = 0; k < count; ++k) {
+      const double u = (static_cast<double>(perm[k]) + (rng() % 1000000) / 1e6) / count;
+      pts[k][i] = lo[i] + u * (hi[i] - lo[i]);
+    }
+  }
+  return pts;
+}
+
+OptimResult Optimise(NlpProblem* problem, const OptimOptions& o, const ProgressFn& progress) {
+  using namespace optim_internal;
+  const bool ipopt = o.solver == "ipopt";
+  std::string algorithm;
+  if (!ipopt) {
+    if (o.solver.rfind("nlopt:", 0) != 0)
+      throw InputError("--solver " + o.solver +
+                       ": unknown solver; allowed: ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
+    algorithm = o.solver.substr(6);
+    CheckNloptAlgorithm(algorithm);
+  }
+  if (problem->num_variables() == 0) throw InputError("the problem has no free variables");
+  Tracker t(problem, o, progress);
+  OptimResult r;
+  r.solver = o.solver;
+  r.x0 = problem->initial();
+  const std::vector<double> y0 = t.ToY(r.x0);
+  r.value0 = t.Value(y0.data());
+  t.Iterate(y0.data(), 0);
+
+  std::vector<std::vector<double>> starts = {y0};
+  if (o.starts > 1)
+    for (const auto& x : LatinHypercube(o.starts - 1, problem->lower(), problem->upper(), o.seed))
+      starts.push_back(t.ToY(x));
+  std::string status;
+  std::size_t iterations = 0;
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    t.set_start(k);
+    t.set_budget(t.evaluations() + o.max_evaluations);
+    std::size_t it = 0;
+    const std::string s = ipopt ? RunIpopt(&t, starts[k], o, &it, &r.derivative_test_output)
+                                : RunNlopt(&t, starts[k], o, algorithm, &it);
+    iterations += it;
+    status += (status.empty() ? "" : "; ") +
+              (starts.size() > 1 ? "start " + std::to_string(k) + ": " : std::string()) + s;
+  }
+  t.FillResult(&r);
+  r.status = status;
+  r.iterations = iterations;
+  return r;
+}
+
+}  // namespace wedgeshift

@@ -1,0 +1,161 @@
+#include "optim/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/parameter_path.h"
+
+namespace wedgeshift {
+
+double PointValue::MaxViolation() const {
+  if (!ok) return std::numeric_limits<double>::infinity();
+  double v = 0.0;
+  for (double gj : g) v = std::max(v, gj);
+  return v;
+}
+
+namespace optim_internal {
+
+Tracker::Tracker(NlpProblem* p, const OptimOptions& o, const ProgressFn& progress)
+    : p_(p), o_(o), progress_(progress), n_(p->num_variables()), m_(p->num_constraints()),
+      scale_(p->scale()), lo_(p->lower()), hi_(p->upper()), ctol_(o.constraint_tol),
+      budget_(o.max_evaluations), t0_(std::chrono::steady_clock::now()) {
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!(scale_[i] > 0)) scale_[i] = 1.0;
+    ylo_.push_back(lo_[i] / scale_[i]);
+    yhi_.push_back(hi_[i] / scale_[i]);
+  }
+}
+
+std::vector<double> Tracker::ToY(const std::vector<double>& x) const {
+  std::vector<double> y(n_);
+  for (std::size_t i = 0; i < n_; ++i) y[i] = x[i] / scale_[i];
+  return y;
+}
+
+std::vector<double> Tracker::ToX(const double* y) const {
+  std::vector<double> x(n_);
+  // Clamp: a solver may step a rounding error outside the bounds.
+  for (std::size_t i = 0; i < n_; ++i) x[i] = std::min(hi_[i], std::max(lo_[i], y[i] * scale_[i]));
+  return x;
+}
+
+double Tracker::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+void Tracker::Record(const std::vector<double>& x, const PointValue& v) {
+  ++evaluations_;
+  if (feasible(v)) {
+    if (!have_best_ || v.f < best_.f) {
+      have_best_ = true;
+      best_x_ = x;
+      best_ = v;
+    }
+    return;
+  }
+  const double viol = v.MaxViolation();
+  if (!have_least_ || viol < least_.MaxViolation() ||
+      (viol == least_.MaxViolation() && v.ok && v.f < least_.f)) {
+    have_least_ = true;
+    least_x_ = x;
+    least_ = v;
+  }
+}
+
+const PointValue& Tracker::Value(const double* y) {
+  for (const auto& r : recent_)
+    if (std::equal(r.first.begin(), r.first.end(), y)) return r.second;
+  const std::vector<double> x = ToX(y);
+  const PointValue v = p_->EvaluateMany({x}).front();
+  Record(x, v);
+  if (recent_.size() >= 8) recent_.erase(recent_.begin());
+  recent_.emplace_back(std::vector<double>(y, y + n_), v);
+  return recent_.back().second;
+}
+
+std::vector<PointValue> Tracker::ValueMany(const std::vector<std::vector<double>>& ys) {
+  std::vector<std::vector<double>> xs;
+  for (const auto& y : ys) xs.push_back(ToX(y.data()));
+  std::vector<PointValue> vs = p_->EvaluateMany(xs);
+  for (std::size_t k = 0; k < xs.size(); ++k) Record(xs[k], vs[k]);
+  return vs;
+}
+
+bool Tracker::Gradients(const double* y, std::vector<double>* df, std::vector<double>* dg) {
+  const PointValue v0 = Value(y);  // copy: Value() may evict it below
+  if (!v0.ok) return false;
+  // Stencil: y ± h_i e_i, h_i a fraction of the variable's range; one-sided at a bound.
+  std::vector<std::vector<double>> pts;
+  std::vector<double> yp(n_), ym(n_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double h = o_.fd_step * (yhi_[i] - ylo_[i]);
+    yp[i] = std::min(yhi_[i], y[i] + h);
+    ym[i] = std::max(ylo_[i], y[i] - h);
+    std::vector<double> a(y, y + n_), b(y, y + n_);
+    a[i] = yp[i];
+    b[i] = ym[i];
+    pts.push_back(a);
+    pts.push_back(b);
+  }
+  const std::vector<PointValue> vs = ValueMany(pts);
+  df->assign(n_, 0.0);
+  dg->assign(m_ * n_, 0.0);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const PointValue& a = vs[2 * i];
+    const PointValue& b = vs[2 * i + 1];
+    // Central where both sides evaluated, else one-sided against the centre.
+    const PointValue* hi = a.ok && yp[i] > y[i] ? &a : &v0;
+    const PointValue* lo = b.ok && ym[i] < y[i] ? &b : &v0;
+    const double yh = hi == &v0 ? y[i] : yp[i], yl = lo == &v0 ? y[i] : ym[i];
+    if (!(yh > yl)) return false;
+    (*df)[i] = (hi->f - lo->f) / (yh - yl);
+    for (std::size_t j = 0; j < m_; ++j) (*dg)[j * n_ + i] = (hi->g[j] - lo->g[j]) / (yh - yl);
+  }
+  return true;
+}
+
+void Tracker::Iterate(const double* y, std::size_t iteration) {
+  HistoryRow r;
+  r.iteration = iteration;
+  r.evaluations = evaluations_;
+  r.start = start_;
+  const PointValue* v = nullptr;
+  for (const auto& rc : recent_)
+    if (std::equal(rc.first.begin(), rc.first.end(), y)) v = &rc.second;
+  r.objective = v && v->ok ? v->f : std::nan("");
+  r.max_violation = v ? v->MaxViolation() : std::nan("");
+  r.best_feasible = have_best_ ? best_.f : std::nan("");
+  r.wall_time_s = elapsed();
+  history_.push_back(r);
+  if (progress_) progress_(r);
+}
+
+void Tracker::FillResult(OptimResult* r) const {
+  r->evaluations = evaluations_;
+  r->wall_time_s = elapsed();
+  r->history = history_;
+  r->feasible = have_best_;
+  if (have_best_) {
+    r->x = best_x_;
+    r->value = best_;
+    r->infeasible_reason.clear();
+    return;
+  }
+  if (!have_least_) return;
+  r->x = least_x_;
+  r->value = least_;
+  if (!least_.ok) {
+    r->infeasible_reason = "no point could be evaluated: " + least_.reason;
+    return;
+  }
+  const std::vector<std::string> names = p_->constraint_names();
+  std::string why;
+  for (std::size_t j = 0; j < m_; ++j)
+    if (least_.g[j] > ctol_)
+      why += (why.empty() ? "" : "; ") + names[j] + " violated by " + FormatRounded(least_.g[j]);
+  r->infeasible_reason = "no feasible point: at the least violation, " + why;
+}
+
+}  // namespace optim_internal
+}  // namespace wedgeshift
