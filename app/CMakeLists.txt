@@ -7,5 +7,5 @@ target_compile_options(wedgeshift_io PRIVATE -Wall -Wextra)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(wedgeshift ${CLI_SOURCES})
-target_link_libraries(wedgeshift PRIVATE wedgeshift_io CLI11::CLI11)
+target_link_libraries(wedgeshift PRIVATE wedgeshift_io wedgeshift_optim CLI11::CLI11)
 target_compile_options(wedgeshift PRIVATE -Wall -Wextra)

@@ -444,11 +444,11 @@ Scenario ShiftProblem::ScenarioAt(const std::vector<double>& x, std::size_t k) c
 ShiftProblem::Detail ShiftProblem::DetailAt(const std::vector<double>& x, std::size_t k) const {
   Detail d;
   try {
-    Scenario sc = ScenarioAt(x, k);
-    CheckConfig(&sc, "point");
-    SimulateOutcome out = Simulate(sc);
-    d.metrics = out.result.metrics;
-    d.error = out.error;
+    d.scenario = ScenarioAt(x, k);
+    CheckConfig(&d.scenario, "point");
+    d.outcome = Simulate(d.scenario);
+    d.metrics = d.outcome.result.metrics;
+    d.error = d.outcome.error;
   } catch (const std::exception& e) {
     d.error = e.what();
   }

@@ -57,6 +57,8 @@ class ShiftProblem : public NlpProblem {
   const std::string& point_name(std::size_t k) const { return point_names_[k]; }
   // The metric values of the objective and constraints at x (for the summary): per point.
   struct Detail {
+    Scenario scenario;             // the point's scenario
+    SimulateOutcome outcome;       // its full run (trajectory included)
     std::vector<Metric> metrics;   // every metric of the run
     std::string error;
   };

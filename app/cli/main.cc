@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli/commands.h"
+#include "app/cli/optimise_command.h"
 #include "app/cli/paper_command.h"
 #include "app/cli/report_command.h"
 #include "core/common/error.h"
@@ -69,6 +70,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   paper->add_option("--out", paper_out, "output folder (default runs/paper)");
 
+  const auto optimise = AddOptimiseCommand(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,6 +84,7 @@ int main(int argc, char** argv) {
     if (*params) return RunParams(params_file, std::cout);
     if (*paper) return RunPaper(paper_data, paper_out, std::cout);
     if (*report) return RunReport(report_dirs, report_out, std::cout, report_signals);
+    if (const int rc = optimise(); rc >= 0) return rc;
   } catch (const std::exception& e) {
     std::cerr << "wedgeshift: error: " << e.what() << "\n";
     return 1;

@@ -1,0 +1,30 @@
+#pragma once
+// `wedgeshift optimise PROBLEM.yaml --out DIR [--solver ipopt | nlopt:ALGORITHM] [--jobs N]`
+// (issue 6): optimises the shift calibration a problem file describes (optim/problem_file.h)
+// and writes DIR/calibration.yaml, scenario.yaml, calibration.dcm, history.csv, summary.json,
+// report.html and evaluations.csv (the evaluation cache a rerun resumes from).
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace wedgeshift {
+
+struct OptimiseArgs {
+  std::string problem;
+  std::string out_dir;
+  std::string solver;          // empty: the problem file's
+  int jobs = 0;                // 0: every core
+  int max_evaluations = 0;     // 0: the problem file's
+  int starts = 0;              // 0: the problem file's
+  bool fresh = false;          // ignore DIR/evaluations.csv
+};
+
+// Adds the subcommand; the returned function runs it when it was selected and returns the exit
+// code (0 feasible, 2 no feasible point; errors are thrown for main() to print), or -1 when the
+// subcommand was not on the command line.
+std::function<int()> AddOptimiseCommand(CLI::App& app);
+
+int RunOptimise(const OptimiseArgs& args, std::ostream& out);
+
+}  // namespace wedgeshift
