@@ -24,3 +24,12 @@ if(WEDGESHIFT_BUILD_BENCHMARKS)
   target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_io benchmark::benchmark)
   target_compile_definitions(wedgeshift_bench PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# optim/ (issue 6): toy problems through every solver, the shift problem, the optimise command.
+file(GLOB_RECURSE OPTIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/optim/*_test.cc)
+add_executable(optim_tests ${OPTIM_TESTS})
+target_link_libraries(optim_tests PRIVATE wedgeshift_optim GTest::gtest_main)
+target_compile_definitions(optim_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>")
+add_dependencies(optim_tests wedgeshift)
+gtest_discover_tests(optim_tests DISCOVERY_TIMEOUT 60)

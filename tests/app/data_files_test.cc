@@ -53,7 +53,8 @@ void ExpectLoads(const fs::path& file) {
 // Every YAML file under data/ belongs to one of these folders, so none escapes the tests.
 TEST(DataFiles, EveryYamlFileIsInAKnownFolder) {
   const std::vector<std::string> known = {"actuators", "clutch",  "converter", "engine",
-                                          "gearbox",   "vehicle", "scenarios", "shifts"};
+                                          "gearbox",   "vehicle", "scenarios", "shifts",
+                                          "optim"};  // optim: tests/optim loads them
   int n = 0;
   for (const auto& e : fs::recursive_directory_iterator(kData)) {
     if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;

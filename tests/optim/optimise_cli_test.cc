@@ -1,0 +1,326 @@
+// `wedgeshift optimise` as a user runs it, on the 1->2 Slope A shift-only scenario with a low
+// evaluation cap: the optimised calibration lowers the weighted objective against the shipped
+// hand calibration and meets every constraint, checked by re-simulating DIR/scenario.yaml
+// through the CLI; the DCM reads back (a small reader of its own) to the numbers of
+// calibration.yaml; --jobs 1 and --jobs 2 give the same result; a rerun resumes from the
+// evaluation cache; an infeasible problem ends infeasible naming the violated constraint; bad
+// problem files give one-line errors naming the file and the key.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "app/io/yaml_archive.h"
+#include "core/shift/shift_calibration.h"
+
+namespace wedgeshift {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kSource = fs::path(WEDGESHIFT_SOURCE_DIR);
+const std::string kCli = WEDGESHIFT_CLI;
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// The objective and constraints of data/optim/upshift_1_2_slope_a.yaml, recomputed here from
+// a metrics.json (nested on the dots).
+double MetricOf(const nlohmann::json& j, const std::string& dotted) {
+  const nlohmann::json* n = &j;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = dotted.find('.', start);
+    const std::string k = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
+    if (!n->contains(k)) return NAN;
+    n = &(*n)[k];
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return n->get<double>();
+}
+
+double Objective(const nlohmann::json& m) {
+  return MetricOf(m, "shift.shift_time_s") / 0.424 + MetricOf(m, "shift.jerk_rms_m_s3") / 27.5 +
+         MetricOf(m, "shift.friction_energy.CB26_J") / 3510.0;
+}
+
+void ExpectConstraintsHold(const nlohmann::json& m) {
+  EXPECT_LE(MetricOf(m, "shift.shift_time_s"), 0.6);
+  EXPECT_LE(MetricOf(m, "shift.peak_current_A"), 4.0);
+  EXPECT_LE(MetricOf(m, "shift.output_torque_dip_Nm"), 150.0);
+  EXPECT_LE(MetricOf(m, "shift.engine_flare_rpm"), 300.0);
+  EXPECT_LE(MetricOf(m, "shift.tie_up_torque_Nm"), 100.0);
+  EXPECT_LE(MetricOf(m, "shift.oncoming_peak_F_n_N"), 4000.0);
+  EXPECT_EQ(MetricOf(m, "shift.completed"), 1.0);
+}
+
+// The test's own DCM reader: KENNLINIE name n / ST/X ... / WERT ... / END, FESTWERT name /
+// WERT v / END; "*" comments.
+struct DcmBlock {
+  std::string kind;
+  std::vector<double> x, w;
+  std::string unit_x, unit_w;
+};
+std::map<std::string, DcmBlock> ReadDcm(const std::string& text, std::string* format) {
+  std::map<std::string, DcmBlock> out;
+  std::istringstream in(text);
+  std::string line;
+  DcmBlock* cur = nullptr;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '*') continue;
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "KONSERVIERUNG_FORMAT") {
+      ls >> *format;
+    } else if (tag == "KENNLINIE" || tag == "FESTWERT") {
+      std::string name;
+      ls >> name;
+      cur = &out[name];
+      cur->kind = tag;
+    } else if (tag == "END") {
+      cur = nullptr;
+    } else if (cur && (tag == "ST/X" || tag == "WERT")) {
+      double v;
+      while (ls >> v) (tag == "WERT" ? cur->w : cur->x).push_back(v);
+    } else if (cur && tag == "EINHEIT_X") {
+      ls >> cur->unit_x;
+    } else if (cur && tag == "EINHEIT_W") {
+      ls >> cur->unit_w;
+    }
+  }
+  return out;
+}
+
+class OptimiseCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("wedgeshift_optimise_test_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    fs::copy(kSource / "data", dir_ / "data", fs::copy_options::recursive);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  CliRun Run(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = "cd " + Quote(dir_.string()) + " && " + Quote(kCli) + " " + args +
+                            " >" + Quote(out.string()) + " 2>" + Quote(err.string());
+    const int status = std::system(cmd.c_str());
+    CliRun r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = ReadText(out);
+    r.err = ReadText(err);
+    return r;
+  }
+  nlohmann::json Json(const std::string& rel) { return nlohmann::json::parse(ReadText(dir_ / rel)); }
+  void Write(const std::string& rel, const std::string& text) {
+    std::ofstream o(dir_ / rel);
+    o << text;
+  }
+  // A short real optimisation: BOBYQA (in AUGLAG), a low evaluation cap.
+  static std::string Short(int evaluations) {
+    return "optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LN_BOBYQA "
+           "--max-evaluations " + std::to_string(evaluations);
+  }
+  fs::path dir_;
+};
+
+TEST_F(OptimiseCli, LowersTheObjectiveAndMeetsEveryConstraintWhenResimulated) {
+  const CliRun r = Run(Short(40) + " --out opt --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  for (const char* f : {"calibration.yaml", "scenario.yaml", "calibration.dcm", "history.csv",
+                        "summary.json", "report.html", "evaluations.csv"})
+    EXPECT_TRUE(fs::exists(dir_ / "opt" / f)) << f;
+  // The hand calibration, through the CLI.
+  ASSERT_EQ(Run("simulate data/scenarios/a_shift_only_1_2.yaml --out hand").code, 0);
+  const nlohmann::json hand = Json("hand/metrics.json");
+  // The optimum, re-simulated from DIR/scenario.yaml.
+  const CliRun s = Run("simulate opt/scenario.yaml --out again");
+  ASSERT_EQ(s.code, 0) << s.err;
+  const nlohmann::json again = Json("again/metrics.json");
+  const double f_hand = Objective(hand), f_opt = Objective(again);
+  EXPECT_LT(f_opt, f_hand - 0.05) << "hand " << f_hand << ", optimised " << f_opt;
+  ExpectConstraintsHold(again);
+  // summary.json holds the same numbers: the scenario reproduces the optimum exactly.
+  const nlohmann::json sum = Json("opt/summary.json");
+  EXPECT_TRUE(sum["feasible"].get<bool>());
+  EXPECT_EQ(sum["after"]["objective"].get<double>(), f_opt);
+  EXPECT_NEAR(sum["before"]["objective"].get<double>(), f_hand, 1e-12);
+  EXPECT_EQ(sum["after"]["operating_points"]["base"]["metrics"]["shift.shift_time_s"].get<double>(),
+            MetricOf(again, "shift.shift_time_s"));
+  for (const auto& c : sum["after"]["constraints"]) EXPECT_TRUE(c["satisfied"].get<bool>()) << c;
+  EXPECT_LE(sum["evaluations"].get<int>(), 41);
+  // history.csv: a header and rows whose best feasible objective never rises.
+  std::istringstream h(ReadText(dir_ / "opt/history.csv"));
+  std::string line;
+  std::getline(h, line);
+  EXPECT_EQ(line, "start,iteration,evaluations,objective,max_violation,best_feasible_objective,wall_time_s");
+  double best = 1e300;
+  int rows = 0;
+  while (std::getline(h, line)) {
+    const double b = std::stod(line.substr(line.find(',', line.find(',', line.find(',', line.find(',', line.find(',') + 1) + 1) + 1) + 1) + 1));
+    EXPECT_LE(b, best);
+    best = b;
+    ++rows;
+  }
+  EXPECT_GT(rows, 2);
+  EXPECT_EQ(best, f_opt);
+  // The report overlays before and after and has the convergence plot.
+  const std::string html = ReadText(dir_ / "opt/report.html");
+  EXPECT_NE(html.find("data-run=\"before\""), std::string::npos);
+  EXPECT_NE(html.find("data-run=\"after\""), std::string::npos);
+  EXPECT_NE(html.find("id=\"convergence\""), std::string::npos);
+  EXPECT_NE(html.find("id=\"optimisation\""), std::string::npos);
+}
+
+TEST_F(OptimiseCli, DcmReadsBackToTheCalibration) {
+  ASSERT_EQ(Run(Short(5) + " --out opt").code, 0);
+  ShiftCalibration c;
+  LoadYamlFile((dir_ / "opt/calibration.yaml").string(), &c);
+  std::string format;
+  const auto dcm = ReadDcm(ReadText(dir_ / "opt/calibration.dcm"), &format);
+  EXPECT_EQ(format, "2.0");
+  int curves = 0;
+  for (const ShiftPhase& p : c.phases) {
+    const DcmBlock& d = dcm.at(c.name + "." + p.name + ".duration");
+    EXPECT_EQ(d.kind, "FESTWERT");
+    ASSERT_EQ(d.w.size(), 1u);
+    EXPECT_EQ(d.w[0], p.duration);
+    EXPECT_EQ(d.unit_w, "\"s\"");
+    const DcmBlock& k = dcm.at(c.name + "." + p.name + ".oncoming_force");
+    EXPECT_EQ(k.kind, "KENNLINIE");
+    EXPECT_EQ(k.x, p.oncoming_force.time);
+    EXPECT_EQ(k.w, p.oncoming_force.value);  // N: key unit = SI
+    EXPECT_EQ(k.unit_w, "\"N\"");
+    const DcmBlock& pr = dcm.at(c.name + "." + p.name + ".oncoming_pressure");
+    ASSERT_EQ(pr.w.size(), p.oncoming_pressure.value.size());
+    for (std::size_t i = 0; i < pr.w.size(); ++i)
+      EXPECT_DOUBLE_EQ(pr.w[i] * 1e5, p.oncoming_pressure.value[i]);  // bar
+    ++curves;
+  }
+  EXPECT_EQ(curves, 4);
+  EXPECT_NEAR(dcm.at(c.name + ".slip_threshold").w.at(0), 80.0, 1e-9);
+}
+
+TEST_F(OptimiseCli, OneAndTwoJobsGiveTheSameResult) {
+  ASSERT_EQ(Run(Short(25) + " --out j1 --jobs 1").code, 0);
+  ASSERT_EQ(Run(Short(25) + " --out j2 --jobs 2").code, 0);
+  const nlohmann::json a = Json("j1/summary.json"), b = Json("j2/summary.json");
+  EXPECT_EQ(a["after"]["variables"], b["after"]["variables"]);
+  EXPECT_EQ(a["after"]["objective"], b["after"]["objective"]);
+  EXPECT_EQ(a["evaluations"], b["evaluations"]);
+  EXPECT_EQ(ReadText(dir_ / "j1/calibration.yaml"), ReadText(dir_ / "j2/calibration.yaml"));
+}
+
+TEST_F(OptimiseCli, IpoptSolverWithParallelFiniteDifferences) {
+  const CliRun r = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver ipopt "
+                       "--max-evaluations 40 --out ip --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json s = Json("ip/summary.json");
+  EXPECT_LT(s["after"]["objective"].get<double>(), s["before"]["objective"].get<double>());
+}
+
+TEST_F(OptimiseCli, RerunResumesFromTheEvaluationCache) {
+  ASSERT_EQ(Run(Short(20) + " --out opt").code, 0);
+  const nlohmann::json first = Json("opt/summary.json");
+  const CliRun again = Run(Short(20) + " --out opt");
+  ASSERT_EQ(again.code, 0);
+  EXPECT_NE(again.out.find("resuming from"), std::string::npos) << again.out;
+  const nlohmann::json second = Json("opt/summary.json");
+  EXPECT_EQ(first["after"]["variables"], second["after"]["variables"]);
+  // Every evaluation came from the cache: nothing simulated twice.
+  EXPECT_EQ(second["simulations_from_cache"].get<int>(), second["evaluations"].get<int>());
+  // A torn last line (killed mid-write) is dropped, the rest kept.
+  {
+    std::ofstream o(dir_ / "opt/evaluations.csv", std::ios::app);
+    o << "3fd0000000000000:3f";
+  }
+  const CliRun torn = Run(Short(20) + " --out opt");
+  EXPECT_EQ(torn.code, 0) << torn.err;
+  EXPECT_EQ(Json("opt/summary.json")["after"]["variables"], first["after"]["variables"]);
+}
+
+TEST_F(OptimiseCli, InfeasibleProblemEndsInfeasibleNamingTheConstraint) {
+  std::string p = ReadText(dir_ / "data/optim/upshift_1_2_slope_a.yaml");
+  p.replace(p.find("{metric: shift.shift_time_s, max: 0.6}"), 38,
+            "{metric: shift.shift_time_s, max: 0.1}");
+  Write("data/optim/impossible.yaml", p);
+  const CliRun r = Run("optimise data/optim/impossible.yaml --solver nlopt:LN_COBYLA "
+                       "--max-evaluations 20 --out inf");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("shift.shift_time_s <= 0.1"), std::string::npos) << r.err;
+  const nlohmann::json s = Json("inf/summary.json");
+  EXPECT_FALSE(s["feasible"].get<bool>());
+  EXPECT_NE(s["infeasible_reason"].get<std::string>().find("shift.shift_time_s <= 0.1"),
+            std::string::npos);
+}
+
+TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
+  const std::string good = ReadText(dir_ / "data/optim/upshift_1_2_slope_a.yaml");
+  struct Case {
+    std::string from, to;
+    std::vector<std::string> parts;
+  };
+  const std::vector<Case> cases = {
+      {"name: upshift_1_2_slope_a", "nmae: x", {"bad.yaml", "nmae", "unknown key"}},
+      {"lower: 0.05", "lower: fast", {"bad.yaml", "variables[0].lower", "number"}},
+      {"upper: 0.3", "upper: 0.01", {"bad.yaml", "variables[0].upper", "above lower"}},
+      {"phases.torque.duration_s", "phases.torque.duraton_s",
+       {"bad.yaml", "variables[0].parameter", "did you mean"}},
+      {"lower: 300", "lower: -30000", {"bad.yaml", "variables[1].lower", "range"}},
+      {"shift.jerk_rms_m_s3", "shift.jerk_rsm_m_s3",
+       {"bad.yaml", "objective[1].metric", "did you mean shift.jerk_rms_m_s3"}},
+      {"scenario: ../scenarios/a_shift_only_1_2.yaml", "scenario: ../scenarios/nope.yaml",
+       {"bad.yaml", "scenario", "no such file"}},
+      {"{metric: shift.peak_current_A, max: 4}", "{metric: shift.peak_current_A}",
+       {"bad.yaml", "constraints[1]", "max, min or both"}},
+      {"name: ipopt", "name: snopt", {"bad.yaml", "solver.name", "ipopt, nlopt"}},
+      {"max_evaluations: 300", "max_evaluations: 0", {"bad.yaml", "solver.max_evaluations", "range"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.to);
+    std::string t = good;
+    ASSERT_NE(t.find(c.from), std::string::npos) << c.from;
+    t.replace(t.find(c.from), c.from.size(), c.to);
+    Write("data/optim/bad.yaml", t);
+    const CliRun r = Run("optimise data/optim/bad.yaml --out bad");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    for (const std::string& part : c.parts)
+      EXPECT_NE(r.err.find(part), std::string::npos) << r.err << "\nmissing: " << part;
+  }
+  const CliRun s = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LN_BOBYQ --out bad");
+  EXPECT_EQ(s.code, 1);
+  EXPECT_NE(s.err.find("did you mean LN_BOBYQA"), std::string::npos) << s.err;
+}
+
+}  // namespace
+}  // namespace wedgeshift

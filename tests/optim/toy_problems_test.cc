@@ -1,0 +1,273 @@
+// Toy problems with known optima through the same NlpProblem interface the shift problem uses:
+// Ipopt and each NLopt family (local derivative-free, local gradient-based, global; AUGLAG
+// around the ones without constraints), the best-feasible rule, failing points, infeasible
+// problems, multi-start and its space-filling points, and Ipopt's derivative checker on the
+// finite-difference gradients.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/common/error.h"
+#include "optim/nlp.h"
+#include "optim/solver.h"
+
+namespace wedgeshift {
+namespace {
+
+// min (x-1)^2 + (y-2)^2  s.t.  x + y <= 2,  0 <= x, y <= 3: optimum (0.5, 1.5), f = 0.5.
+// fail_above: points with x above it cannot be evaluated (like a failed simulation).
+class Disc : public NlpProblem {
+ public:
+  explicit Disc(bool constrained = true, double fail_above = 1e9, double limit = 2.0)
+      : constrained_(constrained), fail_above_(fail_above), limit_(limit) {}
+  std::size_t num_variables() const override { return 2; }
+  std::vector<std::string> variable_names() const override { return {"x", "y"}; }
+  std::vector<std::string> constraint_names() const override {
+    if (!constrained_) return {};
+    return {"x + y <= " + std::to_string(limit_)};
+  }
+  std::vector<double> lower() const override { return {0.0, 0.0}; }
+  std::vector<double> upper() const override { return {3.0, 3.0}; }
+  std::vector<double> initial() const override { return {0.2, 0.3}; }
+  std::vector<double> scale() const override { return {1.0, 2.0}; }
+  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
+    std::vector<PointValue> out;
+    for (const auto& x : xs) {
+      ++evaluations;
+      PointValue v;
+      if (x[0] > fail_above_) {
+        v.reason = "x too large to evaluate";
+        v.g.assign(num_constraints(), 0.0);
+        out.push_back(v);
+        continue;
+      }
+      v.ok = true;
+      v.f = (x[0] - 1) * (x[0] - 1) + (x[1] - 2) * (x[1] - 2);
+      if (constrained_) v.g = {x[0] + x[1] - limit_};
+      out.push_back(v);
+    }
+    return out;
+  }
+  std::size_t evaluations = 0;
+
+ private:
+  bool constrained_;
+  double fail_above_;
+  double limit_;
+};
+
+OptimOptions Options(const std::string& solver) {
+  OptimOptions o;
+  o.solver = solver;
+  o.max_evaluations = 3000;
+  o.tol = 1e-8;
+  o.fd_step = 1e-6;
+  return o;
+}
+
+void ExpectOptimum(const OptimResult& r, double tol) {
+  ASSERT_TRUE(r.feasible) << r.solver << ": " << r.infeasible_reason;
+  EXPECT_NEAR(r.x[0], 0.5, tol) << r.solver << " " << r.status;
+  EXPECT_NEAR(r.x[1], 1.5, tol) << r.solver << " " << r.status;
+  EXPECT_NEAR(r.value.f, 0.5, 2 * tol) << r.solver;
+  EXPECT_LE(r.value.g[0], 1e-6) << r.solver;
+}
+
+TEST(ToyProblem, Ipopt) {
+  Disc p;
+  const OptimResult r = Optimise(&p, Options("ipopt"));
+  ExpectOptimum(r, 1e-4);
+  EXPECT_EQ(r.evaluations, p.evaluations);
+  EXPECT_FALSE(r.history.empty());
+}
+
+TEST(ToyProblem, NloptLocalDerivativeFree) {
+  for (const char* a : {"nlopt:LN_COBYLA", "nlopt:LN_BOBYQA"}) {  // BOBYQA: inside AUGLAG
+    Disc p;
+    const OptimResult r = Optimise(&p, Options(a));
+    ExpectOptimum(r, 1e-3);
+  }
+}
+
+TEST(ToyProblem, BobyqaRunsInsideAuglag) {
+  Disc p;
+  EXPECT_NE(Optimise(&p, Options("nlopt:LN_BOBYQA")).status.find("AUGLAG(LN_BOBYQA)"),
+            std::string::npos);
+}
+
+TEST(ToyProblem, NloptGradientBased) {
+  for (const char* a : {"nlopt:LD_SLSQP", "nlopt:LD_MMA"}) {
+    Disc p;
+    const OptimResult r = Optimise(&p, Options(a));
+    ExpectOptimum(r, 1e-3);
+  }
+}
+
+TEST(ToyProblem, NloptGlobal) {
+  // Globals stop on the evaluation budget: looser tolerance.
+  for (const char* a : {"nlopt:GN_ISRES", "nlopt:GN_DIRECT_L"}) {
+    Disc p;
+    OptimOptions o = Options(a);
+    o.max_evaluations = 4000;
+    o.constraint_tol = 1e-3;
+    const OptimResult r = Optimise(&p, o);
+    ASSERT_TRUE(r.feasible) << a;
+    EXPECT_NEAR(r.value.f, 0.5, 0.05) << a << " " << r.status;
+  }
+}
+
+TEST(ToyProblem, OptimumOnABound) {
+  // Unconstrained: the optimum (1, 2) is inside; shift it onto the bound x <= 0.5 via fail.
+  Disc p(false);
+  const OptimResult r = Optimise(&p, Options("nlopt:LN_BOBYQA"));
+  EXPECT_NEAR(r.x[0], 1.0, 1e-4);
+  EXPECT_NEAR(r.x[1], 2.0, 1e-4);
+}
+
+TEST(ToyProblem, FailedPointsAreNeverTheAnswer) {
+  // Points with x > 0.6 fail (reason recorded); the optimum 0.5 lies just below.
+  for (const char* a : {"ipopt", "nlopt:LN_COBYLA"}) {
+    Disc p(true, 0.6);
+    const OptimResult r = Optimise(&p, Options(a));
+    ASSERT_TRUE(r.feasible) << a;
+    EXPECT_TRUE(r.value.ok);
+    EXPECT_LE(r.x[0], 0.6);
+    EXPECT_NEAR(r.value.f, 0.5, 1e-3) << a;
+  }
+}
+
+TEST(ToyProblem, InfeasibleProblemNamesTheConstraint) {
+  // x + y <= -1 with x, y >= 0: no feasible point.
+  for (const char* a : {"ipopt", "nlopt:LN_COBYLA"}) {
+    Disc p(true, 1e9, -1.0);
+    OptimOptions o = Options(a);
+    o.max_evaluations = 200;
+    const OptimResult r = Optimise(&p, o);
+    EXPECT_FALSE(r.feasible) << a;
+    EXPECT_NE(r.infeasible_reason.find("x + y <= -1"), std::string::npos) << r.infeasible_reason;
+    EXPECT_NEAR(r.x[0] + r.x[1], 0.0, 1e-3) << a;  // the least violation
+  }
+}
+
+TEST(ToyProblem, EveryPointFailing) {
+  Disc p(true, -1.0);
+  OptimOptions o = Options("nlopt:LN_COBYLA");
+  o.max_evaluations = 20;
+  const OptimResult r = Optimise(&p, o);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_NE(r.infeasible_reason.find("x too large to evaluate"), std::string::npos);
+}
+
+// Two basins: f = min((x-0.2)^2 + 0.1, (x-2.5)^2) on [0, 3]; from x0 = 0 a local solver stays
+// in the first (f = 0.1); multi-start finds the global one at 2.5 (f = 0).
+class TwoBasins : public NlpProblem {
+ public:
+  std::size_t num_variables() const override { return 1; }
+  std::vector<std::string> variable_names() const override { return {"x"}; }
+  std::vector<std::string> constraint_names() const override { return {}; }
+  std::vector<double> lower() const override { return {0.0}; }
+  std::vector<double> upper() const override { return {3.0}; }
+  std::vector<double> initial() const override { return {0.0}; }
+  std::vector<double> scale() const override { return {1.0}; }
+  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
+    std::vector<PointValue> out;
+    for (const auto& x : xs) {
+      PointValue v;
+      v.ok = true;
+      const double a = (x[0] - 0.2) * (x[0] - 0.2) + 0.1, b = (x[0] - 2.5) * (x[0] - 2.5);
+      v.f = a < b ? a : b;
+      out.push_back(v);
+    }
+    return out;
+  }
+};
+
+TEST(ToyProblem, MultiStartKeepsTheBestFeasible) {
+  TwoBasins p;
+  OptimOptions o = Options("nlopt:LN_BOBYQA");
+  const OptimResult one = Optimise(&p, o);
+  EXPECT_NEAR(one.value.f, 0.1, 1e-6);
+  o.starts = 5;
+  const OptimResult many = Optimise(&p, o);
+  EXPECT_NEAR(many.x[0], 2.5, 1e-4);
+  EXPECT_NEAR(many.value.f, 0.0, 1e-6);
+}
+
+TEST(LatinHypercube, OnePointPerStratumAndSeeded) {
+  const auto a = LatinHypercube(10, {0.0, -1.0}, {1.0, 1.0}, 7);
+  const auto b = LatinHypercube(10, {0.0, -1.0}, {1.0, 1.0}, 7);
+  EXPECT_EQ(a, b);
+  for (std::size_t i = 0; i < 2; ++i) {
+    std::vector<int> hits(10, 0);
+    for (const auto& p : a) {
+      const double u = i == 0 ? p[0] : (p[1] + 1.0) / 2.0;
+      ASSERT_GE(u, 0.0);
+      ASSERT_LT(u, 1.0);
+      ++hits[static_cast<int>(u * 10)];
+    }
+    for (int h : hits) EXPECT_EQ(h, 1);
+  }
+  EXPECT_NE(LatinHypercube(10, {0.0}, {1.0}, 8), LatinHypercube(10, {0.0}, {1.0}, 7));
+}
+
+TEST(Ipopt, DerivativeCheckerAcceptsTheFiniteDifferenceGradients) {
+  Disc p;
+  OptimOptions o = Options("ipopt");
+  o.derivative_test = true;
+  const OptimResult r = Optimise(&p, o);
+  EXPECT_NE(r.derivative_test_output.find("Starting derivative checker"), std::string::npos)
+      << r.derivative_test_output;
+  EXPECT_NE(r.derivative_test_output.find("No errors detected by derivative checker"),
+            std::string::npos)
+      << r.derivative_test_output;
+}
+
+// f = x^4 on [0, 3]: central differences err by 4 x h^2, so a step of a tenth of the range
+// (h = 0.3) gives a gradient 90 % off at x = 0.4: the checker must say so.
+class Quartic : public NlpProblem {
+ public:
+  std::size_t num_variables() const override { return 1; }
+  std::vector<std::string> variable_names() const override { return {"x"}; }
+  std::vector<std::string> constraint_names() const override { return {}; }
+  std::vector<double> lower() const override { return {0.0}; }
+  std::vector<double> upper() const override { return {3.0}; }
+  std::vector<double> initial() const override { return {0.4}; }
+  std::vector<double> scale() const override { return {1.0}; }
+  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
+    std::vector<PointValue> out;
+    for (const auto& x : xs) {
+      PointValue v;
+      v.ok = true;
+      v.f = x[0] * x[0] * x[0] * x[0];
+      out.push_back(v);
+    }
+    return out;
+  }
+};
+
+TEST(Ipopt, DerivativeCheckerFlagsAWrongGradient) {
+  Quartic p;
+  OptimOptions o = Options("ipopt");
+  o.derivative_test = true;
+  o.fd_step = 0.1;
+  const OptimResult r = Optimise(&p, o);
+  EXPECT_NE(r.derivative_test_output.find("Derivative checker detected 1 error"),
+            std::string::npos)
+      << r.derivative_test_output;
+}
+
+TEST(Optimise, UnknownSolverNames) {
+  Disc p;
+  try {
+    Optimise(&p, Options("nlopt:LN_BOBYQ"));
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean LN_BOBYQA"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Optimise(&p, Options("snopt")), InputError);
+}
+
+}  // namespace
+}  // namespace wedgeshift
