@@ -21,7 +21,7 @@ if(WEDGESHIFT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
   add_executable(wedgeshift_bench ${BENCH_SOURCES})
-  target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_io benchmark::benchmark)
+  target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_io wedgeshift_optim benchmark::benchmark)
   target_compile_definitions(wedgeshift_bench PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 

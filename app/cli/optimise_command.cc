@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/cli/optimise_batch.h"
 #include "app/cli/optimise_report.h"
 #include "app/cli/run_output.h"
 #include "app/io/yaml_archive.h"
@@ -134,7 +135,7 @@ std::function<int()> AddOptimiseCommand(CLI::App& app) {
   return [sub, args]() { return *sub ? RunOptimise(*args, std::cout) : -1; };
 }
 
-int RunOptimise(const OptimiseArgs& args, std::ostream& out) {
+OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool show_progress) {
   ProblemFile pf = LoadProblemFile(args.problem);
   OptimOptions o;
   o.solver = args.solver.empty() ? pf.solver.name : args.solver;
@@ -164,7 +165,9 @@ int RunOptimise(const OptimiseArgs& args, std::ostream& out) {
     out << pf.name << ": resuming from " << resumed << " cached evaluations in " << cache << "\n";
 
   Progress progress(o.max_evaluations);
-  const OptimResult r = Optimise(&problem, o, [&](const HistoryRow& h) { progress(h); });
+  ProgressFn report_progress;
+  if (show_progress) report_progress = [&](const HistoryRow& h) { progress(h); };
+  const OptimResult r = Optimise(&problem, o, report_progress);
   progress.Done();
 
   // Outputs, from the best feasible point (or the least violation when none).
@@ -207,12 +210,25 @@ int RunOptimise(const OptimiseArgs& args, std::ostream& out) {
   WriteText(dir + "/summary.json", s.dump(2) + "\n");
   WriteOptimiseReport(dir, problem, before, after, r);
 
-  out << pf.name << ": " << (r.feasible ? "feasible" : "NO FEASIBLE POINT") << ", objective "
-      << std::setprecision(6) << (r.value0.ok ? r.value0.f : NAN) << " -> "
-      << (r.value.ok ? r.value.f : NAN) << ", " << r.evaluations << " evaluations, "
-      << std::setprecision(3) << r.wall_time_s << " s, " << r.status << " -> " << dir << "/\n";
-  if (!r.feasible) {
-    std::cerr << "wedgeshift: optimise: " << r.infeasible_reason << "\n";
+  std::ostringstream line;
+  line << pf.name << ": " << (r.feasible ? "feasible" : "NO FEASIBLE POINT") << ", objective "
+       << std::setprecision(6) << (r.value0.ok ? r.value0.f : NAN) << " -> "
+       << (r.value.ok ? r.value.f : NAN) << ", " << r.evaluations << " evaluations, "
+       << std::setprecision(3) << r.wall_time_s << " s, " << r.status << " -> " << dir << "/\n";
+  out << line.str();
+  OptimiseOutcome oc;
+  oc.name = pf.name;
+  oc.dir = dir;
+  oc.calibration = best.powertrain.shift;
+  oc.result = r;
+  return oc;
+}
+
+int RunOptimise(const OptimiseArgs& args, std::ostream& out) {
+  if (IsBatchFile(args.problem)) return RunOptimiseBatch(args, out);
+  const OptimiseOutcome oc = OptimiseOne(args, out, true);
+  if (!oc.result.feasible) {
+    std::cerr << "wedgeshift: optimise: " << oc.result.infeasible_reason << "\n";
     return 2;
   }
   return 0;

@@ -8,6 +8,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/shift/shift_calibration.h"
+#include "optim/solver.h"
+
 namespace wedgeshift {
 
 struct OptimiseArgs {
@@ -25,6 +28,15 @@ struct OptimiseArgs {
 // subcommand was not on the command line.
 std::function<int()> AddOptimiseCommand(CLI::App& app);
 
+// A problem file, or a batch file (`problems:`, app/cli/optimise_batch.h).
 int RunOptimise(const OptimiseArgs& args, std::ostream& out);
+
+// One problem: optimises and writes DIR; returns what the batch needs.
+struct OptimiseOutcome {
+  std::string name, dir;
+  ShiftCalibration calibration;  // the best feasible (or least violation) calibration
+  OptimResult result;
+};
+OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool show_progress);
 
 }  // namespace wedgeshift

@@ -39,7 +39,7 @@ constraints:
   - {metric: shift.tie_up_torque_Nm, max: 100}       # N·m, both clutches carrying torque
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}   # N
 solver:
-  name: ipopt
-  max_evaluations: 300
+  name: nlopt:LN_BOBYQA   # best here (README table); ipopt and others via --solver
+  max_evaluations: 150
   max_iterations: 30
   tol: 1e-3
