@@ -1,5 +1,7 @@
 #include "optim/shift_problem.h"
 
+#include <malloc.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -136,6 +138,12 @@ ProblemFile LoadProblemFile(const std::string& path) {
                        v.parameter + " is outside [lower, upper]; widen them or give initial");
   }
   return pf;
+}
+
+void TuneAllocatorForManyRuns() {
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+  mallopt(M_TOP_PAD, 16 * 1024 * 1024);
 }
 
 // ---- ShiftProblem -----------------------------------------------------------------------------

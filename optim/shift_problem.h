@@ -29,6 +29,11 @@ namespace wedgeshift {
 // Throws InputError "<file>: <key>: ...".
 ProblemFile LoadProblemFile(const std::string& path);
 
+// glibc keeps freed trajectory rows for reuse instead of returning them to the system after each
+// run (raises M_TRIM_THRESHOLD and M_MMAP_THRESHOLD): issue 6 measured 3.9 -> 1.5 µs per 1 kHz
+// row. Process-wide, so the caller (the optimise command, a benchmark) decides; idempotent.
+void TuneAllocatorForManyRuns();
+
 class ShiftProblem : public NlpProblem {
  public:
   // `problem_file` for messages and relative paths; `jobs` threads for EvaluateMany.

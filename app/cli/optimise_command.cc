@@ -225,6 +225,7 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
 }
 
 int RunOptimise(const OptimiseArgs& args, std::ostream& out) {
+  TuneAllocatorForManyRuns();
   if (IsBatchFile(args.problem)) return RunOptimiseBatch(args, out);
   const OptimiseOutcome oc = OptimiseOne(args, out, true);
   if (!oc.result.feasible) {

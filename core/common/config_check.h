@@ -91,8 +91,11 @@ class Checker {
   }
   void InRange(const std::string& key, double si, double to_si, double min, double max,
                const char* doc) const {
+    // Fast path: inside the range converted to SI (a product, no formatting). Only a value
+    // at or past a bound takes the exact key-unit test the reader makes.
+    if (si > min * to_si && si < max * to_si) return;  // false for NaN
     const double v = ToKeyUnits(si, to_si);
-    if (v >= min && v <= max) return;  // false for NaN
+    if (v >= min && v <= max) return;
     throw InputError(FieldWhere(where_, key) + ": " + FormatNumber(v) + " is out of range " +
                      RangeText(min, max, UnitOfKey(key.substr(0, key.find('[')))) + Doc(doc));
   }

@@ -16,6 +16,7 @@ namespace {
 const std::string kProblem = std::string(WEDGESHIFT_SOURCE_DIR) + "/data/optim/upshift_1_2_slope_a.yaml";
 
 void BM_OptimEvaluation1to2(benchmark::State& state) {
+  if (state.range(0) == 1) TuneAllocatorForManyRuns();  // as `wedgeshift optimise` does
   const ProblemFile pf = LoadProblemFile(kProblem);
   ShiftProblem p(pf, kProblem, 1);
   std::vector<double> x = p.initial();
@@ -37,7 +38,9 @@ void BM_OptimCheckConfigScenario(benchmark::State& state) {
   for (auto _ : state) CheckConfig(&sc, "point");
 }
 
-BENCHMARK(BM_OptimEvaluation1to2)->Unit(benchmark::kMillisecond);
+// Arg 0: the default allocator; arg 1: tuned as the optimise command runs it (process-wide,
+// so run arg 0 first, as registered).
+BENCHMARK(BM_OptimEvaluation1to2)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OptimCheckConfigScenario)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
