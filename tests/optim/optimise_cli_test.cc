@@ -302,8 +302,8 @@ TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
        {"bad.yaml", "scenario", "no such file"}},
       {"{metric: shift.peak_current_A, max: 4}", "{metric: shift.peak_current_A}",
        {"bad.yaml", "constraints[1]", "max, min or both"}},
-      {"name: ipopt", "name: snopt", {"bad.yaml", "solver.name", "ipopt, nlopt"}},
-      {"max_evaluations: 300", "max_evaluations: 0", {"bad.yaml", "solver.max_evaluations", "range"}},
+      {"name: nlopt:LN_BOBYQA", "name: snopt", {"bad.yaml", "solver.name", "ipopt, nlopt"}},
+      {"max_evaluations: 150", "max_evaluations: 0", {"bad.yaml", "solver.max_evaluations", "range"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.to);
@@ -320,6 +320,39 @@ TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
   const CliRun s = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LN_BOBYQ --out bad");
   EXPECT_EQ(s.code, 1);
   EXPECT_NE(s.err.find("did you mean LN_BOBYQA"), std::string::npos) << s.err;
+}
+
+}  // namespace
+}  // namespace wedgeshift
+
+namespace wedgeshift {
+namespace {
+
+TEST_F(OptimiseCli, BatchWritesOneDcmWithMapsOverThrottleAndOneReport) {
+  // Two operating points of the 1->2 shift-only problem as a two-member map group.
+  std::string p = ReadText(dir_ / "data/optim/upshift_1_2_slope_a.yaml");
+  Write("data/optim/p50.yaml", p);
+  std::string q = p;
+  q.replace(q.find("name: upshift_1_2_slope_a"), 25, "name: upshift_1_2_40pct\n"
+            "operating_points: [{name: 40pct, set: [\"powertrain.throttle=40\"]}]");
+  Write("data/optim/p40.yaml", q);
+  Write("data/optim/batch.yaml",
+        "name: b\nproblems:\n  - {file: p40.yaml, map: up12, throttle_pct: 40}\n"
+        "  - {file: p50.yaml, map: up12, throttle_pct: 50}\n");
+  const CliRun r = Run("optimise data/optim/batch.yaml --out batch --max-evaluations 3 --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("[2/2]"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "batch/upshift_1_2_40pct/calibration.dcm"));
+  EXPECT_TRUE(fs::exists(dir_ / "batch/upshift_1_2_slope_a/report.html"));
+  const std::string dcm = ReadText(dir_ / "batch/calibration.dcm");
+  EXPECT_NE(dcm.find("KONSERVIERUNG_FORMAT 2.0"), std::string::npos);
+  EXPECT_NE(dcm.find("KENNFELD up12.inertia.oncoming_force 3 2"), std::string::npos) << dcm;
+  EXPECT_NE(dcm.find("ST/Y   40"), std::string::npos);
+  EXPECT_NE(dcm.find("ST/Y   50"), std::string::npos);
+  EXPECT_NE(dcm.find("KENNLINIE up12.torque.duration 2"), std::string::npos);
+  const std::string html = ReadText(dir_ / "batch/report.html");
+  EXPECT_NE(html.find("upshift_1_2_40pct/report.html"), std::string::npos);
+  EXPECT_NE(html.find("upshift_1_2_slope_a/report.html"), std::string::npos);
 }
 
 }  // namespace
