@@ -23,7 +23,6 @@ struct OptimOptions {
   double fd_step = 1e-3;           // central-difference step, fraction of (upper - lower)
   std::size_t starts = 1;          // 1: from the initial point only; k: + (k-1) LHS points
   unsigned seed = 1;               // LHS seed
-  std::string local = "LD_SLSQP";  // local algorithm for NLopt globals that need one (unused)
   bool derivative_test = false;    // Ipopt's first-order derivative checker
 };
 

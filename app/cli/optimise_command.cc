@@ -40,7 +40,7 @@ std::string Num(double v) { return FormatNumber(v); }
 // A progress line: refreshed in place on a terminal, else one plain line every 2 s.
 class Progress {
  public:
-  explicit Progress(std::size_t budget) : tty_(isatty(2) != 0), budget_(budget) {}
+  Progress() : tty_(isatty(2) != 0) {}
   void operator()(const HistoryRow& r) {
     const double since = r.wall_time_s - last_;
     if (since < (tty_ ? 0.1 : 2.0) && r.iteration != 0) return;
@@ -63,7 +63,6 @@ class Progress {
 
  private:
   bool tty_;
-  std::size_t budget_;
   double last_ = -1e9;
   bool dirty_ = false;
 };
@@ -164,7 +163,7 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   if (resumed > 0)
     out << pf.name << ": resuming from " << resumed << " cached evaluations in " << cache << "\n";
 
-  Progress progress(o.max_evaluations);
+  Progress progress;
   ProgressFn report_progress;
   if (show_progress) report_progress = [&](const HistoryRow& h) { progress(h); };
   const OptimResult r = Optimise(&problem, o, report_progress);

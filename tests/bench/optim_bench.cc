@@ -9,6 +9,7 @@
 #include "app/io/scenario_file.h"
 #include "core/common/config_check.h"
 #include "optim/shift_problem.h"
+#include "optim/solver.h"
 
 namespace wedgeshift {
 namespace {
@@ -40,6 +41,35 @@ void BM_OptimCheckConfigScenario(benchmark::State& state) {
 
 // Arg 0: the default allocator; arg 1: tuned as the optimise command runs it (process-wide,
 // so run arg 0 first, as registered).
+// The whole 1->2 optimisation per solver, 2 threads, the problem file's cap (150 evaluations):
+// wall time per run, and the evaluations and objective as counters (README table).
+void BM_Optimise1to2(benchmark::State& state, const std::string& solver) {
+  TuneAllocatorForManyRuns();
+  const ProblemFile pf = LoadProblemFile(kProblem);
+  OptimResult r;
+  for (auto _ : state) {
+    ShiftProblem p(pf, kProblem, 2);
+    OptimOptions o;
+    o.solver = solver;
+    o.max_evaluations = static_cast<std::size_t>(pf.solver.max_evaluations);
+    o.max_iterations = static_cast<std::size_t>(pf.solver.max_iterations);
+    o.tol = pf.solver.tol;
+    r = Optimise(&p, o);
+  }
+  state.counters["evaluations"] = static_cast<double>(r.evaluations);
+  state.counters["objective_before"] = r.value0.f;
+  state.counters["objective_after"] = r.value.f;
+  state.counters["feasible"] = r.feasible ? 1 : 0;
+}
+BENCHMARK_CAPTURE(BM_Optimise1to2, ipopt, std::string("ipopt"))
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Optimise1to2, LN_BOBYQA, std::string("nlopt:LN_BOBYQA"))
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Optimise1to2, LN_COBYLA, std::string("nlopt:LN_COBYLA"))
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Optimise1to2, LD_SLSQP, std::string("nlopt:LD_SLSQP"))
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
 BENCHMARK(BM_OptimEvaluation1to2)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OptimCheckConfigScenario)->Unit(benchmark::kMicrosecond);
 
