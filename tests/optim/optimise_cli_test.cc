@@ -357,3 +357,40 @@ TEST_F(OptimiseCli, BatchWritesOneDcmWithMapsOverThrottleAndOneReport) {
 
 }  // namespace
 }  // namespace wedgeshift
+
+namespace wedgeshift {
+namespace {
+
+TEST_F(OptimiseCli, SetTakesProfileKnotsByPhaseNameAndChecksThem) {
+  const std::string knot = "powertrain.shift.phases.inertia.oncoming_force";
+  const CliRun ok = Run("simulate data/scenarios/a_shift_only_1_2.yaml --set '" + knot +
+                        ".F_n_N[1]=900' --set '" + knot + ".time_s[1]=0.07' --out s");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const std::string cfg = ReadText(dir_ / "s/config.yaml");
+  EXPECT_NE(cfg.find("time_s: [0, 0.07, 0.6]"), std::string::npos);
+  EXPECT_NE(cfg.find("F_n_N: [700, 900, 1500]"), std::string::npos);
+  // `params` lists them (by phase name), with the counts.
+  const CliRun p = Run("params data/scenarios/a_shift_only_1_2.yaml");
+  EXPECT_NE(p.out.find(knot + ".F_n_N[1] = 1200\n"), std::string::npos);
+  EXPECT_NE(p.out.find(knot + ".time_s[1] = 0.05\n"), std::string::npos);
+  EXPECT_NE(p.out.find("powertrain.wedge_actuators[0].orientation = -1  (integer)"),
+            std::string::npos);
+  struct Case {
+    std::string set;
+    std::vector<std::string> parts;
+  };
+  for (const Case& c : std::vector<Case>{
+           {knot + ".time_s[1]=0.7",
+            {"--set", "powertrain.shift.phases[2].oncoming_force.time_s[2]", "strictly increasing"}},
+           {knot + ".time_s[5]=0.1", {"--set", "index 5 is out of range", "3 knots"}},
+           {knot + ".F_n_N[1]=1e6", {"--set", "F_n_N[1]", "out of range [-20000, 20000] N"}}}) {
+    const CliRun r = Run("simulate data/scenarios/a_shift_only_1_2.yaml --set '" + c.set + "' --out bad");
+    EXPECT_EQ(r.code, 1) << c.set;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    for (const std::string& part : c.parts)
+      EXPECT_NE(r.err.find(part), std::string::npos) << r.err << "\nmissing: " << part;
+  }
+}
+
+}  // namespace
+}  // namespace wedgeshift
