@@ -192,6 +192,7 @@ ShiftProblem::ShiftProblem(const ProblemFile& pf, const std::string& file, std::
     }
   }
   for (const OrderPair& op : order_) constraint_names_.push_back(op.name);
+  for (const FreeVariable& v : pf.variables) changed_.push_back(SplitParameterPath(v.parameter));
   if (jobs < 1) jobs = 1;
   for (std::size_t t = 0; t < jobs; ++t) {
     auto s = std::make_unique<Slot>();
@@ -246,7 +247,8 @@ PointValue ShiftProblem::EvaluateIn(Slot* slot, const std::vector<double>& x) co
     SimulateOutcome out;
     try {
       for (std::size_t i = 0; i < x.size(); ++i) slot->refs[k][i].SetInKeyUnits(x[i]);
-      CheckConfig(&sc, "point");  // a set is checked like a loaded file (issue 11 §4)
+      // A set is checked like a loaded file (issue 11 §4), along the free parameters' paths.
+      CheckConfigAlong(&sc, "point", changed_);
       out = Simulate(sc);
     } catch (const InputError& e) {
       pv.reason = std::string("rejected") + at + ": " + e.what();

@@ -90,6 +90,7 @@ class ShiftProblem : public NlpProblem {
   std::vector<double> initial_;
   std::vector<OrderPair> order_;
   std::vector<std::string> constraint_names_;
+  std::vector<std::vector<std::string>> changed_;  // the free parameters' split paths
   std::vector<std::unique_ptr<Slot>> slots_;
   std::mutex cache_mutex_;
   std::map<std::string, PointValue> cache_;

@@ -13,7 +13,9 @@
 #include <cmath>
 #include <string>
 #include <type_traits>
+#include <algorithm>
 #include <utility>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/common/field.h"
@@ -30,8 +32,11 @@ struct HasValidate<S, std::void_t<decltype(std::declval<const S&>().Validate(
 
 class Checker {
  public:
-  // `where` as for Validate(): "<label>" at the root, "<label>: a.b" below it.
-  explicit Checker(std::string where) : where_(std::move(where)) {}
+  // `where` as for Validate(): "<label>" at the root, "<label>: a.b" below it. `focus`: when
+  // not null, only the nested structs on these paths (split, from this struct down) are
+  // entered; every field of each struct on the way is still checked, and its Validate() run.
+  explicit Checker(std::string where, const std::vector<std::vector<std::string>>* focus = nullptr)
+      : where_(std::move(where)), focus_(focus) {}
 
   void Visit(const Quantity& q) { InRange(q.key, *q.value, q.to_si, q.min, q.max, q.doc); }
   void Visit(const Count& c) {
@@ -67,25 +72,57 @@ class Checker {
   }
   template <class S>
   void Visit(const Nested<S>& n) {
-    Check(n.value, FieldWhere(where_, n.key));
+    std::vector<std::vector<std::string>> sub;
+    if (!Enter(n.key, &sub)) return;
+    Check(n.value, FieldWhere(where_, n.key), focus_ ? &sub : nullptr);
   }
   void Visit(const Nested<NoKeys>&) {}
   template <class S>
   void Visit(const NestedList<S>& n) {
-    for (std::size_t i = 0; i < n.value->size(); ++i)
-      Check(&(*n.value)[i], FieldWhere(where_, IndexKey(n.key, i)));
+    std::vector<std::vector<std::string>> sub;
+    if (!Enter(n.key, &sub)) return;
+    for (std::size_t i = 0; i < n.value->size(); ++i) {
+      S* e = &(*n.value)[i];
+      // Element selector of the focus paths: its index or its name.
+      std::vector<std::vector<std::string>> mine;
+      bool whole = false;
+      if (focus_) {
+        const std::string name = parameter_path_internal::ElementName(e);
+        for (const auto& p : sub) {
+          std::size_t k = 0;
+          if (p.empty()) whole = true;
+          else if ((ParseIndex(p[0], &k) && k == i) || (!name.empty() && p[0] == name))
+            mine.emplace_back(p.begin() + 1, p.end());
+        }
+        if (!whole && mine.empty()) continue;
+      }
+      Check(e, FieldWhere(where_, IndexKey(n.key, i)), focus_ && !whole ? &mine : nullptr);
+    }
   }
   template <class F>
   void Visit(const F&) {}  // Text, Choice, Flag, TextList: not reachable by ParameterRef
 
   template <class S>
-  static void Check(S* s, const std::string& where) {
-    Checker sub(where);
+  static void Check(S* s, const std::string& where,
+                    const std::vector<std::vector<std::string>>* focus = nullptr) {
+    Checker sub(where, focus);
     s->Serialize(&sub);
     if constexpr (HasValidate<S>::value) s->Validate(where);
   }
 
  private:
+  // Whether to enter child `key`: yes without focus, else when a focus path continues through
+  // it; *sub gets those paths past `key` (for a list, starting with the element selector).
+  bool Enter(const char* key, std::vector<std::vector<std::string>>* sub) const {
+    if (!focus_) return true;
+    bool any = false;
+    for (const auto& p : *focus_) {
+      if (p.empty() || p[0] != key) continue;
+      any = true;
+      sub->emplace_back(p.begin() + 1, p.end());
+    }
+    return any;
+  }
   static std::string Doc(const char* doc) {
     return doc && *doc ? " (" + std::string(doc) + ")" : std::string();
   }
@@ -100,6 +137,7 @@ class Checker {
                      RangeText(min, max, UnitOfKey(key.substr(0, key.find('[')))) + Doc(doc));
   }
   std::string where_;
+  const std::vector<std::vector<std::string>>* focus_;
 };
 
 }  // namespace config_check_internal
@@ -108,6 +146,16 @@ class Checker {
 template <class S>
 void CheckConfig(S* config, const std::string& label) {
   config_check_internal::Checker::Check(config, label);
+}
+
+// The same, limited to what `changed` parameter paths (as ResolveParameter takes them) can
+// break: every struct on each path is checked (its own fields and its Validate()), structs off
+// the paths are skipped. For the optimisers' x -> set -> run loop, where only a few known
+// parameters change between runs (a fraction of the full check's cost, tests/bench).
+template <class S>
+void CheckConfigAlong(S* config, const std::string& label,
+                      const std::vector<std::vector<std::string>>& changed_split) {
+  config_check_internal::Checker::Check(config, label, &changed_split);
 }
 
 }  // namespace wedgeshift

@@ -70,6 +70,17 @@ BENCHMARK_CAPTURE(BM_Optimise1to2, LN_COBYLA, std::string("nlopt:LN_COBYLA"))
 BENCHMARK_CAPTURE(BM_Optimise1to2, LD_SLSQP, std::string("nlopt:LD_SLSQP"))
     ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
+// Only along the problem's free parameters (what the optimiser runs before each evaluation).
+void BM_OptimCheckConfigAlongVariables(benchmark::State& state) {
+  const ProblemFile pf = LoadProblemFile(kProblem);
+  Scenario sc;
+  LoadScenarioFile(std::string(WEDGESHIFT_SOURCE_DIR) + "/data/scenarios/a_shift_only_1_2.yaml", &sc);
+  std::vector<std::vector<std::string>> changed;
+  for (const FreeVariable& v : pf.variables) changed.push_back(SplitParameterPath(v.parameter));
+  for (auto _ : state) CheckConfigAlong(&sc, "point", changed);
+}
+BENCHMARK(BM_OptimCheckConfigAlongVariables)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK(BM_OptimEvaluation1to2)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OptimCheckConfigScenario)->Unit(benchmark::kMicrosecond);
 

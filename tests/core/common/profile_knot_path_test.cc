@@ -120,5 +120,37 @@ TEST(CheckConfig, RangeOfAValueWrittenBehindTheRefsBack) {
                    {"point: phases[1].duration_s", "11 is out of range [0, 10]"});
 }
 
+TEST(CheckConfigAlong, ChecksThePathsStructsAndSkipsTheRest) {
+  Scenario sc;
+  sc.kind = "powertrain";
+  sc.name = "s";
+  sc.powertrain.shift = Calibration();
+  sc.powertrain.converter.lambda = {0.0, 0.99, 0.9};  // broken, but off the focus paths
+  sc.powertrain.converter.K_factor = {15.0, 16.0, 20.0};
+  sc.powertrain.converter.torque_ratio = {2.0, 1.5, 1.0};
+  const std::string knot = "powertrain.shift.phases.inertia.oncoming_force.time_s[1]";
+  const std::vector<std::vector<std::string>> shift_only = {SplitParameterPath(knot)};
+  EXPECT_NO_THROW(CheckConfigAlong(&sc, "point", shift_only));
+  // On the path: the knot order of the phase named in it, by name or by index.
+  ResolveParameter(&sc, knot).SetInKeyUnits(0.7);
+  ExpectInputError([&] { CheckConfigAlong(&sc, "point", shift_only); },
+                   {"point: powertrain.shift.phases[2].oncoming_force.time_s[2]", "increasing"});
+  ExpectInputError(
+      [&] {
+        CheckConfigAlong(&sc, "point",
+                         {SplitParameterPath("powertrain.shift.phases[2].duration_s")});
+      },
+      {"time_s[2]"});
+  // Another phase's path does not enter the inertia phase.
+  EXPECT_NO_THROW(CheckConfigAlong(&sc, "point",
+                                   {SplitParameterPath("powertrain.shift.phases.fill.duration_s")}));
+  // The converter's path reaches its Validate().
+  ExpectInputError(
+      [&] {
+        CheckConfigAlong(&sc, "point", {SplitParameterPath("powertrain.converter.lambda[1]")});
+      },
+      {"point: powertrain.converter", "lambda", "increasing"});
+}
+
 }  // namespace
 }  // namespace wedgeshift
