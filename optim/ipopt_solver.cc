@@ -6,6 +6,7 @@
 #include <IpTNLP.hpp>
 
 #include <cmath>
+#include <mutex>
 #include <cstdarg>
 #include <cstdio>
 #include <sstream>
@@ -185,6 +186,11 @@ std::string RunIpopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
     app->Jnlst()->AddJournal(j);
   }
   Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(t, y0);
+  // MUMPS (Ipopt's only linear solver here) keeps Fortran state and is not thread-safe: one
+  // Ipopt run at a time per process (a batch of Ipopt problems waits here; each run still
+  // evaluates its finite-difference points in parallel). The one deliberate static of optim/.
+  static std::mutex ipopt_mutex;
+  std::lock_guard<std::mutex> lock(ipopt_mutex);
   const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp));
   *iterations = nlp->iterations();
   if (checker_output) *checker_output = checker.str();

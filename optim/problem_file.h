@@ -112,7 +112,8 @@ struct SolverSection {
   void Serialize(Archive* a) {
     a->Visit(Text{"name", &name, "ipopt or nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)", false});
     a->Visit(Count{"max_evaluations", &max_evaluations, 1, 1000000,
-                   "simulations per start, finite-difference points included", false});
+                   "simulations per start, finite-difference points included (a gradient "
+                   "stencil begun under the cap is completed)", false});
     a->Visit(Count{"max_iterations", &max_iterations, 0, 100000, "Ipopt iterations", false});
     a->Visit(Quantity{"tol", &tol, kUnit, 1e-12, 1.0,
                       "Ipopt tol; NLopt relative tolerance on f and x", false});

@@ -45,6 +45,11 @@ int RunOptimiseBatch(const OptimiseArgs& args, std::ostream& out) {
     a.jobs = 1;  // parallel over problems
     ProblemFile pf = LoadProblemFile(a.problem);  // errors before anything runs
     a.out_dir = dir + "/" + pf.name;
+    for (std::size_t j = 0; j < each.size(); ++j)
+      if (each[j].out_dir == a.out_dir)  // two runs would write one folder
+        throw InputError(args.problem + ": " + IndexKey("problems", each.size()) +
+                         ".file: problem '" + pf.name + "' is already problems[" +
+                         std::to_string(j) + "]; each problem needs its own name");
     each.push_back(a);
   }
   const std::size_t threads =
