@@ -88,7 +88,11 @@ int RunOptimiseBatch(const OptimiseArgs& args, std::ostream& out) {
   std::map<std::string, std::pair<std::vector<ShiftCalibration>, std::vector<double>>> maps;
   for (std::size_t i = 0; i < each.size(); ++i) {
     if (!errors[i].empty()) continue;
-    dcm += CalibrationDcmBlocks(results[i].calibration);
+    // Labels by problem name: two problems may start from one calibration file (1->2 at 30 and
+    // 50 %), and a DCM label must be unique.
+    ShiftCalibration c = results[i].calibration;
+    c.name = results[i].name;
+    dcm += CalibrationDcmBlocks(c);
     if (!b.problems[i].map.empty()) {
       maps[b.problems[i].map].first.push_back(results[i].calibration);
       maps[b.problems[i].map].second.push_back(b.problems[i].throttle);

@@ -350,6 +350,10 @@ TEST_F(OptimiseCli, BatchWritesOneDcmWithMapsOverThrottleAndOneReport) {
   EXPECT_NE(dcm.find("ST/Y   40"), std::string::npos);
   EXPECT_NE(dcm.find("ST/Y   50"), std::string::npos);
   EXPECT_NE(dcm.find("KENNLINIE up12.torque.duration 2"), std::string::npos);
+  // Both start from one calibration file: labelled by problem name, each label once.
+  EXPECT_NE(dcm.find("FESTWERT upshift_1_2_40pct.torque.duration\n"), std::string::npos);
+  EXPECT_NE(dcm.find("FESTWERT upshift_1_2_slope_a.torque.duration\n"), std::string::npos);
+  EXPECT_EQ(dcm.find("FESTWERT upshift_1_2_50pct."), std::string::npos);
   const std::string html = ReadText(dir_ / "batch/report.html");
   EXPECT_NE(html.find("upshift_1_2_40pct/report.html"), std::string::npos);
   EXPECT_NE(html.find("upshift_1_2_slope_a/report.html"), std::string::npos);
