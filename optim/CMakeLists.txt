@@ -12,3 +12,9 @@ target_include_directories(wedgeshift_optim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wedgeshift_optim PUBLIC wedgeshift_core wedgeshift_io
                       PRIVATE PkgConfig::IPOPT NLopt::nlopt_cxx Threads::Threads)
 target_compile_options(wedgeshift_optim PRIVATE -Wall -Wextra)
+
+# The `optimise` subcommand (app/cli/optimise_command.cc). Linked after the studies' MPI
+# library on purpose: Debian's MUMPS (Ipopt's linear solver) ships libmpiseq, which exports
+# dummy C MPI symbols (MPI_Init, MPI_Comm_rank); with Ipopt first in the executable's
+# libraries they shadow OpenMPI's and every `study` rank believes it is rank 0 of 1.
+target_link_libraries(wedgeshift PRIVATE wedgeshift_optim)

@@ -8,6 +8,7 @@
 #include "app/cli/optimise_command.h"
 #include "app/cli/paper_command.h"
 #include "app/cli/report_command.h"
+#include "app/cli/study_command.h"
 #include "core/common/error.h"
 
 int main(int argc, char** argv) {
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   paper->add_option("--out", paper_out, "output folder (default runs/paper)");
 
+  StudyCommands studies = AddStudyCommands(app);
   const auto optimise = AddOptimiseCommand(app);
 
   try {
@@ -78,6 +80,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    if (studies.Selected()) return studies.Run(std::cout);
     if (*simulate) return RunSimulate(sim, std::cout);
     if (*gears) return RunGears(gearbox_file, gears_json, std::cout);
     if (*statics) return RunStatics(actuator_file, statics_json, std::cout);

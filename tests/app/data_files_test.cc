@@ -54,7 +54,8 @@ void ExpectLoads(const fs::path& file) {
 TEST(DataFiles, EveryYamlFileIsInAKnownFolder) {
   const std::vector<std::string> known = {"actuators", "clutch",  "converter", "engine",
                                           "gearbox",   "vehicle", "scenarios", "shifts",
-                                          "optim"};  // optim: tests/optim loads them
+                                          "studies",  // studies: tests/studies/shipped_studies_test.cc
+                                          "optim"};   // optim: tests/optim loads them
   int n = 0;
   for (const auto& e : fs::recursive_directory_iterator(kData)) {
     if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;
