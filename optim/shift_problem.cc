@@ -249,7 +249,11 @@ PointValue ShiftProblem::EvaluateIn(Slot* slot, const std::vector<double>& x) co
       for (std::size_t i = 0; i < x.size(); ++i) slot->refs[k][i].SetInKeyUnits(x[i]);
       // A set is checked like a loaded file (issue 11 §4), along the free parameters' paths.
       CheckConfigAlong(&sc, "point", changed_);
-      out = Simulate(sc);
+      // Metrics only: the rows are not kept (the metrics are accumulated row by row and do not
+      // depend on it, core/sim/simulate.h).
+      SimulateOptions so;
+      so.keep_rows = false;
+      out = Simulate(sc, so);
     } catch (const InputError& e) {
       pv.reason = std::string("rejected") + at + ": " + e.what();
       return pv;
