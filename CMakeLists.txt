@@ -24,6 +24,7 @@ add_subdirectory(app)
 add_subdirectory(calib)
 add_subdirectory(studies)
 # optim/, calib/, studies/ join here as their issues land (they depend on core only).
+add_subdirectory(optim)
 
 if(WEDGESHIFT_BUILD_TESTS)
   enable_testing()
