@@ -161,6 +161,19 @@ ShiftProblem::ShiftProblem(const ProblemFile& pf, const std::string& file, std::
     LoadScenarioFile(base, &points_.back(), Overrides::Parse(p.set));
     point_names_.push_back(p.name);
   }
+  Init(jobs);
+}
+
+ShiftProblem::ShiftProblem(const ProblemFile& pf, const std::string& file, const Scenario& base,
+                           const std::string& base_name, std::size_t jobs)
+    : pf_(pf), file_(file) {
+  points_.push_back(base);
+  point_names_.push_back(base_name);
+  Init(jobs);
+}
+
+void ShiftProblem::Init(std::size_t jobs) {
+  const ProblemFile& pf = pf_;
   for (const FreeVariable& v : pf.variables) {
     vars_.push_back(ResolveParameter(&points_[0], v.parameter));
     initial_.push_back(std::isnan(v.initial) ? vars_.back().GetInKeyUnits() : v.initial);

@@ -38,6 +38,10 @@ class ShiftProblem : public NlpProblem {
  public:
   // `problem_file` for messages and relative paths; `jobs` threads for EvaluateMany.
   ShiftProblem(const ProblemFile& problem, const std::string& problem_file, std::size_t jobs);
+  // The same problem on one given base scenario instead of the file's scenario and operating
+  // points (a study point's scenario, studies/nested/): the free variables must resolve in it.
+  ShiftProblem(const ProblemFile& problem, const std::string& problem_file, const Scenario& base,
+               const std::string& base_name, std::size_t jobs);
   ~ShiftProblem() override;
 
   std::size_t num_variables() const override { return vars_.size(); }
@@ -78,6 +82,7 @@ class ShiftProblem : public NlpProblem {
     double ta = 0.0, tb = 0.0;   // the fixed times
     std::string name;
   };
+  void Init(std::size_t jobs);
   PointValue EvaluateIn(Slot* slot, const std::vector<double>& x) const;
   std::string CacheKey(const std::vector<double>& x) const;
   std::string Fingerprint() const;

@@ -24,3 +24,11 @@ target_compile_options(wedgeshift_studies_mpi PRIVATE -Wall -Wextra)
 
 # The `study` and `study-report` subcommands (app/cli/study_command.cc) need these.
 target_link_libraries(wedgeshift PRIVATE wedgeshift_studies_mpi)
+
+# Per-point calibration (studies/nested/): the evaluator's hook bound to optim/. A library of its
+# own, linked into the tool after wedgeshift_studies_mpi (see optim/CMakeLists.txt: MUMPS's
+# libmpiseq must not precede OpenMPI), so wedgeshift_studies itself stays free of Ipopt.
+add_library(wedgeshift_studies_nested STATIC ${CMAKE_CURRENT_SOURCE_DIR}/nested/nested_calibration.cc)
+target_link_libraries(wedgeshift_studies_nested PUBLIC wedgeshift_studies wedgeshift_optim)
+target_compile_options(wedgeshift_studies_nested PRIVATE -Wall -Wextra)
+target_link_libraries(wedgeshift PRIVATE wedgeshift_studies_nested)

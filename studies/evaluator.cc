@@ -1,6 +1,8 @@
 #include "studies/evaluator.h"
 
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <limits>
 
@@ -99,13 +101,13 @@ std::vector<double> StudyEvaluator::Outputs(const Scenario& sc, const SimResult&
   return out;
 }
 
-StudyEvaluator::StudyEvaluator(const StudySpec& spec, bool check_outputs, CalibrationHook calibration,
+StudyEvaluator::StudyEvaluator(const StudySpec& spec, bool check_outputs, CalibrationBinder calibration,
                                RunFolderHook run_folder)
-    : spec_(spec), calibration_(std::move(calibration)), run_folder_(std::move(run_folder)) {
-  if (spec_.calibration.enabled && !calibration_)
+    : spec_(spec), run_folder_(std::move(run_folder)) {
+  if (spec_.calibration.enabled && !calibration)
     throw InputError(Where(spec_, "calibration") +
-                     ": per-point calibration needs the optim/ library, which this build does "
-                     "not include yet; remove the calibration key");
+                     ": per-point calibration needs the optim/ library, which this program "
+                     "does not link; run it with `wedgeshift study` or remove the calibration key");
   for (std::size_t i = 0; i < spec_.scenarios.size(); ++i) {
     const StudyScenario& s = spec_.scenarios[i];
     Scenario sc;
@@ -124,6 +126,14 @@ StudyEvaluator::StudyEvaluator(const StudySpec& spec, bool check_outputs, Calibr
   }
   // Every variable path must exist in every scenario: resolve once on a scratch copy.
   EvalContext probe(*this);
+  if (spec_.calibration.enabled) {
+    calibration_ = calibration(spec_, scenarios_);
+    const std::string f = RelativeTo(spec_.dir, spec_.calibration.problem);
+    std::ifstream in(f, std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    calibration_text_ = bytes.str();
+  }
   if (!check_outputs) return;
   for (std::size_t j = 0; j < scenarios_.size(); ++j) {
     const SimulateOutcome r = Simulate(scenarios_[j]);
@@ -145,6 +155,7 @@ StudyEvaluator::StudyEvaluator(const StudySpec& spec, bool check_outputs, Calibr
 std::string StudyEvaluator::CanonicalText() const {
   std::string t;
   for (const Scenario& s : scenarios_) t += ToYaml(s) + "\n---\n";
+  if (spec_.calibration.enabled) t += calibration_text_ + "\n---\n";
   return t;
 }
 
@@ -215,17 +226,28 @@ EvalResult EvalContext::Evaluate(long point, const std::vector<double>& values) 
       }
     }
     if (!set_ok) continue;
+    // The calibration changes a copy: the next point of this worker starts again from the
+    // base calibration (the result is a function of the point's values alone).
+    Scenario calibrated;
+    Scenario* run = &scenarios_[j];
     if (spec.calibration.enabled) {
-      const std::string why = ev_.calibration_(spec.calibration.problem, label, &scenarios_[j]);
-      if (!why.empty()) {
-        fail(EvalStatus::kFailed, label + ": calibration: " + why);
+      calibrated = scenarios_[j];
+      run = &calibrated;
+      const CalibrationOutcome c = ev_.calibration_(spec.calibration, label, run);
+      const std::size_t at = scenarios_.size() * n_out + j * StudyCalibration::OutputNames().size();
+      for (std::size_t i = 0; i < c.values.size() && i < StudyCalibration::OutputNames().size(); ++i)
+        res.outputs[at + i] = c.values[i];
+      if (!c.error.empty()) {
+        fail(EvalStatus::kFailed, label + ": calibration: " + c.error);
         continue;
       }
+      // Infeasible: the outputs are still those of the least-violating calibration.
+      if (!c.infeasible.empty()) fail(EvalStatus::kInfeasible, label + ": calibration: " + c.infeasible);
     }
     try {
-      const SimulateOutcome r = Simulate(scenarios_[j]);
-      if (ev_.run_folder_) ev_.run_folder_(point, label, scenarios_[j], r);
-      const std::vector<double> o = ev_.Outputs(scenarios_[j], r.result);
+      const SimulateOutcome r = Simulate(*run);
+      if (ev_.run_folder_) ev_.run_folder_(point, label, *run, r);
+      const std::vector<double> o = ev_.Outputs(*run, r.result);
       std::copy(o.begin(), o.end(), res.outputs.begin() + j * n_out);
       if (!r.ok()) {
         fail(EvalStatus::kFailed, label + ": " + r.error);

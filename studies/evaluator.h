@@ -30,12 +30,23 @@ struct EvalResult {
   int rank = 0;
 };
 
-// Per-point calibration (optim/): called on the point's scenario copy after the variables are
-// set and before the simulation; returns "" or the reason the calibration failed. Not set:
-// a study with `calibration:` is refused (optim/ not linked).
-using CalibrationHook = std::function<std::string(const std::string& problem_file,
-                                                  const std::string& scenario_label,
-                                                  Scenario* scenario)>;
+// Per-point calibration (optim/, bound in studies/nested/): called on the point's scenario copy
+// after the variables are set and before the simulation; leaves the best calibration in the
+// scenario. `error` (a failure) or `infeasible` (no feasible calibration: the violated
+// constraint) make the point failed / infeasible; `values` fill the
+// StudyCalibration::OutputNames() columns. Not set: a study with `calibration:` is refused.
+struct CalibrationOutcome {
+  std::string error;
+  std::string infeasible;
+  std::vector<double> values;
+};
+using CalibrationHook = std::function<CalibrationOutcome(const StudyCalibration& calibration,
+                                                         const std::string& scenario_label,
+                                                         Scenario* scenario)>;
+// Makes the hook once the base scenarios are loaded (checks the problem against them; throws
+// InputError naming the study file and key).
+using CalibrationBinder =
+    std::function<CalibrationHook(const StudySpec& spec, const std::vector<Scenario>& scenarios)>;
 
 // Per-point run folders, on request (`study --run-folders`): called after each scenario run
 // with the point, the scenario label, the resolved scenario and the outcome. The CLI binds it
@@ -68,12 +79,13 @@ class StudyEvaluator {
   // Loads the base scenarios (relative to the study file) and checks every variable path and
   // every output against them; `check_outputs` runs each base scenario once for the metric
   // names. Throws InputError "<study file>: <key>: ...".
-  StudyEvaluator(const StudySpec& spec, bool check_outputs, CalibrationHook calibration = {},
+  StudyEvaluator(const StudySpec& spec, bool check_outputs, CalibrationBinder calibration = {},
                  RunFolderHook run_folder = {});
 
   const StudySpec& spec() const { return spec_; }
   const std::vector<Scenario>& scenarios() const { return scenarios_; }
-  // The base scenarios as YAML (component files inlined), for the study hash.
+  // The base scenarios as YAML (component files inlined), for the study hash; with a
+  // calibration, the problem file's bytes too.
   std::string CanonicalText() const;
 
   // Outputs of one scenario run, in spec.outputs order (NaN when absent).
@@ -84,6 +96,7 @@ class StudyEvaluator {
   StudySpec spec_;
   std::vector<Scenario> scenarios_;
   CalibrationHook calibration_;
+  std::string calibration_text_;  // the problem file's bytes (hash)
   RunFolderHook run_folder_;
 };
 

@@ -22,7 +22,7 @@ struct StudyOptions {
   std::ostream* log = nullptr;   // progress and summary lines (stderr in the CLI)
   bool tty = false;              // refresh the progress line in place
   double progress_interval_s = 5.0;
-  CalibrationHook calibration;   // per-point calibration (optim/), when linked
+  CalibrationBinder calibration;  // per-point calibration (optim/), when linked
   RunFolderHook run_folder;      // per-point run folders, on request
 };
 

@@ -228,7 +228,18 @@ std::vector<std::string> StudySpec::OutputColumns() const {
   std::vector<std::string> out;
   for (const StudyScenario& s : scenarios)
     for (const std::string& o : outputs) out.push_back(s.label + "." + o);
+  if (calibration.enabled)
+    for (const StudyScenario& s : scenarios)
+      for (const std::string& o : StudyCalibration::OutputNames()) out.push_back(s.label + "." + o);
   return out;
+}
+
+std::vector<std::string> StudyCalibration::OutputNames() {
+  // Objective at the optimum and at the problem's initial calibration (dimensionless, the
+  // problem file's weighted sum), simulations spent, 1 when a feasible calibration was found.
+  // status_code: 1 the solver converged, 0 it stopped at the evaluation cap, -1 it failed.
+  return {"calibration.objective", "calibration.objective_initial", "calibration.evaluations",
+          "calibration.feasible", "calibration.status_code"};
 }
 
 std::vector<std::string> StudySpec::InputColumns() const {
@@ -294,6 +305,16 @@ StudySpec ParseStudyText(const std::string& text, const std::string& file) {
       root.Sub("statics_mu_factor").Fail("must be in (0, 10]");
   }
 
+  if (const YAML::Node cal = doc["calibration"]) {
+    const Ctx c = root.Sub("calibration");
+    CheckKeys(cal, c, {"problem", "solver", "max_evaluations"});
+    spec.calibration.enabled = true;
+    spec.calibration.problem = Str(Required(cal, c, "problem"), c.Sub("problem"));
+    if (cal["solver"]) spec.calibration.solver = Str(cal["solver"], c.Sub("solver"));
+    if (cal["max_evaluations"])
+      spec.calibration.max_evaluations =
+          static_cast<int>(Int(cal["max_evaluations"], c.Sub("max_evaluations"), 1, 1000000));
+  }
   const std::vector<std::string> columns = spec.OutputColumns();
   auto check_column = [&](const std::string& col, const Ctx& c) {
     for (const std::string& k : columns)
@@ -328,12 +349,6 @@ StudySpec ParseStudyText(const std::string& text, const std::string& file) {
       if (!k.has_min && !k.has_max) c.Fail("give min and/or max");
       spec.constraints.push_back(k);
     }
-  }
-  if (const YAML::Node cal = doc["calibration"]) {
-    const Ctx c = root.Sub("calibration");
-    CheckKeys(cal, c, {"problem"});
-    spec.calibration.enabled = true;
-    spec.calibration.problem = Str(Required(cal, c, "problem"), c.Sub("problem"));
   }
   return spec;
 }

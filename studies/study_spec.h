@@ -57,6 +57,10 @@ struct StudyConstraint {
 struct StudyCalibration {
   bool enabled = false;
   std::string problem;  // optim problem file, resolved against the study file's folder
+  std::string solver;   // "" = the problem file's solver.name (prefer nlopt:*: Ipopt is serialised)
+  int max_evaluations = 0;  // 0 = the problem file's solver.max_evaluations
+  // Extra output columns per scenario, "<label>.<name>", after the outputs' columns.
+  static std::vector<std::string> OutputNames();
 };
 
 struct StudySpec {

@@ -11,6 +11,7 @@
 
 #include "app/cli/run_output.h"
 #include "studies/mpi_runner.h"
+#include "studies/nested/nested_calibration.h"
 #include "studies/study_report.h"
 #include "studies/study_runner.h"
 
@@ -66,6 +67,7 @@ int StudyCommands::Run(std::ostream& out) const {
   opt.restart = restart;
   opt.log = &std::cerr;
   opt.tty = ::isatty(2) != 0;
+  opt.calibration = MakeNestedCalibration;  // per-point calibration (studies/nested/)
   if (run_folders) {
     const std::filesystem::path runs = std::filesystem::path(opt.out_dir) / "runs";
     opt.run_folder = [runs](long point, const std::string& label, const Scenario& sc,
