@@ -41,7 +41,7 @@ endif()
 # runs it (threads, SIGKILL + resume, 2 MPI ranks).
 file(GLOB_RECURSE STUDIES_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*_test.cc)
 add_executable(studies_tests ${STUDIES_TESTS})
-target_link_libraries(studies_tests PRIVATE wedgeshift_studies GTest::gtest_main)
+target_link_libraries(studies_tests PRIVATE wedgeshift_studies_nested GTest::gtest_main)
 if(WEDGESHIFT_HAVE_MPI)
   set(STUDIES_MPIEXEC "${MPIEXEC_EXECUTABLE}")
 else()

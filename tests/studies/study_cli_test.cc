@@ -383,7 +383,7 @@ TEST_F(StudyCli, ErrorsAreOneLineNamingFileAndKey) {
        "s.yaml: objectives[0].output: 'up12.shift.shift_time' is not an output column (did you mean up12.shift.shift_time_s?)"},
       {"points: 9", "points: 0", "s.yaml: sampler.points: 0 is not an integer in [1, 10000000]"},
       {"statics_mu_factor: 1.2", "statics_mu_factor: 1.2\ncalibration: {problem: p.yaml}",
-       "s.yaml: calibration: per-point calibration needs the optim/ library"},
+       "s.yaml: calibration.problem: p.yaml"},
       {"path: powertrain.wedge_actuators[0].hardware.n", "path: powertrain.wedge_actuators[0].hardware.clutch.N_interfaces",
        "(for a count give levels and integer: true)"},
   };
