@@ -11,6 +11,8 @@
 //     J θ̈_wb = n K_t I_m + T_fw − W R_wb tan α F_n + T_loss               (eqs 10, 24, 26)
 //     J = J_wg + n²(J_ws + J_m) + J_wb + (m_wb + [contact] m_cp)(R_wb tan α)²   (eqs 25, 27)
 //     T_fw = μ(ω_plate − θ̇_wb) R_cp F_n   (one interface, eq 23; not N, MODEL.md §2)
+//     T_fw = μ(ω_cr + ω_plate − θ̇_wb) R_cp F_n while the clutch is stuck (creep slip ω_cr,
+//            MODEL.md §3; core/clutch/creep.h)
 //
 // The model is piecewise smooth. The three non-smooth points are not stepped through: a
 // DualWedgeMode fixes W, contact and the force branch, DualWedgeRoots() gives functions that
@@ -44,6 +46,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/clutch/creep.h"
 #include "core/clutch/friction.h"
 #include "core/common/error.h"
 #include "core/common/field.h"
@@ -182,7 +185,8 @@ struct DualWedgeSignals {
   T P_motor_mech;         // W, n K_t I_m θ̇_wb
   T P_spring_damping;     // W, c Ṡ_cp² (pushing mode only)
   T P_friction_on_block;  // W, T_fw θ̇_wb
-  T P_interface_loss;     // W, T_fw (ω_plate − θ̇_wb) >= 0
+  T P_interface_loss;     // W, T_fw (ω_plate − θ̇_wb): >= 0 while slipping (eq 23); not
+                          // signed while held (the static share λ/N moves with the block)
   T P_worm_loss;          // W, −T_loss θ̇_wb >= 0 (worm efficiency + motor Coulomb)
 };
 
@@ -191,14 +195,22 @@ struct DualWedgeSignals {
 // Balance: P_motor_mech + P_friction_on_block − P_worm_loss
 //            = d/dt(KineticEnergy + SpringEnergy) + P_spring_damping   (open and pushing).
 //
-// T_fw_held: when the clutch is held (stuck, MODEL.md §6) the plates do not slip and the
-// interface friction is static: the caller passes the wedge interface's share of the clutch's
-// reaction torque (orientation · λ / N, equal share per interface), which replaces the eq 23
-// law. nullptr: the clutch slips and eq 23 applies.
+// held: when the clutch is held (stuck, MODEL.md §6) the plates do not slip, but the wedge
+// interface still slides at ω_plate − θ̇_wb whenever the block moves: T_fw follows the creep
+// form of MODEL.md §3 (HeldInterfaceTorque, core/clutch/creep.h), λ/N per interface at rest
+// and damped by the law's slope at the creep slip. nullptr: the clutch slips and eq 23 applies.
+template <typename T>
+struct HeldInterface {
+  T share;                   // N·m, the reaction per interface in the actuator's frame,
+                             // orientation · λ / N
+  const CreepLimit* creep;   // CreepLimitOf(p.clutch), computed once per model
+};
+
 template <typename T>
 DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeMode& mode,
                                       const T& theta_wb, const T& theta_wb_dot, const T& I_cmd,
-                                      const T& omega_plate, const T* T_fw_held = nullptr) {
+                                      const T& omega_plate,
+                                      const HeldInterface<T>* held = nullptr) {
   using std::sqrt;
   using std::tanh;
   const double lever = WedgeLever(p);
@@ -242,7 +254,8 @@ DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeM
   // Eq 23: friction of the plate on the block through the one interface they share.
   const T omega_w = omega_plate - theta_wb_dot;
   if (mode.contact && mode.pushing) {
-    s.T_fw = T_fw_held ? *T_fw_held : WedgeInterfaceTorque(p.clutch, omega_w, s.F_n);
+    s.T_fw = held ? HeldInterfaceTorque(p.clutch, *held->creep, held->share, omega_w, s.F_n)
+                  : WedgeInterfaceTorque(p.clutch, omega_w, s.F_n);
   } else {
     s.T_fw = 0.0 * theta_wb;
   }

@@ -107,6 +107,7 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config)
     u.p = &slot.hardware;
     u.current = &slot.current;
     u.orientation = slot.orientation;
+    u.creep = CreepLimitOf(slot.hardware.clutch);
     u.state = next;
     next += 2;
     wedges_.push_back(u);
@@ -333,11 +334,12 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, Aux* aux,
     for (int j = 0; j < d_; ++j) Q[j] = Q[j] - S_(a.clutch, j) * T_c[held];
     xdot[a.work] = 0.0 * omega_e;  // no slip, no friction work
     if (a.wedge) {
-      // The wedge interface's share of the reaction (static friction, equal per interface).
+      // The reaction per interface in the actuator's frame; the wedge interface carries it
+      // through the creep form of MODEL.md §3 (λ/N at rest, damped when the block moves).
       const WedgeUnit& u = wedges_[a.unit];
-      const T T_fw = (double(u.orientation) / u.p->clutch.N) * T_c[held];
+      const T share = (double(u.orientation) / u.p->clutch.N) * T_c[held];
       const T omega_plate = double(u.orientation) * slip[held];
-      const DualWedgeSignals<T> s = u.Eval(x, I_cmd[held], omega_plate, xdot, &T_fw);
+      const DualWedgeSignals<T> s = u.Eval(x, I_cmd[held], omega_plate, xdot, &share);
       if constexpr (kDouble) {
         if (sig) wsig[a.unit] = s;
       }

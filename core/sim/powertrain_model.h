@@ -14,7 +14,8 @@
 //
 // Actuated clutches slip through the friction law (eq 20–21) or are held (stuck): then T_c is
 // the constraint reaction λ = s M⁻¹ Q / (s M⁻¹ sᵀ) that keeps s q̇ = 0, and the wedge interface
-// carries λ/N of it (static friction). A slipping clutch sticks when |slip| falls below
+// carries it in the creep form of MODEL.md §3 (λ/N per interface at rest, kinetic friction on a
+// moving block: core/clutch/creep.h). A slipping clutch sticks when |slip| falls below
 // lock_slip with a reaction within its static capacity μ_s N R_cp F_n (the speeds are projected
 // onto zero slip, momentum conserved); a held clutch breaks away when |λ| exceeds it. The
 // hybrid alternative of MODEL.md §3, so a locked gear is exactly locked.

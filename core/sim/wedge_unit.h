@@ -46,15 +46,19 @@ struct WedgeUnit {
   int orientation = 1;
   int state = 0;                     // index of θ_wb; θ̇_wb at state + 1
   int energy = 0;                    // index of the first WedgeEnergy state
+  CreepLimit creep;                  // of p->clutch, for the held interface (core/clutch/creep.h)
   DualWedgeMode mode;
   double switch_loss = 0.0;          // J, stored energy lost at mode switches (impacts, release)
 
   // I_cmd: the commanded current (from the profile, a shift calibration or a controller).
+  // share_held: while the clutch is stuck, its reaction per interface in the actuator's frame,
+  // orientation · λ / N (the wedge interface then follows the creep form, MODEL.md §3).
   template <typename T>
   DualWedgeSignals<T> Eval(const T* x, const T& I_cmd, const T& omega_plate_actuator, T* xdot,
-                           const T* T_fw_held = nullptr) const {
+                           const T* share_held = nullptr) const {
+    HeldInterface<T> held{share_held ? *share_held : T(0.0), &creep};
     DualWedgeSignals<T> s = DualWedgeDynamics(*p, mode, x[state], x[state + 1], I_cmd,
-                                              omega_plate_actuator, T_fw_held);
+                                              omega_plate_actuator, share_held ? &held : nullptr);
     xdot[state] = x[state + 1];
     xdot[state + 1] = s.theta_wb_ddot;
     xdot[energy + kEnergyElectrical] = s.P_elec;
