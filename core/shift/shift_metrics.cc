@@ -131,15 +131,22 @@ std::vector<Metric> ComputeShiftMetrics(const Trajectory& tr, const ShiftTimelin
   }
   m.push_back({"shift.peak_current_A", peak_I});
 
-  // End-phase force rise of the on-coming clutch (paper §5: 1508 -> 3314 N in 0.12 s).
+  // End-phase force rise of the on-coming clutch (paper §5: 1508 -> 3314 N in 0.12 s), within
+  // the shift: from the end phase's start to the earlier of its end and the window's end t1.
+  // (Searching to the end of the run picked up the slow creep of a locked clutch long after
+  // the shift, a "time to the peak" longer than the whole shift.)
   const std::size_t n_ph = tl.phase_names.size();
-  if (n_ph > 0 && !std::isnan(tl.phase_starts[n_ph - 1]) && Has(tr, tl.oncoming + "_F_n_N")) {
-    const double te = tl.phase_starts[n_ph - 1];
+  const double te = n_ph > 0 ? tl.phase_starts[n_ph - 1] : std::nan("");
+  if (!std::isnan(te) && te <= t1 && Has(tr, tl.oncoming + "_F_n_N")) {
+    const double phase_end = tl.phase_starts.size() > n_ph && !std::isnan(tl.phase_starts[n_ph])
+                                 ? tl.phase_starts[n_ph]
+                                 : t.back();
+    const double te_end = std::min(phase_end, t1);
     const auto F = tr.Series(tl.oncoming + "_F_n_N");
     const double F0 = ValueAt(t, F, te);
     double Fp = F0, tp = te;
     for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= te && t[i] <= t.back() && F[i] > Fp) {
+      if (t[i] >= te && t[i] <= te_end && F[i] > Fp) {
         Fp = F[i];
         tp = t[i];
       }

@@ -1,8 +1,11 @@
 // The paper's shift scenarios as shipped (data/scenarios): what issue 3 asks them to show.
 // These run the real data through the strict loader, so a broken data file fails here too.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -88,6 +91,66 @@ TEST(ShiftScenarios, G_DynoShiftWithHydraulicOffgoingCompletes) {
   const SimulateOutcome g = RunScenario("g_dyno_1_2_15pct");
   EXPECT_EQ(M(g, "shift.completed"), 1.0);
   EXPECT_EQ(M(g, "shift.oncoming_slope_W"), 1.0);
+}
+
+// Peak |v| of a trajectory column over t0 <= t <= t1.
+double PeakOver(const Trajectory& tr, const std::string& column, double t0, double t1) {
+  const auto t = tr.Series("time_s");
+  const auto v = tr.Series(column);
+  double p = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) p = std::max(p, std::abs(v[i]));
+  return p;
+}
+
+// Issue 11 §1: a held wedge is damped by its own interface (MODEL.md §3), so with the default
+// lossless actuator neither block rings while its clutch holds: CB1R holding 1st before the
+// command, CB26 holding 2nd from 0.1 s after its lock (the fixed share λ/N left them ringing
+// at ±0.27–0.42 and ±0.12–0.23 rad/s).
+TEST(ShiftScenarios, A_HeldWedgesDoNotRing) {
+  const SimulateOutcome a = RunScenario("a_upshift_1_2_slope_a");
+  const Trajectory& tr = a.result.trajectory;
+  EXPECT_EQ(PeakOver(tr, "CB1R_held", 1.5, 3.0), 1.0);
+  EXPECT_LT(PeakOver(tr, "CB1R_theta_wb_dot_rad_s", 1.5, 3.0), 0.05);
+  const double lock = M(a, "shift.command_time_s") + M(a, "shift.shift_time_s");
+  const double t_end = tr.rows.back()[0];
+  ASSERT_LT(lock + 0.3, t_end);
+  const auto t = tr.Series("time_s");
+  const auto held = tr.Series("CB26_held");
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] > lock + 1e-3) EXPECT_EQ(held[i], 1.0) << "t " << t[i];
+  EXPECT_LT(PeakOver(tr, "CB26_theta_wb_dot_rad_s", lock + 0.1, t_end), 0.05);
+}
+
+// The end phase's "time to the peak" (paper §5: 0.08–0.14 s) is measured within the shift:
+// from the end phase's start to the earlier of its end and the shift window's end (lock +
+// 0.3 s), never from the slow creep of the locked clutch long after (it came out longer than
+// the whole shift for (d) and (e)). Checked on the real runs against their trajectories.
+TEST(ShiftScenarios, EndPhaseTimeToPeakLiesWithinTheShift) {
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"a_upshift_1_2_slope_a", "CB26"}, {"d_downshift_2_1_slope_a", "CB1R"},
+      {"e_upshift_5_6_slope_b", "CB26"}, {"g_dyno_1_2_15pct", "CB26"}};
+  for (const auto& [stem, oncoming] : runs) {
+    SCOPED_TRACE(stem);
+    const SimulateOutcome r = RunScenario(stem);
+    const double t_cmd = M(r, "shift.command_time_s");
+    const double te = t_cmd + M(r, "shift.phase.end.start_s");
+    const double te_end = std::min(te + M(r, "shift.phase.end.duration_s"),
+                                   M(r, "shift.window_end_s"));
+    const double ttp = M(r, "shift.end_phase.time_to_peak_s");
+    EXPECT_GE(ttp, 0.0);
+    EXPECT_LE(te + ttp, te_end + 1e-12);
+    EXPECT_LT(ttp, M(r, "shift.shift_time_s"));
+    // The peak is the trajectory's largest on-coming F_n in that span, reached at te + ttp.
+    const Trajectory& tr = r.result.trajectory;
+    const std::string col = oncoming + "_F_n_N";
+    const double peak = PeakOver(tr, col, te, te_end);
+    EXPECT_NEAR(M(r, "shift.end_phase.F_n_peak_N"), peak, 1e-9 * peak);
+    const auto t = tr.Series("time_s");
+    const auto F = tr.Series(col);
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (std::abs(t[i] - (te + ttp)) < 1e-9) EXPECT_NEAR(F[i], peak, 1e-9 * peak);
+  }
 }
 
 TEST(ShiftScenarios, PositionTrackingFollowsTheDesiredForce) {

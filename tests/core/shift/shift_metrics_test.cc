@@ -56,6 +56,32 @@ TEST(ShiftMetrics, JerkOfAKnownRamp) {
   EXPECT_NEAR(Get(m, "shift.jerk_rms_m_s3"), 2.0, 1e-9);
 }
 
+// A jerk that is not constant, so RMS and peak differ: the model's own jerk column with a
+// sine of amplitude 3 m/s³ and period 0.3 s over the window (command 1.0 s to lock + 0.3 =
+// 1.9 s, three whole periods: RMS = 3/√2 exactly, trapezoid error ~1e-10), then a linear
+// ramp 10 (t − 1) m/s³ (RMS over the window 10·0.9/√3, peak 9; 20 m/s³ at the run's end,
+// outside the window).
+TEST(ShiftMetrics, JerkRmsOfANonConstantJerkIsNotItsPeak) {
+  ShiftMetricInputs in;
+  in.kind = "upshift";
+  in.after_lock = 0.3;
+  const double pi = std::acos(-1.0);
+  for (int shape = 0; shape < 2; ++shape) {
+    Trajectory tr = Synthetic();
+    tr.columns.push_back("vehicle_jerk_m_s3");
+    for (auto& row : tr.rows) {
+      const double t = row[0];
+      const double j = shape == 0 ? 3.0 * std::sin(2.0 * pi * (t - 1.0) / 0.3) : 10.0 * (t - 1.0);
+      row.push_back(j);
+    }
+    const auto m = ComputeShiftMetrics(tr, Timeline(), in);
+    const double rms = shape == 0 ? 3.0 / std::sqrt(2.0) : 9.0 / std::sqrt(3.0);
+    const double peak = shape == 0 ? 3.0 : 9.0;
+    EXPECT_NEAR(Get(m, "shift.jerk_rms_m_s3"), rms, 1e-4 * rms) << shape;
+    EXPECT_NEAR(Get(m, "shift.jerk_peak_m_s3"), peak, 1e-4 * peak) << shape;
+  }
+}
+
 TEST(ShiftMetrics, TimesEnergiesAndTorqueDip) {
   ShiftMetricInputs in;
   in.kind = "upshift";
@@ -83,6 +109,29 @@ TEST(ShiftMetrics, EndPhaseForceRise) {
   EXPECT_NEAR(Get(m, "shift.end_phase.F_n_peak_N"), 3000.0, 1e-9);
   EXPECT_NEAR(Get(m, "shift.end_phase.time_to_peak_s"), 0.1, 1.1e-3);
   EXPECT_NEAR(Get(m, "shift.end_phase.rise_time_90_s"), 0.09, 1.1e-3);
+}
+
+// The end phase's peak is searched within the shift: from the end phase's start to the
+// earlier of its end (1.7 s here) and the window's end (lock + after_lock). A later, larger
+// force (the locked clutch's creep long after the shift) must not become the "peak".
+TEST(ShiftMetrics, EndPhasePeakIsWithinTheShift) {
+  Trajectory tr = Synthetic();
+  const int F = tr.Column("CB26_F_n_N");
+  for (auto& row : tr.rows)
+    if (row[0] > 1.75) row[F] = 3000.0 + 5000.0 * (row[0] - 1.75);  // creeps up after the phase
+  ShiftMetricInputs in;
+  in.kind = "upshift";
+  in.after_lock = 0.3;  // window to 1.9 s; the end phase (1.5–1.7 s) ends first
+  auto m = ComputeShiftMetrics(tr, Timeline(), in);
+  EXPECT_NEAR(Get(m, "shift.end_phase.F_n_peak_N"), 3000.0, 1e-9);
+  EXPECT_NEAR(Get(m, "shift.end_phase.time_to_peak_s"), 0.1, 1.1e-3);
+  // A window that closes inside the end phase (lock 1.55 s + 0.03 = 1.58 s) caps it there.
+  ShiftTimeline early = Timeline();
+  early.lock_time = 1.55;
+  in.after_lock = 0.03;
+  m = ComputeShiftMetrics(tr, early, in);
+  EXPECT_NEAR(Get(m, "shift.end_phase.F_n_peak_N"), 1000.0 + 20000.0 * 0.08, 1e-6);
+  EXPECT_NEAR(Get(m, "shift.end_phase.time_to_peak_s"), 0.08, 1e-9);
 }
 
 TEST(ShiftMetrics, NotLockedInTimeIsNotCompleted) {

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "core/clutch/friction.h"
 #include "core/common/error.h"
 #include "core/powertrain/torque_converter.h"
 #include "core/powertrain/vehicle.h"
@@ -257,6 +258,84 @@ TEST(PowertrainModel, PowerBalanceWithAHeldClutch) {
               1e-9 * (std::abs(xdot[L.q(0)]) + std::abs(xdot[L.q(1)])));
 }
 
+// A held dual wedge: C1234 locked and CB26 stuck under its wedge (2nd gear), CB1R slipping
+// under the filled piston. The block moves (θ̇_wb ≠ 0), so the interface it shares with the
+// first plate slides although the clutch is stuck (MODEL.md §3). `clearance` sets F_n: 2× the
+// clearance gives ≈ 2.6 kN (the share λ/N inside the exact creep form, m ≈ 0.075), 1.5× ≈
+// 1.3 kN and 1.02× ≈ 50 N put the share beyond the knee of core/clutch/creep.h.
+PowertrainConfig HeldWedgeConfig(double clearance = 2.0, double rate = 0.2) {
+  PowertrainConfig c = ShiftConfig();
+  WedgeActuatorSlot& w = c.wedge_actuators[0];
+  w.theta_wb0 = clearance * w.hardware.S_wb0 / WedgeLever(w.hardware);
+  w.theta_wb_dot0 = rate;
+  c.held = {"CB26"};
+  return c;
+}
+
+// The wedge's own balance while its clutch is held, with T_fw computed here from the model's
+// reaction signal λ (not from the model's T_fw): the creep slip ω_cr solves N μ(ω_cr) R_cp F_n
+// = orientation · λ by bisection, T_fw = μ(ω_cr + ω_plate − θ̇_wb) R_cp F_n, and
+//   J θ̈_wb θ̇_wb + W R_wb tan α F_n θ̇_wb = (n K_t I_m + T_fw) θ̇_wb,
+// i.e. d/dt(kinetic + spring energy) + c_wp Ṡ_cp² = motor power + the interface's power.
+TEST(PowertrainModel, PowerBalanceOfAHeldWedge) {
+  for (double rate : {0.2, -0.3}) {
+    const PowertrainConfig c = HeldWedgeConfig(2.0, rate);
+    PowertrainModel model(c);
+    std::vector<double> x = model.InitialState();
+    const Layout L = LayoutOf(model, c, x);
+    x[L.twist()] = 0.003;
+    ExpectPowerBalance(model, c, x, "dof 2, CB26 wedge held");
+    const std::vector<double> row = model.Signals(0.3, x.data());
+    ASSERT_EQ(Signal(model, row, "CB26_held"), 1.0);
+    const int th = 3 + L.d;  // ω_e | q | φ | ω_v | θ_wb, θ̇_wb of the first wedge
+    ASSERT_EQ(Signal(model, row, "CB26_theta_wb_rad"), x[th]);
+    ASSERT_EQ(Signal(model, row, "CB26_theta_wb_dot_rad_s"), x[th + 1]);
+
+    const WedgeActuatorSlot& w = c.wedge_actuators[0];
+    const DualWedgeParams& p = w.hardware;
+    const ClutchParams& cl = p.clutch;
+    const double lambda = Signal(model, row, "CB26_clutch_torque_Nm");
+    const double F = Signal(model, row, "CB26_F_n_N");
+    const double I = Signal(model, row, "CB26_current_A");
+    const double slip = Signal(model, row, "CB26_slip_rpm") * kRpm;
+    const double thd = x[th + 1];
+    const double share = w.orientation * lambda / cl.N;
+    const double m = share / (cl.R_cp * F);
+    EXPECT_GT(std::abs(lambda), 10.0);
+    ASSERT_LT(std::abs(m), 0.11) << "inside the exact creep form (below the knee)";
+    double lo = 0.0, hi = 0.25;
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (FrictionCoefficient(cl, mid) < std::abs(m) ? lo : hi) = mid;
+    }
+    const double w_cr = std::copysign(0.5 * (lo + hi), m);
+    const double T_fw = FrictionCoefficient(cl, w_cr + w.orientation * slip - thd) * cl.R_cp * F;
+
+    std::vector<double> xdot(model.size());
+    model.Rhs(0.3, x.data(), xdot.data());
+    const double J = ReflectedInertia(p, true), lever = WedgeLever(p);
+    const double stored_rate = J * xdot[th + 1] * thd + lever * F * thd;  // W = +1 (θ_wb > 0)
+    const double supplied = (p.n * p.K_t * I + T_fw) * thd;
+    EXPECT_NEAR(stored_rate, supplied, 1e-9 * (std::abs(supplied) + std::abs(lever * F * thd)))
+        << "rate " << rate;
+    // The interface takes energy out of the moving block beyond the static share.
+    EXPECT_LT((T_fw - share) * thd, 0.0);
+    // The quadrature of the block's friction work integrates the same T_fw θ̇_wb: find the
+    // electrical-energy state (its signal reads it) and step to the friction work.
+    int e = -1;
+    for (int i = 0; i < model.size(); ++i) {
+      std::vector<double> probe = x;
+      probe[i] += 1.0;
+      if (Signal(model, model.Signals(0.3, probe.data()), "CB26_electrical_energy_J") ==
+          Signal(model, row, "CB26_electrical_energy_J") + 1.0)
+        e = i;
+    }
+    ASSERT_GE(e, 0);
+    EXPECT_NEAR(xdot[e - kEnergyElectrical + kEnergyBlockFriction], T_fw * thd,
+                1e-9 * std::abs(T_fw * thd));
+  }
+}
+
 TEST(PowertrainModel, GearRatioSeenByTheModel) {
   for (const auto& [gear, ratio] : kRatios) {
     PowertrainConfig c = BaseConfig(FindGear(SixT40(), gear).locked);
@@ -287,7 +366,9 @@ std::vector<double> FiniteDifferenceJacobian(OdeSystem& sys, double t, std::vect
   std::vector<double> J(n * n), fp(N), fm(N);
   for (int j = 0; j < N; ++j) {
     const double x0 = x[j];
-    const double h = 1e-6 * std::max(1e-2, std::abs(x0));
+    // 1e-7 relative: the knee of the held wedge's creep share (core/clutch/creep.h) curves on
+    // a scale of 0.04 μ_peak, where 1e-6 left an O(h²) truncation of ~1e-5 relative.
+    const double h = 1e-7 * std::max(1e-2, std::abs(x0));
     x[j] = x0 + h;
     sys.Rhs(t, x.data(), fp.data());
     x[j] = x0 - h;
@@ -356,6 +437,15 @@ TEST(PowertrainModel, AutoDiffJacobianMatchesFiniteDifferencesDof2WithActuators)
 
 TEST(PowertrainModel, AutoDiffJacobianMatchesFiniteDifferencesWithAHeldClutch) {
   ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldConfig(), "dof 2, CB1R held");
+}
+
+// The held wedge's Jacobian, with its creep slip's implicit derivative (core/clutch/creep.h):
+// a moving block inside the exact creep form, one at rest, and two beyond the knee.
+TEST(PowertrainModel, AutoDiffJacobianMatchesFiniteDifferencesWithAHeldWedge) {
+  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(2.0, 0.2), "CB26 wedge held");
+  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(2.0, 0.0), "held, at rest");
+  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(1.5, -0.1), "held, past knee");
+  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(1.02, 0.0), "held, light");
 }
 
 TEST(BenchModel, AutoDiffJacobianMatchesFiniteDifferences) {
