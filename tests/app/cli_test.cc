@@ -216,6 +216,111 @@ TEST_F(Cli, SimulateBenchAndOverrideLandInTheConfig) {
   EXPECT_NE(ReadText(dir_ / "bench/config.yaml").find("alpha_deg: 9.5"), std::string::npos);
 }
 
+// A metric of a run folder's metrics.json by its dotted key ("shift.end_phase.F_n_peak_N").
+double MetricOf(const fs::path& run, const std::string& dotted) {
+  const nlohmann::json j = nlohmann::json::parse(ReadText(run / "metrics.json"));
+  const nlohmann::json* node = &j;
+  std::stringstream s(dotted);
+  std::string part;
+  while (std::getline(s, part, '.')) {
+    if (!node->is_object() || !node->contains(part)) {
+      ADD_FAILURE() << run << ": no metric " << dotted;
+      return NAN;
+    }
+    node = &(*node)[part];
+  }
+  return node->get<double>();
+}
+
+// Mean of a trajectory.csv column over the samples with t0 <= t <= t1.
+double MeanOfColumn(const fs::path& run, const std::string& column, double t0, double t1) {
+  const std::vector<std::string> lines = Lines(ReadText(run / "trajectory.csv"));
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    std::string cell;
+    while (std::getline(s, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> header = split(lines.at(0));
+  const auto c = std::find(header.begin(), header.end(), column) - header.begin();
+  EXPECT_LT(c, static_cast<long>(header.size())) << column;
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> cells = split(lines[i]);
+    const double t = std::stod(cells.at(0));
+    if (t >= t0 && t <= t1) sum += std::stod(cells.at(c)), ++n;
+  }
+  EXPECT_GT(n, 10) << run << " " << column;
+  return sum / n;
+}
+
+// Every "ours" cell of the paper table (paper_comparison.csv and stdout) is the value of its
+// run's metrics.json (or, for the two ratios, what the runs' trajectories give), to the 4
+// digits printed: none may be empty.
+void ExpectPaperValuesAreTheRunsMetrics(const fs::path& p, const CliRun& r) {
+  const fs::path a = p / "a_upshift_1_2_slope_a", d = p / "d_downshift_2_1_slope_a",
+                 e = p / "e_upshift_5_6_slope_b", g = p / "g_dyno_1_2_15pct";
+  const double t_cmd = MetricOf(a, "shift.command_time_s");
+  const double t_a = MetricOf(a, "shift.shift_time_s");
+  const double torque_ratio =
+      MeanOfColumn(p / "b_upshift_1_2_slope_b", "output_torque_Nm", t_cmd, t_cmd + t_a) /
+      MeanOfColumn(a, "output_torque_Nm", t_cmd, t_cmd + t_a);
+  const double bench_ratio = MeanOfColumn(p / "f_bench_slope_a", "F_n_N", 0.3, 1.2) /
+                             MeanOfColumn(p / "f_bench_slope_b", "F_n_N", 0.3, 1.2);
+  const std::vector<std::pair<std::string, double>> expected = {
+      {"(a) 1-2 Slope A: shift time", t_a},
+      {"(a) end phase: F_n at its start", MetricOf(a, "shift.end_phase.F_n_start_N")},
+      {"(a) end phase: F_n peak", MetricOf(a, "shift.end_phase.F_n_peak_N")},
+      {"(a) end phase: time to the peak", MetricOf(a, "shift.end_phase.time_to_peak_s")},
+      {"(b) 1-2 Slope B: locks (1 yes, 0 no)",
+       MetricOf(p / "b_upshift_1_2_slope_b", "shift.completed")},
+      {"(b)/(a) mean output torque over (a)'s shift", torque_ratio},
+      {"(c) hydraulic 1-2: shift time (paper: close to (a))",
+       MetricOf(p / "c_upshift_1_2_hydraulic", "shift.shift_time_s")},
+      {"(d) 2-1 Slope A: shift time", MetricOf(d, "shift.shift_time_s")},
+      {"(d) on-coming F_n peak", MetricOf(d, "shift.oncoming_peak_F_n_N")},
+      {"(d) end phase: time to the peak", MetricOf(d, "shift.end_phase.time_to_peak_s")},
+      {"(d) peak current", MetricOf(d, "shift.peak_current_A")},
+      {"(d') 2-1 wrong slope: locks (1 yes, 0 no)",
+       MetricOf(p / "d_downshift_2_1_wrong_slope", "shift.completed")},
+      {"(e) 5-6 Slope B: shift time", MetricOf(e, "shift.shift_time_s")},
+      {"(e) on-coming slope W (paper: B = -1)", MetricOf(e, "shift.oncoming_slope_W")},
+      {"(e) end phase: F_n at its start", MetricOf(e, "shift.end_phase.F_n_start_N")},
+      {"(e) end phase: F_n peak", MetricOf(e, "shift.end_phase.F_n_peak_N")},
+      {"(e) end phase: time to the peak", MetricOf(e, "shift.end_phase.time_to_peak_s")},
+      {"(e) peak current", MetricOf(e, "shift.peak_current_A")},
+      {"(e') 5-6 wrong slope: shift time (paper: degrades)",
+       MetricOf(p / "e_upshift_5_6_wrong_slope", "shift.shift_time_s")},
+      {"(f) bench: mean F_n Slope A / Slope B", bench_ratio},
+      {"(g) dyno 1-2 15 %: shift time", MetricOf(g, "shift.shift_time_s")},
+      {"(g) on-coming F_n peak", MetricOf(g, "shift.oncoming_peak_F_n_N")},
+      {"(g) end phase: time to the peak", MetricOf(g, "shift.end_phase.time_to_peak_s")},
+  };
+  // paper_comparison.csv: "quantity",paper,ours,ratio,unit — the same rows, in this order.
+  const std::vector<std::string> lines = Lines(ReadText(p / "paper_comparison.csv"));
+  ASSERT_EQ(lines.size(), expected.size() + 1);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const std::string& line = lines[i + 1];
+    SCOPED_TRACE(line);
+    const std::size_t close = line.find("\",");
+    ASSERT_EQ(line.substr(1, close - 1), expected[i].first);
+    std::stringstream rest(line.substr(close + 2));
+    std::string paper, ours;
+    std::getline(rest, paper, ',');
+    std::getline(rest, ours, ',');
+    ASSERT_NE(ours, "-") << "empty 'ours' cell";
+    const double want = expected[i].second;
+    EXPECT_NEAR(std::stod(ours), want, 5.001e-4 * std::abs(want)) << expected[i].first;
+    // The printed table shows the same cell on the row's line.
+    const std::size_t at = r.out.find(expected[i].first);
+    ASSERT_NE(at, std::string::npos);
+    const std::string printed = r.out.substr(at, r.out.find('\n', at) - at);
+    EXPECT_NE(printed.find(" " + ours + " "), std::string::npos) << printed;
+  }
+}
+
 TEST_F(Cli, PaperRunsEveryScenarioAndWritesTheComparisonAndReports) {
   const CliRun r = Run("paper --out paper");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -230,6 +335,7 @@ TEST_F(Cli, PaperRunsEveryScenarioAndWritesTheComparisonAndReports) {
                         "fig13_upshift_5_6.html", "fig15_bench.html", "fig16_dyno.html",
                         "a_upshift_1_2_slope_a/metrics.json", "g_dyno_1_2_15pct/trajectory.csv"})
     EXPECT_TRUE(fs::exists(dir_ / "paper" / f)) << f;
+  ExpectPaperValuesAreTheRunsMetrics(dir_ / "paper", r);
 }
 
 TEST_F(Cli, GearsJsonHasTheSevenRatios) {
@@ -312,11 +418,8 @@ TEST_F(Cli, MissingScenarioFileExitsNonZeroNamingIt) {
   EXPECT_FALSE(fs::exists(dir_ / "run"));
 }
 
-// BUG (app/cli/main.cc, `catch (const CLI::ParseError& e) { return app.exit(e); }`): CLI11's
-// default failure message adds a second line, "Run with --help for more information.", to
-// every parse error (missing file, no subcommand, unknown option). Suggested fix: before
-// parsing, app.failure_message([](const CLI::App*, const CLI::Error& e) {
-//   return std::string("wedgeshift: error: ") + e.what() + "\n"; });
+// Command-line syntax errors (missing file, no subcommand, unknown option) are one line too:
+// without CLI11's second line "Run with --help for more information.".
 TEST_F(Cli, ParseErrorsAreOneLine) {
   ExpectOneLineError("simulate data/scenarios/no_such_scenario.yaml --out run",
                      {"data/scenarios/no_such_scenario.yaml"});
@@ -370,11 +473,8 @@ TEST_F(Cli, GearboxWithAnUnknownMember) {
   ExpectOneLineError("simulate data/scenarios/bad_gearbox.yaml --out run", parts);
 }
 
-// BUG (core/powertrain/gearbox.cc, helper `Key()` near the top, used by every Validate()):
-// it joins with '.', so an error at the root of a gearbox file reads
-// "data/gearbox/bad_6t40.yaml.fixed_links[1].b: unknown member 'R9' ..." instead of the
-// loader's "<file>: <key.path>: ..." form. Suggested fix: build the keys with FieldWhere()
-// (core/common/parameter_path.h), which inserts ": " after a bare file name.
+// An error at the root of a gearbox file has the loader's "<file>: <key.path>: ..." form, not
+// "<file>.fixed_links[1].b".
 TEST_F(Cli, GearboxErrorSeparatesFileAndKey) {
   WriteBadGearbox(dir_);
   ExpectOneLineError("gears data/gearbox/bad_6t40.yaml",
@@ -391,13 +491,8 @@ TEST_F(Cli, ActuatorOnALockedClutch) {
                      {"powertrain.wedge_actuators[0].clutch", "'C1234'", "powertrain.locked"});
 }
 
-// BUG (app/cli/simulate_command.cc RunSimulate, and core/sim/powertrain_model.cc constructor):
-// model-assembly errors thrown by Simulate() reach the user without the scenario file
-// ("wedgeshift: error: powertrain.wedge_actuators[0].clutch: ..."), and locked-set errors also
-// without the key ("gearbox with locked {C1234, CB1R, CB26}: over-constrained ..."). Suggested
-// fix: in RunSimulate catch InputError around Simulate(sc) and rethrow with
-// args.scenario + ": " prefixed; in PowertrainModel prefix Build() errors with
-// "powertrain.locked: ".
+// Model-assembly errors thrown by Simulate() name the scenario file and the key, locked-set
+// errors included (powertrain.locked).
 TEST_F(Cli, ModelAssemblyErrorsNameTheFileAndKey) {
   const std::string text = ReadText(dir_ / "data/scenarios/cb26_wedge_engage_in_1st.yaml");
   WriteText(dir_ / "data/scenarios/on_locked.yaml",

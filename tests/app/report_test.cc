@@ -346,13 +346,12 @@ TEST(Report, WriteErrors) {
   EXPECT_EQ(SeriesTags(ReadText(good)).size(), 15u);
 }
 
-// The built tool, once `report` is wired into main.cc.
+// The built tool's `report` subcommand.
 TEST(Report, CommandLine) {
   const std::string dir = FreshDir("cli");
   const std::string help = dir + "/help.txt";
   std::system((std::string("\"") + WEDGESHIFT_CLI + "\" --help > \"" + help + "\" 2>&1").c_str());
-  if (ReadText(help).find("report") == std::string::npos)
-    GTEST_SKIP() << "the `report` subcommand is not wired into app/cli/main.cc yet";
+  ASSERT_NE(ReadText(help).find("report"), std::string::npos) << ReadText(help);
   const std::string log = dir + "/out.txt";
   const std::string cmd = "cd \"" + dir + "\" && \"" + WEDGESHIFT_CLI + "\" report \"" + kData +
                           "run_a\" \"" + kData + "run_b\" > \"" + log + "\" 2>&1";

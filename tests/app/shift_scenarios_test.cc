@@ -184,17 +184,30 @@ TEST(ShiftScenarios, CalibrationCurrentLimitHolds) {
 }
 
 TEST(ShiftScenarios, ModelJerkIsTheDerivativeOfTheAcceleration) {
-  // vehicle_jerk_m_s3 comes from the state derivative; between input kinks it must match the
-  // central difference of the sampled acceleration (1 kHz).
+  // vehicle_jerk_m_s3 comes from the state derivative; it must match the central difference
+  // of the sampled acceleration (1 kHz). The tolerance scales with the signal: 0.5 % of the
+  // difference plus 0.2 % of the window's RMS jerk. (The road-load term of the jerk is ≈ 3 %
+  // of it here: the absolute floor of 0.05 m/s³ used before, ≈ 25 % of the jerk, let a
+  // flipped sign of that term pass.) The window starts after the converter's speed ratio
+  // crosses its table node λ = 0.9 at 0.724 s: CVODE steps over that kink without stopping,
+  // and for ~40 ms its interpolated samples differ from the exact jerk by up to 0.05 m/s³.
   const SimulateOutcome r = RunScenario("gear1_throttle_steps");
   const auto t = r.result.trajectory.Series("time_s");
   const auto a = r.result.trajectory.Series("vehicle_accel_m_s2");
   const auto j = r.result.trajectory.Series("vehicle_jerk_m_s3");
+  const double t0 = 0.77, t1 = 1.1;
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) sum += j[i] * j[i], ++n;
+  ASSERT_GT(n, 300);
+  const double rms = std::sqrt(sum / n);
+  EXPECT_GT(rms, 0.1);
   int checked = 0;
   for (std::size_t i = 1; i + 1 < t.size(); ++i) {
-    if (t[i] < 0.7 || t[i] > 1.1) continue;
+    if (t[i] < t0 || t[i] > t1) continue;
     const double fd = (a[i + 1] - a[i - 1]) / (t[i + 1] - t[i - 1]);
-    EXPECT_NEAR(j[i], fd, 0.02 * std::abs(fd) + 0.05) << "t = " << t[i];
+    EXPECT_NEAR(j[i], fd, 5e-3 * std::abs(fd) + 2e-3 * rms) << "t = " << t[i];
     ++checked;
   }
   EXPECT_GT(checked, 300);

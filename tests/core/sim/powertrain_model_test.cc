@@ -557,10 +557,8 @@ TEST(PowertrainModelErrors, TwoActuatorsOnOneClutch) {
                    {"powertrain.wedge_actuators[1].clutch", "'CB1R'", "already has an actuator"});
 }
 
-// BUG (core/sim/powertrain_model.cc, `claim` lambda): the message "'CB26' already has an
-// actuator" says what is wrong but not what is allowed (CONVENTIONS: "<key>: <what is wrong>;
-// <what is allowed>") nor which slot holds the clutch. Suggested: "...: 'CB26' already has an
-// actuator (wedge_actuators[0]); one actuator per clutch".
+// The message says which slot holds the clutch and what is allowed (CONVENTIONS: "<key>:
+// <what is wrong>; <what is allowed>").
 TEST(PowertrainModelErrors, TwoActuatorsOnOneClutchSaysWhatIsAllowed) {
   PowertrainConfig c = BaseConfig({"C1234"});
   c.wedge_actuators.push_back({});
@@ -591,12 +589,8 @@ TEST(PowertrainModelErrors, UnknownLockedClutch) {
                    {"unknown clutch 'CBXX'", "C1234, CB1R, CB26, C35R, C456"});
 }
 
-// BUG (core/sim/powertrain_model.cc, constructor initializer `kin_(GearboxKinematics::Build(
-// config.gearbox, config.locked))`): errors of the locked set come out as "gearbox with
-// locked {C1234, CB1R, CB26}: over-constrained ..." without the key the user wrote,
-// `powertrain.locked` (the other assembly errors all name powertrain.<key>). Suggested: build
-// kin_ in the body (or a helper) inside try/catch and rethrow as
-// InputError("powertrain.locked: " + e.what()).
+// Errors of the locked set name the key the user wrote, powertrain.locked, like the other
+// assembly errors.
 TEST(PowertrainModelErrors, LockedSetErrorsNameTheKey) {
   for (const std::vector<std::string>& locked :
        {std::vector<std::string>{"C1234", "CB1R", "CB26"}, std::vector<std::string>{},
@@ -617,10 +611,7 @@ TEST(PowertrainModelErrors, HeldClutchWithoutActuator) {
   ExpectInputError([&] { PowertrainModel m(u); }, {"unknown clutch 'NOPE'", "C1234, CB1R"});
 }
 
-// BUG (core/sim/powertrain_model.cc, lambda `actuated_index` in the constructor): it calls
-// ClutchIndex() outside a try/catch, so `held: [NOPE]` gives "unknown clutch 'NOPE' (clutches:
-// ...)" without the key. Suggested: catch InputError and rethrow as
-// "powertrain.held: " + e.what(), like `claim` does for the actuator slots.
+// `held: [NOPE]` names the key, powertrain.held, as the actuator slots do.
 TEST(PowertrainModelErrors, UnknownHeldClutchNamesTheKey) {
   PowertrainConfig u = ShiftConfig();
   u.held = {"NOPE"};
