@@ -336,6 +336,63 @@ TEST(PowertrainModel, PowerBalanceOfAHeldWedge) {
   }
 }
 
+// Issue 11 §1 in the powertrain: 2nd gear held by the CB26 wedge alone (no piston), a
+// throttle step at 0.3 s steps the reaction λ the wedge interface carries. The block must
+// settle (the fixed share λ/N left the ~10 Hz mode undamped), balanced by the motor, the share
+// and the spring pack: W R_wb tan α F_n = n K_t I + orientation λ / N up to the interface's
+// damping and the block's inertia.
+TEST(PowertrainModel, HeldWedgeSettlesAfterAStepOfReaction) {
+  Scenario sc;
+  sc.name = "held_wedge_step";
+  sc.kind = "powertrain";
+  sc.t_end = 1.0;
+  sc.sample_rate = 1000.0;
+  sc.powertrain = BaseConfig({"C1234"});
+  sc.powertrain.throttle = Profile{{0.0, 0.3, 0.32}, {0.2, 0.2, 0.6}};
+  sc.powertrain.engine_speed0 = 250.0;
+  sc.powertrain.vehicle_speed0 = 15.0 / 3.6;  // input ≈ 0.6 × engine speed: the engine drives
+  WedgeActuatorSlot w;
+  w.clutch = "CB26";
+  w.orientation = -1;
+  w.current = Profile::Constant(3.0);  // Slope A: the 2nd-gear reaction reinforces it
+  sc.powertrain.wedge_actuators.push_back(w);
+  sc.powertrain.held = {"CB26"};
+  // Start near rest on the reaction of the first 0.3 s (λ ≈ −100 N·m: share ≈ 12.5 N·m).
+  const DualWedgeParams& p = w.hardware;
+  sc.powertrain.wedge_actuators[0].theta_wb0 =
+      (p.S_wb0 + (p.n * p.K_t * 3.0 + 12.5) / WedgeLever(p) / p.k_wp) / WedgeLever(p);
+  const SimulateOutcome r = Simulate(sc);
+  ASSERT_TRUE(r.ok()) << r.error;
+  const Trajectory& tr = r.result.trajectory;
+  const auto t = tr.Series("time_s");
+  const auto held = tr.Series("CB26_held");
+  const auto rate = tr.Series("CB26_theta_wb_dot_rad_s");
+  const auto F = tr.Series("CB26_F_n_N");
+  const auto lambda = tr.Series("CB26_clutch_torque_Nm");
+  const auto I = tr.Series("CB26_current_A");
+  double excited = 0.0, late = 0.0, lambda_before = 0.0, lambda_after = 0.0;
+  const double J = ReflectedInertia(p, true), lever = WedgeLever(p);
+  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
+    ASSERT_EQ(held[i], 1.0) << "t " << t[i];
+    if (t[i] >= 0.3 && t[i] <= 0.4) excited = std::max(excited, std::abs(rate[i]));
+    if (t[i] >= 0.5) late = std::max(late, std::abs(rate[i]));
+    if (std::abs(t[i] - 0.29) < 1e-9) lambda_before = lambda[i];
+    lambda_after = lambda[i];
+    // The block's balance with the interface carrying the share at rest, up to its damping
+    // (|∂T_fw/∂θ̇_wb| ≤ μ_s ξ R_cp² F_n) and inertia: flipping the share's sign moves it by
+    // 2|share| ≈ 25 N·m.
+    const double share = w.orientation * lambda[i] / p.clutch.N;
+    const double accel = (rate[i + 1] - rate[i - 1]) / (t[i + 1] - t[i - 1]);
+    const double damping = p.clutch.mu_s * p.clutch.xi * p.clutch.R_cp * p.clutch.R_cp * F[i];
+    EXPECT_NEAR(lever * F[i], p.n * p.K_t * I[i] + share,
+                damping * std::abs(rate[i]) + 2.0 * J * std::abs(accel) + 0.5)
+        << "t " << t[i];
+  }
+  EXPECT_GT(std::abs(lambda_after - lambda_before), 10.0);  // the step of reaction
+  EXPECT_GT(excited, 0.01);                                 // excites the block
+  EXPECT_LT(late, 0.05);                                    // which has settled
+}
+
 TEST(PowertrainModel, GearRatioSeenByTheModel) {
   for (const auto& [gear, ratio] : kRatios) {
     PowertrainConfig c = BaseConfig(FindGear(SixT40(), gear).locked);
