@@ -317,8 +317,8 @@ TEST_F(StudyCli, SaltelliStudyWritesSobolIndicesAndIntegerLevels) {
   EXPECT_EQ(rows[0], "point,N_interfaces,K_t_Nm_per_A,a_shift_only_1_2.shift.shift_time_s,status,reason");
   // Four plates cannot carry the torque in the time limit; eight can, faster with more K_t.
   EXPECT_EQ(rows[1], "0,4,0.02,,infeasible,a_shift_only_1_2: the shift did not complete in its time limit");
-  EXPECT_EQ(rows[3].substr(0, 14), "2,8,0.02,0.434");
-  EXPECT_EQ(rows[4].substr(0, 14), "3,8,0.03,0.416");
+  EXPECT_EQ(rows[3].substr(0, 14), "2,8,0.02,0.433");  // held wedge damped (issue 11 §1)
+  EXPECT_EQ(rows[4].substr(0, 14), "3,8,0.03,0.415");
   EXPECT_NE(rows[4].find(",ok,"), std::string::npos);
 }
 
