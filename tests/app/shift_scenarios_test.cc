@@ -1,8 +1,11 @@
 // The paper's shift scenarios as shipped (data/scenarios): what issue 3 asks them to show.
 // These run the real data through the strict loader, so a broken data file fails here too.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -90,6 +93,66 @@ TEST(ShiftScenarios, G_DynoShiftWithHydraulicOffgoingCompletes) {
   EXPECT_EQ(M(g, "shift.oncoming_slope_W"), 1.0);
 }
 
+// Peak |v| of a trajectory column over t0 <= t <= t1.
+double PeakOver(const Trajectory& tr, const std::string& column, double t0, double t1) {
+  const auto t = tr.Series("time_s");
+  const auto v = tr.Series(column);
+  double p = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) p = std::max(p, std::abs(v[i]));
+  return p;
+}
+
+// Issue 11 §1: a held wedge is damped by its own interface (MODEL.md §3), so with the default
+// lossless actuator neither block rings while its clutch holds: CB1R holding 1st before the
+// command, CB26 holding 2nd from 0.1 s after its lock (the fixed share λ/N left them ringing
+// at ±0.27–0.42 and ±0.12–0.23 rad/s).
+TEST(ShiftScenarios, A_HeldWedgesDoNotRing) {
+  const SimulateOutcome a = RunScenario("a_upshift_1_2_slope_a");
+  const Trajectory& tr = a.result.trajectory;
+  EXPECT_EQ(PeakOver(tr, "CB1R_held", 1.5, 3.0), 1.0);
+  EXPECT_LT(PeakOver(tr, "CB1R_theta_wb_dot_rad_s", 1.5, 3.0), 0.05);
+  const double lock = M(a, "shift.command_time_s") + M(a, "shift.shift_time_s");
+  const double t_end = tr.rows.back()[0];
+  ASSERT_LT(lock + 0.3, t_end);
+  const auto t = tr.Series("time_s");
+  const auto held = tr.Series("CB26_held");
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] > lock + 1e-3) EXPECT_EQ(held[i], 1.0) << "t " << t[i];
+  EXPECT_LT(PeakOver(tr, "CB26_theta_wb_dot_rad_s", lock + 0.1, t_end), 0.05);
+}
+
+// The end phase's "time to the peak" (paper §5: 0.08–0.14 s) is measured within the shift:
+// from the end phase's start to the earlier of its end and the shift window's end (lock +
+// 0.3 s), never from the slow creep of the locked clutch long after (it came out longer than
+// the whole shift for (d) and (e)). Checked on the real runs against their trajectories.
+TEST(ShiftScenarios, EndPhaseTimeToPeakLiesWithinTheShift) {
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"a_upshift_1_2_slope_a", "CB26"}, {"d_downshift_2_1_slope_a", "CB1R"},
+      {"e_upshift_5_6_slope_b", "CB26"}, {"g_dyno_1_2_15pct", "CB26"}};
+  for (const auto& [stem, oncoming] : runs) {
+    SCOPED_TRACE(stem);
+    const SimulateOutcome r = RunScenario(stem);
+    const double t_cmd = M(r, "shift.command_time_s");
+    const double te = t_cmd + M(r, "shift.phase.end.start_s");
+    const double te_end = std::min(te + M(r, "shift.phase.end.duration_s"),
+                                   M(r, "shift.window_end_s"));
+    const double ttp = M(r, "shift.end_phase.time_to_peak_s");
+    EXPECT_GE(ttp, 0.0);
+    EXPECT_LE(te + ttp, te_end + 1e-12);
+    EXPECT_LT(ttp, M(r, "shift.shift_time_s"));
+    // The peak is the trajectory's largest on-coming F_n in that span, reached at te + ttp.
+    const Trajectory& tr = r.result.trajectory;
+    const std::string col = oncoming + "_F_n_N";
+    const double peak = PeakOver(tr, col, te, te_end);
+    EXPECT_NEAR(M(r, "shift.end_phase.F_n_peak_N"), peak, 1e-9 * peak);
+    const auto t = tr.Series("time_s");
+    const auto F = tr.Series(col);
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (std::abs(t[i] - (te + ttp)) < 1e-9) EXPECT_NEAR(F[i], peak, 1e-9 * peak);
+  }
+}
+
 TEST(ShiftScenarios, PositionTrackingFollowsTheDesiredForce) {
   // Inertia phase of (a): the on-coming F_n tracks the calibration's desired force (1200 N
   // at 0.05 s into the phase, rising to 1500 N at 0.6 s).
@@ -121,17 +184,30 @@ TEST(ShiftScenarios, CalibrationCurrentLimitHolds) {
 }
 
 TEST(ShiftScenarios, ModelJerkIsTheDerivativeOfTheAcceleration) {
-  // vehicle_jerk_m_s3 comes from the state derivative; between input kinks it must match the
-  // central difference of the sampled acceleration (1 kHz).
+  // vehicle_jerk_m_s3 comes from the state derivative; it must match the central difference
+  // of the sampled acceleration (1 kHz). The tolerance scales with the signal: 0.5 % of the
+  // difference plus 0.2 % of the window's RMS jerk. (The road-load term of the jerk is ≈ 3 %
+  // of it here: the absolute floor of 0.05 m/s³ used before, ≈ 25 % of the jerk, let a
+  // flipped sign of that term pass.) The window starts after the converter's speed ratio
+  // crosses its table node λ = 0.9 at 0.724 s: CVODE steps over that kink without stopping,
+  // and for ~40 ms its interpolated samples differ from the exact jerk by up to 0.05 m/s³.
   const SimulateOutcome r = RunScenario("gear1_throttle_steps");
   const auto t = r.result.trajectory.Series("time_s");
   const auto a = r.result.trajectory.Series("vehicle_accel_m_s2");
   const auto j = r.result.trajectory.Series("vehicle_jerk_m_s3");
+  const double t0 = 0.77, t1 = 1.1;
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) sum += j[i] * j[i], ++n;
+  ASSERT_GT(n, 300);
+  const double rms = std::sqrt(sum / n);
+  EXPECT_GT(rms, 0.1);
   int checked = 0;
   for (std::size_t i = 1; i + 1 < t.size(); ++i) {
-    if (t[i] < 0.7 || t[i] > 1.1) continue;
+    if (t[i] < t0 || t[i] > t1) continue;
     const double fd = (a[i + 1] - a[i - 1]) / (t[i + 1] - t[i - 1]);
-    EXPECT_NEAR(j[i], fd, 0.02 * std::abs(fd) + 0.05) << "t = " << t[i];
+    EXPECT_NEAR(j[i], fd, 5e-3 * std::abs(fd) + 2e-3 * rms) << "t = " << t[i];
     ++checked;
   }
   EXPECT_GT(checked, 300);
