@@ -15,14 +15,17 @@ namespace {
 // `chain` holds the files of the base chain already being loaded (absolute, normalised): a
 // derived scenario whose base leads back to itself is an error, not an endless recursion.
 void LoadScenarioChain(const std::string& path, Scenario* out, const Overrides& overrides,
-                       std::vector<std::string>* chain) {
+                       std::vector<std::string>* chain);
+
+// `doc` is the parsed text of `path` (from the file, or from memory).
+void LoadScenarioDoc(const YAML::Node& doc, const std::string& path, Scenario* out,
+                     const Overrides& overrides, std::vector<std::string>* chain) {
   const std::string key = std::filesystem::absolute(path).lexically_normal().string();
   for (const std::string& f : *chain)
     if (f == key)
       throw InputError(path + ": base: the chain of base files leads back to this file; a "
                        "derived scenario's base must be an ordinary scenario or derive from one");
   chain->push_back(key);
-  const YAML::Node doc = yaml_internal::LoadDocument(path, "");
   if (!doc.IsMap() || !doc["base"]) {
     LoadYamlNode(doc, path, out, overrides);
     return;
@@ -64,11 +67,29 @@ void LoadScenarioChain(const std::string& path, Scenario* out, const Overrides& 
   }
 }
 
+void LoadScenarioChain(const std::string& path, Scenario* out, const Overrides& overrides,
+                       std::vector<std::string>* chain) {
+  LoadScenarioDoc(yaml_internal::LoadDocument(path, ""), path, out, overrides, chain);
+}
+
 }  // namespace
 
 void LoadScenarioFile(const std::string& path, Scenario* out, const Overrides& overrides) {
   std::vector<std::string> chain;
   LoadScenarioChain(path, out, overrides, &chain);
+}
+
+void LoadScenarioString(const std::string& text, const std::string& path, Scenario* out,
+                        const Overrides& overrides) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path + ": line " + std::to_string(e.mark.line + 1) +
+                     ": invalid YAML: " + e.msg);
+  }
+  std::vector<std::string> chain;
+  LoadScenarioDoc(doc, path, out, overrides, &chain);
 }
 
 }  // namespace wedgeshift

@@ -17,5 +17,9 @@
 namespace wedgeshift {
 
 void LoadScenarioFile(const std::string& path, Scenario* out, const Overrides& overrides = {});
+// The same for scenario text held in memory (studies, the fuzz tests); `path` names it in
+// messages and is the base for its relative file names (`base:`, component files).
+void LoadScenarioString(const std::string& text, const std::string& path, Scenario* out,
+                        const Overrides& overrides = {});
 
 }  // namespace wedgeshift
