@@ -24,3 +24,13 @@ if(WEDGESHIFT_BUILD_BENCHMARKS)
   target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_io benchmark::benchmark)
   target_compile_definitions(wedgeshift_bench PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The tests that run simulations on several threads at once, alone, for the ThreadSanitizer
+# run of .ci/sanitize (which builds only this target: TSan rebuilds the libraries, and the
+# rest of the suite does not need it). Add a file here when it gains such a test.
+if(WEDGESHIFT_SANITIZE STREQUAL "thread")
+  add_executable(concurrency_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/shift_scenarios_test.cc)
+  target_link_libraries(concurrency_tests PRIVATE wedgeshift_io GTest::gtest_main)
+  target_compile_definitions(concurrency_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(concurrency_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "tsan:")
+endif()

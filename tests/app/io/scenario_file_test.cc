@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/io/yaml_archive.h"
 #include "core/common/error.h"
 
 namespace wedgeshift {
@@ -41,6 +42,27 @@ TEST(ScenarioFile, DerivedScenarioAppliesItsSetOnTheBase) {
 
 // A base chain that leads back to itself recursed until the stack overflowed (a crash, not an
 // error message).
+TEST(ScenarioFile, TextInMemoryLoadsLikeTheFile) {
+  // LoadScenarioString (studies, the fuzz targets): relative names resolve against `path`'s
+  // folder, and the result equals the file's, overrides included.
+  const Overrides set = Overrides::Parse({"t_end_s=1.25"});
+  Scenario from_file, from_text;
+  LoadScenarioFile(kScenarios + "b_upshift_1_2_slope_b.yaml", &from_file, set);
+  LoadScenarioString("base: a_upshift_1_2_slope_a.yaml\n"
+                     "set: {name: b_upshift_1_2_slope_b, powertrain.shift.wrong_slope: true}\n",
+                     kScenarios + "in_memory.yaml", &from_text, set);
+  EXPECT_EQ(ToYaml(from_text), ToYaml(from_file));
+  EXPECT_EQ(from_text.t_end, 1.25);
+  Scenario bad;
+  try {
+    LoadScenarioString("t_end_s: [", kScenarios + "in_memory.yaml", &bad);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("in_memory.yaml: line 1: invalid YAML"),
+              std::string::npos) << e.what();
+  }
+}
+
 TEST(ScenarioFile, BaseCycleIsAnErrorNamingTheFile) {
   const std::string self = Write("cycle_self.yaml", "base: cycle_self.yaml\n");
   std::string msg = LoadError(self);
