@@ -98,6 +98,11 @@ void CheckIncreasing(const Source& s, const std::vector<double>& t) {
                        FormatNumber(t[i - 1]) + "; time must be strictly increasing");
 }
 
+// Profile times: finite, within the longest run (t_end_s <= 1e4 s). An infinite time made
+// the interpolation NaN (inf - inf) and the run fail far from the key; no point beyond a
+// run can matter, as a profile is constant past its ends.
+constexpr double kProfileTimeLimit = 1e4;  // s
+
 Profile ReadProfile(const Source& s, const ProfileField& f) {
   const std::string unit = UnitOfKey(f.value_key);
   const std::string range = RangeText(f.min, f.max, unit);
@@ -133,7 +138,8 @@ Profile ReadProfile(const Source& s, const ProfileField& f) {
         throw InputError(Loc(s) + "." + k + ": missing required key; a profile map needs " +
                          "time_s and " + vk + " lists of equal length" + DocText(f.doc));
     const Source ts = child("time_s"), vs = child(vk);
-    p.time = ReadNumbers(ts, -HUGE_VAL, HUGE_VAL, "s", "a list of times in s", f.doc);
+    p.time = ReadNumbers(ts, -kProfileTimeLimit, kProfileTimeLimit, "s", "a list of times in s",
+                         f.doc);
     std::vector<double> v = ReadNumbers(vs, f.min, f.max, unit, "a list of numbers in " + range,
                                         f.doc);
     if (p.time.empty())
@@ -165,6 +171,12 @@ Profile ReadProfile(const Source& s, const ProfileField& f) {
     throw InputError(table.file + ": no data rows; profile " + Loc(s) + " needs at least one");
   table.CheckStrictlyIncreasing(time_col);
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const double t = table.rows[i][tj];
+    if (!(t >= -kProfileTimeLimit && t <= kProfileTimeLimit))
+      throw InputError(table.file + ": line " + std::to_string(table.lines[i]) + ": " +
+                       time_col + ": " + FormatNumber(t) + " is out of range " +
+                       RangeText(-kProfileTimeLimit, kProfileTimeLimit, "s") +
+                       "; profile times must lie within the longest run");
     const double v = table.rows[i][vj];
     if (!(v >= f.min && v <= f.max))
       throw InputError(table.file + ": line " + std::to_string(table.lines[i]) + ": " +
@@ -234,9 +246,14 @@ std::string ResolveRelative(const std::string& dir, const std::string& name) {
 
 YAML::Node LoadDocument(const std::string& path, const std::string& context,
                         const std::string& hint) {
-  std::ifstream in(path);
-  if (!in) {
-    const std::string why = std::strerror(errno);
+  // A folder opens as a stream on Linux, and then reading it throws std::ios_base::failure
+  // from inside yaml-cpp (leaking its parser state): refuse it here, as a file we cannot read.
+  std::error_code ec;
+  const bool is_dir = std::filesystem::is_directory(path, ec);
+  std::ifstream in;
+  if (!is_dir) in.open(path);
+  if (is_dir || !in) {
+    const std::string why = is_dir ? "it is a directory" : std::strerror(errno);
     if (context.empty()) throw InputError(path + ": cannot open YAML file (" + why + ")" + hint);
     throw InputError(context + ": cannot open component file '" + path + "' (" + why + ")" +
                      hint);

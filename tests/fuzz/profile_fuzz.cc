@@ -6,6 +6,7 @@
 // field's range, whose value at any time lies between the smallest and the largest point.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "app/io/yaml_archive.h"
 #include "core/common/field.h"
@@ -38,12 +39,15 @@ void CheckProfile(const Profile& p, double lo, double hi) {
   std::vector<double> probes = {-1e300, 0.0, 1e300};
   for (std::size_t i = 0; i < p.time.size(); ++i) {
     probes.push_back(p.time[i]);
-    if (i > 0) probes.push_back(p.time[i - 1] + 0.5 * (p.time[i] - p.time[i - 1]));
+    if (i > 0) probes.push_back(0.5 * p.time[i - 1] + 0.5 * p.time[i]);  // cannot overflow
   }
   // Interpolation rounds: allow a few ulps of the larger magnitude.
   const double slack = 1e-12 * std::max(std::fabs(*vmin), std::fabs(*vmax));
   for (double t : probes) {
     const double v = p(t);
+    if (!(v >= *vmin - slack && v <= *vmax + slack))
+      std::fprintf(stderr, "profile(%.17g) = %.17g, points within [%.17g, %.17g]\n", t, v,
+                   *vmin, *vmax);
     WEDGESHIFT_FUZZ_CHECK(v >= *vmin - slack && v <= *vmax + slack);
   }
 }

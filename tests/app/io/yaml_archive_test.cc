@@ -293,6 +293,18 @@ TEST(YamlReaderErrors, DuplicateKeyAndSyntax) {
   EXPECT_HAS(FileError(kData + "no_such.yaml"), "no_such.yaml: cannot open YAML file");
 }
 
+TEST(YamlReaderErrors, ADirectoryWhereAFileIsExpectedIsAClearError) {
+  // Fuzz finding (scenario_fuzz): a folder opened as a stream, and reading it threw
+  // std::ios_base::failure ("basic_filebuf::underflow error reading the file: Is a
+  // directory") out of yaml-cpp, past every InputError handler.
+  EXPECT_EQ(FileError(kData + "components"),
+            kData + "components: cannot open YAML file (it is a directory)");
+  EXPECT_EQ(LoadError(Edit("motor: {name: M1, R_Ohm: 0.5}", "motor: components")),
+            kData + "bench.yaml: actuator.motor: cannot open component file '" + kData +
+                "components' (it is a directory); a file name is relative to " +
+                kData.substr(0, kData.size() - 1));
+}
+
 TEST(YamlReaderErrors, ErrorsInComponentFilesNameThatFile) {
   const std::string m =
       LoadError("actuator: components/bad_actuator.yaml\ngears: []\ncurrent: 1\nt_end_s: 1\n");
@@ -344,6 +356,21 @@ TEST(YamlReaderErrors, ProfileErrors) {
              "bench.yaml: current.csv: cannot open CSV file '" + kData + "profiles/nothing.csv'");
   EXPECT_HAS(LoadError(Edit(line, "current: {csv: profiles/bad_cell.csv}")),
              "profiles/bad_cell.csv: line 3: column current_A: 'abc' is not a finite number");
+}
+
+TEST(YamlReaderErrors, ProfileTimesAreFiniteAndWithinARun) {
+  // Fuzz finding (profile_fuzz): time_s [-.inf, 1] was accepted and evaluated to NaN.
+  const std::string line = "current: {time_s: [0, 0.1, 0.3], current_A: [0, 4, 4]}";
+  EXPECT_HAS(LoadError(Edit(line, "current: {time_s: [-.inf, 1], current_A: [0, 4]}")),
+             "bench.yaml: current.time_s[0]: -inf is out of range [-10000, 10000] s");
+  EXPECT_HAS(LoadError(Edit(line, "current: {time_s: [0, .inf], current_A: [0, 4]}")),
+             "bench.yaml: current.time_s[1]: inf is out of range [-10000, 10000] s");
+  EXPECT_HAS(LoadError(Edit(line, "current: {time_s: [0, 1e308], current_A: [0, 4]}")),
+             "bench.yaml: current.time_s[1]: 1e+308 is out of range [-10000, 10000] s");
+  EXPECT_EQ(LoadError(Edit(line, "current: {csv: profiles/far_time.csv}")),
+            kData + "profiles/far_time.csv: line 3: time_s: 1e+308 is out of range "
+                    "[-10000, 10000] s; profile times must lie within the longest run");
+  EXPECT_EQ(LoadError(Edit(line, "current: {time_s: [-10000, 10000], current_A: [0, 4]}")), "");
 }
 
 // ---- Writing --------------------------------------------------------------------------------
