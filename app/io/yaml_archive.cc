@@ -98,11 +98,6 @@ void CheckIncreasing(const Source& s, const std::vector<double>& t) {
                        FormatNumber(t[i - 1]) + "; time must be strictly increasing");
 }
 
-// Profile times: finite, within the longest run (t_end_s <= 1e4 s). An infinite time made
-// the interpolation NaN (inf - inf) and the run fail far from the key; no point beyond a
-// run can matter, as a profile is constant past its ends.
-constexpr double kProfileTimeLimit = 1e4;  // s
-
 Profile ReadProfile(const Source& s, const ProfileField& f) {
   const std::string unit = UnitOfKey(f.value_key);
   const std::string range = RangeText(f.min, f.max, unit);
@@ -138,7 +133,7 @@ Profile ReadProfile(const Source& s, const ProfileField& f) {
         throw InputError(Loc(s) + "." + k + ": missing required key; a profile map needs " +
                          "time_s and " + vk + " lists of equal length" + DocText(f.doc));
     const Source ts = child("time_s"), vs = child(vk);
-    p.time = ReadNumbers(ts, -kProfileTimeLimit, kProfileTimeLimit, "s", "a list of times in s",
+    p.time = ReadNumbers(ts, -kProfileTimeMax, kProfileTimeMax, "s", "a list of times in s",
                          f.doc);
     std::vector<double> v = ReadNumbers(vs, f.min, f.max, unit, "a list of numbers in " + range,
                                         f.doc);
@@ -171,12 +166,12 @@ Profile ReadProfile(const Source& s, const ProfileField& f) {
     throw InputError(table.file + ": no data rows; profile " + Loc(s) + " needs at least one");
   table.CheckStrictlyIncreasing(time_col);
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
-    const double t = table.rows[i][tj];
-    if (!(t >= -kProfileTimeLimit && t <= kProfileTimeLimit))
+    const double tv = table.rows[i][tj];
+    if (!(std::abs(tv) <= kProfileTimeMax))
       throw InputError(table.file + ": line " + std::to_string(table.lines[i]) + ": " +
-                       time_col + ": " + FormatNumber(t) + " is out of range " +
-                       RangeText(-kProfileTimeLimit, kProfileTimeLimit, "s") +
-                       "; profile times must lie within the longest run");
+                       time_col + ": " + FormatNumber(tv) + " is out of range " +
+                       RangeText(-kProfileTimeMax, kProfileTimeMax, "s") + " (profile " +
+                       Loc(s) + ")");
     const double v = table.rows[i][vj];
     if (!(v >= f.min && v <= f.max))
       throw InputError(table.file + ": line " + std::to_string(table.lines[i]) + ": " +

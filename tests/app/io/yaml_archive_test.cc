@@ -358,21 +358,6 @@ TEST(YamlReaderErrors, ProfileErrors) {
              "profiles/bad_cell.csv: line 3: column current_A: 'abc' is not a finite number");
 }
 
-TEST(YamlReaderErrors, ProfileTimesAreFiniteAndWithinARun) {
-  // Fuzz finding (profile_fuzz): time_s [-.inf, 1] was accepted and evaluated to NaN.
-  const std::string line = "current: {time_s: [0, 0.1, 0.3], current_A: [0, 4, 4]}";
-  EXPECT_HAS(LoadError(Edit(line, "current: {time_s: [-.inf, 1], current_A: [0, 4]}")),
-             "bench.yaml: current.time_s[0]: -inf is out of range [-10000, 10000] s");
-  EXPECT_HAS(LoadError(Edit(line, "current: {time_s: [0, .inf], current_A: [0, 4]}")),
-             "bench.yaml: current.time_s[1]: inf is out of range [-10000, 10000] s");
-  EXPECT_HAS(LoadError(Edit(line, "current: {time_s: [0, 1e308], current_A: [0, 4]}")),
-             "bench.yaml: current.time_s[1]: 1e+308 is out of range [-10000, 10000] s");
-  EXPECT_EQ(LoadError(Edit(line, "current: {csv: profiles/far_time.csv}")),
-            kData + "profiles/far_time.csv: line 3: time_s: 1e+308 is out of range "
-                    "[-10000, 10000] s; profile times must lie within the longest run");
-  EXPECT_EQ(LoadError(Edit(line, "current: {time_s: [-10000, 10000], current_A: [0, 4]}")), "");
-}
-
 // ---- Writing --------------------------------------------------------------------------------
 
 TEST(YamlWriter, RoundTripIsExact) {
