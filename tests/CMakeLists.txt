@@ -64,3 +64,12 @@ target_compile_definitions(optim_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_
                                                WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>")
 add_dependencies(optim_tests wedgeshift)
 gtest_discover_tests(optim_tests DISCOVERY_TIMEOUT 60)
+# The tests that run simulations on several threads at once, alone, for the ThreadSanitizer
+# run of .ci/sanitize (which builds only this target: TSan rebuilds the libraries, and the
+# rest of the suite does not need it). Add a file here when it gains such a test.
+if(WEDGESHIFT_SANITIZE STREQUAL "thread")
+  add_executable(concurrency_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/shift_scenarios_test.cc)
+  target_link_libraries(concurrency_tests PRIVATE wedgeshift_io GTest::gtest_main)
+  target_compile_definitions(concurrency_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(concurrency_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "tsan:")
+endif()
