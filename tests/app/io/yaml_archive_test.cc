@@ -294,6 +294,18 @@ TEST(YamlReaderErrors, DuplicateKeyAndSyntax) {
   EXPECT_HAS(FileError(kData + "no_such.yaml"), "no_such.yaml: cannot open YAML file");
 }
 
+TEST(YamlReaderErrors, ADirectoryWhereAFileIsExpectedIsAClearError) {
+  // Fuzz finding (scenario_fuzz): a folder opened as a stream, and reading it threw
+  // std::ios_base::failure ("basic_filebuf::underflow error reading the file: Is a
+  // directory") out of yaml-cpp, past every InputError handler.
+  EXPECT_EQ(FileError(kData + "components"),
+            kData + "components: cannot open YAML file (it is a directory)");
+  EXPECT_EQ(LoadError(Edit("motor: {name: M1, R_Ohm: 0.5}", "motor: components")),
+            kData + "bench.yaml: actuator.motor: cannot open component file '" + kData +
+                "components' (it is a directory); a file name is relative to " +
+                kData.substr(0, kData.size() - 1));
+}
+
 TEST(YamlReaderErrors, ErrorsInComponentFilesNameThatFile) {
   const std::string m =
       LoadError("actuator: components/bad_actuator.yaml\ngears: []\ncurrent: 1\nt_end_s: 1\n");
