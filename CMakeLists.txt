@@ -18,12 +18,21 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+# cmake --install: libraries, headers, the executable, the wedgeshift CMake package.
+include(cmake/WedgeshiftInstall.cmake)
+
 # Libraries, one per top-level folder. core knows Eigen and SUNDIALS only.
 add_subdirectory(core)
 add_subdirectory(app)
 # optim/, calib/, studies/ join here as their issues land (they depend on core only).
 
+# The scenarios and their component files, for installed users (share/wedgeshift/data).
+install(DIRECTORY data DESTINATION ${CMAKE_INSTALL_DATADIR}/wedgeshift)
+
 if(WEDGESHIFT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# After the last library (they register themselves with wedgeshift_install_library).
+wedgeshift_install_package()

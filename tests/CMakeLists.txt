@@ -24,3 +24,12 @@ if(WEDGESHIFT_BUILD_BENCHMARKS)
   target_link_libraries(wedgeshift_bench PRIVATE wedgeshift_io benchmark::benchmark)
   target_compile_definitions(wedgeshift_bench PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The installed CMake package, used by a project outside the tree (tests/package/).
+find_program(WEDGESHIFT_CCACHE ccache)
+add_test(NAME package.install_and_consume
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -DLAUNCHER=${WEDGESHIFT_CCACHE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.cmake)
+set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 300)
+
