@@ -28,6 +28,8 @@ add_subdirectory(app)
 
 # The scenarios and their component files, for installed users (share/wedgeshift/data).
 install(DIRECTORY data DESTINATION ${CMAKE_INSTALL_DATADIR}/wedgeshift)
+# The Python module (WEDGESHIFT_BUILD_PYTHON, ON when pybind11 is found), after the libraries.
+add_subdirectory(python)
 
 if(WEDGESHIFT_BUILD_TESTS)
   enable_testing()

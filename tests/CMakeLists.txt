@@ -33,3 +33,11 @@ add_test(NAME package.install_and_consume
           -P ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.cmake)
 set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 300)
 
+# The Python module: pytest (Debian's python3-pytest) on tests/python against the built module.
+if(TARGET wedgeshift_python)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:wedgeshift_python>;WEDGESHIFT_SOURCE_DIR=${PROJECT_SOURCE_DIR};WEDGESHIFT_CLI=$<TARGET_FILE:wedgeshift>")
+  add_dependencies(app_tests wedgeshift_python)  # `ninja app_tests` builds what ctest runs
+endif()

@@ -1,0 +1,14 @@
+#pragma once
+// The parts of the `wedgeshift` Python module, one Bind* function per concern; module.cc calls
+// them in order. Each returns nothing and adds its classes and functions to `m`.
+#include <pybind11/pybind11.h>
+
+namespace wedgeshift::python {
+
+// InputError -> wedgeshift.InputError (a ValueError), SimulationError ->
+// wedgeshift.SimulationError (a RuntimeError); the message is the C++ what(), unchanged.
+void BindErrors(pybind11::module_& m);
+// Scenario (load with overrides, parameters, simulate), Parameter, Result.
+void BindSimulation(pybind11::module_& m);
+
+}  // namespace wedgeshift::python
