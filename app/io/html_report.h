@@ -2,7 +2,9 @@
 // One self-contained HTML report over several run folders (`wedgeshift report`): the paper's
 // Figs 11–13 as panels that overlay every run (motor current, θ_m, θ̇_wb, Ṡ_wb, F_n, clutch slip,
 // output torque, plus pressure and any asked-for column), and a table of metrics. Inline SVG
-// drawn here, no scripts, fonts or style sheets from elsewhere: the file opens offline.
+// drawn here, and the same panels as interactive charts (dygraphs and app/io/report_charts.js,
+// inlined: zoom and pan in time, values under the cursor, runs toggled, all panels zoomed
+// together), shown when scripts run; nothing is loaded from elsewhere: the file opens offline.
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -48,6 +50,12 @@ RunData LoadRunFolder(const std::string& dir);
 // runs share a scenario. Panels that no run has are left out. Throws InputError for an empty run
 // list or an extra signal that no run has.
 std::string RenderHtmlReport(const std::vector<RunData>& runs, const ReportOptions& options);
+
+// The interactive charts' default view, the shift window: from the earliest shift command
+// − 0.2 s to the latest lock + 0.5 s over the runs with a shift (metrics shift.command_time_s
+// and shift.shift_time_s; a shift that did not lock ends at shift.window_end_s), clipped to the
+// runs' time span. False (view the whole run) when no run has a shift.
+bool ShiftWindow(const std::vector<RunData>& runs, double* t0, double* t1);
 
 // Loads every folder, renders, writes `out_file` (InputError when it cannot be written).
 // Returns the number of plotted panels.

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "app/io/report_scripts.h"
 #include "core/common/error.h"
 
 namespace wedgeshift {
@@ -99,6 +100,12 @@ std::string CheckTags(const std::string& html, std::map<std::string, int>* count
     }
     const std::string name = tag.substr(0, tag.find_first_of(" \n/"));
     ++(*counts)[name];
+    if (name == "script" || name == "style") {  // raw text up to its end tag (the charts' JS)
+      const std::size_t close = html.find("</" + name + ">", i);
+      if (close == std::string::npos) return "<" + name + "> is never closed";
+      i = close + name.size() + 3;
+      continue;
+    }
     if (tag.back() != '/') stack.push_back(name);
   }
   if (!stack.empty()) return "<" + stack.back() + "> is never closed";
@@ -136,11 +143,18 @@ TEST(Report, WellFormedWithOneSeriesPerRunAndColumn) {
   // a current, b θ_m, c θ̇_wb, d Ṡ_wb, e F_n, f slip, g output torque, h pressure.
   EXPECT_EQ(counts["svg"], 8);
   EXPECT_EQ(Count(html, "<div class=\"panel\">"), 8u);
+  // Nothing is loaded from elsewhere: scripts and styles are inline (the only URLs left are the
+  // SVG namespace and the licence notes in dygraphs' comments).
+  std::size_t library_urls = 0;
+  for (const char* text : {report_scripts::kDygraphsJs, report_scripts::kDygraphsCss,
+                           report_scripts::kSynchronizerJs, report_scripts::kChartsJs})
+    library_urls += Count(text, "http://") + Count(text, "https://");
   EXPECT_EQ(Count(html, "http://") + Count(html, "https://"),
-            Count(html, "xmlns=\"http://www.w3.org/2000/svg\""))
-      << "no links other than the SVG namespace";
-  EXPECT_EQ(Count(html, "<script"), 0u);
+            Count(html, "xmlns=\"http://www.w3.org/2000/svg\"") + library_urls)
+      << "no links other than the SVG namespace and the libraries' licence notes";
+  EXPECT_EQ(Count(html, "<script src"), 0u);
   EXPECT_EQ(Count(html, "<link"), 0u);
+  EXPECT_EQ(Count(html, "@import"), 0u);
 
   const std::set<std::pair<std::string, std::string>> expected = {
       {"fixture_bench", "current_A"},          {"fixture_bench", "theta_m_rad"},
