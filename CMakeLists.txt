@@ -24,6 +24,7 @@ include(cmake/WedgeshiftInstall.cmake)
 # Libraries, one per top-level folder. core knows Eigen and SUNDIALS only.
 add_subdirectory(core)
 add_subdirectory(app)
+add_subdirectory(studies)
 # optim/, calib/, studies/ join here as their issues land (they depend on core only).
 
 # The scenarios and their component files, for installed users (share/wedgeshift/data).

@@ -27,9 +27,10 @@ function(wedgeshift_include_root target)
     $<INSTALL_INTERFACE:${WEDGESHIFT_INSTALL_INCLUDEDIR}>)
 endfunction()
 
-# wedgeshift_install_library(<target> <alias> [HEADERS <folder relative to the repository>])
+# wedgeshift_install_library(<target> <alias> [HEADERS <folder relative to the repository>]
+#                            [NO_HEADERS])   (NO_HEADERS: another library installs them)
 function(wedgeshift_install_library target alias)
-  cmake_parse_arguments(ARG "" "HEADERS" "" ${ARGN})
+  cmake_parse_arguments(ARG "NO_HEADERS" "HEADERS" "" ${ARGN})
   if(NOT ARG_HEADERS)
     get_target_property(src ${target} SOURCE_DIR)
     file(RELATIVE_PATH ARG_HEADERS "${PROJECT_SOURCE_DIR}" "${src}")
@@ -44,10 +45,12 @@ function(wedgeshift_install_library target alias)
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     INCLUDES DESTINATION ${WEDGESHIFT_INSTALL_INCLUDEDIR})
-  get_filename_component(parent "${ARG_HEADERS}" DIRECTORY)
-  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${ARG_HEADERS}"
-    DESTINATION "${WEDGESHIFT_INSTALL_INCLUDEDIR}/${parent}"
-    FILES_MATCHING PATTERN "*.h")
+  if(NOT ARG_NO_HEADERS)
+    get_filename_component(parent "${ARG_HEADERS}" DIRECTORY)
+    install(DIRECTORY "${PROJECT_SOURCE_DIR}/${ARG_HEADERS}"
+      DESTINATION "${WEDGESHIFT_INSTALL_INCLUDEDIR}/${parent}"
+      FILES_MATCHING PATTERN "*.h")
+  endif()
   set_property(GLOBAL APPEND PROPERTY WEDGESHIFT_INSTALLED_LIBRARIES ${alias})
 endfunction()
 

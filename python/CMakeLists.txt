@@ -22,12 +22,18 @@ target_link_libraries(wedgeshift_python PRIVATE wedgeshift_io)
 target_compile_options(wedgeshift_python PRIVATE -Wall -Wextra)
 set_target_properties(wedgeshift_python PROPERTIES OUTPUT_NAME wedgeshift
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-# Bindings of the libraries that are not on main yet join here, one block each:
+# One block per library binding (python/bind_<library>.cc, called from module.cc):
+if(TARGET wedgeshift_studies)
+  target_sources(wedgeshift_python PRIVATE bind_studies.cc)
+  target_link_libraries(wedgeshift_python PRIVATE wedgeshift_studies)
+  target_compile_definitions(wedgeshift_python PRIVATE WEDGESHIFT_HAVE_STUDIES)
+endif()
+# The libraries that are not on main yet join the same way:
 #   if(TARGET wedgeshift_optim)
 #     target_sources(wedgeshift_python PRIVATE bind_optim.cc)
 #     target_link_libraries(wedgeshift_python PRIVATE wedgeshift_optim)
 #     target_compile_definitions(wedgeshift_python PRIVATE WEDGESHIFT_HAVE_OPTIM)
 #   endif()
-# (likewise wedgeshift_calib / bind_calib.cc, wedgeshift_studies / bind_studies.cc).
+# (likewise wedgeshift_calib / bind_calib.cc: fit).
 # Installed next to the Python of the prefix: <prefix>/lib/python3/dist-packages.
 install(TARGETS wedgeshift_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)

@@ -10,5 +10,7 @@ namespace wedgeshift::python {
 void BindErrors(pybind11::module_& m);
 // Scenario (load with overrides, parameters, simulate), Parameter, Result.
 void BindSimulation(pybind11::module_& m);
+// study(): studies/ (wedgeshift_studies), when built (WEDGESHIFT_HAVE_STUDIES).
+void BindStudies(pybind11::module_& m);
 
 }  // namespace wedgeshift::python

@@ -13,9 +13,12 @@ PYBIND11_MODULE(wedgeshift, m) {
   m.doc() = "wedgeshift: dual-wedge clutch actuator and automatic-transmission simulator";
   wedgeshift::python::BindErrors(m);
   wedgeshift::python::BindSimulation(m);
-  // ---- Where optimise / fit / study join -------------------------------------------------
-  // Each is a thin wrapper in its own file (python/bind_optim.cc, bind_calib.cc,
-  // bind_studies.cc) declared in bindings.h and called here, e.g.
+#ifdef WEDGESHIFT_HAVE_STUDIES
+  wedgeshift::python::BindStudies(m);  // python/bind_studies.cc
+#endif
+  // ---- Where optimise / fit join -----------------------------------------------------------
+  // Each is a thin wrapper in its own file (python/bind_optim.cc, bind_calib.cc) declared in
+  // bindings.h and called here like BindStudies, e.g.
   //
   //   void BindOptimise(py::module_& m) {
   //     m.def("optimise", [](const std::string& problem_file, ...) {
