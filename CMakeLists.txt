@@ -24,8 +24,10 @@ include(cmake/WedgeshiftInstall.cmake)
 # Libraries, one per top-level folder. core knows Eigen and SUNDIALS only.
 add_subdirectory(core)
 add_subdirectory(app)
+add_subdirectory(calib)
 add_subdirectory(studies)
 # optim/, calib/, studies/ join here as their issues land (they depend on core only).
+add_subdirectory(optim)
 
 # The scenarios and their component files, for installed users (share/wedgeshift/data).
 install(DIRECTORY data DESTINATION ${CMAKE_INSTALL_DATADIR}/wedgeshift)

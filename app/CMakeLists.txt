@@ -28,6 +28,6 @@ wedgeshift_install_library(wedgeshift_io io HEADERS app/io)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(wedgeshift ${CLI_SOURCES})
-target_link_libraries(wedgeshift PRIVATE wedgeshift_io CLI11::CLI11)
+target_link_libraries(wedgeshift PRIVATE wedgeshift_io wedgeshift_calib CLI11::CLI11)
 target_compile_options(wedgeshift PRIVATE -Wall -Wextra)
 install(TARGETS wedgeshift RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -54,7 +54,9 @@ void ExpectLoads(const fs::path& file) {
 TEST(DataFiles, EveryYamlFileIsInAKnownFolder) {
   const std::vector<std::string> known = {"actuators", "clutch",  "converter", "engine",
                                           "gearbox",   "vehicle", "scenarios", "shifts",
-                                          "studies"};  // studies: tests/studies/shipped_studies_test.cc
+                                          "fits",      "logs",  // fits, logs: calib_tests
+                                          "studies",  // studies: tests/studies/shipped_studies_test.cc
+                                          "optim"};   // optim: tests/optim loads them
   int n = 0;
   for (const auto& e : fs::recursive_directory_iterator(kData)) {
     if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;
