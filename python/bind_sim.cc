@@ -179,11 +179,13 @@ void BindSimulation(py::module_& m) {
       .def_property_readonly("t_end_s", [](const LoadedScenario& s) { return s.scenario.t_end; })
       .def(
           "parameters",
-          [](LoadedScenario& s, bool include_series) {
-            return ListParameters(&s.scenario, include_series);
+          [](LoadedScenario& s, bool all) {
+            return all ? ListAllParameters(&s.scenario) : ListParameters(&s.scenario);
           },
-          py::arg("include_series") = false,
-          "every parameter path (what `set` and parameter() accept), as `wedgeshift params`")
+          py::arg("all") = true,
+          "every real parameter path `set` and parameter() accept (Series elements, grid cells, "
+          "profile knots, named elements), as `wedgeshift params` lists them; all=False: the "
+          "scalar keys only")
       .def(
           "parameter",
           [](LoadedScenario& s, const std::string& path) {
