@@ -19,6 +19,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+# cmake --install: libraries, headers, the executable, the wedgeshift CMake package.
+include(cmake/WedgeshiftInstall.cmake)
+
 # Libraries, one per top-level folder. core knows Eigen and SUNDIALS only.
 add_subdirectory(core)
 add_subdirectory(app)
@@ -27,6 +30,11 @@ add_subdirectory(studies)
 # optim/, calib/, studies/ join here as their issues land (they depend on core only).
 add_subdirectory(optim)
 
+# The scenarios and their component files, for installed users (share/wedgeshift/data).
+install(DIRECTORY data DESTINATION ${CMAKE_INSTALL_DATADIR}/wedgeshift)
+# The Python module (WEDGESHIFT_BUILD_PYTHON, ON when pybind11 is found), after the libraries.
+add_subdirectory(python)
+
 if(WEDGESHIFT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -34,3 +42,6 @@ endif()
 if(WEDGESHIFT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# After the last library (they register themselves with wedgeshift_install_library).
+wedgeshift_install_package()

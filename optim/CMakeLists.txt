@@ -8,7 +8,7 @@ find_package(Threads REQUIRED)
 
 file(GLOB OPTIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(wedgeshift_optim STATIC ${OPTIM_SOURCES})
-target_include_directories(wedgeshift_optim PUBLIC ${PROJECT_SOURCE_DIR})
+wedgeshift_install_library(wedgeshift_optim optim)  # include root, install, wedgeshift::optim
 target_link_libraries(wedgeshift_optim PUBLIC wedgeshift_core wedgeshift_io
                       PRIVATE PkgConfig::IPOPT NLopt::nlopt_cxx Threads::Threads)
 target_compile_options(wedgeshift_optim PRIVATE -Wall -Wextra)

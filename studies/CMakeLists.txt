@@ -4,7 +4,7 @@
 find_package(SQLite3 REQUIRED)
 file(GLOB STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(wedgeshift_studies STATIC ${STUDIES_SOURCES})
-target_include_directories(wedgeshift_studies PUBLIC ${PROJECT_SOURCE_DIR})
+wedgeshift_install_library(wedgeshift_studies studies)  # include root, install, wedgeshift::studies
 target_link_libraries(wedgeshift_studies PUBLIC wedgeshift_io wedgeshift_core PRIVATE SQLite::SQLite3)
 target_compile_options(wedgeshift_studies PRIVATE -Wall -Wextra)
 find_package(Threads REQUIRED)
@@ -21,6 +21,7 @@ else()
   set(WEDGESHIFT_HAVE_MPI OFF CACHE INTERNAL "studies built with MPI")
 endif()
 target_compile_options(wedgeshift_studies_mpi PRIVATE -Wall -Wextra)
+wedgeshift_install_library(wedgeshift_studies_mpi studies_mpi NO_HEADERS)
 
 # The `study` and `study-report` subcommands (app/cli/study_command.cc) need these.
 target_link_libraries(wedgeshift PRIVATE wedgeshift_studies_mpi)

@@ -73,3 +73,20 @@ if(WEDGESHIFT_SANITIZE STREQUAL "thread")
   target_compile_definitions(concurrency_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(concurrency_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "tsan:")
 endif()
+
+# The installed CMake package, used by a project outside the tree (tests/package/).
+find_program(WEDGESHIFT_CCACHE ccache)
+add_test(NAME package.install_and_consume
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -DLAUNCHER=${WEDGESHIFT_CCACHE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.cmake)
+set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 300)
+
+# The Python module: pytest (Debian's python3-pytest) on tests/python against the built module.
+if(TARGET wedgeshift_python)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:wedgeshift_python>;WEDGESHIFT_SOURCE_DIR=${PROJECT_SOURCE_DIR};WEDGESHIFT_CLI=$<TARGET_FILE:wedgeshift>")
+  add_dependencies(app_tests wedgeshift_python)  # `ninja app_tests` builds what ctest runs
+endif()
