@@ -41,7 +41,7 @@ class Checker {
   void Visit(const Quantity& q) { InRange(q.key, *q.value, q.to_si, q.min, q.max, q.doc); }
   void Visit(const Count& c) {
     if (*c.value < c.min || *c.value > c.max)
-      throw InputError(FieldWhere(where_, c.key) + ": " + std::to_string(*c.value) +
+      throw InputError(Where(c.key) + ": " + std::to_string(*c.value) +
                        " is out of range " + RangeText(c.min, c.max, "") + Doc(c.doc));
   }
   void Visit(const Series& s) {
@@ -57,14 +57,14 @@ class Checker {
     const Profile& p = *f.value;
     const std::string key = f.key;
     if (p.time.empty() || p.time.size() != p.value.size())
-      throw InputError(FieldWhere(where_, key) + ": a profile needs equally many times and "
+      throw InputError(Where(key) + ": a profile needs equally many times and "
                        "values, at least one");
     for (std::size_t i = 0; i < p.time.size(); ++i) {
       const std::string tk = IndexKey(key + ".time_s", i);
       InRange(tk, p.time[i], 1.0, parameter_path_internal::kKnotTimeMin,
               parameter_path_internal::kKnotTimeMax, nullptr);
       if (i > 0 && !(p.time[i] > p.time[i - 1]))
-        throw InputError(FieldWhere(where_, tk) + ": " + FormatNumber(p.time[i]) +
+        throw InputError(Where(tk) + ": " + FormatNumber(p.time[i]) +
                          (p.time[i] == p.time[i - 1] ? " repeats " : " goes back from ") +
                          FormatNumber(p.time[i - 1]) + "; time must be strictly increasing");
       InRange(IndexKey(key + "." + f.value_key, i), p.value[i], f.to_si, f.min, f.max, f.doc);
@@ -74,7 +74,7 @@ class Checker {
   void Visit(const Nested<S>& n) {
     std::vector<std::vector<std::string>> sub;
     if (!Enter(n.key, &sub)) return;
-    Check(n.value, FieldWhere(where_, n.key), focus_ ? &sub : nullptr);
+    Check(n.value, Where(n.key), focus_ ? &sub : nullptr);
   }
   void Visit(const Nested<NoKeys>&) {}
   template <class S>
@@ -96,7 +96,7 @@ class Checker {
         }
         if (!whole && mine.empty()) continue;
       }
-      Check(e, FieldWhere(where_, IndexKey(n.key, i)), focus_ && !whole ? &mine : nullptr);
+      Check(e, Where(IndexKey(n.key, i)), focus_ && !whole ? &mine : nullptr);
     }
   }
   template <class F>
@@ -111,6 +111,12 @@ class Checker {
   }
 
  private:
+  // "<label>: key" at the root (the label is a file, "--set" or a caller's name such as
+  // "point", never a key path), "<label>: a.b.key" below it.
+  std::string Where(const std::string& key) const {
+    return where_.find(": ") == std::string::npos ? where_ + ": " + key : FieldWhere(where_, key);
+  }
+
   // Whether to enter child `key`: yes without focus, else when a focus path continues through
   // it; *sub gets those paths past `key` (for a list, starting with the element selector).
   bool Enter(const char* key, std::vector<std::vector<std::string>>* sub) const {
@@ -133,7 +139,7 @@ class Checker {
     if (si > min * to_si && si < max * to_si) return;  // false for NaN
     const double v = ToKeyUnits(si, to_si);
     if (v >= min && v <= max) return;
-    throw InputError(FieldWhere(where_, key) + ": " + FormatNumber(v) + " is out of range " +
+    throw InputError(Where(key) + ": " + FormatNumber(v) + " is out of range " +
                      RangeText(min, max, UnitOfKey(key.substr(0, key.find('[')))) + Doc(doc));
   }
   std::string where_;

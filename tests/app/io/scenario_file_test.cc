@@ -67,8 +67,8 @@ TEST(ScenarioFile, BaseNamingADirectoryIsAClearError) {
   // Fuzz finding (scenario_fuzz): `base: .` threw std::ios_base::failure, not InputError.
   const std::string p = Write("base_dir.yaml", "base: .\n");
   const std::string msg = LoadError(p);
-  EXPECT_NE(msg.find("base_dir.yaml (base .): "), std::string::npos) << msg;
-  EXPECT_NE(msg.find("cannot open YAML file (it is a directory)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("base_dir.yaml: base: "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("is a directory; expected a scenario file"), std::string::npos) << msg;
 }
 
 TEST(ScenarioFile, BaseCycleIsAnErrorNamingTheFile) {

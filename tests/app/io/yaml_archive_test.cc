@@ -299,10 +299,10 @@ TEST(YamlReaderErrors, ADirectoryWhereAFileIsExpectedIsAClearError) {
   // std::ios_base::failure ("basic_filebuf::underflow error reading the file: Is a
   // directory") out of yaml-cpp, past every InputError handler.
   EXPECT_EQ(FileError(kData + "components"),
-            kData + "components: cannot open YAML file (it is a directory)");
+            kData + "components: cannot open YAML file (it is a directory; expected a YAML file)");
   EXPECT_EQ(LoadError(Edit("motor: {name: M1, R_Ohm: 0.5}", "motor: components")),
             kData + "bench.yaml: actuator.motor: cannot open component file '" + kData +
-                "components' (it is a directory); a file name is relative to " +
+                "components' (it is a directory; expected a YAML file); a file name is relative to " +
                 kData.substr(0, kData.size() - 1));
 }
 
