@@ -20,6 +20,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/app/test_support/cli_text.h"
+
 #include "studies/study_store.h"
 
 namespace wedgeshift {
@@ -31,31 +33,10 @@ const fs::path kSource = fs::path(WEDGESHIFT_SOURCE_DIR);
 const std::string kCli = WEDGESHIFT_CLI;
 const std::string kMpiexec = WEDGESHIFT_MPIEXEC;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void WriteText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p);
-  out << text;
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream s(text);
-  std::string line;
-  while (std::getline(s, line)) out.push_back(line);
-  return out;
-}
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using cli_text::Lines;
+using cli_text::Quote;
+using cli_text::ReadText;
+using cli_text::WriteText;
 
 struct CliRun {
   int code = -1;
