@@ -32,4 +32,19 @@ if(WEDGESHIFT_SANITIZE)
   add_compile_options(-fsanitize=${WEDGESHIFT_SANITIZE} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${WEDGESHIFT_SANITIZE} -fno-sanitize-recover=all)
+  # One Eigen configuration per binary. Eigen's Memory.h turns EIGEN_MALLOC_ALREADY_ALIGNED off
+  # when __SANITIZE_ADDRESS__ is defined, so an ASan build of ours allocates and frees through
+  # handmade_aligned_malloc/free (pointer shifted, offset stored in front). Debian's libceres.a
+  # is built without ASan (glibc, LP64, 16-byte alignment: EIGEN_MALLOC_ALREADY_ALIGNED=1, plain
+  # malloc/free). Eigen's non-inlined member templates are weak symbols in both, and the linker
+  # keeps the first copy: libceres.a comes before libwedgeshift_core.a on the tool's link line,
+  # so core's JacobiSVD<MatrixXd>::allocate (gearbox.cc NullSpace) was Ceres' (std::malloc)
+  # while its inlined destructor called handmade_aligned_free -> "bad-free" under ASan. Eigen
+  # allocates through malloc in every translation unit once this is set; ASan's malloc returns
+  # 16-byte-aligned blocks on x86-64, and the ASan build keeps Eigen's assertions on, which
+  # check that for every allocation (Memory.h, aligned_malloc). calib/ceres_eigen_abi.cc checks
+  # the configuration at compile time.
+  if(WEDGESHIFT_SANITIZE MATCHES "address")
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 endif()
