@@ -175,6 +175,19 @@ class SimulationCache : public ceres::EvaluationCallback {
   std::string error_;
 };
 
+// The robustified residual r̃ = sign(r) √ρ(r²) and its derivative factor dr̃/dr (see BlockCost).
+double Robustify(const ceres::LossFunction* loss, double r, double* factor) {
+  if (!loss) {
+    *factor = 1.0;
+    return r;
+  }
+  double rho[3];
+  loss->Evaluate(r * r, rho);
+  const double root = std::sqrt(rho[0]);
+  *factor = root > 0 ? rho[1] * std::abs(r) / root : std::sqrt(rho[1]);
+  return r < 0 ? -root : root;
+}
+
 // Residual block of one log × fitted signal; reads the cache filled for this point.
 // Ceres applies a LossFunction to a block's whole squared norm; a spike is one sample, so the
 // loss is applied here per residual instead: r̃ = sign(r) √ρ(r²), dr̃/dθ = ρ'(r²) |r| / √ρ(r²)
@@ -209,16 +222,7 @@ class BlockCost : public ceres::CostFunction {
     for (std::size_t i = 0; i < m; ++i) {
       const double r = w * (y[b_->rows[i]] + offset - b_->measured[i]);
       if (!std::isfinite(r)) return false;
-      if (loss_) {
-        double rho[3];
-        loss_->Evaluate(r * r, rho);
-        const double root = std::sqrt(rho[0]);
-        residuals[i] = r < 0 ? -root : root;
-        factor_[i] = root > 0 ? rho[1] * std::abs(r) / root : std::sqrt(rho[1]);
-      } else {
-        residuals[i] = r;
-        factor_[i] = 1.0;
-      }
+      residuals[i] = Robustify(loss_.get(), r, &factor_[i]);
     }
     if (jacobians) {
       cache_->EnsureJacobians();
@@ -275,6 +279,107 @@ ceres::LossFunction* MakeLoss(const FitLossSpec& l) {
 }
 
 std::string Fmt(double v) { return FormatRounded(v); }
+
+// The driving signals' share of the parameter covariance (errors in variables). The knot
+// values v of every drive profile are least-squares estimates from noisy log samples, with
+// covariance Σ_v (DriveProfileFit). A change δv moves the weighted, robustified residuals by
+// J̃_v δv and the Gauss–Newton solution by δz = −C J̃ᵀ J̃_v δv, with C = (J̃ᵀJ̃)⁺ the
+// covariance factor of the solver variables z: so Cov(z) gains G Σ_v Gᵀ, G = C J̃ᵀ J̃_v. Without
+// it the intervals reflect the fitted signals' noise only, and a noisy driving signal (the
+// bench's plate speed at 5 rpm through the Stribeck term) moves the estimates by several of
+// those σ. J̃_v by central differences of whole runs at the solution, 2 per knot with variance.
+struct DriveShare {
+  Eigen::MatrixXd cov;   // n × n, solver variables
+  long simulations = 0;
+};
+
+DriveShare DriveCovariance(const PreparedFit& fit, const SimulationCache& cache,
+                           const std::vector<double>& z, const Eigen::MatrixXd& Cz,
+                           const ceres::LossFunction* loss, int threads, double h_rel) {
+  const int n = int(fit.vars.size());
+  DriveShare out;
+  out.cov = Eigen::MatrixXd::Zero(n, n);
+  struct Knot {
+    int log = 0, drive = 0, knot = 0;
+    double h = 0.0;
+    Series2 plus, minus;
+    bool ok_plus = false, ok_minus = false;
+  };
+  std::vector<Knot> knots;
+  for (std::size_t l = 0; l < fit.logs.size(); ++l)
+    for (std::size_t d = 0; d < fit.logs[l].drives.size(); ++d) {
+      const DriveProfileFit& df = fit.logs[l].drives[d];
+      const std::size_t K = df.knot_value.size();
+      double vmax = 0.0;
+      for (double v : df.knot_value) vmax = std::max(vmax, std::abs(v));
+      for (std::size_t k = 0; k < K; ++k) {
+        if (!(df.covariance[k * K + k] > 0.0)) continue;  // exact knot: no share
+        Knot kn;
+        kn.log = int(l);
+        kn.drive = int(d);
+        kn.knot = int(k);
+        kn.h = h_rel * std::max({std::abs(df.knot_value[k]), vmax, 1e-12});
+        knots.push_back(std::move(kn));
+      }
+    }
+  if (knots.empty()) return out;
+  std::vector<std::function<void()>> tasks;
+  for (Knot& kn : knots)
+    for (int side : {+1, -1})
+      tasks.push_back([&fit, &cache, &kn, side]() {
+        const DriveProfileFit& df = fit.logs[kn.log].drives[kn.drive];
+        DriveKnotChange c{kn.drive, kn.knot, df.knot_value[kn.knot] + side * kn.h};
+        std::string err;
+        const bool ok = PredictLog(fit, kn.log, cache.x(), side > 0 ? &kn.plus : &kn.minus,
+                                   &err, c);
+        (side > 0 ? kn.ok_plus : kn.ok_minus) = ok;
+      });
+  RunParallel(tasks, threads);
+  out.simulations = long(tasks.size());
+
+  // B = J̃ᵀ J̃_v (n × knots), accumulated block by block at the solution.
+  const int nk = int(knots.size());
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, nk);
+  Eigen::VectorXd jrow(n);
+  for (const FitBlock& b : fit.blocks) {
+    const PreparedLog& L = fit.logs[b.log];
+    const std::vector<double>& y = cache.pred(b.log)[b.signal];
+    const double off = b.offset_var >= 0 ? z[b.offset_var] * fit.vars[b.offset_var].scale : 0.0;
+    std::vector<int> mine;
+    for (int q = 0; q < nk; ++q)
+      if (knots[q].log == b.log) mine.push_back(q);
+    if (mine.empty()) continue;
+    for (std::size_t i = 0; i < b.rows.size(); ++i) {
+      const int k = b.rows[i];
+      double f = 1.0;
+      Robustify(loss, b.weight * (y[k] + off - b.measured[i]), &f);
+      jrow.setZero();
+      for (std::size_t j = 0; j < L.model_vars.size(); ++j)
+        jrow[L.model_vars[j]] = f * b.weight * cache.dpred(b.log, int(j))[b.signal][k];
+      if (b.offset_var >= 0) jrow[b.offset_var] = f * b.weight * fit.vars[b.offset_var].scale;
+      for (int q : mine) {
+        const Knot& kn = knots[q];
+        const double yp = kn.ok_plus ? kn.plus[b.signal][k] : y[k];
+        const double ym = kn.ok_minus ? kn.minus[b.signal][k] : y[k];
+        const double dv = (kn.ok_plus ? kn.h : 0.0) + (kn.ok_minus ? kn.h : 0.0);
+        const double g = dv > 0 ? (yp - ym) / dv : 0.0;
+        if (std::isfinite(g)) B.col(q) += jrow * (f * b.weight * g);
+      }
+    }
+  }
+  const Eigen::MatrixXd G = Cz * B;
+  Eigen::MatrixXd Sv = Eigen::MatrixXd::Zero(nk, nk);
+  for (int a = 0; a < nk; ++a)
+    for (int c = 0; c < nk; ++c) {
+      const Knot& ka = knots[a];
+      const Knot& kc = knots[c];
+      if (ka.log != kc.log || ka.drive != kc.drive) continue;
+      const DriveProfileFit& df = fit.logs[ka.log].drives[ka.drive];
+      Sv(a, c) = df.covariance[ka.knot * df.knot_value.size() + kc.knot];
+    }
+  out.cov = G * Sv * G.transpose();
+  return out;
+}
 
 }  // namespace
 
@@ -388,6 +493,23 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   }
   const double t975 = StudentT975(std::max(1, res.dof));
 
+  // Covariance of the solver variables: the fitted signals' noise, s² C, plus the driving
+  // signals' share (DriveCovariance; zero when the drive profiles are exact).
+  const int nv = int(n);
+  Eigen::MatrixXd Cz(nv, nv);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) Cz(int(a), int(b)) = C[a * n + b];
+  Eigen::MatrixXd Cd = Eigen::MatrixXd::Zero(nv, nv);
+  long drive_simulations = 0;
+  if (res.covariance_ok && Cz.allFinite()) {
+    const std::unique_ptr<ceres::LossFunction> loss(MakeLoss(p.loss));
+    const DriveShare share =
+        DriveCovariance(fit, cache, z, Cz, loss.get(), threads, p.solver.fd_step);
+    Cd = share.cov;
+    drive_simulations = share.simulations;
+  }
+  const Eigen::MatrixXd Ct = res.residual_variance * Cz + Cd;
+
   // Scaled, weighted Jacobian (no loss) for the singular values and null directions.
   Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(int(n), int(n));
   for (const FitBlock& b : fit.blocks) {
@@ -430,7 +552,8 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     r.upper = var.upper;
     const double tol = 1e-3 * (var.upper - var.lower);
     r.at_bound = r.value <= var.lower + tol || r.value >= var.upper - tol;
-    r.sigma = var.scale * std::sqrt(std::max(0.0, C[v * n + v]) * res.residual_variance);
+    r.sigma = var.scale * std::sqrt(std::max(0.0, Ct(int(v), int(v))));
+    r.sigma_drive = var.scale * std::sqrt(std::max(0.0, Cd(int(v), int(v))));
     r.lo95 = r.value - t975 * r.sigma;
     r.hi95 = r.value + t975 * r.sigma;
     res.parameters.push_back(r);
@@ -438,8 +561,8 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   res.correlation.assign(n, std::vector<double>(n, std::numeric_limits<double>::quiet_NaN()));
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b) {
-      const double d = std::sqrt(C[a * n + a] * C[b * n + b]);
-      if (d > 0 && std::isfinite(d)) res.correlation[a][b] = C[a * n + b] / d;
+      const double d = std::sqrt(Ct(int(a), int(a)) * Ct(int(b), int(b)));
+      if (d > 0 && std::isfinite(d)) res.correlation[a][b] = Ct(int(a), int(b)) / d;
     }
 
   // Identifiability: null directions of J, then strong correlations.
@@ -464,7 +587,12 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   }
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b) {
-      const double r = res.correlation[a][b];
+      // What the fitted logs can tell apart: the correlation of C alone. The drives' share
+      // can correlate parameters too (one noisy speed moves several), but that is not a
+      // question of identifiability, and res.correlation reports it.
+      const double dn = std::sqrt(Cz(int(a), int(a)) * Cz(int(b), int(b)));
+      const double r = dn > 0 && std::isfinite(dn) ? Cz(int(a), int(b)) / dn
+                                                   : std::numeric_limits<double>::quiet_NaN();
       if (!(std::abs(r) > p.correlation_warning)) continue;
       res.parameters[a].identifiable = false;
       res.parameters[b].identifiable = false;
@@ -513,7 +641,7 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
                              "error or unmodelled dynamics); the intervals are optimistic");
     res.blocks.push_back(std::move(br));
   }
-  res.simulations = cache.simulations();
+  res.simulations = cache.simulations() + drive_simulations;
   res.jacobian_evaluations = cache.jacobian_evaluations();
   res.wall_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return res;

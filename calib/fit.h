@@ -12,10 +12,15 @@
 // Uncertainty: ceres::Covariance with DENSE_SVD (a rank-deficient Jacobian gives the
 // pseudo-inverse instead of failing), scaled by the residual variance s² = 2 cost / (m − n)
 // (robust losses: s = 1.4826 MAD of the weighted residuals, so outliers do not inflate it);
-// σ_j = scale_j √(C_jj s²), 95 % interval value ± t(0.975, m − n) σ. Parameters the logs
+// σ_j = scale_j √(C_jj s² + D_jj), 95 % interval value ± t(0.975, m − n) σ, where D is the
+// share of the driving signals' noise (errors in variables): the drive profiles' knot values
+// are estimates from noisy samples (covariance Σ_v, calib/fit_model.h), and D = G Σ_v Gᵀ with
+// G = C J̃ᵀ J̃_v the solution's first-order response to them (central differences, 2 runs per
+// knot with variance). Parameters the logs
 // cannot identify are named in the warnings with their partner: a singular value of the
 // scaled Jacobian below 1e-6 of the largest (the two variables that dominate its direction), or
-// |correlation| above the problem's threshold (0.95). Lag-1 residual autocorrelation is
+// |correlation| above the problem's threshold (0.95; of C alone, i.e. what the fitted logs
+// tell apart; `correlation` reports the total, drives included). Lag-1 residual autocorrelation is
 // reported per block (white noise gives ≈ 0; a model error shows there first).
 #include <functional>
 #include <string>
@@ -31,6 +36,7 @@ struct FitParameterResult {
   std::string log;          // "" when shared
   std::string unit;
   double initial = 0, value = 0, sigma = 0, lo95 = 0, hi95 = 0, lower = 0, upper = 0;
+  double sigma_drive = 0;   // the driving signals' share of σ (σ² = σ_noise² + σ_drive²)
   bool at_bound = false;
   bool identifiable = true;
 };

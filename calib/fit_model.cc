@@ -119,6 +119,13 @@ PreparedFit PrepareFit(const FitProblem& problem) {
         prof.time.push_back(kt[k]);
         prof.value.push_back(kv[k] * ref.to_si);
       }
+      DriveProfileFit df;
+      df.drive = int(d);
+      df.knot_value = prof.value;
+      df.covariance = PolylineValueCovariance(tm, s.value, kt, kv);
+      const double k2 = ref.to_si * ref.to_si * (ds.median_samples > 1 ? 1.5707963267948966 : 1.0);
+      for (double& c : df.covariance) c *= k2;
+      L.drives.push_back(std::move(df));
       if (prof.time.size() == 1) prof = Profile::Constant(prof.value[0]);
       *ref.value = prof;
       L.drive_knots.push_back(int(prof.time.size()));
@@ -203,7 +210,8 @@ PreparedFit PrepareFit(const FitProblem& problem) {
 }
 
 bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
-                std::vector<std::vector<double>>* out, std::string* error) {
+                std::vector<std::vector<double>>* out, std::string* error,
+                const DriveKnotChange& change) {
   const PreparedLog& L = fit.logs[log];
   const FitProblem& p = fit.problem;
   Scenario sc = L.scenario;
@@ -211,6 +219,10 @@ bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
   try {
     for (int v : L.model_vars)
       ResolveParameter(&sc, p.parameters[fit.vars[v].param].name).SetInKeyUnits(x[v]);
+    if (change.drive >= 0) {
+      const DriveProfileFit& df = L.drives[change.drive];
+      ResolveProfile(&sc, p.drive[df.drive].profile).value->value.at(change.knot) = change.value;
+    }
     r = Simulate(sc);
   } catch (const std::exception& e) {
     *error = L.name + ": " + e.what();

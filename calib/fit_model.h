@@ -33,6 +33,23 @@ struct FitBlock {
   int offset_var = -1;            // variable of this block's sensor offset, or -1
 };
 
+// A driving signal's profile as fitted to its log (median filter, Douglas–Peucker knots,
+// least-squares knot values) and the covariance of those values from the samples' scatter
+// (PolylineValueCovariance; × π/2 after a median filter, the median's asymptotic efficiency
+// loss). The fit propagates it into the parameters' σ (calib/fit.h).
+struct DriveProfileFit {
+  int drive = 0;                    // index into problem.drive
+  std::vector<double> knot_value;   // SI, as set in the log's scenario
+  std::vector<double> covariance;   // K × K row-major, SI²
+};
+
+// A changed knot value of one drive profile (for the sensitivity runs of the drive covariance).
+struct DriveKnotChange {
+  int drive = -1;                   // index into PreparedLog::drives; -1: none
+  int knot = 0;
+  double value = 0.0;               // SI
+};
+
 struct PreparedLog {
   std::string name;
   Scenario scenario;              // base + log's set + drive profiles; t_end, sample_rate set
@@ -40,6 +57,7 @@ struct PreparedLog {
   int n_samples = 0;              // model sample rows 0..n_samples-1
   std::vector<int> model_vars;    // variables that change this log's simulation
   std::vector<int> drive_knots;   // knots of each drive profile (for the report)
+  std::vector<DriveProfileFit> drives;  // one per problem.drive entry
 };
 
 struct PreparedFit {
@@ -56,8 +74,10 @@ PreparedFit PrepareFit(const FitProblem& problem);
 
 // The model's fitted signals for log `log` at the variables `x` (key units, all variables):
 // out[s][k] is signal problem.fit[s] at sample k (NaN where the run ended early). Returns
-// false with *error set when a value is out of its range or the simulation fails.
+// false with *error set when a value is out of its range or the simulation fails. `change`
+// moves one knot of one drive profile (the driving signal's uncertainty, calib/fit.h).
 bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
-                std::vector<std::vector<double>>* out, std::string* error);
+                std::vector<std::vector<double>>* out, std::string* error,
+                const DriveKnotChange& change = DriveKnotChange{});
 
 }  // namespace wedgeshift

@@ -83,7 +83,7 @@ std::string SummaryJson(const PreparedFit& fit, const FitResult& r) {
     ps.push_back({{"label", p.label},       {"name", p.name},
                   {"log", p.log},           {"unit", p.unit},
                   {"initial", p.initial},   {"value", p.value},
-                  {"sigma", Num(p.sigma)},  {"ci95", {Num(p.lo95), Num(p.hi95)}},
+                  {"sigma", Num(p.sigma)},  {"sigma_drive", Num(p.sigma_drive)},  {"ci95", {Num(p.lo95), Num(p.hi95)}},
                   {"lower", p.lower},       {"upper", p.upper},
                   {"at_bound", p.at_bound}, {"identifiable", p.identifiable}});
   }

@@ -174,12 +174,14 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
     o << "</ul>\n";
   }
   o << "<h2>Parameters</h2>\n<table class=\"params\"><tr><th>parameter</th><th>unit</th>"
-       "<th>initial</th><th>fitted</th><th>σ</th><th>95 % interval</th><th>bounds</th>"
+       "<th>initial</th><th>fitted</th><th>σ</th><th>of it from the drives</th>"
+       "<th>95 % interval</th><th>bounds</th>"
        "<th>identifiable</th></tr>\n";
   for (const FitParameterResult& p : r.parameters)
     o << "<tr><td><code>" << Esc(p.label) << "</code></td><td>" << Esc(p.unit)
       << "</td><td class=\"num\">" << F(p.initial, 6) << "</td><td class=\"num\">"
-      << F(p.value, 6) << "</td><td class=\"num\">" << F(p.sigma, 3) << "</td><td class=\"num\">["
+      << F(p.value, 6) << "</td><td class=\"num\">" << F(p.sigma, 3) << "</td><td class=\"num\">"
+      << F(p.sigma_drive, 3) << "</td><td class=\"num\">["
       << F(p.lo95, 6) << ", " << F(p.hi95, 6) << "]</td><td class=\"num\">[" << F(p.lower, 4)
       << ", " << F(p.upper, 4) << "]" << (p.at_bound ? " <b>at bound</b>" : "") << "</td><td>"
       << (p.identifiable ? "yes" : "<b class=\"warn\">no</b>") << "</td></tr>\n";

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
+
 namespace wedgeshift {
 
 std::vector<double> ResampleLinear(const std::vector<double>& t, const std::vector<double>& v,
@@ -127,6 +129,41 @@ std::vector<double> FitPolylineValues(const std::vector<double>& t, const std::v
   std::vector<double> out(K);
   out[K - 1] = r[K - 1] / b[K - 1];
   for (std::size_t k = K - 1; k-- > 0;) out[k] = (r[k] - c[k] * out[k + 1]) / b[k];
+  return out;
+}
+
+std::vector<double> PolylineValueCovariance(const std::vector<double>& t,
+                                            const std::vector<double>& v,
+                                            const std::vector<double>& knot_t,
+                                            const std::vector<double>& knot_v) {
+  const std::size_t K = knot_t.size();
+  Eigen::MatrixXd AtA = Eigen::MatrixXd::Zero(int(K), int(K));
+  std::vector<double> e;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (std::isnan(v[i])) continue;
+    if (K == 1) {
+      AtA(0, 0) += 1.0;
+      e.push_back(std::abs(v[i] - knot_v[0]));
+      continue;
+    }
+    const double x = std::min(std::max(t[i], knot_t.front()), knot_t.back());
+    while (j + 2 < K && x > knot_t[j + 1]) ++j;
+    const double s = (x - knot_t[j]) / (knot_t[j + 1] - knot_t[j]);
+    AtA(int(j), int(j)) += (1 - s) * (1 - s);
+    AtA(int(j + 1), int(j + 1)) += s * s;
+    AtA(int(j), int(j + 1)) += (1 - s) * s;
+    AtA(int(j + 1), int(j)) += (1 - s) * s;
+    e.push_back(std::abs(v[i] - ((1 - s) * knot_v[j] + s * knot_v[j + 1])));
+  }
+  std::vector<double> out(K * K, 0.0);
+  if (e.size() <= K) return out;  // no scatter to judge by
+  std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+  const double sd = 1.4826 * e[e.size() / 2] * std::sqrt(double(e.size()) / double(e.size() - K));
+  // Pseudo-inverse: a knot no sample touches has no information (and no variance here).
+  const Eigen::MatrixXd inv = AtA.completeOrthogonalDecomposition().pseudoInverse();
+  for (std::size_t a = 0; a < K; ++a)
+    for (std::size_t b = 0; b < K; ++b) out[a * K + b] = sd * sd * inv(int(a), int(b));
   return out;
 }
 

@@ -29,4 +29,14 @@ std::vector<std::size_t> SimplifyPolyline(const std::vector<double>& t,
 std::vector<double> FitPolylineValues(const std::vector<double>& t, const std::vector<double>& v,
                                       const std::vector<double>& knot_t);
 
+// Covariance (K × K, row-major, signal units²) of FitPolylineValues' knot values from the
+// samples' own scatter: the least-squares estimate on the hat basis A has Cov = s² (AᵀA)⁻¹,
+// s = 1.4826 MAD of the samples about the polyline `knot_v` (robust: spikes a median filter
+// removed do not count), over N − K degrees of freedom. A driving signal's noise reaches the
+// fitted parameters through these values (errors in variables; calib/fit.h).
+std::vector<double> PolylineValueCovariance(const std::vector<double>& t,
+                                            const std::vector<double>& v,
+                                            const std::vector<double>& knot_t,
+                                            const std::vector<double>& knot_v);
+
 }  // namespace wedgeshift

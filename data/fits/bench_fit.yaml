@@ -16,7 +16,10 @@ logs:
   - {file: ../logs/bench_B_5rpm.csv, mapping: ../logs/bench_mapping.yaml}
 drive:
   - {signal: current_cmd_A, profile: bench.current, tolerance: 0.0006}
-  - {signal: plate_speed_rpm, profile: bench.plate_speed, tolerance: 2, median_samples: 5}
+# The plate speed drives the model from its own noisy log (no spikes on it: no median filter,
+# whose loss of efficiency would only widen the intervals). Its noise reaches the estimates
+# through the Stribeck term at 5 rpm; the fit counts it in σ (σ_drive, calib/fit.h).
+  - {signal: plate_speed_rpm, profile: bench.plate_speed, tolerance: 2}
 fit:
   - {signal: F_n_N, sigma: 15}
   - {signal: theta_m_rad, sigma: 0.02}

@@ -40,6 +40,8 @@ struct Synth {
   double offset_F = 0.0;
   std::string truth;  // extra "  key: value\n" lines
   std::string gap;    // "gap: {...}" for the log, or ""
+  double plate_sigma = -1.0;  // ≥ 0: log the plate speed with this noise (rpm)
+  std::string set;            // "      key: value\n" lines of the log's set:
 };
 
 // Writes the spec, runs synth-log, returns the log folder (log.csv, map.yaml).
@@ -55,8 +57,11 @@ std::string MakeLog(const std::string& dir, const Synth& s) {
     << "  - {signal: theta_m_rad, column: \"enc [deg]\", scale: 0.017453292519943295, sigma: "
     << s.sigma_theta << "}\n"
     << "  - {signal: F_n_N, column: \"force [kN]\", scale: 1000, sigma: " << s.sigma_F
-    << ", offset: " << s.offset_F << ", spikes: true}\n"
-    << "logs:\n  - name: log\n" << (s.gap.empty() ? "" : "    " + s.gap + "\n");
+    << ", offset: " << s.offset_F << ", spikes: true}\n";
+  if (s.plate_sigma >= 0)
+    o << "  - {signal: plate_speed_rpm, column: \"n [rpm]\", sigma: " << s.plate_sigma << "}\n";
+  o << "logs:\n  - name: log\n" << (s.gap.empty() ? "" : "    " + s.gap + "\n")
+    << (s.set.empty() ? "" : "    set:\n" + s.set);
   Write(dir + "/spec.yaml", o.str());
   WriteSynthLogs(dir + "/spec.yaml", dir);
   return dir;
@@ -69,6 +74,7 @@ struct Problem {
   std::string loss = "squared";
   double sigma_F = 15.0;
   std::string extra;
+  std::string drive;  // more "  - {signal: ..., profile: ...}\n" lines of drive:
 };
 
 std::string MakeProblem(const std::string& dir, const Problem& p) {
@@ -76,6 +82,7 @@ std::string MakeProblem(const std::string& dir, const Problem& p) {
   o << "name: test\nscenario: " << kScenario << "\nsample_rate_Hz: 500\n"
     << "logs:\n  - {file: log.csv, mapping: map.yaml}\n"
     << "drive:\n  - {signal: current_cmd_A, profile: bench.current, tolerance: 0.0006}\n"
+    << p.drive
     << "fit:\n  - {signal: F_n_N, sigma: " << p.sigma_F << "}\n  - {signal: theta_m_rad, sigma: 0.02}\n"
     << "parameters:\n" << p.params << "loss: {kind: " << p.loss << ", scale: 3}\n"
     << "solver: {threads: 2, progress: false}\n" << p.extra;
@@ -170,6 +177,57 @@ TEST(Fit, RobustLossRecoversTheTruthWithSpikesWhereSquaredLossDoesNot) {
             5.0 * Param(hu, "bench.actuator.k_wp_N_per_m").sigma);
   EXPECT_GT(sq.residual_variance, 20.0);  // squared: spikes inflate s²
   EXPECT_LT(hu.residual_variance, 1.3);   // robust: the bulk's scale (MAD)
+}
+
+TEST(Fit, NoisyDrivingSignalEntersTheIntervals) {
+  // The plate speed drives the model from its own noisy log (0.3 rpm at 5 rpm, where the
+  // Stribeck term of eq 21 makes the force depend on it). The force and angle logs are exact,
+  // so the estimates miss the truth only through the estimated speed profile: the drive's
+  // share σ_drive must then be the whole σ and explain the misses (z within a few units over
+  // seeds; without it z is in the hundreds). A clean speed log gives no share to speak of.
+  const std::string params =
+      "  - {name: bench.actuator.clutch.mu_k, initial: 0.105, lower: 0.05, upper: 0.2}\n"
+      "  - {name: bench.actuator.k_wp_N_per_m, initial: 1.25e+6, lower: 5.0e+5, upper: 3.0e+6}\n"
+      "  - {name: bench.actuator.S_wb0_m, initial: 0.00205, lower: 0.001, upper: 0.004}\n";
+  double z2 = 0.0;
+  const int seeds = 4;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const std::string d = Dir("drive_noise");
+    Synth s;
+    s.seed = 40 + seed;
+    s.sigma_F = 0.0;
+    s.sigma_theta = 0.0;
+    s.plate_sigma = 0.3;
+    s.truth = "  bench.actuator.clutch.mu_k: 0.11\n";
+    s.set = "      bench.plate_speed: 5\n";
+    MakeLog(d, s);
+    Problem p;
+    p.params = params;
+    p.drive = "  - {signal: plate_speed_rpm, profile: bench.plate_speed, tolerance: 2}\n";
+    const FitResult r = Fit(MakeProblem(d, p));
+    EXPECT_TRUE(r.converged) << r.message;
+    const FitParameterResult& mk = Param(r, "bench.actuator.clutch.mu_k");
+    EXPECT_GT(mk.sigma_drive, 0.9 * mk.sigma);
+    const double z = (mk.value - 0.11) / mk.sigma;
+    EXPECT_LT(std::abs(z), 4.0) << "seed " << s.seed << ": " << mk.value << " ± " << mk.sigma;
+    z2 += z * z;
+  }
+  const double rms = std::sqrt(z2 / seeds);
+  EXPECT_GT(rms, 0.2);  // σ_drive not grossly too wide either
+  EXPECT_LT(rms, 2.5);
+  RecordProperty("drive_noise_rms_z", std::to_string(rms));
+
+  const std::string d = Dir("drive_clean");
+  Synth s;
+  s.plate_sigma = 0.0;
+  s.set = "      bench.plate_speed: 5\n";
+  MakeLog(d, s);
+  Problem p;
+  p.params = params;
+  p.drive = "  - {signal: plate_speed_rpm, profile: bench.plate_speed, tolerance: 2}\n";
+  const FitResult r = Fit(MakeProblem(d, p));
+  // Only a trace is left: the current's 1 mA rounding on its ramps (a few 1e-3 of σ).
+  for (const FitParameterResult& q : r.parameters) EXPECT_LT(q.sigma_drive, 0.01 * q.sigma) << q.label;
 }
 
 TEST(Fit, ProductPairIsFlaggedWithItsPartner) {

@@ -182,6 +182,33 @@ TEST(Resample, PolylineLeastSquaresThroughTheData) {
   EXPECT_NEAR(FitPolylineValues(t, noisy, {2})[0], 1.0, 1e-12);
 }
 
+TEST(Resample, KnotValueCovarianceIsTheLeastSquaresOne) {
+  // One knot: the mean of N samples, variance s²/N; s from the MAD of the residuals (all ±a
+  // here, so MAD = a) over N − 1 degrees of freedom.
+  std::vector<double> t, v;
+  for (int k = 0; k < 100; ++k) {
+    t.push_back(0.01 * k);
+    v.push_back(k % 2 ? 1.2 : 0.8);
+  }
+  const std::vector<double> c1 = PolylineValueCovariance(t, v, {0.0}, {1.0});
+  ASSERT_EQ(c1.size(), 1u);
+  const double s2 = std::pow(1.4826 * 0.2, 2) * 100.0 / 99.0;
+  EXPECT_NEAR(c1[0], s2 / 100.0, 1e-12);
+  // Two knots at 0 and 1, samples at 0, ½, 1: AᵀA = [[1.25, 0.25], [0.25, 1.25]], its inverse
+  // [[5/6, −1/6], [−1/6, 5/6]]; residuals ±1 about the zero line, one degree of freedom.
+  const std::vector<double> c2 =
+      PolylineValueCovariance({0.0, 0.5, 1.0}, {1.0, -1.0, 1.0}, {0.0, 1.0}, {0.0, 0.0});
+  ASSERT_EQ(c2.size(), 4u);
+  const double s2b = std::pow(1.4826, 2) * 3.0;
+  EXPECT_NEAR(c2[0], s2b * 5.0 / 6.0, 1e-9);
+  EXPECT_NEAR(c2[1], -s2b / 6.0, 1e-9);
+  EXPECT_NEAR(c2[2], -s2b / 6.0, 1e-9);
+  EXPECT_NEAR(c2[3], s2b * 5.0 / 6.0, 1e-9);
+  // Samples exactly on the polyline (a clean staircase): the knots are exact.
+  for (double x : PolylineValueCovariance({0, 1, 2, 3, 4}, {0, 2, 4, 4, 4}, {0, 2, 4}, {0, 4, 4}))
+    EXPECT_EQ(x, 0.0);
+}
+
 TEST(Resample, SimplifyKeepsTheCornersOfAStaircase) {
   std::vector<double> t, v;
   for (int k = 0; k <= 100; ++k) {
