@@ -287,7 +287,7 @@ std::string Fmt(double v) { return FormatRounded(v); }
 // covariance factor of the solver variables z: so Cov(z) gains G Σ_v Gᵀ, G = C J̃ᵀ J̃_v. Without
 // it the intervals reflect the fitted signals' noise only, and a noisy driving signal (the
 // bench's plate speed at 5 rpm through the Stribeck term) moves the estimates by several of
-// those σ. J̃_v by central differences of whole runs at the solution, 2 per knot with variance.
+// those σ. J̃_v by central differences of whole runs at the solution, 2 per uncertain knot.
 struct DriveShare {
   Eigen::MatrixXd cov;   // n × n, solver variables
   long simulations = 0;
@@ -313,7 +313,10 @@ DriveShare DriveCovariance(const PreparedFit& fit, const SimulationCache& cache,
       double vmax = 0.0;
       for (double v : df.knot_value) vmax = std::max(vmax, std::abs(v));
       for (std::size_t k = 0; k < K; ++k) {
-        if (!(df.covariance[k * K + k] > 0.0)) continue;  // exact knot: no share
+        // A knot known to 1e-5 of the profile's largest value counts as exact (the plateaus
+        // of a quantised current, fitted through its ramps' rounding): its share is nil and
+        // its 2 runs would be wasted.
+        if (!(std::sqrt(df.covariance[k * K + k]) > 1e-5 * vmax)) continue;
         Knot kn;
         kn.log = int(l);
         kn.drive = int(d);
