@@ -81,7 +81,7 @@ StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
   s.total = study->design.size();
   s.done_before = study->done_before;
   CountStored(*study->store, &s.failed, &s.infeasible);
-  StudyProgress progress(opt.log, opt.tty, s.total, s.done_before, opt.progress_interval_s);
+  Progress progress(opt.log, StudyProgressOptions(opt, s));
 
   const std::vector<long>& pending = study->pending;
   std::atomic<std::size_t> next{0};
@@ -148,11 +148,11 @@ StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
       s.evaluated += static_cast<long>(batch.size());
     }
     if (finished) break;
-    progress.Update(done, s.failed, s.infeasible);
+    progress.Update(done, StudyProgressDetail(s));
   }
   for (std::thread& t : threads) t.join();
   if (!worker_error.empty()) throw InputError(worker_error);
-  progress.Update(done, s.failed, s.infeasible, true);
+  progress.Finish(done, StudyProgressDetail(s));
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

@@ -1,7 +1,5 @@
 #include "app/cli/fit_command.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <exception>
 #include <iomanip>
@@ -15,6 +13,7 @@
 #include "calib/fit_output.h"
 #include "calib/fit_problem.h"
 #include "calib/paper_losses.h"
+#include "app/io/progress.h"
 #include "app/io/scenario_file.h"
 #include "calib/synth_log.h"
 #include "core/common/parameter_path.h"
@@ -31,17 +30,29 @@ int RunFit(const FitArgs& args, std::ostream& out) {
       << " variables\n";
   for (const std::string& w : fit.warnings) out << "warning: " << w << "\n";
   out.flush();
-  const bool tty = isatty(fileno(stderr)) != 0;
+  ProgressOptions po;
+  po.label = "fit";
+  po.unit = "iterations";
+  po.total = problem.solver.max_iterations;  // Ceres may stop earlier: the ETA is an upper bound
+  po.tty = StderrIsTerminal();
+  po.plain_interval_s = 2.0;
+  const bool show = !args.quiet && problem.solver.progress;
+  Progress bar(show ? &std::cerr : nullptr, po);
   FitProgressCallback progress;
-  if (!args.quiet && problem.solver.progress)
-    progress = [tty](const FitProgress& p) {
-      std::fprintf(stderr, "%sfit: iteration %d, cost %.6g, step %.3g, %ld simulations, %.1f s%s",
-                   tty ? "\r\033[K" : "", p.iteration, p.cost, p.step_norm, p.simulations,
-                   p.elapsed_s, tty ? "" : "\n");
-      std::fflush(stderr);
+  FitProgress last;
+  auto detail = [](const FitProgress& p) {
+    char b[160];
+    std::snprintf(b, sizeof b, "cost %.6g, step %.3g, %ld simulations", p.cost, p.step_norm,
+                  p.simulations);
+    return std::string(b);
+  };
+  if (show)
+    progress = [&](const FitProgress& p) {
+      last = p;
+      bar.Update(p.iteration, detail(p));
     };
   const FitResult r = RunFit(fit, progress);
-  if (progress && tty) std::fprintf(stderr, "\n");
+  bar.Finish(r.iterations, detail(last));
   WriteFitOutputs(fit, r, dir);
   out << r.termination << " after " << r.iterations << " iterations: cost " << r.cost_initial
       << " -> " << r.cost_final << ", s^2 = " << FormatRounded(r.residual_variance) << ", "

@@ -1,7 +1,5 @@
 #include "app/cli/optimise_command.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +15,7 @@
 #include "app/cli/optimise_batch.h"
 #include "app/cli/optimise_report.h"
 #include "app/cli/run_output.h"
+#include "app/io/progress.h"
 #include "app/io/yaml_archive.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -37,35 +36,14 @@ void WriteText(const std::string& path, const std::string& text) {
 
 std::string Num(double v) { return FormatNumber(v); }
 
-// A progress line: refreshed in place on a terminal, else one plain line every 2 s.
-class Progress {
- public:
-  Progress() : tty_(isatty(2) != 0) {}
-  void operator()(const HistoryRow& r) {
-    const double since = r.wall_time_s - last_;
-    if (since < (tty_ ? 0.1 : 2.0) && r.iteration != 0) return;
-    last_ = r.wall_time_s;
-    std::ostringstream o;
-    o << "start " << r.start << "  iteration " << r.iteration << "  evaluations " << r.evaluations
-      << "  objective " << std::setprecision(6) << r.objective << "  violation "
-      << std::setprecision(3) << r.max_violation << "  best feasible " << std::setprecision(6)
-      << r.best_feasible << "  elapsed " << std::fixed << std::setprecision(1) << r.wall_time_s
-      << " s";
-    if (tty_)
-      std::cerr << "\r\033[K" << o.str() << std::flush;
-    else
-      std::cerr << o.str() << "\n";
-    dirty_ = tty_;
-  }
-  void Done() {
-    if (dirty_) std::cerr << "\n";
-  }
-
- private:
-  bool tty_;
-  double last_ = -1e9;
-  bool dirty_ = false;
-};
+// The progress detail of an iteration (the count, rate and ETA are the evaluations').
+std::string IterationDetail(const HistoryRow& r) {
+  std::ostringstream o;
+  o << "start " << r.start << ", iteration " << r.iteration << ", objective "
+    << std::setprecision(6) << r.objective << ", violation " << std::setprecision(3)
+    << r.max_violation << ", best feasible " << std::setprecision(6) << r.best_feasible;
+  return o.str();
+}
 
 nlohmann::ordered_json MetricsOf(const ShiftProblem::Detail& d) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
@@ -163,11 +141,22 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   if (resumed > 0)
     out << pf.name << ": resuming from " << resumed << " cached evaluations in " << cache << "\n";
 
-  Progress progress;
+  ProgressOptions po;
+  po.label = "optimise " + pf.name;
+  po.unit = "evaluations";
+  po.total = static_cast<long>(o.max_evaluations * o.starts);  // the budget: ETA is an upper bound
+  po.tty = StderrIsTerminal();
+  po.plain_interval_s = 2.0;
+  Progress progress(show_progress ? &std::cerr : nullptr, po);
   ProgressFn report_progress;
-  if (show_progress) report_progress = [&](const HistoryRow& h) { progress(h); };
+  HistoryRow last;
+  if (show_progress)
+    report_progress = [&](const HistoryRow& h) {
+      last = h;
+      progress.Update(static_cast<long>(h.evaluations), IterationDetail(h));
+    };
   const OptimResult r = Optimise(&problem, o, report_progress);
-  progress.Done();
+  progress.Finish(static_cast<long>(r.evaluations), IterationDetail(last));
 
   // Outputs, from the best feasible point (or the least violation when none).
   const std::vector<double>& x = r.x.empty() ? r.x0 : r.x;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "app/cli/report_command.h"
 #include "app/cli/run_output.h"
 #include "app/io/atomic_dir.h"
+#include "app/io/progress.h"
 #include "app/io/scenario_file.h"
 #include "core/common/error.h"
 #include "core/sim/simulate.h"
@@ -60,6 +62,12 @@ int RunPaper(const std::string& data_dir, const std::string& out_dir, std::ostre
   std::map<std::string, SimResult> runs;
   std::map<std::string, std::string> dir_of;
   std::vector<std::string> dirs;
+  ProgressOptions po;
+  po.label = "paper";
+  po.unit = "scenarios";
+  po.total = static_cast<long>(kScenarios.size());
+  po.tty = StderrIsTerminal();
+  Progress progress(&std::cerr, po);
   for (const auto& [id, stem] : kScenarios) {
     const std::string file = data_dir + "/scenarios/" + stem + ".yaml";
     Scenario sc;
@@ -78,7 +86,9 @@ int RunPaper(const std::string& data_dir, const std::string& out_dir, std::ostre
         << ", " << r.result.stats.steps << " steps, " << std::setprecision(3)
         << r.result.wall_time_s * 1e3 << " ms\n";
     runs[id] = r.result;
+    progress.Update(static_cast<long>(runs.size()), "last: " + sc.name);
   }
+  progress.Finish(static_cast<long>(runs.size()));
 
   const double nan = std::nan("");
   const SimResult &a = runs["a"], &b = runs["b"], &c = runs["c"], &d = runs["d"], &e = runs["e"],

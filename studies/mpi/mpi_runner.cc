@@ -84,7 +84,7 @@ StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size
   s.total = study->design.size();
   s.done_before = study->done_before;
   CountStored(*study->store, &s.failed, &s.infeasible);
-  StudyProgress progress(opt.log, opt.tty, s.total, s.done_before, opt.progress_interval_s);
+  Progress progress(opt.log, StudyProgressOptions(opt, s));
   const std::vector<long>& pending = study->pending;
   std::atomic<std::size_t> next{0};
   std::mutex mu;
@@ -149,7 +149,7 @@ StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size
     }
     if (batch.empty()) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
-      progress.Update(done, s.failed, s.infeasible);
+      progress.Update(done, StudyProgressDetail(s));
       continue;
     }
     std::vector<std::vector<double>> inputs;
@@ -161,11 +161,11 @@ StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size
     study->store->Write(batch, inputs);
     done += static_cast<long>(batch.size());
     s.evaluated += static_cast<long>(batch.size());
-    progress.Update(done, s.failed, s.infeasible);
+    progress.Update(done, StudyProgressDetail(s));
   }
   evaluator.join();
   if (!local_error.empty()) throw InputError(local_error);
-  progress.Update(done, s.failed, s.infeasible, true);
+  progress.Finish(done, StudyProgressDetail(s));
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

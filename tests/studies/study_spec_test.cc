@@ -134,12 +134,22 @@ TEST(StudySpec, MissingFileIsOneLine) {
   }
 }
 
-TEST(StudyProgress, TerminalRefreshesOneLinePlainPrintsLines) {
+TEST(StudyProgress, LineCountsPointsAndNamesFailures) {
   std::ostringstream tty, plain;
-  StudyProgress a(&tty, true, 100, 10), b(&plain, false, 100, 10, 0.0);
-  a.Update(50, 1, 2, true);
-  b.Update(50, 1, 2);
-  b.Update(100, 1, 2, true);
+  StudyOptions opt;
+  StudySummary sum;
+  sum.total = 100;
+  sum.done_before = 10;
+  sum.failed = 1;
+  sum.infeasible = 2;
+  opt.tty = true;
+  Progress a(&tty, StudyProgressOptions(opt, sum));
+  opt.tty = false;
+  opt.progress_interval_s = 0.0;
+  Progress b(&plain, StudyProgressOptions(opt, sum));
+  a.Finish(50, StudyProgressDetail(sum));
+  b.Update(50, StudyProgressDetail(sum));
+  b.Finish(100, StudyProgressDetail(sum));
   EXPECT_EQ(tty.str().rfind("\r\033[Kstudy: 50/100 points (50.0 %), ", 0), 0u) << tty.str();
   EXPECT_NE(tty.str().find("1 failed, 2 infeasible\n"), std::string::npos);
   const std::string p = plain.str();
