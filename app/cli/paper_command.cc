@@ -11,7 +11,7 @@
 
 #include "app/cli/report_command.h"
 #include "app/cli/run_output.h"
-#include "app/io/atomic_dir.h"
+#include "app/io/csv_writer.h"
 #include "app/io/progress.h"
 #include "app/io/scenario_file.h"
 #include "core/common/error.h"
@@ -131,18 +131,18 @@ int RunPaper(const std::string& data_dir, const std::string& out_dir, std::ostre
   std::ostringstream table;
   table << "\n" << std::left << std::setw(52) << "quantity" << std::right << std::setw(10)
         << "paper" << std::setw(10) << "ours" << std::setw(9) << "ratio" << "  unit\n";
-  std::ostringstream csv;  // written whole (WriteFileAtomically): never a half table
-  csv << "quantity,paper,ours,ratio,unit\n";
+  // Written whole (renamed into place on Close): never a half table.
+  CsvWriter csv(out_dir + "/paper_comparison.csv", {"quantity", "paper", "ours", "ratio", "unit"},
+                "", /*replace_atomically=*/true);
   for (const Row& r : rows) {
     const double ratio = (std::isnan(r.paper) || r.paper == 0 || std::isnan(r.ours))
                              ? nan
                              : r.ours / r.paper;
     table << std::left << std::setw(52) << r.what << std::right << std::setw(10) << Num(r.paper)
           << std::setw(10) << Num(r.ours) << std::setw(9) << Num(ratio) << "  " << r.unit << "\n";
-    csv << "\"" << r.what << "\"," << Num(r.paper) << "," << Num(r.ours) << "," << Num(ratio)
-        << "," << r.unit << "\n";
+    csv.MixedRow(std::vector<CsvCell>{r.what, r.paper, r.ours, ratio, r.unit});
   }
-  WriteFileAtomically(out_dir + "/paper_comparison.csv", csv.str());
+  csv.Close();
   out << table.str();
   out << "\nWhy we differ: README.md, section 'Paper comparison'.\n";
   RunReport(dirs, out_dir + "/report.html", out);

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "app/io/csv_writer.h"
 #include "app/io/text.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -151,25 +152,15 @@ CsvTable ReadCsv(const std::string& path) {
 
 void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
               const std::vector<std::vector<double>>& rows) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr)
-    throw InputError(path + ": cannot write CSV file (" + std::strerror(errno) + ")");
-  for (std::size_t j = 0; j < columns.size(); ++j)
-    std::fprintf(f, "%s%s", j ? "," : "", columns[j].c_str());
-  std::fputc('\n', f);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (rows[i].size() != columns.size()) {
-      std::fclose(f);
-      throw InputError(path + ": row " + std::to_string(i) + " has " +
-                       std::to_string(rows[i].size()) + " values for " +
+  CsvWriter w(path, columns);
+  for (const auto& row : rows) {
+    if (row.size() != columns.size())
+      throw InputError(path + ": row " + std::to_string(w.rows()) + " has " +
+                       std::to_string(row.size()) + " values for " +
                        std::to_string(columns.size()) + " columns (" + JoinList(columns) + ")");
-    }
-    for (std::size_t j = 0; j < rows[i].size(); ++j)
-      std::fprintf(f, "%s%.10g", j ? "," : "", rows[i][j]);
-    std::fputc('\n', f);
+    w.Row(row);
   }
-  if (std::fclose(f) != 0)
-    throw InputError(path + ": error while writing CSV file (" + std::strerror(errno) + ")");
+  w.Close();
 }
 
 }  // namespace wedgeshift

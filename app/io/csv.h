@@ -28,8 +28,8 @@ struct CsvTable {
 // Throws InputError naming the file, the line and the column of the first bad cell.
 CsvTable ReadCsv(const std::string& path);
 
-// Writes a header and the rows with %.10g. Throws InputError if the file cannot be written or a
-// row's length differs from the header's.
+// Writes a header and the rows through CsvWriter (csv_writer.h: shortest round-trip numbers).
+// Throws InputError if the file cannot be written or a row's length differs from the header's.
 void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
               const std::vector<std::vector<double>>& rows);
 

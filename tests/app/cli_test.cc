@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -282,6 +283,7 @@ void ExpectPaperValuesAreTheRunsMetrics(const fs::path& p, const CliRun& r) {
   // paper_comparison.csv: "quantity",paper,ours,ratio,unit — the same rows, in this order.
   const std::vector<std::string> lines = Lines(ReadText(p / "paper_comparison.csv"));
   ASSERT_EQ(lines.size(), expected.size() + 1);
+  int full_precision = 0;  // cells with more digits than %.10g or the table would keep
   for (std::size_t i = 0; i < expected.size(); ++i) {
     const std::string& line = lines[i + 1];
     SCOPED_TRACE(line);
@@ -291,15 +293,20 @@ void ExpectPaperValuesAreTheRunsMetrics(const fs::path& p, const CliRun& r) {
     std::string paper, ours;
     std::getline(rest, paper, ',');
     std::getline(rest, ours, ',');
-    ASSERT_NE(ours, "-") << "empty 'ours' cell";
+    ASSERT_NE(ours, "nan") << "empty 'ours' cell";
     const double want = expected[i].second;
     EXPECT_NEAR(std::stod(ours), want, 5.001e-4 * std::abs(want)) << expected[i].first;
     // The printed table shows the same cell on the row's line.
     const std::size_t at = r.out.find(expected[i].first);
     ASSERT_NE(at, std::string::npos);
     const std::string printed = r.out.substr(at, r.out.find('\n', at) - at);
-    EXPECT_NE(printed.find(" " + ours + " "), std::string::npos) << printed;
+    // The CSV keeps every digit (shortest round trip); the table shows 4 significant ones.
+    std::ostringstream four;
+    four << std::setprecision(4) << std::stod(ours);
+    EXPECT_NE(printed.find(" " + four.str() + " "), std::string::npos) << printed;
+    if (ours.size() > 10) ++full_precision;
   }
+  EXPECT_GT(full_precision, 10);
 }
 
 TEST_F(Cli, PaperRunsEveryScenarioAndWritesTheComparisonAndReports) {

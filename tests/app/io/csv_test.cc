@@ -106,7 +106,7 @@ TEST(Csv, WriteThenRead) {
   WriteCsv(path, {"time_s", "x"}, {{0.0, 1.0 / 3.0}, {0.001, -2.5e-12}});
   const CsvTable t = ReadCsv(path);
   EXPECT_EQ(t.columns, (std::vector<std::string>{"time_s", "x"}));
-  EXPECT_EQ(t.rows[0][1], 0.3333333333);  // %.10g
+  EXPECT_EQ(t.rows[0][1], 1.0 / 3.0);  // every digit (shortest round trip), not %.10g
   EXPECT_EQ(t.rows[1][1], -2.5e-12);
   EXPECT_THROW(WriteCsv(path, {"a", "b"}, {{1.0}}), InputError);
   EXPECT_THROW(WriteCsv("/nonexistent_dir/x.csv", {"a"}, {}), InputError);
