@@ -1,7 +1,19 @@
 #pragma once
-// Piecewise-linear (1-D) and bilinear (2-D) interpolation, clamped at the table ends.
+// Table interpolation, clamped at the table ends: piecewise linear (1-D, bilinear 2-D) for
+// profiles, whose corners are the user's ramps, and monotone piecewise cubic (pchip, 1-D and
+// 2-D) for the engine map and the converter curves, whose corners are only sampling: a
+// linear table's slope jumps at every knot and CVODE cuts its step at each one it crosses.
 // Templated on the query scalar so the model's AutoDiff Jacobian sees the slopes; the table
 // itself is double. Axes must be strictly increasing (checked by Validate*()).
+//
+// Why our own pchip: Boost.Math's pchip (boost/math/interpolators/pchip.hpp) evaluates on
+// double only (it stores Real data and returns Real), and the model's Jacobian evaluates the
+// right-hand side on AutoDiff (core/common/autodiff.h); core may also depend on nothing but
+// Eigen and SUNDIALS. The pchip is twenty lines: Fritsch & Carlson, "Monotone piecewise cubic
+// interpolation", SIAM J. Numer. Anal. 17 (1980), with the knot slopes of Fritsch & Butland
+// (1984) as MATLAB's pchip and SciPy's PchipInterpolator use them.
+#include <cmath>
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -61,6 +73,93 @@ T Interp2D(const std::vector<double>& x, const std::vector<double>& y,
   if (vv <= y.front()) b = 0.0 * v; else if (vv >= y.back()) b = 0.0 * v + 1.0;
   const double z00 = z[j][i], z01 = z[j][i + 1], z10 = z[j + 1][i], z11 = z[j + 1][i + 1];
   return (1.0 - b) * ((1.0 - a) * z00 + a * z01) + b * ((1.0 - a) * z10 + a * z11);
+}
+
+namespace interp_internal {
+
+// Slope of the pchip at knot k of the table (x[i], y(i)), i < n = x.size(); y(i) may be double
+// or T. Interior: 0 where the secant slopes δ change sign or one is 0 (a local extremum stays
+// at the knot), else their weighted harmonic mean (w1 = 2h1 + h0, w2 = h1 + 2h0), which keeps
+// each interval's cubic monotone (Fritsch–Carlson: d/δ ≤ 3). Ends: the three-point
+// one-sided formula, set to 0 against the sign of δ, limited to 3δ at a turn.
+template <typename V, typename Y>
+V PchipKnotSlope(const std::vector<double>& x, const Y& y, std::size_t k) {
+  using std::abs;
+  const std::size_t n = x.size();
+  auto delta = [&](std::size_t i) -> V { return (y(i + 1) - y(i)) / (x[i + 1] - x[i]); };
+  if (n == 2) return delta(0);
+  if (k == 0 || k == n - 1) {
+    const std::size_t a = k == 0 ? 0 : n - 2;  // the end interval
+    const std::size_t b = k == 0 ? 1 : n - 3;  // its neighbour
+    const double h0 = x[a + 1] - x[a], h1 = x[b + 1] - x[b];
+    const V d0 = delta(a), d1 = delta(b);
+    const V d = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    const double dv = ValueOf(d), d0v = ValueOf(d0), d1v = ValueOf(d1);
+    if (dv * d0v <= 0.0) return 0.0 * d;
+    if (d0v * d1v < 0.0 && abs(dv) > 3.0 * abs(d0v)) return 3.0 * d0;
+    return d;
+  }
+  const double h0 = x[k] - x[k - 1], h1 = x[k + 1] - x[k];
+  const V d0 = delta(k - 1), d1 = delta(k);
+  if (ValueOf(d0) * ValueOf(d1) <= 0.0) return 0.0 * d0;
+  const double w1 = 2.0 * h1 + h0, w2 = h1 + 2.0 * h0;
+  return (w1 + w2) / (w1 / d0 + w2 / d1);
+}
+
+// The cubic Hermite segment on [x[i], x[i+1]] through the values y(i), y(i+1) with the
+// pchip slopes there, at v inside the segment.
+template <typename T, typename Y>
+T PchipOnInterval(const std::vector<double>& x, const Y& y, std::size_t i, const T& v) {
+  using V = decltype(y(i));
+  const double h = x[i + 1] - x[i];
+  const V d0 = PchipKnotSlope<V>(x, y, i), d1 = PchipKnotSlope<V>(x, y, i + 1);
+  const T t = (v - x[i]) / h;
+  const T t2 = t * t, t3 = t2 * t;
+  const T h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t, h01 = 3.0 * t2 - 2.0 * t3,
+          h11 = t3 - t2;
+  return h00 * y(i) + h10 * (h * d0) + h01 * y(i + 1) + h11 * (h * d1);
+}
+
+}  // namespace interp_internal
+
+// y(v) by monotone piecewise cubic (pchip) interpolation: through every table point, C¹
+// inside the table, monotone on each interval where the data are, no overshoot of the
+// data's range; constant beyond the ends (clamped: the slope jumps to 0 there).
+template <typename T>
+T Pchip1D(const std::vector<double>& x, const std::vector<double>& y, const T& v) {
+  const double vv = ValueOf(v);
+  const std::size_t n = x.size() - 1;
+  if (vv <= x[0]) return T(y[0]) + 0.0 * v;
+  if (vv >= x[n]) return T(y[n]) + 0.0 * v;
+  return interp_internal::PchipOnInterval(x, [&](std::size_t i) { return y[i]; },
+                                          FindInterval(x, vv), v);
+}
+
+// Slope dy/dv of Pchip1D at a table point k (the cubic's end slope there).
+inline double Pchip1DKnotSlope(const std::vector<double>& x, const std::vector<double>& y,
+                               std::size_t k) {
+  return interp_internal::PchipKnotSlope<double>(x, [&](std::size_t i) { return y[i]; }, k);
+}
+
+// z(u, v), z[j][i] at (x[i], y[j]), by tensor-product pchip: a pchip in u along each of the
+// (at most 4) rows the v-interval's slopes need, then a pchip in v through those values.
+// Through every grid point and C¹ inside the grid (in v the knot slopes follow the row values
+// continuously; they are only C⁰ in u where a column's secant slopes change sign, where the
+// pchip puts a flat knot). Each query clamped to its axis range.
+template <typename T>
+T Pchip2D(const std::vector<double>& x, const std::vector<double>& y,
+          const std::vector<std::vector<double>>& z, const T& u, const T& v) {
+  const double vv = ValueOf(v);
+  const std::size_t m = y.size() - 1;
+  if (vv <= y[0]) return Pchip1D(x, z[0], u) + 0.0 * v;
+  if (vv >= y[m]) return Pchip1D(x, z[m], u) + 0.0 * v;
+  const std::size_t j = FindInterval(y, vv);
+  const std::size_t r0 = j > 0 ? j - 1 : 0, r1 = std::min(m, j + 2);
+  T row[4];
+  for (std::size_t r = r0; r <= r1; ++r) row[r - r0] = Pchip1D(x, z[r], u);
+  // Rows outside r0..r1 are never asked for: PchipKnotSlope at knots j, j+1 reads j−1..j+2.
+  return interp_internal::PchipOnInterval(y, [&](std::size_t r) -> T { return row[r - r0]; },
+                                          j, v);
 }
 
 }  // namespace wedgeshift

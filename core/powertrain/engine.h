@@ -33,11 +33,14 @@ struct EngineParams {
   void Validate(const std::string& where) const;
 };
 
-// T_e(ω_e, α_th) by bilinear interpolation (rad/s, fraction → N·m), clamped at the map edges
+// T_e(ω_e, α_th) (rad/s, fraction → N·m) by tensor-product monotone cubic interpolation
+// (Pchip2D, core/common/interp.h): through every map point and C¹ inside the map, so CVODE
+// does not cut its step at every map line it crosses (bilinear interpolation had a slope jump
+// there); monotone in speed and throttle where the map is. Clamped at the map edges
 // (constant beyond: below the first speed point the map's first column holds).
 template <typename T>
 T EngineTorque(const EngineParams& p, const T& omega_e, const T& throttle) {
-  const T torque = Interp2D(p.speed, p.throttle, p.torque, omega_e, throttle);
+  const T torque = Pchip2D(p.speed, p.throttle, p.torque, omega_e, throttle);
   return torque;
 }
 

@@ -3,7 +3,7 @@
 //   T_p = C(λ) ω_p²,  T_t = t(λ) T_p,  λ = ω_t/ω_p,  ω_p = ω_e,  ω_t = ω_g_in.
 // The paper's Fig. A.2 is not printed as numbers; data/converter/converter_k15.yaml is a
 // documented, plausible set. The table is the K-factor K = ω_p/√T_p that suppliers print,
-// C = 1/K², tabulated for λ < 1; the model closes C linearly to C(1) = 0 (K → ∞ at the
+// C = 1/K², tabulated for λ < 1; the model closes C with a cubic segment to C(1) = 0 (K → ∞ at the
 // synchronous point), so the pump torque passes through zero at λ = 1 without a jump.
 #include <cmath>
 #include <string>
@@ -46,26 +46,40 @@ struct ConverterTorques {
   T T_t;  // N·m, torque the turbine delivers to the gearbox input
 };
 
-// Capacity factor C(λ) in N·m·s²/rad² for 0 ≤ λ ≤ 1: 1/K(λ)² with K linear in λ on the table,
-// then linear in C from the last table point to C(1) = 0. Clamped below the first point.
+// Capacity factor C(λ) in N·m·s²/rad² for 0 ≤ λ ≤ 1: 1/K(λ)² with K a monotone cubic
+// (Pchip1D) through the table, then a cubic Hermite segment in C from the last table point to
+// C(1) = 0 that starts with the table's slope C'(λ_last) = −2K'/K³ and ends with the secant
+// slope −C(λ_last)/(1 − λ_last): C is C¹ on [0, 1] (the linear K and the linear closing had
+// slope jumps at every table point and at λ_last, where the integrator cut its steps), and
+// C(1) = 0, C'(1) as before, so T_p stays C¹ through λ = 1 (see TorqueConverter). Clamped
+// below the first point.
 template <typename T>
 T CapacityFactor(const TorqueConverterParams& p, const T& lambda) {
   const double lam_last = p.lambda.back();
   if (ValueOf(lambda) <= lam_last) {
-    const T K = Interp1D(p.lambda, p.K_factor, lambda);
+    const T K = Pchip1D(p.lambda, p.K_factor, lambda);
     const T C = 1.0 / (K * K);
     return C;
   }
   const double K_last = p.K_factor.back();
   const double C_last = 1.0 / (K_last * K_last);
-  const T C = (C_last / (1.0 - lam_last)) * (1.0 - lambda);
+  const double h = 1.0 - lam_last;
+  const double dK = Pchip1DKnotSlope(p.lambda, p.K_factor, p.lambda.size() - 1);
+  const double d0 = -2.0 * dK / (K_last * K_last * K_last);  // C'(λ_last) of the table side
+  const double d1 = -C_last / h;                               // C'(1): the secant, as before
+  const T s = (lambda - lam_last) / h;
+  const T s2 = s * s, s3 = s2 * s;
+  // Hermite basis on [λ_last, 1]: value C_last at s = 0, 0 at s = 1.
+  const T C = (2.0 * s3 - 3.0 * s2 + 1.0) * C_last + (s3 - 2.0 * s2 + s) * (h * d0) +
+              (s3 - s2) * (h * d1);
   return C;
 }
 
-// Torque ratio t(λ), linear on the table, clamped at both ends (t = t(λ_last) up to λ = 1).
+// Torque ratio t(λ), a monotone cubic (Pchip1D) through the table, clamped at both ends
+// (t = t(λ_last) up to λ = 1; C¹ there when the table ends flat, as converter_k15 does).
 template <typename T>
 T TorqueRatio(const TorqueConverterParams& p, const T& lambda) {
-  const T t = Interp1D(p.lambda, p.torque_ratio, lambda);
+  const T t = Pchip1D(p.lambda, p.torque_ratio, lambda);
   return t;
 }
 

@@ -1,5 +1,5 @@
 # Torque converter curves of eqs A.2–A.4 (the paper's Fig. A.2 prints no numbers): constructed,
-# see data/converter/README.md. K = ω_p/√T_p, C = 1/K²; the model closes C linearly from the
+# see data/converter/README.md. K = ω_p/√T_p, C = 1/K²; the model closes C (a C¹ cubic in λ) from the
 # last point (λ = 0.95) to C(1) = 0 (K → ∞ at the synchronous point).
 J_t_kgm2: 0.06   # turbine + gearbox input, not printed (MODEL.md §6)
 lambda:                    [0.00, 0.10, 0.20, 0.30, 0.40, 0.50, 0.60, 0.70, 0.80, 0.85, 0.87, 0.90, 0.95]

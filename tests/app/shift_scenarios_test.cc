@@ -189,9 +189,13 @@ TEST(ShiftScenarios, ModelJerkIsTheDerivativeOfTheAcceleration) {
   // difference plus 0.2 % of the window's RMS jerk. (The road-load term of the jerk is ≈ 3 %
   // of it here: the absolute floor of 0.05 m/s³ used before, ≈ 25 % of the jerk, let a
   // flipped sign of that term pass.) The window starts after the converter's speed ratio
-  // crosses its table node λ = 0.9 at 0.724 s: CVODE steps over that kink without stopping,
-  // and for ~40 ms its interpolated samples differ from the exact jerk by up to 0.05 m/s³.
-  const SimulateOutcome r = RunScenario("gear1_throttle_steps");
+  // crosses its table node λ = 0.9 at 0.718 s. Run at rtol 1e-8 (the file: 1e-6): with the
+  // C¹ converter curves CVODE takes long steps here, and at 1e-6 the samples it interpolates
+  // within a step carry ~0.8 % error in the difference quotient — the interpolation's, not
+  // the jerk's; at 1e-8 the check measures the jerk.
+  Overrides tight;
+  tight.Set("solver.rtol", 1e-8);
+  const SimulateOutcome r = RunScenario("gear1_throttle_steps", tight);
   const auto t = r.result.trajectory.Series("time_s");
   const auto a = r.result.trajectory.Series("vehicle_accel_m_s2");
   const auto j = r.result.trajectory.Series("vehicle_jerk_m_s3");

@@ -50,14 +50,34 @@ TEST(Engine, SerializeKeysAndUnits) {
   EXPECT_DOUBLE_EQ(p.J_e, 0.137);  // Table 2
 }
 
-TEST(Engine, ValuesAtNodesAndBilinearBetween) {
+TEST(Engine, ValuesAtNodesAndMonotoneCubicBetween) {
   const EngineParams p = SmallMap();
   EXPECT_DOUBLE_EQ(EngineTorque(p, 2000 * kRpm, 1.0), 200.0);
   EXPECT_DOUBLE_EQ(EngineTorque(p, 3000 * kRpm, 0.0), -30.0);
-  // Cell centre of (1000–2000 rpm) × (0–100 %): mean of the four corners.
-  EXPECT_NEAR(EngineTorque(p, 1500 * kRpm, 0.5), (-10.0 - 20.0 + 150.0 + 200.0) / 4, 1e-12);
-  // (2500 rpm, 25 %): 0.75·(−25) + 0.25·210.
-  EXPECT_NEAR(EngineTorque(p, 2500 * kRpm, 0.25), 0.75 * -25.0 + 0.25 * 210.0, 1e-12);
+  // Two throttle rows: linear in throttle (a pchip through two points is the chord).
+  EXPECT_NEAR(EngineTorque(p, 2000 * kRpm, 0.25), 0.75 * -20.0 + 0.25 * 200.0, 1e-12);
+  // The 0 % row is linear in speed (−10, −20, −30): the pchip keeps it linear.
+  EXPECT_NEAR(EngineTorque(p, 2500 * kRpm, 0.0), -25.0, 1e-12);
+  // The 100 % row (150, 200, 220), worked by hand (equal spacing h): knot slopes 65/h at
+  // 1000 rpm (three-point end formula (3·50 − 20)/2), 2·50·20/70 /h at 2000 rpm (harmonic
+  // mean); at 1500 rpm the cubic is the mean plus (65 − 200/7)/8 = 179.55 (bilinear: 175).
+  const double full = 175.0 + (65.0 - 200.0 / 7.0) / 8.0;
+  EXPECT_NEAR(EngineTorque(p, 1500 * kRpm, 1.0), full, 1e-10);
+  EXPECT_NEAR(EngineTorque(p, 1500 * kRpm, 0.5), 0.5 * (-15.0 + full), 1e-10);
+}
+
+// The real map (data/engine/gasoline_2p4l.yaml's shape: increasing in throttle at every speed)
+// stays increasing in throttle between the rows: no overshoot from the cubic.
+TEST(Engine, MonotoneInThrottleWhereTheMapIs) {
+  const EngineParams p = SmallMap();
+  for (double rpm : {1000.0, 1300.0, 2000.0, 2700.0}) {
+    double prev = EngineTorque(p, rpm * kRpm, 0.0);
+    for (int k = 1; k <= 100; ++k) {
+      const double t = EngineTorque(p, rpm * kRpm, k / 100.0);
+      EXPECT_GE(t, prev) << rpm;
+      prev = t;
+    }
+  }
 }
 
 TEST(Engine, ClampedBeyondTheMap) {

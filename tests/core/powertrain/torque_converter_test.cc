@@ -75,18 +75,50 @@ TEST(TorqueConverter, ForwardBranchAnalytic) {
   ConverterTorques<double> r = Eval(p, 300.0, 150.0);
   EXPECT_NEAR(r.T_p, std::pow(300.0 / 15.7, 2), 1e-10);
   EXPECT_NEAR(r.T_t, 1.46 * r.T_p, 1e-10);
-  // λ = 0.75: K linear between 17.2 and 19.5 → 18.35, t = 1.16.
+  // λ = 0.75, between the table points 0.7 and 0.8: K and t are the pchip cubics (Fritsch–
+  // Carlson), worked by hand. Knot slopes: harmonic means of the neighbouring secants,
+  // weighted w1 = 2h1 + h0, w2 = h1 + 2h0. K: secants 10 (0.6–0.7), 23 (0.7–0.8), 40
+  // (0.8–0.85); t: −1.2, −1.2, −1.4. At the midpoint the Hermite cubic is the mean of the two
+  // values plus h/8 (d(0.7) − d(0.8)).
+  const double dK07 = 2.0 / (1.0 / 10.0 + 1.0 / 23.0);
+  const double dK08 = 0.45 / (0.2 / 23.0 + 0.25 / 40.0);
+  const double K075 = 0.5 * (17.2 + 19.5) + 0.1 / 8 * (dK07 - dK08);  // 18.148 (linear: 18.35)
+  const double dt08 = 0.45 / (0.2 / -1.2 + 0.25 / -1.4);
+  const double t075 = 1.16 + 0.1 / 8 * (-1.2 - dt08);
   r = Eval(p, 400.0, 300.0);
-  EXPECT_NEAR(r.T_p, std::pow(400.0 / 18.35, 2), 1e-10);
-  EXPECT_NEAR(r.T_t, 1.16 * r.T_p, 1e-10);
+  EXPECT_NEAR(r.T_p, std::pow(400.0 / K075, 2), 1e-10);
+  EXPECT_NEAR(r.T_t, t075 * r.T_p, 1e-10);
   // Above the coupling point t = 1.
   for (double lam : {0.87, 0.9, 0.93, 0.97, 0.999}) {
     r = Eval(p, 400.0, 400.0 * lam);
     EXPECT_NEAR(r.T_t, r.T_p, 1e-12) << lam;
     EXPECT_GT(r.T_p, 0.0) << lam;
   }
-  // Closing segment: C linear from 1/35² at 0.95 to 0 at 1.
-  EXPECT_NEAR(CapacityFactor(p, 0.975), 0.5 / (35.0 * 35.0), 1e-15);
+  // Closing segment: the cubic Hermite from C(0.95) = 1/35² with the table's slope −2K'/K³
+  // (K' = the pchip end slope at 0.95: ((2·0.05 + 0.03)·190 − 0.05·100)/0.08 = 246.25) to
+  // C(1) = 0 with the secant slope; at its midpoint C = C(0.95)/2 + h/8 (C'(0.95) − C'(1)).
+  const double C95 = 1.0 / (35.0 * 35.0);
+  const double dC95 = -2.0 * 246.25 / (35.0 * 35.0 * 35.0), dC1 = -C95 / 0.05;
+  EXPECT_NEAR(CapacityFactor(p, 0.975), 0.5 * C95 + 0.05 / 8 * (dC95 - dC1), 1e-15);
+}
+
+// C(λ) is C¹ on [0, 1]: at every table point and at the start of the closing segment the
+// slope from the left equals the slope from the right (AD), and it decreases throughout
+// (K increases), so T_p never rises with the turbine speed.
+TEST(TorqueConverter, CapacityFactorIsCOneAndMonotone) {
+  const TorqueConverterParams p = K15();
+  auto slope = [&](double lam) { return CapacityFactor(p, AD(lam, 1, 0)).derivatives()(0); };
+  for (double lam : p.lambda) {
+    if (lam == 0.0) continue;
+    const double l = slope(lam - 1e-9), r = slope(lam + 1e-9);
+    EXPECT_NEAR(l, r, 1e-6 * std::abs(l) + 1e-9) << lam;  // |C'| is 1e-4 … 2e-2
+  }
+  double prev = CapacityFactor(p, 0.0);
+  for (int k = 1; k <= 2000; ++k) {
+    const double c = CapacityFactor(p, k / 2000.0);
+    EXPECT_LE(c, prev + 1e-17) << k / 2000.0;  // rounding on the flat start (K = 15, 15)
+    prev = c;
+  }
 }
 
 TEST(TorqueConverter, CapacityVanishesAtSynchronousSpeed) {
