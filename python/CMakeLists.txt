@@ -28,12 +28,19 @@ if(TARGET wedgeshift_studies)
   target_link_libraries(wedgeshift_python PRIVATE wedgeshift_studies)
   target_compile_definitions(wedgeshift_python PRIVATE WEDGESHIFT_HAVE_STUDIES)
 endif()
-# The libraries that are not on main yet join the same way:
-#   if(TARGET wedgeshift_optim)
-#     target_sources(wedgeshift_python PRIVATE bind_optim.cc)
-#     target_link_libraries(wedgeshift_python PRIVATE wedgeshift_optim)
-#     target_compile_definitions(wedgeshift_python PRIVATE WEDGESHIFT_HAVE_OPTIM)
-#   endif()
-# (likewise wedgeshift_calib / bind_calib.cc: fit).
+if(TARGET wedgeshift_calib)
+  target_sources(wedgeshift_python PRIVATE bind_calib.cc)
+  target_link_libraries(wedgeshift_python PRIVATE wedgeshift_calib)
+  target_compile_definitions(wedgeshift_python PRIVATE WEDGESHIFT_HAVE_CALIB)
+endif()
+# optimise: the one-problem run with its outputs lives with the CLI (app/cli/optimise_*.cc,
+# run_output.cc); the module compiles those four files rather than duplicating them.
+if(TARGET wedgeshift_optim)
+  target_sources(wedgeshift_python PRIVATE bind_optim.cc
+    ${PROJECT_SOURCE_DIR}/app/cli/optimise_command.cc ${PROJECT_SOURCE_DIR}/app/cli/optimise_batch.cc
+    ${PROJECT_SOURCE_DIR}/app/cli/optimise_report.cc ${PROJECT_SOURCE_DIR}/app/cli/run_output.cc)
+  target_link_libraries(wedgeshift_python PRIVATE wedgeshift_optim CLI11::CLI11)
+  target_compile_definitions(wedgeshift_python PRIVATE WEDGESHIFT_HAVE_OPTIM)
+endif()
 # Installed next to the Python of the prefix: <prefix>/lib/python3/dist-packages.
 install(TARGETS wedgeshift_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)

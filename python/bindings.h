@@ -12,5 +12,9 @@ void BindErrors(pybind11::module_& m);
 void BindSimulation(pybind11::module_& m);
 // study(): studies/ (wedgeshift_studies), when built (WEDGESHIFT_HAVE_STUDIES).
 void BindStudies(pybind11::module_& m);
+// fit(): calib/ (wedgeshift_calib), when built (WEDGESHIFT_HAVE_CALIB).
+void BindCalib(pybind11::module_& m);
+// optimise(): optim/ (wedgeshift_optim) and the CLI's run of one problem (WEDGESHIFT_HAVE_OPTIM).
+void BindOptim(pybind11::module_& m);
 
 }  // namespace wedgeshift::python

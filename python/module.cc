@@ -5,6 +5,9 @@
 //   sc = ws.load("data/scenarios/a_shift_only_1_2.yaml", set=["powertrain.throttle=40"])
 //   r = sc.simulate()
 //   r.trajectory["time_s"], r.metrics["shift.shift_time_s"]
+//   ws.optimise("data/optim/upshift_1_2_slope_a.yaml", out="runs/o")["status"]
+//   ws.fit("data/fits/bench_fit.yaml", out="runs/f")["parameters"]
+//   ws.study("data/studies/....yaml", out="runs/s", jobs=2)["evaluated"]
 #include <pybind11/pybind11.h>
 
 #include "python/bindings.h"
@@ -16,20 +19,10 @@ PYBIND11_MODULE(wedgeshift, m) {
 #ifdef WEDGESHIFT_HAVE_STUDIES
   wedgeshift::python::BindStudies(m);  // python/bind_studies.cc
 #endif
-  // ---- Where optimise / fit join -----------------------------------------------------------
-  // Each is a thin wrapper in its own file (python/bind_optim.cc, bind_calib.cc) declared in
-  // bindings.h and called here like BindStudies, e.g.
-  //
-  //   void BindOptimise(py::module_& m) {
-  //     m.def("optimise", [](const std::string& problem_file, ...) {
-  //       nlohmann::json summary;
-  //       { py::gil_scoped_release free; summary = RunOptimisation(problem_file, ...); }
-  //       return py::module_::import("json").attr("loads")(summary.dump());  // a dict
-  //     }, py::arg("problem"), "...");
-  //   }
-  //
-  // with the library's entry point (problem file in, summary JSON out, the same as the CLI
-  // writes) run with the GIL released, and python/CMakeLists.txt adding the source and the
-  // library behind `if(TARGET wedgeshift_optim)` (see the list there). Errors need nothing:
-  // InputError/SimulationError are translated by BindErrors.
+#ifdef WEDGESHIFT_HAVE_CALIB
+  wedgeshift::python::BindCalib(m);  // python/bind_calib.cc: fit()
+#endif
+#ifdef WEDGESHIFT_HAVE_OPTIM
+  wedgeshift::python::BindOptim(m);  // python/bind_optim.cc: optimise()
+#endif
 }
