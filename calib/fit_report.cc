@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/io/html_report.h"
+#include "app/io/report_charts.h"
 #include "core/common/parameter_path.h"
 
 namespace wedgeshift {
@@ -162,7 +163,8 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
        "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;padding:2px 6px}"
        "th{background:#f2f2f2}td.num{text-align:right;font-variant-numeric:tabular-nums}"
        ".warn{color:#b00020}.legend span{margin-right:14px}.row{display:flex;flex-wrap:wrap;gap:8px}"
-    << "</style>\n</head>\n<body>\n<h1>" << Esc(title) << "</h1>\n<p>Problem <code>"
+       ".row .panel{flex:1 1 560px;min-width:560px}.dim{color:#666}"
+    << ChartStyle() << "</style>\n</head>\n<body>\n<h1>" << Esc(title) << "</h1>\n<p>Problem <code>"
     << Esc(fit.problem.file) << "</code>: " << Esc(r.termination) << " after " << r.iterations
     << " iterations, cost " << F(r.cost_initial, 6) << " → " << F(r.cost_final, 6) << ", "
     << r.residuals << " residuals, residual variance s² = " << F(r.residual_variance, 4)
@@ -203,14 +205,24 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
   o << "</svg>\n<p class=\"legend\">Columns in the order of the rows. Red +1, white 0, blue −1.</p>\n";
   o << "<h2>Logs</h2>\n<p class=\"legend\"><span style=\"color:#888\">● measured (resampled)"
        "</span><span style=\"color:#999\">— initial</span><span style=\"color:#1f77b4\">— "
-       "fitted</span></p>\n";
+       "fitted</span></p>\n" << ChartControls();
+  // Each log's measured / initial / fitted signal is also an interactive chart (the same as
+  // the simulation reports': app/io/report_charts.h), all zoomed together; its SVG stays as
+  // the fallback.
+  std::vector<ChartPanel> charts;
   for (const FitBlockResult& b : r.blocks) {
     o << "<h3>" << Esc(b.log) << ": " << Esc(b.signal) << " (rms " << F(b.rms, 3) << " vs σ "
-      << F(b.sigma, 3) << ", lag-1 autocorrelation " << F(b.rho1, 2) << ")</h3>\n<div class=\"row\">";
+      << F(b.sigma, 3) << ", lag-1 autocorrelation " << F(b.rho1, 2) << ")</h3>\n<div class=\"row\">"
+      << "<div class=\"panel\">";
     Plot(o, b.log + ": " + b.signal, b.signal,
          {{&b.time, &b.measured, "#888888", "measured", true},
           {&b.time, &b.initial, "#bbbbbb", "initial", false},
           {&b.time, &b.fitted, "#1f77b4", "fitted", false}});
+    o << ChartBox(charts.size()) << "</div>";
+    charts.push_back({b.log + ": " + b.signal, b.signal,
+                      {{"measured", 0, "#888888", "", b.time, b.measured},
+                       {"initial", 1, "#bbbbbb", "7 4", b.time, b.initial},
+                       {"fitted", 2, "#1f77b4", "", b.time, b.fitted}}});
     std::vector<double> e(b.time.size()), z(b.time.size());
     for (std::size_t i = 0; i < e.size(); ++i) {
       e[i] = b.measured[i] - b.fitted[i];
@@ -220,7 +232,7 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
     Histogram(o, "histogram " + b.signal, z, std::sqrt(r.residual_variance));
     o << "</div>\n";
   }
-  o << "</body>\n</html>\n";
+  o << ChartScripts(charts, nullptr) << "</body>\n</html>\n";
   return o.str();
 }
 

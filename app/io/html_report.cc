@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/io/atomic_dir.h"
-#include "app/io/report_scripts.h"
+#include "app/io/report_charts.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 
@@ -447,77 +447,24 @@ const char* const kStyle =
     "table.metrics th{background:#f2f2f2}td.num{text-align:right;font-variant-numeric:tabular-nums}"
     "td.key{font-family:'DejaVu Sans Mono',monospace}";
 
-// ---- Interactive charts (dygraphs) -------------------------------------------------------------
+// ---- Interactive charts (dygraphs, app/io/report_charts.h) -------------------------------------
 
-// The SVG shows until report_charts.js has drawn the charts (html.charts), so a page without
-// scripts keeps its static panels.
-const char* const kChartStyle =
-    ".chart,.chart-legend{display:none}html.charts .panel svg{display:none}"
-    "html.charts .chart{display:block;height:320px;margin:4px 8px 0 0}"
-    "html.charts .chart-legend{display:block;font-size:11px;min-height:3.2em;padding:2px 10px}"
-    ".dygraph-title{font-size:14px}.dygraph-label{font-size:12px}"
-    "#chart-controls button{margin-right:6px}input.run-toggle{margin-right:6px}";
-
-// Numbers in the page's JSON: 7 significant digits (the values under the cursor), null for
-// what JSON cannot hold.
-void JsonNumber(double v, std::ostream& o) {
-  if (!std::isfinite(v)) {
-    o << "null";
-    return;
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.7g", v);
-  o << buf;
-}
-
-// Text as a JSON string; "</" written "<\/" so that no label ends the <script> element.
-std::string JsonText(const std::string& s) {
-  std::string j = ordered_json(s).dump();
-  for (std::size_t at = j.find("</"); at != std::string::npos; at = j.find("</", at + 2))
-    j.replace(at, 2, "<\\/");
-  return j;
-}
-
-void RenderChartScripts(const std::vector<RunData>& runs, const std::vector<Panel>& panels,
-                        const std::vector<std::string>& labels, std::ostream& o) {
-  o << "<script type=\"application/json\" id=\"report-data\">{\"window\":";
-  double w0 = 0, w1 = 0;
-  if (ShiftWindow(runs, &w0, &w1)) {
-    o << "[";
-    JsonNumber(w0, o);
-    o << ",";
-    JsonNumber(w1, o);
-    o << "]";
-  } else {
-    o << "null";
-  }
-  o << ",\"panels\":[";
+std::string ChartScriptsOf(const std::vector<RunData>& runs, const std::vector<Panel>& panels,
+                           const std::vector<std::string>& labels) {
+  std::vector<ChartPanel> charts;
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const Panel& p = panels[k];
     const char letter = static_cast<char>(k < 26 ? 'a' + k : 'z');
-    o << (k ? "," : "") << "{\"title\":" << JsonText(std::string("(") + letter + ") " + p.title)
-      << ",\"ylabel\":" << JsonText(p.y_axis) << ",\"series\":[";
-    for (std::size_t i = 0; i < p.series.size(); ++i) {
-      const Series& s = p.series[i];
-      o << (i ? "," : "") << "{\"label\":" << JsonText(labels[s.run] + ": " + s.column)
-        << ",\"run\":" << s.run << ",\"colour\":\"" << Colour(s.run) << "\",\"dash\":\""
-        << kDashes[s.index_in_run % (sizeof kDashes / sizeof *kDashes)] << "\",\"t\":[";
-      for (std::size_t j = 0; j < s.t.size(); ++j) {
-        if (j) o << ",";
-        JsonNumber(s.t[j], o);
-      }
-      o << "],\"y\":[";
-      for (std::size_t j = 0; j < s.y.size(); ++j) {
-        if (j) o << ",";
-        JsonNumber(s.y[j], o);
-      }
-      o << "]}";
-    }
-    o << "]}";
+    ChartPanel c;
+    c.title = std::string("(") + letter + ") " + p.title;
+    c.ylabel = p.y_axis;
+    for (const Series& s : p.series)
+      c.series.push_back({labels[s.run] + ": " + s.column, s.run, Colour(s.run),
+                          kDashes[s.index_in_run % (sizeof kDashes / sizeof *kDashes)], s.t, s.y});
+    charts.push_back(std::move(c));
   }
-  o << "]}</script>\n<script>" << report_scripts::kDygraphsJs << "</script>\n<script>"
-    << report_scripts::kSynchronizerJs << "</script>\n<script>" << report_scripts::kChartsJs
-    << "</script>\n";
+  double w[2];
+  return ChartScripts(charts, ShiftWindow(runs, &w[0], &w[1]) ? w : nullptr);
 }
 
 std::string Render(const std::vector<RunData>& runs, const ReportOptions& options,
@@ -533,7 +480,7 @@ std::string Render(const std::vector<RunData>& runs, const ReportOptions& option
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>"
     << Escape(options.title) << "</title>\n<style>" << kStyle;
-  if (report_scripts::HaveDygraphs()) o << kChartStyle << report_scripts::kDygraphsCss;
+  o << ChartStyle();
   o << "</style>\n</head>\n<body>\n";
   o << "<h1>" << Escape(options.title) << "</h1>\n<h2>Runs</h2>\n<ul class=\"runs\">\n";
   for (std::size_t r = 0; r < runs.size(); ++r) {
@@ -558,20 +505,16 @@ std::string Render(const std::vector<RunData>& runs, const ReportOptions& option
   o << "<h2>Signals</h2>\n<p class=\"dim\">One colour per run; a run's second and further "
        "columns in a panel are dashed. Series longer than "
     << options.max_points << " points keep the minimum and maximum of each bucket.</p>\n";
-  const bool charts = report_scripts::HaveDygraphs();
-  if (charts) o << "<p id=\"chart-controls\" class=\"dim\"></p>\n";
+  o << ChartControls();
   o << "<div class=\"grid-panels\">\n";
   for (std::size_t k = 0; k < panels.size(); ++k) {
     RenderPanel(panels[k], static_cast<char>(k < 26 ? 'a' + k : 'z'), labels, o);
-    // The interactive chart of this panel (report_charts.js); hidden until it is drawn.
-    if (charts)
-      o << "<div class=\"chart\" id=\"chart-" << k << "\"></div><div class=\"chart-legend\" "
-        << "id=\"legend-" << k << "\"></div>";
+    o << ChartBox(k);  // the interactive chart of this panel; hidden until it is drawn
     o << "</div>\n";
   }
   o << "</div>\n";
   RenderMetrics(runs, labels, o);
-  if (charts) RenderChartScripts(runs, panels, labels, o);
+  o << ChartScriptsOf(runs, panels, labels);
   o << "</body>\n</html>\n";
   return o.str();
 }

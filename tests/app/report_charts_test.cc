@@ -13,6 +13,7 @@
 
 #include "app/io/html_report.h"
 #include "app/io/report_scripts.h"
+#include "tests/app/test_support/chromium.h"
 #include "core/common/error.h"
 
 namespace wedgeshift {
@@ -140,70 +141,24 @@ TEST(ReportCharts, DefaultViewIsTheShiftWindow) {
   EXPECT_DOUBLE_EQ(data["window"][1].get<double>(), 0.3);   // 0.2 + 0.5, clipped at the end
 }
 
-std::string Attr(const std::string& tag, const std::string& name) {
-  const std::string key = " " + name + "=\"";
-  const std::size_t at = tag.find(key);
-  if (at == std::string::npos) return "";
-  const std::size_t begin = at + key.size();
-  return tag.substr(begin, tag.find('"', begin) - begin);
-}
-
-// "a,b" -> {a, b}.
-std::pair<double, double> Window(const std::string& text) {
-  const std::size_t comma = text.find(',');
-  if (comma == std::string::npos) return {-1, -1};
-  return {std::atof(text.substr(0, comma).c_str()), std::atof(text.substr(comma + 1).c_str())};
-}
-
 // The page in a real browser, offline: the charts draw (series-coloured pixels in every
 // chart's canvas), the default view is the shift window, zooming the first chart (the page's
 // test hook, via #zoom=) moves every other chart, and no script error is logged.
 TEST(ReportCharts, ZoomIsSynchronisedInHeadlessChromium) {
   if (!report_scripts::HaveDygraphs()) GTEST_SKIP() << "built without libjs-dygraphs";
-  const std::string chromium = "/usr/bin/chromium";
-  ASSERT_TRUE(fs::exists(chromium)) << "needs Chromium at /usr/bin/chromium (apt-get install chromium)";
+  ASSERT_TRUE(chromium::Available()) << chromium::Missing();
   const std::string dir = FreshDir("chromium");
   const std::string report = dir + "/report.html";
   WriteHtmlReport({ShiftFixture(dir), kData + "run_b"}, report, ReportOptions{});
-  const std::string flags =
-      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
-      " --disable-background-networking --disable-component-update --disable-sync"
-      " --enable-logging=stderr --v=0 --user-data-dir=\"" + dir + "/profile\"";
-  const std::string dom = dir + "/dom.html", log = dir + "/chromium.log";
-  const std::string dump = "timeout 120 " + chromium + flags + " --dump-dom \"file://" + report +
-                           "#zoom=0.05,0.12\" > \"" + dom + "\" 2> \"" + log + "\"";
-  ASSERT_EQ(std::system(dump.c_str()), 0) << ReadText(log);
-  const std::string text = ReadText(dom);
-  const std::string log_text = ReadText(log);
-  EXPECT_EQ(log_text.find("Uncaught"), std::string::npos) << log_text;
-  EXPECT_EQ(log_text.find(":CONSOLE("), std::string::npos) << log_text;
-
-  const std::size_t html_at = text.find("<html");
-  ASSERT_NE(html_at, std::string::npos) << text.substr(0, 500);
-  const std::string html_tag = text.substr(html_at, text.find('>', html_at) - html_at);
-  EXPECT_EQ(Attr(html_tag, "data-js-errors"), "") << html_tag;
-  EXPECT_NE(Attr(html_tag, "class").find("charts"), std::string::npos) << html_tag;
-  const std::size_t panels = Count(text, "<svg");
+  const chromium::Page page = chromium::DumpDom(report, dir, "#zoom=0.05,0.12");
+  const std::size_t panels = Count(page.dom, "<svg");
   ASSERT_EQ(panels, 8u);
-  EXPECT_EQ(Attr(html_tag, "data-charts"), std::to_string(panels));
-  const auto def = Window(Attr(html_tag, "data-default-window"));
+  chromium::ExpectChartsDrawnAndZoomed(page, panels, 0.05, 0.12);
+  const auto def = chromium::Window(chromium::Attr(chromium::HtmlTag(page), "data-default-window"));
   // The shift run's window (0.15 − 0.2 … 0.2 + 0.5 s), clipped to the runs' span 0 … 0.4 s
   // (run_b ends later; it has no shift command).
   EXPECT_NEAR(def.first, 0.0, 1e-9);
   EXPECT_NEAR(def.second, 0.4, 1e-9);
-
-  for (std::size_t k = 0; k < panels; ++k) {
-    const std::string id = "id=\"chart-" + std::to_string(k) + "\"";
-    const std::size_t at = text.find(id);
-    ASSERT_NE(at, std::string::npos) << id;
-    const std::size_t open = text.rfind('<', at);
-    const std::string tag = text.substr(open, text.find('>', at) - open);
-    EXPECT_EQ(Attr(tag, "data-drawn"), "1") << tag;
-    EXPECT_GT(std::atoi(Attr(tag, "data-ink").c_str()), 50) << "chart " << k << " is blank: " << tag;
-    const auto w = Window(Attr(tag, "data-window"));
-    EXPECT_NEAR(w.first, 0.05, 1e-9) << "chart " << k << " did not follow the zoom: " << tag;
-    EXPECT_NEAR(w.second, 0.12, 1e-9) << tag;
-  }
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/io/report_scripts.h"
+#include "tests/app/test_support/chromium.h"
 #include "core/common/error.h"
 
 namespace wedgeshift {
@@ -381,33 +382,21 @@ TEST(Report, CommandLine) {
 // The report opens in a real browser offline: the DOM Chromium builds holds every series, and a
 // screenshot is drawn.
 TEST(Report, RendersInHeadlessChromium) {
-  const std::string chromium = "/usr/bin/chromium";
-  ASSERT_TRUE(fs::exists(chromium))
-      << "headless render test needs Chromium at /usr/bin/chromium: install the package "
-         "`chromium` (e.g. apt-get install -y chromium)";
+  ASSERT_TRUE(chromium::Available()) << chromium::Missing();
   const std::string dir = FreshDir("chromium");
   const std::string report = dir + "/report.html";
   WriteHtmlReport({kData + "run_a", kData + "run_b"}, report, ReportOptions{});
-  const std::string flags =
-      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
-      " --disable-background-networking --disable-component-update --disable-sync"
-      " --user-data-dir=\"" + dir + "/profile\"";
-  const std::string dom = dir + "/dom.html", log = dir + "/chromium.log";
-  const std::string dump = "timeout 120 " + chromium + flags + " --dump-dom \"file://" + report +
-                           "\" > \"" + dom + "\" 2> \"" + log + "\"";
-  ASSERT_EQ(std::system(dump.c_str()), 0) << ReadText(log);
-  const std::string text = ReadText(dom);
+  const chromium::Page page = chromium::DumpDom(report, dir, "", /*log_console=*/false);
+  ASSERT_EQ(page.exit_code, 0) << page.log;
+  const std::string& text = page.dom;
   EXPECT_EQ(Count(text, "class=\"series\""), 15u) << text.substr(0, 2000);
   EXPECT_EQ(Count(text, "<svg"), 8u);
   EXPECT_NE(text.find("data-signal=\"CB1R_pressure_bar\""), std::string::npos);
 
   const std::string png = dir + "/report.png";
-  const std::string shot = "timeout 120 " + chromium + flags + " --hide-scrollbars"
-                           " --window-size=1200,2000 --screenshot=\"" + png + "\" \"file://" +
-                           report + "\" > \"" + log + "\" 2>&1";
-  ASSERT_EQ(std::system(shot.c_str()), 0) << ReadText(log);
+  ASSERT_EQ(chromium::Screenshot(report, png, dir), 0) << ReadText(dir + "/chromium.log");
   const std::string image = ReadText(png);
-  ASSERT_GT(image.size(), 1000u) << ReadText(log);
+  ASSERT_GT(image.size(), 1000u) << ReadText(dir + "/chromium.log");
   EXPECT_EQ(image.substr(1, 3), "PNG");
 }
 

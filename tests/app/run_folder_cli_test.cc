@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/app/test_support/cli_text.h"
+
 namespace wedgeshift {
 namespace {
 
@@ -26,20 +28,9 @@ namespace fs = std::filesystem;
 const fs::path kSource = fs::path(WEDGESHIFT_SOURCE_DIR);
 const std::string kCli = WEDGESHIFT_CLI;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using cli_text::ReadText;
 
-std::size_t CountLines(const fs::path& p) {
-  std::ifstream in(p);
-  std::size_t n = 0;
-  std::string line;
-  while (std::getline(in, line)) ++n;
-  return n;
-}
+std::size_t CountLines(const fs::path& p) { return cli_text::Lines(ReadText(p)).size(); }
 
 struct Proc {
   pid_t pid = -1;

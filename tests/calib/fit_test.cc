@@ -8,6 +8,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "calib/fit.h"
 #include "calib/fit_model.h"
@@ -15,6 +16,8 @@
 #include "calib/fit_problem.h"
 #include "calib/synth_log.h"
 #include "core/common/error.h"
+#include "app/io/report_charts.h"
+#include "tests/app/test_support/chromium.h"
 
 namespace wedgeshift {
 namespace {
@@ -239,6 +242,27 @@ TEST(Fit, OutputsOpenAndFittedYamlIsADerivedScenario) {
   EXPECT_NE(h.find("class=\"heatmap\""), std::string::npos);
   EXPECT_NE(h.find("histogram F_n_N"), std::string::npos);
   EXPECT_NE(h.find("</html>"), std::string::npos);
+  // The logs are also the reports' interactive charts: one per residual block (measured,
+  // initial, fitted), the SVG kept beside each.
+  if (!HaveCharts()) return;
+  const std::size_t at = h.find("<script type=\"application/json\" id=\"report-data\">");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t begin = h.find('>', at) + 1;
+  const nlohmann::json data = nlohmann::json::parse(h.substr(begin, h.find("</script>", begin) - begin));
+  ASSERT_EQ(data["panels"].size(), r.blocks.size());
+  for (std::size_t k = 0; k < r.blocks.size(); ++k) {
+    const nlohmann::json& p = data["panels"][k];
+    ASSERT_EQ(p["series"].size(), 3u);
+    EXPECT_EQ(p["series"][2]["label"], "fitted");
+    EXPECT_EQ(p["series"][2]["y"].size(), r.blocks[k].fitted.size());
+    EXPECT_NEAR(p["series"][0]["y"][0].get<double>(), r.blocks[k].measured[0],
+                1e-6 * std::abs(r.blocks[k].measured[0]) + 1e-12);
+    EXPECT_NE(h.find("id=\"chart-" + std::to_string(k) + "\""), std::string::npos);
+  }
+  // In a browser: no script error, every chart draws, zooming one zooms all.
+  ASSERT_TRUE(chromium::Available()) << chromium::Missing();
+  const chromium::Page page = chromium::DumpDom(d + "/out/report.html", d, "#zoom=0.1,0.3");
+  chromium::ExpectChartsDrawnAndZoomed(page, r.blocks.size(), 0.1, 0.3);
 }
 
 std::string ProblemError(const std::string& name, const std::string& text) {

@@ -21,6 +21,8 @@
 
 #include "app/io/yaml_archive.h"
 #include "core/shift/shift_calibration.h"
+#include "tests/app/test_support/chromium.h"
+#include "tests/app/test_support/cli_text.h"
 
 namespace wedgeshift {
 namespace {
@@ -29,18 +31,8 @@ namespace fs = std::filesystem;
 const fs::path kSource = fs::path(WEDGESHIFT_SOURCE_DIR);
 const std::string kCli = WEDGESHIFT_CLI;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using cli_text::Quote;
+using cli_text::ReadText;
 
 struct CliRun {
   int code = -1;
@@ -320,6 +312,27 @@ TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
   const CliRun s = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LN_BOBYQ --out bad");
   EXPECT_EQ(s.code, 1);
   EXPECT_NE(s.err.find("did you mean LN_BOBYQA"), std::string::npos) << s.err;
+}
+
+// The optimiser's report uses the same interactive charts as `report` (before/after runs in
+// the paper's panels): in headless Chromium it loads without script errors, every chart draws
+// and zooming the first moves them all.
+TEST_F(OptimiseCli, ReportChartsDrawAndZoomTogetherInHeadlessChromium) {
+  ASSERT_TRUE(chromium::Available()) << chromium::Missing();
+  const CliRun r = Run(Short(6) + " --out opt --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const std::string report = (dir_ / "opt" / "report.html").string();
+  const std::string html = ReadText(report);
+  if (html.find("id=\"report-data\"") == std::string::npos)
+    GTEST_SKIP() << "built without libjs-dygraphs: the report has its SVG only";
+  std::size_t charts = 0;
+  for (std::size_t at = html.find("class=\"chart\" id=\"chart-"); at != std::string::npos;
+       at = html.find("class=\"chart\" id=\"chart-", at + 1))
+    ++charts;
+  ASSERT_GE(charts, 5u);
+  const chromium::Page page = chromium::DumpDom(report, dir_.string(), "#zoom=0.1,0.3");
+  chromium::ExpectChartsDrawnAndZoomed(page, charts, 0.1, 0.3);
+  EXPECT_NE(page.dom.find("id=\"convergence\""), std::string::npos);  // its own SVG stays
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 // Text helpers shared by the tests that drive the `wedgeshift` tool through a shell
-// (tests/app/cli_test.cc, tests/studies/study_cli_test.cc): read and write whole files, split
+// (tests/app/cli_test.cc, run_folder_cli_test.cc, tests/studies/study_cli_test.cc,
+// tests/optim/optimise_cli_test.cc): read and write whole files, split
 // lines, and single-quote an argument for /bin/sh.
 #include <filesystem>
 #include <fstream>
