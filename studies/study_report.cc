@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "app/io/report_charts.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 #include "studies/analysis.h"
@@ -219,16 +220,23 @@ void ParetoPlots(const StudySpec& spec, const Data& d, const std::vector<std::si
   o << "</div>\n";
 }
 
-void MainEffectPlots(const Data& d, const std::vector<std::size_t>& outs, std::ostream& o) {
+// Each main-effect panel is also an interactive chart (app/io/report_charts.h, as in the
+// simulation, optimiser and fit reports): the same x (position in the range) on all, so
+// zooming one zooms all; the values under the cursor. The SVG stays as the fallback.
+void MainEffectPlots(const Data& d, const std::vector<std::size_t>& outs, std::ostream& o,
+                     std::vector<ChartPanel>* charts) {
   o << "<p class=\"dim\">Mean of each output over the points in each bin of one variable (its "
        "levels, or five equal-count bins), the other variables averaged out; x is the variable's "
        "position within its sampled range (0 = lowest, 1 = highest). Infeasible points count (they keep "
        "their outputs); failed points do not.</p>\n<p>";
   for (std::size_t v = 0; v < d.in.size(); ++v)
     o << "<span class=\"swatch\" style=\"background:" << Colour(v) << "\"></span>" << Esc(d.in[v]) << " &#160; ";
-  o << "</p>\n<div class=\"grid-panels\">\n";
+  o << "</p>\n" << ChartControls() << "<div class=\"grid-panels\">\n";
   for (std::size_t k : outs) {
     const std::vector<double> y = d.Column(false, k, false);
+    ChartPanel chart;
+    chart.title = d.out[k];
+    chart.xlabel = "variable position in its range";
     std::vector<MainEffect> me;
     std::vector<Range> xr;
     std::vector<double> all;
@@ -247,11 +255,17 @@ void MainEffectPlots(const Data& d, const std::vector<std::size_t>& outs, std::o
       if (me[v].x.empty()) continue;
       o << "<polyline fill=\"none\" stroke=\"" << Colour(v) << "\" stroke-width=\"2\" points=\"";
       const double lo = xr[v].lo, hi = xr[v].hi;
-      for (std::size_t b = 0; b < me[v].x.size(); ++b)
+      ChartSeries cs{d.in[v], v, Colour(v), "", {}, {}};
+      for (std::size_t b = 0; b < me[v].x.size(); ++b) {
         o << G(p.X((me[v].x[b] - lo) / (hi - lo)), 5) << "," << G(p.Y(me[v].mean[b]), 5) << " ";
+        cs.t.push_back((me[v].x[b] - lo) / (hi - lo));
+        cs.y.push_back(me[v].mean[b]);
+      }
       o << "\"/>\n";
+      chart.series.push_back(std::move(cs));
     }
-    o << "</svg></div>\n";
+    o << "</svg>" << ChartBox(charts->size()) << "</div>\n";
+    charts->push_back(std::move(chart));
   }
   o << "</div>\n";
 }
@@ -444,7 +458,7 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
 
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>study "
-    << Esc(spec.name) << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n<h1>Study "
+    << Esc(spec.name) << "</title>\n<style>" << kStyle << ChartStyle() << "</style>\n</head>\n<body>\n<h1>Study "
     << Esc(spec.name) << "</h1>\n<p>" << Esc(spec.file) << " — sampler " << spec.sampler.kind << ", "
     << design.size() << " points, " << d.rows.size() << " evaluated: <span class=\"ok\">" << n_ok
     << " ok</span>, " << n_inf << " infeasible, <span class=\"" << (n_failed ? "fail" : "dim") << "\">"
@@ -475,7 +489,8 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
     h << "<p class=\"dim\">Needs two or more objectives in the study file (objectives:).</p>\n";
   }
   h << "<h2>Main effects</h2>\n";
-  MainEffectPlots(d, outs, h);
+  std::vector<ChartPanel> charts;
+  MainEffectPlots(d, outs, h, &charts);
   h << "<h2>Sensitivity</h2>\n";
   SensitivityBars(sens, d, outs, h);
   h << "<h2>Correlations</h2>\n<table id=\"correlations\"><tr><th>output</th>";
@@ -508,7 +523,7 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
     h << "</table>\n";
     if (shown > 500) h << "<p class=\"dim\">First 500 shown; all are in results.csv.</p>\n";
   }
-  h << "</body>\n</html>\n";
+  h << ChartScripts(charts, nullptr) << "</body>\n</html>\n";
   const std::string f = (folder / "report.html").string();
   WriteText(f, h.str());
   files.push_back(f);

@@ -13,9 +13,10 @@ namespace wedgeshift {
 namespace {
 
 // The SVG shows until report_charts.js has drawn the charts (html.charts), so a page without
-// scripts keeps its static panels.
+// scripts keeps its static panels; only the SVG beside a chart box hides (report_charts.js
+// marks its box's parent .charted), other SVG panels of the page stay.
 const char* const kChartStyle =
-    ".chart,.chart-legend{display:none}html.charts .panel svg{display:none}"
+    ".chart,.chart-legend{display:none}html.charts .charted>svg{display:none}"
     "html.charts .chart{display:block;height:320px;margin:4px 8px 0 0}"
     "html.charts .chart-legend{display:block;font-size:11px;min-height:3.2em;padding:2px 10px}"
     ".dygraph-title{font-size:14px}.dygraph-label{font-size:12px}"
@@ -75,8 +76,9 @@ std::string ChartScripts(const std::vector<ChartPanel>& panels, const double* wi
   o << ",\"panels\":[";
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const ChartPanel& p = panels[k];
-    o << (k ? "," : "") << "{\"title\":" << JsonText(p.title) << ",\"ylabel\":" << JsonText(p.ylabel)
-      << ",\"series\":[";
+    o << (k ? "," : "") << "{\"title\":" << JsonText(p.title) << ",\"ylabel\":" << JsonText(p.ylabel);
+    if (!p.xlabel.empty()) o << ",\"xlabel\":" << JsonText(p.xlabel);
+    o << ",\"series\":[";
     for (std::size_t i = 0; i < p.series.size(); ++i) {
       const ChartSeries& s = p.series[i];
       o << (i ? "," : "") << "{\"label\":" << JsonText(s.label) << ",\"run\":" << s.run

@@ -26,6 +26,7 @@ struct ChartSeries {
 struct ChartPanel {
   std::string title, ylabel;
   std::vector<ChartSeries> series;
+  std::string xlabel;  // empty: "time [s]" (series' t is time_s); else the x axis' name
 };
 
 bool HaveCharts();

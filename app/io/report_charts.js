@@ -1,6 +1,6 @@
-// Interactive charts of the wedgeshift report (app/io/html_report.cc inlines this file after
+// Interactive charts of the wedgeshift reports (app/io/report_charts.cc inlines this file after
 // dygraphs, Debian libjs-dygraphs): one dygraph per panel from the JSON in #report-data, zoom
-// (drag) and pan (shift+drag) in time, values under the cursor, runs toggled by the check boxes
+// (drag) and pan (shift+drag) in time (or the panels' common x, panel.xlabel), values under the cursor, runs toggled by the check boxes
 // of the run list, all panels zoomed together (dygraphs' synchronizer). The inline SVG stays in
 // the page and shows when scripts do not run; html.charts hides it once the charts are drawn.
 //
@@ -64,6 +64,9 @@
     var graphs = [];
     // Charts need their boxes laid out (html.charts shows them and hides the SVG); should a
     // chart fail, the SVG comes back.
+    document.querySelectorAll('div.chart').forEach(function (box) {
+      box.parentNode.classList.add('charted');  // its SVG hides (html.charts .charted>svg)
+    });
     root.classList.add('charts');
     try {
       draw(data, graphs);
@@ -86,7 +89,7 @@
         connectSeparatedPoints: true,
         title: p.title,
         ylabel: p.ylabel,
-        xlabel: 'time [s]',
+        xlabel: p.xlabel || 'time [s]',
         dateWindow: data.window,
         legend: 'always',
         labelsDiv: document.getElementById('legend-' + k),
@@ -94,7 +97,7 @@
         strokeWidth: 1.6,
         animatedZooms: false,
         axes: {
-          x: {valueFormatter: function (v) { return 't = ' + fmt(v) + ' s'; }},
+          x: {valueFormatter: function (v) { return p.xlabel ? p.xlabel + ' = ' + fmt(v) : 't = ' + fmt(v) + ' s'; }},
           y: {valueFormatter: fmt, axisLabelWidth: 60}
         },
         drawCallback: function (graph, initial) {

@@ -20,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/app/test_support/chromium.h"
 #include "tests/app/test_support/cli_text.h"
 
 #include "studies/study_store.h"
@@ -386,6 +387,36 @@ TEST_F(StudyCli, ErrorsAreOneLineNamingFileAndKey) {
   const CliRun empty = Run("study-report empty");
   EXPECT_EQ(empty.code, 1);
   EXPECT_NE(empty.err.find("empty/results.sqlite: no results store here"), std::string::npos) << empty.err;
+}
+
+// The study report's main-effect panels are the same interactive charts as the simulation,
+// optimiser and fit reports': in headless Chromium they load without script errors, draw, and
+// zoom together; the Pareto and sensitivity SVG panels (no chart) stay visible.
+TEST_F(StudyCli, ReportMainEffectChartsDrawAndZoomTogetherInHeadlessChromium) {
+  ASSERT_TRUE(chromium::Available()) << chromium::Missing();
+  WriteText(dir_ / "s.yaml", StudyText(12));
+  const CliRun r = Run("study s.yaml --out o --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string report = (dir_ / "o" / "report.html").string();
+  const std::string html = ReadText(report);
+  if (html.find("id=\"report-data\"") == std::string::npos)
+    GTEST_SKIP() << "built without libjs-dygraphs: the report has its SVG only";
+  std::size_t charts = 0;
+  for (std::size_t at = html.find("class=\"chart\" id=\"chart-"); at != std::string::npos;
+       at = html.find("class=\"chart\" id=\"chart-", at + 1))
+    ++charts;
+  ASSERT_GE(charts, 2u);
+  const chromium::Page page = chromium::DumpDom(report, dir_.string(), "#zoom=0.2,0.8");
+  chromium::ExpectChartsDrawnAndZoomed(page, charts, 0.2, 0.8);
+  // Only the panels with a chart hide their SVG.
+  std::size_t charted = 0;
+  for (std::size_t at = page.dom.find("class=\"panel charted\""); at != std::string::npos;
+       at = page.dom.find("class=\"panel charted\"", at + 1))
+    ++charted;
+  EXPECT_EQ(charted, charts);
+  const std::size_t sens = page.dom.find("<svg class=\"sensitivity\"");
+  ASSERT_NE(sens, std::string::npos);
+  EXPECT_EQ(page.dom.substr(page.dom.rfind("<div", sens), 19), "<div class=\"panel\">");
 }
 
 }  // namespace
