@@ -238,7 +238,7 @@ TEST_F(StudyCli, FailedPointsKeepTheirReasonAndStudyReportRebuildsTheReport) {
   for (const char* part : {"<svg id=\"scatter-matrix\"", "class=\"pareto\"", "class=\"main-effect\"",
                            "class=\"sensitivity\"", "out of range"})
     EXPECT_NE(again.find(part), std::string::npos) << part;
-  EXPECT_EQ(again.find("<script"), std::string::npos);
+  EXPECT_EQ(again.find("<script src"), std::string::npos);  // the charts' scripts are inline
   EXPECT_EQ(again.find("http://www.w3.org/2000/svg\"") == std::string::npos, false);
   EXPECT_EQ(again.find("src=\"http"), std::string::npos);
 }
