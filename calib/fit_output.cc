@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/io/atomic_dir.h"
+#include "app/io/csv_writer.h"
 #include "calib/fit_report.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -112,13 +113,13 @@ void WriteFitOutputs(const PreparedFit& fit, const FitResult& result, const std:
   WriteText(dir.Path("fitted.yaml"), FittedYaml(fit, result, out_dir));
   WriteText(dir.Path("summary.json"), SummaryJson(fit, result));
   std::ostringstream csv;
-  csv.precision(10);
   csv << "log,signal,time_s,measured,fitted,residual,weighted_residual\n";
+  const auto N = [](double v) { return FormatCsvNumber(v); };  // every digit (csv_writer.h)
   for (const FitBlockResult& b : result.blocks)
     for (std::size_t i = 0; i < b.time.size(); ++i) {
       const double e = b.measured[i] - b.fitted[i];
-      csv << b.log << "," << b.signal << "," << b.time[i] << "," << b.measured[i] << ","
-          << b.fitted[i] << "," << e << "," << e / b.sigma << "\n";
+      csv << b.log << "," << b.signal << "," << N(b.time[i]) << "," << N(b.measured[i]) << ","
+          << N(b.fitted[i]) << "," << N(e) << "," << N(e / b.sigma) << "\n";
     }
   WriteText(dir.Path("residuals.csv"), csv.str());
   WriteText(dir.Path("report.html"), RenderFitReport(fit, result));

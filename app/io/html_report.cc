@@ -577,8 +577,9 @@ RunData LoadRunFolder(const std::string& dir) {
   }
   {
     // Plots and the time-window metrics assume time runs forward (a hand-edited or
-    // concatenated file may not). Equal stamps are tolerated: %.10g can round two close
-    // samples of a long run to one text.
+    // concatenated file may not). Equal stamps are tolerated: event rows repeat a time,
+    // and files written with fewer digits (before issue 12: %.10g) can round two close samples
+    // of a long run to one text.
     const std::size_t it = run.trajectory.ColumnIndex("time_s");
     const auto& rows = run.trajectory.rows;
     for (std::size_t i = 1; i < rows.size(); ++i)
