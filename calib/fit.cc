@@ -16,6 +16,7 @@
 #include <ceres/evaluation_callback.h>
 
 #include "core/common/error.h"
+#include "calib/multistart.h"
 #include "core/common/parameter_path.h"
 
 namespace wedgeshift {
@@ -250,11 +251,14 @@ class BlockCost : public ceres::CostFunction {
 
 class ProgressForwarder : public ceres::IterationCallback {
  public:
-  ProgressForwarder(const FitProgressCallback& cb, const SimulationCache* cache, Clock::time_point t0)
-      : cb_(cb), cache_(cache), t0_(t0) {}
+  ProgressForwarder(const FitProgressCallback& cb, const SimulationCache* cache, Clock::time_point t0,
+                    const int* start, int starts)
+      : cb_(cb), cache_(cache), t0_(t0), start_(start), starts_(starts) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (cb_) {
       FitProgress p;
+      p.start = *start_;
+      p.starts = starts_;
       p.iteration = s.iteration;
       p.cost = s.cost;
       p.step_norm = s.step_norm;
@@ -269,6 +273,8 @@ class ProgressForwarder : public ceres::IterationCallback {
   FitProgressCallback cb_;
   const SimulationCache* cache_;
   Clock::time_point t0_;
+  const int* start_;
+  int starts_;
 };
 
 ceres::LossFunction* MakeLoss(const FitLossSpec& l) {
@@ -443,19 +449,86 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   so.num_threads = 1;  // the simulations are the parallel part
   so.max_num_consecutive_invalid_steps = 100;  // out-of-bound candidates cost no simulation
   so.logging_type = ceres::SILENT;
-  ProgressForwarder fwd(progress, &cache, t_start);
+  // Multistart (solver.multistart = K): the given start plus K − 1 Halton points inside the
+  // bounds, each run by the local solver, the lowest final cost wins (calib/multistart.h).
+  const int K = p.solver.multistart;
+  const int max_it = p.solver.max_iterations;
+  const int screen_it = K > 1 && p.solver.screen_iterations > 0
+                            ? std::min(p.solver.screen_iterations, max_it) : max_it;
+  std::vector<double> zlo(n), zhi(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    zlo[v] = fit.vars[v].lower / fit.vars[v].scale;
+    zhi[v] = fit.vars[v].upper / fit.vars[v].scale;
+  }
+  int current_start = 0;
+  ProgressForwarder fwd(progress, &cache, t_start, &current_start, K);
   so.callbacks.push_back(&fwd);
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  res.cost_initial = summary.initial_cost;
-  res.cost_final = summary.final_cost;
-  res.iterations = int(summary.iterations.size()) - 1;
-  res.termination = ceres::TerminationTypeToString(summary.termination_type);
-  res.message = summary.message;
-  res.converged = summary.termination_type == ceres::CONVERGENCE;
-  if (summary.termination_type == ceres::FAILURE)
-    res.warnings.push_back("the solver failed: " + summary.message + " (" + cache.error() + ")");
-  else if (summary.termination_type == ceres::NO_CONVERGENCE)
+  const LocalSolve solve = [&](const std::vector<double>& s0, int iterations, int index) {
+    LocalOutcome o;
+    current_start = index;
+    std::copy(s0.begin(), s0.end(), z.begin());  // in place: Ceres and the cache hold &z[v]
+    if (index > 0) {  // the given start was checked above
+      cache.PrepareForEvaluation(false, true);
+      for (std::size_t l = 0; l < fit.logs.size(); ++l)
+        if (!cache.ok(int(l))) {
+          o.x = s0;
+          o.usable = false;
+          o.status = "MODEL_FAILS";
+          o.message = cache.error();
+          return o;
+        }
+    }
+    so.max_num_iterations = iterations;
+    ceres::Solver::Summary sm;
+    ceres::Solve(so, &problem, &sm);
+    o.x = z;
+    o.cost_initial = sm.initial_cost;
+    o.cost_final = sm.final_cost;
+    o.iterations = int(sm.iterations.size()) - 1;
+    o.status = ceres::TerminationTypeToString(sm.termination_type);
+    o.message = sm.message;
+    o.converged = sm.termination_type == ceres::CONVERGENCE;
+    o.usable = sm.termination_type != ceres::FAILURE && std::isfinite(sm.final_cost);
+    if (!o.usable && o.message.empty()) o.message = cache.error();
+    return o;
+  };
+  const MultistartResult ms =
+      RunMultistart(MultistartPoints(z, zlo, zhi, K), screen_it, max_it, solve);
+  const LocalOutcome& best = ms.final_outcome;
+  std::copy(best.x.begin(), best.x.end(), z.begin());
+  current_start = ms.best;
+  res.best_start = ms.best;
+  res.polished = ms.polished;
+  res.starts_at_best = 0;
+  for (const StartRecord& sr : ms.starts) {
+    FitStartResult fr;
+    fr.index = sr.index;
+    for (std::size_t v = 0; v < n; ++v) {
+      fr.start.push_back(sr.start[v] * fit.vars[v].scale);
+      fr.end.push_back(sr.outcome.x[v] * fit.vars[v].scale);
+    }
+    fr.cost_initial = sr.outcome.cost_initial;
+    fr.cost_final = sr.outcome.cost_final;
+    fr.iterations = sr.outcome.iterations;
+    fr.status = sr.outcome.status;
+    if (sr.outcome.usable &&
+        sr.outcome.cost_final <= ms.starts[ms.best].outcome.cost_final * 1.01 + 1e-12)
+      ++res.starts_at_best;
+    res.starts.push_back(std::move(fr));
+  }
+  res.cost_initial = ms.starts[0].outcome.cost_initial;
+  res.cost_final = best.cost_final;
+  res.iterations = best.iterations;
+  res.termination = best.status;
+  res.message = best.message;
+  res.converged = best.converged;
+  if (K > 1 && ms.best != 0)
+    res.warnings.push_back("multistart: the best of " + std::to_string(K) + " starts is start " +
+                           std::to_string(ms.best) + ", not the given initial values (cost " +
+                           std::to_string(ms.starts[0].outcome.cost_final) + " from them)");
+  if (best.status == "FAILURE")
+    res.warnings.push_back("the solver failed: " + best.message + " (" + cache.error() + ")");
+  else if (best.status == "NO_CONVERGENCE")
     res.warnings.push_back("the solver stopped after " + std::to_string(res.iterations) +
                            " iterations without converging (solver.max_iterations)");
 

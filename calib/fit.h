@@ -50,11 +50,22 @@ struct FitBlockResult {
 };
 
 struct FitProgress {
+  int start = 0;             // multistart: 0 the given initial values, −1 the polish of the best
+  int starts = 1;
   int iteration = 0;
   double cost = 0.0;
   double step_norm = 0.0;
   long simulations = 0;
   double elapsed_s = 0.0;
+};
+
+// One start of the multistart stage (solver.multistart), in key units.
+struct FitStartResult {
+  int index = 0;
+  std::vector<double> start, end;   // per variable (order of `parameters`)
+  double cost_initial = 0.0, cost_final = 0.0;
+  int iterations = 0;
+  std::string status;               // Ceres' termination type, or MODEL_FAILS
 };
 
 struct FitResult {
@@ -75,6 +86,10 @@ struct FitResult {
   long simulations = 0;
   long jacobian_evaluations = 0;
   double wall_time_s = 0.0;
+  std::vector<FitStartResult> starts;   // every start (one when solver.multistart is 1)
+  int best_start = 0;
+  bool polished = false;                // the best start was polished with max_iterations
+  int starts_at_best = 1;               // starts whose final cost is within 1 % of the best
 };
 
 using FitProgressCallback = std::function<void(const FitProgress&)>;

@@ -77,6 +77,24 @@ std::string SummaryJson(const PreparedFit& fit, const FitResult& r) {
   j["jacobian_evaluations"] = r.jacobian_evaluations;
   j["wall_time_s"] = r.wall_time_s;
   j["loss"] = {{"kind", fit.problem.loss.kind}, {"scale", fit.problem.loss.scale}};
+  {  // every start of the multistart stage (one entry without it)
+    nlohmann::json runs = nlohmann::json::array();
+    for (const FitStartResult& s : r.starts) {
+      nlohmann::json st = nlohmann::json::object(), en = nlohmann::json::object();
+      for (std::size_t v = 0; v < fit.vars.size() && v < s.start.size(); ++v) {
+        st[fit.vars[v].label] = s.start[v];
+        en[fit.vars[v].label] = s.end[v];
+      }
+      nlohmann::json c = {{"index", s.index}, {"status", s.status},
+                          {"iterations", s.iterations}, {"start", st}, {"end", en}};
+      c["cost_initial"] = std::isfinite(s.cost_initial) ? nlohmann::json(s.cost_initial) : nlohmann::json();
+      c["cost_final"] = std::isfinite(s.cost_final) ? nlohmann::json(s.cost_final) : nlohmann::json();
+      runs.push_back(c);
+    }
+    j["multistart"] = {{"starts", int(r.starts.size())}, {"best", r.best_start},
+                       {"polished", r.polished}, {"starts_at_best", r.starts_at_best},
+                       {"runs", runs}};
+  }
   nlohmann::json ps = nlohmann::json::array();
   std::vector<std::string> labels;
   for (const FitParameterResult& p : r.parameters) {

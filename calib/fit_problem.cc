@@ -189,7 +189,8 @@ FitProblem LoadFitProblem(const std::string& path) {
     const std::string w = KeyWhere(path, "solver");
     if (!n.IsMap()) throw InputError(w + ": expected a map of solver options");
     CheckKeys(n, w, {"max_iterations", "function_tolerance", "parameter_tolerance",
-                     "gradient_tolerance", "threads", "fd_step", "progress"});
+                     "gradient_tolerance", "threads", "fd_step", "progress", "multistart",
+                     "screen_iterations"});
     FitSolverSpec& s = p.solver;
     s.max_iterations = ReadIntOr(n, "max_iterations", w, 0, 10000, s.max_iterations);
     s.function_tolerance = ReadNumberOr(n, "function_tolerance", w, 0.0, 1.0, s.function_tolerance);
@@ -198,6 +199,8 @@ FitProblem LoadFitProblem(const std::string& path) {
     s.threads = ReadIntOr(n, "threads", w, 0, 1024, s.threads);
     s.fd_step = ReadNumberOr(n, "fd_step", w, 1e-8, 0.1, s.fd_step);
     s.progress = ReadFlagOr(n, "progress", w, s.progress);
+    s.multistart = ReadIntOr(n, "multistart", w, 1, 1000, s.multistart);
+    s.screen_iterations = ReadIntOr(n, "screen_iterations", w, 1, 10000, s.screen_iterations);
   }
   return p;
 }

@@ -41,18 +41,36 @@ int RunFit(const FitArgs& args, std::ostream& out) {
   FitProgressCallback progress;
   FitProgress last;
   auto detail = [](const FitProgress& p) {
-    char b[160];
-    std::snprintf(b, sizeof b, "cost %.6g, step %.3g, %ld simulations", p.cost, p.step_norm,
+    char b[200];
+    char s[48] = "";
+    if (p.starts > 1 && p.start >= 0) std::snprintf(s, sizeof s, "start %d/%d, ", p.start + 1, p.starts);
+    if (p.starts > 1 && p.start < 0) std::snprintf(s, sizeof s, "polish of the best, ");
+    std::snprintf(b, sizeof b, "%scost %.6g, step %.3g, %ld simulations", s, p.cost, p.step_norm,
                   p.simulations);
     return std::string(b);
   };
+  int last_start = 0;
   if (show)
     progress = [&](const FitProgress& p) {
+      // A new start: close its predecessor's line with its final cost (plain lines for a log).
+      if (p.start != last_start) {
+        bar.Finish(last.iteration, detail(last));
+        last_start = p.start;
+      }
       last = p;
       bar.Update(p.iteration, detail(p));
     };
   const FitResult r = RunFit(fit, progress);
   bar.Finish(r.iterations, detail(last));
+  if (r.starts.size() > 1) {
+    out << "multistart: " << r.starts.size() << " starts, best " << r.best_start
+        << (r.polished ? " (polished)" : "") << ", " << r.starts_at_best
+        << " reached the best cost within 1 %\n";
+    for (const FitStartResult& s : r.starts)
+      out << "  start " << s.index << ": " << s.status << " after " << s.iterations
+          << " iterations, cost " << s.cost_initial << " -> " << s.cost_final
+          << (s.index == r.best_start ? "  BEST" : "") << "\n";
+  }
   WriteFitOutputs(fit, r, dir);
   out << r.termination << " after " << r.iterations << " iterations: cost " << r.cost_initial
       << " -> " << r.cost_final << ", s^2 = " << FormatRounded(r.residual_variance) << ", "

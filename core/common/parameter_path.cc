@@ -132,7 +132,7 @@ bool IsUnitToken(const std::string& t) {
       "deg", "rad", "rpm", "pct", "percent", "mm", "m", "um", "km", "s", "ms", "us", "min", "h",
       "A", "mA", "V", "mV", "N", "kN", "Nm", "Nmm", "kgm2", "gm2", "kg", "g", "bar", "mbar",
       "Pa", "kPa", "MPa", "Ohm", "ohm", "mOhm", "H", "mH", "uH", "W", "kW", "J", "kJ", "kmh",
-      "Hz", "K", "degC", "C", "Wb", "Vs", "Nms", "s2", "m2", "mm2", "m3", "rad2", "Nm2"};
+      "Hz", "K", "degC", "C", "Wb", "Vs", "Ns", "Nms", "s2", "m2", "mm2", "m3", "rad2", "Nm2"};
   for (const char* u : kUnits)
     if (t == u) return true;
   return false;

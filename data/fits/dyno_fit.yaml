@@ -23,12 +23,12 @@ fit:
   - {signal: output_torque_Nm, sigma: 2}
   - {signal: CB26_F_n_N, sigma: 10}
 parameters:
-  - {name: "powertrain.wedge_actuators[0].hardware.clutch.mu_s", initial: 0.1575, lower: 0.132, upper: 0.25}
-  - {name: "powertrain.wedge_actuators[0].hardware.clutch.mu_k", initial: 0.1365, lower: 0.08, upper: 0.2}
-  - {name: powertrain.vehicle.k_v_Nm_per_rad, initial: 11400, lower: 3000, upper: 60000}
-  - {name: powertrain.vehicle.c_v_Nms_per_rad, initial: 210, lower: 10, upper: 1000}
-  - {name: "powertrain.converter.K_factor_rad_s_per_sqrtNm[12]", initial: 30.4, lower: 20, upper: 60}
-  - {name: powertrain.converter.J_t_kgm2, initial: 0.0735, lower: 0.02, upper: 0.2}
+  - {name: "powertrain.wedge_actuators[0].hardware.clutch.mu_s", initial: 0.14, lower: 0.132, upper: 0.25}
+  - {name: "powertrain.wedge_actuators[0].hardware.clutch.mu_k", initial: 0.12, lower: 0.08, upper: 0.2}
+  - {name: powertrain.vehicle.k_v_Nm_per_rad, initial: 15000, lower: 3000, upper: 60000}
+  - {name: powertrain.vehicle.c_v_Nms_per_rad, initial: 150, lower: 10, upper: 1000}
+  - {name: "powertrain.converter.K_factor_rad_s_per_sqrtNm[12]", initial: 35, lower: 20, upper: 60}
+  - {name: powertrain.converter.J_t_kgm2, initial: 0.06, lower: 0.02, upper: 0.2}
   - {name: offset.output_torque_Nm, initial: 0, lower: -50, upper: 50, scale: 1}
 loss: {kind: huber, scale: 3}
-solver: {max_iterations: 40, threads: 2}
+solver: {max_iterations: 80, threads: 2, multistart: 8, screen_iterations: 12}

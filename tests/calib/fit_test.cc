@@ -339,6 +339,17 @@ std::string ProblemError(const std::string& name, const std::string& text) {
   return "(no error)";
 }
 
+TEST(FitProblem, MultistartKeysAreChecked) {
+  const std::string head = "scenario: " + kScenario +
+                           "\nlogs: [{file: log.csv, mapping: map.yaml}]\nfit: [{signal: F_n_N, sigma: 1}]\n"
+                           "parameters: [{name: bench.actuator.k_wp_N_per_m, initial: 1e6, lower: 1e5, upper: 1e7}]\n";
+  EXPECT_EQ(ProblemError("m1.yaml", head + "solver: {multistart: 0}\n").rfind("m1.yaml: solver.multistart: ", 0), 0u);
+  EXPECT_NE(ProblemError("m1.yaml", head + "solver: {multistart: 0}\n").find("[1, 1000]"), std::string::npos);
+  EXPECT_EQ(ProblemError("m2.yaml", head + "solver: {multistart: 2.5}\n"),
+            "m2.yaml: solver.multistart: expected a whole number");
+  EXPECT_EQ(ProblemError("m3.yaml", head + "solver: {screen_iterations: -1}\n").rfind("m3.yaml: solver.screen_iterations: ", 0), 0u);
+}
+
 TEST(FitProblem, OneLineErrorsNameFileAndKey) {
   const std::string head = "scenario: " + kScenario +
                            "\nlogs: [{file: log.csv, mapping: map.yaml}]\nfit: [{signal: F_n_N, sigma: 1}]\n";

@@ -127,6 +127,8 @@ TEST(ParameterPathHelpers, SplitUnitsNumbers) {
   EXPECT_THROW(SplitParameterPath(""), InputError);
   EXPECT_EQ(UnitOfKey("alpha_deg"), "deg");
   EXPECT_EQ(UnitOfKey("k_wp_N_per_m"), "N/m");
+  EXPECT_EQ(UnitOfKey("c_wp_Ns_per_m"), "Ns/m");  // not "m": Ns is a unit token
+  EXPECT_EQ(UnitOfKey("c_v_Nms_per_rad"), "Nms/rad");
   EXPECT_EQ(UnitOfKey("J_m_kgm2"), "kgm2");
   EXPECT_EQ(UnitOfKey("slip_rad_s"), "rad/s");
   EXPECT_EQ(UnitOfKey("throttle_pct"), "%");
