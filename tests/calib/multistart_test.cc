@@ -36,7 +36,7 @@ TEST(Multistart, StartZeroIsTheGivenOneAndAllLieInsideTheBounds) {
 }
 
 // f(x, y) = (x² − 1)² + ¼ (x − 1)² + (y − ½)²: the global minimum f = 0 at (1, ½), a local one
-// at x ≈ −1.06 (f ≈ 0.93, f'' > 0). Local solver: gradient descent, step 0.02, converged when
+// at x ≈ −0.854 (f ≈ 0.93, f'' > 0). Local solver: gradient descent, step 0.02, converged when
 // |∇f| < 1e-9 (the LocalSolve contract: start, iteration cap, start index).
 double F(const std::vector<double>& x) {
   const double a = x[0] * x[0] - 1;
@@ -66,7 +66,7 @@ TEST(Multistart, FindsTheGlobalMinimumWhereTheSingleStartFails) {
   const std::vector<double> x0 = {-1.5, 0.0}, lo = {-2.0, -2.0}, hi = {2.0, 2.0};
   const MultistartResult single = RunMultistart(MultistartPoints(x0, lo, hi, 1), 5000, 5000, Descend);
   EXPECT_TRUE(single.final_outcome.converged);
-  EXPECT_NEAR(single.final_outcome.x[0], -1.06, 0.01);  // the local minimum
+  EXPECT_NEAR(single.final_outcome.x[0], -0.8536, 1e-3);  // the local minimum
   EXPECT_GT(single.final_outcome.cost_final, 0.9);
 
   const MultistartResult ms = RunMultistart(MultistartPoints(x0, lo, hi, 6), 5000, 5000, Descend);
