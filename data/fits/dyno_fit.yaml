@@ -6,10 +6,10 @@
 # The log covers 7.9-9.5 s; the model runs from the launch at 0 s with the scenario's own
 # throttle and shift calibration (the log does not cover the launch, so the throttle is not
 # driven from it: a profile held at the log's first value before 7.9 s would change the launch).
-# Initial values 5 % off the truth (an engineer's good guess). The basin is narrow since the
-# dyno log was regenerated after the held-wedge fix: from the earlier start (7-25 % off, μ_k
-# below the truth) or from 5 % off the other way the local solver ends in a local minimum
-# (s² 14-48, μ_s at its bound, the residual-autocorrelation warnings fire): see README.
+# Initial values: the scenario's own nominal values (what a user starts from, 7-25 % off the
+# truth, μ_k below it). From there the local solver alone ends in a local minimum (s² 46, μ_s at
+# its bound), so the fit has a multistart global stage: the nominal start plus 7 Halton points
+# in the bounds, 12 iterations each, the lowest cost polished to convergence (see README).
 # Run: wedgeshift fit data/fits/dyno_fit.yaml --out runs/dyno_fit
 name: dyno_fit
 scenario: ../scenarios/g_dyno_1_2_15pct.yaml

@@ -126,6 +126,42 @@ TEST(Fit, RecoversTheTruthInsideItsIntervals) {
   EXPECT_DOUBLE_EQ(r.correlation[0][0], 1.0);
 }
 
+// The multistart stage through RunFit: every start recorded (start 0 the given values, the rest
+// inside the bounds), the lowest cost wins and is polished, summary.json lists every run.
+TEST(Fit, MultistartRecordsEveryStartAndKeepsTheBest) {
+  const std::string d = Dir("multistart");
+  Synth syn;
+  syn.seed = 2;
+  MakeLog(d, syn);
+  const std::string file = MakeProblem(d, Problem{});
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string old = "solver: {threads: 2, progress: false}";
+  text.replace(text.find(old), old.size(),
+               "solver: {threads: 2, progress: false, multistart: 3, screen_iterations: 3}");
+  Write(d + "/problem_ms.yaml", text);
+  const PreparedFit fit = PrepareFit(LoadFitProblem(d + "/problem_ms.yaml"));
+  const FitResult r = RunFit(fit);
+  ASSERT_EQ(r.starts.size(), 3u);
+  EXPECT_DOUBLE_EQ(r.starts[0].start[0], 1.25e6);
+  EXPECT_DOUBLE_EQ(r.starts[0].start[1], 0.00205);
+  for (const FitStartResult& s : r.starts) {
+    EXPECT_LE(s.iterations, 3);
+    EXPECT_GT(s.start[0], 5.0e5);
+    EXPECT_LT(s.start[0], 3.0e6);
+    EXPECT_GE(s.cost_final, r.starts[r.best_start].cost_final);
+  }
+  EXPECT_NE(r.starts[1].start[0], r.starts[2].start[0]);
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_LE(r.cost_final, r.starts[r.best_start].cost_final);
+  EXPECT_TRUE(Inside(Param(r, "bench.actuator.k_wp_N_per_m"), 1.2e6));
+  EXPECT_TRUE(Inside(Param(r, "bench.actuator.S_wb0_m"), 0.0021));
+  const nlohmann::json j = nlohmann::json::parse(SummaryJson(fit, r));
+  ASSERT_EQ(j["multistart"]["runs"].size(), 3u);
+  EXPECT_EQ(j["multistart"]["best"].get<int>(), r.best_start);
+  EXPECT_TRUE(j["multistart"]["runs"][1]["start"].contains("bench.actuator.k_wp_N_per_m"));
+}
+
 TEST(Fit, IntervalCoverageOverTwentyNoiseSeeds) {
   int k_in = 0, s_in = 0;
   const int seeds = 20;
