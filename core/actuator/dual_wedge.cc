@@ -21,9 +21,7 @@ void DualWedgeParams::Validate(const std::string& where) const {
 }
 
 double ReflectedInertia(const DualWedgeParams& p, bool contact) {
-  const double lever = WedgeLever(p);
-  const double m = p.m_wb + (contact ? p.m_cp : 0.0);
-  return p.J_wg + p.n * p.n * (p.J_ws + p.J_m) + p.J_wb + m * lever * lever;
+  return ReflectedInertiaT<double>(p, contact);
 }
 
 DualWedgeMode InitialDualWedgeMode(const DualWedgeParams& p, double theta_wb,
@@ -57,34 +55,6 @@ void DualWedgeRoots(const DualWedgeParams& p, const DualWedgeMode& mode, double 
   } else {
     g[kDualWedgeRootForce] = 1.0;
   }
-}
-
-DualWedgeMode NextDualWedgeMode(const DualWedgeParams& p, const DualWedgeMode& mode, int index,
-                                int direction, double theta_wb, double* theta_wb_dot) {
-  DualWedgeMode next = mode;
-  switch (index) {
-    case kDualWedgeRootSlope:
-      if (!mode.contact) next.W = direction >= 0 ? +1 : -1;
-      break;
-    case kDualWedgeRootContact:
-      if (!mode.contact && direction > 0) {
-        // Plastic impact (eqs 19, 25 vs 27): the plate mass joins the block.
-        *theta_wb_dot *= ReflectedInertia(p, false) / ReflectedInertia(p, true);
-        next.contact = true;
-        next.W = theta_wb >= 0.0 ? +1 : -1;
-        next.pushing = next.W * *theta_wb_dot >= 0.0;
-      } else if (mode.contact && direction < 0) {
-        next.contact = false;
-        next.pushing = true;
-      }
-      break;
-    case kDualWedgeRootForce:
-      if (mode.contact) next.pushing = direction > 0;
-      break;
-    default:
-      break;
-  }
-  return next;
 }
 
 double SpringEnergy(const DualWedgeParams& p, double theta_wb) {

@@ -51,6 +51,7 @@
 #include "core/common/error.h"
 #include "core/common/field.h"
 #include "core/common/interp.h"
+#include "core/common/parameter_seed.h"
 
 namespace wedgeshift {
 
@@ -126,10 +127,25 @@ struct DualWedgeParams {
   void Validate(const std::string& where) const;
 };
 
-// R_wb tan α: axial travel of the block per radian of θ_wb (eq 9), m/rad.
-inline double WedgeLever(const DualWedgeParams& p) { return p.R_wb * std::tan(p.alpha); }
+// R_wb tan α: axial travel of the block per radian of θ_wb (eq 9), m/rad. The T versions
+// read the parameters through Par<T> (core/common/parameter_seed.h): with T = AD they carry
+// the derivatives with respect to the seeded parameters.
+template <typename T>
+T WedgeLeverT(const DualWedgeParams& p) {
+  using std::tan;
+  return Par<T>(p.R_wb) * tan(Par<T>(p.alpha));
+}
+inline double WedgeLever(const DualWedgeParams& p) { return WedgeLeverT<double>(p); }
 
 // J_open (eq 27) or J_contact (eq 25, with R_wb in the m_cp term, MODEL.md §2), kg·m².
+template <typename T>
+T ReflectedInertiaT(const DualWedgeParams& p, bool contact) {
+  const T lever = WedgeLeverT<T>(p);
+  const T m = contact ? T(Par<T>(p.m_wb) + Par<T>(p.m_cp)) : Par<T>(p.m_wb);
+  const T n = Par<T>(p.n);
+  return Par<T>(p.J_wg) + n * n * (Par<T>(p.J_ws) + Par<T>(p.J_m)) + Par<T>(p.J_wb) +
+         m * lever * lever;
+}
 double ReflectedInertia(const DualWedgeParams& p, bool contact);
 
 struct DualWedgeMode {
@@ -159,6 +175,23 @@ inline constexpr int kDualWedgeRootContact = 1;
 inline constexpr int kDualWedgeRootForce = 2;
 void DualWedgeRoots(const DualWedgeParams& p, const DualWedgeMode& mode, double theta_wb,
                     double theta_wb_dot, double* g);
+// The same functions for any scalar (T = AD: their state and parameter gradients, for the
+// event-time sensitivity dτ/dp = −(g_x s + g_p)/(g_x f), Galán et al. 1999).
+template <typename T>
+void DualWedgeRootsT(const DualWedgeParams& p, const DualWedgeMode& mode, const T& theta_wb,
+                     const T& theta_wb_dot, T* g) {
+  using std::abs;
+  const T lever = WedgeLeverT<T>(p);
+  const double W = mode.W >= 0 ? 1.0 : -1.0;
+  g[kDualWedgeRootSlope] = theta_wb;
+  g[kDualWedgeRootContact] = lever * abs(theta_wb) - Par<T>(p.S_wb0);
+  if (mode.contact) {
+    g[kDualWedgeRootForce] = Par<T>(p.k_wp) * (W * lever * theta_wb - Par<T>(p.S_wb0)) +
+                             Par<T>(p.c_wp) * W * lever * theta_wb_dot;
+  } else {
+    g[kDualWedgeRootForce] = 0.0 * theta_wb + 1.0;
+  }
+}
 
 // Next mode after root `index` crossed in `direction` (+1 rising, −1 falling). Writes the new
 // rate into *theta_wb_dot:
@@ -168,8 +201,41 @@ void DualWedgeRoots(const DualWedgeParams& p, const DualWedgeMode& mode, double 
 //   contact falling (in contact): open; the plate lands on its stop, the block keeps its rate.
 //   force (in contact): pushing = (direction > 0), rate unchanged.
 // Any other combination (a root that cannot cross in that mode) returns the mode unchanged.
-DualWedgeMode NextDualWedgeMode(const DualWedgeParams& p, const DualWedgeMode& mode, int index,
-                                int direction, double theta_wb, double* theta_wb_dot);
+// The reset map is written once for any scalar: with T = AD the new rate carries R_x and R_p
+// (the plastic impact's J_open/J_contact depends on m_cp, α, n, ...).
+template <typename T>
+DualWedgeMode NextDualWedgeModeT(const DualWedgeParams& p, const DualWedgeMode& mode, int index,
+                                 int direction, double theta_wb, T* theta_wb_dot) {
+  DualWedgeMode next = mode;
+  switch (index) {
+    case kDualWedgeRootSlope:
+      if (!mode.contact) next.W = direction >= 0 ? +1 : -1;
+      break;
+    case kDualWedgeRootContact:
+      if (!mode.contact && direction > 0) {
+        // Plastic impact (eqs 19, 25 vs 27): the plate mass joins the block.
+        *theta_wb_dot *= ReflectedInertiaT<T>(p, false) / ReflectedInertiaT<T>(p, true);
+        next.contact = true;
+        next.W = theta_wb >= 0.0 ? +1 : -1;
+        next.pushing = next.W * ValueOf(*theta_wb_dot) >= 0.0;
+      } else if (mode.contact && direction < 0) {
+        next.contact = false;
+        next.pushing = true;
+      }
+      break;
+    case kDualWedgeRootForce:
+      if (mode.contact) next.pushing = direction > 0;
+      break;
+    default:
+      break;
+  }
+  return next;
+}
+inline DualWedgeMode NextDualWedgeMode(const DualWedgeParams& p, const DualWedgeMode& mode,
+                                       int index, int direction, double theta_wb,
+                                       double* theta_wb_dot) {
+  return NextDualWedgeModeT<double>(p, mode, index, direction, theta_wb, theta_wb_dot);
+}
 
 template <typename T>
 struct DualWedgeSignals {
@@ -213,22 +279,25 @@ DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeM
                                       const HeldInterface<T>* held = nullptr) {
   using std::sqrt;
   using std::tanh;
-  const double lever = WedgeLever(p);
+  // Parameters through Par<T>: with T = double these are the fields (unchanged arithmetic).
+  const T lever = WedgeLeverT<T>(p);
+  const T n = Par<T>(p.n), K_t = Par<T>(p.K_t), I_max = Par<T>(p.I_max);
+  const T k_wp = Par<T>(p.k_wp), c_wp = Par<T>(p.c_wp);
   const double W = mode.W >= 0 ? 1.0 : -1.0;
   DualWedgeSignals<T> s;
 
   // Current limit (paper §5). The corner is at a time fixed by the input, not the state.
   const double I_val = ValueOf(I_cmd);
   if (I_val > p.I_max) {
-    s.I_m = 0.0 * I_cmd + p.I_max;
+    s.I_m = 0.0 * I_cmd + I_max;
   } else if (I_val < -p.I_max) {
-    s.I_m = 0.0 * I_cmd - p.I_max;
+    s.I_m = 0.0 * I_cmd - I_max;
   } else {
     s.I_m = I_cmd;
   }
-  const T theta_m_dot = p.n * theta_wb_dot;
-  s.T_motor = (p.n * p.K_t) * s.I_m;
-  s.P_elec = s.I_m * (p.R_m * s.I_m + p.K_t * theta_m_dot);
+  const T theta_m_dot = n * theta_wb_dot;
+  s.T_motor = (n * K_t) * s.I_m;
+  s.P_elec = s.I_m * (Par<T>(p.R_m) * s.I_m + K_t * theta_m_dot);
   s.P_motor_mech = s.T_motor * theta_wb_dot;
 
   // Eq 9 with the mode's slope (smooth inside the mode, = |θ_wb| R_wb tan α on its branch).
@@ -236,11 +305,11 @@ DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeM
   s.S_wb_dot = (W * lever) * theta_wb_dot;
 
   if (mode.contact) {
-    s.S_cp = s.S_wb - p.S_wb0;
+    s.S_cp = s.S_wb - Par<T>(p.S_wb0);
     if (mode.pushing) {
       // Eq 18 spring pack; unclipped inside the mode, the force root ends the branch.
-      s.F_n = p.k_wp * s.S_cp + p.c_wp * s.S_wb_dot;
-      s.P_spring_damping = p.c_wp * s.S_wb_dot * s.S_wb_dot;
+      s.F_n = k_wp * s.S_cp + c_wp * s.S_wb_dot;
+      s.P_spring_damping = c_wp * s.S_wb_dot * s.S_wb_dot;
     } else {
       s.F_n = 0.0 * theta_wb;
       s.P_spring_damping = 0.0 * theta_wb;
@@ -265,16 +334,16 @@ DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeM
   // Optional losses (header comment); exactly zero when off so the paper is reproduced.
   T T_loss = 0.0 * theta_wb;
   if (p.eta_worm < 1.0 || p.T_c_m > 0.0) {
-    const double eps = p.n * p.K_t * kLossCurrentScale;
+    const double eps = p.n * p.K_t * kLossCurrentScale;  // a smoothing scale, not physics
     const T Tm2 = s.T_motor * s.T_motor;
     const T abs_Tm = sqrt(Tm2 + eps * eps) - eps;
-    const T dir = tanh(theta_wb_dot / p.omega_loss);
-    const T mag = (1.0 - p.eta_worm) * abs_Tm + p.n * p.T_c_m;
+    const T dir = tanh(theta_wb_dot / Par<T>(p.omega_loss));
+    const T mag = (1.0 - Par<T>(p.eta_worm)) * abs_Tm + n * Par<T>(p.T_c_m);
     T_loss = -mag * dir;
   }
   s.P_worm_loss = -T_loss * theta_wb_dot;
 
-  const double J = ReflectedInertia(p, mode.contact);
+  const T J = ReflectedInertiaT<T>(p, mode.contact);
   const T wedge = (W * lever) * s.F_n;
   const T net = s.T_motor + s.T_fw - wedge + T_loss;
   s.theta_wb_ddot = net / J;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/common/field.h"
+#include "core/common/parameter_seed.h"
 
 namespace wedgeshift {
 
@@ -56,12 +57,14 @@ T FrictionCoefficient(const ClutchParams& p, const T& omega) {
   using std::abs;
   using std::exp;
   using std::tanh;
+  // Parameters through Par<T> (core/common/parameter_seed.h): with T = double the fields.
+  const T mu_k = Par<T>(p.mu_k);
   const T abs_omega = abs(omega);
-  const T decay = exp(-p.varsigma * abs_omega);
-  const T stribeck = 1.0 + (p.mu_s / p.mu_k - 1.0) * decay;
-  const T sliding = p.xi * p.R_cp * omega;
+  const T decay = exp(-Par<T>(p.varsigma) * abs_omega);
+  const T stribeck = 1.0 + (Par<T>(p.mu_s) / mu_k - 1.0) * decay;
+  const T sliding = Par<T>(p.xi) * Par<T>(p.R_cp) * omega;
   const T tanh_term = tanh(sliding);
-  const T mu = p.mu_k * stribeck * tanh_term;
+  const T mu = mu_k * stribeck * tanh_term;
   return mu;
 }
 
@@ -70,7 +73,7 @@ T FrictionCoefficient(const ClutchParams& p, const T& omega) {
 template <typename T>
 T ClutchTorque(const ClutchParams& p, const T& omega_slip, const T& F_n) {
   const T mu = FrictionCoefficient(p, omega_slip);
-  const T torque = (p.N * p.R_cp) * mu * F_n;
+  const T torque = (static_cast<double>(p.N) * Par<T>(p.R_cp)) * mu * F_n;
   return torque;
 }
 
@@ -80,7 +83,7 @@ T ClutchTorque(const ClutchParams& p, const T& omega_slip, const T& F_n) {
 template <typename T>
 T WedgeInterfaceTorque(const ClutchParams& p, const T& omega_w, const T& F_n) {
   const T mu = FrictionCoefficient(p, omega_w);
-  const T torque = p.R_cp * mu * F_n;
+  const T torque = Par<T>(p.R_cp) * mu * F_n;
   return torque;
 }
 

@@ -3,9 +3,11 @@
 // last point. Its breakpoints are where the integrator must stop and re-initialise (the input
 // has a kink there), so they are exposed.
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "core/common/interp.h"
+#include "core/common/parameter_seed.h"
 
 namespace wedgeshift {
 
@@ -26,5 +28,26 @@ struct Profile {
   // Interior kinks only: all points but the value is flat outside [front, back].
   const std::vector<double>& breakpoints() const { return time; }
 };
+
+// The profile's value at t for any scalar: with T = AD the knot values and knot times read
+// through Par<T> carry the derivatives with respect to the seeded knots (issue 7); with
+// T = double it is exactly Profile::operator().
+template <typename T>
+T ProfileAt(const Profile& pr, double t) {
+  if constexpr (std::is_same_v<T, double>) {
+    return pr(t);
+  } else {
+    const std::vector<double>& x = pr.time;
+    const std::vector<double>& y = pr.value;
+    if (x.size() == 1) return Par<T>(y[0]);
+    const std::size_t n = x.size() - 1;
+    if (t <= x[0]) return Par<T>(y[0]);
+    if (t >= x[n]) return Par<T>(y[n]);
+    const std::size_t i = FindInterval(x, t);
+    const T xi = Par<T>(x[i]), xj = Par<T>(x[i + 1]);
+    const T yi = Par<T>(y[i]), yj = Par<T>(y[i + 1]);
+    return yi + (yj - yi) / (xj - xi) * (t - xi);
+  }
+}
 
 }  // namespace wedgeshift

@@ -12,8 +12,10 @@ namespace wedgeshift {
 
 // Derived provides: int size() const; and
 //   template <typename T> void Eval(double t, const T* x, T* xdot) const;
-template <class Derived>
-class AutoDiffOdeSystem : public OdeSystem {
+// Base: OdeSystem, or SensitivitySystem (core/sim/sensitivity_system.h) for a model that also
+// gives parametric sensitivities; its RhsAD is the same Eval<AD>.
+template <class Derived, class Base = OdeSystem>
+class AutoDiffOdeSystem : public Base {
  public:
   void Rhs(double t, const double* x, double* xdot) override {
     self().template Eval<double>(t, x, xdot);

@@ -4,6 +4,8 @@
 
 #include "core/clutch/friction.h"
 #include "core/common/autodiff.h"
+#include "core/common/parameter_seed.h"
+#include "core/common/profile.h"
 
 namespace wedgeshift {
 
@@ -24,18 +26,32 @@ void BenchModel::Eval(double t, const T* x, T* xdot) const {
 template <typename T>
 BenchModel::Point<T> BenchModel::EvalImpl(double t, const T* x, T* xdot) const {
   // The plate speed is an input (speed-mode dyno); in the actuator's frame via orientation.
-  const double slip = config_.plate_speed(t);
-  const T omega_plate = T(config_.orientation * slip) + 0.0 * x[kTheta];
-  const T I_cmd = T(config_.current(t)) + 0.0 * x[kTheta];
+  // Profiles through ProfileAt<T>: with T = AD their knots may be seeded parameters.
+  const T slip = ProfileAt<T>(config_.plate_speed, t) + 0.0 * x[kTheta];
+  const T omega_plate = static_cast<double>(config_.orientation) * slip;
+  const T I_cmd = ProfileAt<T>(config_.current, t) + 0.0 * x[kTheta];
   Point<T> pt{wedge_.Eval(x, I_cmd, omega_plate, xdot), T(), slip};
   // Driveline-side dissipation of the clutch over all N interfaces (eq 20).
-  const T slip_T = T(slip) + 0.0 * x[kTheta];
-  pt.T_c = ClutchTorque(config_.actuator.clutch, slip_T, pt.s.F_n);
+  pt.T_c = ClutchTorque(config_.actuator.clutch, slip, pt.s.F_n);
   xdot[kClutchWork] = pt.T_c * slip;
   return pt;
 }
 template void BenchModel::Eval<double>(double, const double*, double*) const;
 template void BenchModel::Eval<AD>(double, const AD*, AD*) const;
+
+std::vector<AD> BenchModel::BreakpointsAD() const {
+  std::vector<AD> b;
+  for (const Profile* p : {&config_.current, &config_.plate_speed})
+    for (const double& tk : p->time) b.push_back(Par<AD>(tk));
+  return b;
+}
+
+std::vector<AD> BenchModel::InitialStateAD() const {
+  std::vector<AD> x(kStates, AD(0.0));
+  x[kTheta] = Par<AD>(config_.theta_wb0);
+  x[kTheta + 1] = Par<AD>(config_.theta_wb_dot0);
+  return x;
+}
 
 void BenchModel::StateScales(double* scale) const {
   scale[kTheta] = 1.0;        // rad
@@ -82,15 +98,19 @@ std::vector<std::string> BenchModel::SignalNames() const {
 }
 
 std::vector<double> BenchModel::Signals(double t, const double* x) const {
+  return SignalsT<double>(t, x);
+}
+
+template <typename T>
+std::vector<T> BenchModel::SignalsT(double t, const T* x) const {
   // The signals come from the RHS itself, so plotted and integrated physics cannot disagree.
-  std::vector<double> xdot(kStates);
-  const Point<double> pt = EvalImpl<double>(t, x, xdot.data());
-  const DualWedgeSignals<double>& s = pt.s;
-  const double T_c = pt.T_c, slip = pt.slip;
-  return {t,
-          config_.current(t),
+  std::vector<T> xdot(kStates);
+  const Point<T> pt = EvalImpl<T>(t, x, xdot.data());
+  const DualWedgeSignals<T>& s = pt.s;
+  return {T(t),
+          ProfileAt<T>(config_.current, t),
           s.I_m,
-          config_.actuator.n * x[kTheta],
+          Par<T>(config_.actuator.n) * x[kTheta],
           x[kTheta],
           x[kTheta + 1],
           s.S_wb,
@@ -98,14 +118,16 @@ std::vector<double> BenchModel::Signals(double t, const double* x) const {
           s.S_cp,
           s.F_n,
           s.T_fw,
-          T_c,
-          slip / kRpm,
+          pt.T_c,
+          pt.slip / kRpm,
           s.P_elec,
-          static_cast<double>(wedge_.mode.W),
+          T(static_cast<double>(wedge_.mode.W)),
           x[kEnergy + kEnergyElectrical],
           x[kEnergy + kEnergyMotor],
           x[kClutchWork]};
 }
+template std::vector<double> BenchModel::SignalsT<double>(double, const double*) const;
+template std::vector<AD> BenchModel::SignalsT<AD>(double, const AD*) const;
 
 std::vector<Metric> BenchModel::FinalMetrics(const double* x) const {
   const DualWedgeParams& p = config_.actuator;

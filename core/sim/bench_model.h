@@ -6,13 +6,14 @@
 #include <vector>
 
 #include "core/sim/autodiff_system.h"
+#include "core/sim/sensitivity_system.h"
 #include "core/sim/scenario.h"
 #include "core/sim/sim_result.h"
 #include "core/sim/wedge_unit.h"
 
 namespace wedgeshift {
 
-class BenchModel : public AutoDiffOdeSystem<BenchModel> {
+class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
  public:
   explicit BenchModel(const BenchConfig& config);
   BenchModel(const BenchModel&) = delete;  // points into `config` and into itself
@@ -28,6 +29,18 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel> {
   void Roots(double t, const double* x, double* g) override;
   bool OnRoots(double t, double* x, const int* dirs) override;
   void OnBreakpoint(double t, const double* x) override;
+
+  // Sensitivities (issue 7): the same Eval, roots and reset maps on AD scalars.
+  void RhsAD(double t, const AD* x, AD* xdot) override { Eval<AD>(t, x, xdot); }
+  void RootsAD(double, const AD* x, AD* g) override { wedge_.RootsT<AD>(x, g); }
+  void OnRootsAD(double t, AD* x, const int* dirs) override {
+    wedge_.OnRootsT<AD>(t, x, dirs, &events_);
+  }
+  std::vector<AD> BreakpointsAD() const override;
+  std::vector<AD> InitialStateAD() const override;
+  // Signals() on any scalar (same code path: with T = double exactly Signals()).
+  template <typename T>
+  std::vector<T> SignalsT(double t, const T* x) const;
 
   std::vector<double> InitialState();
   std::vector<double> Breakpoints() const;
@@ -48,7 +61,7 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel> {
   struct Point {
     DualWedgeSignals<T> s;
     T T_c;
-    double slip;
+    T slip;
   };
   template <typename T>
   Point<T> EvalImpl(double t, const T* x, T* xdot) const;

@@ -3,6 +3,7 @@
 // its discrete mode, and the bookkeeping both the bench and the powertrain need (energy
 // integrands, events, impact losses). The physics is core/actuator/dual_wedge.h.
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/actuator/dual_wedge.h"
@@ -72,30 +73,44 @@ struct WedgeUnit {
   void Roots(const double* x, double* g) const {
     DualWedgeRoots(*p, mode, x[state], x[state + 1], g);
   }
+  // The same root functions on any scalar (T = AD: their gradients for dτ/dp).
+  template <typename T>
+  void RootsT(const T* x, T* g) const {
+    DualWedgeRootsT<T>(*p, mode, x[state], x[state + 1], g);
+  }
 
   // Applies the crossings of this unit's roots (dirs has kDualWedgeRoots entries).
   bool OnRoots(double t, double* x, const int* dirs, std::vector<ModelEvent>* log) {
+    return OnRootsT<double>(t, x, dirs, log);
+  }
+  // The reset map on any scalar: with T = AD the new rate carries R_x, R_p (issue 7). The
+  // mode and the bookkeeping (events, switch loss) follow the values only.
+  template <typename T>
+  bool OnRootsT(double t, T* x, const int* dirs, std::vector<ModelEvent>* log) {
     bool changed = false;
     for (int i = 0; i < kDualWedgeRoots; ++i) {
       if (dirs[i] == 0) continue;
       const DualWedgeMode before = mode;
-      double rate = x[state + 1];
-      const double e_before = StoredEnergy(*p, mode, x[state], rate);
-      mode = NextDualWedgeMode(*p, mode, i, dirs[i], x[state], &rate);
+      const double theta = ValueOf(x[state]);
+      T rate = x[state + 1];
+      const double e_before = StoredEnergy(*p, mode, theta, ValueOf(rate));
+      mode = NextDualWedgeModeT<T>(*p, mode, i, dirs[i], theta, &rate);
       // Energy lost in the switch: the plastic impact when the plate joins the block, the
       // plate's kinetic energy when it lands on its stop (the block keeps its rate), and the
       // spring pack's energy when the plate is released.
-      switch_loss += e_before - StoredEnergy(*p, mode, x[state], rate);
-      if (rate != x[state + 1]) {
+      switch_loss += e_before - StoredEnergy(*p, mode, theta, ValueOf(rate));
+      if (ValueOf(rate) != ValueOf(x[state + 1])) {
         x[state + 1] = rate;
         changed = true;
+      } else if constexpr (!std::is_same_v<T, double>) {
+        x[state + 1] = rate;  // same value, the derivatives may still be scaled (R_x)
       }
       if (log) {
         const char* what = i == kDualWedgeRootSlope     ? (mode.W > 0 ? "slope A" : "slope B")
                            : i == kDualWedgeRootContact ? (mode.contact ? "contact" : "open")
                                                         : (mode.pushing ? "force>0" : "force<0");
         if (before.W != mode.W || before.contact != mode.contact || before.pushing != mode.pushing)
-          log->push_back({t, name, what, WedgeLever(*p) * mode.W * x[state]});
+          log->push_back({t, name, what, WedgeLever(*p) * mode.W * theta});
       }
     }
     return changed;

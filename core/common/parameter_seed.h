@@ -1,0 +1,66 @@
+#pragma once
+// Parameters as inputs of the templated RHS (issue 7): every physics function reads a model
+// parameter through Par<T>(p.field). With T = double that is the field itself (the plain
+// simulation is unchanged, bit for bit and in cost). With T = AD it is an AutoDiff scalar whose
+// derivative is the unit vector of that parameter when the field's address was seeded by a
+// ParameterSeedScope on this thread, and a constant otherwise. So ∂f/∂p comes out of the same
+// AutoDiff evaluation as ∂f/∂x, and the reset maps, root functions and signals written with
+// Par<T> give their parameter derivatives the same way (no finite differences anywhere).
+//
+// Parameters are addressed by the address of the SI double inside the config struct, which is
+// what ResolveParameter (core/common/parameter_path.h) returns for a dotted name, so any
+// Quantity or profile knot reachable by name can be seeded without naming it in the model.
+#include <cstddef>
+#include <type_traits>
+#include <vector>
+
+#include "core/common/autodiff.h"
+
+namespace wedgeshift {
+
+namespace parameter_seed_internal {
+struct Seeds {
+  const std::vector<const double*>* addresses = nullptr;
+  int offset = 0;      // derivative index of parameter 0
+  int directions = 0;  // length of every derivative vector
+};
+inline thread_local const Seeds* active = nullptr;
+}  // namespace parameter_seed_internal
+
+// While alive, Par<AD>(field) gives parameter k (field at addresses[k]) the unit derivative
+// offset + k in vectors of length `directions`. Scopes nest (the inner one wins).
+class ParameterSeedScope {
+ public:
+  ParameterSeedScope(const std::vector<const double*>& addresses, int offset, int directions)
+      : seeds_{&addresses, offset, directions}, previous_(parameter_seed_internal::active) {
+    parameter_seed_internal::active = &seeds_;
+  }
+  ~ParameterSeedScope() { parameter_seed_internal::active = previous_; }
+  ParameterSeedScope(const ParameterSeedScope&) = delete;
+  ParameterSeedScope& operator=(const ParameterSeedScope&) = delete;
+
+ private:
+  parameter_seed_internal::Seeds seeds_;
+  const parameter_seed_internal::Seeds* previous_;
+};
+
+// The parameter `v` (a field of a config struct, by reference: its address is its identity).
+template <typename T>
+inline T Par(const double& v) {
+  if constexpr (std::is_same_v<T, AD>) {
+    const parameter_seed_internal::Seeds* s = parameter_seed_internal::active;
+    if (s) {
+      const std::vector<const double*>& a = *s->addresses;
+      for (std::size_t k = 0; k < a.size(); ++k)
+        if (a[k] == &v) return AD(v, s->directions, s->offset + static_cast<int>(k));
+    }
+    return AD(v);
+  } else {
+    return T(v);
+  }
+}
+
+// A seeded AD scalar: value v, derivative vector d (length = the scope's directions).
+inline AD MakeAD(double v, const DerivVector& d) { return AD(v, d); }
+
+}  // namespace wedgeshift

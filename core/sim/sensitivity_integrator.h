@@ -1,0 +1,52 @@
+#pragma once
+// Forward parametric sensitivities through a hybrid run (issue 7): CVODES integrates
+// s_k = ∂x/∂p_k with the model's own AutoDiff fS (one AD evaluation gives f_x s_k + f_p,k for
+// every k), with error control on the sensitivities and on the quadrature (energy)
+// sensitivities. At every event and at every breakpoint the sensitivities jump as in Galán,
+// Feehery & Barton, Appl. Numer. Math. 31 (1999) 17–47, eqs (29)–(31):
+//   dτ/dp = −(g_x s⁻ + g_p) / (g_x f⁻)                       (a root g(x, p) = 0 at τ)
+//   dτ/dp = ∂t_b/∂p                                          (a breakpoint, e.g. a knot time)
+//   s⁺ = R_x s⁻ + R_p + (R_x f⁻ − f⁺) dτ/dp                 (reset map x⁺ = R(x⁻, p))
+// with R_x s⁻ + R_p and R_x f⁻ from one AD evaluation of the model's reset map (identity at a
+// breakpoint or a mode switch without a jump: then only (f⁻ − f⁺) dτ/dp remains), followed by
+// CVodeReInit + CVodeSensReInit (+ the quadrature re-inits).
+//
+// The plain Integrate (core/sim/cvode_integrator.h) is untouched: a run without sensitivities
+// costs what it did and gives the same numbers.
+#include <functional>
+#include <vector>
+
+#include "core/sim/cvode_integrator.h"
+#include "core/sim/sensitivity_system.h"
+#include "core/sim/solver_options.h"
+
+namespace wedgeshift {
+
+// Sensitivities of the whole state: S[k * n + i] = ∂x_i/∂p_k (n = system.size()).
+using SensitivityObserver = std::function<void(double t, const double* x, const double* S)>;
+// One per handled root: the time, which roots crossed (as OnRoots gets them) and dτ/dp_k.
+using EventObserver =
+    std::function<void(double t, const int* dirs, const std::vector<double>& dtau_dp)>;
+
+struct SensitivityStats {
+  SolverStats solver;
+  long sens_rhs_evals = 0;     // fS calls (each one AD evaluation for all parameters)
+  long sens_error_test_failures = 0;
+  long jumps = 0;              // sensitivity jumps applied (events + moving breakpoints)
+  long tangential_events = 0;  // g_x f⁻ ≈ 0 at an event: dτ/dp undefined (reported, set 0)
+};
+
+// params: the addresses of the SI parameter values (ResolveParameter(...).value); the model's
+// AD evaluations read them through Par<AD>. param_scale[k]: typical |p_k| for the sensitivity
+// tolerances (atol_S = atol · state scale / param_scale). x: x(t0) in, x(t_end) out; S: out,
+// size n · params.size(). Samples as Integrate: t0, t0 + dt, ..., t_end, plus a row after
+// every event. Throws SimulationError on failure.
+SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
+                                        const std::vector<const double*>& params,
+                                        const std::vector<double>& param_scale, double t0,
+                                        double t_end, std::vector<double>& x,
+                                        std::vector<double>& S, const SolverOptions& options,
+                                        double sample_dt, const SensitivityObserver& observer,
+                                        const EventObserver& on_event);
+
+}  // namespace wedgeshift
