@@ -131,7 +131,7 @@ struct DualWedgeParams {
 // read the parameters through Par<T> (core/common/parameter_seed.h): with T = AD they carry
 // the derivatives with respect to the seeded parameters.
 template <typename T>
-T WedgeLeverT(const DualWedgeParams& p) {
+ParScalar<T> WedgeLeverT(const DualWedgeParams& p) {
   using std::tan;
   return Par<T>(p.R_wb) * tan(Par<T>(p.alpha));
 }
@@ -139,10 +139,11 @@ inline double WedgeLever(const DualWedgeParams& p) { return WedgeLeverT<double>(
 
 // J_open (eq 27) or J_contact (eq 25, with R_wb in the m_cp term, MODEL.md §2), kg·m².
 template <typename T>
-T ReflectedInertiaT(const DualWedgeParams& p, bool contact) {
-  const T lever = WedgeLeverT<T>(p);
-  const T m = contact ? T(Par<T>(p.m_wb) + Par<T>(p.m_cp)) : Par<T>(p.m_wb);
-  const T n = Par<T>(p.n);
+ParScalar<T> ReflectedInertiaT(const DualWedgeParams& p, bool contact) {
+  using P = ParScalar<T>;
+  const P lever = WedgeLeverT<T>(p);
+  const P m = contact ? P(Par<T>(p.m_wb) + Par<T>(p.m_cp)) : Par<T>(p.m_wb);
+  const P n = Par<T>(p.n);
   return Par<T>(p.J_wg) + n * n * (Par<T>(p.J_ws) + Par<T>(p.J_m)) + Par<T>(p.J_wb) +
          m * lever * lever;
 }
@@ -181,7 +182,7 @@ template <typename T>
 void DualWedgeRootsT(const DualWedgeParams& p, const DualWedgeMode& mode, const T& theta_wb,
                      const T& theta_wb_dot, T* g) {
   using std::abs;
-  const T lever = WedgeLeverT<T>(p);
+  const ParScalar<T> lever = WedgeLeverT<T>(p);
   const double W = mode.W >= 0 ? 1.0 : -1.0;
   g[kDualWedgeRootSlope] = theta_wb;
   g[kDualWedgeRootContact] = lever * abs(theta_wb) - Par<T>(p.S_wb0);
@@ -279,10 +280,12 @@ DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeM
                                       const HeldInterface<T>* held = nullptr) {
   using std::sqrt;
   using std::tanh;
-  // Parameters through Par<T>: with T = double these are the fields (unchanged arithmetic).
-  const T lever = WedgeLeverT<T>(p);
-  const T n = Par<T>(p.n), K_t = Par<T>(p.K_t), I_max = Par<T>(p.I_max);
-  const T k_wp = Par<T>(p.k_wp), c_wp = Par<T>(p.c_wp);
+  // Parameters through Par<T>: doubles (the fields: unchanged arithmetic) except with
+  // T = SensAD (core/common/parameter_seed.h).
+  using P = ParScalar<T>;
+  const P lever = WedgeLeverT<T>(p);
+  const P n = Par<T>(p.n), K_t = Par<T>(p.K_t), I_max = Par<T>(p.I_max);
+  const P k_wp = Par<T>(p.k_wp), c_wp = Par<T>(p.c_wp);
   const double W = mode.W >= 0 ? 1.0 : -1.0;
   DualWedgeSignals<T> s;
 
@@ -343,7 +346,7 @@ DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeM
   }
   s.P_worm_loss = -T_loss * theta_wb_dot;
 
-  const T J = ReflectedInertiaT<T>(p, mode.contact);
+  const P J = ReflectedInertiaT<T>(p, mode.contact);
   const T wedge = (W * lever) * s.F_n;
   const T net = s.T_motor + s.T_fw - wedge + T_loss;
   s.theta_wb_ddot = net / J;

@@ -58,7 +58,7 @@ T FrictionCoefficient(const ClutchParams& p, const T& omega) {
   using std::exp;
   using std::tanh;
   // Parameters through Par<T> (core/common/parameter_seed.h): with T = double the fields.
-  const T mu_k = Par<T>(p.mu_k);
+  const ParScalar<T> mu_k = Par<T>(p.mu_k);
   const T abs_omega = abs(omega);
   const T decay = exp(-Par<T>(p.varsigma) * abs_omega);
   const T stribeck = 1.0 + (Par<T>(p.mu_s) / mu_k - 1.0) * decay;

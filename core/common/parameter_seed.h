@@ -1,11 +1,13 @@
 #pragma once
 // Parameters as inputs of the templated RHS (issue 7): every physics function reads a model
-// parameter through Par<T>(p.field). With T = double that is the field itself (the plain
-// simulation is unchanged, bit for bit and in cost). With T = AD it is an AutoDiff scalar whose
-// derivative is the unit vector of that parameter when the field's address was seeded by a
-// ParameterSeedScope on this thread, and a constant otherwise. So ∂f/∂p comes out of the same
-// AutoDiff evaluation as ∂f/∂x, and the reset maps, root functions and signals written with
-// Par<T> give their parameter derivatives the same way (no finite differences anywhere).
+// parameter through Par<T>(p.field). With T = double, or the Jacobian's AD, that is the field
+// itself, a double (the plain simulation's arithmetic is unchanged, bit for bit and in cost).
+// With T = SensAD it is an AutoDiff scalar whose derivative is the unit vector of that
+// parameter when the field's address was seeded by a ParameterSeedScope on this thread, and a
+// zero vector otherwise. So ∂f/∂p comes out of the same AutoDiff evaluation as ∂f/∂x, and the
+// reset maps, root functions and signals written with Par<T> give their parameter derivatives
+// the same way (no finite differences anywhere). Write `const auto v = Par<T>(p.v)`: the
+// type follows the scalar.
 //
 // Parameters are addressed by the address of the SI double inside the config struct, which is
 // what ResolveParameter (core/common/parameter_path.h) returns for a dotted name, so any
@@ -27,8 +29,11 @@ struct Seeds {
 inline thread_local const Seeds* active = nullptr;
 }  // namespace parameter_seed_internal
 
-// While alive, Par<AD>(field) gives parameter k (field at addresses[k]) the unit derivative
-// offset + k in vectors of length `directions`. Scopes nest (the inner one wins).
+// While alive, Par<SensAD>(field) gives parameter k (field at addresses[k]) the unit
+// derivative offset + k in vectors of length `directions`, and every other field a zero vector
+// of that length (not an empty one: Eigen's AutoDiff resizes an empty operand only when it is
+// a plain AutoDiffScalar, not inside an expression, where sizes must already agree). Scopes
+// nest (the inner one wins). Every SensAD evaluation of a model runs inside one.
 class ParameterSeedScope {
  public:
   ParameterSeedScope(const std::vector<const double*>& addresses, int offset, int directions)
@@ -44,23 +49,25 @@ class ParameterSeedScope {
   const parameter_seed_internal::Seeds* previous_;
 };
 
+// The scalar a parameter is read as: SensAD in a sensitivity evaluation, else double.
+template <typename T>
+using ParScalar = std::conditional_t<std::is_same_v<T, SensAD>, SensAD, double>;
+
 // The parameter `v` (a field of a config struct, by reference: its address is its identity).
 template <typename T>
-inline T Par(const double& v) {
-  if constexpr (std::is_same_v<T, AD>) {
+inline ParScalar<T> Par(const double& v) {
+  if constexpr (std::is_same_v<T, SensAD>) {
     const parameter_seed_internal::Seeds* s = parameter_seed_internal::active;
     if (s) {
       const std::vector<const double*>& a = *s->addresses;
       for (std::size_t k = 0; k < a.size(); ++k)
-        if (a[k] == &v) return AD(v, s->directions, s->offset + static_cast<int>(k));
+        if (a[k] == &v) return SensAD(v, s->directions, s->offset + static_cast<int>(k));
+      return SensAD(v, SensDerivVector::Zero(s->directions));
     }
-    return AD(v);
+    return SensAD(v);
   } else {
-    return T(v);
+    return v;
   }
 }
-
-// A seeded AD scalar: value v, derivative vector d (length = the scope's directions).
-inline AD MakeAD(double v, const DerivVector& d) { return AD(v, d); }
 
 }  // namespace wedgeshift

@@ -29,12 +29,12 @@ struct Profile {
   const std::vector<double>& breakpoints() const { return time; }
 };
 
-// The profile's value at t for any scalar: with T = AD the knot values and knot times read
-// through Par<T> carry the derivatives with respect to the seeded knots (issue 7); with
-// T = double it is exactly Profile::operator().
+// The profile's value at t: with T = SensAD the knot values and knot times read through
+// Par<T> carry the derivatives with respect to the seeded knots (issue 7); for any other
+// scalar it is exactly Profile::operator() (a double).
 template <typename T>
-T ProfileAt(const Profile& pr, double t) {
-  if constexpr (std::is_same_v<T, double>) {
+ParScalar<T> ProfileAt(const Profile& pr, double t) {
+  if constexpr (!std::is_same_v<T, SensAD>) {
     return pr(t);
   } else {
     const std::vector<double>& x = pr.time;

@@ -38,18 +38,19 @@ BenchModel::Point<T> BenchModel::EvalImpl(double t, const T* x, T* xdot) const {
 }
 template void BenchModel::Eval<double>(double, const double*, double*) const;
 template void BenchModel::Eval<AD>(double, const AD*, AD*) const;
+template void BenchModel::Eval<SensAD>(double, const SensAD*, SensAD*) const;
 
-std::vector<AD> BenchModel::BreakpointsAD() const {
-  std::vector<AD> b;
+std::vector<SensAD> BenchModel::BreakpointsAD() const {
+  std::vector<SensAD> b;
   for (const Profile* p : {&config_.current, &config_.plate_speed})
-    for (const double& tk : p->time) b.push_back(Par<AD>(tk));
+    for (const double& tk : p->time) b.push_back(Par<SensAD>(tk));
   return b;
 }
 
-std::vector<AD> BenchModel::InitialStateAD() const {
-  std::vector<AD> x(kStates, AD(0.0));
-  x[kTheta] = Par<AD>(config_.theta_wb0);
-  x[kTheta + 1] = Par<AD>(config_.theta_wb_dot0);
+std::vector<SensAD> BenchModel::InitialStateAD() const {
+  std::vector<SensAD> x(kStates, SensAD(0.0));
+  x[kTheta] = Par<SensAD>(config_.theta_wb0);
+  x[kTheta + 1] = Par<SensAD>(config_.theta_wb_dot0);
   return x;
 }
 
@@ -127,7 +128,7 @@ std::vector<T> BenchModel::SignalsT(double t, const T* x) const {
           x[kClutchWork]};
 }
 template std::vector<double> BenchModel::SignalsT<double>(double, const double*) const;
-template std::vector<AD> BenchModel::SignalsT<AD>(double, const AD*) const;
+template std::vector<SensAD> BenchModel::SignalsT<SensAD>(double, const SensAD*) const;
 
 std::vector<Metric> BenchModel::FinalMetrics(const double* x) const {
   const DualWedgeParams& p = config_.actuator;
@@ -148,6 +149,20 @@ std::vector<Metric> BenchModel::FinalMetrics(const double* x) const {
           {"actuator.energy_balance_residual_J", work_in - stored - dissipated},
           {"clutch.friction_work_J", x[kClutchWork]},
           {"final.theta_wb_rad", x[kTheta]}};
+}
+
+}  // namespace wedgeshift
+
+namespace wedgeshift {
+
+std::vector<std::pair<std::string, int>> BenchModel::FinalStateMetrics() const {
+  return {{"actuator.electrical_energy_J", kEnergy + kEnergyElectrical},
+          {"actuator.motor_work_J", kEnergy + kEnergyMotor},
+          {"actuator.block_friction_work_J", kEnergy + kEnergyBlockFriction},
+          {"actuator.damping_loss_J", kEnergy + kEnergyDamping},
+          {"actuator.worm_loss_J", kEnergy + kEnergyWormLoss},
+          {"clutch.friction_work_J", kClutchWork},
+          {"final.theta_wb_rad", kTheta}};
 }
 
 }  // namespace wedgeshift

@@ -3,6 +3,7 @@
 // friction plate whose speed is prescribed (the input dyno in speed mode).
 // State: θ_wb, θ̇_wb, the WedgeEnergy integrals, and the clutch's friction work.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/sim/autodiff_system.h"
@@ -31,13 +32,13 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
   void OnBreakpoint(double t, const double* x) override;
 
   // Sensitivities (issue 7): the same Eval, roots and reset maps on AD scalars.
-  void RhsAD(double t, const AD* x, AD* xdot) override { Eval<AD>(t, x, xdot); }
-  void RootsAD(double, const AD* x, AD* g) override { wedge_.RootsT<AD>(x, g); }
-  void OnRootsAD(double t, AD* x, const int* dirs) override {
-    wedge_.OnRootsT<AD>(t, x, dirs, &events_);
+  void RhsAD(double t, const SensAD* x, SensAD* xdot) override { Eval<SensAD>(t, x, xdot); }
+  void RootsAD(double, const SensAD* x, SensAD* g) override { wedge_.RootsT<SensAD>(x, g); }
+  void OnRootsAD(double t, SensAD* x, const int* dirs) override {
+    wedge_.OnRootsT<SensAD>(t, x, dirs, &events_);
   }
-  std::vector<AD> BreakpointsAD() const override;
-  std::vector<AD> InitialStateAD() const override;
+  std::vector<SensAD> BreakpointsAD() const override;
+  std::vector<SensAD> InitialStateAD() const override;
   // Signals() on any scalar (same code path: with T = double exactly Signals()).
   template <typename T>
   std::vector<T> SignalsT(double t, const T* x) const;
@@ -48,6 +49,9 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
   std::vector<double> Signals(double t, const double* x) const;
   // Totals at the end of a run (energies, impact loss) for metrics.json.
   std::vector<Metric> FinalMetrics(const double* x) const;
+  // The final metrics that are one state each (energies, work, θ_wb): key and state index,
+  // so their gradients are rows of the sensitivity matrix.
+  std::vector<std::pair<std::string, int>> FinalStateMetrics() const;
   const std::vector<ModelEvent>& events() const { return events_; }
 
   static constexpr int kTheta = 0;

@@ -24,7 +24,7 @@ struct Data {
   const std::vector<const double*>* params = nullptr;
   int n = 0, m = 0, np = 0;
   std::vector<double> full, full_dot;
-  std::vector<AD> ad_x, ad_f;
+  std::vector<SensAD> ad_x, ad_f;
   std::string error, cvode_error;
   long fS_calls = 0;
 };
@@ -35,7 +35,7 @@ const double* Full(Data* d, N_Vector y) {
   return d->full.data();
 }
 
-double Der(const AD& a, int k) {
+double Der(const SensAD& a, int k) {
   return a.derivatives().size() > k ? a.derivatives()(k) : 0.0;
 }
 
@@ -43,9 +43,9 @@ double Der(const AD& a, int k) {
 void EvalDirectional(Data* d, double t, const double* x, N_Vector* yS) {
   const int np = d->np;
   for (int i = 0; i < d->n; ++i) {
-    DerivVector dv(np);
+    SensDerivVector dv(np);
     for (int k = 0; k < np; ++k) dv(k) = i < d->m ? N_VGetArrayPointer(yS[k])[i] : 0.0;
-    d->ad_x[i] = AD(x[i], dv);
+    d->ad_x[i] = SensAD(x[i], dv);
   }
   ParameterSeedScope seeds(*d->params, 0, np);
   d->system->RhsAD(t, d->ad_x.data(), d->ad_f.data());
@@ -101,7 +101,7 @@ int Root(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
   return 0;
 }
 
-// fS: all sensitivities from one AD evaluation.
+// fS: all sensitivities from one SensAD evaluation.
 int SensRhs(int np, sunrealtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot,
             void* user, N_Vector, N_Vector) {
   auto* d = static_cast<Data*>(user);
@@ -206,38 +206,38 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     throw SimulationError("initial state has " + std::to_string(x.size()) + " entries, model " +
                           std::to_string(n));
   if (np < 1) throw InputError("no parameters to differentiate with respect to");
-  if (np + 1 > kMaxStates)
+  if (np + 1 > kMaxSensDirections)
     throw InputError(std::to_string(np) + " parameters: at most " +
-                     std::to_string(kMaxStates - 1) + " at once (AutoDiff capacity)");
+                     std::to_string(kMaxSensDirections - 1) + " at once (AutoDiff capacity)");
   if (!(t_end > t0)) throw InputError("t_end_s must be greater than the start time");
 
   // Initial sensitivities: ∂x(t0)/∂p from the model (initial states that are parameters).
   S.assign(static_cast<std::size_t>(n) * np, 0.0);
   {
     ParameterSeedScope seeds(params, 0, np);
-    const std::vector<AD> x0 = system.InitialStateAD();
+    const std::vector<SensAD> x0 = system.InitialStateAD();
     for (int i = 0; i < n && i < static_cast<int>(x0.size()); ++i)
       for (int k = 0; k < np; ++k) S[k * n + i] = Der(x0[i], k);
   }
   // Breakpoints with dt_b/dp (knot times).
-  std::vector<AD> bps;
+  std::vector<SensAD> bps;
   {
     ParameterSeedScope seeds(params, 0, np);
     bps = system.BreakpointsAD();
   }
   const double eps_t = 1e-12 * std::max(1.0, std::abs(t_end));
   bps.erase(std::remove_if(bps.begin(), bps.end(),
-                           [&](const AD& b) {
+                           [&](const SensAD& b) {
                              return b.value() <= t0 + eps_t || b.value() >= t_end - eps_t;
                            }),
             bps.end());
-  std::sort(bps.begin(), bps.end(), [](const AD& a, const AD& b) { return a.value() < b.value(); });
+  std::sort(bps.begin(), bps.end(), [](const SensAD& a, const SensAD& b) { return a.value() < b.value(); });
   // Coinciding breakpoints (two profiles kinking at once): one stop; their time derivatives
   // can differ only if knots of different profiles move (then the jump uses the first).
   bps.erase(std::unique(bps.begin(), bps.end(),
-                        [&](const AD& a, const AD& b) { return b.value() - a.value() < eps_t; }),
+                        [&](const SensAD& a, const SensAD& b) { return b.value() - a.value() < eps_t; }),
             bps.end());
-  bps.push_back(AD(t_end));
+  bps.push_back(SensAD(t_end));
 
   Data d;
   d.system = &system;
@@ -356,15 +356,15 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     if (options.initial_step > 0) CVodeSetInitStep(s.mem, options.initial_step);
     ++base.solver.restarts;
   };
-  // s⁺ = x⁺' + (R_x f⁻ − f⁺) dτ/dp, with x⁺' = R_x s⁻ + R_p (derivatives 0..np−1 of the AD
+  // s⁺ = x⁺' + (R_x f⁻ − f⁺) dτ/dp, with x⁺' = R_x s⁻ + R_p (derivatives 0..np−1 of the SensAD
   // state after the reset) and R_x f⁻ (derivative np).
   std::vector<double> f_minus(n), f_plus(n);
   auto seed_state = [&](const double* fdir) {
     for (int i = 0; i < n; ++i) {
-      DerivVector dv(np + 1);
+      SensDerivVector dv(np + 1);
       for (int k = 0; k < np; ++k) dv(k) = S[k * n + i];
       dv(np) = fdir ? fdir[i] : 0.0;
-      d.ad_x[i] = AD(d.full[i], dv);
+      d.ad_x[i] = SensAD(d.full[i], dv);
     }
   };
   auto apply_jump = [&](double t, const std::vector<double>& dtau) {
@@ -426,7 +426,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       std::vector<double> dtau(np, 0.0);
       {
         ParameterSeedScope seeds(params, 0, np + 1);
-        std::vector<AD> g(std::max(nroots, 1));
+        std::vector<SensAD> g(std::max(nroots, 1));
         system.RootsAD(t, d.ad_x.data(), g.data());
         const double gf = Der(g[r], np);  // g_x f⁻
         double gs_max = 0.0;
@@ -440,7 +440,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       }
       for (int i = 0; i < n; ++i) d.full[i] = d.ad_x[i].value();
       apply_jump(t, dtau);
-      if (on_event) on_event(t, dirs.data(), dtau);
+      if (on_event) on_event(t, dirs.data(), dtau, y, S.data());
       restart(t);
       Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", d);
       continue;

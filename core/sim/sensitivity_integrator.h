@@ -24,9 +24,11 @@ namespace wedgeshift {
 
 // Sensitivities of the whole state: S[k * n + i] = ∂x_i/∂p_k (n = system.size()).
 using SensitivityObserver = std::function<void(double t, const double* x, const double* S)>;
-// One per handled root: the time, which roots crossed (as OnRoots gets them) and dτ/dp_k.
-using EventObserver =
-    std::function<void(double t, const int* dirs, const std::vector<double>& dtau_dp)>;
+// One per handled root: the time, which roots crossed (as OnRoots gets them), dτ/dp_k, and
+// the state and sensitivities just after the jump.
+using EventObserver = std::function<void(double t, const int* dirs,
+                                         const std::vector<double>& dtau_dp, const double* x,
+                                         const double* S)>;
 
 struct SensitivityStats {
   SolverStats solver;

@@ -2,7 +2,7 @@
 // A model that also gives forward parametric sensitivities s = ∂x/∂p (issue 7): the same RHS,
 // roots and reset maps as OdeSystem, evaluated on AutoDiff scalars while the parameters are
 // seeded (core/common/parameter_seed.h). The integrator (core/sim/sensitivity_integrator.h)
-// seeds the state with the current sensitivities, so one AD evaluation returns the
+// seeds the state with the current sensitivities, so one SensAD evaluation returns the
 // directional derivatives f_x s_k + f_p,k of every parameter k at once, and the same for the
 // root functions (g_x s + g_p) and the reset maps (R_x s + R_p) at the events.
 #include <vector>
@@ -14,18 +14,18 @@ namespace wedgeshift {
 
 class SensitivitySystem : public OdeSystem {
  public:
-  // ẋ = f(t, x, p) in the current mode, on AD scalars (parameters read through Par<AD>).
-  virtual void RhsAD(double t, const AD* x, AD* xdot) = 0;
-  // The root functions of the current mode on AD scalars. Must have the same values as Roots.
-  virtual void RootsAD(double t, const AD* x, AD* g) = 0;
-  // Exactly what OnRoots does (mode switch and state reset x⁺ = R(x⁻, p)), on AD scalars, so
+  // ẋ = f(t, x, p) in the current mode, on SensAD scalars (parameters read through Par<SensAD>).
+  virtual void RhsAD(double t, const SensAD* x, SensAD* xdot) = 0;
+  // The root functions of the current mode on SensAD scalars. Must have the same values as Roots.
+  virtual void RootsAD(double t, const SensAD* x, SensAD* g) = 0;
+  // Exactly what OnRoots does (mode switch and state reset x⁺ = R(x⁻, p)), on SensAD scalars, so
   // the derivatives of x⁺ are R_x ẋ + R_p for the seeded directions.
-  virtual void OnRootsAD(double t, AD* x, const int* dirs) = 0;
+  virtual void OnRootsAD(double t, SensAD* x, const int* dirs) = 0;
   // The breakpoints with their derivatives with respect to the seeded parameters (a profile
   // knot time moves its breakpoint): the same times as the plain run's breakpoints.
-  virtual std::vector<AD> BreakpointsAD() const = 0;
+  virtual std::vector<SensAD> BreakpointsAD() const = 0;
   // ∂x(t0)/∂p, for the seeded directions (an initial state that is a parameter).
-  virtual std::vector<AD> InitialStateAD() const = 0;
+  virtual std::vector<SensAD> InitialStateAD() const = 0;
 };
 
 }  // namespace wedgeshift

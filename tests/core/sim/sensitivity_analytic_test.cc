@@ -42,11 +42,11 @@ class Ball : public AutoDiffOdeSystem<Ball, SensitivitySystem> {
   int num_roots() const override { return 1; }
   void Roots(double, const double* x, double* g) override { g[0] = x[0]; }
   bool OnRoots(double t, double* x, const int* dirs) override { return Reset(t, x, dirs); }
-  void RhsAD(double t, const AD* x, AD* xdot) override { Eval<AD>(t, x, xdot); }
-  void RootsAD(double, const AD* x, AD* g) override { g[0] = x[0]; }
-  void OnRootsAD(double t, AD* x, const int* dirs) override { Reset(t, x, dirs); }
-  std::vector<AD> BreakpointsAD() const override { return {}; }
-  std::vector<AD> InitialStateAD() const override { return {Par<AD>(p_.h0), AD(0.0)}; }
+  void RhsAD(double t, const SensAD* x, SensAD* xdot) override { Eval<SensAD>(t, x, xdot); }
+  void RootsAD(double, const SensAD* x, SensAD* g) override { g[0] = x[0]; }
+  void OnRootsAD(double t, SensAD* x, const int* dirs) override { Reset(t, x, dirs); }
+  std::vector<SensAD> BreakpointsAD() const override { return {}; }
+  std::vector<SensAD> InitialStateAD() const override { return {Par<SensAD>(p_.h0), SensAD(0.0)}; }
 
  private:
   template <typename T>
@@ -70,7 +70,8 @@ BallRun RunBall(BallParams& p, double t_end) {
   r.x = {p.h0, 0.0};
   const std::vector<const double*> params{&p.g, &p.e, &p.h0};
   IntegrateSensitivities(ball, params, {p.g, p.e, p.h0}, 0.0, t_end, r.x, r.S, Tight(), 0.0,
-                         nullptr, [&](double t, const int* dirs, const std::vector<double>& dt) {
+                         nullptr, [&](double t, const int* dirs, const std::vector<double>& dt, const double*,
+                             const double*) {
                            if (dirs[0] < 0) {
                              r.tau.push_back(t);
                              r.dtau.push_back(dt);
@@ -126,13 +127,13 @@ class ClutchPair : public AutoDiffOdeSystem<ClutchPair, SensitivitySystem> {
   int num_quadratures() const override { return 1; }
   template <typename T>
   void Eval(double, const T* x, T* xdot) const {
-    const T J1 = Par<T>(p_.J1), J2 = Par<T>(p_.J2), Tq = Par<T>(p_.T);
+    const auto J1 = Par<T>(p_.J1), J2 = Par<T>(p_.J2), Tq = Par<T>(p_.T);
     if (locked_) {
       xdot[0] = Tq / (J1 + J2) + 0.0 * x[0];
       xdot[1] = xdot[0];
       xdot[2] = 0.0 * x[0];
     } else {
-      const T Tc = Par<T>(p_.mu) * Par<T>(p_.F);
+      const auto Tc = Par<T>(p_.mu) * Par<T>(p_.F);
       xdot[0] = (Tq - Tc) / J1 + 0.0 * x[0];
       xdot[1] = Tc / J2 + 0.0 * x[1];
       xdot[2] = Tc * (x[0] - x[1]);
@@ -142,13 +143,13 @@ class ClutchPair : public AutoDiffOdeSystem<ClutchPair, SensitivitySystem> {
   int num_roots() const override { return 1; }
   void Roots(double, const double* x, double* g) override { g[0] = locked_ ? 1.0 : x[0] - x[1]; }
   bool OnRoots(double t, double* x, const int* dirs) override { return Lock(t, x, dirs); }
-  void RhsAD(double t, const AD* x, AD* xdot) override { Eval<AD>(t, x, xdot); }
-  void RootsAD(double, const AD* x, AD* g) override {
-    g[0] = locked_ ? AD(1.0) : AD(x[0] - x[1]);
+  void RhsAD(double t, const SensAD* x, SensAD* xdot) override { Eval<SensAD>(t, x, xdot); }
+  void RootsAD(double, const SensAD* x, SensAD* g) override {
+    g[0] = locked_ ? SensAD(1.0) : SensAD(x[0] - x[1]);
   }
-  void OnRootsAD(double t, AD* x, const int* dirs) override { Lock(t, x, dirs); }
-  std::vector<AD> BreakpointsAD() const override { return {}; }
-  std::vector<AD> InitialStateAD() const override { return {Par<AD>(p_.w10), AD(0.0), AD(0.0)}; }
+  void OnRootsAD(double t, SensAD* x, const int* dirs) override { Lock(t, x, dirs); }
+  std::vector<SensAD> BreakpointsAD() const override { return {}; }
+  std::vector<SensAD> InitialStateAD() const override { return {Par<SensAD>(p_.w10), SensAD(0.0), SensAD(0.0)}; }
   bool locked() const { return locked_; }
 
  private:
@@ -156,7 +157,7 @@ class ClutchPair : public AutoDiffOdeSystem<ClutchPair, SensitivitySystem> {
   template <typename T>
   bool Lock(double, T* x, const int* dirs) {
     if (locked_ || dirs[0] >= 0) return false;
-    const T J1 = Par<T>(p_.J1), J2 = Par<T>(p_.J2);
+    const auto J1 = Par<T>(p_.J1), J2 = Par<T>(p_.J2);
     const T w = (J1 * x[0] + J2 * x[1]) / (J1 + J2);
     x[0] = w;
     x[1] = w;
@@ -176,7 +177,8 @@ TEST(SensitivityAnalytic, ClutchLockTimeFinalSpeedAndWorkVsMuInertiasTorque) {
   std::vector<double> dtau;
   const double t_f = 1.0;
   IntegrateSensitivities(model, params, {p.mu, p.J1, p.J2, p.T}, 0.0, t_f, x, S, Tight(), 0.0,
-                         nullptr, [&](double t, const int*, const std::vector<double>& d) {
+                         nullptr, [&](double t, const int*, const std::vector<double>& d, const double*,
+                             const double*) {
                            tau = t;
                            dtau = d;
                          });

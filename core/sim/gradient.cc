@@ -1,0 +1,374 @@
+#include "core/sim/gradient.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/parameter_seed.h"
+#include "core/sim/bench_model.h"
+#include "core/sim/simulate.h"
+
+namespace wedgeshift {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A parsed metric name (gradient.h lists the grammar).
+struct Spec {
+  enum Kind { kFinal, kAt, kMax, kMin, kEventTime, kCount, kState } kind = kFinal;
+  std::string name, signal, what;
+  int column = -1;
+  int index = 0;         // k-th event
+  double time = 0.0;     // kAt
+  int state = -1;        // kState
+};
+
+int ColumnOf(const std::vector<std::string>& cols, const std::string& s, const std::string& metric) {
+  for (std::size_t c = 1; c < cols.size(); ++c)
+    if (cols[c] == s) return static_cast<int>(c);
+  std::vector<std::string> names(cols.begin() + 1, cols.end());
+  throw InputError("--metrics " + metric + ": no signal '" + s + "'" + DidYouMean(s, names) +
+                   "; signals: " + JoinList(names));
+}
+
+Spec Parse(const std::string& m, const std::vector<std::string>& cols,
+           const std::vector<std::pair<std::string, int>>& states) {
+  Spec s;
+  s.name = m;
+  for (const auto& st : states)
+    if (st.first == m) {
+      s.kind = Spec::kState;
+      s.state = st.second;
+      return s;
+    }
+  if (m == "events.count") {
+    s.kind = Spec::kCount;
+    return s;
+  }
+  auto starts = [&](const char* p) { return m.rfind(p, 0) == 0; };
+  if (starts("final.")) {
+    s.kind = Spec::kFinal;
+    s.column = ColumnOf(cols, m.substr(6), m);
+    return s;
+  }
+  if (starts("max.") || starts("min.")) {
+    s.kind = starts("max.") ? Spec::kMax : Spec::kMin;
+    s.column = ColumnOf(cols, m.substr(4), m);
+    return s;
+  }
+  if (starts("event.")) {
+    const std::string rest = m.substr(6);
+    const std::string suffix = ".time_s";
+    if (rest.size() <= suffix.size() || rest.compare(rest.size() - suffix.size(), suffix.size(), suffix) != 0)
+      throw InputError("--metrics " + m + ": an event metric is event.<what>.time_s or "
+                       "event.<what>[k].time_s (e.g. event.contact.time_s)");
+    std::string what = rest.substr(0, rest.size() - suffix.size());
+    s.kind = Spec::kEventTime;
+    const std::size_t lb = what.rfind('[');
+    if (lb != std::string::npos && what.back() == ']') {
+      std::size_t k = 0;
+      if (!ParseIndex(what.substr(lb + 1, what.size() - lb - 2), &k))
+        throw InputError("--metrics " + m + ": [k] must be a non-negative integer");
+      s.index = static_cast<int>(k);
+      what = what.substr(0, lb);
+    }
+    s.what = what;
+    return s;
+  }
+  const std::size_t at = m.find('@');
+  if (at != std::string::npos) {
+    s.kind = Spec::kAt;
+    s.column = ColumnOf(cols, m.substr(0, at), m);
+    try {
+      std::size_t used = 0;
+      s.time = std::stod(m.substr(at + 1), &used);
+      if (used != m.size() - at - 1) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw InputError("--metrics " + m + ": the time after @ must be a number in s");
+    }
+    return s;
+  }
+  std::vector<std::string> allowed = {"final.<signal>", "<signal>@<time_s>", "max.<signal>",
+                                      "min.<signal>", "event.<what>.time_s", "events.count"};
+  for (const auto& st : states) allowed.push_back(st.first);
+  throw InputError("--metrics " + m + ": not a metric; allowed: " + JoinList(allowed));
+}
+
+// The sampled peak is differentiable where its sample stands out from its neighbours (a peak
+// flat over samples, e.g. a force plateau, moves between samples under any perturbation).
+bool PeakIsUnique(const std::vector<double>& v, std::size_t i, bool max) {
+  const double peak = v[i];
+  const double tol = 1e-7 * std::max(std::abs(peak), 1e-12);
+  for (std::size_t j : {i - 1, i + 1}) {
+    if (j >= v.size()) continue;  // i - 1 wraps to a huge index at i = 0
+    const double gap = max ? peak - v[j] : v[j] - peak;
+    if (gap <= tol) return false;
+  }
+  return true;
+}
+
+struct EventRecord {
+  ModelEvent event;
+  std::vector<double> dtau;  // SI
+};
+
+template <class Model>
+void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
+                      const std::vector<Spec>& specs, bool keep_rows) {
+  const std::vector<ParameterRef>& refs = out->parameters;
+  const int np = static_cast<int>(refs.size());
+  std::vector<const double*> addr;
+  std::vector<double> scale;
+  for (const ParameterRef& r : refs) {
+    addr.push_back(r.value);
+    scale.push_back(r.knot_time ? std::max(std::abs(*r.value), 1e-3) : std::abs(*r.value));
+  }
+  const std::vector<std::string> cols = model.SignalNames();
+  out->trajectory.columns = cols;
+  const int n = model.size();
+  bool need_signal_ad = keep_rows;
+  for (const Spec& s : specs)
+    if (s.column >= 0) need_signal_ad = true;
+  // Per row: the signal values (all) and, when needed, their gradients (SI).
+  std::vector<std::vector<double>> values;    // [row][col]
+  std::vector<std::vector<double>> grads;     // [row][col * np + k]
+  std::vector<double> times;
+  std::vector<SensAD> xa(n);
+  auto row_gradient = [&](double t, const double* x, const double* S) {
+    for (int i = 0; i < n; ++i) {
+      SensDerivVector dv(np);
+      for (int k = 0; k < np; ++k) dv(k) = S[k * n + i];
+      xa[i] = SensAD(x[i], dv);
+    }
+    ParameterSeedScope seeds(addr, 0, np);
+    const std::vector<SensAD> y = model.template SignalsT<SensAD>(t, xa.data());
+    std::vector<double> g(y.size() * np, 0.0);
+    for (std::size_t c = 0; c < y.size(); ++c)
+      for (int k = 0; k < np; ++k)
+        if (y[c].derivatives().size() > k) g[c * np + k] = y[c].derivatives()(k);
+    return g;
+  };
+  std::vector<EventRecord> events;
+  std::size_t seen_events = 0;
+  std::vector<double> x = model.InitialState();
+  std::vector<double> S;
+  const auto start = std::chrono::steady_clock::now();
+  out->stats = IntegrateSensitivities(
+      model, addr, scale, 0.0, sc.t_end, x, S, sc.solver, 1.0 / sc.sample_rate,
+      [&](double t, const double* xs, const double* Ss) {
+        times.push_back(t);
+        values.push_back(model.Signals(t, xs));
+        if (need_signal_ad) grads.push_back(row_gradient(t, xs, Ss));
+      },
+      [&](double, const int*, const std::vector<double>& dtau, const double*, const double*) {
+        const auto& ev = model.events();
+        for (; seen_events < ev.size(); ++seen_events) events.push_back({ev[seen_events], dtau});
+      });
+  out->wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out->events = model.events();
+
+  std::vector<double> to_si;
+  for (const ParameterRef& r : refs) to_si.push_back(r.to_si);
+  auto key_units = [&](std::vector<double> g) {
+    for (int k = 0; k < np; ++k) g[k] *= to_si[k];
+    return g;
+  };
+  auto column_grad = [&](std::size_t row, int col) {
+    std::vector<double> g(np);
+    for (int k = 0; k < np; ++k) g[k] = grads[row][col * np + k];
+    return key_units(g);
+  };
+  const std::size_t last = values.size() - 1;
+  for (const Spec& s : specs) {
+    MetricGradient m;
+    m.name = s.name;
+    switch (s.kind) {
+      case Spec::kState: {
+        m.value = x[s.state];
+        std::vector<double> g(np);
+        for (int k = 0; k < np; ++k) g[k] = S[k * n + s.state];
+        m.gradient = key_units(g);
+        break;
+      }
+      case Spec::kFinal:
+        m.value = values[last][s.column];
+        m.gradient = column_grad(last, s.column);
+        break;
+      case Spec::kAt: {
+        const double half = 0.5 / sc.sample_rate;
+        std::size_t row = values.size();
+        for (std::size_t r = 0; r < times.size(); ++r)
+          if (std::abs(times[r] - s.time) <= half) {
+            row = r;
+            break;
+          }
+        if (row == values.size())
+          throw InputError("--metrics " + s.name + ": no sample at that time (the run covers 0 to " +
+                           FormatNumber(sc.t_end) + " s)");
+        m.value = values[row][s.column];
+        m.gradient = column_grad(row, s.column);
+        break;
+      }
+      case Spec::kMax:
+      case Spec::kMin: {
+        const bool mx = s.kind == Spec::kMax;
+        std::vector<double> v(values.size());
+        for (std::size_t r = 0; r < v.size(); ++r) v[r] = values[r][s.column];
+        std::size_t best = 0;
+        for (std::size_t r = 1; r < v.size(); ++r)
+          if (mx ? v[r] > v[best] : v[r] < v[best]) best = r;
+        m.value = v[best];
+        if (PeakIsUnique(v, best, mx)) {
+          m.gradient = column_grad(best, s.column);
+        } else {
+          m.differentiable = false;
+          m.note = "not differentiable: the sampled peak is flat over neighbouring samples (it "
+                   "jumps between samples under a perturbation)";
+        }
+        break;
+      }
+      case Spec::kEventTime: {
+        int k = 0;
+        const EventRecord* hit = nullptr;
+        for (const EventRecord& e : events)
+          if (e.event.what == s.what && k++ == s.index) {
+            hit = &e;
+            break;
+          }
+        if (!hit) {
+          m.value = kNaN;
+          m.differentiable = false;
+          m.note = "event '" + s.what + "' (occurrence " + std::to_string(s.index) +
+                   ") did not happen in this run";
+        } else {
+          m.value = hit->event.time_s;
+          m.gradient = key_units(hit->dtau);
+        }
+        break;
+      }
+      case Spec::kCount:
+        m.value = static_cast<double>(events.size());
+        m.differentiable = false;
+        m.note = "not differentiable: a count (piecewise constant in the parameters)";
+        break;
+    }
+    out->metrics.push_back(m);
+  }
+  if (keep_rows) {
+    out->trajectory.rows = std::move(values);
+    out->signal_gradients.resize(grads.size());
+    for (std::size_t r = 0; r < grads.size(); ++r) {
+      std::vector<double>& g = grads[r];
+      for (std::size_t c = 0; c < cols.size(); ++c)
+        for (int k = 0; k < np; ++k) g[c * np + k] *= to_si[k];
+      out->signal_gradients[r] = std::move(g);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> DefaultGradientMetrics(const Scenario& sc) {
+  if (sc.kind == "bench")
+    return {"final.F_n_N", "event.contact.time_s", "max.F_n_N", "actuator.electrical_energy_J",
+            "clutch.friction_work_J", "events.count"};
+  return {};
+}
+
+GradientResult ComputeGradient(const Scenario& scenario, const GradientRequest& request) {
+  if (request.wrt.empty()) throw InputError("--wrt: give at least one parameter");
+  if (scenario.kind != "bench")
+    throw InputError("gradient: kind '" + scenario.kind +
+                     "' is not supported yet; allowed: bench (powertrain: see docs/gradients.md)");
+  auto sc = std::make_unique<Scenario>(scenario);  // the model and the refs point into it
+  GradientResult out;
+  for (const std::string& p : request.wrt) {
+    ParameterRef r = ResolveParameter(sc.get(), p);
+    out.parameter_values.push_back(r.GetInKeyUnits());
+    out.parameters.push_back(r);
+  }
+  for (std::size_t i = 0; i < out.parameters.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (out.parameters[i].value == out.parameters[j].value)
+        throw InputError("--wrt: " + request.wrt[i] + " is the same parameter as " + request.wrt[j]);
+  const std::vector<std::string> names =
+      request.metrics.empty() ? DefaultGradientMetrics(*sc) : request.metrics;
+  BenchModel model(sc->bench);
+  std::vector<Spec> specs;
+  for (const std::string& m : names) specs.push_back(Parse(m, model.SignalNames(), model.FinalStateMetrics()));
+  RunSensitivities(model, *sc, &out, specs, request.keep_signal_gradients);
+  // The refs point into *sc, which dies here: keep path, units and ranges only.
+  for (ParameterRef& r : out.parameters) {
+    r.value = nullptr;
+    r.profile = nullptr;
+  }
+  return out;
+}
+
+double MetricFromRun(const SimResult& run, const std::string& metric) {
+  const Trajectory& tr = run.trajectory;
+  // Final metrics by key first (energies), then the signal grammar.
+  for (const Metric& m : run.metrics)
+    if (m.key == metric && metric.rfind("final.", 0) != 0 && metric.rfind("max.", 0) != 0 &&
+        metric.rfind("min.", 0) != 0)
+      return m.value;
+  const Spec s = Parse(metric, tr.columns, {});
+  if (tr.rows.empty()) return kNaN;
+  switch (s.kind) {
+    case Spec::kFinal: return tr.rows.back()[s.column];
+    case Spec::kAt: {
+      const double half = 0.5 * (tr.rows.size() > 1 ? tr.rows[1][0] - tr.rows[0][0] : 1.0);
+      for (const auto& r : tr.rows)
+        if (std::abs(r[0] - s.time) <= half) return r[s.column];
+      return kNaN;
+    }
+    case Spec::kMax:
+    case Spec::kMin: {
+      double best = tr.rows[0][s.column];
+      for (const auto& r : tr.rows)
+        best = s.kind == Spec::kMax ? std::max(best, r[s.column]) : std::min(best, r[s.column]);
+      return best;
+    }
+    case Spec::kEventTime: {
+      int k = 0;
+      for (const ModelEvent& e : run.events)
+        if (e.what == s.what && k++ == s.index) return e.time_s;
+      return kNaN;
+    }
+    case Spec::kCount: return static_cast<double>(run.events.size());
+    case Spec::kState: break;
+  }
+  return kNaN;
+}
+
+std::vector<std::vector<double>> FiniteDifferenceGradient(const Scenario& scenario,
+                                                          const std::vector<std::string>& wrt,
+                                                          const std::vector<std::string>& metrics,
+                                                          double h) {
+  std::vector<std::vector<double>> g(metrics.size(), std::vector<double>(wrt.size(), kNaN));
+  for (std::size_t k = 0; k < wrt.size(); ++k) {
+    std::vector<std::vector<double>> vals(2, std::vector<double>(metrics.size(), kNaN));
+    double step = 0.0;
+    for (int side = 0; side < 2; ++side) {
+      Scenario sc = scenario;
+      const ParameterRef r = ResolveParameter(&sc, wrt[k]);
+      const double v = r.GetInKeyUnits();
+      step = v != 0.0 ? h * std::abs(v) : h;
+      r.SetInKeyUnits(side == 0 ? v + step : v - step);
+      const SimulateOutcome o = Simulate(sc);
+      if (!o.ok()) throw SimulationError("finite difference run of " + wrt[k] + ": " + o.error);
+      for (std::size_t i = 0; i < metrics.size(); ++i)
+        vals[side][i] = MetricFromRun(o.result, metrics[i]);
+    }
+    for (std::size_t i = 0; i < metrics.size(); ++i)
+      g[i][k] = (vals[0][i] - vals[1][i]) / (2.0 * step);
+  }
+  return g;
+}
+
+}  // namespace wedgeshift

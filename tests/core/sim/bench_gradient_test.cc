@@ -1,0 +1,87 @@
+// Exact gradients of the bench scenario (f) through its contact / release / slope events
+// against central finite differences of plain runs (issue 7). A few pinned pairs; the full
+// step study with the FD noise floor is docs/gradients.md (`wedgeshift gradient --fd-steps`).
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/sim/gradient.h"
+
+namespace wedgeshift {
+namespace {
+
+// Scenario (f), Slope A, shortened to the first engage and release (1 contact, 1 force<0,
+// 1 open), at tight tolerances so the FD floor sits well below the 1e-4 agreement.
+Scenario BenchF() {
+  Scenario sc;
+  sc.name = "bench_f_short";
+  sc.kind = "bench";
+  sc.t_end = 0.35;
+  sc.sample_rate = 1000;
+  sc.solver.rtol = 1e-10;
+  sc.solver.atol = 1e-12;
+  sc.solver.max_steps = 200000;
+  sc.bench.plate_speed = Profile::Constant(100.0 * kRpm);
+  sc.bench.current = Profile{{0.0, 0.05, 0.15, 0.2}, {0.0, 2.0, 2.0, 0.0}};
+  return sc;
+}
+
+const std::vector<std::string> kWrt = {
+    "bench.actuator.alpha_deg",     "bench.actuator.n",        "bench.actuator.k_wp_N_per_m",
+    "bench.actuator.clutch.mu_k",   "bench.actuator.S_wb0_m",  "bench.current.current_A[1]",
+    "bench.current.time_s[1]",      "bench.current.time_s[3]"};
+
+TEST(BenchGradient, MatchesCentralFiniteDifferencesThroughEvents) {
+  const Scenario sc = BenchF();
+  GradientRequest rq;
+  rq.wrt = kWrt;
+  rq.metrics = {"event.contact.time_s", "F_n_N@0.12", "clutch.friction_work_J",
+                "actuator.electrical_energy_J", "final.theta_wb_rad", "event.open.time_s"};
+  const GradientResult g = ComputeGradient(sc, rq);
+  ASSERT_EQ(g.metrics.size(), rq.metrics.size());
+  const auto fd = FiniteDifferenceGradient(sc, kWrt, rq.metrics, 1e-5);
+  for (std::size_t i = 0; i < rq.metrics.size(); ++i) {
+    const MetricGradient& m = g.metrics[i];
+    ASSERT_TRUE(m.differentiable) << m.name << ": " << m.note;
+    double scale = 0.0;  // the metric's gradient norm: entries far below it are FD noise
+    for (double v : m.gradient) scale = std::max(scale, std::abs(v));
+    for (std::size_t k = 0; k < kWrt.size(); ++k) {
+      const double ex = m.gradient[k], f = fd[i][k];
+      EXPECT_NEAR(ex, f, 1e-4 * std::abs(ex) + 1e-6 * scale) << m.name << " d/d " << kWrt[k];
+    }
+  }
+}
+
+TEST(BenchGradient, CountsAndFlatPeaksAreReportedNotDifferentiable) {
+  const Scenario sc = BenchF();
+  GradientRequest rq;
+  rq.wrt = {"bench.actuator.alpha_deg"};
+  rq.metrics = {"events.count", "max.current_cmd_A", "event.contact[7].time_s"};
+  const GradientResult g = ComputeGradient(sc, rq);
+  for (const MetricGradient& m : g.metrics) {
+    EXPECT_FALSE(m.differentiable) << m.name;
+    EXPECT_TRUE(m.gradient.empty()) << m.name;
+    EXPECT_FALSE(m.note.empty()) << m.name;
+  }
+}
+
+TEST(BenchGradient, UnknownMetricOrParameterIsAOneLineInputError) {
+  const Scenario sc = BenchF();
+  GradientRequest rq;
+  rq.wrt = {"bench.actuator.alpha_deg"};
+  rq.metrics = {"final.F_n"};
+  try {
+    ComputeGradient(sc, rq);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("F_n_N"), std::string::npos) << e.what();
+  }
+  rq.metrics = {"final.F_n_N"};
+  rq.wrt = {"bench.actuator.alpha"};
+  EXPECT_THROW(ComputeGradient(sc, rq), InputError);
+}
+
+}  // namespace
+}  // namespace wedgeshift
