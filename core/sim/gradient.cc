@@ -130,9 +130,33 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   const std::vector<std::string> cols = model.SignalNames();
   out->trajectory.columns = cols;
   const int n = model.size();
-  bool need_signal_ad = keep_rows;
-  for (const Spec& s : specs)
-    if (s.column >= 0) need_signal_ad = true;
+  // Signal gradients cost one AD evaluation per row: only at the rows a metric can use (a
+  // requested sample time, the end, a new running peak), or every row when kept.
+  std::vector<double> at_times;
+  bool need_final = false;
+  std::vector<int> peak_cols;  // +column for max, −column − 1 for min
+  for (const Spec& s : specs) {
+    if (s.kind == Spec::kAt) at_times.push_back(s.time);
+    if (s.kind == Spec::kFinal) need_final = true;
+    if (s.kind == Spec::kMax) peak_cols.push_back(s.column);
+    if (s.kind == Spec::kMin) peak_cols.push_back(-s.column - 1);
+  }
+  std::vector<double> peak_value(peak_cols.size());
+  const double half_dt = 0.5 / sc.sample_rate;
+  const double eps_end = 1e-12 * std::max(1.0, sc.t_end);
+  auto row_needs_ad = [&](double t, const std::vector<double>& v, bool first) {
+    bool need = keep_rows || (need_final && t >= sc.t_end - eps_end);
+    for (double ta : at_times) need = need || std::abs(t - ta) <= half_dt;
+    for (std::size_t i = 0; i < peak_cols.size(); ++i) {
+      const bool mx = peak_cols[i] >= 0;
+      const double y = v[mx ? peak_cols[i] : -peak_cols[i] - 1];
+      if (first || (mx ? y > peak_value[i] : y < peak_value[i])) {
+        peak_value[i] = y;
+        need = true;
+      }
+    }
+    return need;
+  };
   // Per row: the signal values (all) and, when needed, their gradients (SI).
   std::vector<std::vector<double>> values;    // [row][col]
   std::vector<std::vector<double>> grads;     // [row][col * np + k]
@@ -162,7 +186,9 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
       [&](double t, const double* xs, const double* Ss) {
         times.push_back(t);
         values.push_back(model.Signals(t, xs));
-        if (need_signal_ad) grads.push_back(row_gradient(t, xs, Ss));
+        grads.emplace_back();
+        if (row_needs_ad(t, values.back(), values.size() == 1))
+          grads.back() = row_gradient(t, xs, Ss);
       },
       [&](double, const int*, const std::vector<double>& dtau, const double*, const double*) {
         const auto& ev = model.events();
@@ -179,6 +205,8 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     return g;
   };
   auto column_grad = [&](std::size_t row, int col) {
+    if (grads[row].empty())
+      throw SimulationError("gradient: no signal gradient kept at row " + std::to_string(row));
     std::vector<double> g(np);
     for (int k = 0; k < np; ++k) g[k] = grads[row][col * np + k];
     return key_units(g);
