@@ -183,12 +183,12 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   const auto start = std::chrono::steady_clock::now();
   out->stats = IntegrateSensitivities(
       model, addr, scale, 0.0, sc.t_end, x, S, sc.solver, 1.0 / sc.sample_rate,
-      [&](double t, const double* xs, const double* Ss) {
+      [&](double t, const double* xs, const std::function<const double*()>& Ss) {
         times.push_back(t);
         values.push_back(model.Signals(t, xs));
         grads.emplace_back();
         if (row_needs_ad(t, values.back(), values.size() == 1))
-          grads.back() = row_gradient(t, xs, Ss);
+          grads.back() = row_gradient(t, xs, Ss());
       },
       [&](double, const int*, const std::vector<double>& dtau, const double*, const double*) {
         const auto& ev = model.events();

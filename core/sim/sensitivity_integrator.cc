@@ -256,6 +256,9 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   std::vector<double> scale(n, 1.0);
   system.StateScales(scale.data());
   s.y = N_VNew_Serial(m, s.ctx);
+  // Fused vector operations: one call per vector array instead of one per sensitivity (the
+  // vectors are short, so the call overhead is what costs).
+  N_VEnableFusedOps_Serial(s.y, SUNTRUE);
   s.abstol = N_VNew_Serial(m, s.ctx);
   std::copy(x.begin(), x.begin() + m, N_VGetArrayPointer(s.y));
   for (int i = 0; i < m; ++i) N_VGetArrayPointer(s.abstol)[i] = options.atol * scale[i];
@@ -289,6 +292,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   Check(CVodeSetSensErrCon(s.mem, SUNTRUE), "CVodeSetSensErrCon", d);
   if (nq > 0) {
     s.yQ = N_VNew_Serial(nq, s.ctx);
+    N_VEnableFusedOps_Serial(s.yQ, SUNTRUE);
     s.abstolQ = N_VNew_Serial(nq, s.ctx);
     std::copy(x.begin() + m, x.end(), N_VGetArrayPointer(s.yQ));
     for (int i = 0; i < nq; ++i) N_VGetArrayPointer(s.abstolQ)[i] = options.atol * scale[m + i];
@@ -321,23 +325,36 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   bool stepped = false;
   // The whole state and S at the current time (ODE part from CVODES, quadratures from
   // CVodeGetQuad/CVodeGetQuadSens at the same time).
+  // The sensitivities are interpolated only when asked for (a sample row that needs them,
+  // an event, a restart, the end): at most sample rows they are not needed, and fetching them
+  // is most of a sample's cost.
+  bool s_current = true;
+  auto sync_sens = [&]() {
+    if (s_current) return;
+    double tr = 0.0;
+    Check(CVodeGetSens(s.mem, &tr, s.yS), "CVodeGetSens", d);
+    for (int k = 0; k < np; ++k)
+      for (int i = 0; i < m; ++i) S[k * n + i] = N_VGetArrayPointer(s.yS[k])[i];
+    if (nq > 0) {
+      Check(CVodeGetQuadSens(s.mem, &tr, s.yQS), "CVodeGetQuadSens", d);
+      for (int k = 0; k < np; ++k)
+        for (int i = 0; i < nq; ++i) S[k * n + m + i] = N_VGetArrayPointer(s.yQS[k])[i];
+    }
+    s_current = true;
+  };
   auto sync = [&]() {
     double tr = 0.0;
     const double* yy = N_VGetArrayPointer(s.y);
     std::copy(yy, yy + m, d.full.begin());
-    if (stepped) Check(CVodeGetSens(s.mem, &tr, s.yS), "CVodeGetSens", d);
-    for (int k = 0; k < np; ++k)
-      for (int i = 0; i < m; ++i) S[k * n + i] = N_VGetArrayPointer(s.yS[k])[i];
     if (nq > 0 && stepped) {
       Check(CVodeGetQuad(s.mem, &tr, s.yQ), "CVodeGetQuad", d);
-      Check(CVodeGetQuadSens(s.mem, &tr, s.yQS), "CVodeGetQuadSens", d);
       const double* q = N_VGetArrayPointer(s.yQ);
       std::copy(q, q + nq, d.full.begin() + m);
-      for (int k = 0; k < np; ++k)
-        for (int i = 0; i < nq; ++i) S[k * n + m + i] = N_VGetArrayPointer(s.yQS[k])[i];
     }
+    if (stepped) s_current = false;
   };
   auto restart = [&](double t) {
+    sync_sens();
     SensitivityStats c = current();
     c.sens_rhs_evals = 0;
     base = c;
@@ -381,7 +398,10 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
   double last_emitted = t0;
   auto emit = [&](double te) {
-    if (observer) observer(te, y, S.data());
+    if (observer) observer(te, y, [&]() -> const double* {
+        sync_sens();
+        return S.data();
+      });
     last_emitted = te;
   };
   emit(t0);
@@ -419,6 +439,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     if (flag == CV_ROOT_RETURN) {
       CVodeGetRootInfo(s.mem, dirs.data());
       ++base.solver.events;
+      sync_sens();
       int r = 0;
       while (r < nroots && dirs[r] == 0) ++r;
       system.Rhs(t, y, f_minus.data());
@@ -466,6 +487,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       dtau[k] = Der(bps[next_bp], k);
       moves = moves || dtau[k] != 0.0;
     }
+    sync_sens();
     system.Rhs(t, y, f_minus.data());
     ++next_bp;
     system.OnBreakpoint(t, y);
@@ -478,6 +500,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   }
   SensitivityStats out = current();
   sync();
+  sync_sens();
   std::copy(d.full.begin(), d.full.end(), x.begin());
   return out;
 }

@@ -22,8 +22,10 @@
 
 namespace wedgeshift {
 
-// Sensitivities of the whole state: S[k * n + i] = ∂x_i/∂p_k (n = system.size()).
-using SensitivityObserver = std::function<void(double t, const double* x, const double* S)>;
+// Sensitivities of the whole state: S[k * n + i] = ∂x_i/∂p_k (n = system.size()), fetched
+// (interpolated) only when the observer calls `sensitivities()`.
+using SensitivityObserver = std::function<void(
+    double t, const double* x, const std::function<const double*()>& sensitivities)>;
 // One per handled root: the time, which roots crossed (as OnRoots gets them), dτ/dp_k, and
 // the state and sensitivities just after the jump.
 using EventObserver = std::function<void(double t, const int* dirs,
