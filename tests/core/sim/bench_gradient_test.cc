@@ -67,6 +67,28 @@ TEST(BenchGradient, CountsAndFlatPeaksAreReportedNotDifferentiable) {
   }
 }
 
+// What a fit's Jacobian uses: every signal's gradient at every sample, the same numbers as the
+// metric at that sample.
+TEST(BenchGradient, KeptSignalGradientsAreTheSampleMetrics) {
+  const Scenario sc = BenchF();
+  GradientRequest rq;
+  rq.wrt = {"bench.actuator.alpha_deg", "bench.current.time_s[1]"};
+  rq.metrics = {"F_n_N@0.12", "final.theta_wb_rad"};
+  rq.keep_signal_gradients = true;
+  const GradientResult g = ComputeGradient(sc, rq);
+  const int col = g.trajectory.Column("F_n_N");
+  ASSERT_EQ(g.trajectory.rows.size(), g.signal_gradients.size());
+  std::size_t row = 0;
+  while (row < g.trajectory.rows.size() && std::abs(g.trajectory.rows[row][0] - 0.12) > 5e-4) ++row;
+  ASSERT_LT(row, g.trajectory.rows.size());
+  for (int k = 0; k < 2; ++k)
+    EXPECT_EQ(g.signal_gradients[row][col * 2 + k], g.metrics[0].gradient[k]);
+  const int th = g.trajectory.Column("theta_wb_rad");
+  for (int k = 0; k < 2; ++k)
+    EXPECT_NEAR(g.signal_gradients.back()[th * 2 + k], g.metrics[1].gradient[k],
+                1e-9 * std::abs(g.metrics[1].gradient[k]));
+}
+
 TEST(BenchGradient, UnknownMetricOrParameterIsAOneLineInputError) {
   const Scenario sc = BenchF();
   GradientRequest rq;
