@@ -151,8 +151,9 @@ TEST(ReportCharts, ZoomIsSynchronisedInHeadlessChromium) {
   const std::string report = dir + "/report.html";
   WriteHtmlReport({ShiftFixture(dir), kData + "run_b"}, report, ReportOptions{});
   const chromium::Page page = chromium::DumpDom(report, dir, "#zoom=0.05,0.12");
+  ASSERT_EQ(page.exit_code, 0) << page.log;
   const std::size_t panels = Count(page.dom, "<svg");
-  ASSERT_EQ(panels, 8u);
+  ASSERT_EQ(panels, 8u) << page.log << page.dom.substr(0, 300);
   chromium::ExpectChartsDrawnAndZoomed(page, panels, 0.05, 0.12);
   const auto def = chromium::Window(chromium::Attr(chromium::HtmlTag(page), "data-default-window"));
   // The shift run's window (0.15 − 0.2 … 0.2 + 0.5 s), clipped to the runs' span 0 … 0.4 s

@@ -46,9 +46,15 @@ inline Page DumpDom(const std::string& file, const std::string& work_dir,
                           " --dump-dom \"file://" + file + url_suffix + "\" > \"" + dom +
                           "\" 2> \"" + log + "\"";
   Page p;
-  p.exit_code = std::system(cmd.c_str());
-  p.dom = cli_text::ReadText(dom);
-  p.log = cli_text::ReadText(log);
+  // Two tries: on a loaded machine (ctest -j2 beside other builds) a headless start now and
+  // then times out or dumps nothing; a second start has always worked. A page that loads but
+  // is wrong fails the checks either way.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    p.exit_code = std::system(cmd.c_str());
+    p.dom = cli_text::ReadText(dom);
+    p.log = cli_text::ReadText(log);
+    if (p.exit_code == 0 && p.dom.find("</html>") != std::string::npos) break;
+  }
   return p;
 }
 
