@@ -3,16 +3,18 @@
 // friction plate whose speed is prescribed (the input dyno in speed mode).
 // State: θ_wb, θ̇_wb, the WedgeEnergy integrals, and the clutch's friction work.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/sim/autodiff_system.h"
+#include "core/sim/sensitivity_system.h"
 #include "core/sim/scenario.h"
 #include "core/sim/sim_result.h"
 #include "core/sim/wedge_unit.h"
 
 namespace wedgeshift {
 
-class BenchModel : public AutoDiffOdeSystem<BenchModel> {
+class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
  public:
   explicit BenchModel(const BenchConfig& config);
   BenchModel(const BenchModel&) = delete;  // points into `config` and into itself
@@ -29,12 +31,27 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel> {
   bool OnRoots(double t, double* x, const int* dirs) override;
   void OnBreakpoint(double t, const double* x) override;
 
+  // Sensitivities (issue 7): the same Eval, roots and reset maps on AD scalars.
+  void RhsAD(double t, const SensAD* x, SensAD* xdot) override { Eval<SensAD>(t, x, xdot); }
+  void RootsAD(double, const SensAD* x, SensAD* g) override { wedge_.RootsT<SensAD>(x, g); }
+  void OnRootsAD(double t, SensAD* x, const int* dirs) override {
+    wedge_.OnRootsT<SensAD>(t, x, dirs, &events_);
+  }
+  std::vector<SensAD> BreakpointsAD() const override;
+  std::vector<SensAD> InitialStateAD() const override;
+  // Signals() on any scalar (same code path: with T = double exactly Signals()).
+  template <typename T>
+  std::vector<T> SignalsT(double t, const T* x) const;
+
   std::vector<double> InitialState();
   std::vector<double> Breakpoints() const;
   std::vector<std::string> SignalNames() const;
   std::vector<double> Signals(double t, const double* x) const;
   // Totals at the end of a run (energies, impact loss) for metrics.json.
   std::vector<Metric> FinalMetrics(const double* x) const;
+  // The final metrics that are one state each (energies, work, θ_wb): key and state index,
+  // so their gradients are rows of the sensitivity matrix.
+  std::vector<std::pair<std::string, int>> FinalStateMetrics() const;
   const std::vector<ModelEvent>& events() const { return events_; }
 
   static constexpr int kTheta = 0;
@@ -48,7 +65,7 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel> {
   struct Point {
     DualWedgeSignals<T> s;
     T T_c;
-    double slip;
+    T slip;
   };
   template <typename T>
   Point<T> EvalImpl(double t, const T* x, T* xdot) const;
