@@ -29,6 +29,7 @@ add_subdirectory(calib)
 add_subdirectory(studies)
 # optim/, calib/, studies/ join here as their issues land (they depend on core only).
 add_subdirectory(optim)
+add_subdirectory(optim/design)  # issue 10: actuator design optimisation
 
 # The scenarios and their component files, for installed users (share/wedgeshift/data).
 install(DIRECTORY data DESTINATION ${CMAKE_INSTALL_DATADIR}/wedgeshift)

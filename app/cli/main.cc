@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli/commands.h"
+#include "app/cli/design_command.h"
 #include "app/cli/fit_command.h"
 #include "app/cli/optimise_command.h"
 #include "app/cli/paper_command.h"
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
   AddCalibCommands(app);  // fit, synth-log (calib/)
   StudyCommands studies = AddStudyCommands(app);
   const auto optimise = AddOptimiseCommand(app);
+  const auto design = AddDesignCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -90,6 +92,7 @@ int main(int argc, char** argv) {
     if (*paper) return RunPaper(paper_data, paper_out, std::cout);
     if (*report) return RunReport(report_dirs, report_out, std::cout, report_signals);
     if (const int rc = optimise(); rc >= 0) return rc;
+    if (const int rc = design(); rc >= 0) return rc;
   } catch (const std::exception& e) {
     std::cerr << "wedgeshift: error: " << e.what() << "\n";
     return 1;

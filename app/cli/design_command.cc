@@ -1,0 +1,141 @@
+#include "app/cli/design_command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli/design_output.h"
+#include "app/io/atomic_dir.h"
+#include "core/common/error.h"
+#include "optim/design/design_engine.h"
+#include "optim/design/design_model.h"
+#include "optim/design/design_store.h"
+#include "optim/shift_problem.h"
+#include "studies/study_store.h"
+
+namespace wedgeshift {
+namespace {
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The problem's identity for the store: its bytes and those of every file it names.
+std::string ProblemHash(const DesignProblemFile& pf, const std::string& file) {
+  std::string text = Bytes(file);
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  for (const DesignShift& s : pf.shifts) {
+    text += "\n---\n" + Bytes((dir / s.problem).string());
+    if (!s.scenario.empty()) text += "\n---\n" + Bytes((dir / s.scenario).string());
+  }
+  return HashText(text);
+}
+
+// Evaluations, rate and ETA against the search's budget: refreshed in place on a terminal,
+// a plain line every 10 s otherwise.
+class DesignProgressLine {
+ public:
+  DesignProgressLine(std::size_t budget, std::size_t stored)
+      : tty_(isatty(2) != 0), budget_(budget), stored_(stored),
+        t0_(std::chrono::steady_clock::now()), last_(t0_ - std::chrono::hours(1)) {}
+  void Update(std::size_t designs, std::size_t from_store, const std::string& stage, bool final) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!final && std::chrono::duration<double>(now - last_).count() < (tty_ ? 0.2 : 10.0)) return;
+    last_ = now;
+    const double el = std::chrono::duration<double>(now - t0_).count();
+    const double fresh = static_cast<double>(designs > stored_ ? designs - stored_ : 0);
+    const double rate = el > 0 ? fresh / el : 0;
+    char eta[32] = "-";
+    if (rate > 0 && designs < budget_) std::snprintf(eta, sizeof eta, "%.0f s", (budget_ - designs) / rate);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "design: %s, %zu designs (%zu from the store) of ~%zu, %.2f designs/s, ETA %s, "
+                  "elapsed %.0f s",
+                  stage.c_str(), designs, from_store, budget_, rate, eta, el);
+    if (tty_) std::cerr << "\r\033[K" << line << (final ? "\n" : "") << std::flush;
+    else std::cerr << line << "\n";
+  }
+
+ private:
+  bool tty_;
+  std::size_t budget_, stored_;
+  std::chrono::steady_clock::time_point t0_, last_;
+};
+
+}  // namespace
+
+std::function<int()> AddDesignCommand(CLI::App& app) {
+  auto args = std::make_shared<DesignArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "design", "Optimise the actuator design (alpha, n, ...; problem file: data/design/*.yaml), "
+                "each design judged with its own robust calibrations; write design.yaml, "
+                "calibrations/, pareto.csv, summary.json, report.html to --out");
+  sub->add_option("PROBLEM", args->problem, "design problem YAML (e.g. data/design/actuator_alpha_n.yaml)")
+      ->required()->check(CLI::ExistingFile);
+  sub->add_option("--out", args->out_dir, "output folder (default runs/design/<problem name>)");
+  sub->add_option("--jobs", args->jobs, "threads (shifts of a design in parallel; default: every core)")
+      ->check(CLI::Range(1, 1024));
+  sub->add_flag("--restart", args->restart,
+                "discard the stored designs of a different problem (DIR.designs.sqlite)");
+  return [sub, args]() { return *sub ? RunDesign(*args, std::cout) : -1; };
+}
+
+int RunDesign(const DesignArgs& args, std::ostream& out) {
+  TuneAllocatorForManyRuns();
+  const DesignProblemFile pf = LoadDesignProblemFile(args.problem);
+  const std::string dir = args.out_dir.empty() ? "runs/design/" + pf.name : args.out_dir;
+  const std::size_t jobs = args.jobs > 0 ? static_cast<std::size_t>(args.jobs)
+                                         : std::max(1u, std::thread::hardware_concurrency());
+  ActuatorDesignModel model(pf, args.problem);
+  // Lock and stage the output first (a second run on DIR is refused before any work).
+  AtomicDir outdir(dir, {});
+  std::string norm = dir;
+  while (norm.size() > 1 && norm.back() == '/') norm.pop_back();
+  const std::string store_path = norm + ".designs.sqlite";
+  DesignStore store(store_path, ProblemHash(pf, args.problem), args.restart);
+  const DesignSettings settings = DesignSettings::From(pf);
+  DesignEvaluator ev(&model, settings, &store, jobs);
+  const std::size_t stored = ev.Records().size();
+  if (stored > 0) out << pf.name << ": resuming with " << stored << " designs from " << store_path << "\n";
+  const std::size_t budget = 1 + settings.global_evaluations + settings.local_evaluations +
+                             static_cast<std::size_t>(std::max(1, pf.pareto.energy_levels) *
+                                                      pf.pareto.margin_levels *
+                                                      pf.pareto.polish_evaluations);
+  DesignProgressLine progress(budget, stored);
+  std::string stage = "paper design";
+  ev.set_progress([&](std::size_t n, std::size_t fs, const std::string& st) {
+    progress.Update(n, fs, st, false);
+  }, "search");
+  const DesignResult r = SolveDesign(&ev);
+  progress.Update(ev.Records().size(), ev.from_store(), "done", true);
+
+  WriteDesignOutputs(outdir, model, ev, r, args.problem, store_path, jobs);
+  outdir.Commit();
+
+  std::ostringstream line;
+  line.precision(6);
+  line << pf.name << ": ";
+  if (r.best != nullptr)
+    line << "optimum objective " << ev.Objective(*r.best) << " (paper design "
+         << (ev.Feasible(*r.paper) ? "" : "INFEASIBLE, ") << ev.Objective(*r.paper) << ")";
+  else
+    line << "NO FEASIBLE DESIGN";
+  line << ", " << ev.Records().size() << " designs (" << ev.evaluated() << " evaluated now, "
+       << ev.from_store() << " from the store), " << r.wall_time_s << " s -> " << dir << "/\n";
+  out << line.str();
+  return r.best != nullptr ? 0 : 2;
+}
+
+}  // namespace wedgeshift
