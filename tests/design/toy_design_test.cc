@@ -1,0 +1,280 @@
+// The design search on an analytic nested problem with a known optimum (no simulator), its
+// resume after SIGKILL, and the self-locking constraint binding when the friction spread grows.
+//
+// Toy: design d = (d1, d2) in [0, 2]², two tasks t with a_t = (1, 1.5), friction cases
+// μ ∈ {1 − s, 1, 1 + s}. Inner (one calibration c per task serving every case, solved by
+// optim/ through Optimise): min_c max_μ (c − μ d1)², whose solution is c* = d1 with value
+// (s d1)². Task objective = (s d1)² + (d1 − a_t)² + (d2 − 1)². "Self-locking margin"
+// m(d) = 1.5/(1 + s) − d2 >= 0. Outer optimum: Σ_t → d1 = 5/(4 + 4 s²), d2 = min(1, 1.5/(1+s)).
+//   s = 0.2: d1 = 1.201923, d2 = 1 (margin 0.25, inactive);
+//   s = 0.6: d1 = 0.919118, d2 = 0.9375 (margin 0: binds).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+#include "optim/design/design_engine.h"
+#include "optim/design/design_model.h"
+#include "optim/design/design_store.h"
+#include "optim/nlp.h"
+#include "optim/solver.h"
+
+namespace wedgeshift {
+namespace {
+
+// min_c aggregate over μ of (c − μ d1)².
+class ToyInner : public NlpProblem {
+ public:
+  ToyInner(double d1, double s, double c0) : d1_(d1), s_(s), c0_(c0) {}
+  std::size_t num_variables() const override { return 1; }
+  std::vector<std::string> variable_names() const override { return {"c"}; }
+  std::vector<std::string> constraint_names() const override { return {}; }
+  std::vector<double> lower() const override { return {-5}; }
+  std::vector<double> upper() const override { return {5}; }
+  std::vector<double> initial() const override { return {c0_}; }
+  std::vector<double> scale() const override { return {1}; }
+  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
+    std::vector<PointValue> out;
+    for (const auto& x : xs) {
+      std::vector<double> f;
+      for (double mu : {1 - s_, 1.0, 1 + s_}) f.push_back((x[0] - mu * d1_) * (x[0] - mu * d1_));
+      PointValue v;
+      v.ok = true;
+      v.f = AggregateCases(f, "worst", 0);
+      out.push_back(v);
+    }
+    return out;
+  }
+
+ private:
+  double d1_, s_, c0_;
+};
+
+class ToyModel : public DesignModel {
+ public:
+  explicit ToyModel(double spread) : s_(spread) {}
+  std::vector<DesignVariableInfo> variables() const override {
+    return {{"d1", 0, 2, false}, {"d2", 0, 2, false}};
+  }
+  std::vector<std::string> task_names() const override { return {"t1", "t2"}; }
+  std::vector<std::string> calibration_names(std::size_t) const override { return {"c"}; }
+  std::vector<double> initial_calibration(std::size_t) const override { return {0.0}; }
+  TaskOutcome EvaluateTask(std::size_t t, const std::vector<double>& d,
+                           const std::vector<double>& warm) const override {
+    ++calls;
+    if (kill_after > 0 && calls >= kill_after) raise(SIGKILL);
+    ToyInner inner(d[0], s_, warm.empty() ? 0.0 : warm[0]);
+    OptimOptions o;
+    o.solver = "nlopt:LN_COBYLA";
+    o.max_evaluations = 200;
+    o.tol = 1e-10;
+    const OptimResult r = Optimise(&inner, o);
+    const double a = t == 0 ? 1.0 : 1.5;
+    TaskOutcome out;
+    out.ok = r.value.ok;
+    out.calibration = r.x;
+    out.calibration_objective = r.value.f + (d[0] - a) * (d[0] - a) + (d[1] - 1) * (d[1] - 1);
+    out.calibration_violation = 0;
+    out.inner_evaluations = r.evaluations;
+    out.shift_time_s = out.calibration_objective;
+    out.electrical_energy_J = d[1] + 0.1 * d[0];
+    out.peak_current_A = 0.5;
+    out.current_limit_A = 1.0;
+    out.hold_violation = -1;
+    out.case_shift_time_s = {out.shift_time_s};
+    return out;
+  }
+  DesignStaticsValue Statics(const std::vector<double>& d) const override {
+    return {1.5 / (1 + s_) - d[1]};
+  }
+  std::vector<double> paper_design() const override { return {0.5, 0.5}; }
+  mutable std::atomic<int> calls{0};
+  int kill_after = 0;
+
+ private:
+  double s_;
+};
+
+DesignSettings ToySettings() {
+  DesignSettings s;
+  DesignObjectiveTerm t;
+  t.metric = "calibration_objective";
+  s.objective = {t};
+  s.margin_min = 0.0;
+  s.global = "GN_DIRECT_L";
+  s.global_evaluations = 60;
+  s.local = "LN_COBYLA";
+  s.local_evaluations = 60;
+  s.pareto.energy_levels = 2;
+  s.pareto.margin_levels = 1;
+  s.pareto.polish_evaluations = 5;
+  return s;
+}
+
+double Expected(double s, double* d1, double* d2) {
+  *d1 = 5.0 / (4.0 + 4.0 * s * s);
+  *d2 = std::min(1.0, 1.5 / (1.0 + s));
+  double f = 0;
+  for (double a : {1.0, 1.5}) f += s * s * *d1 * *d1 + (*d1 - a) * (*d1 - a) + (*d2 - 1) * (*d2 - 1);
+  return f;
+}
+
+TEST(ToyDesign, NestedProblemReachesTheKnownOptimum) {
+  ToyModel model(0.2);
+  DesignEvaluator ev(&model, ToySettings(), nullptr, 2);
+  const DesignResult r = SolveDesign(&ev);
+  ASSERT_NE(r.best, nullptr);
+  double d1, d2;
+  const double f = Expected(0.2, &d1, &d2);
+  EXPECT_NEAR(r.best->x[0], d1, 0.01);
+  EXPECT_NEAR(r.best->x[1], d2, 0.01);
+  EXPECT_NEAR(ev.Objective(*r.best), f, 1e-3);
+  EXPECT_LE(ev.Objective(*r.best), ev.Objective(*r.paper));
+  // The inner calibration of each task is c* = d1 (the middle of the μ d1 range).
+  for (const TaskOutcome& t : r.best->tasks) EXPECT_NEAR(t.calibration[0], r.best->x[0], 1e-3);
+  // The analytic value of the robust inner objective at the optimum.
+  EXPECT_NEAR(r.best->tasks[0].calibration_objective,
+              std::pow(0.2 * r.best->x[0], 2) + std::pow(r.best->x[0] - 1, 2) +
+                  std::pow(r.best->x[1] - 1, 2), 1e-6);
+  EXPECT_FALSE(r.pareto.empty());
+  std::cout << "toy s=0.2: optimum (" << r.best->x[0] << ", " << r.best->x[1] << ") f "
+            << ev.Objective(*r.best) << " (analytic (" << d1 << ", " << d2 << ") f " << f
+            << "), " << ev.evaluated() << " designs\n";
+}
+
+TEST(ToyDesign, SelfLockingConstraintBindsWhenTheSpreadIsRaised) {
+  double margin[2], d2s[2];
+  const double spreads[2] = {0.2, 0.6};
+  for (int k = 0; k < 2; ++k) {
+    ToyModel model(spreads[k]);
+    DesignEvaluator ev(&model, ToySettings(), nullptr, 1);
+    const DesignResult r = SolveDesign(&ev);
+    ASSERT_NE(r.best, nullptr);
+    double d1, d2;
+    Expected(spreads[k], &d1, &d2);
+    EXPECT_NEAR(r.best->x[0], d1, 0.01) << "spread " << spreads[k];
+    EXPECT_NEAR(r.best->x[1], d2, 0.01) << "spread " << spreads[k];
+    margin[k] = r.best->Metric("self_locking_margin_rel");
+    d2s[k] = r.best->x[1];
+    std::cout << "toy spread " << spreads[k] << ": d = (" << r.best->x[0] << ", " << d2s[k]
+              << "), margin " << margin[k] << "\n";
+  }
+  EXPECT_GT(margin[0], 0.2);             // ±20 %: the margin is slack (0.25)
+  EXPECT_NEAR(margin[1], 0.0, 0.01);     // ±60 %: it binds
+  EXPECT_GE(margin[1], -1e-6);           // and holds
+  EXPECT_LT(d2s[1], d2s[0] - 0.05);      // the optimum moved to keep it
+}
+
+TEST(ToyDesign, ResumesAfterSigkillWithoutLosingOrRedoingDesigns) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("wedgeshift_design_resume_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string store_path = (dir / "designs.sqlite").string();
+  // Uninterrupted reference.
+  ToyModel ref_model(0.2);
+  DesignEvaluator ref(&ref_model, ToySettings(), nullptr, 1);
+  const DesignResult rr = SolveDesign(&ref);
+  const std::size_t total = ref.Records().size();
+  ASSERT_GT(total, 20u);
+  // Killed three times (after 7, 19 and 33 more task runs), resumed each time.
+  for (int kill : {7, 19, 33}) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      ToyModel m(0.2);
+      m.kill_after = kill;
+      DesignStore store(store_path, "toy", false);
+      DesignEvaluator ev(&m, ToySettings(), &store, 1);
+      SolveDesign(&ev);
+      _exit(0);  // not reached when killed
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "kill after " << kill;
+  }
+  ToyModel m(0.2);
+  DesignStore store(store_path, "toy", false);
+  const long stored_before = static_cast<long>(store.All().size());
+  EXPECT_GT(stored_before, 10);
+  DesignEvaluator ev(&m, ToySettings(), &store, 1);
+  const DesignResult r = SolveDesign(&ev);
+  // Same designs in the same order, same optimum, bit for bit.
+  ASSERT_EQ(ev.Records().size(), total);
+  for (std::size_t i = 0; i < total; ++i) {
+    EXPECT_EQ(ev.Records()[i]->x, ref.Records()[i]->x) << i;
+    EXPECT_EQ(ev.Objective(*ev.Records()[i]), ref.Objective(*ref.Records()[i])) << i;
+  }
+  EXPECT_EQ(r.best->x, rr.best->x);
+  // Nothing evaluated twice: one write per stored design, and the final session evaluated
+  // exactly the ones the killed sessions had not stored.
+  EXPECT_EQ(store.TotalWrites(), static_cast<long>(total));
+  EXPECT_EQ(static_cast<long>(ev.evaluated()), static_cast<long>(total) - stored_before);
+  EXPECT_EQ(static_cast<long>(ev.from_store()), stored_before);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ToyDesign, StoreRefusesAnotherProblem) {
+  const std::string p = (std::filesystem::temp_directory_path() /
+                         ("wedgeshift_design_hash_" + std::to_string(getpid()) + ".sqlite")).string();
+  std::filesystem::remove(p);
+  { DesignStore a(p, "aaaa", false); }
+  try {
+    DesignStore b(p, "bbbb", false);
+    FAIL() << "expected a refusal";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(p), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("--restart"), std::string::npos);
+  }
+  { DesignStore c(p, "bbbb", true); }
+  std::filesystem::remove(p);
+}
+
+TEST(ToyDesign, RecordJsonRoundTripsExactly) {
+  DesignRecord r;
+  r.seq = 3;
+  r.x = {0.1, 1.0 / 3.0, 7};
+  r.ok = true;
+  r.statics.self_locking_margin_rel = 0.123456789012345678;
+  TaskOutcome t;
+  t.ok = true;
+  t.calibration = {M_PI, std::exp(1.0)};
+  t.calibration_objective = 2.0 / 3.0;
+  t.case_shift_time_s = {0.1, 0.2};
+  t.hold_violation = std::nan("");
+  r.tasks = {t};
+  const DesignRecord b = RecordFromJson(RecordToJson(r));
+  EXPECT_EQ(b.x, r.x);
+  EXPECT_EQ(b.tasks[0].calibration, t.calibration);
+  EXPECT_EQ(b.tasks[0].calibration_objective, t.calibration_objective);
+  EXPECT_EQ(b.statics.self_locking_margin_rel, r.statics.self_locking_margin_rel);
+  EXPECT_TRUE(std::isnan(b.tasks[0].hold_violation));
+}
+
+TEST(ToyDesign, AggregationAndNonDominatedFilter) {
+  EXPECT_DOUBLE_EQ(AggregateCases({1, 3, 2}, "worst", 0), 3);
+  EXPECT_DOUBLE_EQ(AggregateCases({1, 3, 2}, "mean_sd", 0), 2);
+  EXPECT_DOUBLE_EQ(AggregateCases({1, 3, 2}, "mean_sd", 1.5), 2 + 1.5 * std::sqrt(2.0 / 3.0));
+  // Three records: b dominates c (faster, less energy, more margin); a and b trade off.
+  DesignRecord a, b, c;
+  a.metrics = {1, 5, 0, -0.1, 0.1};
+  b.metrics = {2, 3, 0, -0.2, 0.2};
+  c.metrics = {3, 4, 0, -0.1, 0.1};
+  std::vector<ParetoPoint> pts(3);
+  pts[0].record = &a;
+  pts[1].record = &b;
+  pts[2].record = &c;
+  MarkNonDominated(&pts);
+  EXPECT_TRUE(pts[0].non_dominated);
+  EXPECT_TRUE(pts[1].non_dominated);
+  EXPECT_FALSE(pts[2].non_dominated);
+}
+
+}  // namespace
+}  // namespace wedgeshift
