@@ -2,16 +2,20 @@
 // the optimum against the paper design, a rerun resumed from the store, and the optimum
 // re-simulated from DIR/design.yaml + DIR/calibrations/ in every friction case meeting every
 // constraint. Bad problem files give one-line errors naming the file and the key.
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -19,6 +23,7 @@
 #include "app/io/yaml_archive.h"
 #include "core/actuator/wedge_statics.h"
 #include "core/sim/simulate.h"
+#include "optim/design/design_engine.h"
 #include "optim/design/design_model.h"
 #include "optim/design/design_problem.h"
 #include "optim/problem_file.h"
@@ -122,6 +127,112 @@ TEST(DesignCli, TinyProblemOutputsResumeAndResimulation) {
   const nlohmann::json s2 = nlohmann::json::parse(ReadText(fs::path(dir) / "summary.json"));
   EXPECT_EQ(s2["designs_evaluated_this_run"].get<int>(), 0);
   EXPECT_EQ(s2["optimum"]["objective"].get<double>(), f_opt);
+  fs::remove_all(tmp);
+}
+
+// The real model (tiny problem, α in [9.5, 13]): with the friction cases and the self-locking
+// check at μ_s + 10 % the margin is slack at the optimum; raised to μ_s + 40 % (critical
+// α = atan(1.4 μ_s R_cp / R_wb) = 11.68°) it binds and the optimum's α moves up to it.
+TEST(DesignModel, SelfLockingBindsWhenTheFrictionSpreadIsRaised) {
+  const std::string file = kSrc + "/tests/data/design/tiny_design.yaml";
+  double margin[2], alpha[2], objective[2];
+  const double factor[2] = {1.1, 1.4};
+  for (int k = 0; k < 2; ++k) {
+    DesignProblemFile pf = LoadDesignProblemFile(file);
+    pf.variables[0].upper = 13;
+    pf.constraints.self_locking_mu_factor = factor[k];
+    pf.friction.cases.clear();
+    for (double f : {0.9, factor[k]}) {  // the upper end of the cases follows
+      FrictionCase c;
+      c.mu_factor = f;
+      pf.friction.cases.push_back(c);
+    }
+    pf.solver.global_evaluations = 6;
+    pf.solver.local_evaluations = 10;
+    pf.pareto.energy_levels = 0;
+    ActuatorDesignModel model(pf, file);
+    DesignEvaluator ev(&model, DesignSettings::From(pf), nullptr, 2);
+    const DesignResult r = SolveDesign(&ev);
+    ASSERT_NE(r.best, nullptr) << "factor " << factor[k];
+    margin[k] = r.best->Metric("self_locking_margin_rel");
+    alpha[k] = r.best->x[0];
+    objective[k] = ev.Objective(*r.best);
+    std::cout << "mu_s x" << factor[k] << ": optimum alpha " << alpha[k] << " deg, n "
+              << r.best->x[1] << ", margin " << margin[k] << ", objective "
+              << ev.Objective(*r.best) << ", " << ev.evaluated() << " designs\n";
+  }
+  const double critical = std::atan(1.4 * 0.14 * 0.105 / 0.1) * 180 / M_PI;
+  EXPECT_GT(margin[0], 0.02);         // slack at +10 % (the optimum sits at α's lower bound)
+  // At +40 % the optimum is pushed onto the constraint: α from the lower bound up past the
+  // critical angle, at a worse objective. (The inner calibrations' small budget makes the outer
+  // objective noisy at the 0.05 level, so the polish stops a little inside: margin < 0.08.)
+  EXPECT_GE(margin[1], -1e-6);
+  EXPECT_LT(margin[1], 0.08);
+  EXPECT_GE(alpha[1], critical - 1e-6);
+  EXPECT_GT(alpha[1], alpha[0] + 1.5);
+  EXPECT_GT(objective[1], objective[0]);
+}
+
+// `wedgeshift design` killed with SIGKILL mid-run, twice, then rerun: the store keeps every
+// finished design and none is evaluated twice (each key written once).
+TEST(DesignCli, KilledRunResumesWithoutRedoingDesigns) {
+  const fs::path tmp = fs::temp_directory_path() / ("wedgeshift_design_kill_" + std::to_string(getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  const std::string problem = kSrc + "/tests/data/design/tiny_design.yaml";
+  const std::string dir = (tmp / "out").string();
+  const std::string store = dir + ".designs.sqlite";
+  // "(rows, Σ evaluations)" of the store, read-only (the run may be writing it).
+  auto rows = [&]() {
+    sqlite3* db = nullptr;
+    std::string out = "(none)";
+    if (sqlite3_open_v2(store.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+      sqlite3_busy_timeout(db, 2000);
+      sqlite3_stmt* st = nullptr;
+      if (sqlite3_prepare_v2(db, "SELECT count(*), coalesce(sum(evaluations), 0) FROM designs", -1,
+                             &st, nullptr) == SQLITE_OK &&
+          sqlite3_step(st) == SQLITE_ROW)
+        out = "(" + std::to_string(sqlite3_column_int(st, 0)) + ", " +
+              std::to_string(sqlite3_column_int(st, 1)) + ")";
+      sqlite3_finalize(st);
+    }
+    sqlite3_close(db);
+    return out;
+  };
+  for (int round = 0; round < 2; ++round) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      execl(WEDGESHIFT_CLI, WEDGESHIFT_CLI, "design", problem.c_str(), "--out", dir.c_str(),
+            "--jobs", "1", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Kill once the store has grown by at least two designs (or after 20 s).
+    for (int i = 0; i < 400; ++i) {
+      usleep(50000);
+      const std::string now = rows();
+      int a = 0, b = 0;
+      if (std::sscanf(now.c_str(), "(%d, %d)", &a, &b) == 2 &&
+          a >= 2 * (round + 1))
+        break;
+    }
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+  }
+  int stored = 0, writes = 0;
+  ASSERT_EQ(std::sscanf(rows().c_str(), "(%d, %d)", &stored, &writes), 2) << rows();
+  EXPECT_GE(stored, 2);
+  EXPECT_FALSE(fs::exists(dir + "/summary.json"));  // nothing published by a killed run
+  std::string log;
+  ASSERT_EQ(RunCli("design " + Quote(problem) + " --out " + Quote(dir) + " --jobs 1", &log), 0) << log;
+  EXPECT_NE(log.find("resuming with " + std::to_string(stored) + " designs"), std::string::npos) << log;
+  int total = 0;
+  ASSERT_EQ(std::sscanf(rows().c_str(), "(%d, %d)", &total, &writes), 2);
+  EXPECT_EQ(writes, total);  // no design written (evaluated) twice
+  const nlohmann::json s = nlohmann::json::parse(ReadText(fs::path(dir) / "summary.json"));
+  EXPECT_EQ(s["designs_from_store"].get<int>(), stored);
+  EXPECT_EQ(s["designs_evaluated_this_run"].get<int>(), total - stored);
   fs::remove_all(tmp);
 }
 
