@@ -6,7 +6,7 @@
 name: actuator_alpha_n
 variables:
   - {parameter: alpha_deg, lower: 7, upper: 14}
-  - {parameter: n, lower: 100, upper: 240}
+  - {parameter: n, lower: 100, upper: 400}
   - {parameter: clutch.N_interfaces, lower: 6, upper: 10, integer: true}
 paper: {alpha_deg: 10, n: 164}
 shifts:
@@ -24,11 +24,11 @@ constraints:
 objective:   # each term = weight * metric / reference
   - {metric: calibration_objective, reference: 12, weight: 1}   # 4 shifts x 3 terms (hand = 1 each)
   - {metric: electrical_energy_J, reference: 30, weight: 0.5}   # J, all actuators, all shifts
-pareto: {energy_levels: 3, margin_levels: 2, polish_evaluations: 2}
-solver:
-  global: GN_DIRECT_L
-  global_evaluations: 20
-  local: LN_COBYLA
-  local_evaluations: 10
-  inner: nlopt:LN_BOBYQA
-  inner_evaluations: 12
+pareto: {energy_levels: 3, margin_levels: 2, polish_evaluations: 2}   # 6 epsilon points
+solver:   # sized for <= 10 min on 2 cores: ~90 designs x 4 shifts x 3 cases x ~15 simulations
+  global: GN_DIRECT_L      # N rounded to the nearest integer here ...
+  global_evaluations: 60
+  local: LN_COBYLA         # ... and held at the global best's value here
+  local_evaluations: 20
+  inner: nlopt:LN_BOBYQA   # each shift's calibration, warm-started from the nearest design's
+  inner_evaluations: 14

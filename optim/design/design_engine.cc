@@ -407,8 +407,9 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
     const int ne = std::max(1, s.pareto.energy_levels), nm = std::max(1, s.pareto.margin_levels);
     for (int j = 0; j < nm; ++j) {
       const double eps_m = s.margin_min + (m_hi - s.margin_min) * j / nm;
-      for (int k = 1; k <= ne; ++k) {
-        const double eps_e = e_lo + (e_hi - e_lo) * k / ne;
+      for (int k = 0; k < ne; ++k) {
+        // From the least energy seen to the most (one level: no energy bound below the most).
+        const double eps_e = ne == 1 ? e_hi : e_lo + (e_hi - e_lo) * k / (ne - 1);
         auto g = [eps_e, eps_m](const DesignRecord& r) {
           std::vector<double> out = r.g;
           out.push_back((r.Metric("electrical_energy_J") - eps_e) / std::max(std::fabs(eps_e), 1e-9));

@@ -12,7 +12,8 @@
 //   global stage: the store's key is the rounded design, so rounding twins cost nothing).
 //   The answer is the best feasible design evaluated, never a solver's claim.
 // - Pareto: an ε-constraint sweep (min shift time s.t. energy <= ε_E, margin >= ε_m) over a
-//   grid of levels spanning the feasible designs seen, each started from the best stored
+//   grid of levels spanning the feasible designs seen (ε_E from the least energy to the most,
+//   ε_m from the margin constraint up), each started from the best stored
 //   design meeting it and polished by LN_COBYLA; the non-dominated set is marked.
 #include <cstddef>
 #include <functional>
