@@ -173,6 +173,26 @@ TEST(DesignModel, SelfLockingBindsWhenTheFrictionSpreadIsRaised) {
   EXPECT_GT(objective[1], objective[0]);
 }
 
+// The shipped problem loads and checks against its shifts (every design variable on every wedge
+// actuator, each calibration problem on its scenario); its paper design is α = 10°, n = 164.
+TEST(DesignModel, ShippedProblemLoads) {
+  const std::string file = kSrc + "/data/design/actuator_alpha_n.yaml";
+  const DesignProblemFile pf = LoadDesignProblemFile(file);
+  ActuatorDesignModel model(pf, file);
+  EXPECT_EQ(model.task_names().size(), 4u);
+  EXPECT_EQ(model.cases().size(), 3u);
+  const std::vector<double> paper = model.paper_design();
+  ASSERT_EQ(paper.size(), 3u);
+  EXPECT_EQ(paper[0], 10.0);
+  EXPECT_EQ(paper[1], 164.0);
+  EXPECT_EQ(paper[2], 8.0);
+  // Table 1's margin is ~20 % at μ_s (MODEL.md §1), so at μ_s + 20 % it is ~0: the paper design
+  // sits on the edge of self-locking there (−0.04 %).
+  EXPECT_NEAR(model.Statics(paper).self_locking_margin_rel, -0.000414, 1e-5);
+  // A larger α moves away from it.
+  EXPECT_GT(model.Statics({11, 164, 8}).self_locking_margin_rel, 0.09);
+}
+
 // `wedgeshift design` killed with SIGKILL mid-run, twice, then rerun: the store keeps every
 // finished design and none is evaluated twice (each key written once).
 TEST(DesignCli, KilledRunResumesWithoutRedoingDesigns) {
