@@ -90,11 +90,16 @@ ordered_json RecordJson(const ActuatorDesignModel& model, const DesignEvaluator&
   return j;
 }
 
+std::string Rgb(int r, int b) {
+  return "rgb(" + std::to_string(r) + ",80," + std::to_string(b) + ")";
+}
+
 // A scatter plot: points (x, y, colour value), labelled axes; `mark` points drawn ringed.
 struct Dot {
   double x, y, c;
   bool mark;
   std::string title;
+  bool hollow = false;  // drawn as a ring (an infeasible design)
 };
 std::string ScatterSvg(const std::string& id, const std::vector<Dot>& dots, const std::string& xl,
                        const std::string& yl, const std::string& cl) {
@@ -123,7 +128,9 @@ std::string ScatterSvg(const std::string& id, const std::vector<Dot>& dots, cons
     const double u = (d.c - c0) / (c1 - c0);
     const int red = static_cast<int>(40 + 200 * u), blue = static_cast<int>(240 - 200 * u);
     o << "<circle class=\"point\" cx=\"" << px << "\" cy=\"" << py << "\" r=\"" << (d.mark ? 7 : 4)
-      << "\" fill=\"rgb(" << red << ",80," << blue << ")\"" << (d.mark ? " stroke=\"black\" stroke-width=\"2\"" : "")
+      << "\" fill=\"" << (d.hollow ? std::string("none") : Rgb(red, blue)) << "\" stroke=\""
+      << (d.mark ? std::string("black") : d.hollow ? Rgb(red, blue) : std::string("none"))
+      << "\" stroke-width=\"2\""
       << "><title>" << Esc(d.title) << "</title></circle>";
   }
   o << "<text x=\"" << L + W / 2 << "\" y=\"" << H + 35 << "\" text-anchor=\"middle\" font-size=\"12\">"
@@ -270,6 +277,7 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
       WriteRunFolder(run, sc, o);
       runs.push_back(run);
       pair.push_back(LoadRunFolder(run));
+      pair.back().dir = "../runs/" + sc.name;  // as published, relative to shifts/
     }
     ReportOptions ro;
     ro.title = "wedgeshift design: " + tn[t] + ", paper design vs optimum (nominal friction)";
@@ -278,7 +286,10 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
           << ": paper design vs optimum</a></li>\n";
   }
   std::vector<RunData> data;
-  for (const std::string& d : runs) data.push_back(LoadRunFolder(d));
+  for (const std::string& d : runs) {
+    data.push_back(LoadRunFolder(d));
+    data.back().dir = "runs/" + fs::path(d).filename().string();  // not the staging path
+  }
   ReportOptions ro;
   ro.title = "wedgeshift design: " + model.problem().name;
   std::string html = RenderHtmlReport(data, ro);
@@ -316,10 +327,13 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
   if (ia < vars.size() && in < vars.size()) {
     std::vector<Dot> ad;
     for (const DesignRecord* d : ev.Records())
-      if (ev.Feasible(*d))
+      if (d->ok && std::isfinite(ev.Objective(*d)))
         ad.push_back({d->x[ia], d->x[in], ev.Objective(*d), d == &best || d == r.paper,
-                      "objective " + FormatRounded(ev.Objective(*d))});
-    x << "<h2>Objective over alpha x n (feasible evaluated designs; ringed: paper and optimum)</h2>\n"
+                      (d == r.paper ? "paper design, objective " : "objective ") +
+                          FormatRounded(ev.Objective(*d)) + (ev.Feasible(*d) ? "" : ", infeasible"),
+                      !ev.Feasible(*d)});
+    x << "<h2>Objective over alpha x n (every evaluated design; rings: infeasible; black "
+         "outline: paper design and optimum)</h2>\n"
       << ScatterSvg("alpha_n", ad, "alpha, deg", "n", "objective");
   }
   x << "<h2>Per shift</h2>\n<ul>\n" << links.str() << "</ul>\n";

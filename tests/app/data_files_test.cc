@@ -56,7 +56,8 @@ TEST(DataFiles, EveryYamlFileIsInAKnownFolder) {
                                           "gearbox",   "vehicle", "scenarios", "shifts",
                                           "fits",      "logs",  // fits, logs: calib_tests
                                           "studies",  // studies: tests/studies/shipped_studies_test.cc
-                                          "optim"};   // optim: tests/optim loads them
+                                          "optim",    // optim: tests/optim loads them
+                                          "design"};  // design: tests/design (ShippedProblemLoads)
   int n = 0;
   for (const auto& e : fs::recursive_directory_iterator(kData)) {
     if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;

@@ -193,6 +193,23 @@ TEST(DesignModel, ShippedProblemLoads) {
   EXPECT_GT(model.Statics({11, 164, 8}).self_locking_margin_rel, 0.09);
 }
 
+// data/scenarios/g_shift_only_1_2_15pct.yaml (the 1->2 at 15 % of the design problem) starts
+// from the state of scenario (g) at the command and reproduces its shift.
+TEST(DesignModel, ShiftOnly15pctScenarioReproducesTheDynoShift) {
+  Scenario g, so;
+  LoadScenarioFile(kSrc + "/data/scenarios/g_dyno_1_2_15pct.yaml", &g);
+  LoadScenarioFile(kSrc + "/data/scenarios/g_shift_only_1_2_15pct.yaml", &so);
+  const SimulateOutcome a = Simulate(g, SimulateOptions{false, nullptr});
+  const SimulateOutcome b = Simulate(so, SimulateOptions{false, nullptr});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_NEAR(MetricOf(b, "shift.shift_time_s"), MetricOf(a, "shift.shift_time_s"), 1e-3);
+  EXPECT_NEAR(MetricOf(b, "shift.friction_energy.CB26_J"), MetricOf(a, "shift.friction_energy.CB26_J"),
+              0.01 * MetricOf(a, "shift.friction_energy.CB26_J"));
+  EXPECT_NEAR(MetricOf(b, "shift.peak_current_A"), MetricOf(a, "shift.peak_current_A"), 1e-3);
+  EXPECT_NEAR(MetricOf(b, "shift.jerk_rms_m_s3"), MetricOf(a, "shift.jerk_rms_m_s3"),
+              0.02 * MetricOf(a, "shift.jerk_rms_m_s3"));
+}
+
 // `wedgeshift design` killed with SIGKILL mid-run, twice, then rerun: the store keeps every
 // finished design and none is evaluated twice (each key written once).
 TEST(DesignCli, KilledRunResumesWithoutRedoingDesigns) {
