@@ -366,6 +366,7 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
   for (const std::string& a : {s.global, s.local})
     if (a != "none") AlgorithmOf(a);
   DesignResult res;
+  ev->set_stage("paper design");
   res.paper = &ev->Evaluate(model.paper_design());
 
   std::vector<std::size_t> all(vars.size());
@@ -375,6 +376,7 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
   auto objective = [ev](const DesignRecord& r) { return ev->Objective(r); };
 
   // Global stage over every variable (integers rounded by the evaluator).
+  ev->set_stage("global " + s.global);
   Stage global{ev, all, model.paper_design(), objective, base_g, false, s.penalty};
   const std::vector<double> centre(vars.size(), 0.5);
   res.global_status = RunStage(&global, s.global, s.global_evaluations,
@@ -389,6 +391,7 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
   for (std::size_t i = 0; i < vars.size(); ++i)
     if (!vars[i].integer) cont.push_back(i);
   Stage local{ev, cont, start->x, objective, base_g, false, s.penalty};
+  ev->set_stage("local " + s.local);
   res.local_status = RunStage(&local, s.local, s.local_evaluations, ToU(vars, cont, start->x), m);
   res.local_evaluations = local.calls;
   res.best = ev->Best();
@@ -397,6 +400,7 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
   std::vector<const DesignRecord*> feas;
   for (const DesignRecord* r : ev->Records())
     if (ev->Feasible(*r)) feas.push_back(r);
+  ev->set_stage("pareto sweep");
   if (!feas.empty()) {
     double e_lo = std::numeric_limits<double>::infinity(), e_hi = -e_lo, m_hi = -e_lo;
     for (const DesignRecord* r : feas) {

@@ -83,6 +83,7 @@ class DesignEvaluator {
   const DesignModel& model() const { return *model_; }
   const DesignSettings& settings() const { return s_; }
   void set_progress(DesignProgressFn f, std::string stage);
+  void set_stage(std::string stage) { stage_ = std::move(stage); }  // named in progress lines
 
  private:
   std::vector<std::vector<double>> WarmStarts(const std::vector<double>& x) const;

@@ -257,6 +257,27 @@ TEST(ToyDesign, RecordJsonRoundTripsExactly) {
   EXPECT_TRUE(std::isnan(b.tasks[0].hold_violation));
 }
 
+TEST(ToyDesign, SampledFrictionCasesIncludeNominalAndStayInTheSpread) {
+  FrictionSection f;
+  f.sampled.samples = 6;
+  f.sampled.spread = 0.2;
+  f.sampled.seed = 7;
+  const std::vector<FrictionCase> c = f.Cases();
+  ASSERT_EQ(c.size(), 7u);
+  EXPECT_EQ(c[0].s(), 1.0);
+  for (const FrictionCase& x : c) {
+    EXPECT_GE(x.s(), 0.8);
+    EXPECT_LE(x.s(), 1.2);
+    EXPECT_EQ(x.s(), x.k());
+  }
+  const std::vector<FrictionCase> again = f.Cases();
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(again[i].s(), c[i].s());  // seeded
+  FrictionSection d;  // default: 0.8, 1, 1.2
+  ASSERT_EQ(d.Cases().size(), 3u);
+  EXPECT_EQ(d.Cases()[0].s(), 0.8);
+  EXPECT_EQ(d.Cases()[2].k(), 1.2);
+}
+
 TEST(ToyDesign, AggregationAndNonDominatedFilter) {
   EXPECT_DOUBLE_EQ(AggregateCases({1, 3, 2}, "worst", 0), 3);
   EXPECT_DOUBLE_EQ(AggregateCases({1, 3, 2}, "mean_sd", 0), 2);
