@@ -121,6 +121,14 @@ TEST(DesignCli, TinyProblemOutputsResumeAndResimulation) {
   hw.clutch.mu_s *= 1.1;
   EXPECT_GE(ComputeWedgeStatics(hw).self_locking_margin_rel, 0.0);
 
+  // --jobs 1 in a fresh folder: the same designs, calibrations and numbers bit for bit (each
+  // shift is a pure function of the design and its warm start, which only earlier designs set).
+  const std::string dir1 = (tmp / "jobs1").string();
+  ASSERT_EQ(RunCli("design " + Quote(problem) + " --out " + Quote(dir1) + " --jobs 1", &log), 0) << log;
+  EXPECT_EQ(ReadText(fs::path(dir1) / "evaluations.csv"), ReadText(fs::path(dir) / "evaluations.csv"));
+  EXPECT_EQ(ReadText(fs::path(dir1) / "pareto.csv"), ReadText(fs::path(dir) / "pareto.csv"));
+  EXPECT_EQ(ReadText(fs::path(dir1) / "design.yaml"), ReadText(fs::path(dir) / "design.yaml"));
+
   // The same command again resumes: every design from the store, the same optimum.
   ASSERT_EQ(RunCli("design " + Quote(problem) + " --out " + Quote(dir) + " --jobs 1", &log), 0) << log;
   EXPECT_NE(log.find("resuming with " + std::to_string(designs) + " designs"), std::string::npos) << log;
