@@ -18,8 +18,10 @@
 #include "core/common/error.h"
 #include "optim/design/design_engine.h"
 #include "optim/design/design_model.h"
+#include "optim/design/design_mpi.h"
 #include "optim/design/design_store.h"
 #include "optim/shift_problem.h"
+#include "studies/mpi_runner.h"
 #include "studies/study_store.h"
 
 namespace wedgeshift {
@@ -85,14 +87,28 @@ std::function<int()> AddDesignCommand(CLI::App& app) {
   sub->add_option("PROBLEM", args->problem, "design problem YAML (e.g. data/design/actuator_alpha_n.yaml)")
       ->required()->check(CLI::ExistingFile);
   sub->add_option("--out", args->out_dir, "output folder (default runs/design/<problem name>)");
-  sub->add_option("--jobs", args->jobs, "threads (shifts of a design in parallel; default: every core)")
+  sub->add_option("--jobs", args->jobs, "threads (the designs of a sampled batch and the shifts of a design in parallel; "
+                  "default: every core; under mpirun: per rank, default 1)")
       ->check(CLI::Range(1, 1024));
   sub->add_flag("--restart", args->restart,
                 "discard the stored designs of a different problem (DIR.designs.sqlite)");
-  return [sub, args]() { return *sub ? RunDesign(*args, std::cout) : -1; };
+  return [sub, args]() {
+    if (!*sub) return -1;
+    if (!LaunchedByMpirun()) return RunDesign(*args, std::cout);
+    // Under mpirun: rank 0 searches, every rank evaluates the sampled batches (design_mpi.h);
+    // one thread per rank for those unless --jobs says otherwise.
+    DesignArgs a = *args;
+    if (a.jobs <= 0) a.jobs = 1;
+    return RunDesignMpi(
+        [a](const DesignBatchRunner& runner, int ranks) { return RunDesign(a, std::cout, &runner, ranks); },
+        [a]() -> std::unique_ptr<DesignModel> {
+          return std::make_unique<ActuatorDesignModel>(LoadDesignProblemFile(a.problem), a.problem);
+        },
+        static_cast<std::size_t>(a.jobs));
+  };
 }
 
-int RunDesign(const DesignArgs& args, std::ostream& out) {
+int RunDesign(const DesignArgs& args, std::ostream& out, const DesignBatchRunner* runner, int ranks) {
   TuneAllocatorForManyRuns();
   const DesignProblemFile pf = LoadDesignProblemFile(args.problem);
   const std::string dir = args.out_dir.empty() ? "runs/design/" + pf.name : args.out_dir;
@@ -107,6 +123,11 @@ int RunDesign(const DesignArgs& args, std::ostream& out) {
   DesignStore store(store_path, ProblemHash(pf, args.problem), args.restart);
   const DesignSettings settings = DesignSettings::From(pf);
   DesignEvaluator ev(&model, settings, &store, jobs);
+  if (runner != nullptr) ev.set_batch_runner(*runner);
+  if (ranks > 1)
+    out << pf.name << ": " << ranks << " MPI ranks"
+        << (settings.global == "sampled" ? " share the sampled designs" : " (only global: sampled uses them)")
+        << "\n";
   const std::size_t stored = ev.Records().size();
   if (stored > 0) out << pf.name << ": resuming with " << stored << " designs from " << store_path << "\n";
   const std::size_t budget = 1 + settings.global_evaluations + settings.local_evaluations +

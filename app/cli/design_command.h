@@ -14,6 +14,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "optim/design/design_engine.h"
+
 namespace wedgeshift {
 
 struct DesignArgs {
@@ -27,6 +29,9 @@ struct DesignArgs {
 // optimum, 2 none) or returns -1 when it was not on the command line.
 std::function<int()> AddDesignCommand(CLI::App& app);
 
-int RunDesign(const DesignArgs& args, std::ostream& out);
+// `runner`: how batches of designs are evaluated (null: threads, --jobs); `ranks`: MPI ranks
+// (named in the log). Under mpirun the subcommand runs this on rank 0 with the MPI runner.
+int RunDesign(const DesignArgs& args, std::ostream& out, const DesignBatchRunner* runner = nullptr,
+              int ranks = 1);
 
 }  // namespace wedgeshift

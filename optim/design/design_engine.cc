@@ -15,6 +15,7 @@
 
 #include "core/common/error.h"
 #include "optim/design/design_store.h"
+#include "studies/samplers.h"
 
 namespace wedgeshift {
 namespace {
@@ -42,6 +43,8 @@ DesignSettings DesignSettings::From(const DesignProblemFile& pf) {
   s.penalty = pf.solver.penalty;
   s.global = pf.solver.global;
   s.local = pf.solver.local;
+  s.sampler = pf.solver.sampler;
+  s.sampler_seed = static_cast<std::uint64_t>(pf.solver.sampler_seed);
   s.global_evaluations = static_cast<std::size_t>(pf.solver.global_evaluations);
   s.local_evaluations = static_cast<std::size_t>(pf.solver.local_evaluations);
   s.pareto = pf.pareto;
@@ -104,14 +107,15 @@ std::string DesignEvaluator::Key(const std::vector<double>& x) const {
   return k;
 }
 
-std::vector<std::vector<double>> DesignEvaluator::WarmStarts(const std::vector<double>& x) const {
+std::vector<std::vector<double>> DesignEvaluator::WarmStarts(
+    const std::vector<double>& x, const std::vector<const DesignRecord*>* from) const {
   // Per task: the calibration of the nearest evaluated design whose calibration of that task
   // ran (distance in coordinates normalised by the bounds; ties: the earlier design).
   const std::size_t nt = model_->task_names().size();
   std::vector<std::vector<double>> warm(nt);
   for (std::size_t t = 0; t < nt; ++t) {
     double best = std::numeric_limits<double>::infinity();
-    for (const DesignRecord* r : order_) {
+    for (const DesignRecord* r : from != nullptr ? *from : order_) {
       if (t >= r->tasks.size() || !r->tasks[t].ok || r->tasks[t].calibration.empty()) continue;
       double d = 0;
       for (std::size_t i = 0; i < x.size(); ++i) {
@@ -169,26 +173,10 @@ const DesignRecord& DesignEvaluator::Evaluate(const std::vector<double>& x_in) {
     if (stored_.erase(key) > 0) ++from_store_;
     return *it->second;
   }
-  auto r = std::make_unique<DesignRecord>();
-  r->x = x;
+  DesignJob job{x, WarmStarts(x)};
+  const std::size_t nt = job.warm.size();
+  auto r = std::make_unique<DesignRecord>(RunDesignJob(*model_, job, jobs_));
   r->seq = order_.size();
-  const std::vector<std::vector<double>> warm = WarmStarts(x);
-  const std::size_t nt = warm.size();
-  r->tasks.resize(nt);
-  // Every task (shift) on the worker threads; each is a pure function of (x, warm).
-  std::atomic<std::size_t> next{0};
-  auto work = [&]() {
-    for (std::size_t t; (t = next++) < nt;) r->tasks[t] = model_->EvaluateTask(t, x, warm[t]);
-  };
-  const std::size_t threads = std::min(jobs_, nt);
-  std::vector<std::thread> pool;
-  for (std::size_t i = 1; i < threads; ++i) pool.emplace_back(work);
-  work();
-  for (std::thread& th : pool) th.join();
-  r->statics = model_->Statics(x);
-  for (std::size_t t = 0; t < nt; ++t)
-    if (!r->tasks[t].ok && r->reason.empty())
-      r->reason = model_->task_names()[t] + ": " + r->tasks[t].reason;
   Finish(r.get());
   task_runs_ += nt;
   if (store_ != nullptr) store_->Put(key, *r);
@@ -198,6 +186,129 @@ const DesignRecord& DesignEvaluator::Evaluate(const std::vector<double>& x_in) {
   records_[key] = std::move(r);
   if (progress_) progress_(order_.size(), from_store_, stage_);
   return *out;
+}
+
+DesignRecord RunDesignJob(const DesignModel& model, const DesignJob& job, std::size_t threads) {
+  DesignRecord r;
+  r.x = job.x;
+  const std::size_t nt = job.warm.size();
+  r.tasks.resize(nt);
+  // Every task (shift) on the worker threads; each is a pure function of (x, warm).
+  std::atomic<std::size_t> next{0};
+  auto work = [&]() {
+    for (std::size_t t; (t = next++) < nt;) r.tasks[t] = model.EvaluateTask(t, job.x, job.warm[t]);
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t i = 1; i < std::min(threads, nt); ++i) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
+  r.statics = model.Statics(job.x);
+  for (std::size_t t = 0; t < nt; ++t)
+    if (!r.tasks[t].ok && r.reason.empty()) r.reason = model.task_names()[t] + ": " + r.tasks[t].reason;
+  return r;
+}
+
+DesignBatchRunner ThreadBatchRunner(std::size_t threads) {
+  threads = std::max<std::size_t>(1, threads);
+  return [threads](const DesignModel& model, const std::vector<DesignJob>& jobs,
+                   const std::function<void(std::size_t, DesignRecord)>& done) {
+    // The (design, task) pairs, design-major, on `threads` workers; the worker finishing a
+    // design's last task adds the statics and hands the record over (one at a time).
+    const std::size_t nt = model.task_names().size();
+    std::vector<DesignRecord> recs(jobs.size());
+    std::vector<std::atomic<std::size_t>> left(jobs.size());
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      recs[i].x = jobs[i].x;
+      recs[i].tasks.resize(nt);
+      left[i] = nt;
+    }
+    std::mutex mu;
+    std::atomic<std::size_t> next{0};
+    const std::size_t pairs = jobs.size() * nt;
+    auto finish = [&](std::size_t i) {
+      DesignRecord& r = recs[i];
+      r.statics = model.Statics(r.x);
+      for (std::size_t t = 0; t < nt; ++t)
+        if (!r.tasks[t].ok && r.reason.empty()) r.reason = model.task_names()[t] + ": " + r.tasks[t].reason;
+      std::lock_guard<std::mutex> lock(mu);
+      done(i, std::move(r));
+    };
+    auto work = [&]() {
+      for (std::size_t k; (k = next++) < pairs;) {
+        const std::size_t i = k / nt, t = k % nt;
+        recs[i].tasks[t] = model.EvaluateTask(t, jobs[i].x, jobs[i].warm[t]);
+        if (--left[i] == 0) finish(i);
+      }
+    };
+    if (nt == 0)
+      for (std::size_t i = 0; i < jobs.size(); ++i) finish(i);
+    std::vector<std::thread> pool;
+    for (std::size_t i = 1; i < std::min(threads, pairs); ++i) pool.emplace_back(work);
+    work();
+    for (std::thread& th : pool) th.join();
+  };
+}
+
+std::vector<const DesignRecord*> DesignEvaluator::EvaluateBatch(
+    const std::vector<std::vector<double>>& xs) {
+  // The batch's distinct keys in input order; the records before the batch (every record
+  // whose key is not in it) set the warm starts and the batch's first seq, so a run resumed
+  // mid-batch evaluates the rest exactly as the uninterrupted run did.
+  std::vector<std::vector<double>> ux;
+  std::vector<std::string> keys;
+  std::map<std::string, std::size_t> index;
+  for (const auto& xin : xs) {
+    std::vector<double> x = Round(xin);
+    std::string k = Key(x);
+    if (index.emplace(k, keys.size()).second) {
+      keys.push_back(k);
+      ux.push_back(std::move(x));
+    }
+  }
+  std::set<const DesignRecord*> in_batch;
+  for (const std::string& k : keys) {
+    auto it = records_.find(k);
+    if (it != records_.end()) in_batch.insert(it->second.get());
+  }
+  std::vector<const DesignRecord*> before;
+  for (const DesignRecord* r : order_)
+    if (in_batch.count(r) == 0) before.push_back(r);
+  std::vector<DesignJob> jobs;
+  std::vector<std::size_t> job_of;  // unique index of each job
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (records_.count(keys[i]) > 0) {
+      if (stored_.erase(keys[i]) > 0) ++from_store_;
+      continue;
+    }
+    jobs.push_back({ux[i], WarmStarts(ux[i], &before)});
+    job_of.push_back(i);
+  }
+  if (!jobs.empty()) {
+    const DesignBatchRunner runner = runner_ ? runner_ : ThreadBatchRunner(jobs_);
+    std::vector<std::unique_ptr<DesignRecord>> fresh(jobs.size());
+    std::size_t arrived = 0;
+    runner(*model_, jobs, [&](std::size_t j, DesignRecord rec) {
+      auto r = std::make_unique<DesignRecord>(std::move(rec));
+      r->seq = before.size() + job_of[j];
+      Finish(r.get());
+      if (store_ != nullptr) store_->Put(keys[job_of[j]], *r);
+      task_runs_ += r->tasks.size();
+      ++evaluated_;
+      fresh[j] = std::move(r);
+      ++arrived;
+      if (progress_) progress_(order_.size() + arrived, from_store_, stage_);
+    });
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      if (!fresh[j]) throw InputError("design batch: design " + std::to_string(j) + " was not evaluated");
+      order_.push_back(fresh[j].get());
+      records_[keys[job_of[j]]] = std::move(fresh[j]);
+    }
+    std::stable_sort(order_.begin(), order_.end(),
+                     [](const DesignRecord* a, const DesignRecord* b) { return a->seq < b->seq; });
+  }
+  std::vector<const DesignRecord*> out;
+  for (const auto& xin : xs) out.push_back(records_.at(Key(Round(xin))).get());
+  return out;
 }
 
 double DesignEvaluator::Objective(const DesignRecord& r) const {
@@ -364,7 +475,7 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
   const auto vars = model.variables();
   // Unknown algorithms fail before any evaluation.
   for (const std::string& a : {s.global, s.local})
-    if (a != "none") AlgorithmOf(a);
+    if (a != "none" && a != "sampled") AlgorithmOf(a);
   DesignResult res;
   ev->set_stage("paper design");
   res.paper = &ev->Evaluate(model.paper_design());
@@ -377,12 +488,32 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
 
   // Global stage over every variable (integers rounded by the evaluator).
   ev->set_stage("global " + s.global);
-  Stage global{ev, all, model.paper_design(), objective, base_g, false, s.penalty};
-  const std::vector<double> centre(vars.size(), 0.5);
-  res.global_status = RunStage(&global, s.global, s.global_evaluations,
-                               ToU(vars, all, model.paper_design()), m);
-  res.global_evaluations = global.calls;
-  (void)centre;
+  if (s.global == "sampled") {
+    // One batch of space-filling designs over the bounds, evaluated in parallel.
+    const int d = static_cast<int>(vars.size());
+    const long n = static_cast<long>(s.global_evaluations);
+    if (s.sampler == "sobol" && d > kSobolMaxDims)
+      throw InputError("design solver: sampler sobol takes at most " + std::to_string(kSobolMaxDims) +
+                       " design variables (this problem has " + std::to_string(d) + "); use lhs");
+    const UnitPoints u = n == 0 ? UnitPoints{}
+                         : s.sampler == "lhs" ? LatinHypercube(d, n, s.sampler_seed, 1)
+                                              : SobolPoints(d, n, true, s.sampler_seed);
+    std::vector<std::vector<double>> xs;
+    for (const auto& p : u) {
+      std::vector<double> x(vars.size());
+      for (std::size_t i = 0; i < vars.size(); ++i)
+        x[i] = vars[i].lower + p[i] * (vars[i].upper - vars[i].lower);
+      xs.push_back(x);
+    }
+    ev->EvaluateBatch(xs);
+    res.global_status = "SAMPLED " + s.sampler;
+    res.global_evaluations = xs.size();
+  } else {
+    Stage global{ev, all, model.paper_design(), objective, base_g, false, s.penalty};
+    res.global_status = RunStage(&global, s.global, s.global_evaluations,
+                                 ToU(vars, all, model.paper_design()), m);
+    res.global_evaluations = global.calls;
+  }
 
   // Local polish from the best feasible design, integer variables held.
   const DesignRecord* start = ev->Best();

@@ -5,8 +5,14 @@
 //   distance over the bounds), plus the statics; the record is stored in SQLite
 //   (design_store.h) before it is returned, and a design already in the store is never
 //   evaluated again (a killed run, rerun, replays the solvers' path from the store).
-// - SolveDesign: the paper design first, then an NLopt global stage (GN_DIRECT_L, GN_CRS2_LM
-//   with a penalty; GN_ISRES with the constraints), then a local polish (LN_COBYLA with the
+// - EvaluateBatch: many designs at once (the `sampled` global stage): every design of the
+//   batch warm-starts from the designs evaluated before the batch only, so the records do not
+//   depend on the order the designs finish in; they run through a DesignBatchRunner (threads
+//   here; MPI ranks in optim/design/design_mpi.h), each stored as it arrives.
+// - SolveDesign: the paper design first, then a global stage (`sampled`: a scrambled Sobol' or
+//   Latin hypercube batch of designs from studies/samplers.h, evaluated in parallel; or NLopt,
+//   one design at a time: GN_DIRECT_L, GN_CRS2_LM with a penalty; GN_ISRES with the
+//   constraints), then a local polish (LN_COBYLA with the
 //   constraints; LN_BOBYQA with the penalty) from the best feasible design, the integer
 //   variables held at that design's values (they are rounded to the nearest integer in the
 //   global stage: the store's key is the rounded design, so rounding twins cost nothing).
@@ -16,6 +22,7 @@
 //   ε_m from the margin constraint up), each started from the best stored
 //   design meeting it and polished by LN_COBYLA; the non-dominated set is marked.
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -56,6 +63,8 @@ struct DesignSettings {
   double constraint_tol = 1e-6;
   double penalty = 100;
   std::string global = "GN_DIRECT_L", local = "LN_COBYLA";
+  std::string sampler = "sobol";  // global: sampled: sobol (scrambled) or lhs
+  std::uint64_t sampler_seed = 1;
   std::size_t global_evaluations = 24, local_evaluations = 12;
   ParetoSection pareto;
   static DesignSettings From(const DesignProblemFile& pf);
@@ -63,6 +72,25 @@ struct DesignSettings {
 
 using DesignProgressFn = std::function<void(std::size_t evaluated, std::size_t from_store,
                                             const std::string& stage)>;
+
+// One design to evaluate in a batch: the rounded design and each task's warm start.
+struct DesignJob {
+  std::vector<double> x;
+  std::vector<std::vector<double>> warm;
+};
+
+// The tasks (on `threads` threads) and the statics of one design; metrics and constraints are
+// left to the evaluator. A pure function of the job: what ranks and threads compute alike.
+DesignRecord RunDesignJob(const DesignModel& model, const DesignJob& job, std::size_t threads);
+
+// Evaluates jobs[i] for every i (in any order, on any threads or ranks) and calls done(i, record)
+// for each, from the runner's calling thread or under its own serialisation (one at a time).
+using DesignBatchRunner = std::function<void(
+    const DesignModel& model, const std::vector<DesignJob>& jobs,
+    const std::function<void(std::size_t, DesignRecord)>& done)>;
+
+// The threaded runner: `threads` workers over the (design, task) pairs of the batch.
+DesignBatchRunner ThreadBatchRunner(std::size_t threads);
 
 class DesignEvaluator {
  public:
@@ -72,6 +100,10 @@ class DesignEvaluator {
   ~DesignEvaluator();
   // The record of a design (rounded first); evaluated unless the store or memory has it.
   const DesignRecord& Evaluate(const std::vector<double>& x);
+  // Many designs at once (rounded, duplicates once); returns their records in the input order.
+  // Designs in the store or memory are not evaluated again.
+  std::vector<const DesignRecord*> EvaluateBatch(const std::vector<std::vector<double>>& xs);
+  void set_batch_runner(DesignBatchRunner r) { runner_ = std::move(r); }
   double Objective(const DesignRecord& r) const;  // Σ weight · metric / reference (NaN: failed)
   bool Feasible(const DesignRecord& r) const;
   std::vector<double> Round(const std::vector<double>& x) const;
@@ -86,7 +118,9 @@ class DesignEvaluator {
   void set_stage(std::string stage) { stage_ = std::move(stage); }  // named in progress lines
 
  private:
-  std::vector<std::vector<double>> WarmStarts(const std::vector<double>& x) const;
+  // From the records in `from` (all of them when null).
+  std::vector<std::vector<double>> WarmStarts(const std::vector<double>& x,
+                                              const std::vector<const DesignRecord*>* from = nullptr) const;
   void Finish(DesignRecord* r) const;  // metrics and constraints from tasks and statics
   std::string Key(const std::vector<double>& x) const;
 
@@ -101,6 +135,7 @@ class DesignEvaluator {
   std::size_t evaluated_ = 0, from_store_ = 0, task_runs_ = 0;
   DesignProgressFn progress_;
   std::string stage_;
+  DesignBatchRunner runner_;  // null: ThreadBatchRunner(jobs)
 };
 
 struct ParetoPoint {

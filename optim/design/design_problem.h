@@ -20,6 +20,7 @@
 //   objective:              # Σ weight · metric / reference over the design metrics
 //     - {metric: shift_time_s, reference: 2.5, weight: 1}
 //   solver: {global: GN_DIRECT_L, global_evaluations: 24, local: LN_COBYLA, ...}
+//     (global: sampled, sampler: sobol|lhs, sampler_seed: 1 -- one parallel batch of designs)
 //
 // Units: bounds in the hardware key's unit (the suffix of its name, alpha_deg -> degrees);
 // design metrics (DesignMetricNames) in theirs. Every number with a dimension says it in its key.
@@ -174,6 +175,8 @@ struct ParetoSection {
 struct DesignSolverSection {
   std::string global = "GN_DIRECT_L";
   int global_evaluations = 24;
+  std::string sampler = "sobol";  // global: sampled
+  int sampler_seed = 1;
   std::string local = "LN_COBYLA";
   int local_evaluations = 12;
   std::string inner = "nlopt:LN_BOBYQA";
@@ -182,10 +185,15 @@ struct DesignSolverSection {
   double penalty = 100.0;  // objective + penalty · Σ violations, for algorithms without constraints
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(Choice{"global", &global, {"GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES", "none"},
-                    "global stage (NLopt)", false});
+    a->Visit(Choice{"global", &global, {"sampled", "GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES", "none"},
+                    "global stage: sampled (a batch of designs evaluated in parallel, threads or "
+                    "MPI ranks) or NLopt (one design at a time)", false});
     a->Visit(Count{"global_evaluations", &global_evaluations, 0, 100000,
-                   "designs evaluated by the global stage", false});
+                   "designs evaluated by the global stage (sampled: the batch size)", false});
+    a->Visit(Choice{"sampler", &sampler, {"sobol", "lhs"},
+                    "global: sampled: scrambled Sobol' points or a Latin hypercube", false});
+    a->Visit(Count{"sampler_seed", &sampler_seed, 0, 1000000000,
+                   "global: sampled: the sampler's seed", false});
     a->Visit(Choice{"local", &local, {"LN_COBYLA", "LN_BOBYQA", "none"},
                     "local polish (NLopt) from the best global design", false});
     a->Visit(Count{"local_evaluations", &local_evaluations, 0, 100000,

@@ -25,6 +25,7 @@ run("install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 foreach(f lib/cmake/wedgeshift/wedgeshiftConfig.cmake
           lib/cmake/wedgeshift/wedgeshiftConfigVersion.cmake
           include/wedgeshift/core/sim/simulate.h include/wedgeshift/app/io/scenario_file.h
+          include/wedgeshift/optim/design/design_engine.h
           bin/wedgeshift share/wedgeshift/data/scenarios/a_shift_only_1_2.yaml)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "package_test: the install lacks ${f}")

@@ -12,7 +12,7 @@ find_package(wedgeshift 0.1 CONFIG REQUIRED)
 add_executable(consumer main.cc)
 target_link_libraries(consumer PRIVATE wedgeshift::io)
 # Every other installed library must resolve its dependencies too (linked, not used).
-foreach(lib studies studies_mpi optim calib)
+foreach(lib studies studies_mpi optim calib design design_mpi)
   if(TARGET wedgeshift::${lib})
     target_link_libraries(consumer PRIVATE wedgeshift::${lib})
   endif()
