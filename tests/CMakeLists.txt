@@ -65,12 +65,14 @@ target_compile_definitions(optim_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_
 add_dependencies(optim_tests wedgeshift)
 gtest_discover_tests(optim_tests DISCOVERY_TIMEOUT 60)
 # optim/design/ (issue 10): the design search on a toy nested problem (known optimum, resume
-# after SIGKILL, the self-locking constraint binding) and `wedgeshift design` on a tiny problem.
+# after SIGKILL, the self-locking constraint binding) and `wedgeshift design` on a tiny problem
+# (threads, 2 MPI ranks, SIGKILL inside the sampled batch).
 file(GLOB_RECURSE DESIGN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/design/*_test.cc)
 add_executable(design_tests ${DESIGN_TESTS})
 target_link_libraries(design_tests PRIVATE wedgeshift_design GTest::gtest_main)
 target_compile_definitions(design_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>")
+                                                WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>"
+                                                WEDGESHIFT_MPIEXEC="${STUDIES_MPIEXEC}")
 add_dependencies(design_tests wedgeshift)
 gtest_discover_tests(design_tests DISCOVERY_TIMEOUT 60)
 # The tests that run simulations on several threads at once, alone, for the ThreadSanitizer

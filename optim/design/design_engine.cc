@@ -74,6 +74,7 @@ DesignEvaluator::DesignEvaluator(const DesignModel* model, const DesignSettings&
     Finish(r.get());
     order_.push_back(r.get());
     stored_.insert(key);
+    unasked_.insert(r.get());
     records_[key] = std::move(r);
   }
 }
@@ -115,7 +116,7 @@ std::vector<std::vector<double>> DesignEvaluator::WarmStarts(
   std::vector<std::vector<double>> warm(nt);
   for (std::size_t t = 0; t < nt; ++t) {
     double best = std::numeric_limits<double>::infinity();
-    for (const DesignRecord* r : from != nullptr ? *from : order_) {
+    for (const DesignRecord* r : from != nullptr ? *from : Asked()) {
       if (t >= r->tasks.size() || !r->tasks[t].ok || r->tasks[t].calibration.empty()) continue;
       double d = 0;
       for (std::size_t i = 0; i < x.size(); ++i) {
@@ -171,6 +172,7 @@ const DesignRecord& DesignEvaluator::Evaluate(const std::vector<double>& x_in) {
   auto it = records_.find(key);
   if (it != records_.end()) {
     if (stored_.erase(key) > 0) ++from_store_;
+    unasked_.erase(it->second.get());
     return *it->second;
   }
   DesignJob job{x, WarmStarts(x)};
@@ -271,13 +273,14 @@ std::vector<const DesignRecord*> DesignEvaluator::EvaluateBatch(
     if (it != records_.end()) in_batch.insert(it->second.get());
   }
   std::vector<const DesignRecord*> before;
-  for (const DesignRecord* r : order_)
+  for (const DesignRecord* r : Asked())
     if (in_batch.count(r) == 0) before.push_back(r);
   std::vector<DesignJob> jobs;
   std::vector<std::size_t> job_of;  // unique index of each job
   for (std::size_t i = 0; i < keys.size(); ++i) {
     if (records_.count(keys[i]) > 0) {
       if (stored_.erase(keys[i]) > 0) ++from_store_;
+      unasked_.erase(records_.at(keys[i]).get());
       continue;
     }
     jobs.push_back({ux[i], WarmStarts(ux[i], &before)});
@@ -323,12 +326,20 @@ bool DesignEvaluator::Feasible(const DesignRecord& r) const {
 
 const DesignRecord* DesignEvaluator::Best() const {
   const DesignRecord* best = nullptr;
-  for (const DesignRecord* r : order_)
+  for (const DesignRecord* r : Asked())
     if (Feasible(*r) && (best == nullptr || Objective(*r) < Objective(*best))) best = r;
   return best;
 }
 
 std::vector<const DesignRecord*> DesignEvaluator::Records() const { return order_; }
+
+std::vector<const DesignRecord*> DesignEvaluator::Asked() const {
+  if (unasked_.empty()) return order_;
+  std::vector<const DesignRecord*> out;
+  for (const DesignRecord* r : order_)
+    if (unasked_.count(r) == 0) out.push_back(r);
+  return out;
+}
 
 namespace {
 
@@ -529,7 +540,7 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
 
   // Pareto front by ε-constraint: min Σ shift time s.t. energy <= ε_E, margin >= ε_m.
   std::vector<const DesignRecord*> feas;
-  for (const DesignRecord* r : ev->Records())
+  for (const DesignRecord* r : ev->Asked())
     if (ev->Feasible(*r)) feas.push_back(r);
   ev->set_stage("pareto sweep");
   if (!feas.empty()) {
@@ -559,7 +570,7 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
         };
         auto best_meeting = [&]() {
           const DesignRecord* b = nullptr;
-          for (const DesignRecord* r : ev->Records())
+          for (const DesignRecord* r : ev->Asked())
             if (meets(*r) && (b == nullptr || r->Metric("shift_time_s") < b->Metric("shift_time_s")))
               b = r;
           return b;

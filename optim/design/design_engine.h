@@ -107,8 +107,11 @@ class DesignEvaluator {
   double Objective(const DesignRecord& r) const;  // Σ weight · metric / reference (NaN: failed)
   bool Feasible(const DesignRecord& r) const;
   std::vector<double> Round(const std::vector<double>& x) const;
-  const DesignRecord* Best() const;  // least objective among feasible records (null: none)
+  const DesignRecord* Best() const;  // least objective among feasible asked records (null: none)
   std::vector<const DesignRecord*> Records() const;  // in evaluation order
+  // The records the search has asked for so far (a resumed run also holds the store's designs
+  // its path has not reached yet: choices made from those would change the path).
+  std::vector<const DesignRecord*> Asked() const;
   std::size_t evaluated() const { return evaluated_; }   // this session
   std::size_t from_store() const { return from_store_; }  // answered by the store
   std::size_t task_runs() const { return task_runs_; }
@@ -132,6 +135,7 @@ class DesignEvaluator {
   std::map<std::string, std::unique_ptr<DesignRecord>> records_;
   std::vector<const DesignRecord*> order_;
   std::set<std::string> stored_;  // keys loaded from the store, not yet asked for
+  std::set<const DesignRecord*> unasked_;  // their records
   std::size_t evaluated_ = 0, from_store_ = 0, task_runs_ = 0;
   DesignProgressFn progress_;
   std::string stage_;

@@ -24,6 +24,7 @@
 #include "optim/design/design_store.h"
 #include "optim/nlp.h"
 #include "optim/solver.h"
+#include "studies/samplers.h"
 
 namespace wedgeshift {
 namespace {
@@ -183,8 +184,9 @@ TEST(ToyDesign, ResumesAfterSigkillWithoutLosingOrRedoingDesigns) {
   const DesignResult rr = SolveDesign(&ref);
   const std::size_t total = ref.Records().size();
   ASSERT_GT(total, 20u);
-  // Killed three times (after 7, 19 and 33 more task runs), resumed each time.
-  for (int kill : {7, 19, 33}) {
+  // Killed four times (after 7, 19, 33 and 100 more task runs: the last past the global stage,
+  // where the local start must not see stored designs the path has not reached), resumed each time.
+  for (int kill : {7, 19, 33, 100}) {
     const pid_t pid = fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
@@ -295,6 +297,125 @@ TEST(ToyDesign, AggregationAndNonDominatedFilter) {
   EXPECT_TRUE(pts[0].non_dominated);
   EXPECT_TRUE(pts[1].non_dominated);
   EXPECT_FALSE(pts[2].non_dominated);
+}
+
+
+// --- The sampled global stage: one batch of designs evaluated in parallel (threads here; the
+// MPI ranks in design_batch_cli_test.cc), every design warm-started from the designs before
+// the batch only, so neither the thread count nor the order results arrive in changes a bit.
+
+DesignSettings SampledToySettings() {
+  DesignSettings s = ToySettings();
+  s.global = "sampled";
+  s.sampler = "sobol";
+  s.sampler_seed = 7;
+  s.global_evaluations = 16;
+  return s;
+}
+
+void ExpectSameRecords(const DesignEvaluator& a, const DesignEvaluator& b, const std::string& what) {
+  ASSERT_EQ(a.Records().size(), b.Records().size()) << what;
+  for (std::size_t i = 0; i < a.Records().size(); ++i) {
+    const DesignRecord& x = *a.Records()[i];
+    const DesignRecord& y = *b.Records()[i];
+    EXPECT_EQ(x.x, y.x) << what << " design " << i;
+    EXPECT_EQ(x.metrics, y.metrics) << what << " design " << i;
+    EXPECT_EQ(x.g, y.g) << what << " design " << i;
+    ASSERT_EQ(x.tasks.size(), y.tasks.size()) << what;
+    for (std::size_t t = 0; t < x.tasks.size(); ++t)
+      EXPECT_EQ(x.tasks[t].calibration, y.tasks[t].calibration) << what << " design " << i;
+  }
+}
+
+TEST(ToyDesign, SampledBatchOnThreadsMatchesSequentialBitForBit) {
+  ToyModel m1(0.2), m4(0.2), mr(0.2);
+  DesignEvaluator seq(&m1, SampledToySettings(), nullptr, 1);
+  DesignEvaluator thr(&m4, SampledToySettings(), nullptr, 4);
+  DesignEvaluator rev(&mr, SampledToySettings(), nullptr, 1);
+  // Results arriving in reverse order (as MPI ranks may deliver them).
+  rev.set_batch_runner([](const DesignModel& model, const std::vector<DesignJob>& jobs,
+                          const std::function<void(std::size_t, DesignRecord)>& done) {
+    for (std::size_t i = jobs.size(); i-- > 0;) done(i, RunDesignJob(model, jobs[i], 1));
+  });
+  const DesignResult a = SolveDesign(&seq), b = SolveDesign(&thr), c = SolveDesign(&rev);
+  EXPECT_EQ(a.global_status, "SAMPLED sobol");
+  EXPECT_EQ(a.global_evaluations, 16u);
+  ExpectSameRecords(seq, thr, "4 threads");
+  ExpectSameRecords(seq, rev, "reversed arrival");
+  ASSERT_NE(a.best, nullptr);
+  EXPECT_EQ(a.best->x, b.best->x);
+  EXPECT_EQ(a.best->x, c.best->x);
+  // The 16 batch designs are the scrambled Sobol' points over the bounds [0, 2]², in order
+  // after the paper design.
+  const UnitPoints u = SobolPoints(2, 16, true, 7);
+  for (std::size_t i = 0; i < 16; ++i) {
+    EXPECT_EQ(seq.Records()[1 + i]->x[0], 0 + u[i][0] * 2) << i;
+    EXPECT_EQ(seq.Records()[1 + i]->x[1], 0 + u[i][1] * 2) << i;
+  }
+}
+
+TEST(ToyDesign, SampledGlobalThenPolishReachesTheKnownOptimum) {
+  ToyModel model(0.2);
+  DesignSettings s = SampledToySettings();
+  s.global_evaluations = 32;
+  DesignEvaluator ev(&model, s, nullptr, 2);
+  const DesignResult r = SolveDesign(&ev);
+  ASSERT_NE(r.best, nullptr);
+  double d1, d2;
+  const double f = Expected(0.2, &d1, &d2);
+  EXPECT_NEAR(r.best->x[0], d1, 0.01);
+  EXPECT_NEAR(r.best->x[1], d2, 0.01);
+  EXPECT_NEAR(ev.Objective(*r.best), f, 1e-3);
+  // LHS as the sampler: the same optimum.
+  ToyModel m2(0.2);
+  s.sampler = "lhs";
+  DesignEvaluator ev2(&m2, s, nullptr, 2);
+  const DesignResult r2 = SolveDesign(&ev2);
+  ASSERT_NE(r2.best, nullptr);
+  EXPECT_NEAR(r2.best->x[0], d1, 0.01);
+  EXPECT_NEAR(r2.best->x[1], d2, 0.01);
+}
+
+TEST(ToyDesign, SampledBatchResumesMidBatchAfterSigkill) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("wedgeshift_design_batch_resume_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string store_path = (dir / "designs.sqlite").string();
+  ToyModel ref_model(0.2);
+  DesignEvaluator ref(&ref_model, SampledToySettings(), nullptr, 1);
+  const DesignResult rr = SolveDesign(&ref);
+  const std::size_t total = ref.Records().size();
+  // The paper design is 2 task runs and the batch 32: killed inside the batch (on 2 threads),
+  // again inside it, then in the local polish.
+  for (int kill : {9, 11, 30}) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      ToyModel m(0.2);
+      m.kill_after = kill;
+      DesignStore store(store_path, "toy", false);
+      DesignEvaluator ev(&m, SampledToySettings(), &store, 2);
+      SolveDesign(&ev);
+      _exit(0);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "kill after " << kill;
+  }
+  ToyModel m(0.2);
+  DesignStore store(store_path, "toy", false);
+  const long stored_before = static_cast<long>(store.All().size());
+  EXPECT_GT(stored_before, 4);
+  EXPECT_LT(stored_before, static_cast<long>(total));
+  DesignEvaluator ev(&m, SampledToySettings(), &store, 2);
+  const DesignResult r = SolveDesign(&ev);
+  ExpectSameRecords(ev, ref, "resumed");
+  EXPECT_EQ(r.best->x, rr.best->x);
+  EXPECT_EQ(store.TotalWrites(), static_cast<long>(total));  // nothing evaluated twice
+  EXPECT_EQ(static_cast<long>(ev.evaluated()), static_cast<long>(total) - stored_before);
+  EXPECT_EQ(static_cast<long>(ev.from_store()), stored_before);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
