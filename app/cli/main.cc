@@ -7,6 +7,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/design_command.h"
 #include "app/cli/fit_command.h"
+#include "app/cli/gradient_command.h"
 #include "app/cli/optimise_command.h"
 #include "app/cli/paper_command.h"
 #include "app/cli/report_command.h"
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
   StudyCommands studies = AddStudyCommands(app);
   const auto optimise = AddOptimiseCommand(app);
   const auto design = AddDesignCommand(app);
+  const auto gradient = AddGradientCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -93,6 +95,7 @@ int main(int argc, char** argv) {
     if (*report) return RunReport(report_dirs, report_out, std::cout, report_signals);
     if (const int rc = optimise(); rc >= 0) return rc;
     if (const int rc = design(); rc >= 0) return rc;
+    if (const int rc = gradient(); rc >= 0) return rc;
   } catch (const std::exception& e) {
     std::cerr << "wedgeshift: error: " << e.what() << "\n";
     return 1;
