@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli/commands.h"
+#include "app/cli/design_command.h"
 #include "app/cli/fit_command.h"
 #include "app/cli/gradient_command.h"
 #include "app/cli/optimise_command.h"
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
   AddCalibCommands(app);  // fit, synth-log (calib/)
   StudyCommands studies = AddStudyCommands(app);
   const auto optimise = AddOptimiseCommand(app);
+  const auto design = AddDesignCommand(app);
   const auto gradient = AddGradientCommand(app);
 
   try {
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
     if (*paper) return RunPaper(paper_data, paper_out, std::cout);
     if (*report) return RunReport(report_dirs, report_out, std::cout, report_signals);
     if (const int rc = optimise(); rc >= 0) return rc;
+    if (const int rc = design(); rc >= 0) return rc;
     if (const int rc = gradient(); rc >= 0) return rc;
   } catch (const std::exception& e) {
     std::cerr << "wedgeshift: error: " << e.what() << "\n";
