@@ -100,6 +100,14 @@ TEST(DesignCli, TinyProblemOutputsResumeAndResimulation) {
   // The same scenario as calibrations/up12/scenario.yaml says.
   Scenario written;
   LoadScenarioFile(dir + "/calibrations/up12/scenario.yaml", &written);
+  // α goes rad → alpha_deg text → rad on the way: equal to the last bit or two, not bitwise
+  // (shortest round-trip digits of the degree value), so compare it apart from the rest.
+  ASSERT_EQ(written.powertrain.wedge_actuators.size(), base.powertrain.wedge_actuators.size());
+  for (size_t i = 0; i < base.powertrain.wedge_actuators.size(); ++i) {
+    double& a_w = written.powertrain.wedge_actuators[i].hardware.alpha;
+    EXPECT_NEAR(a_w, base.powertrain.wedge_actuators[i].hardware.alpha, 1e-15);
+    a_w = base.powertrain.wedge_actuators[i].hardware.alpha;
+  }
   EXPECT_EQ(ToYaml(written), ToYaml(base));
   const ProblemFile inner = LoadProblemFile(kSrc + "/tests/data/design/tiny_upshift.yaml");
   for (double f : {0.9, 1.1}) {
@@ -155,7 +163,7 @@ TEST(DesignModel, SelfLockingBindsWhenTheFrictionSpreadIsRaised) {
       c.mu_factor = f;
       pf.friction.cases.push_back(c);
     }
-    pf.solver.global_evaluations = 6;
+    pf.solver.global_evaluations = 12;
     pf.solver.local_evaluations = 10;
     pf.pareto.energy_levels = 0;
     ActuatorDesignModel model(pf, file);
