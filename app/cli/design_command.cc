@@ -15,6 +15,7 @@
 
 #include "app/cli/design_output.h"
 #include "app/io/atomic_dir.h"
+#include "app/io/progress.h"
 #include "core/common/error.h"
 #include "optim/design/design_engine.h"
 #include "optim/design/design_model.h"
@@ -45,35 +46,29 @@ std::string ProblemHash(const DesignProblemFile& pf, const std::string& file) {
   return HashText(text);
 }
 
-// Evaluations, rate and ETA against the search's budget: refreshed in place on a terminal,
-// a plain line every 10 s otherwise.
+// Evaluations, rate and ETA against the search's budget, through the common progress line
+// (app/io/progress.h): refreshed in place on a terminal, a plain line every 10 s otherwise.
 class DesignProgressLine {
  public:
-  DesignProgressLine(std::size_t budget, std::size_t stored)
-      : tty_(isatty(2) != 0), budget_(budget), stored_(stored),
-        t0_(std::chrono::steady_clock::now()), last_(t0_ - std::chrono::hours(1)) {}
+  DesignProgressLine(std::size_t budget, std::size_t stored) : progress_(&std::cerr, Options(budget, stored)) {}
   void Update(std::size_t designs, std::size_t from_store, const std::string& stage, bool final) {
-    const auto now = std::chrono::steady_clock::now();
-    if (!final && std::chrono::duration<double>(now - last_).count() < (tty_ ? 0.2 : 10.0)) return;
-    last_ = now;
-    const double el = std::chrono::duration<double>(now - t0_).count();
-    const double fresh = static_cast<double>(designs > stored_ ? designs - stored_ : 0);
-    const double rate = el > 0 ? fresh / el : 0;
-    char eta[32] = "-";
-    if (rate > 0 && designs < budget_) std::snprintf(eta, sizeof eta, "%.0f s", (budget_ - designs) / rate);
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "design: %s, %zu designs (%zu from the store) of ~%zu, %.2f designs/s, ETA %s, "
-                  "elapsed %.0f s",
-                  stage.c_str(), designs, from_store, budget_, rate, eta, el);
-    if (tty_) std::cerr << "\r\033[K" << line << (final ? "\n" : "") << std::flush;
-    else std::cerr << line << "\n";
+    const std::string detail = stage + ", " + std::to_string(from_store) + " from the store";
+    if (final) progress_.Finish(static_cast<long>(designs), detail);
+    else progress_.Update(static_cast<long>(designs), detail);
   }
 
  private:
-  bool tty_;
-  std::size_t budget_, stored_;
-  std::chrono::steady_clock::time_point t0_, last_;
+  static ProgressOptions Options(std::size_t budget, std::size_t stored) {
+    ProgressOptions o;
+    o.label = "design";
+    o.unit = "designs";
+    o.total = static_cast<long>(budget);  // the search's budget: an upper bound
+    o.done_before = static_cast<long>(stored);
+    o.tty = StderrIsTerminal();
+    o.plain_interval_s = 10.0;
+    return o;
+  }
+  Progress progress_;
 };
 
 }  // namespace
