@@ -133,7 +133,9 @@ class ClutchPair : public AutoDiffOdeSystem<ClutchPair, SensitivitySystem> {
       xdot[1] = xdot[0];
       xdot[2] = 0.0 * x[0];
     } else {
-      const auto Tc = Par<T>(p_.mu) * Par<T>(p_.F);
+      // The parameter type (double in the Jacobian pass, SensAD with sensitivities), not auto:
+      // auto would keep an AutoDiff product expression whose operands die here (ASan).
+      const decltype(Par<T>(p_.mu)) Tc = Par<T>(p_.mu) * Par<T>(p_.F);
       xdot[0] = (Tq - Tc) / J1 + 0.0 * x[0];
       xdot[1] = Tc / J2 + 0.0 * x[1];
       xdot[2] = Tc * (x[0] - x[1]);
