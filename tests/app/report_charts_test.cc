@@ -14,6 +14,7 @@
 #include "app/io/html_report.h"
 #include "app/io/report_scripts.h"
 #include "tests/app/test_support/chromium.h"
+#include "tests/app/test_support/cli_text.h"
 #include "core/common/error.h"
 
 namespace wedgeshift {
@@ -23,12 +24,7 @@ namespace fs = std::filesystem;
 
 const std::string kData = std::string(WEDGESHIFT_SOURCE_DIR) + "/tests/data/report/";
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using cli_text::ReadText;
 
 std::string FreshDir(const std::string& name) {
   const fs::path p = fs::path(::testing::TempDir()) / ("ws_charts_" + name);

@@ -401,10 +401,7 @@ TEST_F(StudyCli, ReportMainEffectChartsDrawAndZoomTogetherInHeadlessChromium) {
   const std::string html = ReadText(report);
   if (html.find("id=\"report-data\"") == std::string::npos)
     GTEST_SKIP() << "built without libjs-dygraphs: the report has its SVG only";
-  std::size_t charts = 0;
-  for (std::size_t at = html.find("class=\"chart\" id=\"chart-"); at != std::string::npos;
-       at = html.find("class=\"chart\" id=\"chart-", at + 1))
-    ++charts;
+  const std::size_t charts = chromium::CountCharts(html);
   ASSERT_GE(charts, 2u);
   const chromium::Page page = chromium::DumpDom(report, dir_.string(), "#zoom=0.2,0.8");
   chromium::ExpectChartsDrawnAndZoomed(page, charts, 0.2, 0.8);

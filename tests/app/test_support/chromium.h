@@ -92,6 +92,15 @@ inline std::string HtmlTag(const Page& p) {
 // A chart page loaded cleanly and every one of its `charts` charts drew (series-coloured
 // pixels) and shows [t0, t1] (the window the page was zoomed to through #zoom=t0,t1: zooming
 // the first chart moved all of them).
+// Number of interactive chart containers in a report page's HTML (before the browser runs).
+inline std::size_t CountCharts(const std::string& html) {
+  std::size_t charts = 0;
+  for (std::size_t at = html.find("class=\"chart\" id=\"chart-"); at != std::string::npos;
+       at = html.find("class=\"chart\" id=\"chart-", at + 1))
+    ++charts;
+  return charts;
+}
+
 inline void ExpectChartsDrawnAndZoomed(const Page& p, std::size_t charts, double t0, double t1) {
   ASSERT_EQ(p.exit_code, 0) << p.log;
   EXPECT_EQ(p.log.find("Uncaught"), std::string::npos) << p.log;
