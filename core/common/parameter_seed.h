@@ -25,6 +25,7 @@ struct Seeds {
   const std::vector<const double*>* addresses = nullptr;
   int offset = 0;      // derivative index of parameter 0
   int directions = 0;  // length of every derivative vector
+  std::vector<char>* read = nullptr;  // optional: read[k] = 1 once parameter k was read
 };
 inline thread_local const Seeds* active = nullptr;
 }  // namespace parameter_seed_internal
@@ -36,8 +37,12 @@ inline thread_local const Seeds* active = nullptr;
 // nest (the inner one wins). Every SensAD evaluation of a model runs inside one.
 class ParameterSeedScope {
  public:
-  ParameterSeedScope(const std::vector<const double*>& addresses, int offset, int directions)
-      : seeds_{&addresses, offset, directions}, previous_(parameter_seed_internal::active) {
+  // `read` (optional, addresses.size() entries): marks each parameter the evaluations read, so
+  // a caller can tell a parameter the model never reads through Par (its derivative would be a
+  // silent zero) from one whose derivative is zero.
+  ParameterSeedScope(const std::vector<const double*>& addresses, int offset, int directions,
+                     std::vector<char>* read = nullptr)
+      : seeds_{&addresses, offset, directions, read}, previous_(parameter_seed_internal::active) {
     parameter_seed_internal::active = &seeds_;
   }
   ~ParameterSeedScope() { parameter_seed_internal::active = previous_; }
@@ -61,11 +66,32 @@ inline ParScalar<T> Par(const double& v) {
     if (s) {
       const std::vector<const double*>& a = *s->addresses;
       for (std::size_t k = 0; k < a.size(); ++k)
-        if (a[k] == &v) return SensAD(v, s->directions, s->offset + static_cast<int>(k));
+        if (a[k] == &v) {
+          if (s->read) (*s->read)[k] = 1;
+          return SensAD(v, s->directions, s->offset + static_cast<int>(k));
+        }
       return SensAD(v, SensDerivVector::Zero(s->directions));
     }
     return SensAD(v);
   } else {
+    return v;
+  }
+}
+
+// A value whose derivatives with respect to the seeded parameters are known (`d[k]` for
+// parameter k, e.g. an event time's dτ/dp), as the scalar T: with SensAD in the active scope's
+// layout (the other directions zero), else the plain value.
+template <typename T>
+inline ParScalar<T> KnownGradient(double v, const std::vector<double>& d) {
+  if constexpr (std::is_same_v<T, SensAD>) {
+    const parameter_seed_internal::Seeds* s = parameter_seed_internal::active;
+    if (!s) return SensAD(v);
+    SensDerivVector dv = SensDerivVector::Zero(s->directions);
+    for (std::size_t k = 0; k < d.size() && s->offset + static_cast<int>(k) < s->directions; ++k)
+      dv(s->offset + static_cast<int>(k)) = d[k];
+    return SensAD(v, dv);
+  } else {
+    (void)d;
     return v;
   }
 }

@@ -50,4 +50,26 @@ ParScalar<T> ProfileAt(const Profile& pr, double t) {
   }
 }
 
+// The same at a time that may itself carry derivatives (a shift phase's time t − t_start,
+// whose start moves with the parameters): with T = SensAD, d/dp of the knots and of t; for any
+// other scalar exactly Profile::operator()(t).
+template <typename T>
+ParScalar<T> ProfileAtTime(const Profile& pr, const ParScalar<T>& t) {
+  if constexpr (!std::is_same_v<T, SensAD>) {
+    return pr(t);
+  } else {
+    const std::vector<double>& x = pr.time;
+    const std::vector<double>& y = pr.value;
+    const double tv = t.value();
+    if (x.size() == 1) return Par<T>(y[0]);
+    const std::size_t n = x.size() - 1;
+    if (tv <= x[0]) return Par<T>(y[0]);
+    if (tv >= x[n]) return Par<T>(y[n]);
+    const std::size_t i = FindInterval(x, tv);
+    const T xi = Par<T>(x[i]), xj = Par<T>(x[i + 1]);
+    const T yi = Par<T>(y[i]), yj = Par<T>(y[i + 1]);
+    return yi + (yj - yi) / (xj - xi) * (t - xi);
+  }
+}
+
 }  // namespace wedgeshift

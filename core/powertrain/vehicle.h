@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/common/field.h"
+#include "core/common/parameter_seed.h"
 
 namespace wedgeshift {
 
@@ -66,12 +67,13 @@ template <typename T>
 T RoadLoadTorque(const VehicleParams& p, const T& omega_v) {
   using std::abs;
   using std::tanh;
-  const double r = p.R_tr / p.i_d;  // m/rad, output-shaft angle → road distance
+  // Parameters through Par<T> (issue 7): plain doubles except in a sensitivity evaluation.
+  const auto r = Par<T>(p.R_tr) / Par<T>(p.i_d);  // m/rad, output-shaft angle → road distance
   const T v = r * omega_v;
   const T abs_v = abs(v);
-  const T aero = (0.5 * p.rho * p.c_air * p.A_v) * v * abs_v;
-  const T x = omega_v / p.omega_eps;
-  const T rolling = (p.mu_R * p.m_v * p.g) * tanh(x);
+  const T aero = (0.5 * Par<T>(p.rho) * Par<T>(p.c_air) * Par<T>(p.A_v)) * v * abs_v;
+  const T x = omega_v / Par<T>(p.omega_eps);
+  const T rolling = (Par<T>(p.mu_R) * Par<T>(p.m_v) * Par<T>(p.g)) * tanh(x);
   const T T_L = (aero + rolling) * r;
   return T_L;
 }
@@ -80,7 +82,7 @@ T RoadLoadTorque(const VehicleParams& p, const T& omega_v) {
 // twist θ_out − θ_v (rad) and its rate (rad/s).
 template <typename T>
 T ShaftTorque(const VehicleParams& p, const T& twist, const T& omega_out_minus_omega_v) {
-  const T T_v = p.k_v * twist + p.c_v * omega_out_minus_omega_v;
+  const T T_v = Par<T>(p.k_v) * twist + Par<T>(p.c_v) * omega_out_minus_omega_v;
   return T_v;
 }
 

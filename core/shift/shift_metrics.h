@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/sim/powertrain_model.h"
+#include "core/shift/shift_timeline.h"
 #include "core/sim/sim_result.h"
 
 namespace wedgeshift {

@@ -9,7 +9,10 @@
 
 #include "core/common/error.h"
 #include "core/common/parameter_seed.h"
+#include "core/powertrain/gearbox.h"
+#include "core/shift/shift_metrics_t.h"
 #include "core/sim/bench_model.h"
+#include "core/sim/powertrain_model.h"
 #include "core/sim/simulate.h"
 
 namespace wedgeshift {
@@ -19,7 +22,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A parsed metric name (gradient.h lists the grammar).
 struct Spec {
-  enum Kind { kFinal, kAt, kMax, kMin, kEventTime, kCount, kState } kind = kFinal;
+  enum Kind { kFinal, kAt, kMax, kMin, kEventTime, kCount, kState, kShift } kind = kFinal;
   std::string name, signal, what;
   int column = -1;
   int index = 0;         // k-th event
@@ -50,6 +53,10 @@ Spec Parse(const std::string& m, const std::vector<std::string>& cols,
     return s;
   }
   auto starts = [&](const char* p) { return m.rfind(p, 0) == 0; };
+  if (starts("shift.")) {  // a shift metric (core/shift/shift_metrics.h), checked after the run
+    s.kind = Spec::kShift;
+    return s;
+  }
   if (starts("final.")) {
     s.kind = Spec::kFinal;
     s.column = ColumnOf(cols, m.substr(6), m);
@@ -93,7 +100,8 @@ Spec Parse(const std::string& m, const std::vector<std::string>& cols,
     return s;
   }
   std::vector<std::string> allowed = {"final.<signal>", "<signal>@<time_s>", "max.<signal>",
-                                      "min.<signal>", "event.<what>.time_s", "events.count"};
+                                      "min.<signal>", "event.<what>.time_s", "events.count",
+                                      "shift.<metric> (powertrain shifts)"};
   for (const auto& st : states) allowed.push_back(st.first);
   throw InputError("--metrics " + m + ": not a metric; allowed: " + JoinList(allowed));
 }
@@ -115,6 +123,52 @@ struct EventRecord {
   ModelEvent event;
   std::vector<double> dtau;  // SI
 };
+
+// Rows the shift metrics read (as simulate.cc's ShiftWindow): the last two samples before the
+// command, then every sample up to command + time_limit + after_lock.
+struct ShiftSpanT {
+  bool active = false;
+  double t_cmd = 0.0, t_cap = 0.0;
+};
+
+// The shift metrics with their gradients, from the window's rows with their signal gradients
+// and the model's event times with dτ/dp (core/shift/shift_metrics_t.h), all SI.
+std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
+    const PowertrainModel& model, const PowertrainConfig& pc, const std::vector<std::string>& cols,
+    const std::vector<std::vector<double>>& values, const std::vector<std::vector<double>>& grads,
+    const std::vector<std::size_t>& window, int np) {
+  const auto ad = [&](double v, const std::vector<double>& g) {
+    SensDerivVector d = SensDerivVector::Zero(np);
+    for (int k = 0; k < np && k < static_cast<int>(g.size()); ++k) d(k) = g[k];
+    return SensAD(v, d);
+  };
+  std::vector<std::vector<SensAD>> rows;
+  for (std::size_t r : window) {
+    std::vector<SensAD> row(cols.size());
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      std::vector<double> g(np, 0.0);
+      if (!grads[r].empty())
+        for (int k = 0; k < np; ++k) g[k] = grads[r][c * np + k];
+      row[c] = ad(values[r][c], g);
+    }
+    rows.push_back(std::move(row));
+  }
+  const ShiftTimeline tl = model.timeline();
+  shift_metrics_t::Times<SensAD> times;
+  times.lock = ad(tl.lock_time, model.lock_time_gradient());
+  times.release = ad(tl.release_time, model.release_time_gradient());
+  for (std::size_t i = 0; i < tl.phase_starts.size(); ++i)
+    times.phase_starts.push_back(ad(tl.phase_starts[i], i < model.phase_start_gradients().size()
+                                                            ? model.phase_start_gradients()[i]
+                                                            : std::vector<double>{}));
+  ShiftMetricInputs in;
+  in.kind = pc.shift.kind;
+  in.time_limit = pc.shift.time_limit;
+  in.ratio_from = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
+  in.ratio_to = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
+  shift_metrics_t::Table<SensAD> table{&cols, &rows, ad(0.0, {})};
+  return shift_metrics_t::ShiftMetricsT<SensAD>(table, tl, times, in);
+}
 
 template <class Model>
 void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
@@ -142,10 +196,22 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     if (s.kind == Spec::kMin) peak_cols.push_back(-s.column - 1);
   }
   std::vector<double> peak_value(peak_cols.size());
+  ShiftSpanT span;
+  for (const Spec& s : specs)
+    if (s.kind == Spec::kShift && sc.kind == "powertrain" && sc.powertrain.shift.active()) {
+      span.active = true;
+      span.t_cmd = sc.powertrain.shift.command_time;
+      span.t_cap = span.t_cmd + sc.powertrain.shift.time_limit + ShiftMetricInputs{}.after_lock;
+    }
+  // The window's rows (indices into the sample rows); before the command only the last two.
+  std::vector<std::size_t> window, before;
   const double half_dt = 0.5 / sc.sample_rate;
   const double eps_end = 1e-12 * std::max(1.0, sc.t_end);
   auto row_needs_ad = [&](double t, const std::vector<double>& v, bool first) {
     bool need = keep_rows || (need_final && t >= sc.t_end - eps_end);
+    // Shift metrics read every window row and the last two rows before the command (taken
+    // from the last few sample intervals before it; rows further back are dropped).
+    if (span.active && t <= span.t_cap && t >= span.t_cmd - 5.0 / sc.sample_rate) need = true;
     for (double ta : at_times) need = need || std::abs(t - ta) <= half_dt;
     for (std::size_t i = 0; i < peak_cols.size(); ++i) {
       const bool mx = peak_cols[i] >= 0;
@@ -178,6 +244,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   };
   std::vector<EventRecord> events;
   std::size_t seen_events = 0;
+  std::vector<char> read;
   std::vector<double> x = model.InitialState();
   std::vector<double> S;
   const auto start = std::chrono::steady_clock::now();
@@ -187,13 +254,32 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
         times.push_back(t);
         values.push_back(model.Signals(t, xs));
         grads.emplace_back();
+        if (span.active) {
+          const std::size_t r = values.size() - 1;
+          if (t < span.t_cmd) {
+            before.push_back(r);
+            if (before.size() > 2) {
+              grads[before.front()].clear();  // not in the window after all
+              before.erase(before.begin());
+            }
+          } else if (t <= span.t_cap) {
+            if (!before.empty()) {
+              window.insert(window.end(), before.begin(), before.end());
+              before.clear();
+            }
+            window.push_back(r);
+          }
+        }
         if (row_needs_ad(t, values.back(), values.size() == 1))
           grads.back() = row_gradient(t, xs, Ss());
       },
       [&](double, const int*, const std::vector<double>& dtau, const double*, const double*) {
         const auto& ev = model.events();
         for (; seen_events < ev.size(); ++seen_events) events.push_back({ev[seen_events], dtau});
-      });
+      },
+      &read);
+  for (int k = 0; k < np; ++k)
+    if (!read[k]) out->unread.push_back(refs[k].path);
   out->wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out->events = model.events();
@@ -212,6 +298,13 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     return key_units(g);
   };
   const std::size_t last = values.size() - 1;
+  std::vector<shift_metrics_t::MetricT<SensAD>> shift;
+  if constexpr (std::is_same_v<Model, PowertrainModel>) {
+    if (span.active) {
+      if (!before.empty()) window.insert(window.end(), before.begin(), before.end());
+      shift = ShiftMetricGradients(model, sc.powertrain, cols, values, grads, window, np);
+    }
+  }
   for (const Spec& s : specs) {
     MetricGradient m;
     m.name = s.name;
@@ -284,6 +377,47 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
         m.differentiable = false;
         m.note = "not differentiable: a count (piecewise constant in the parameters)";
         break;
+      case Spec::kShift: {
+        const shift_metrics_t::MetricT<SensAD>* hit = nullptr;
+        for (const auto& v : shift)
+          if (v.key == s.name) hit = &v;
+        if (!hit) {
+          std::vector<std::string> keys;
+          for (const auto& v : shift) keys.push_back(v.key);
+          if (keys.empty())
+            throw InputError("--metrics " + s.name + ": shift metrics need a powertrain scenario "
+                             "with powertrain.shift");
+          if (s.name == "shift.shift_time_s" || s.name == "shift.offgoing_release_s" ||
+              s.name == "shift.end_phase.rise_time_90_s" || s.name.rfind("shift.phase.", 0) == 0) {
+            m.value = kNaN;
+            m.differentiable = false;
+            m.note = "not in this run (the event did not happen: no lock, no release or the "
+                     "phase never started)";
+            break;
+          }
+          throw InputError("--metrics " + s.name + ": not a shift metric" +
+                           DidYouMean(s.name, keys) + "; shift metrics: " + JoinList(keys));
+        }
+        m.value = hit->value.value();
+        const bool constant = s.name == "shift.completed" || s.name == "shift.oncoming_slope_W";
+        if (constant) {
+          m.differentiable = false;
+          m.note = "not differentiable: a flag (piecewise constant in the parameters)";
+        } else if (!hit->smooth) {
+          m.differentiable = false;
+          m.note = s.name.find("time_to_peak") != std::string::npos ||
+                           s.name.find("rise_time") != std::string::npos
+                       ? "not differentiable: a sample time (it jumps between samples)"
+                       : "not differentiable: the sampled peak is flat over neighbouring samples "
+                         "(it jumps between samples under a perturbation)";
+        } else {
+          std::vector<double> g(np, 0.0);
+          for (int k = 0; k < np; ++k)
+            g[k] = hit->value.derivatives().size() > k ? hit->value.derivatives()(k) : 0.0;
+          m.gradient = key_units(g);
+        }
+        break;
+      }
     }
     out->metrics.push_back(m);
   }
@@ -305,14 +439,21 @@ std::vector<std::string> DefaultGradientMetrics(const Scenario& sc) {
   if (sc.kind == "bench")
     return {"final.F_n_N", "event.contact.time_s", "max.F_n_N", "actuator.electrical_energy_J",
             "clutch.friction_work_J", "events.count"};
-  return {};
+  if (sc.kind == "powertrain" && sc.powertrain.shift.active()) {
+    // The on-coming clutch's name is the model's; the metrics every shipped problem uses.
+    PowertrainModel model(sc.powertrain);
+    const std::string on = model.timeline().oncoming;
+    return {"shift.shift_time_s",       "shift.jerk_rms_m_s3",       "shift.friction_energy." + on + "_J",
+            "shift.engine_flare_rpm",   "shift.output_torque_dip_Nm", "shift.peak_current_A",
+            "final.vehicle_speed_kmh"};
+  }
+  return {"final.vehicle_speed_kmh", "final.output_torque_Nm", "final.engine_speed_rpm"};
 }
 
 GradientResult ComputeGradient(const Scenario& scenario, const GradientRequest& request) {
   if (request.wrt.empty()) throw InputError("--wrt: give at least one parameter");
-  if (scenario.kind != "bench")
-    throw InputError("gradient: kind '" + scenario.kind +
-                     "' is not supported yet; allowed: bench (powertrain: see docs/gradients.md)");
+  if (scenario.kind != "bench" && scenario.kind != "powertrain")
+    throw InputError("gradient: kind '" + scenario.kind + "' is not a model; allowed: bench, powertrain");
   auto sc = std::make_unique<Scenario>(scenario);  // the model and the refs point into it
   GradientResult out;
   for (const std::string& p : request.wrt) {
@@ -326,10 +467,19 @@ GradientResult ComputeGradient(const Scenario& scenario, const GradientRequest& 
         throw InputError("--wrt: " + request.wrt[i] + " is the same parameter as " + request.wrt[j]);
   const std::vector<std::string> names =
       request.metrics.empty() ? DefaultGradientMetrics(*sc) : request.metrics;
-  BenchModel model(sc->bench);
-  std::vector<Spec> specs;
-  for (const std::string& m : names) specs.push_back(Parse(m, model.SignalNames(), model.FinalStateMetrics()));
-  RunSensitivities(model, *sc, &out, specs, request.keep_signal_gradients);
+  const auto run = [&](auto& model) {
+    std::vector<Spec> specs;
+    for (const std::string& m : names)
+      specs.push_back(Parse(m, model.SignalNames(), model.FinalStateMetrics()));
+    RunSensitivities(model, *sc, &out, specs, request.keep_signal_gradients);
+  };
+  if (sc->kind == "bench") {
+    BenchModel model(sc->bench);
+    run(model);
+  } else {
+    PowertrainModel model(sc->powertrain);
+    run(model);
+  }
   // The refs point into *sc, which dies here: keep path, units and ranges only.
   for (ParameterRef& r : out.parameters) {
     r.value = nullptr;
@@ -369,7 +519,8 @@ double MetricFromRun(const SimResult& run, const std::string& metric) {
       return kNaN;
     }
     case Spec::kCount: return static_cast<double>(run.events.size());
-    case Spec::kState: break;
+    case Spec::kState:
+    case Spec::kShift: break;  // a shift metric not in run.metrics: it did not happen
   }
   return kNaN;
 }

@@ -14,6 +14,9 @@
 //                         "slope A"); event.<what>[k].time_s the k-th (0-based)
 //   event.<what>.<signal> the signal just after that event (the row state after the switch)
 //   events.count          not differentiable (a count): reported so, no number
+//   shift.<metric>        (powertrain shifts) any metric of core/shift/shift_metrics.h, e.g.
+//                         shift.shift_time_s, shift.jerk_rms_m_s3, shift.friction_energy.CB26_J;
+//                         flags and sample-time metrics are reported as not differentiable
 //   plus the model's final metrics that are integrals or states (e.g.
 //   actuator.electrical_energy_J, clutch.friction_work_J).
 // Gradients are per key unit of each parameter (d metric / d alpha_deg, per degree), the units
@@ -51,6 +54,9 @@ struct GradientResult {
   // signal_gradients[row][column * np + k] = d signal / d parameter k (key units).
   std::vector<std::vector<double>> signal_gradients;
   std::vector<ModelEvent> events;
+  // Parameters no evaluation read through Par: their gradient is 0 (a phase that never ran, or a
+  // parameter whose sensitivity the model does not carry: docs/gradients.md lists them).
+  std::vector<std::string> unread;
   SensitivityStats stats;
   double wall_time_s = 0.0;
 };

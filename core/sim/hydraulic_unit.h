@@ -2,6 +2,7 @@
 // One hydraulic clutch piston inside a model (the paper's baseline): where its states sit,
 // its fill mode and the event bookkeeping. The physics is core/actuator/hydraulic.h.
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/actuator/hydraulic.h"
@@ -27,23 +28,55 @@ struct HydraulicUnit {
   }
 
   void Roots(const double* x, double* g) const { HydraulicRoots(*p, mode, x[state], x[state + 1], g); }
+  // The same root functions on any scalar (T = SensAD: their gradients for dτ/dp, issue 7).
+  template <typename T>
+  void RootsT(const T* x, T* g) const {
+    const T& pressure = x[state];
+    const T& stroke = x[state + 1];
+    const T one = 0.0 * pressure + 1.0;
+    g[kHydraulicRootFillEnd] = one;
+    g[kHydraulicRootNetForce] = one;
+    g[kHydraulicRootStop] = one;
+    switch (mode.phase) {
+      case HydraulicPhase::kFilling:
+        g[kHydraulicRootFillEnd] = stroke - p->s_fill;
+        g[kHydraulicRootStop] = stroke;
+        break;
+      case HydraulicPhase::kFilled:
+        g[kHydraulicRootNetForce] = p->A_p * pressure - ReturnSpringForce(*p, p->s_fill);
+        break;
+      case HydraulicPhase::kAtStop:
+        g[kHydraulicRootNetForce] = p->A_p * pressure - ReturnSpringForce(*p, 0.0);
+        break;
+    }
+  }
 
   bool OnRoots(double t, double* x, const int* dirs, std::vector<ModelEvent>* log) {
+    return OnRootsT<double>(t, x, dirs, log);
+  }
+  // The reset map on any scalar: the stroke snaps onto the stop it reached (a constant, so
+  // its sensitivity is zero there: R_x = 0 for the stroke).
+  template <typename T>
+  bool OnRootsT(double t, T* x, const int* dirs, std::vector<ModelEvent>* log) {
     bool changed = false;
     for (int i = 0; i < kHydraulicRoots; ++i) {
       if (dirs[i] == 0) continue;
       const HydraulicPhase before = mode.phase;
-      double s = x[state + 1];
-      mode = NextHydraulicMode(*p, mode, i, dirs[i], x[state], &s);
-      if (s != x[state + 1]) {
-        x[state + 1] = s;
+      double s = ValueOf(x[state + 1]);
+      mode = NextHydraulicMode(*p, mode, i, dirs[i], ValueOf(x[state]), &s);
+      if (s != ValueOf(x[state + 1])) {
+        if constexpr (std::is_same_v<T, double>) {
+          x[state + 1] = s;
+        } else {
+          x[state + 1] = 0.0 * x[state] + s;
+        }
         changed = true;
       }
       if (log && mode.phase != before) {
         const char* what = mode.phase == HydraulicPhase::kFilled    ? "filled"
                            : mode.phase == HydraulicPhase::kFilling ? "filling"
                                                                     : "at stop";
-        log->push_back({t, name, what, x[state + 1]});
+        log->push_back({t, name, what, ValueOf(x[state + 1])});
       }
     }
     return changed;

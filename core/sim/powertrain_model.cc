@@ -204,10 +204,13 @@ int PowertrainModel::Role(int actuated) const {
   return 0;
 }
 
-double PowertrainModel::Capacity(int k, double F_n) const {
+template <typename T>
+T PowertrainModel::Capacity(int k, const T& F_n) const {
+  using std::max;
   const Actuated& a = act_[k];
   const ClutchParams& cl = a.wedge ? wedges_[a.unit].p->clutch : pistons_[a.unit].p->clutch;
-  return cl.mu_s * cl.N * cl.R_cp * std::max(0.0, F_n);
+  const T F_pos = ValueOf(F_n) > 0.0 ? F_n : T(0.0 * F_n);
+  return Par<T>(cl.mu_s) * static_cast<double>(cl.N) * Par<T>(cl.R_cp) * F_pos;
 }
 
 int PowertrainModel::HeldCount() const {
@@ -217,30 +220,53 @@ int PowertrainModel::HeldCount() const {
 }
 
 template <typename T>
-T PowertrainModel::WedgeCommand(int i, double t, const T* x, T* xi_dot) const {
+ParScalar<T> PowertrainModel::PhaseTimeT(double t) const {
+  if constexpr (std::is_same_v<T, SensAD>) {
+    // The commanding phase started at an event whose time moves with the parameters.
+    const int n = static_cast<int>(c_.shift.phases.size());
+    const int i = seq_.phase() < n ? seq_.phase() : n - 1;
+    static const std::vector<double> kNone;
+    const std::vector<double>& d =
+        i >= 0 && i < static_cast<int>(start_grad_.size()) ? start_grad_[i] : kNone;
+    return t - KnownGradient<T>(seq_.command_phase_start(), d);
+  } else {
+    return seq_.PhaseTime(t);
+  }
+}
+
+template <typename T>
+T PowertrainModel::WedgeCommand(int i, double t, const T* x, T* xi_dot,
+                                const ParScalar<T>* tau_at) const {
   using std::exp;
   const WedgeUnit& u = wedges_[i];
   const int role = Role(wedge_act_[i]);
   *xi_dot = 0.0 * x[kOmegaE];
-  if (role == 0 || !seq_.commanded()) return T((*u.current)(t)) + 0.0 * x[kOmegaE];
+  if (role == 0 || !seq_.commanded()) return T(ProfileAt<T>(*u.current, t)) + 0.0 * x[kOmegaE];
   const ShiftPhase& ph = seq_.command_phase();
-  const double tau = seq_.PhaseTime(t);
+  const ParScalar<T> tau = tau_at ? *tau_at : PhaseTimeT<T>(t);
   const double W = W_cmd_[i];
   // The calibration's limit, never above the hardware's (DualWedgeDynamics clamps at I_max).
   const double I_lim = c_.shift.current_limit > 0 ? std::min(c_.shift.current_limit, u.p->I_max)
                                                   : u.p->I_max;
   if (c_.shift.control == "current") {
-    const double I = role > 0 ? ph.oncoming_current(tau) : ph.offgoing_current(tau);
-    return T(std::clamp(W * I, -I_lim, I_lim)) + 0.0 * x[kOmegaE];
+    const T I = T(role > 0 ? ProfileAtTime<T>(ph.oncoming_current, tau)
+                           : ProfileAtTime<T>(ph.offgoing_current, tau)) + 0.0 * x[kOmegaE];
+    const T WI = W * I;
+    if (ValueOf(WI) > I_lim) return T(0.0 * x[kOmegaE]) + I_lim;
+    if (ValueOf(WI) < -I_lim) return T(0.0 * x[kOmegaE]) - I_lim;
+    return WI;
   }
   // Position tracking: desired F_n -> desired θ_m by the inverse of eq 18 without its dynamic
   // terms (S_cp = F_n / k_wp) and eq 9 on slope W; then PI with rate feedback, saturated.
   const DualWedgeParams& p = *u.p;
-  const double F_d = role > 0 ? ph.oncoming_force(tau) : ph.offgoing_force(tau);
-  const double theta_m_d = p.n * W * (p.S_wb0 + F_d / p.k_wp) / WedgeLever(p);
-  const T e = theta_m_d - p.n * x[u.state];
+  const auto F_d = role > 0 ? ProfileAtTime<T>(ph.oncoming_force, tau)
+                            : ProfileAtTime<T>(ph.offgoing_force, tau);
+  const auto n = Par<T>(p.n);
+  const auto theta_m_d = n * W * (Par<T>(p.S_wb0) + F_d / Par<T>(p.k_wp)) / WedgeLeverT<T>(p);
+  const T e = theta_m_d - n * x[u.state];
   const TrackingGains& g = c_.shift.tracking;
-  const T I_raw = g.Kp * e + g.Ki * x[xi_[i]] - g.Kd * p.n * x[u.state + 1];
+  const auto Kp = Par<T>(g.Kp), Ki = Par<T>(g.Ki), Kd = Par<T>(g.Kd);
+  const T I_raw = Kp * e + Ki * x[xi_[i]] - Kd * n * x[u.state + 1];
   // Saturation that is smooth (C¹): linear up to 90 % of the limit, then an exponential knee
   // towards it. A hard clamp would put a kink in the RHS that Newton iterations straddle at
   // every step while the current rides the limit (seen: 30 000 convergence failures in one
@@ -257,22 +283,23 @@ T PowertrainModel::WedgeCommand(int i, double t, const T* x, T* xi_dot) const {
   }
   // Back-calculation anti-windup: the integral bleeds off what the saturation cut, with time
   // constant kAntiWindupTime, so it does not wind up while the limit holds.
-  *xi_dot = e + (I - I_raw) / (g.Ki > 0 ? g.Ki * kAntiWindupTime : 1.0);
+  *xi_dot = e + (I - I_raw) / (g.Ki > 0 ? Ki * kAntiWindupTime : ParScalar<T>(1.0));
   return I;
 }
 
-double PowertrainModel::PistonCommand(int i, double t) const {
+template <typename T>
+ParScalar<T> PowertrainModel::PistonCommand(int i, double t) const {
   const int role = Role(piston_act_[i]);
-  if (role == 0 || !seq_.commanded()) return (*pistons_[i].pressure)(t);
+  if (role == 0 || !seq_.commanded()) return ProfileAt<T>(*pistons_[i].pressure, t);
   const ShiftPhase& ph = seq_.command_phase();
-  const double tau = seq_.PhaseTime(t);
-  return role > 0 ? ph.oncoming_pressure(tau) : ph.offgoing_pressure(tau);
+  const ParScalar<T> tau = PhaseTimeT<T>(t);
+  return role > 0 ? ProfileAtTime<T>(ph.oncoming_pressure, tau)
+                  : ProfileAtTime<T>(ph.offgoing_pressure, tau);
 }
 
 template <typename T>
-void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, Aux* aux,
-                               std::vector<double>* sig) const {
-  constexpr bool kDouble = std::is_same_v<T, double>;
+void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
+                               std::vector<T>* sig) const {
   const T& omega_e = x[kOmegaE];
   const T* q = x + iq_;
   const T& twist = x[itwist_];
@@ -281,17 +308,17 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, Aux* aux,
   const T omega_out = Dot(r_out_, q, d_);
 
   // Engine and converter (A.1–A.6): pump on the crankshaft, turbine on the gearbox input.
-  const T throttle = T(c_.throttle(t)) + 0.0 * omega_e;
+  const T throttle = T(ProfileAt<T>(c_.throttle, t)) + 0.0 * omega_e;
   const T T_e = EngineTorque(c_.engine, omega_e, throttle);
   const ConverterTorques<T> tc = TorqueConverter(c_.converter, omega_e, omega_in);
-  xdot[kOmegaE] = (T_e - tc.T_p) / c_.engine.J_e;
+  xdot[kOmegaE] = (T_e - tc.T_p) / Par<T>(c_.engine.J_e);
 
   // Shaft and vehicle (A.29–A.31).
   const T dw = omega_out - omega_v;
   const T T_v = ShaftTorque(c_.vehicle, twist, dw);
   const T T_L = RoadLoadTorque(c_.vehicle, omega_v);
   xdot[itwist_] = dw;
-  xdot[iv_] = (T_v - T_L) / c_.vehicle.J_v;
+  xdot[iv_] = (T_v - T_L) / Par<T>(c_.vehicle.J_v);
 
   // Generalized forces on q: turbine in, shaft out, clutch friction (virtual work).
   T Q[2];
@@ -300,23 +327,21 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, Aux* aux,
   // Actuators first (their F_n depends on their state only), then the slipping clutches.
   const int na = static_cast<int>(act_.size());
   T slip[kMaxStates], F_n[kMaxStates], T_c[kMaxStates], I_cmd[kMaxStates];
-  std::vector<DualWedgeSignals<double>> wsig;
+  std::vector<DualWedgeSignals<T>> wsig;
   for (int i = 0; i < static_cast<int>(wedges_.size()); ++i) {
     const WedgeUnit& u = wedges_[i];
     const int k = wedge_act_[i];
     slip[k] = Dot(S_, act_[k].clutch, q, d_);
-    I_cmd[k] = WedgeCommand(i, t, x, &xdot[xi_[i]]);
+    I_cmd[k] = WedgeCommand<T>(i, t, x, &xdot[xi_[i]]);
     const T omega_plate = double(u.orientation) * slip[k];
     const DualWedgeSignals<T> s = u.Eval(x, I_cmd[k], omega_plate, xdot);
     F_n[k] = s.F_n;
-    if constexpr (kDouble) {
-      if (sig) wsig.push_back(s);
-    }
+    if (sig) wsig.push_back(s);
   }
   for (int i = 0; i < static_cast<int>(pistons_.size()); ++i) {
     const int k = piston_act_[i];
     slip[k] = Dot(S_, act_[k].clutch, q, d_);
-    I_cmd[k] = T(PistonCommand(i, t)) + 0.0 * omega_e;
+    I_cmd[k] = T(PistonCommand<T>(i, t)) + 0.0 * omega_e;
     F_n[k] = pistons_[i].Eval(x, I_cmd[k], xdot);
   }
   int held = -1;
@@ -347,9 +372,7 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, Aux* aux,
       const T share = (double(u.orientation) / u.p->clutch.N) * T_c[held];
       const T omega_plate = double(u.orientation) * slip[held];
       const DualWedgeSignals<T> s = u.Eval(x, I_cmd[held], omega_plate, xdot, &share);
-      if constexpr (kDouble) {
-        if (sig) wsig[a.unit] = s;
-      }
+      if (sig) wsig[a.unit] = s;
     }
   }
 
@@ -359,43 +382,46 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, Aux* aux,
     xdot[iq_ + i] = acc;
   }
 
-  if constexpr (kDouble) {
-    if (aux) {
-      aux->T_c.assign(T_c, T_c + na);
-      aux->F_n.assign(F_n, F_n + na);
-      aux->slip.assign(slip, slip + na);
+  if (aux) {
+    aux->T_c.assign(T_c, T_c + na);
+    aux->F_n.assign(F_n, F_n + na);
+    aux->slip.assign(slip, slip + na);
+  }
+  if (sig) {
+    using std::abs;
+    using std::max;
+    const VehicleParams& vp = c_.vehicle;
+    const auto R_tr = Par<T>(vp.R_tr), i_d = Par<T>(vp.i_d);
+    const T a_v = xdot[iv_] * R_tr / i_d;
+    // Jerk from the state derivative, not from differencing samples (so it does not depend
+    // on sample_rate_Hz): J_v ω̈_v = Ṫ_v − T_L'(ω_v) ω̇_v, Ṫ_v = k_v Δω + c_v Δω̇ (A.29–A.31).
+    T omega_out_dot = 0.0 * omega_e;
+    for (int j = 0; j < d_; ++j) omega_out_dot = omega_out_dot + r_out_(j) * xdot[iq_ + j];
+    const double h = 1e-6 * std::max(1.0, std::abs(ValueOf(omega_v)));
+    const T dTL = (RoadLoadTorque(vp, T(omega_v + h)) - RoadLoadTorque(vp, T(omega_v - h))) / (2 * h);
+    const T T_v_dot = Par<T>(vp.k_v) * dw + Par<T>(vp.c_v) * (omega_out_dot - xdot[iv_]);
+    const T jerk = (T_v_dot - dTL * xdot[iv_]) / Par<T>(vp.J_v) * R_tr / i_d;
+    const T v_kmh = omega_v * R_tr / i_d * 3.6;
+    const auto c = [](double v) { return T(v); };
+    sig->insert(sig->end(),
+                {c(t), T(ProfileAt<T>(c_.throttle, t) / kPercent), T(omega_e / kRpm),
+                 T(omega_in / kRpm), T(omega_out / kRpm), v_kmh, T_e, tc.T_p, tc.T_t, T_v, a_v,
+                 jerk, twist, c(static_cast<double>(seq_.phase() + 1))});
+    for (int k = 0; k < S_.rows(); ++k) sig->push_back(T(Dot(S_, k, q, d_) / kRpm));
+    for (std::size_t i = 0; i < wedges_.size(); ++i) {
+      const WedgeUnit& u = wedges_[i];
+      const int k = wedge_act_[i];
+      const DualWedgeSignals<T>& s = wsig[i];
+      sig->insert(sig->end(), {I_cmd[k], s.I_m, T(Par<T>(u.p->n) * x[u.state]), x[u.state],
+                               x[u.state + 1], s.S_wb, s.S_wb_dot, s.F_n, T_c[k], s.P_elec,
+                               x[u.energy + kEnergyElectrical], x[act_[k].work],
+                               c(act_[k].held ? 1.0 : 0.0), c(static_cast<double>(u.mode.W))});
     }
-    if (sig) {
-      const VehicleParams& vp = c_.vehicle;
-      const double a_v = xdot[iv_] * vp.R_tr / vp.i_d;
-      // Jerk from the state derivative, not from differencing samples (so it does not depend
-      // on sample_rate_Hz): J_v ω̈_v = Ṫ_v − T_L'(ω_v) ω̇_v, Ṫ_v = k_v Δω + c_v Δω̇ (A.29–A.31).
-      double omega_out_dot = 0.0;
-      for (int j = 0; j < d_; ++j) omega_out_dot += r_out_(j) * xdot[iq_ + j];
-      const double h = 1e-6 * std::max(1.0, std::abs(omega_v));
-      const double dTL = (RoadLoadTorque(vp, omega_v + h) - RoadLoadTorque(vp, omega_v - h)) / (2 * h);
-      const double T_v_dot = vp.k_v * dw + vp.c_v * (omega_out_dot - xdot[iv_]);
-      const double jerk = (T_v_dot - dTL * xdot[iv_]) / vp.J_v * vp.R_tr / vp.i_d;
-      sig->insert(sig->end(),
-                  {t, c_.throttle(t) / kPercent, omega_e / kRpm, omega_in / kRpm, omega_out / kRpm,
-                   VehicleSpeed_kmh(vp, omega_v), T_e, tc.T_p, tc.T_t, T_v, a_v, jerk, twist,
-                   static_cast<double>(seq_.phase() + 1)});
-      for (int k = 0; k < S_.rows(); ++k) sig->push_back(Dot(S_, k, q, d_) / kRpm);
-      for (std::size_t i = 0; i < wedges_.size(); ++i) {
-        const WedgeUnit& u = wedges_[i];
-        const int k = wedge_act_[i];
-        const DualWedgeSignals<double>& s = wsig[i];
-        sig->insert(sig->end(), {I_cmd[k], s.I_m, u.p->n * x[u.state], x[u.state], x[u.state + 1],
-                                 s.S_wb, s.S_wb_dot, s.F_n, T_c[k], s.P_elec,
-                                 x[u.energy + kEnergyElectrical], x[act_[k].work],
-                                 act_[k].held ? 1.0 : 0.0, static_cast<double>(u.mode.W)});
-      }
-      for (std::size_t i = 0; i < pistons_.size(); ++i) {
-        const HydraulicUnit& u = pistons_[i];
-        const int k = piston_act_[i];
-        sig->insert(sig->end(), {I_cmd[k] / kBar, x[u.state] / kBar, x[u.state + 1], F_n[k], T_c[k],
-                                 x[act_[k].work], act_[k].held ? 1.0 : 0.0});
-      }
+    for (std::size_t i = 0; i < pistons_.size(); ++i) {
+      const HydraulicUnit& u = pistons_[i];
+      const int k = piston_act_[i];
+      sig->insert(sig->end(), {T(I_cmd[k] / kBar), T(x[u.state] / kBar), x[u.state + 1], F_n[k],
+                               T_c[k], x[act_[k].work], c(act_[k].held ? 1.0 : 0.0)});
     }
   }
 }
@@ -406,6 +432,7 @@ void PowertrainModel::Eval(double t, const T* x, T* xdot) const {
 }
 template void PowertrainModel::Eval<double>(double, const double*, double*) const;
 template void PowertrainModel::Eval<AD>(double, const AD*, AD*) const;
+template void PowertrainModel::Eval<SensAD>(double, const SensAD*, SensAD*) const;
 
 void PowertrainModel::StateScales(double* s) const {
   for (int i = 0; i < n_; ++i) s[i] = 1.0;
@@ -427,49 +454,82 @@ void PowertrainModel::StateScales(double* s) const {
   for (const auto& a : act_) s[a.work] = 1000.0;
 }
 
-void PowertrainModel::Roots(double t, const double* x, double* g) {
+void PowertrainModel::Roots(double t, const double* x, double* g) { RootsT<double>(t, x, g); }
+
+template <typename T>
+void PowertrainModel::RootsT(double t, const T* x, T* g) {
+  using std::abs;
+  constexpr bool kDouble = std::is_same_v<T, double>;
   int r = 0;
   for (const auto& u : wedges_) {
-    u.Roots(x, g + r);
+    if constexpr (kDouble) u.Roots(x, g + r);
+    else u.template RootsT<T>(x, g + r);
     r += kDualWedgeRoots;
   }
   for (const auto& u : pistons_) {
-    u.Roots(x, g + r);
+    if constexpr (kDouble) u.Roots(x, g + r);
+    else u.template RootsT<T>(x, g + r);
     r += kHydraulicRoots;
   }
   // Stick/slip: a held clutch breaks away when λ² exceeds its capacity², a slipping one
   // sticks when slip² falls below lock_slip².
   const bool need_aux = HeldCount() > 0 || seq_.end_condition() == "offgoing_torque_zero";
-  Aux& aux = scratch_aux_;
+  AuxT<T> local;
+  AuxT<T>* aux = &local;
+  if constexpr (kDouble) aux = &scratch_aux_;  // Roots() runs every step: no allocation
   if (need_aux) {
-    scratch_xdot_.resize(n_);
-    EvalImpl<double>(t, x, scratch_xdot_.data(), &aux, nullptr);
+    if constexpr (kDouble) {
+      scratch_xdot_.resize(n_);
+      EvalImpl<double>(t, x, scratch_xdot_.data(), aux, nullptr);
+    } else {
+      std::vector<T> xdot(n_);
+      EvalImpl<T>(t, x, xdot.data(), aux, nullptr);
+    }
   }
-  const double lock = seq_.active() ? c_.shift.lock_slip : 1.0 * kRpm;
+  const T zero = 0.0 * x[kOmegaE];
+  const auto lock = seq_.active() ? Par<T>(c_.shift.lock_slip) : ParScalar<T>(1.0 * kRpm);
   for (std::size_t k = 0; k < act_.size(); ++k) {
     const Actuated& a = act_[k];
     if (a.held) {
-      const double cap = Capacity(k, aux.F_n[k]);
-      g[root_act_ + k] = cap * cap - aux.T_c[k] * aux.T_c[k];
+      const T cap = Capacity<T>(static_cast<int>(k), aux->F_n[k]);
+      g[root_act_ + k] = cap * cap - aux->T_c[k] * aux->T_c[k];
     } else {
-      const double s = Dot(S_, a.clutch, x + iq_, d_);
+      const T s = Dot(S_, a.clutch, x + iq_, d_);
       g[root_act_ + k] = s * s - lock * lock;
     }
   }
   if (seq_.active()) {
-    double* gs = g + root_shift_;
-    seq_.Roots(t, gs);
+    T* gs = g + root_shift_;
+    double gd[kShiftRoots];
+    seq_.Roots(t, gd);
+    for (int i = 0; i < kShiftRoots; ++i) gs[i] = zero + gd[i];
+    if constexpr (!kDouble) {
+      // The phase timer t − (t_start + duration): the start moves with the event that began
+      // the phase, the duration (or the command time) may be a parameter. The kink root
+      // (gs[2]) keeps zero derivatives: the commands are continuous at a kink, so its event
+      // time does not enter the jump (f⁺ = f⁻).
+      const int n = static_cast<int>(c_.shift.phases.size());
+      const int ph = seq_.phase();
+      if (!seq_.commanded()) {
+        gs[0] = zero + t - Par<T>(c_.shift.command_time);
+      } else if (ph < n) {
+        const T since = zero + PhaseTimeT<T>(t);  // t − t_start
+        gs[0] = since - Par<T>(c_.shift.phases[ph].duration);
+      }
+    }
     const std::string& cond = seq_.end_condition();
     if (cond == "offgoing_torque_zero") {
-      gs[1] = std::abs(aux.T_c[off_]) - kTorqueZero;
+      gs[1] = abs(aux->T_c[off_]) - kTorqueZero;
     } else if (cond == "oncoming_slip_below") {
-      const double s = Dot(S_, act_[on_].clutch, x + iq_, d_);
-      gs[1] = s * s - c_.shift.slip_threshold * c_.shift.slip_threshold;
+      const T s = Dot(S_, act_[on_].clutch, x + iq_, d_);
+      const auto thr = Par<T>(c_.shift.slip_threshold);
+      gs[1] = s * s - thr * thr;
     }
   }
 }
 
-bool PowertrainModel::TryLock(int k, double t, double* x) {
+template <typename T>
+bool PowertrainModel::TryLock(int k, double t, T* x) {
   Actuated& a = act_[k];
   if (d_ - HeldCount() <= 1) {
     // Sticking would leave the gearbox no DOF: a tie-up, the clutch keeps slipping.
@@ -477,35 +537,51 @@ bool PowertrainModel::TryLock(int k, double t, double* x) {
                        "cannot stick: the gearbox would lock up (tie-up)", 0.0});
     return false;
   }
-  // Plastic lock: project q onto zero slip in the kinetic-energy metric (momentum conserved).
-  double* q = x + iq_;
-  Eigen::VectorXd qv = Eigen::Map<Eigen::VectorXd>(q, d_);
+  // Plastic lock: project q onto zero slip in the kinetic-energy metric (momentum conserved):
+  // q⁺ = q − M⁻¹ sᵀ (s q) / (s M⁻¹ sᵀ), linear in q (so R_x is the projector, R_p = 0).
+  std::vector<double> trial(n_);
+  for (int i = 0; i < n_; ++i) trial[i] = ValueOf(x[i]);
+  Eigen::VectorXd qv = Eigen::Map<Eigen::VectorXd>(trial.data() + iq_, d_);
   const Eigen::RowVectorXd s = S_.row(a.clutch);
   const Eigen::VectorXd q_new = qv - Minv_ * s.transpose() * (s.dot(qv) / a.a);
-  std::vector<double> trial(x, x + n_);
   for (int j = 0; j < d_; ++j) trial[iq_ + j] = q_new(j);
   a.held = true;
   Aux aux;
   std::vector<double> xdot(n_);
   EvalImpl<double>(t, trial.data(), xdot.data(), &aux, nullptr);
-  const double cap = Capacity(k, aux.F_n[k]);
+  const double cap = Capacity<double>(k, aux.F_n[k]);
   if (aux.F_n[k] <= 0.0 || std::abs(aux.T_c[k]) > cap) {
     a.held = false;  // not enough force to hold the reaction: keeps slipping
     return false;
   }
-  for (int j = 0; j < d_; ++j) q[j] = q_new(j);
+  if constexpr (std::is_same_v<T, double>) {
+    for (int j = 0; j < d_; ++j) x[iq_ + j] = q_new(j);
+  } else {
+    T* q = x + iq_;
+    T sq = s(0) * q[0];
+    for (int j = 1; j < d_; ++j) sq = sq + s(j) * q[j];
+    const Eigen::VectorXd m = Minv_ * s.transpose() / a.a;
+    std::vector<T> out(d_);
+    for (int j = 0; j < d_; ++j) out[j] = q[j] - m(j) * sq;
+    for (int j = 0; j < d_; ++j) q[j] = out[j];
+  }
   return true;
 }
 
 bool PowertrainModel::OnRoots(double t, double* x, const int* dirs) {
+  return OnRootsT<double>(t, x, dirs);
+}
+
+template <typename T>
+bool PowertrainModel::OnRootsT(double t, T* x, const int* dirs) {
   bool changed = false;
   int r = 0;
   for (auto& u : wedges_) {
-    changed |= u.OnRoots(t, x, dirs + r, &events_);
+    changed |= u.template OnRootsT<T>(t, x, dirs + r, &events_);
     r += kDualWedgeRoots;
   }
   for (auto& u : pistons_) {
-    changed |= u.OnRoots(t, x, dirs + r, &events_);
+    changed |= u.template OnRootsT<T>(t, x, dirs + r, &events_);
     r += kHydraulicRoots;
   }
   for (std::size_t k = 0; k < act_.size(); ++k) {
@@ -514,11 +590,17 @@ bool PowertrainModel::OnRoots(double t, double* x, const int* dirs) {
     if (act_[k].held) {
       act_[k].held = false;
       events_.push_back({t, name, "breaks away", 0.0});
-      if (static_cast<int>(k) == off_ && release_time_ < 0 && seq_.commanded()) release_time_ = t;
-    } else if (TryLock(k, t, x)) {
+      if (static_cast<int>(k) == off_ && release_time_ < 0 && seq_.commanded()) {
+        release_time_ = t;
+        release_grad_ = event_dtau_;
+      }
+    } else if (TryLock<T>(static_cast<int>(k), t, x)) {
       changed = true;
       events_.push_back({t, name, "sticks", 0.0});
-      if (static_cast<int>(k) == on_ && lock_time_ < 0 && seq_.commanded()) lock_time_ = t;
+      if (static_cast<int>(k) == on_ && lock_time_ < 0 && seq_.commanded()) {
+        lock_time_ = t;
+        lock_grad_ = event_dtau_;
+      }
     }
   }
   if (seq_.active()) {
@@ -530,6 +612,9 @@ bool PowertrainModel::OnRoots(double t, double* x, const int* dirs) {
     if (timer || condition) {
       const bool was_commanded = seq_.commanded();
       seq_.Advance(t);
+      // The phases that start now start at this event's time, with its dτ/dp.
+      for (std::size_t i = 0; i < start_grad_.size() && i < seq_.phase_starts().size(); ++i)
+        if (seq_.phase_starts()[i] == t) start_grad_[i] = event_dtau_;
       for (int i : seq_.skipped())  // zero-length phases (ShiftSequencer::Advance)
         events_.push_back({t, "shift", "phase skipped (duration_s = 0): " +
                                            c_.shift.phases[i].name, 0.0});
@@ -540,9 +625,9 @@ bool PowertrainModel::OnRoots(double t, double* x, const int* dirs) {
         for (std::size_t i = 0; i < wedges_.size(); ++i) {
           const int role = Role(wedge_act_[i]);
           const WedgeUnit& u = wedges_[i];
-          const double I_before = (*u.current)(t);
+          const T I_before = T(ProfileAt<T>(*u.current, t)) + 0.0 * x[kOmegaE];
           if (role > 0) {
-            const double slip = Dot(S_, act_[wedge_act_[i]].clutch, x + iq_, d_);
+            const double slip = ValueOf(Dot(S_, act_[wedge_act_[i]].clutch, x + iq_, d_));
             int W = u.orientation * slip >= 0 ? +1 : -1;
             if (c_.shift.wrong_slope) W = -W;
             W_cmd_[i] = W;
@@ -550,10 +635,13 @@ bool PowertrainModel::OnRoots(double t, double* x, const int* dirs) {
             W_cmd_[i] = u.mode.W;
           }
           if (role != 0 && c_.shift.control == "position" && c_.shift.tracking.Ki > 0) {
-            x[xi_[i]] = 0.0;
-            double xi_dot;
-            const double I0 = WedgeCommand(static_cast<int>(i), t, x, &xi_dot);
-            x[xi_[i]] = (I_before - I0) / c_.shift.tracking.Ki;
+            // x_ξ⁺ = (I_before − I_0(x⁻)) / K_i with I_0 the first command at phase time 0
+            // (zero whatever the event time, so the reset has no explicit time dependence).
+            x[xi_[i]] = 0.0 * x[kOmegaE];
+            T xi_dot;
+            const ParScalar<T> tau0 = 0.0;
+            const T I0 = WedgeCommand<T>(static_cast<int>(i), t, x, &xi_dot, &tau0);
+            x[xi_[i]] = (I_before - I0) / Par<T>(c_.shift.tracking.Ki);
             changed = true;
           }
         }
@@ -564,7 +652,10 @@ bool PowertrainModel::OnRoots(double t, double* x, const int* dirs) {
                                      : std::string(what) + ": " + seq_.command_phase().name,
                          condition ? 1.0 : 0.0});
     }
-    ResetRestingWedges(t, x);  // the command may have started a wedge at the neutral
+    // The command may have started a wedge at the neutral.
+    std::vector<double> xv(n_);
+    for (int i = 0; i < n_; ++i) xv[i] = ValueOf(x[i]);
+    ResetRestingWedges(t, xv.data());
   }
   return changed;
 }
@@ -577,7 +668,7 @@ void PowertrainModel::ResetRestingWedges(double t, const double* x) {
   for (std::size_t i = 0; i < wedges_.size(); ++i)
     if (x[wedges_[i].state] == 0.0 && x[wedges_[i].state + 1] == 0.0) {
       double xi_dot;
-      const double I = WedgeCommand(static_cast<int>(i), t + kJustAfter, x, &xi_dot);
+      const double I = WedgeCommand<double>(static_cast<int>(i), t + kJustAfter, x, &xi_dot);
       wedges_[i].ResetMode(x, I);
     }
 }
@@ -642,7 +733,61 @@ std::vector<double> PowertrainModel::InitialState() {
   }
   W_cmd_.assign(wedges_.size(), 1);
   events_.clear();
+  event_dtau_.clear();
+  lock_grad_.clear();
+  release_grad_.clear();
+  start_grad_.assign(c_.shift.phases.size() + 1, {});
   return x;
+}
+
+std::vector<SensAD> PowertrainModel::InitialStateAD() const {
+  // x(t0) of InitialState() with the parameters it is built from (speeds, torque, k_v, R_tr,
+  // i_d, the actuators' initial states); the gearbox speeds solve the same linear conditions.
+  std::vector<SensAD> x(n_);
+  const SensAD zero = Par<SensAD>(c_.engine_speed0) * 0.0;
+  for (auto& v : x) v = zero;
+  const VehicleParams& vp = c_.vehicle;
+  x[kOmegaE] = Par<SensAD>(c_.engine_speed0);
+  x[iv_] = Par<SensAD>(c_.vehicle_speed0) * Par<SensAD>(vp.i_d) / Par<SensAD>(vp.R_tr);
+  x[itwist_] = Par<SensAD>(c_.output_torque0) / Par<SensAD>(vp.k_v);
+  if (d_ == 1) {
+    x[iq_] = x[iv_] / r_out_(0);
+  } else {
+    Eigen::Matrix2d A;
+    A.row(1) = r_out_;
+    int h = -1;
+    for (std::size_t k = 0; k < act_.size(); ++k)
+      if (act_[k].held) h = static_cast<int>(k);
+    SensAD b0 = zero;
+    if (h >= 0) {
+      A.row(0) = S_.row(act_[h].clutch);
+    } else {
+      A.row(0) = r_in_;
+      b0 = Par<SensAD>(c_.input_speed0);
+    }
+    const Eigen::Matrix2d Ai = A.inverse();
+    x[iq_] = Ai(0, 0) * b0 + Ai(0, 1) * x[iv_];
+    x[iq_ + 1] = Ai(1, 0) * b0 + Ai(1, 1) * x[iv_];
+  }
+  for (std::size_t i = 0; i < wedges_.size(); ++i) {
+    x[wedges_[i].state] = Par<SensAD>(c_.wedge_actuators[i].theta_wb0);
+    x[wedges_[i].state + 1] = Par<SensAD>(c_.wedge_actuators[i].theta_wb_dot0);
+  }
+  for (std::size_t i = 0; i < pistons_.size(); ++i) {
+    x[pistons_[i].state] = Par<SensAD>(c_.hydraulic_actuators[i].p0);
+    x[pistons_[i].state + 1] = Par<SensAD>(c_.hydraulic_actuators[i].s0);
+  }
+  return x;
+}
+
+std::vector<SensAD> PowertrainModel::BreakpointsAD() const {
+  std::vector<SensAD> b;
+  for (const double& tk : c_.throttle.time) b.push_back(Par<SensAD>(tk));
+  for (const auto& s : c_.wedge_actuators)
+    for (const double& tk : s.current.time) b.push_back(Par<SensAD>(tk));
+  for (const auto& s : c_.hydraulic_actuators)
+    for (const double& tk : s.pressure.time) b.push_back(Par<SensAD>(tk));
+  return b;
 }
 
 std::vector<double> PowertrainModel::Breakpoints() const {
@@ -676,10 +821,30 @@ std::vector<std::string> PowertrainModel::SignalNames() const {
 }
 
 std::vector<double> PowertrainModel::Signals(double t, const double* x) const {
-  std::vector<double> xdot(n_), row;
+  return SignalsT<double>(t, x);
+}
+
+template <typename T>
+std::vector<T> PowertrainModel::SignalsT(double t, const T* x) const {
+  std::vector<T> xdot(n_), row;
   row.reserve(96);
-  EvalImpl<double>(t, x, xdot.data(), nullptr, &row);
+  EvalImpl<T>(t, x, xdot.data(), nullptr, &row);
   return row;
+}
+template std::vector<double> PowertrainModel::SignalsT<double>(double, const double*) const;
+template std::vector<SensAD> PowertrainModel::SignalsT<SensAD>(double, const SensAD*) const;
+
+std::vector<std::pair<std::string, int>> PowertrainModel::FinalStateMetrics() const {
+  std::vector<std::pair<std::string, int>> m;
+  for (std::size_t i = 0; i < wedges_.size(); ++i) {
+    const std::string k = "clutch." + wedges_[i].name + ".";
+    m.push_back({k + "friction_work_J", act_[wedge_act_[i]].work});
+    m.push_back({k + "electrical_energy_J", wedges_[i].energy + kEnergyElectrical});
+    m.push_back({k + "motor_work_J", wedges_[i].energy + kEnergyMotor});
+  }
+  for (std::size_t i = 0; i < pistons_.size(); ++i)
+    m.push_back({"clutch." + pistons_[i].name + ".friction_work_J", act_[piston_act_[i]].work});
+  return m;
 }
 
 std::vector<Metric> PowertrainModel::FinalMetrics(const double* x) const {

@@ -20,33 +20,24 @@
 // onto zero slip, momentum conserved); a held clutch breaks away when |λ| exceeds it. The
 // hybrid alternative of MODEL.md §3, so a locked gear is exactly locked.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "core/powertrain/gearbox.h"
 #include "core/shift/shift_sequencer.h"
+#include "core/shift/shift_timeline.h"
 #include "core/sim/autodiff_system.h"
 #include "core/sim/hydraulic_unit.h"
 #include "core/sim/scenario.h"
+#include "core/sim/sensitivity_system.h"
 #include "core/sim/sim_result.h"
 #include "core/sim/wedge_unit.h"
 
 namespace wedgeshift {
 
-// What a shift did, for the shift metrics.
-struct ShiftTimeline {
-  bool active = false;
-  std::string oncoming, offgoing;       // clutch names
-  double command_time = 0.0;
-  std::vector<std::string> phase_names;
-  std::vector<double> phase_starts;     // NaN if not reached; last entry = end of the last phase
-  double lock_time = -1.0;              // on-coming stuck (sync), −1 if never
-  double release_time = -1.0;           // off-going broke away, −1 if never
-  int oncoming_slope = 0;               // W used by the on-coming actuator (0: hydraulic)
-};
-
-class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel> {
+class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySystem> {
  public:
   // Throws InputError for an inconsistent config (unknown clutch, actuator on a rigidly
   // locked clutch, two actuators on one clutch, an over/under-constrained locked set, a shift
@@ -68,6 +59,24 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel> {
   bool OnRoots(double t, double* x, const int* dirs) override;
   void OnBreakpoint(double t, const double* x) override;
 
+  // Sensitivities (issue 7): the same Eval, roots, reset maps and signals on SensAD scalars.
+  void RhsAD(double t, const SensAD* x, SensAD* xdot) override { Eval<SensAD>(t, x, xdot); }
+  void RootsAD(double t, const SensAD* x, SensAD* g) override { RootsT<SensAD>(t, x, g); }
+  void OnRootsAD(double t, SensAD* x, const int* dirs) override { OnRootsT<SensAD>(t, x, dirs); }
+  std::vector<SensAD> BreakpointsAD() const override;
+  std::vector<SensAD> InitialStateAD() const override;
+  void SetEventTimeGradient(const std::vector<double>& dtau) override { event_dtau_ = dtau; }
+  template <typename T>
+  std::vector<T> SignalsT(double t, const T* x) const;
+  // The final metrics that are one state each (friction work, electrical energy per clutch):
+  // key and state index, so their gradients are rows of the sensitivity matrix.
+  std::vector<std::pair<std::string, int>> FinalStateMetrics() const;
+  // d/dp of the timeline's times (one entry per seeded parameter, empty when the run had no
+  // sensitivities or the event did not happen): lock, release, and each phase start.
+  const std::vector<double>& lock_time_gradient() const { return lock_grad_; }
+  const std::vector<double>& release_time_gradient() const { return release_grad_; }
+  const std::vector<std::vector<double>>& phase_start_gradients() const { return start_grad_; }
+
   std::vector<double> InitialState();
   std::vector<double> Breakpoints() const;
   std::vector<std::string> SignalNames() const;
@@ -86,23 +95,36 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel> {
     bool held = false;
     double a = 1.0;    // s M⁻¹ sᵀ
   };
-  // Quantities of one evaluation that roots, events and signals need (double only).
-  struct Aux {
-    std::vector<double> T_c;   // per actuated clutch, N·m (λ when held)
-    std::vector<double> F_n;   // per actuated clutch
-    std::vector<double> slip;  // per actuated clutch, rad/s
+  // Quantities of one evaluation that roots, events and signals need.
+  template <typename T>
+  struct AuxT {
+    std::vector<T> T_c;   // per actuated clutch, N·m (λ when held)
+    std::vector<T> F_n;   // per actuated clutch
+    std::vector<T> slip;  // per actuated clutch, rad/s
   };
+  using Aux = AuxT<double>;
 
-  // The RHS; with T = double it can also fill `aux` and append the signal row (same code
-  // path, so plotted signals and integrated dynamics can never disagree).
+  // The RHS; it can also fill `aux` and append the signal row (same code path, so plotted
+  // signals and integrated dynamics can never disagree).
   template <typename T>
-  void EvalImpl(double t, const T* x, T* xdot, Aux* aux, std::vector<double>* signals) const;
+  void EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux, std::vector<T>* signals) const;
+  // The phase time t − t_start of the commanding phase; with SensAD its start carries dτ/dp.
   template <typename T>
-  T WedgeCommand(int i, double t, const T* x, T* xi_dot) const;
-  double PistonCommand(int i, double t) const;
+  ParScalar<T> PhaseTimeT(double t) const;
+  // `tau`: the phase time to command at (nullptr: PhaseTimeT(t)).
+  template <typename T>
+  T WedgeCommand(int i, double t, const T* x, T* xi_dot, const ParScalar<T>* tau = nullptr) const;
+  template <typename T>
+  ParScalar<T> PistonCommand(int i, double t) const;
   int Role(int actuated) const;  // +1 on-coming, −1 off-going, 0 neither
-  double Capacity(int k, double F_n) const;
-  bool TryLock(int k, double t, double* x);
+  template <typename T>
+  T Capacity(int k, const T& F_n) const;
+  template <typename T>
+  void RootsT(double t, const T* x, T* g);
+  template <typename T>
+  bool OnRootsT(double t, T* x, const int* dirs);
+  template <typename T>
+  bool TryLock(int k, double t, T* x);
   void ResetRestingWedges(double t, const double* x);
   int HeldCount() const;
 
@@ -126,6 +148,11 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel> {
   static constexpr int kOmegaE = 0;
   int iq_ = 1, itwist_ = 0, iv_ = 0;
   std::vector<ModelEvent> events_;
+  // Sensitivity runs: dτ/dp of the event being handled (SetEventTimeGradient), and what the
+  // timeline keeps of it.
+  std::vector<double> event_dtau_;
+  std::vector<double> lock_grad_, release_grad_;
+  std::vector<std::vector<double>> start_grad_;  // per phase start (phases + 1 entries)
   // Scratch of Roots() (called every step): no allocation per call. Per instance, so models
   // on different threads share nothing.
   Aux scratch_aux_;

@@ -27,6 +27,7 @@ struct Data {
   std::vector<SensAD> ad_x, ad_f;
   std::string error, cvode_error;
   long fS_calls = 0;
+  std::vector<char>* read = nullptr;
 };
 
 const double* Full(Data* d, N_Vector y) {
@@ -47,7 +48,7 @@ void EvalDirectional(Data* d, double t, const double* x, N_Vector* yS) {
     for (int k = 0; k < np; ++k) dv(k) = i < d->m ? N_VGetArrayPointer(yS[k])[i] : 0.0;
     d->ad_x[i] = SensAD(x[i], dv);
   }
-  ParameterSeedScope seeds(*d->params, 0, np);
+  ParameterSeedScope seeds(*d->params, 0, np, d->read);
   d->system->RhsAD(t, d->ad_x.data(), d->ad_f.data());
 }
 
@@ -197,7 +198,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
                                         double t_end, std::vector<double>& x,
                                         std::vector<double>& S, const SolverOptions& options,
                                         double sample_dt, const SensitivityObserver& observer,
-                                        const EventObserver& on_event) {
+                                        const EventObserver& on_event, std::vector<char>* read) {
   const int n = system.size();
   const int nq = system.num_quadratures();
   const int m = n - nq;
@@ -211,10 +212,11 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
                      std::to_string(kMaxSensDirections - 1) + " at once (AutoDiff capacity)");
   if (!(t_end > t0)) throw InputError("t_end_s must be greater than the start time");
 
+  if (read) read->assign(params.size(), 0);
   // Initial sensitivities: ∂x(t0)/∂p from the model (initial states that are parameters).
   S.assign(static_cast<std::size_t>(n) * np, 0.0);
   {
-    ParameterSeedScope seeds(params, 0, np);
+    ParameterSeedScope seeds(params, 0, np, read);
     const std::vector<SensAD> x0 = system.InitialStateAD();
     for (int i = 0; i < n && i < static_cast<int>(x0.size()); ++i)
       for (int k = 0; k < np; ++k) S[k * n + i] = Der(x0[i], k);
@@ -222,7 +224,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   // Breakpoints with dt_b/dp (knot times).
   std::vector<SensAD> bps;
   {
-    ParameterSeedScope seeds(params, 0, np);
+    ParameterSeedScope seeds(params, 0, np, read);
     bps = system.BreakpointsAD();
   }
   const double eps_t = 1e-12 * std::max(1.0, std::abs(t_end));
@@ -240,6 +242,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   bps.push_back(SensAD(t_end));
 
   Data d;
+  d.read = read;
   d.system = &system;
   d.params = &params;
   d.n = n;
@@ -446,10 +449,18 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       seed_state(f_minus.data());
       std::vector<double> dtau(np, 0.0);
       {
-        ParameterSeedScope seeds(params, 0, np + 1);
+        // dg/dt along the trajectory is g_x f⁻ + g_t: g_t (a root with explicit time, e.g. a
+        // phase timer t − t_end) by central differences of the plain root functions in t at
+        // fixed x (they are linear or smooth in t there).
+        const double h = 1e-7 * std::max(1.0, std::abs(t));
+        std::vector<double> g_hi(std::max(nroots, 1)), g_lo(std::max(nroots, 1));
+        system.Roots(t + h, y, g_hi.data());
+        system.Roots(t - h, y, g_lo.data());
+        const double g_t = (g_hi[r] - g_lo[r]) / (2.0 * h);
+        ParameterSeedScope seeds(params, 0, np + 1, read);
         std::vector<SensAD> g(std::max(nroots, 1));
         system.RootsAD(t, d.ad_x.data(), g.data());
-        const double gf = Der(g[r], np);  // g_x f⁻
+        const double gf = Der(g[r], np) + g_t;  // g_x f⁻ + g_t
         double gs_max = 0.0;
         for (int k = 0; k < np; ++k) gs_max = std::max(gs_max, std::abs(Der(g[r], k)));
         if (std::abs(gf) > 1e-300 && std::isfinite(gf)) {
@@ -457,6 +468,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
         } else if (gs_max > 0.0) {
           ++base.tangential_events;
         }
+        system.SetEventTimeGradient(dtau);
         system.OnRootsAD(t, d.ad_x.data(), dirs.data());
       }
       for (int i = 0; i < n; ++i) d.full[i] = d.ad_x[i].value();

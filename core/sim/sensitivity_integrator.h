@@ -44,13 +44,16 @@ struct SensitivityStats {
 // AD evaluations read them through Par<AD>. param_scale[k]: typical |p_k| for the sensitivity
 // tolerances (atol_S = atol · state scale / param_scale). x: x(t0) in, x(t_end) out; S: out,
 // size n · params.size(). Samples as Integrate: t0, t0 + dt, ..., t_end, plus a row after
-// every event. Throws SimulationError on failure.
+// every event. read (optional, params.size() entries): set to 1 for each parameter the model
+// read through Par in any evaluation (one never read has a silent zero derivative).
+// Throws SimulationError on failure.
 SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
                                         const std::vector<const double*>& params,
                                         const std::vector<double>& param_scale, double t0,
                                         double t_end, std::vector<double>& x,
                                         std::vector<double>& S, const SolverOptions& options,
                                         double sample_dt, const SensitivityObserver& observer,
-                                        const EventObserver& on_event);
+                                        const EventObserver& on_event,
+                                        std::vector<char>* read = nullptr);
 
 }  // namespace wedgeshift

@@ -26,6 +26,10 @@ class SensitivitySystem : public OdeSystem {
   virtual std::vector<SensAD> BreakpointsAD() const = 0;
   // ∂x(t0)/∂p, for the seeded directions (an initial state that is a parameter).
   virtual std::vector<SensAD> InitialStateAD() const = 0;
+  // Called at an event just before OnRootsAD with dτ/dp (one entry per parameter) of the event
+  // time τ: a model whose later dynamics depend on when the event happened (a shift phase that
+  // starts at τ, so its profiles run in t − τ) keeps it. Default: nothing depends on it.
+  virtual void SetEventTimeGradient(const std::vector<double>& /*dtau_dp*/) {}
 };
 
 }  // namespace wedgeshift

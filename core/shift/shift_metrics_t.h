@@ -1,0 +1,328 @@
+#pragma once
+// The shift metrics of core/shift/shift_metrics.h written once on any scalar T (issue 7): with
+// T = double they are the metrics; with T = SensAD over sample rows that carry d signal/dp
+// and event times that carry dτ/dp, the same code gives each metric's exact gradient. Sample
+// times stay double (the grid does not move); which sample is a peak or inside the window is
+// decided on values, so a metric is differentiable where that choice does not change under a
+// small perturbation: a peak must stand out from its neighbours (`smooth` says whether it does).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/common/interp.h"
+#include "core/shift/shift_metrics.h"
+
+namespace wedgeshift {
+namespace shift_metrics_t {
+
+// max / min on values (the same choices std::max / std::min make on doubles).
+template <typename T>
+T Bigger(const T& a, const T& b) { return ValueOf(a) < ValueOf(b) ? b : a; }
+template <typename T>
+T Smaller(const T& a, const T& b) { return ValueOf(b) < ValueOf(a) ? b : a; }
+
+// A trajectory on T: column names and rows, as Trajectory.
+template <typename T>
+struct Table {
+  const std::vector<std::string>* columns = nullptr;
+  const std::vector<std::vector<T>>* rows = nullptr;
+  T zero;  // 0 with the derivative layout of the rows
+  bool Has(const std::string& c) const {
+    return std::find(columns->begin(), columns->end(), c) != columns->end();
+  }
+  std::vector<T> Series(const std::string& c) const {
+    const std::size_t k = std::find(columns->begin(), columns->end(), c) - columns->begin();
+    std::vector<T> v;
+    v.reserve(rows->size());
+    for (const auto& r : *rows) v.push_back(r[k]);
+    return v;
+  }
+  std::vector<double> Times() const {
+    std::vector<double> t;
+    t.reserve(rows->size());
+    for (const auto& r : *rows) t.push_back(ValueOf(r[0]));
+    return t;
+  }
+};
+
+// The timeline's times on T (NaN / −1 as in ShiftTimeline when absent).
+template <typename T>
+struct Times {
+  T lock, release;
+  std::vector<T> phase_starts;
+};
+
+template <typename T>
+struct MetricT {
+  std::string key;
+  T value;
+  bool smooth = true;  // false: a peak that is flat over samples (not differentiable)
+};
+
+template <typename T>
+T ValueAtT(const std::vector<double>& t, const std::vector<T>& v, const T& time, const T& zero) {
+  if (t.empty()) return zero;
+  if (ValueOf(time) <= t.front()) return v.front();
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] >= ValueOf(time)) {
+      const double dt = t[i] - t[i - 1];
+      return dt > 0 ? T(v[i - 1] + (v[i] - v[i - 1]) * (time - t[i - 1]) / dt) : v[i];
+    }
+  return v.back();
+}
+
+// Peak |v| over t0 <= t <= t1 and whether it stands out from its neighbours in the window.
+template <typename T>
+T PeakAbsT(const std::vector<double>& t, const std::vector<T>& v, double t0, double t1,
+           const T& zero, bool* smooth) {
+  using std::abs;
+  T p = zero;
+  std::size_t at = t.size();
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) {
+      const T a = abs(v[i]);
+      if (ValueOf(p) < ValueOf(a)) at = i;
+      p = Bigger(p, a);
+    }
+  if (smooth) {
+    *smooth = true;
+    if (at < t.size()) {
+      const double peak = ValueOf(p);
+      const double tol = 1e-7 * std::max(std::abs(peak), 1e-12);
+      for (std::size_t j : {at - 1, at + 1})
+        if (j < t.size() && t[j] >= t0 && t[j] <= t1 && peak - std::abs(ValueOf(v[j])) <= tol)
+          *smooth = false;
+    }
+  }
+  return p;
+}
+
+template <typename T>
+T RmsT(const std::vector<double>& t, const std::vector<T>& v, double t0, double t1, const T& zero) {
+  using std::sqrt;
+  T sum = zero;
+  double span = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i - 1] < t0 || t[i] > t1) continue;
+    const double dt = t[i] - t[i - 1];
+    sum += 0.5 * (v[i] * v[i] + v[i - 1] * v[i - 1]) * dt;
+    span += dt;
+  }
+  return span > 0 ? T(sqrt(sum / span)) : zero;
+}
+
+template <typename T>
+std::vector<T> DerivativeT(const std::vector<double>& t, const std::vector<T>& y, const T& zero) {
+  const std::size_t n = t.size();
+  std::vector<T> d(n, zero);
+  if (n < 2) return d;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? i : i + 1;
+    if (t[b] == t[a]) continue;  // repeated time stamp: leave 0
+    d[i] = (y[b] - y[a]) / (t[b] - t[a]);
+  }
+  return d;
+}
+
+// First sample time at or after t0 where y reaches `level` (a sample time: piecewise
+// constant, so its derivative is zero); −1 if never.
+template <typename T>
+double FirstReachT(const std::vector<double>& t, const std::vector<T>& y, double t0,
+                   const T& level, const T& zero) {
+  const T y0 = ValueAtT(t, y, T(zero + t0), zero);
+  const bool rising = ValueOf(level) >= ValueOf(y0);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < t0) continue;
+    if (rising ? ValueOf(y[i]) >= ValueOf(level) : ValueOf(y[i]) <= ValueOf(level)) return t[i];
+  }
+  return -1.0;
+}
+
+// ComputeShiftMetrics on T (shift_metrics.h documents the metrics).
+template <typename T>
+std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& tl,
+                                      const Times<T>& tm, const ShiftMetricInputs& in) {
+  using std::abs;
+  std::vector<MetricT<T>> m;
+  if (!tl.active || tr.rows->empty()) return m;
+  const T& zero = tr.zero;
+  const auto c = [&](double v) { return T(zero + v); };
+  const std::vector<double> t = tr.Times();
+  const double t_cmd = tl.command_time;
+  const bool locked = tl.lock_time >= 0.0;
+  const bool completed = locked && tl.lock_time - t_cmd <= in.time_limit + 1e-12;
+  const T t1T = locked ? Smaller(c(t.back()), T(tm.lock + in.after_lock)) : c(t.back());
+  const double t1 = ValueOf(t1T);
+  m.push_back({"shift.completed", c(completed ? 1.0 : 0.0)});
+  if (locked) m.push_back({"shift.shift_time_s", T(tm.lock - t_cmd)});
+  if (tl.release_time >= 0) m.push_back({"shift.offgoing_release_s", T(tm.release - t_cmd)});
+  m.push_back({"shift.command_time_s", c(t_cmd)});
+  m.push_back({"shift.window_end_s", t1T});
+  m.push_back({"shift.oncoming_slope_W", c(static_cast<double>(tl.oncoming_slope))});
+  for (std::size_t i = 0; i < tl.phase_names.size(); ++i) {
+    const double s = tl.phase_starts[i];
+    if (std::isnan(s)) continue;
+    const T e = i + 1 < tl.phase_starts.size() && !std::isnan(tl.phase_starts[i + 1])
+                    ? tm.phase_starts[i + 1]
+                    : c(t.back());
+    m.push_back({"shift.phase." + tl.phase_names[i] + ".start_s", T(tm.phase_starts[i] - t_cmd)});
+    m.push_back({"shift.phase." + tl.phase_names[i] + ".duration_s", T(e - tm.phase_starts[i])});
+  }
+
+  // Jerk of the vehicle over the window: the model's own (vehicle_jerk_m_s3, exact at every
+  // sample) when the trajectory has it, else the derivative of the sampled acceleration.
+  const std::vector<T> jerk = tr.Has("vehicle_jerk_m_s3")
+                                  ? tr.Series("vehicle_jerk_m_s3")
+                                  : DerivativeT(t, tr.Series("vehicle_accel_m_s2"), zero);
+  bool smooth = true;
+  const T jp = PeakAbsT(t, jerk, t_cmd, t1, zero, &smooth);
+  m.push_back({"shift.jerk_peak_m_s3", jp, smooth});
+  m.push_back({"shift.jerk_rms_m_s3", RmsT(t, jerk, t_cmd, t1, zero)});
+
+  // Output torque against its pre-shift level.
+  const std::vector<T> Tv = tr.Series("output_torque_Nm");
+  const T T_pre = ValueAtT(t, Tv, c(t_cmd), zero);
+  T T_min = c(std::numeric_limits<double>::infinity()), T_max = c(-std::numeric_limits<double>::infinity());
+  std::size_t i_min = t.size(), i_max = t.size();
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t_cmd && t[i] <= t1) {
+      if (ValueOf(Tv[i]) < ValueOf(T_min)) i_min = i;
+      if (ValueOf(T_max) < ValueOf(Tv[i])) i_max = i;
+      T_min = Smaller(T_min, Tv[i]);
+      T_max = Bigger(T_max, Tv[i]);
+    }
+  const auto stands_out = [&](std::size_t at, bool low) {
+    if (at >= t.size()) return true;
+    const double v = ValueOf(Tv[at]);
+    const double tol = 1e-7 * std::max(std::abs(v), 1e-12);
+    for (std::size_t j : {at - 1, at + 1})
+      if (j < t.size() && t[j] >= t_cmd && t[j] <= t1 &&
+          (low ? ValueOf(Tv[j]) - v : v - ValueOf(Tv[j])) <= tol)
+        return false;
+    return true;
+  };
+  m.push_back({"shift.output_torque_pre_Nm", T_pre});
+  m.push_back({"shift.output_torque_dip_Nm", Bigger(zero, T(T_pre - T_min)), stands_out(i_min, true)});
+  m.push_back({"shift.output_torque_overshoot_Nm", Bigger(zero, T(T_max - T_pre)),
+               stands_out(i_max, false)});
+
+  // Energies over the window, per clutch.
+  T peak_I = zero;
+  bool peak_I_smooth = true;
+  for (const std::string& cl : {tl.oncoming, tl.offgoing}) {
+    const std::string role = cl == tl.oncoming ? "oncoming" : "offgoing";
+    if (tr.Has(cl + "_friction_work_J")) {
+      const auto w = tr.Series(cl + "_friction_work_J");
+      m.push_back({"shift.friction_energy." + cl + "_J",
+                   T(ValueAtT(t, w, t1T, zero) - ValueAtT(t, w, c(t_cmd), zero))});
+    }
+    if (tr.Has(cl + "_electrical_energy_J")) {
+      const auto w = tr.Series(cl + "_electrical_energy_J");
+      m.push_back({"shift.electrical_energy." + cl + "_J",
+                   T(ValueAtT(t, w, t1T, zero) - ValueAtT(t, w, c(t_cmd), zero))});
+    }
+    if (tr.Has(cl + "_current_A")) {
+      bool s = true;
+      const T p = PeakAbsT(t, tr.Series(cl + "_current_A"), t_cmd, t1, zero, &s);
+      if (ValueOf(peak_I) < ValueOf(p)) peak_I_smooth = s;
+      peak_I = Bigger(peak_I, p);
+    }
+    if (tr.Has(cl + "_F_n_N")) {
+      bool s = true;
+      const T p = PeakAbsT(t, tr.Series(cl + "_F_n_N"), t_cmd, t1, zero, &s);
+      m.push_back({"shift." + role + "_peak_F_n_N", p, s});
+    }
+  }
+  m.push_back({"shift.peak_current_A", peak_I, peak_I_smooth});
+
+  // End-phase force rise of the on-coming clutch (paper §5: 1508 -> 3314 N in 0.12 s), within
+  // the shift: from the end phase's start to the earlier of its end and the window's end t1.
+  // (Searching to the end of the run picked up the slow creep of a locked clutch long after
+  // the shift, a "time to the peak" longer than the whole shift.)
+  const std::size_t n_ph = tl.phase_names.size();
+  const double te = n_ph > 0 ? tl.phase_starts[n_ph - 1] : std::nan("");
+  if (!std::isnan(te) && te <= t1 && tr.Has(tl.oncoming + "_F_n_N")) {
+    const T teT = tm.phase_starts[n_ph - 1];
+    const double phase_end = tl.phase_starts.size() > n_ph && !std::isnan(tl.phase_starts[n_ph])
+                                 ? tl.phase_starts[n_ph]
+                                 : t.back();
+    const double te_end = std::min(phase_end, t1);
+    const auto F = tr.Series(tl.oncoming + "_F_n_N");
+    const T F0 = ValueAtT(t, F, teT, zero);
+    T Fp = F0;
+    double tp = te;
+    std::size_t at = t.size();
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= te && t[i] <= te_end && ValueOf(F[i]) > ValueOf(Fp)) {
+        Fp = F[i];
+        tp = t[i];
+        at = i;
+      }
+    bool s = true;
+    if (at < t.size()) {
+      const double tol = 1e-7 * std::max(std::abs(ValueOf(Fp)), 1e-12);
+      for (std::size_t j : {at - 1, at + 1})
+        if (j < t.size() && t[j] >= te && t[j] <= te_end && ValueOf(Fp) - ValueOf(F[j]) <= tol)
+          s = false;
+    }
+    m.push_back({"shift.end_phase.F_n_start_N", F0});
+    m.push_back({"shift.end_phase.F_n_peak_N", Fp, s});
+    // Times of samples (the peak's, the 90 % crossing's) minus the phase start: they move
+    // only through te (a sample time itself does not move).
+    m.push_back({"shift.end_phase.time_to_peak_s", T(c(tp) - teT), false});
+    const double t90 = FirstReachT(t, F, te, T(F0 + 0.9 * (Fp - F0)), zero);
+    if (t90 >= 0) m.push_back({"shift.end_phase.rise_time_90_s", T(c(t90) - teT), false});
+  }
+
+  // Engine flare: upshift, input speed above its value at the command; downshift, above the
+  // target gear's synchronous speed.
+  const auto w_in = tr.Series("input_speed_rpm");
+  const auto w_out = tr.Series("output_speed_rpm");
+  T flare = zero;
+  std::size_t i_flare = t.size();
+  std::vector<T> excess(t.size(), zero);
+  const T w0 = ValueAtT(t, w_in, c(t_cmd), zero);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < t_cmd || t[i] > t1) continue;
+    const T ref = in.kind == "downshift" ? T(in.ratio_to * w_out[i]) : w0;
+    excess[i] = w_in[i] - ref;
+    if (ValueOf(flare) < ValueOf(excess[i])) i_flare = i;
+    flare = Bigger(flare, excess[i]);
+  }
+  bool flare_smooth = true;
+  if (i_flare < t.size()) {
+    const double v = ValueOf(flare), tol = 1e-7 * std::max(std::abs(v), 1e-12);
+    for (std::size_t j : {i_flare - 1, i_flare + 1})
+      if (j < t.size() && t[j] >= t_cmd && t[j] <= t1 && v - ValueOf(excess[j]) <= tol)
+        flare_smooth = false;
+  }
+  m.push_back({"shift.engine_flare_rpm", flare, flare_smooth});
+
+  // Tie-up: both clutches carrying torque at once (the smaller of the two, at its worst).
+  if (tr.Has(tl.oncoming + "_clutch_torque_Nm") && tr.Has(tl.offgoing + "_clutch_torque_Nm")) {
+    const auto Ton = tr.Series(tl.oncoming + "_clutch_torque_Nm");
+    const auto Toff = tr.Series(tl.offgoing + "_clutch_torque_Nm");
+    T tie = zero;
+    std::size_t i_tie = t.size();
+    std::vector<T> both(t.size(), zero);
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= t_cmd && t[i] <= t1) {
+        both[i] = Smaller(T(abs(Ton[i])), T(abs(Toff[i])));
+        if (ValueOf(tie) < ValueOf(both[i])) i_tie = i;
+        tie = Bigger(tie, both[i]);
+      }
+    bool s = true;
+    if (i_tie < t.size()) {
+      const double v = ValueOf(tie), tol = 1e-7 * std::max(std::abs(v), 1e-12);
+      for (std::size_t j : {i_tie - 1, i_tie + 1})
+        if (j < t.size() && t[j] >= t_cmd && t[j] <= t1 && v - ValueOf(both[j]) <= tol) s = false;
+    }
+    m.push_back({"shift.tie_up_torque_Nm", tie, s});
+  }
+  return m;
+}
+
+}  // namespace shift_metrics_t
+}  // namespace wedgeshift
