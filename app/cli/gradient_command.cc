@@ -88,6 +88,7 @@ int Run(const GradientArgs& args, std::ostream& out) {
                    {"jumps", g.stats.jumps},
                    {"tangential_events", g.stats.tangential_events},
                    {"wall_time_s", g.wall_time_s}};
+    j["unread_parameters"] = g.unread;
     out << j.dump(2) << "\n";
     return 0;
   }
@@ -111,6 +112,10 @@ int Run(const GradientArgs& args, std::ostream& out) {
       out << "\n";
     }
   }
+  for (const std::string& p : g.unread)
+    out << "note: " << p << " was never read by the model's sensitivity evaluations: its "
+        << "gradient is 0 (it does not act in this run, e.g. a phase that never started, or the "
+        << "model does not carry its sensitivity: docs/gradients.md)\n";
   if (g.stats.tangential_events > 0)
     out << "warning: " << g.stats.tangential_events
         << " events crossed tangentially (g_x f = 0): their time derivative is undefined\n";
@@ -124,7 +129,7 @@ std::function<int()> AddGradientCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "gradient", "Exact gradients of a scenario's metrics with respect to parameters by dotted "
                   "name (CVODES forward sensitivities through every event)");
-  sub->add_option("SCENARIO", args->scenario, "scenario YAML file (kind: bench)")
+  sub->add_option("SCENARIO", args->scenario, "scenario YAML file (kind: bench or powertrain)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--wrt", args->wrt,
@@ -134,8 +139,9 @@ std::function<int()> AddGradientCommand(CLI::App& app) {
       ->delimiter(',');
   sub->add_option("--metrics", args->metrics,
                   "metrics, comma-separated: final.<signal>, <signal>@<time_s>, max.<signal>, "
-                  "min.<signal>, event.<what>.time_s, events.count, or a final energy such as "
-                  "clutch.friction_work_J (default: a list for the scenario kind)")
+                  "min.<signal>, event.<what>.time_s, events.count, a final energy such as "
+                  "clutch.friction_work_J, or a shift metric such as shift.shift_time_s, "
+                  "shift.jerk_rms_m_s3 (default: a list for the scenario kind)")
       ->delimiter(',');
   sub->add_option("--set", args->sets, "override a parameter, e.g. --set bench.actuator.n=150");
   sub->add_option("--fd-steps", args->fd_steps,

@@ -25,6 +25,7 @@
 #include "core/clutch/friction.h"
 #include "core/common/error.h"
 #include "core/common/field.h"
+#include "core/common/parameter_seed.h"
 #include "core/common/interp.h"
 
 namespace wedgeshift {
@@ -113,24 +114,26 @@ HydraulicSignals<T> HydraulicDynamics(const HydraulicParams& p, const HydraulicM
   } else {
     s.p_cmd = p_cmd;
   }
-  s.p_dot = (s.p_cmd - pressure) / p.tau_p;
-  const T piston = p.A_p * pressure;
+  // Parameters through Par<T> (issue 7): plain doubles except in a sensitivity evaluation.
+  const auto A_p = Par<T>(p.A_p), F_return = Par<T>(p.F_return), k_return = Par<T>(p.k_return);
+  s.p_dot = (s.p_cmd - pressure) / Par<T>(p.tau_p);
+  const T piston = A_p * pressure;
   switch (mode.phase) {
     case HydraulicPhase::kFilling: {
-      const T spring = p.F_return + p.k_return * stroke;
+      const T spring = F_return + k_return * stroke;
       s.F_net = piston - spring;
-      s.s_dot = s.F_net / p.c_fill;
+      s.s_dot = s.F_net / Par<T>(p.c_fill);
       s.F_n = 0.0 * pressure;
       break;
     }
     case HydraulicPhase::kFilled:
-      s.F_net = piston - ReturnSpringForce(p, p.s_fill) + 0.0 * stroke;
+      s.F_net = piston - (F_return + k_return * Par<T>(p.s_fill)) + 0.0 * stroke;
       s.s_dot = 0.0 * stroke;
       s.F_n = s.F_net;  // unclipped inside the mode: the net-force root ends it at 0
       break;
     case HydraulicPhase::kAtStop:
     default: {
-      const T spring = p.F_return + p.k_return * stroke;
+      const T spring = F_return + k_return * stroke;
       s.F_net = piston - spring;
       s.s_dot = 0.0 * stroke;
       s.F_n = 0.0 * pressure;

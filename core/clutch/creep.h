@@ -78,7 +78,9 @@ T CreepSlip(const ClutchParams& p, const CreepLimit& c, const T& m_eff) {
   const double mv = ValueOf(m_eff);
   const double w = mv >= 0.0 ? CreepSlipOf(p, c, mv) : -CreepSlipOf(p, c, -mv);
   const double slope = FrictionSlope(p, w);
-  const double mu = FrictionCoefficient(p, w);
+  // μ at the root on T: its parameter derivatives (Par<T>, issue 7) give the implicit
+  // function theorem's −(∂μ/∂p)/μ' term; the value is the same double.
+  const T mu = FrictionCoefficient(p, T(0.0 * m_eff + w));
   const T omega = w + (m_eff - mu) / slope;
   return omega;
 }
@@ -91,7 +93,7 @@ template <typename T>
 T HeldInterfaceTorque(const ClutchParams& p, const CreepLimit& c, const T& share,
                       const T& omega_w, const T& F_n) {
   if (!(ValueOf(F_n) > 0.0)) return share;
-  const T capacity = p.R_cp * F_n;  // N·m per unit μ, one interface
+  const T capacity = Par<T>(p.R_cp) * F_n;  // N·m per unit μ, one interface
   const T m = share / capacity;
   const T m_eff = CreepShare(c, m);
   const T omega_cr = CreepSlip(p, c, m_eff);

@@ -37,16 +37,17 @@ struct HydraulicUnit {
     g[kHydraulicRootFillEnd] = one;
     g[kHydraulicRootNetForce] = one;
     g[kHydraulicRootStop] = one;
+    const auto A_p = Par<T>(p->A_p), F_return = Par<T>(p->F_return), s_fill = Par<T>(p->s_fill);
     switch (mode.phase) {
       case HydraulicPhase::kFilling:
-        g[kHydraulicRootFillEnd] = stroke - p->s_fill;
+        g[kHydraulicRootFillEnd] = stroke - s_fill;
         g[kHydraulicRootStop] = stroke;
         break;
       case HydraulicPhase::kFilled:
-        g[kHydraulicRootNetForce] = p->A_p * pressure - ReturnSpringForce(*p, p->s_fill);
+        g[kHydraulicRootNetForce] = A_p * pressure - (F_return + Par<T>(p->k_return) * s_fill);
         break;
       case HydraulicPhase::kAtStop:
-        g[kHydraulicRootNetForce] = p->A_p * pressure - ReturnSpringForce(*p, 0.0);
+        g[kHydraulicRootNetForce] = A_p * pressure - F_return;
         break;
     }
   }
@@ -67,8 +68,8 @@ struct HydraulicUnit {
       if (s != ValueOf(x[state + 1])) {
         if constexpr (std::is_same_v<T, double>) {
           x[state + 1] = s;
-        } else {
-          x[state + 1] = 0.0 * x[state] + s;
+        } else {  // snapped onto s_fill (a parameter) or onto the stop at 0
+          x[state + 1] = 0.0 * x[state] + (s == p->s_fill ? Par<T>(p->s_fill) : ParScalar<T>(s));
         }
         changed = true;
       }
