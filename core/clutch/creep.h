@@ -26,6 +26,7 @@
 // ω_cr is found by a safeguarded Newton in double and carries its derivative by the implicit
 // function theorem (dω_cr = dm_eff / μ'(ω_cr)), so the AutoDiff Jacobian stays exact.
 #include <cmath>
+#include <type_traits>
 
 #include "core/clutch/friction.h"
 #include "core/common/interp.h"
@@ -57,14 +58,26 @@ double CreepSlipOf(const ClutchParams& p, const CreepLimit& c, double m);
 
 // The share the creep law carries, m_eff(m): m for |m| ≤ m_knee, then
 // ±(m_cap − (m_cap − m_knee) e^(−(|m| − m_knee)/(m_cap − m_knee))); odd, monotone, C¹.
+// With T = SensAD the knee and the cap carry their parameter derivatives: both are fixed
+// fractions of μ_peak = μ(ω_peak), and at the maximum dμ_peak/dp = ∂μ/∂p(ω_peak) (the envelope
+// theorem), so μ evaluated on T at the fixed ω_peak gives them exactly.
 template <typename T>
-T CreepShare(const CreepLimit& c, const T& m) {
+T CreepShare(const CreepLimit& c, const T& m, const ClutchParams* p = nullptr) {
   using std::exp;
   const double mv = ValueOf(m);
   const double av = mv >= 0.0 ? mv : -mv;
   if (av <= c.m_knee) return m;
-  const double span = c.m_cap - c.m_knee;
   const T a = mv >= 0.0 ? T(m) : T(-m);
+  if constexpr (std::is_same_v<T, SensAD>) {
+    if (p) {
+      const T mu_peak = FrictionCoefficient(*p, T(0.0 * m + c.omega_peak));
+      const T knee = kCreepKnee * mu_peak, cap = kCreepCap * mu_peak;
+      const T span = cap - knee;
+      const T soft = cap - span * exp(-((a - knee) / span));
+      return mv >= 0.0 ? soft : T(-soft);
+    }
+  }
+  const double span = c.m_cap - c.m_knee;
   const T over = (a - c.m_knee) / span;
   const T soft = c.m_cap - span * exp(-over);
   return mv >= 0.0 ? soft : T(-soft);
@@ -95,7 +108,7 @@ T HeldInterfaceTorque(const ClutchParams& p, const CreepLimit& c, const T& share
   if (!(ValueOf(F_n) > 0.0)) return share;
   const T capacity = Par<T>(p.R_cp) * F_n;  // N·m per unit μ, one interface
   const T m = share / capacity;
-  const T m_eff = CreepShare(c, m);
+  const T m_eff = CreepShare(c, m, &p);
   const T omega_cr = CreepSlip(p, c, m_eff);
   const T slide = omega_cr + omega_w;
   const T mu = FrictionCoefficient(p, slide);

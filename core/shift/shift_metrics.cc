@@ -64,7 +64,8 @@ std::vector<Metric> ComputeShiftMetrics(const Trajectory& tr, const ShiftTimelin
                                         const ShiftMetricInputs& in) {
   // One implementation on any scalar (core/shift/shift_metrics_t.h), here on doubles.
   shift_metrics_t::Table<double> table{&tr.columns, &tr.rows, 0.0};
-  shift_metrics_t::Times<double> times{tl.lock_time, tl.release_time, tl.phase_starts};
+  shift_metrics_t::Times<double> times{tl.command_time, tl.lock_time, tl.release_time,
+                                       tl.phase_starts};
   std::vector<Metric> m;
   for (const auto& v : shift_metrics_t::ShiftMetricsT<double>(table, tl, times, in))
     m.push_back({v.key, v.value});

@@ -50,6 +50,7 @@ struct Table {
 // The timeline's times on T (NaN / −1 as in ShiftTimeline when absent).
 template <typename T>
 struct Times {
+  T command;  // the command time (a parameter too)
   T lock, release;
   std::vector<T> phase_starts;
 };
@@ -156,9 +157,9 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
   const T t1T = locked ? Smaller(c(t.back()), T(tm.lock + in.after_lock)) : c(t.back());
   const double t1 = ValueOf(t1T);
   m.push_back({"shift.completed", c(completed ? 1.0 : 0.0)});
-  if (locked) m.push_back({"shift.shift_time_s", T(tm.lock - t_cmd)});
-  if (tl.release_time >= 0) m.push_back({"shift.offgoing_release_s", T(tm.release - t_cmd)});
-  m.push_back({"shift.command_time_s", c(t_cmd)});
+  if (locked) m.push_back({"shift.shift_time_s", T(tm.lock - tm.command)});
+  if (tl.release_time >= 0) m.push_back({"shift.offgoing_release_s", T(tm.release - tm.command)});
+  m.push_back({"shift.command_time_s", tm.command});
   m.push_back({"shift.window_end_s", t1T});
   m.push_back({"shift.oncoming_slope_W", c(static_cast<double>(tl.oncoming_slope))});
   for (std::size_t i = 0; i < tl.phase_names.size(); ++i) {
@@ -167,7 +168,8 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
     const T e = i + 1 < tl.phase_starts.size() && !std::isnan(tl.phase_starts[i + 1])
                     ? tm.phase_starts[i + 1]
                     : c(t.back());
-    m.push_back({"shift.phase." + tl.phase_names[i] + ".start_s", T(tm.phase_starts[i] - t_cmd)});
+    m.push_back({"shift.phase." + tl.phase_names[i] + ".start_s",
+                 T(tm.phase_starts[i] - tm.command)});
     m.push_back({"shift.phase." + tl.phase_names[i] + ".duration_s", T(e - tm.phase_starts[i])});
   }
 
@@ -183,7 +185,7 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
 
   // Output torque against its pre-shift level.
   const std::vector<T> Tv = tr.Series("output_torque_Nm");
-  const T T_pre = ValueAtT(t, Tv, c(t_cmd), zero);
+  const T T_pre = ValueAtT(t, Tv, tm.command, zero);
   T T_min = c(std::numeric_limits<double>::infinity()), T_max = c(-std::numeric_limits<double>::infinity());
   std::size_t i_min = t.size(), i_max = t.size();
   for (std::size_t i = 0; i < t.size(); ++i)
@@ -216,12 +218,12 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
     if (tr.Has(cl + "_friction_work_J")) {
       const auto w = tr.Series(cl + "_friction_work_J");
       m.push_back({"shift.friction_energy." + cl + "_J",
-                   T(ValueAtT(t, w, t1T, zero) - ValueAtT(t, w, c(t_cmd), zero))});
+                   T(ValueAtT(t, w, t1T, zero) - ValueAtT(t, w, tm.command, zero))});
     }
     if (tr.Has(cl + "_electrical_energy_J")) {
       const auto w = tr.Series(cl + "_electrical_energy_J");
       m.push_back({"shift.electrical_energy." + cl + "_J",
-                   T(ValueAtT(t, w, t1T, zero) - ValueAtT(t, w, c(t_cmd), zero))});
+                   T(ValueAtT(t, w, t1T, zero) - ValueAtT(t, w, tm.command, zero))});
     }
     if (tr.Has(cl + "_current_A")) {
       bool s = true;
@@ -283,7 +285,7 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
   T flare = zero;
   std::size_t i_flare = t.size();
   std::vector<T> excess(t.size(), zero);
-  const T w0 = ValueAtT(t, w_in, c(t_cmd), zero);
+  const T w0 = ValueAtT(t, w_in, tm.command, zero);
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (t[i] < t_cmd || t[i] > t1) continue;
     const T ref = in.kind == "downshift" ? T(in.ratio_to * w_out[i]) : w0;

@@ -136,7 +136,8 @@ struct ShiftSpanT {
 std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
     const PowertrainModel& model, const PowertrainConfig& pc, const std::vector<std::string>& cols,
     const std::vector<std::vector<double>>& values, const std::vector<std::vector<double>>& grads,
-    const std::vector<std::size_t>& window, int np) {
+    const std::vector<std::size_t>& window, const std::vector<const double*>& addr) {
+  const int np = static_cast<int>(addr.size());
   const auto ad = [&](double v, const std::vector<double>& g) {
     SensDerivVector d = SensDerivVector::Zero(np);
     for (int k = 0; k < np && k < static_cast<int>(g.size()); ++k) d(k) = g[k];
@@ -155,6 +156,9 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
   }
   const ShiftTimeline tl = model.timeline();
   shift_metrics_t::Times<SensAD> times;
+  std::vector<double> d_cmd(np, 0.0);
+  for (int k = 0; k < np; ++k) d_cmd[k] = addr[k] == &pc.shift.command_time ? 1.0 : 0.0;
+  times.command = ad(tl.command_time, d_cmd);
   times.lock = ad(tl.lock_time, model.lock_time_gradient());
   times.release = ad(tl.release_time, model.release_time_gradient());
   for (std::size_t i = 0; i < tl.phase_starts.size(); ++i)
@@ -302,7 +306,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   if constexpr (std::is_same_v<Model, PowertrainModel>) {
     if (span.active) {
       if (!before.empty()) window.insert(window.end(), before.begin(), before.end());
-      shift = ShiftMetricGradients(model, sc.powertrain, cols, values, grads, window, np);
+      shift = ShiftMetricGradients(model, sc.powertrain, cols, values, grads, window, addr);
     }
   }
   for (const Spec& s : specs) {

@@ -1,0 +1,149 @@
+// Exact gradients through whole shipped shifts (issue 7): CVODES forward sensitivities across
+// the command, the phase timers and conditions, the lock, the release and every actuator event,
+// against central finite differences of plain runs, plus the event-time identities that hold
+// exactly. The full step study over every scenario is docs/gradients.md.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "app/io/overrides.h"
+#include "app/io/scenario_file.h"
+#include "core/common/error.h"
+#include "core/sim/gradient.h"
+#include "core/sim/simulate.h"
+
+namespace wedgeshift {
+namespace {
+
+const std::string kScenarios = std::string(WEDGESHIFT_SOURCE_DIR) + "/data/scenarios/";
+
+// A shipped scenario at the tolerances gradients need (docs/gradients.md: rtol <= 1e-9).
+Scenario Load(const std::string& stem) {
+  Scenario sc;
+  LoadScenarioFile(kScenarios + stem + ".yaml", &sc,
+                   Overrides::Parse({"solver.rtol=1e-10", "solver.atol=1e-12"}));
+  return sc;
+}
+
+const std::string kP = "powertrain.";
+
+// Each pair (metric, parameter) against central FD at relative step 1e-4, a step inside the
+// plateau of the step study for these pairs. The tolerance is relative to the metric's
+// sensitivity norm max_k |p_k ∂m/∂p_k| (parameters of different units compare on a log
+// scale), 1e-3: the FD's own noise at this step is ~1e-4 of it.
+void ExpectMatchesFd(const Scenario& sc, const std::vector<std::string>& wrt,
+                     const std::vector<std::string>& metrics) {
+  GradientRequest rq;
+  rq.wrt = wrt;
+  rq.metrics = metrics;
+  const GradientResult g = ComputeGradient(sc, rq);
+  ASSERT_EQ(g.metrics.size(), metrics.size());
+  const auto fd = FiniteDifferenceGradient(sc, wrt, metrics, 1e-4);
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    const MetricGradient& m = g.metrics[i];
+    ASSERT_TRUE(m.differentiable) << m.name << ": " << m.note;
+    double norm = 0.0;
+    for (std::size_t k = 0; k < wrt.size(); ++k)
+      norm = std::max(norm, std::abs(m.gradient[k] * g.parameter_values[k]));
+    ASSERT_GT(norm, 0.0) << m.name;
+    for (std::size_t k = 0; k < wrt.size(); ++k)
+      EXPECT_NEAR(m.gradient[k] * g.parameter_values[k], fd[i][k] * g.parameter_values[k],
+                  1e-3 * norm)
+          << m.name << " d/d " << wrt[k] << ": exact " << m.gradient[k] << ", FD " << fd[i][k];
+  }
+}
+
+TEST(ShiftGradient, UpshiftOneTwoMatchesFiniteDifferences) {
+  ExpectMatchesFd(Load("a_shift_only_1_2"),
+                  {kP + "wedge_actuators[0].hardware.alpha_deg",
+                   kP + "wedge_actuators[0].hardware.clutch.mu_k", kP + "engine.J_e_kgm2",
+                   kP + "shift.phases.fill.duration_s",
+                   kP + "shift.phases.inertia.oncoming_force.F_n_N[1]",
+                   kP + "shift.phases.inertia.oncoming_force.time_s[1]"},
+                  {"shift.shift_time_s", "shift.jerk_rms_m_s3", "shift.friction_energy.CB26_J",
+                   "shift.engine_flare_rpm", "output_torque_Nm@0.35"});
+}
+
+TEST(ShiftGradient, HydraulicUpshiftMatchesFiniteDifferences) {
+  // Scenario (c): the pistons' fill and stop events and the pressure profiles.
+  ExpectMatchesFd(Load("c_upshift_1_2_hydraulic"),
+                  {kP + "hydraulic_actuators[0].hardware.clutch.mu_k", kP + "engine.J_e_kgm2",
+                   kP + "shift.phases.inertia.oncoming_pressure.pressure_bar[1]",
+                   kP + "shift.phases.fill.duration_s"},
+                  {"shift.shift_time_s", "shift.friction_energy.CB26_J"});
+}
+
+TEST(ShiftGradient, PhaseStartsMoveWithTheTimerExactly) {
+  // The torque phase starts when the fill timer runs out: start = command + fill duration, so
+  // d(start - command)/d(fill duration) = 1 and d/d(command time) = 0, exactly.
+  const Scenario sc = Load("a_shift_only_1_2");
+  GradientRequest rq;
+  rq.wrt = {kP + "shift.phases.fill.duration_s", kP + "shift.command_time_s"};
+  rq.metrics = {"shift.phase.torque.start_s", "shift.phase.fill.duration_s"};
+  const GradientResult g = ComputeGradient(sc, rq);
+  ASSERT_TRUE(g.metrics[0].differentiable) << g.metrics[0].note;
+  EXPECT_NEAR(g.metrics[0].gradient[0], 1.0, 1e-9);
+  EXPECT_NEAR(g.metrics[0].gradient[1], 0.0, 1e-9);
+  EXPECT_NEAR(g.metrics[1].gradient[0], 1.0, 1e-9);
+}
+
+TEST(ShiftGradient, FlagsAndSampleTimesAreReportedNotDifferentiable) {
+  const Scenario sc = Load("a_shift_only_1_2");
+  GradientRequest rq;
+  rq.wrt = {kP + "engine.J_e_kgm2"};
+  rq.metrics = {"shift.completed", "shift.end_phase.time_to_peak_s", "shift.shift_time_s"};
+  const GradientResult g = ComputeGradient(sc, rq);
+  EXPECT_FALSE(g.metrics[0].differentiable);
+  EXPECT_NE(g.metrics[0].note.find("flag"), std::string::npos) << g.metrics[0].note;
+  EXPECT_TRUE(g.metrics[0].gradient.empty());
+  EXPECT_FALSE(g.metrics[1].differentiable);
+  EXPECT_TRUE(g.metrics[2].differentiable);
+}
+
+TEST(ShiftGradient, ParameterTheModelDoesNotDifferentiateIsNamed) {
+  // The turbine inertia enters only the precomputed reduced inertia M⁻¹: the sensitivity model
+  // never reads it, so its (zero) gradient is flagged instead of passing as exact.
+  const Scenario sc = Load("a_shift_only_1_2");
+  GradientRequest rq;
+  rq.wrt = {kP + "converter.J_t_kgm2", kP + "engine.J_e_kgm2"};
+  rq.metrics = {"shift.shift_time_s"};
+  const GradientResult g = ComputeGradient(sc, rq);
+  ASSERT_EQ(g.unread.size(), 1u);
+  EXPECT_EQ(g.unread[0], kP + "converter.J_t_kgm2");
+}
+
+TEST(ShiftGradient, UnknownShiftMetricIsAOneLineError) {
+  const Scenario sc = Load("a_shift_only_1_2");
+  GradientRequest rq;
+  rq.wrt = {kP + "engine.J_e_kgm2"};
+  rq.metrics = {"shift.shift_tme_s"};
+  try {
+    ComputeGradient(sc, rq);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("shift.shift_tme_s"), std::string::npos) << w;
+    EXPECT_NE(w.find("shift.shift_time_s"), std::string::npos) << w;  // did you mean
+    EXPECT_EQ(w.find('\n'), std::string::npos) << w;
+  }
+}
+
+TEST(ShiftGradient, ValuesEqualThePlainRun) {
+  // The sensitivity run integrates the same model: its metric values agree with Simulate's to
+  // the integration tolerance.
+  const Scenario sc = Load("d_downshift_2_1_slope_a");
+  GradientRequest rq;
+  rq.wrt = {kP + "engine.J_e_kgm2"};
+  rq.metrics = {"shift.shift_time_s", "shift.friction_energy.CB1R_J", "shift.engine_flare_rpm"};
+  const GradientResult g = ComputeGradient(sc, rq);
+  const SimulateOutcome r = Simulate(sc);
+  ASSERT_TRUE(r.ok()) << r.error;
+  for (const MetricGradient& m : g.metrics)
+    EXPECT_NEAR(m.value, r.result.MetricValue(m.name), 1e-6 * std::max(1.0, std::abs(m.value)))
+        << m.name;
+}
+
+}  // namespace
+}  // namespace wedgeshift
