@@ -149,6 +149,7 @@ std::string UnitOfKey(const std::string& key) {
     }
   const std::size_t n = t.size();
   if (n < 2 || !IsUnitToken(t[n - 1])) return "";
+  if (n == 2 && t[0] == "mu") return "";  // μ_s: the static coefficient, not per second
   std::string unit = t[n - 1] == "pct" ? "%" : t[n - 1];
   const bool per_time = t[n - 1] == "s" || t[n - 1] == "s2";
   // Keep at least one leading token: it is the symbol (J_m_kgm2 -> kgm2, not m_kgm2).

@@ -143,14 +143,32 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
     for (int k = 0; k < np && k < static_cast<int>(g.size()); ++k) d(k) = g[k];
     return SensAD(v, d);
   };
+  // Only the columns the shift metrics read (a third of the signals), built without
+  // temporaries: this runs over every row of the window.
+  const ShiftTimeline tl0 = model.timeline();
+  std::vector<std::string> keep = {"time_s", "vehicle_jerk_m_s3", "vehicle_accel_m_s2",
+                                   "output_torque_Nm", "input_speed_rpm", "output_speed_rpm"};
+  for (const std::string& cl : {tl0.oncoming, tl0.offgoing})
+    for (const char* suffix : {"_friction_work_J", "_electrical_energy_J", "_current_A", "_F_n_N",
+                               "_clutch_torque_Nm"})
+      keep.push_back(cl + suffix);
+  std::vector<std::string> sub_cols;
+  std::vector<std::size_t> sub_index;
+  for (std::size_t c = 0; c < cols.size(); ++c)
+    if (std::find(keep.begin(), keep.end(), cols[c]) != keep.end()) {
+      sub_cols.push_back(cols[c]);
+      sub_index.push_back(c);
+    }
   std::vector<std::vector<SensAD>> rows;
+  rows.reserve(window.size());
   for (std::size_t r : window) {
-    std::vector<SensAD> row(cols.size());
-    for (std::size_t c = 0; c < cols.size(); ++c) {
-      std::vector<double> g(np, 0.0);
+    std::vector<SensAD> row(sub_index.size());
+    for (std::size_t j = 0; j < sub_index.size(); ++j) {
+      const std::size_t c = sub_index[j];
+      SensDerivVector d = SensDerivVector::Zero(np);
       if (!grads[r].empty())
-        for (int k = 0; k < np; ++k) g[k] = grads[r][c * np + k];
-      row[c] = ad(values[r][c], g);
+        for (int k = 0; k < np; ++k) d(k) = grads[r][c * np + k];
+      row[j] = SensAD(values[r][c], d);
     }
     rows.push_back(std::move(row));
   }
@@ -170,7 +188,7 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
   in.time_limit = pc.shift.time_limit;
   in.ratio_from = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
   in.ratio_to = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
-  shift_metrics_t::Table<SensAD> table{&cols, &rows, ad(0.0, {})};
+  shift_metrics_t::Table<SensAD> table{&sub_cols, &rows, ad(0.0, {})};
   return shift_metrics_t::ShiftMetricsT<SensAD>(table, tl, times, in);
 }
 

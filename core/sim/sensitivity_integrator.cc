@@ -292,7 +292,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   // Forward sensitivities: user fS (AutoDiff), staggered corrector, error control on.
   Check(CVodeSensInit(s.mem, np, CV_STAGGERED, SensRhs, s.yS), "CVodeSensInit", d);
   Check(CVodeSensSVtolerances(s.mem, options.rtol, s.abstolS), "CVodeSensSVtolerances", d);
-  Check(CVodeSetSensErrCon(s.mem, SUNTRUE), "CVodeSetSensErrCon", d);
+  Check(CVodeSetSensErrCon(s.mem, options.sensitivity_error_control ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon", d);
   if (nq > 0) {
     s.yQ = N_VNew_Serial(nq, s.ctx);
     N_VEnableFusedOps_Serial(s.yQ, SUNTRUE);
@@ -312,7 +312,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     Check(CVodeQuadSensInit(s.mem, QuadSensRhs, s.yQS), "CVodeQuadSensInit", d);
     Check(CVodeQuadSensSVtolerances(s.mem, options.rtol, s.abstolQS),
           "CVodeQuadSensSVtolerances", d);
-    Check(CVodeSetQuadSensErrCon(s.mem, SUNTRUE), "CVodeSetQuadSensErrCon", d);
+    Check(CVodeSetQuadSensErrCon(s.mem, options.sensitivity_error_control ? SUNTRUE : SUNFALSE), "CVodeSetQuadSensErrCon", d);
   }
   const int nroots = system.num_roots();
   std::vector<int> dirs(std::max(nroots, 1), 0);

@@ -11,6 +11,10 @@ struct SolverOptions {
   double initial_step = 0.0; // s; 0 = CVODE's estimate
   int max_steps = 200000;    // per simulation
   int max_order = 5;
+  // Error test on the forward sensitivities too (issue 7: on by default). Off, the steps are
+  // chosen for the states alone (about half the steps of a sensitivity run, so ~1.5x faster);
+  // the sensitivities are then as accurate as the step sequence happens to make them.
+  bool sensitivity_error_control = true;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -22,6 +26,9 @@ struct SolverOptions {
                       "first step, 0 = CVODE's estimate", false});
     a->Visit(Count{"max_steps", &max_steps, 10, 100000000, "step budget of one run", false});
     a->Visit(Count{"max_order", &max_order, 1, 5, "highest BDF order", false});
+    a->Visit(Flag{"sensitivity_error_control", &sensitivity_error_control,
+                  "error test on the parametric sensitivities of `gradient` runs (default true)",
+                  false});
   }
 };
 

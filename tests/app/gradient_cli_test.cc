@@ -71,9 +71,22 @@ TEST(GradientCli, BadMetricParameterAndKindAreOneLineErrors) {
   r = RunCli("data/scenarios/f_bench_slope_a.yaml --wrt bench.actuator.alpa_deg");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("alpha_deg"), std::string::npos) << r.err;
-  r = RunCli("data/scenarios/a_upshift_1_2_slope_a.yaml --wrt powertrain.J_out_kgm2");
+  r = RunCli("data/scenarios/a_shift_only_1_2.yaml --wrt powertrain.engine.J_e_kgm2 "
+             "--metrics shift.shift_tme_s");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("not supported"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("shift.shift_time_s"), std::string::npos) << r.err;  // did you mean
+  EXPECT_EQ(cli_text::Lines(r.err).size(), 1u) << r.err;
+}
+
+TEST(GradientCli, PowertrainShiftPrintsShiftMetricsAndNamesUnreadParameters) {
+  // A whole 1->2 shift: the calibration optimiser's metrics by default; J_out enters only the
+  // precomputed reduced inertia, so the tool says its zero gradient is not a derivative.
+  const Out r = RunCli("data/scenarios/a_shift_only_1_2.yaml --wrt "
+                       "powertrain.engine.J_e_kgm2,powertrain.J_out_kgm2");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("shift.shift_time_s = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shift.jerk_rms_m_s3 = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("note: powertrain.J_out_kgm2 was never read"), std::string::npos) << r.out;
 }
 
 }  // namespace
