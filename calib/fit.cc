@@ -16,6 +16,7 @@
 #include <ceres/evaluation_callback.h>
 
 #include "core/common/error.h"
+#include "calib/exact_jacobian.h"
 #include "calib/multistart.h"
 #include "core/common/parameter_path.h"
 
@@ -40,11 +41,16 @@ void RunParallel(std::vector<std::function<void()>>& tasks, int threads) {
 }
 
 // All simulations of one evaluation point: the nominal run of every log and, when Ceres asks
-// for Jacobians, the central-difference runs of every model variable of every log.
+// for Jacobians, per log either one forward-sensitivity run (exact, calib/exact_jacobian.h) or
+// the central-difference runs of every model variable. All runs of one evaluation share the
+// threads (work stealing); a log with exact Jacobians and threads to spare (fewer exact logs
+// than threads, no central-difference runs) splits its variables over several sensitivity runs.
 class SimulationCache : public ceres::EvaluationCallback {
  public:
-  SimulationCache(const PreparedFit& fit, const std::vector<double>* z, int threads, double h)
-      : fit_(fit), z_(z), threads_(threads), h_(h) {
+  SimulationCache(const PreparedFit& fit, const std::vector<double>* z, int threads, double h,
+                  std::vector<char> exact, double jacobian_rtol)
+      : fit_(fit), z_(z), threads_(threads), h_(h), exact_(std::move(exact)),
+        jacobian_rtol_(jacobian_rtol) {
     const std::size_t nl = fit.logs.size();
     pred_.resize(nl);
     ok_.assign(nl, 0);
@@ -99,6 +105,8 @@ class SimulationCache : public ceres::EvaluationCallback {
   const Series2& dpred(int log, int i) const { return dpred_[log][i]; }
   const std::vector<double>& x() const { return x_; }
   long simulations() const { return simulations_; }
+  long sensitivity_runs() const { return sensitivity_runs_; }
+  long sensitivity_failures() const { return sensitivity_failures_; }
   std::string error() const { return error_; }
 
  private:
@@ -115,30 +123,106 @@ class SimulationCache : public ceres::EvaluationCallback {
       bool ok = false;
       double dz = 0;  // actual step in z
     };
+    struct ExactJob {
+      int log;
+      std::vector<int> subset;  // indices into the log's model_vars
+      LogJacobianRun run;
+      bool ok = false;
+      std::string error;
+    };
+    const std::size_t nl = fit_.logs.size();
+    std::vector<char> central(nl, 0);
+    int n_exact = 0;
+    for (std::size_t l = 0; l < nl; ++l) {
+      central[l] = exact_[l] ? 0 : 1;
+      n_exact += exact_[l] ? 1 : 0;
+    }
+    bool any_central = false;
+    for (std::size_t l = 0; l < nl; ++l)
+      any_central = any_central || (central[l] && !fit_.logs[l].model_vars.empty());
+    std::vector<ExactJob> exact_jobs;
+    for (std::size_t l = 0; l < nl; ++l) {
+      if (!exact_[l]) continue;
+      const int nv = int(fit_.logs[l].model_vars.size());
+      if (nv == 0) continue;
+      const int chunks =
+          any_central ? 1 : std::max(1, std::min(nv, threads_ / std::max(1, n_exact)));
+      for (int c = 0; c < chunks; ++c) {
+        ExactJob e;
+        e.log = int(l);
+        for (int i = c; i < nv; i += chunks) e.subset.push_back(i);
+        exact_jobs.push_back(std::move(e));
+      }
+    }
+    auto central_jobs = [&](std::vector<Job>* jobs) {
+      for (std::size_t l = 0; l < nl; ++l)
+        if (central[l])
+          for (std::size_t i = 0; i < fit_.logs[l].model_vars.size(); ++i)
+            for (int side : {+1, -1}) jobs->push_back({int(l), int(i), side, {}, false, 0.0});
+    };
+    auto central_task = [this](Job& j) {
+      const int v = fit_.logs[j.log].model_vars[j.i];
+      const FitVariable& var = fit_.vars[v];
+      const double z = (*z_)[v];
+      const double h = h_ * std::max(1.0, std::abs(z));
+      double zp = z + j.side * h;
+      // Stay inside the bounds: the side that would leave them becomes the nominal point.
+      if (zp * var.scale > var.upper || zp * var.scale < var.lower) zp = z;
+      j.dz = zp - z;
+      if (j.dz == 0.0) return;
+      std::vector<double> x = x_;
+      x[v] = zp * var.scale;
+      std::string err;
+      j.ok = PredictLog(fit_, j.log, x, &j.out, &err);
+    };
     std::vector<Job> jobs;
-    for (std::size_t l = 0; l < fit_.logs.size(); ++l)
-      for (std::size_t i = 0; i < fit_.logs[l].model_vars.size(); ++i)
-        for (int side : {+1, -1}) jobs.push_back({int(l), int(i), side, {}, false, 0.0});
-    std::vector<std::function<void()>> tasks;
-    for (Job& j : jobs)
-      tasks.push_back([this, &j]() {
-        const int v = fit_.logs[j.log].model_vars[j.i];
-        const FitVariable& var = fit_.vars[v];
-        const double z = (*z_)[v];
-        const double h = h_ * std::max(1.0, std::abs(z));
-        double zp = z + j.side * h;
-        // Stay inside the bounds: the side that would leave them becomes the nominal point.
-        if (zp * var.scale > var.upper || zp * var.scale < var.lower) zp = z;
-        j.dz = zp - z;
-        if (j.dz == 0.0) return;
-        std::vector<double> x = x_;
-        x[v] = zp * var.scale;
-        std::string err;
-        j.ok = PredictLog(fit_, j.log, x, &j.out, &err);
-      });
-    RunParallel(tasks, threads_);
+    central_jobs(&jobs);
+    {
+      std::vector<std::function<void()>> tasks;
+      // Sensitivity runs first: they are the long ones (work stealing balances the rest).
+      for (ExactJob& e : exact_jobs)
+        tasks.push_back([this, &e]() {
+          e.ok = LogSignalJacobian(fit_, e.log, x_, e.subset, jacobian_rtol_, &e.run, &e.error);
+        });
+      for (Job& j : jobs) tasks.push_back([&central_task, &j]() { central_task(j); });
+      RunParallel(tasks, threads_);
+    }
+    sensitivity_runs_ += long(exact_jobs.size());
+    // A failed sensitivity run: that log falls back to central differences at this point.
+    std::vector<char> fell_back(nl, 0);
+    for (const ExactJob& e : exact_jobs)
+      if (!e.ok && !fell_back[e.log]) {
+        fell_back[e.log] = 1;
+        ++sensitivity_failures_;
+        SetError(e.error);
+      }
+    if (std::find(fell_back.begin(), fell_back.end(), 1) != fell_back.end()) {
+      std::fill(central.begin(), central.end(), 0);
+      for (std::size_t l = 0; l < nl; ++l) central[l] = fell_back[l];
+      std::vector<Job> more;
+      central_jobs(&more);
+      std::vector<std::function<void()>> tasks;
+      for (Job& j : more) tasks.push_back([&central_task, &j]() { central_task(j); });
+      RunParallel(tasks, threads_);
+      for (Job& j : more) jobs.push_back(std::move(j));
+      for (std::size_t l = 0; l < nl; ++l) central[l] = !exact_[l] || fell_back[l];
+    }
     for (const Job& j : jobs) simulations_ += j.dz != 0.0 ? 1 : 0;
-    for (std::size_t l = 0; l < fit_.logs.size(); ++l)
+    // Exact columns: d pred / d z = (d pred / d p, per key unit) · scale (z = p / scale).
+    for (const ExactJob& e : exact_jobs) {
+      if (!e.ok || fell_back[e.log]) continue;
+      const PreparedLog& L = fit_.logs[e.log];
+      for (std::size_t q = 0; q < e.subset.size(); ++q) {
+        const int i = e.subset[q];
+        const double scale = fit_.vars[L.model_vars[i]].scale;
+        Series2& d = dpred_[e.log][i];
+        d = e.run.d[q];
+        for (std::vector<double>& sig : d)
+          for (double& g : sig) g = std::isfinite(g) ? g * scale : 0.0;
+      }
+    }
+    for (std::size_t l = 0; l < nl; ++l) {
+      if (!central[l]) continue;
       for (std::size_t i = 0; i < fit_.logs[l].model_vars.size(); ++i) {
         const Job* plus = nullptr;
         const Job* minus = nullptr;
@@ -157,12 +241,16 @@ class SimulationCache : public ceres::EvaluationCallback {
             d[s][k] = std::isfinite(g) ? g : 0.0;
           }
       }
+    }
   }
 
   const PreparedFit& fit_;
   const std::vector<double>* z_;
   int threads_;
   double h_;
+  std::vector<char> exact_;   // per log: exact Jacobians (sensitivities), else central
+  double jacobian_rtol_;
+  long sensitivity_runs_ = 0, sensitivity_failures_ = 0;
   std::vector<double> x_;
   std::vector<Series2> pred_;
   std::vector<char> ok_;
@@ -390,7 +478,67 @@ DriveShare DriveCovariance(const PreparedFit& fit, const SimulationCache& cache,
   return out;
 }
 
+// The Jacobian source of every log: exact where requested and the sensitivities cover the log
+// (ExactJacobianSupported), else central with the reason.
+std::vector<FitLogJacobian> JacobianSources(const PreparedFit& fit, const std::string& jacobian,
+                                            std::vector<char>* exact) {
+  std::vector<FitLogJacobian> out;
+  exact->assign(fit.logs.size(), 0);
+  for (std::size_t l = 0; l < fit.logs.size(); ++l) {
+    FitLogJacobian lj;
+    lj.log = fit.logs[l].name;
+    lj.jacobian = "central";
+    if (jacobian == "central") {
+      lj.reason = "solver.jacobian: central";
+    } else if (ExactJacobianSupported(fit, int(l), &lj.reason)) {
+      lj.jacobian = "exact";
+      (*exact)[l] = 1;
+    }
+    out.push_back(lj);
+  }
+  return out;
+}
+
 }  // namespace
+
+ResidualJacobian EvaluateResidualJacobian(const PreparedFit& fit, const std::vector<double>& x,
+                                          const std::string& jacobian, int threads) {
+  const std::size_t n = fit.vars.size();
+  ResidualJacobian out;
+  std::vector<char> exact;
+  out.sources = JacobianSources(fit, jacobian, &exact);
+  std::vector<double> z(n);
+  for (std::size_t v = 0; v < n; ++v) z[v] = x[v] / fit.vars[v].scale;
+  SimulationCache cache(fit, &z, threads, fit.problem.solver.fd_step, exact,
+                        fit.problem.solver.jacobian_rtol);
+  cache.PrepareForEvaluation(true, true);
+  ceres::Problem::Options po;
+  po.evaluation_callback = &cache;
+  ceres::Problem problem(po);
+  for (std::size_t v = 0; v < n; ++v) problem.AddParameterBlock(&z[v], 1);
+  for (const FitBlock& b : fit.blocks) {
+    auto* cost = new BlockCost(&cache, &fit, &b, MakeLoss(fit.problem.loss));
+    std::vector<double*> blocks;
+    for (int v : cost->vars()) blocks.push_back(&z[v]);
+    problem.AddResidualBlock(cost, nullptr, blocks);
+  }
+  ceres::Problem::EvaluateOptions eo;
+  for (std::size_t v = 0; v < n; ++v) eo.parameter_blocks.push_back(&z[v]);
+  double cost = 0.0;
+  ceres::CRSMatrix crs;
+  if (!problem.Evaluate(eo, &cost, &out.residuals, nullptr, &crs))
+    throw SimulationError("EvaluateResidualJacobian: the model fails at the given values: " +
+                          cache.error());
+  out.rows = crs.num_rows;
+  out.cols = crs.num_cols;
+  out.J.assign(std::size_t(out.rows) * out.cols, 0.0);
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k)
+      out.J[std::size_t(r) * out.cols + crs.cols[k]] = crs.values[k];
+  out.simulations = cache.simulations();
+  out.sensitivity_runs = cache.sensitivity_runs();
+  return out;
+}
 
 double StudentT975(int dof) {
   const double z = 1.959963984540054;
@@ -412,7 +560,16 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   for (std::size_t v = 0; v < n; ++v) z[v] = fit.vars[v].initial / fit.vars[v].scale;
   const int threads = p.solver.threads > 0 ? p.solver.threads
                                            : int(std::max(1u, std::thread::hardware_concurrency()));
-  SimulationCache cache(fit, &z, threads, p.solver.fd_step);
+  // Jacobian source per log (solver.jacobian): exact where the sensitivities cover the log's
+  // model kind and every one of its model variables, else central differences, with the reason.
+  std::vector<char> exact;
+  res.jacobians = JacobianSources(fit, p.solver.jacobian, &exact);
+  for (const FitLogJacobian& lj : res.jacobians)
+    if (lj.jacobian == "central" && p.solver.jacobian == "exact")
+      res.warnings.push_back(lj.log + ": central-difference Jacobians (the sensitivities do not "
+                             "cover this log: " + lj.reason + ")");
+  res.jacobian_rtol = p.solver.jacobian_rtol;
+  SimulationCache cache(fit, &z, threads, p.solver.fd_step, exact, p.solver.jacobian_rtol);
 
   // The initial run, for the report and a clear error when the model cannot run at all.
   cache.PrepareForEvaluation(false, true);
@@ -719,6 +876,11 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   }
   res.simulations = cache.simulations() + drive_simulations;
   res.jacobian_evaluations = cache.jacobian_evaluations();
+  res.sensitivity_runs = cache.sensitivity_runs();
+  if (cache.sensitivity_failures() > 0)
+    res.warnings.push_back(std::to_string(cache.sensitivity_failures()) +
+                           " sensitivity run(s) failed; those Jacobians fell back to central "
+                           "differences (" + cache.error() + ")");
   res.wall_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return res;
 }

@@ -5,9 +5,11 @@
 // log × fitted signal, robustified per sample by the problem's loss (its scale in units of σ,
 // since r is already divided by σ; applied inside the block, as Ceres would apply it to the
 // block's whole norm). Variables are the parameters divided by their scale (so the solver
-// sees numbers of order 1), bounded. Jacobians: central differences of whole simulations, all
-// perturbed runs of one evaluation in parallel on std::threads (one-sided at a bound); sensor
-// offsets enter linearly and get their exact derivative.
+// sees numbers of order 1), bounded. Jacobians (solver.jacobian): exact by default, one
+// forward-sensitivity run per log (calib/exact_jacobian.h; dr/dz = w · dy/dp · scale), for
+// every log the sensitivities cover; central differences of whole simulations for the others
+// (or all with `jacobian: central`), all runs of one evaluation in parallel on std::threads
+// (one-sided at a bound); sensor offsets enter linearly and get their exact derivative.
 //
 // Uncertainty: ceres::Covariance with DENSE_SVD (a rank-deficient Jacobian gives the
 // pseudo-inverse instead of failing), scaled by the residual variance s² = 2 cost / (m − n)
@@ -68,6 +70,13 @@ struct FitStartResult {
   std::string status;               // Ceres' termination type, or MODEL_FAILS
 };
 
+// The Jacobian source of one log (solver.jacobian and what the sensitivities cover).
+struct FitLogJacobian {
+  std::string log;
+  std::string jacobian;   // "exact" | "central"
+  std::string reason;     // why central ("" when exact)
+};
+
 struct FitResult {
   std::vector<FitParameterResult> parameters;
   std::vector<std::vector<double>> correlation;  // n × n, NaN where undefined
@@ -85,6 +94,9 @@ struct FitResult {
   std::vector<std::string> warnings;    // problem's + identifiability + autocorrelation
   long simulations = 0;
   long jacobian_evaluations = 0;
+  long sensitivity_runs = 0;             // forward-sensitivity runs (exact Jacobians)
+  double jacobian_rtol = 0.0;            // their rtol
+  std::vector<FitLogJacobian> jacobians; // per log
   double wall_time_s = 0.0;
   std::vector<FitStartResult> starts;   // every start (one when solver.multistart is 1)
   int best_start = 0;
@@ -96,6 +108,20 @@ using FitProgressCallback = std::function<void(const FitProgress&)>;
 
 // Throws SimulationError when the model cannot be run at the initial values.
 FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress = nullptr);
+
+// The fit's weighted, robustified residuals (as Ceres sees them) at x (key units, all
+// variables) and their Jacobian with respect to the solver variables z = x / scale, dense
+// row-major, from Jacobian source `jacobian` ("exact" where the sensitivities cover the log,
+// or "central"), through the same cost functions and cache RunFit uses. For checks and tests.
+struct ResidualJacobian {
+  int rows = 0, cols = 0;
+  std::vector<double> residuals;   // rows
+  std::vector<double> J;           // rows × cols, row-major
+  std::vector<FitLogJacobian> sources;
+  long simulations = 0, sensitivity_runs = 0;
+};
+ResidualJacobian EvaluateResidualJacobian(const PreparedFit& fit, const std::vector<double>& x,
+                                          const std::string& jacobian, int threads = 2);
 
 // Student-t quantile t(0.975, dof) (Cornish–Fisher expansion; 1.96 for large dof).
 double StudentT975(int dof);

@@ -1,5 +1,6 @@
 #include "calib/fit_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -209,21 +210,41 @@ PreparedFit PrepareFit(const FitProblem& problem) {
   return fit;
 }
 
+Scenario LogScenarioAt(const PreparedFit& fit, int log, const std::vector<double>& x,
+                       const DriveKnotChange& change) {
+  const PreparedLog& L = fit.logs[log];
+  const FitProblem& p = fit.problem;
+  Scenario sc = L.scenario;
+  for (int v : L.model_vars)
+    ResolveParameter(&sc, p.parameters[fit.vars[v].param].name).SetInKeyUnits(x[v]);
+  if (change.drive >= 0) {
+    const DriveProfileFit& df = L.drives[change.drive];
+    ResolveProfile(&sc, p.drive[df.drive].profile).value->value.at(change.knot) = change.value;
+  }
+  return sc;
+}
+
+std::vector<int> SampleRows(const Trajectory& tr, double sample_rate, int n_samples) {
+  std::vector<int> rows(std::max(0, n_samples), -1);
+  int last = -1;
+  for (std::size_t r = 0; r < tr.rows.size(); ++r) {
+    const double t = tr.rows[r][0];
+    const int k = int(std::lround(t * sample_rate));
+    if (k <= last || k >= n_samples || std::abs(t - k / sample_rate) > 1e-7) continue;
+    last = k;
+    rows[k] = int(r);
+  }
+  return rows;
+}
+
 bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
                 std::vector<std::vector<double>>* out, std::string* error,
                 const DriveKnotChange& change) {
   const PreparedLog& L = fit.logs[log];
   const FitProblem& p = fit.problem;
-  Scenario sc = L.scenario;
   SimulateOutcome r;
   try {
-    for (int v : L.model_vars)
-      ResolveParameter(&sc, p.parameters[fit.vars[v].param].name).SetInKeyUnits(x[v]);
-    if (change.drive >= 0) {
-      const DriveProfileFit& df = L.drives[change.drive];
-      ResolveProfile(&sc, p.drive[df.drive].profile).value->value.at(change.knot) = change.value;
-    }
-    r = Simulate(sc);
+    r = Simulate(LogScenarioAt(fit, log, x, change));
   } catch (const std::exception& e) {
     *error = L.name + ": " + e.what();
     return false;
@@ -233,11 +254,10 @@ bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
               std::vector<double>(L.n_samples, std::numeric_limits<double>::quiet_NaN()));
   std::vector<int> cols;
   for (const FitSignalSpec& s : p.fit) cols.push_back(tr.Column(s.signal));
-  int last = -1;
-  for (const std::vector<double>& row : tr.rows) {
-    const int k = int(std::lround(row[0] * p.sample_rate));
-    if (k <= last || k >= L.n_samples || std::abs(row[0] - k / p.sample_rate) > 1e-7) continue;
-    last = k;
+  const std::vector<int> rows = SampleRows(tr, p.sample_rate, L.n_samples);
+  for (int k = 0; k < L.n_samples; ++k) {
+    if (rows[k] < 0) continue;
+    const std::vector<double>& row = tr.rows[rows[k]];
     for (std::size_t s = 0; s < cols.size(); ++s) (*out)[s][k] = row[cols[s]];
   }
   if (!r.ok()) {

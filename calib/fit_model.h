@@ -10,6 +10,7 @@
 #include "calib/fit_problem.h"
 #include "calib/log_mapping.h"
 #include "core/sim/scenario.h"
+#include "core/sim/sim_result.h"
 
 namespace wedgeshift {
 
@@ -79,5 +80,18 @@ PreparedFit PrepareFit(const FitProblem& problem);
 bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
                 std::vector<std::vector<double>>* out, std::string* error,
                 const DriveKnotChange& change = DriveKnotChange{});
+
+// The log's scenario with the model variables set to `x` (key units) and `change` applied:
+// what PredictLog simulates and the exact Jacobian differentiates. Throws InputError when a
+// value is out of its range.
+Scenario LogScenarioAt(const PreparedFit& fit, int log, const std::vector<double>& x,
+                       const DriveKnotChange& change = DriveKnotChange{});
+
+// The trajectory row of each model sample k = 0 .. n_samples − 1: the first row at time
+// k / sample_rate (within 1e-7 s; an event row at the same time comes after it), −1 where the
+// run has none (it ended early). The one mapping of run rows onto residual rows, shared by the
+// residuals (PredictLog) and the exact Jacobian (calib/exact_jacobian.h), so the Jacobian is the
+// derivative of the residual the fit computes.
+std::vector<int> SampleRows(const Trajectory& tr, double sample_rate, int n_samples);
 
 }  // namespace wedgeshift

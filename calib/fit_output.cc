@@ -75,6 +75,15 @@ std::string SummaryJson(const PreparedFit& fit, const FitResult& r) {
   j["residual_variance"] = r.residual_variance;
   j["simulations"] = r.simulations;
   j["jacobian_evaluations"] = r.jacobian_evaluations;
+  {  // the Jacobian source of every log (solver.jacobian; exact where the sensitivities cover it)
+    nlohmann::json logs = nlohmann::json::array();
+    for (const FitLogJacobian& lj : r.jacobians)
+      logs.push_back({{"log", lj.log}, {"jacobian", lj.jacobian}, {"reason", lj.reason}});
+    j["jacobian"] = {{"requested", fit.problem.solver.jacobian},
+                     {"sensitivity_rtol", r.jacobian_rtol},
+                     {"sensitivity_runs", r.sensitivity_runs},
+                     {"logs", logs}};
+  }
   j["wall_time_s"] = r.wall_time_s;
   j["loss"] = {{"kind", fit.problem.loss.kind}, {"scale", fit.problem.loss.scale}};
   {  // every start of the multistart stage (one entry without it)

@@ -190,7 +190,7 @@ FitProblem LoadFitProblem(const std::string& path) {
     if (!n.IsMap()) throw InputError(w + ": expected a map of solver options");
     CheckKeys(n, w, {"max_iterations", "function_tolerance", "parameter_tolerance",
                      "gradient_tolerance", "threads", "fd_step", "progress", "multistart",
-                     "screen_iterations"});
+                     "screen_iterations", "jacobian", "jacobian_rtol"});
     FitSolverSpec& s = p.solver;
     s.max_iterations = ReadIntOr(n, "max_iterations", w, 0, 10000, s.max_iterations);
     s.function_tolerance = ReadNumberOr(n, "function_tolerance", w, 0.0, 1.0, s.function_tolerance);
@@ -201,6 +201,11 @@ FitProblem LoadFitProblem(const std::string& path) {
     s.progress = ReadFlagOr(n, "progress", w, s.progress);
     s.multistart = ReadIntOr(n, "multistart", w, 1, 1000, s.multistart);
     s.screen_iterations = ReadIntOr(n, "screen_iterations", w, 1, 10000, s.screen_iterations);
+    s.jacobian = ReadTextOr(n, "jacobian", w, s.jacobian);
+    if (s.jacobian != "exact" && s.jacobian != "central")
+      throw InputError(KeyWhere(w, "jacobian") + ": '" + s.jacobian +
+                       "' is not a Jacobian source; allowed: exact, central");
+    s.jacobian_rtol = ReadNumberOr(n, "jacobian_rtol", w, 1e-13, 1e-4, s.jacobian_rtol);
   }
   return p;
 }

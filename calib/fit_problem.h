@@ -17,7 +17,8 @@
 //     - {name: bench.actuator.clutch.mu_k, initial: 0.11, lower: 0.05, upper: 0.3}
 //     - {name: offset.F_n_N, per_log: true, initial: 0, lower: -500, upper: 500}
 //   loss: {kind: huber, scale: 3}           # squared | huber | cauchy | soft_l1; scale in σ
-//   solver: {max_iterations: 50, threads: 2, fd_step: 1e-3, multistart: 8, screen_iterations: 15}
+//   solver: {max_iterations: 50, threads: 2, fd_step: 1e-3, multistart: 8, screen_iterations: 15,
+//            jacobian: exact, jacobian_rtol: 1e-9}   # jacobian: exact | central
 //
 // `offset.<signal>` is a sensor offset: the model's signal plus the offset is compared with
 // the log. Parameters are shared across logs unless per_log. Bounds and initial values are in
@@ -74,6 +75,12 @@ struct FitSolverSpec {
   bool progress = true;
   int multistart = 1;            // K starts: the initial values + K − 1 Halton points in the bounds
   int screen_iterations = 0;     // iterations of each start (0: max_iterations); the best is polished
+  // Jacobians (calib/exact_jacobian.h): "exact" = forward sensitivities (one CVODES
+  // sensitivity run per log and Jacobian, at jacobian_rtol), for every log whose model variables
+  // the sensitivities support, central differences for the others; "central" = central
+  // differences of whole simulations (fd_step) for every log.
+  std::string jacobian = "exact";
+  double jacobian_rtol = 1e-8;   // rtol of the sensitivity runs (the residual runs keep theirs)
 };
 
 struct FitProblem {

@@ -72,9 +72,15 @@ int RunFit(const FitArgs& args, std::ostream& out) {
           << (s.index == r.best_start ? "  BEST" : "") << "\n";
   }
   WriteFitOutputs(fit, r, dir);
+  for (const FitLogJacobian& lj : r.jacobians)
+    out << "jacobian " << lj.log << ": " << lj.jacobian
+        << (lj.jacobian == "exact" ? " (forward sensitivities, rtol " + FormatRounded(r.jacobian_rtol) + ")"
+                                   : " (central differences: " + lj.reason + ")")
+        << "\n";
   out << r.termination << " after " << r.iterations << " iterations: cost " << r.cost_initial
       << " -> " << r.cost_final << ", s^2 = " << FormatRounded(r.residual_variance) << ", "
-      << r.simulations << " simulations (" << r.jacobian_evaluations << " Jacobians), "
+      << r.simulations << " simulations, " << r.sensitivity_runs << " sensitivity runs ("
+      << r.jacobian_evaluations << " Jacobians), "
       << std::setprecision(3) << r.wall_time_s << " s\n";
   out << std::setprecision(6);
   for (const FitParameterResult& p : r.parameters)

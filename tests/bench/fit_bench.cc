@@ -1,10 +1,11 @@
 // Wall time of a bench fit (issue 8): 8 parameters (μ_s, μ_k, ς, ξ, k_wp, c_wp, S_wb0, K_t)
 // on one 10 s bench log at 1 kHz (10 001 samples, force and motor angle fitted at 1 kHz),
-// central differences on 2 threads, starting 3-8 % off the truth. The log is written once by
+// central differences or exact Jacobians (Arg) on 2 threads, starting 3-8 % off the truth. The log is written once by
 // synth-log into a temporary folder. Run:
 //   build/tests/wedgeshift_bench --benchmark_filter=Fit
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -23,7 +24,7 @@ const std::string kTruth =
     "  bench.actuator.k_wp_N_per_m: 1.2e+6\n  bench.actuator.c_wp_Ns_per_m: 150\n"
     "  bench.actuator.S_wb0_m: 0.0021\n  bench.actuator.K_t_Nm_per_A: 0.027\n";
 
-std::string Setup() {
+std::string Setup(const std::string& jacobian, double jacobian_rtol) {
   const std::string d = (std::filesystem::temp_directory_path() / "wedgeshift_fit_bench").string();
   std::filesystem::create_directories(d);
   const std::string src = WEDGESHIFT_SOURCE_DIR;
@@ -54,22 +55,32 @@ std::string Setup() {
          "  - {name: bench.actuator.c_wp_Ns_per_m, initial: 140, lower: 1, upper: 2000}\n"
          "  - {name: bench.actuator.S_wb0_m, initial: 0.00205, lower: 0.001, upper: 0.004}\n"
          "  - {name: bench.actuator.K_t_Nm_per_A, initial: 0.026, lower: 0.01, upper: 0.06}\n"
-         "solver: {threads: 2, progress: false}\n";
+         "solver: {threads: 2, progress: false, jacobian: " << jacobian
+      << ", jacobian_rtol: " << jacobian_rtol << "}\n";
   return d + "/problem.yaml";
 }
 
+// Arg: 0 = central differences (2 × 8 runs per Jacobian), k > 0 = exact Jacobians from the
+// forward sensitivities at jacobian_rtol 10^−k (calib/exact_jacobian.h). CPU time is the
+// process's (all threads).
 void BM_FitBench8Params10kSamples(benchmark::State& state) {
-  const PreparedFit fit = PrepareFit(LoadFitProblem(Setup()));
+  const int k = int(state.range(0));
+  const PreparedFit fit =
+      PrepareFit(LoadFitProblem(Setup(k == 0 ? "central" : "exact", k == 0 ? 1e-9 : std::pow(10.0, -k))));
   FitResult r;
   for (auto _ : state) r = RunFit(fit);
   state.counters["iterations"] = r.iterations;
   state.counters["simulations"] = double(r.simulations);
+  state.counters["sensitivity_runs"] = double(r.sensitivity_runs);
   state.counters["residuals"] = double(r.residuals);
   state.counters["s2"] = r.residual_variance;
+  state.counters["cost"] = r.cost_final;
   state.counters["converged"] = r.converged ? 1 : 0;
   state.counters["jacobians"] = double(r.jacobian_evaluations);
 }
-BENCHMARK(BM_FitBench8Params10kSamples)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_FitBench8Params10kSamples)
+    ->Arg(0)->Arg(7)->Arg(8)->Arg(9)
+    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace wedgeshift

@@ -386,6 +386,17 @@ TEST(FitProblem, MultistartKeysAreChecked) {
   EXPECT_EQ(ProblemError("m3.yaml", head + "solver: {screen_iterations: -1}\n").rfind("m3.yaml: solver.screen_iterations: ", 0), 0u);
 }
 
+TEST(FitProblem, JacobianKeysAreChecked) {
+  const std::string head = "scenario: " + kScenario +
+                           "\nlogs: [{file: log.csv, mapping: map.yaml}]\nfit: [{signal: F_n_N, sigma: 1}]\n"
+                           "parameters: [{name: bench.actuator.k_wp_N_per_m, initial: 1e6, lower: 1e5, upper: 1e7}]\n";
+  EXPECT_EQ(ProblemError("j1.yaml", head + "solver: {jacobian: forward}\n"),
+            "j1.yaml: solver.jacobian: 'forward' is not a Jacobian source; allowed: exact, central");
+  EXPECT_EQ(ProblemError("j2.yaml", head + "solver: {jacobian_rtol: 0.1}\n").rfind("j2.yaml: solver.jacobian_rtol: ", 0), 0u);
+  EXPECT_EQ(ProblemError("j3.yaml", head + "solver: {jacobain: exact}\n").rfind("j3.yaml: solver.jacobain: unknown key (did you mean jacobian?)", 0), 0u);
+  EXPECT_EQ(ProblemError("j4.yaml", head + "solver: {jacobian: central}\n"), "(no error)");
+}
+
 TEST(FitProblem, OneLineErrorsNameFileAndKey) {
   const std::string head = "scenario: " + kScenario +
                            "\nlogs: [{file: log.csv, mapping: map.yaml}]\nfit: [{signal: F_n_N, sigma: 1}]\n";
