@@ -98,9 +98,11 @@ TEST(ExactJacobian, SourcePerLogFollowsTheProblemAndWhatTheSensitivitiesCover) {
 }
 
 // The shipped bench fit with exact and with central Jacobians: the same solution within its
-// intervals, and the covariance is the one of the exact Jacobian at the solution.
+// intervals, and the covariance is the one of the exact Jacobian at the solution. All four logs
+// (≈ 20 s of CPU for both fits): the two 5 rpm logs alone are no good test, both ways end in
+// (different) local minima with s² ≫ 1.
 TEST(ExactJacobian, ShippedBenchFitReachesTheCentralSolutionAndItsCovarianceIsTheExactOne) {
-  const FitProblem p = LoadFitProblem(kSrc + "/data/fits/bench_fit.yaml");
+  FitProblem p = LoadFitProblem(kSrc + "/data/fits/bench_fit.yaml");
   ASSERT_EQ(p.solver.jacobian, "exact");  // the default
   FitProblem pc = p;
   pc.solver.jacobian = "central";
