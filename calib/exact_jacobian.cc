@@ -3,13 +3,30 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <atomic>
+#include <functional>
 #include <limits>
+#include <thread>
 
+#include "core/common/parameter_path.h"
 #include "core/sim/gradient.h"
 
 namespace wedgeshift {
 
 namespace {
+
+// Runs tasks on `threads` std::threads (work stealing from one counter).
+void RunParallel(std::vector<std::function<void()>>& tasks, int threads) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&]() {
+    for (std::size_t i; (i = next.fetch_add(1)) < tasks.size();) tasks[i]();
+  };
+  const int n = std::max(1, std::min<int>(threads, int(tasks.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+}
 
 GradientRequest RequestFor(const PreparedFit& fit, int log, const std::vector<int>& subset) {
   const PreparedLog& L = fit.logs[log];
@@ -29,23 +46,80 @@ std::vector<int> All(const PreparedLog& L) {
 
 }  // namespace
 
-bool ExactJacobianSupported(const PreparedFit& fit, int log, std::string* reason) {
+bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<double>& x,
+                            int threads, std::string* reason, long* simulations,
+                            long* sensitivity_runs) {
   const PreparedLog& L = fit.logs[log];
   if (L.model_vars.empty()) {
     *reason = "no model variable";
     return false;
   }
-  std::vector<double> x;
-  for (const FitVariable& v : fit.vars) x.push_back(v.initial);
-  try {
+  const std::vector<int> all = All(L);
+  try {  // 1. the kind and the parameter names, on two samples
     Scenario sc = LogScenarioAt(fit, log, x);
     sc.t_end = std::min(sc.t_end, 2.0 / sc.sample_rate);
-    ComputeGradient(sc, RequestFor(fit, log, All(L)));
+    ComputeGradient(sc, RequestFor(fit, log, all));
   } catch (const std::exception& e) {
     *reason = e.what();
     return false;
   }
-  return true;
+  // 2. every parameter reaches the AutoDiff evaluation: exact vs forward differences.
+  const int np = int(all.size());
+  LogJacobianRun run;
+  std::string err;
+  bool exact_ok = false;
+  std::vector<std::vector<std::vector<double>>> plus(np), base(1);
+  std::vector<double> dx(np, 0.0);
+  std::vector<char> ok(np + 1, 0);
+  std::vector<std::function<void()>> tasks;
+  tasks.push_back([&]() {
+    exact_ok = LogSignalJacobian(fit, log, x, all, fit.problem.solver.jacobian_rtol, &run, &err);
+  });
+  tasks.push_back([&]() {
+    std::string e;
+    ok[np] = PredictLog(fit, log, x, &base[0], &e) ? 1 : 0;
+  });
+  for (int q = 0; q < np; ++q)
+    tasks.push_back([&, q]() {
+      const int v = L.model_vars[q];
+      const FitVariable& var = fit.vars[v];
+      std::vector<double> xp = x;
+      const double h = fit.problem.solver.fd_step * var.scale * std::max(1.0, std::abs(x[v] / var.scale));
+      dx[q] = x[v] + h <= var.upper ? h : -h;  // stay inside the bounds
+      xp[v] = x[v] + dx[q];
+      std::string e;
+      ok[q] = PredictLog(fit, log, xp, &plus[q], &e) ? 1 : 0;
+    });
+  RunParallel(tasks, threads);
+  if (simulations) *simulations += np + 1;
+  if (sensitivity_runs) *sensitivity_runs += 1;
+  if (!exact_ok) {
+    *reason = err;
+    return false;
+  }
+  if (!ok[np]) return true;  // no reference: nothing to hold against the sensitivities
+  std::vector<double> ne(np, 0.0), nc(np, 0.0);
+  double largest = 0.0;
+  for (int q = 0; q < np; ++q) {
+    if (!ok[q]) continue;
+    const double scale = fit.vars[L.model_vars[q]].scale;
+    for (std::size_t s = 0; s < base[0].size(); ++s)
+      for (int k = 0; k < L.n_samples; ++k) {
+        const double c = (plus[q][s][k] - base[0][s][k]) / dx[q] * scale;
+        const double e = run.d[q][s][k] * scale;
+        if (std::isfinite(c)) nc[q] += c * c;
+        if (std::isfinite(e)) ne[q] += e * e;
+      }
+    largest = std::max(largest, nc[q]);
+  }
+  std::vector<std::string> missing;
+  for (int q = 0; q < np; ++q)
+    if (nc[q] > 1e-6 * largest && ne[q] < 1e-6 * nc[q])
+      missing.push_back(fit.problem.parameters[fit.vars[L.model_vars[q]].param].name);
+  if (missing.empty()) return true;
+  *reason = "the sensitivities do not reach " + JoinList(missing) +
+            " (exact column 0, finite differences' not)";
+  return false;
 }
 
 bool LogSignalJacobian(const PreparedFit& fit, int log, const std::vector<double>& x,

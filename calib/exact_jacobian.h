@@ -27,10 +27,21 @@
 namespace wedgeshift {
 
 // Whether the sensitivities cover log `log`: its scenario's model kind and every one of its
-// model variables. Probes ComputeGradient on a two-sample run of the log's scenario (a few
-// ms), so it follows core: a model kind or a parameter that core learns to differentiate is
-// picked up here without a change. *reason: the probe's one-line error when not.
-bool ExactJacobianSupported(const PreparedFit& fit, int log, std::string* reason);
+// model variables. Two checks, so that it follows core (a model kind or a parameter that core
+// learns to differentiate is picked up here without a change):
+//  1. ComputeGradient on a two-sample run of the log's scenario accepts the kind and every
+//     parameter (a few ms; *reason: its one-line error otherwise);
+//  2. at `x` (key units, all variables), one sensitivity run and one forward difference per
+//     model variable (p plain runs, on `threads`): a parameter that ComputeGradient accepts
+//     but that does not reach the model's AutoDiff evaluation (read as a plain double, e.g. a
+//     table entry or a precomputed inertia) has an exact column of zeros. A column counts as
+//     not reached when ‖J_exact‖ < 1e-3 ‖J_FD‖ while ‖J_FD‖ > 1e-3 of the log's largest FD
+//     column (FD noise on a column the log does not see stays below that). Only this gross
+//     failure is tested: a partial disagreement is FD's own error near events as often as not
+//     (calib/README.md). *reason names the parameters not reached.
+bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<double>& x,
+                            int threads, std::string* reason, long* simulations = nullptr,
+                            long* sensitivity_runs = nullptr);
 
 // The signal gradients of log `log` at the variables `x` (key units, all variables) with
 // respect to the log's model variables model_vars[i] for i in `subset`, from one sensitivity

@@ -481,7 +481,9 @@ DriveShare DriveCovariance(const PreparedFit& fit, const SimulationCache& cache,
 // The Jacobian source of every log: exact where requested and the sensitivities cover the log
 // (ExactJacobianSupported), else central with the reason.
 std::vector<FitLogJacobian> JacobianSources(const PreparedFit& fit, const std::string& jacobian,
-                                            std::vector<char>* exact) {
+                                            const std::vector<double>& x, int threads,
+                                            std::vector<char>* exact, long* simulations,
+                                            long* sensitivity_runs) {
   std::vector<FitLogJacobian> out;
   exact->assign(fit.logs.size(), 0);
   for (std::size_t l = 0; l < fit.logs.size(); ++l) {
@@ -490,7 +492,8 @@ std::vector<FitLogJacobian> JacobianSources(const PreparedFit& fit, const std::s
     lj.jacobian = "central";
     if (jacobian == "central") {
       lj.reason = "solver.jacobian: central";
-    } else if (ExactJacobianSupported(fit, int(l), &lj.reason)) {
+    } else if (ExactJacobianSupported(fit, int(l), x, threads, &lj.reason, simulations,
+                                      sensitivity_runs)) {
       lj.jacobian = "exact";
       (*exact)[l] = 1;
     }
@@ -506,7 +509,8 @@ ResidualJacobian EvaluateResidualJacobian(const PreparedFit& fit, const std::vec
   const std::size_t n = fit.vars.size();
   ResidualJacobian out;
   std::vector<char> exact;
-  out.sources = JacobianSources(fit, jacobian, &exact);
+  long check_sims = 0, check_sens = 0;
+  out.sources = JacobianSources(fit, jacobian, x, threads, &exact, &check_sims, &check_sens);
   std::vector<double> z(n);
   for (std::size_t v = 0; v < n; ++v) z[v] = x[v] / fit.vars[v].scale;
   SimulationCache cache(fit, &z, threads, fit.problem.solver.fd_step, exact,
@@ -535,8 +539,8 @@ ResidualJacobian EvaluateResidualJacobian(const PreparedFit& fit, const std::vec
   for (int r = 0; r < crs.num_rows; ++r)
     for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k)
       out.J[std::size_t(r) * out.cols + crs.cols[k]] = crs.values[k];
-  out.simulations = cache.simulations();
-  out.sensitivity_runs = cache.sensitivity_runs();
+  out.simulations = cache.simulations() + check_sims;
+  out.sensitivity_runs = cache.sensitivity_runs() + check_sens;
   return out;
 }
 
@@ -563,7 +567,13 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   // Jacobian source per log (solver.jacobian): exact where the sensitivities cover the log's
   // model kind and every one of its model variables, else central differences, with the reason.
   std::vector<char> exact;
-  res.jacobians = JacobianSources(fit, p.solver.jacobian, &exact);
+  long check_sims = 0, check_sens = 0;
+  {
+    std::vector<double> x0;
+    for (const FitVariable& v : fit.vars) x0.push_back(v.initial);
+    res.jacobians = JacobianSources(fit, p.solver.jacobian, x0, threads, &exact, &check_sims,
+                                    &check_sens);
+  }
   for (const FitLogJacobian& lj : res.jacobians)
     if (lj.jacobian == "central" && p.solver.jacobian == "exact")
       res.warnings.push_back(lj.log + ": central-difference Jacobians (the sensitivities do not "
@@ -874,9 +884,9 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
                              "error or unmodelled dynamics); the intervals are optimistic");
     res.blocks.push_back(std::move(br));
   }
-  res.simulations = cache.simulations() + drive_simulations;
+  res.simulations = cache.simulations() + drive_simulations + check_sims;
   res.jacobian_evaluations = cache.jacobian_evaluations();
-  res.sensitivity_runs = cache.sensitivity_runs();
+  res.sensitivity_runs = cache.sensitivity_runs() + check_sens;
   if (cache.sensitivity_failures() > 0)
     res.warnings.push_back(std::to_string(cache.sensitivity_failures()) +
                            " sensitivity run(s) failed; those Jacobians fell back to central "

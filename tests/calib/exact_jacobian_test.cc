@@ -56,7 +56,8 @@ TEST(ExactJacobian, MatchesCentralDifferencesColumnByColumnOnTheShippedBenchLogs
   const ResidualJacobian c2 = EvaluateResidualJacobian(fit2, x, "central");
   for (const FitLogJacobian& s : e.sources) EXPECT_EQ(s.jacobian, "exact") << s.log << ": " << s.reason;
   for (const FitLogJacobian& s : c.sources) EXPECT_EQ(s.jacobian, "central");
-  EXPECT_EQ(e.sensitivity_runs, long(fit.logs.size()));  // one per log (4 logs ≥ 2 threads: no split)
+  // One per log (4 logs ≥ 2 threads: no split), plus one per log for the support check.
+  EXPECT_EQ(e.sensitivity_runs, 2 * long(fit.logs.size()));
   EXPECT_EQ(c.sensitivity_runs, 0);
   ASSERT_EQ(e.rows, c.rows);
   ASSERT_EQ(e.cols, int(fit.vars.size()));
@@ -82,18 +83,35 @@ TEST(ExactJacobian, MatchesCentralDifferencesColumnByColumnOnTheShippedBenchLogs
   }
 }
 
-// The central share of a fit's Jacobian sources: a log is exact only where the sensitivities
-// cover it, and `jacobian: central` is honoured for every log.
-TEST(ExactJacobian, SourcePerLogFollowsTheProblemAndWhatTheSensitivitiesCover) {
+// Which logs get exact Jacobians: the bench's, and not one whose parameter the sensitivities
+// do not know or do not reach; the reason is one line naming the parameter.
+TEST(ExactJacobian, SupportCheckNamesWhatTheSensitivitiesDoNotCover) {
   const PreparedFit fit = PrepareFit(LoadFitProblem(kSrc + "/data/fits/bench_fit.yaml"));
+  const std::vector<double> x = Initial(fit);
   std::string why;
   for (std::size_t l = 0; l < fit.logs.size(); ++l)
-    EXPECT_TRUE(ExactJacobianSupported(fit, int(l), &why)) << why;
-  // A parameter the model does not have cannot be differentiated: probe says why, one line.
+    EXPECT_TRUE(ExactJacobianSupported(fit, int(l), x, 2, &why)) << why;
+  // A parameter the model does not have.
   PreparedFit bad = fit;
   bad.problem.parameters[bad.vars[0].param].name = "bench.actuator.no_such_key";
-  EXPECT_FALSE(ExactJacobianSupported(bad, 0, &why));
+  EXPECT_FALSE(ExactJacobianSupported(bad, 0, x, 2, &why));
   EXPECT_NE(why.find("no_such_key"), std::string::npos) << why;
+  EXPECT_EQ(why.find('\n'), std::string::npos) << why;
+}
+
+// A parameter that ComputeGradient accepts but that does not reach the AutoDiff evaluation
+// (read as a plain double): on the powertrain, the converter's K-factor table entries and the
+// turbine inertia (core/sim/powertrain_model, as merged at 20:41 UTC). The dyno log goes central
+// with both named; its other parameters do reach the sensitivities.
+TEST(ExactJacobian, DynoLogWithParametersTheSensitivitiesDoNotReachStaysCentral) {
+  const PreparedFit fit = PrepareFit(LoadFitProblem(kSrc + "/data/fits/dyno_fit.yaml"));
+  const std::vector<double> x = Initial(fit);
+  std::string why;
+  EXPECT_FALSE(ExactJacobianSupported(fit, 0, x, 2, &why));
+  EXPECT_NE(why.find("K_factor_rad_s_per_sqrtNm[12]"), std::string::npos) << why;
+  EXPECT_NE(why.find("J_t_kgm2"), std::string::npos) << why;
+  EXPECT_EQ(why.find("mu_k"), std::string::npos) << why;
+  EXPECT_EQ(why.find("k_v_Nm_per_rad"), std::string::npos) << why;
   EXPECT_EQ(why.find('\n'), std::string::npos) << why;
 }
 
