@@ -48,7 +48,7 @@ std::vector<int> All(const PreparedLog& L) {
 
 bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<double>& x,
                             int threads, std::string* reason, long* simulations,
-                            long* sensitivity_runs) {
+                            long* sensitivity_runs, bool zero_column_check) {
   const PreparedLog& L = fit.logs[log];
   if (L.model_vars.empty()) {
     *reason = "no model variable";
@@ -63,6 +63,7 @@ bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<d
     *reason = e.what();
     return false;
   }
+  if (!zero_column_check) return true;
   // 2. every parameter reaches the AutoDiff evaluation: exact vs forward differences.
   const int np = int(all.size());
   LogJacobianRun run;
@@ -71,13 +72,15 @@ bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<d
   std::vector<std::vector<std::vector<double>>> plus(np), base(1);
   std::vector<double> dx(np, 0.0);
   std::vector<char> ok(np + 1, 0);
+  // The reference runs at the sensitivity run's tolerances: FD noise ≈ rtol / h stays small.
+  const double jr = fit.problem.solver.jacobian_rtol;
   std::vector<std::function<void()>> tasks;
   tasks.push_back([&]() {
-    exact_ok = LogSignalJacobian(fit, log, x, all, fit.problem.solver.jacobian_rtol, &run, &err);
+    exact_ok = LogSignalJacobian(fit, log, x, all, jr, &run, &err);
   });
   tasks.push_back([&]() {
     std::string e;
-    ok[np] = PredictLog(fit, log, x, &base[0], &e) ? 1 : 0;
+    ok[np] = PredictLog(fit, log, x, &base[0], &e, DriveKnotChange{}, jr) ? 1 : 0;
   });
   for (int q = 0; q < np; ++q)
     tasks.push_back([&, q]() {
@@ -88,7 +91,7 @@ bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<d
       dx[q] = x[v] + h <= var.upper ? h : -h;  // stay inside the bounds
       xp[v] = x[v] + dx[q];
       std::string e;
-      ok[q] = PredictLog(fit, log, xp, &plus[q], &e) ? 1 : 0;
+      ok[q] = PredictLog(fit, log, xp, &plus[q], &e, DriveKnotChange{}, jr) ? 1 : 0;
     });
   RunParallel(tasks, threads);
   if (simulations) *simulations += np + 1;
@@ -98,7 +101,7 @@ bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<d
     return false;
   }
   if (!ok[np]) return true;  // no reference: nothing to hold against the sensitivities
-  std::vector<double> ne(np, 0.0), nc(np, 0.0);
+  std::vector<double> ne(np, 0.0), nc(np, 0.0), nd(np, 0.0);
   double largest = 0.0;
   for (int q = 0; q < np; ++q) {
     if (!ok[q]) continue;
@@ -109,16 +112,27 @@ bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<d
         const double e = run.d[q][s][k] * scale;
         if (std::isfinite(c)) nc[q] += c * c;
         if (std::isfinite(e)) ne[q] += e * e;
+        if (std::isfinite(c) && std::isfinite(e)) nd[q] += (e - c) * (e - c);
       }
     largest = std::max(largest, nc[q]);
   }
-  std::vector<std::string> missing;
-  for (int q = 0; q < np; ++q)
-    if (nc[q] > 1e-6 * largest && ne[q] < 1e-6 * nc[q])
-      missing.push_back(fit.problem.parameters[fit.vars[L.model_vars[q]].param].name);
-  if (missing.empty()) return true;
-  *reason = "the sensitivities do not reach " + JoinList(missing) +
-            " (exact column 0, finite differences' not)";
+  std::vector<std::string> missing, wrong;
+  for (int q = 0; q < np; ++q) {
+    if (!(nc[q] > 1e-6 * largest)) continue;  // a column the log hardly sees: FD noise
+    const std::string& name = fit.problem.parameters[fit.vars[L.model_vars[q]].param].name;
+    if (ne[q] < 1e-6 * nc[q])
+      missing.push_back(name);
+    else if (nd[q] > 0.25 * 0.25 * nc[q])
+      wrong.push_back(name + " (" + FormatRounded(std::sqrt(nd[q] / nc[q]) * 100.0) + " %)");
+  }
+  if (missing.empty() && wrong.empty()) return true;
+  *reason = "";
+  if (!missing.empty())
+    *reason = "the sensitivities do not reach " + JoinList(missing) +
+              " (exact column 0, finite differences' not)";
+  if (!wrong.empty())
+    *reason += (reason->empty() ? "" : "; ") + std::string("exact and finite-difference columns "
+               "disagree by more than 25 % for ") + JoinList(wrong);
   return false;
 }
 
@@ -132,10 +146,7 @@ bool LogSignalJacobian(const PreparedFit& fit, int log, const std::vector<double
     Scenario sc = LogScenarioAt(fit, log, x);
     // The sensitivities' accuracy follows the integration's: tighten rtol (and atol by the
     // same factor) for the Jacobian run only, never loosen what the scenario asks for.
-    if (rtol < sc.solver.rtol) {
-      sc.solver.atol *= rtol / sc.solver.rtol;
-      sc.solver.rtol = rtol;
-    }
+    TightenTolerances(&sc, rtol);
     g = ComputeGradient(sc, RequestFor(fit, log, subset));
   } catch (const std::exception& e) {
     *error = L.name + ": sensitivity run: " + e.what();

@@ -36,12 +36,14 @@ namespace wedgeshift {
 //     but that does not reach the model's AutoDiff evaluation (read as a plain double, e.g. a
 //     table entry or a precomputed inertia) has an exact column of zeros. A column counts as
 //     not reached when ‖J_exact‖ < 1e-3 ‖J_FD‖ while ‖J_FD‖ > 1e-3 of the log's largest FD
-//     column (FD noise on a column the log does not see stays below that). Only this gross
-//     failure is tested: a partial disagreement is FD's own error near events as often as not
-//     (calib/README.md). *reason names the parameters not reached.
+//     column (FD noise on a column the log does not see stays below that); and a column whose
+//     ‖J_exact − J_FD‖ exceeds 25 % of ‖J_FD‖ counts as wrong (the reference runs at the
+//     sensitivity run's rtol; on the bench the columns agree to ≤ 2 %, the rest being FD's own
+//     error at samples next to events, calib/README.md). Only these gross failures are tested.
+//     *reason names the parameters.
 bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<double>& x,
                             int threads, std::string* reason, long* simulations = nullptr,
-                            long* sensitivity_runs = nullptr);
+                            long* sensitivity_runs = nullptr, bool zero_column_check = true);
 
 // The signal gradients of log `log` at the variables `x` (key units, all variables) with
 // respect to the log's model variables model_vars[i] for i in `subset`, from one sensitivity

@@ -483,7 +483,7 @@ DriveShare DriveCovariance(const PreparedFit& fit, const SimulationCache& cache,
 std::vector<FitLogJacobian> JacobianSources(const PreparedFit& fit, const std::string& jacobian,
                                             const std::vector<double>& x, int threads,
                                             std::vector<char>* exact, long* simulations,
-                                            long* sensitivity_runs) {
+                                            long* sensitivity_runs, bool check_support = true) {
   std::vector<FitLogJacobian> out;
   exact->assign(fit.logs.size(), 0);
   for (std::size_t l = 0; l < fit.logs.size(); ++l) {
@@ -493,7 +493,7 @@ std::vector<FitLogJacobian> JacobianSources(const PreparedFit& fit, const std::s
     if (jacobian == "central") {
       lj.reason = "solver.jacobian: central";
     } else if (ExactJacobianSupported(fit, int(l), x, threads, &lj.reason, simulations,
-                                      sensitivity_runs)) {
+                                      sensitivity_runs, check_support)) {
       lj.jacobian = "exact";
       (*exact)[l] = 1;
     }
@@ -505,12 +505,14 @@ std::vector<FitLogJacobian> JacobianSources(const PreparedFit& fit, const std::s
 }  // namespace
 
 ResidualJacobian EvaluateResidualJacobian(const PreparedFit& fit, const std::vector<double>& x,
-                                          const std::string& jacobian, int threads) {
+                                          const std::string& jacobian, int threads,
+                                          bool check_support) {
   const std::size_t n = fit.vars.size();
   ResidualJacobian out;
   std::vector<char> exact;
   long check_sims = 0, check_sens = 0;
-  out.sources = JacobianSources(fit, jacobian, x, threads, &exact, &check_sims, &check_sens);
+  out.sources = JacobianSources(fit, jacobian, x, threads, &exact, &check_sims, &check_sens,
+                                check_support);
   std::vector<double> z(n);
   for (std::size_t v = 0; v < n; ++v) z[v] = x[v] / fit.vars[v].scale;
   SimulationCache cache(fit, &z, threads, fit.problem.solver.fd_step, exact,

@@ -112,7 +112,9 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress = n
 // The fit's weighted, robustified residuals (as Ceres sees them) at x (key units, all
 // variables) and their Jacobian with respect to the solver variables z = x / scale, dense
 // row-major, from Jacobian source `jacobian` ("exact" where the sensitivities cover the log,
-// or "central"), through the same cost functions and cache RunFit uses. For checks and tests.
+// or "central"), through the same cost functions and cache RunFit uses. For checks and tests;
+// `check_support` false skips the support check's second stage (the zero-column test, see
+// calib/exact_jacobian.h), to look at the raw sensitivities where they fail it.
 struct ResidualJacobian {
   int rows = 0, cols = 0;
   std::vector<double> residuals;   // rows
@@ -121,7 +123,8 @@ struct ResidualJacobian {
   long simulations = 0, sensitivity_runs = 0;
 };
 ResidualJacobian EvaluateResidualJacobian(const PreparedFit& fit, const std::vector<double>& x,
-                                          const std::string& jacobian, int threads = 2);
+                                          const std::string& jacobian, int threads = 2,
+                                          bool check_support = true);
 
 // Student-t quantile t(0.975, dof) (Cornish–Fisher expansion; 1.96 for large dof).
 double StudentT975(int dof);

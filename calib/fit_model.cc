@@ -237,14 +237,23 @@ std::vector<int> SampleRows(const Trajectory& tr, double sample_rate, int n_samp
   return rows;
 }
 
+void TightenTolerances(Scenario* sc, double rtol) {
+  if (rtol > 0 && rtol < sc->solver.rtol) {
+    sc->solver.atol *= rtol / sc->solver.rtol;
+    sc->solver.rtol = rtol;
+  }
+}
+
 bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
                 std::vector<std::vector<double>>* out, std::string* error,
-                const DriveKnotChange& change) {
+                const DriveKnotChange& change, double rtol) {
   const PreparedLog& L = fit.logs[log];
   const FitProblem& p = fit.problem;
   SimulateOutcome r;
   try {
-    r = Simulate(LogScenarioAt(fit, log, x, change));
+    Scenario sc = LogScenarioAt(fit, log, x, change);
+    TightenTolerances(&sc, rtol);
+    r = Simulate(sc);
   } catch (const std::exception& e) {
     *error = L.name + ": " + e.what();
     return false;

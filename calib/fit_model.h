@@ -77,9 +77,14 @@ PreparedFit PrepareFit(const FitProblem& problem);
 // out[s][k] is signal problem.fit[s] at sample k (NaN where the run ended early). Returns
 // false with *error set when a value is out of its range or the simulation fails. `change`
 // moves one knot of one drive profile (the driving signal's uncertainty, calib/fit.h).
+// `rtol` > 0 tightens the run's tolerances (rtol, and atol by the same factor; never looser
+// than the problem's), for the exact Jacobian's support check (calib/exact_jacobian.h).
 bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
                 std::vector<std::vector<double>>* out, std::string* error,
-                const DriveKnotChange& change = DriveKnotChange{});
+                const DriveKnotChange& change = DriveKnotChange{}, double rtol = 0.0);
+
+// Tightens sc's solver tolerances to `rtol` (atol by the same factor); never loosens them.
+void TightenTolerances(Scenario* sc, double rtol);
 
 // The log's scenario with the model variables set to `x` (key units) and `change` applied:
 // what PredictLog simulates and the exact Jacobian differentiates. Throws InputError when a

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -101,8 +102,10 @@ TEST(ExactJacobian, SupportCheckNamesWhatTheSensitivitiesDoNotCover) {
 
 // A parameter that ComputeGradient accepts but that does not reach the AutoDiff evaluation
 // (read as a plain double): on the powertrain, the converter's K-factor table entries and the
-// turbine inertia (core/sim/powertrain_model, as merged at 20:41 UTC). The dyno log goes central
-// with both named; its other parameters do reach the sensitivities.
+// turbine inertia (core/sim/powertrain_model, as merged at 20:41 UTC); and a column that is
+// grossly wrong: d CB26_F_n_N / d μ_s after the lock (exact +69.9 vs FD −189.9 N at 8.832 s,
+// FD steady over h = 1e-3 … 1e-5 at rtol 1e-10; reported to the lead). The dyno log goes
+// central with these named; μ_k, k_v and c_v pass the check.
 TEST(ExactJacobian, DynoLogWithParametersTheSensitivitiesDoNotReachStaysCentral) {
   const PreparedFit fit = PrepareFit(LoadFitProblem(kSrc + "/data/fits/dyno_fit.yaml"));
   const std::vector<double> x = Initial(fit);
@@ -110,6 +113,9 @@ TEST(ExactJacobian, DynoLogWithParametersTheSensitivitiesDoNotReachStaysCentral)
   EXPECT_FALSE(ExactJacobianSupported(fit, 0, x, 2, &why));
   EXPECT_NE(why.find("K_factor_rad_s_per_sqrtNm[12]"), std::string::npos) << why;
   EXPECT_NE(why.find("J_t_kgm2"), std::string::npos) << why;
+  EXPECT_NE(why.find("disagree by more than 25 % for powertrain.wedge_actuators[0].hardware.clutch.mu_s"),
+            std::string::npos) << why;
+  std::printf("dyno: %s\n", why.c_str());
   EXPECT_EQ(why.find("mu_k"), std::string::npos) << why;
   EXPECT_EQ(why.find("k_v_Nm_per_rad"), std::string::npos) << why;
   EXPECT_EQ(why.find('\n'), std::string::npos) << why;
