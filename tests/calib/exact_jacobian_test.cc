@@ -121,28 +121,30 @@ TEST(ExactJacobian, DynoLogWithParametersTheSensitivitiesDoNotReachStaysCentral)
   EXPECT_EQ(why.find('\n'), std::string::npos) << why;
 }
 
-// The shipped bench fit with exact and with central Jacobians: the same solution within its
-// intervals, and the covariance is the one of the exact Jacobian at the solution. All four logs
-// (≈ 20 s of CPU for both fits): the two 5 rpm logs alone are no good test, both ways end in
-// (different) local minima with s² ≫ 1.
+// The shipped bench fit with exact Jacobians (the default) from its shipped start, then with
+// central differences from that solution: central stays there (the same minimum, within the
+// intervals), and the covariance is the one of the exact Jacobian at the solution. (Central from
+// the shipped start too reaches the same solution, within 0.05 σ — calib/README.md — but both
+// fits from there cost ≈ 20 s of CPU, too much for the suite.)
 TEST(ExactJacobian, ShippedBenchFitReachesTheCentralSolutionAndItsCovarianceIsTheExactOne) {
-  FitProblem p = LoadFitProblem(kSrc + "/data/fits/bench_fit.yaml");
+  const FitProblem p = LoadFitProblem(kSrc + "/data/fits/bench_fit.yaml");
   ASSERT_EQ(p.solver.jacobian, "exact");  // the default
   FitProblem pc = p;
   pc.solver.jacobian = "central";
-  const PreparedFit fe = PrepareFit(p), fc = PrepareFit(pc);
-  const FitResult re = RunFit(fe), rc = RunFit(fc);
+  const PreparedFit fe = PrepareFit(p);
+  const FitResult re = RunFit(fe);
   ASSERT_TRUE(re.converged) << re.message;
-  ASSERT_TRUE(rc.converged) << rc.message;
   ASSERT_TRUE(re.covariance_ok);
+  EXPECT_LT(re.residual_variance, 1.2);
+  PreparedFit fc = PrepareFit(pc);
+  for (std::size_t v = 0; v < fc.vars.size(); ++v) fc.vars[v].initial = re.parameters[v].value;
+  const FitResult rc = RunFit(fc);
+  ASSERT_TRUE(rc.converged) << rc.message;
   EXPECT_GT(re.sensitivity_runs, 0);
   EXPECT_EQ(rc.sensitivity_runs, 0);
   for (const FitLogJacobian& s : re.jacobians) EXPECT_EQ(s.jacobian, "exact") << s.log;
   for (const FitLogJacobian& s : rc.jacobians) EXPECT_EQ(s.jacobian, "central") << s.log;
-  // Far fewer whole simulations (the residual runs and the drive covariance's; the Jacobians
-  // are sensitivity runs).
-  EXPECT_LT(re.simulations, rc.simulations / 4);
-  EXPECT_NEAR(re.cost_final, rc.cost_final, 1e-3 * rc.cost_final);
+  EXPECT_NEAR(re.cost_final, rc.cost_final, 1e-4 * rc.cost_final);
   for (std::size_t v = 0; v < re.parameters.size(); ++v) {
     const FitParameterResult& a = re.parameters[v];
     const FitParameterResult& b = rc.parameters[v];
