@@ -120,8 +120,9 @@ bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<d
   for (int q = 0; q < np; ++q) {
     if (!(nc[q] > 1e-6 * largest)) continue;  // a column the log hardly sees: FD noise
     const std::string& name = fit.problem.parameters[fit.vars[L.model_vars[q]].param].name;
+    const bool unread = std::find(run.unread.begin(), run.unread.end(), name) != run.unread.end();
     if (ne[q] < 1e-6 * nc[q])
-      missing.push_back(name);
+      missing.push_back(name + (unread ? " (read by no AutoDiff evaluation)" : ""));
     else if (nd[q] > 0.25 * 0.25 * nc[q])
       wrong.push_back(name + " (" + FormatRounded(std::sqrt(nd[q] / nc[q]) * 100.0) + " %)");
   }
@@ -168,6 +169,7 @@ bool LogSignalJacobian(const PreparedFit& fit, int log, const std::vector<double
       for (int q = 0; q < np; ++q) out->d[q][s][k] = gr[std::size_t(cols[s]) * np + q];
   }
   out->stats = g.stats;
+  out->unread = g.unread;
   return true;
 }
 

@@ -52,6 +52,7 @@ bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<d
 struct LogJacobianRun {
   std::vector<std::vector<std::vector<double>>> d;  // [q][signal][sample]
   SensitivityStats stats;
+  std::vector<std::string> unread;  // parameters no AutoDiff evaluation read (GradientResult)
 };
 bool LogSignalJacobian(const PreparedFit& fit, int log, const std::vector<double>& x,
                        const std::vector<int>& subset, double rtol, LogJacobianRun* out,

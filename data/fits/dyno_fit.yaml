@@ -31,4 +31,9 @@ parameters:
   - {name: powertrain.converter.J_t_kgm2, initial: 0.06, lower: 0.02, upper: 0.2}
   - {name: offset.output_torque_Nm, initial: 0, lower: -50, upper: 50, scale: 1}
 loss: {kind: huber, scale: 3}
-solver: {max_iterations: 80, threads: 2, multistart: 8, screen_iterations: 12}
+# Central-difference Jacobians, on purpose: the exact ones (sensitivities) are the pointwise
+# derivative of each sample, which misses the jump of the sampled torque and speeds where the
+# lock moves across a sample; from the multistart's best start they lead the solver into a wrong
+# minimum (s² 4.1, k_v at its bound) where central differences reach the truth (calib/README.md).
+# K_factor[12] and J_t do not reach the sensitivities yet either.
+solver: {max_iterations: 80, threads: 2, multistart: 8, screen_iterations: 12, jacobian: central}

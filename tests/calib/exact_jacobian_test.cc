@@ -102,10 +102,9 @@ TEST(ExactJacobian, SupportCheckNamesWhatTheSensitivitiesDoNotCover) {
 
 // A parameter that ComputeGradient accepts but that does not reach the AutoDiff evaluation
 // (read as a plain double): on the powertrain, the converter's K-factor table entries and the
-// turbine inertia (core/sim/powertrain_model, as merged at 20:41 UTC); and a column that is
-// grossly wrong: d CB26_F_n_N / d μ_s after the lock (exact +69.9 vs FD −189.9 N at 8.832 s,
-// FD steady over h = 1e-3 … 1e-5 at rtol 1e-10; reported to the lead). The dyno log goes
-// central with these named; μ_k, k_v and c_v pass the check.
+// turbine inertia (main at 37431e7; core reports them as unread too). The dyno log goes central
+// with both named; μ_s, μ_k, k_v and c_v pass the check. (Before 37431e7 the check also caught
+// a wrong μ_s column: d CB26_F_n_N@8.832 s / d μ_s +69.9 exact vs −189.9 FD; now −189.87 both.)
 TEST(ExactJacobian, DynoLogWithParametersTheSensitivitiesDoNotReachStaysCentral) {
   const PreparedFit fit = PrepareFit(LoadFitProblem(kSrc + "/data/fits/dyno_fit.yaml"));
   const std::vector<double> x = Initial(fit);
@@ -113,8 +112,7 @@ TEST(ExactJacobian, DynoLogWithParametersTheSensitivitiesDoNotReachStaysCentral)
   EXPECT_FALSE(ExactJacobianSupported(fit, 0, x, 2, &why));
   EXPECT_NE(why.find("K_factor_rad_s_per_sqrtNm[12]"), std::string::npos) << why;
   EXPECT_NE(why.find("J_t_kgm2"), std::string::npos) << why;
-  EXPECT_NE(why.find("disagree by more than 25 % for powertrain.wedge_actuators[0].hardware.clutch.mu_s"),
-            std::string::npos) << why;
+  EXPECT_EQ(why.find("mu_s"), std::string::npos) << why;
   std::printf("dyno: %s\n", why.c_str());
   EXPECT_EQ(why.find("mu_k"), std::string::npos) << why;
   EXPECT_EQ(why.find("k_v_Nm_per_rad"), std::string::npos) << why;
