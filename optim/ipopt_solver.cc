@@ -1,5 +1,6 @@
-// Ipopt (interior point, MUMPS) on the NlpProblem: central finite-difference gradients of f and
-// of every constraint (one parallel batch of 2n points per gradient), a limited-memory
+// Ipopt (interior point, MUMPS) on the NlpProblem: the Tracker's gradients of f and of every
+// constraint (exact where the problem has them, else one parallel batch of 2n central-difference
+// points per gradient), a limited-memory
 // quasi-Newton Hessian, bounds on the scaled variables. Ipopt 3.11 has no get_curr_iterate():
 // the iterates are followed through the evaluations (the Tracker keeps the best feasible).
 #include <IpIpoptApplication.hpp>

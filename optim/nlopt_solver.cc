@@ -1,5 +1,6 @@
 // NLopt (2.7, C++ API) on the NlpProblem, the algorithm chosen by name. Derivative-based ones
-// (LD_*) get the Tracker's central finite differences; algorithms without inequality
+// (LD_*) get the Tracker's gradients (exact where the problem has them, else central finite
+// differences); algorithms without inequality
 // constraints (BOBYQA, DIRECT_L, ...) run inside AUGLAG. A point that cannot be evaluated is
 // handed to NLopt as f = 1e6 with every g_j = +1e3 (clearly infeasible; the Tracker never
 // reports it as an answer).
@@ -52,11 +53,16 @@ void Grad(Ctx* c, const double* y) {
 double Objective(unsigned n, const double* y, double* grad, void* data) {
   Ctx* c = static_cast<Ctx*>(data);
   if (!c->t->budget_left()) throw nlopt::forced_stop();
+  // With exact gradients, the gradient first: its sensitivity run also gives the value, so a
+  // point NLopt wants differentiated costs no plain run. Differences keep their order (value,
+  // history row, then the stencil).
+  const bool exact_first = grad && c->t->exact();
+  if (exact_first) Grad(c, y);
   const PointValue v = c->t->Value(y);
   ++c->calls;
   c->t->Iterate(y, c->calls);
   if (grad) {
-    Grad(c, y);
+    if (!exact_first) Grad(c, y);
     for (unsigned i = 0; i < n; ++i) grad[i] = c->grad_ok ? c->df[i] : 0.0;
   }
   return v.ok ? v.f : kFailF;

@@ -5,6 +5,13 @@
 // space-filling samples run in parallel; a point that cannot be evaluated (the simulation
 // failed, the shift did not complete, a set broke a table) comes back with ok = false and the
 // reason: it is infeasible, never a number posing as a feasible value.
+//
+// Exact gradients (issue 7) are optional: a problem that can differentiate itself (the shift
+// problem through CVODES forward sensitivities, core/sim/gradient.h) says so in HasGradients()
+// and answers GradientMany(); the solvers then use them instead of central differences (option
+// `gradients`, optim/solver.h). A point it cannot differentiate exactly (a metric that is not
+// differentiable there, the sensitivity run failed) comes back with exact = false and the
+// reason, and the solvers difference that point instead.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -17,6 +24,16 @@ struct PointValue {
   double f = 0.0;          // objective (valid when ok)
   std::vector<double> g;   // constraints, feasible when <= 0 (valid when ok)
   double MaxViolation() const;  // max(0, g_j); +inf when !ok
+};
+
+// The value at a point and, when exact, its derivatives per unit of x (not of the scaled x the
+// solvers see): df[i] = df/dx_i, dg[j * n + i] = dg_j/dx_i (m x n, row-major).
+struct PointGradient {
+  PointValue value;         // from the same run (ok = false: the point itself failed)
+  bool exact = false;       // df, dg valid; false: difference this point instead
+  std::string reason;       // why not exact (one line), e.g. a metric not differentiable there
+  std::vector<double> df;   // n
+  std::vector<double> dg;   // m x n
 };
 
 class NlpProblem {
@@ -33,6 +50,13 @@ class NlpProblem {
   // Evaluates every point (in parallel where the problem can); results in input order.
   virtual std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) = 0;
   std::size_t num_constraints() const { return constraint_names().size(); }
+
+  // Exact gradients: true when GradientMany() can answer (then it is called instead of 2n
+  // finite-difference evaluations per gradient). Each point of GradientMany costs the problem
+  // about one evaluation (one sensitivity run per operating point for the shift problem).
+  virtual bool HasGradients() const { return false; }
+  // Results in input order. Default: every point not exact ("no exact gradients").
+  virtual std::vector<PointGradient> GradientMany(const std::vector<std::vector<double>>& xs);
 };
 
 }  // namespace wedgeshift

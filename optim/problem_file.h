@@ -15,7 +15,7 @@
 //   constraints:                                     # metric <= max and/or metric >= min
 //     - {metric: shift.shift_time_s, max: 0.6}       # the shift completes (smooth form)
 //     - {metric: shift.peak_current_A, max: 10}
-//   solver: {name: ipopt, max_evaluations: 300}
+//   solver: {name: ipopt, max_evaluations: 300}     # gradients: exact (default) | finite_difference
 //
 // Units: `lower`, `upper`, `initial`, `scale` are in the parameter's key units (the suffix of
 // its name: F_n_N -> N, time_s -> s); `reference`, `max`, `min` in the metric's unit (the
@@ -107,6 +107,7 @@ struct SolverSection {
   int starts = 1;
   int seed = 1;
   double min_knot_gap = 1e-3;
+  std::string gradients = "exact";
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -127,6 +128,10 @@ struct SolverSection {
     a->Visit(Count{"seed", &seed, 0, 1000000000, "seed of the multi-start points", false});
     a->Visit(Quantity{"min_knot_gap_s", &min_knot_gap, kUnit, 1e-6, 1.0,
                       "free knot times keep at least this gap to their neighbours", false});
+    a->Visit(Choice{"gradients", &gradients, {"exact", "finite_difference"},
+                    "gradients for ipopt and the LD_ algorithms: exact (CVODES sensitivities; "
+                    "central differences where a metric is not differentiable) or "
+                    "finite_difference (central, fd_step)", false});
   }
 };
 

@@ -17,6 +17,7 @@
 #include "app/io/yaml_archive.h"
 #include "core/common/config_check.h"
 #include "core/common/error.h"
+#include "core/sim/gradient.h"
 
 namespace wedgeshift {
 
@@ -206,6 +207,13 @@ void ShiftProblem::Init(std::size_t jobs) {
   }
   for (const OrderPair& op : order_) constraint_names_.push_back(op.name);
   for (const FreeVariable& v : pf.variables) changed_.push_back(SplitParameterPath(v.parameter));
+  const auto add_metric = [&](const std::string& m) {
+    for (const std::string& q : gradient_metrics_)
+      if (q == m) return;
+    gradient_metrics_.push_back(m);
+  };
+  for (const ObjectiveTerm& t : pf.objective) add_metric(t.metric);
+  for (const MetricConstraint& c : pf.constraints) add_metric(c.metric);
   if (jobs < 1) jobs = 1;
   for (std::size_t t = 0; t < jobs; ++t) {
     auto s = std::make_unique<Slot>();
@@ -381,6 +389,138 @@ std::vector<PointValue> ShiftProblem::EvaluateMany(const std::vector<std::vector
   }
   for (std::size_t i = 0; i < xs.size(); ++i)
     if (out[i].g.empty() && !out[i].ok) out[i] = cache_[keys[i]];  // duplicates in the batch
+  return out;
+}
+
+// ---- Exact gradients --------------------------------------------------------------------------
+
+std::string ShiftProblem::gradients_off_reason() const {
+  std::lock_guard<std::mutex> lock(gradients_mutex_);
+  return gradients_off_reason_;
+}
+
+PointGradient ShiftProblem::GradientIn(Slot* slot, const std::vector<double>& x) {
+  PointGradient pg;
+  PointValue& pv = pg.value;
+  const std::size_t n = x.size(), nc = pf_.constraints.size(), m = constraint_names_.size();
+  pv.g.assign(m, 0.0);
+  pg.df.assign(n, 0.0);
+  pg.dg.assign(m * n, 0.0);
+  const auto not_exact = [&](const std::string& why) {
+    pg.exact = false;
+    pg.reason = why;
+    return pg;
+  };
+  if (gradients_off_) return not_exact(gradients_off_reason());
+  // Knot order: linear, g = (t_a + gap - t_b) / 0.01 as in EvaluateIn.
+  for (std::size_t j = 0; j < order_.size(); ++j) {
+    const OrderPair& op = order_[j];
+    const std::size_t row = points_.size() * nc + j;
+    const double ta = op.a >= 0 ? x[op.a] : op.ta, tb = op.b >= 0 ? x[op.b] : op.tb;
+    pv.g[row] = (ta + pf_.solver.min_knot_gap - tb) / 0.01;
+    if (op.a >= 0) pg.dg[row * n + op.a] += 1.0 / 0.01;
+    if (op.b >= 0) pg.dg[row * n + op.b] -= 1.0 / 0.01;
+  }
+  GradientRequest req;
+  for (const FreeVariable& v : pf_.variables) req.wrt.push_back(v.parameter);
+  req.metrics = gradient_metrics_;
+  double f = 0.0;
+  for (std::size_t k = 0; k < slot->scenarios.size(); ++k) {
+    Scenario& sc = slot->scenarios[k];
+    const std::string at = points_.size() > 1 ? " at " + point_names_[k] : "";
+    GradientResult gr;
+    try {
+      for (std::size_t i = 0; i < n; ++i) slot->refs[k][i].SetInKeyUnits(x[i]);
+      CheckConfigAlong(&sc, "point", changed_);
+    } catch (const std::exception& e) {
+      pv.reason = std::string("rejected") + at + ": " + e.what();
+      return not_exact(pv.reason);  // the plain evaluation says so again, with the same reason
+    }
+    try {
+      gr = ComputeGradient(sc, req);
+    } catch (const InputError& e) {
+      // The request itself (a metric, parameter or scenario kind the gradient code does not
+      // take): no point will do better, so exact gradients end here for this problem.
+      std::lock_guard<std::mutex> lock(gradients_mutex_);
+      if (!gradients_off_) gradients_off_reason_ = std::string("exact gradients unavailable: ") + e.what();
+      gradients_off_ = true;
+      return not_exact(gradients_off_reason_);
+    } catch (const std::exception& e) {
+      return not_exact(std::string("sensitivity run failed") + at + ": " + e.what());
+    }
+    const auto find = [&](const std::string& name) -> const MetricGradient* {
+      for (const MetricGradient& mg : gr.metrics)
+        if (mg.name == name) return &mg;
+      return nullptr;
+    };
+    // Every metric first: a value that is missing or not finite leaves the point to the plain
+    // evaluation (its reason, e.g. the shift did not complete); one not differentiable here
+    // leaves the gradient to differences, the value stays.
+    std::string not_diff;
+    for (const std::string& name : gradient_metrics_) {
+      const MetricGradient* mg = find(name);
+      if (mg == nullptr || !std::isfinite(mg->value))
+        return not_exact("metric " + name + " has no value in the sensitivity run" + at);
+      if (!mg->differentiable || mg->gradient.size() != n)
+        not_diff += (not_diff.empty() ? "" : "; ") + name + " is not differentiable" + at +
+                    (mg->note.empty() ? "" : " (" + mg->note + ")");
+    }
+    const bool diff = not_diff.empty();
+    for (const ObjectiveTerm& t : pf_.objective) {
+      const MetricGradient& mg = *find(t.metric);
+      f += t.weight * mg.value / t.reference;
+      if (diff)
+        for (std::size_t i = 0; i < n; ++i) pg.df[i] += t.weight * mg.gradient[i] / t.reference;
+    }
+    for (std::size_t c = 0; c < nc; ++c) {
+      const MetricConstraint& mc = pf_.constraints[c];
+      const MetricGradient& mg = *find(mc.metric);
+      const std::size_t row = k * nc + c;
+      // g = max((v - max) / s_max, (min - v) / s_min): the gradient of the larger branch.
+      double g = -HUGE_VAL, sign = 0.0, s_active = 1.0;
+      if (!std::isnan(mc.max)) {
+        const double s = mc.scale > 0 ? mc.scale : (mc.max != 0 ? std::abs(mc.max) : 1.0);
+        g = (mg.value - mc.max) / s;
+        sign = 1.0;
+        s_active = s;
+      }
+      if (!std::isnan(mc.min)) {
+        const double s = mc.scale > 0 ? mc.scale : (mc.min != 0 ? std::abs(mc.min) : 1.0);
+        if ((mc.min - mg.value) / s > g) {
+          g = (mc.min - mg.value) / s;
+          sign = -1.0;
+          s_active = s;
+        }
+      }
+      pv.g[row] = g;
+      if (diff)
+        for (std::size_t i = 0; i < n; ++i) pg.dg[row * n + i] = sign * mg.gradient[i] / s_active;
+    }
+    if (!std::isfinite(f)) return not_exact("objective is not finite" + at);
+    if (!diff)  // keep going: the value of every operating point is still wanted
+      pg.reason += (pg.reason.empty() ? "" : "; ") + not_diff;
+  }
+  pv.ok = true;
+  pv.f = f;
+  if (pg.reason.empty()) pg.exact = true;
+  return pg;
+}
+
+std::vector<PointGradient> ShiftProblem::GradientMany(const std::vector<std::vector<double>>& xs) {
+  // One point per slot at a time, as EvaluateMany (each slot owns its scenario copies).
+  std::vector<PointGradient> out(xs.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&](Slot* slot) {
+    for (std::size_t w = next++; w < xs.size(); w = next++) out[w] = GradientIn(slot, xs[w]);
+  };
+  const std::size_t nt = std::min(slots_.size(), xs.size());
+  if (nt <= 1) {
+    work(slots_[0].get());
+  } else {
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < nt; ++t) threads.emplace_back(work, slots_[t].get());
+    for (std::thread& t : threads) t.join();
+  }
   return out;
 }
 

@@ -9,6 +9,16 @@
 // Every evaluation is cached by the exact bits of x and, with a cache file, appended to it as
 // one CSV line: a killed run, rerun with the same problem, replays the same solver path from
 // the cache without simulating again (the solvers are deterministic given the values).
+//
+// Exact gradients (issue 7): per operating point one run with CVODES forward sensitivities
+// (ComputeGradient of core/sim/gradient.h) with respect to the free variables' dotted paths,
+// of the objective's and constraints' metrics; the knot-order constraints are linear (constant
+// gradients). A point where a metric is not differentiable (or the sensitivity run fails) comes
+// back not exact and the solvers difference it; a request the gradient code rejects as a whole
+// (a metric or parameter it does not know, an unsupported scenario kind) switches exact
+// gradients off for the problem (HasGradients() false from then on, the reason kept). Gradient
+// runs are not written to the evaluation cache (a resumed run recomputes them, deterministic).
+#include <atomic>
 #include <cstddef>
 #include <map>
 #include <memory>
@@ -52,6 +62,10 @@ class ShiftProblem : public NlpProblem {
   std::vector<double> initial() const override;
   std::vector<double> scale() const override;
   std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override;
+  bool HasGradients() const override { return !gradients_off_; }
+  std::vector<PointGradient> GradientMany(const std::vector<std::vector<double>>& xs) override;
+  // Why HasGradients() turned false (empty while it is true).
+  std::string gradients_off_reason() const;
 
   // Checks every objective and constraint metric against a run of the initial point (a name
   // no run produces is an InputError naming the problem file and key).
@@ -84,6 +98,8 @@ class ShiftProblem : public NlpProblem {
   };
   void Init(std::size_t jobs);
   PointValue EvaluateIn(Slot* slot, const std::vector<double>& x) const;
+  PointGradient GradientIn(Slot* slot, const std::vector<double>& x);
+
   std::string CacheKey(const std::vector<double>& x) const;
   std::string Fingerprint() const;
 
@@ -101,6 +117,10 @@ class ShiftProblem : public NlpProblem {
   std::map<std::string, PointValue> cache_;
   std::string cache_path_;
   std::size_t cache_hits_ = 0;
+  std::vector<std::string> gradient_metrics_;  // objective and constraint metrics, once each
+  std::atomic<bool> gradients_off_{false};
+  mutable std::mutex gradients_mutex_;
+  std::string gradients_off_reason_;
 };
 
 }  // namespace wedgeshift

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/common/error.h"
+#include "core/common/parameter_path.h"
 #include "optim/solver_internal.h"
 
 namespace wedgeshift {
@@ -30,8 +31,13 @@ std::vector<std::vector<double>> LatinHypercube(std::size_t count, const std::ve
   return pts;
 }
 
+std::vector<std::string> GradientModeNames() { return {"exact", "finite_difference"}; }
+
 OptimResult Optimise(NlpProblem* problem, const OptimOptions& o, const ProgressFn& progress) {
   using namespace optim_internal;
+  const std::vector<std::string> modes = GradientModeNames();
+  if (std::find(modes.begin(), modes.end(), o.gradients) == modes.end())
+    throw InputError("--gradients " + o.gradients + ": unknown; allowed: " + JoinList(modes));
   const bool ipopt = o.solver == "ipopt";
   std::string algorithm;
   if (!ipopt) {

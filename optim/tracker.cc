@@ -14,12 +14,19 @@ double PointValue::MaxViolation() const {
   return v;
 }
 
+std::vector<PointGradient> NlpProblem::GradientMany(const std::vector<std::vector<double>>& xs) {
+  std::vector<PointGradient> out(xs.size());
+  for (PointGradient& g : out) g.reason = "the problem has no exact gradients";
+  return out;
+}
+
 namespace optim_internal {
 
 Tracker::Tracker(NlpProblem* p, const OptimOptions& o, const ProgressFn& progress)
     : p_(p), o_(o), progress_(progress), n_(p->num_variables()), m_(p->num_constraints()),
       scale_(p->scale()), lo_(p->lower()), hi_(p->upper()), ctol_(o.constraint_tol),
-      budget_(o.max_evaluations), t0_(std::chrono::steady_clock::now()) {
+      budget_(o.max_evaluations), t0_(std::chrono::steady_clock::now()), cpu0_(std::clock()) {
+  exact_ = o.gradients == "exact" && p->HasGradients();
   for (std::size_t i = 0; i < n_; ++i) {
     if (!(scale_[i] > 0)) scale_[i] = 1.0;
     ylo_.push_back(lo_[i] / scale_[i]);
@@ -46,6 +53,10 @@ double Tracker::elapsed() const {
 
 void Tracker::Record(const std::vector<double>& x, const PointValue& v) {
   ++evaluations_;
+  Consider(x, v);
+}
+
+void Tracker::Consider(const std::vector<double>& x, const PointValue& v) {
   if (feasible(v)) {
     if (!have_best_ || v.f < best_.f) {
       have_best_ = true;
@@ -63,14 +74,23 @@ void Tracker::Record(const std::vector<double>& x, const PointValue& v) {
   }
 }
 
-const PointValue& Tracker::Value(const double* y) {
+const PointValue* Tracker::Recent(const double* y) const {
   for (const auto& r : recent_)
-    if (std::equal(r.first.begin(), r.first.end(), y)) return r.second;
+    if (std::equal(r.first.begin(), r.first.end(), y)) return &r.second;
+  return nullptr;
+}
+
+void Tracker::Remember(const double* y, const PointValue& v) {
+  if (recent_.size() >= 8) recent_.erase(recent_.begin());
+  recent_.emplace_back(std::vector<double>(y, y + n_), v);
+}
+
+const PointValue& Tracker::Value(const double* y) {
+  if (const PointValue* r = Recent(y)) return *r;
   const std::vector<double> x = ToX(y);
   const PointValue v = p_->EvaluateMany({x}).front();
   Record(x, v);
-  if (recent_.size() >= 8) recent_.erase(recent_.begin());
-  recent_.emplace_back(std::vector<double>(y, y + n_), v);
+  Remember(y, v);
   return recent_.back().second;
 }
 
@@ -83,8 +103,47 @@ std::vector<PointValue> Tracker::ValueMany(const std::vector<std::vector<double>
 }
 
 bool Tracker::Gradients(const double* y, std::vector<double>* df, std::vector<double>* dg) {
+  if (exact_) {
+    const int r = ExactGradients(y, df, dg);
+    if (r != 0) return r > 0;
+    ++fd_fallbacks_;
+  }
+  return FiniteDifferences(y, df, dg);
+}
+
+int Tracker::ExactGradients(const double* y, std::vector<double>* df, std::vector<double>* dg) {
+  const std::vector<double> x = ToX(y);
+  const PointGradient pg = p_->GradientMany({x}).front();
+  ++exact_gradients_;  // one sensitivity run (per operating point), counted against the budget
+  const PointValue* known = Recent(y);
+  if (known == nullptr && pg.value.ok) {
+    // The sensitivity run's value stands for the point (no plain run of it): recorded for the
+    // best feasible point like any evaluation, cached for the solver's f and g at y.
+    Consider(x, pg.value);
+    Remember(y, pg.value);
+    known = &recent_.back().second;
+  }
+  if (known != nullptr && !known->ok) return -1;  // the plain run of y failed: no gradient
+  if (!pg.exact || !pg.value.ok || pg.df.size() != n_ || pg.dg.size() != m_ * n_) {
+    if (fallback_reason_.empty())
+      fallback_reason_ = pg.reason.empty() ? "no exact gradient" : pg.reason;
+    return 0;  // central differences at this point (they evaluate y plainly if need be)
+  }
+  // The solvers see y = x / scale: d/dy = d/dx * scale.
+  df->assign(n_, 0.0);
+  dg->assign(m_ * n_, 0.0);
+  for (std::size_t i = 0; i < n_; ++i) {
+    (*df)[i] = pg.df[i] * scale_[i];
+    for (std::size_t j = 0; j < m_; ++j) (*dg)[j * n_ + i] = pg.dg[j * n_ + i] * scale_[i];
+  }
+  return 1;
+}
+
+bool Tracker::FiniteDifferences(const double* y, std::vector<double>* df,
+                                std::vector<double>* dg) {
   const PointValue v0 = Value(y);  // copy: Value() may evict it below
   if (!v0.ok) return false;
+  ++fd_gradients_;
   // Stencil: y ± h_i e_i, h_i a fraction of the variable's range; one-sided at a bound.
   std::vector<std::vector<double>> pts;
   std::vector<double> yp(n_), ym(n_);
@@ -119,6 +178,8 @@ void Tracker::Iterate(const double* y, std::size_t iteration) {
   HistoryRow r;
   r.iteration = iteration;
   r.evaluations = evaluations_;
+  r.exact_gradients = exact_gradients_;
+  r.fd_fallbacks = fd_fallbacks_;
   r.start = start_;
   const PointValue* v = nullptr;
   for (const auto& rc : recent_)
@@ -133,7 +194,13 @@ void Tracker::Iterate(const double* y, std::size_t iteration) {
 
 void Tracker::FillResult(OptimResult* r) const {
   r->evaluations = evaluations_;
+  r->exact_gradients = exact_gradients_;
+  r->fd_gradients = fd_gradients_;
+  r->fd_fallbacks = fd_fallbacks_;
+  r->fallback_reason = fallback_reason_;
+  r->gradients = exact_ ? "exact" : "finite_difference";
   r->wall_time_s = elapsed();
+  r->cpu_time_s = static_cast<double>(std::clock() - cpu0_) / CLOCKS_PER_SEC;
   r->history = history_;
   r->feasible = have_best_;
   if (have_best_) {

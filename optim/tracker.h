@@ -1,9 +1,17 @@
 #pragma once
 // What every solver adapter shares (internal to optim/): the problem in scaled coordinates
 // y = x / scale, the count of evaluations against the budget, the best feasible point seen,
-// central finite-difference gradients of f and of every g_j evaluated in one parallel batch
-// (per-variable steps scaled to the bounds, one-sided at a bound or where one side fails).
+// the gradients of f and of every g_j: exact from the problem's GradientMany where it has them
+// and the option asks for them (df/dy = df/dx * scale), else central finite differences
+// evaluated in one parallel batch (per-variable steps scaled to the bounds, one-sided at a
+// bound or where one side fails), also for each point the problem cannot differentiate.
+//
+// Budget accounting (max_evaluations per start): each plain evaluation counts one, each
+// exact-gradient point counts one (it is one sensitivity run per operating point instead of
+// the 2n runs of a central-difference stencil; it runs longer than a plain evaluation, which
+// the wall and CPU times show), a fallback counts its exact attempt plus its 2n stencil points.
 #include <chrono>
+#include <ctime>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -28,14 +36,19 @@ class Tracker {
 
   // Value at y (cached: the last few points are kept, solvers ask f and g separately).
   const PointValue& Value(const double* y);
-  // Gradient of f (n) and Jacobian of g (m x n, row-major) at y, by central differences.
-  // Returns false when the point or every stencil point of some variable failed.
+  // Gradient of f (n) and Jacobian of g (m x n, row-major) at y, in y: exact or by central
+  // differences (see above). Returns false when the point or every stencil point of some
+  // variable failed. An exact gradient at a point not yet evaluated also gives its value (the
+  // sensitivity run's; Value(y) then returns it without another run).
   bool Gradients(const double* y, std::vector<double>* df, std::vector<double>* dg);
+  bool exact() const { return exact_; }
   // Many points at once (multi-start, global samples); recorded like the others.
   std::vector<PointValue> ValueMany(const std::vector<std::vector<double>>& ys);
 
-  bool budget_left() const { return evaluations_ < budget_; }
+  bool budget_left() const { return evaluations_ + exact_gradients_ < budget_; }
   std::size_t evaluations() const { return evaluations_; }
+  // What the budget counts (see above).
+  std::size_t spent() const { return evaluations_ + exact_gradients_; }
   void set_budget(std::size_t b) { budget_ = b; }
   // An iteration ended at y (history row, progress line).
   void Iterate(const double* y, std::size_t iteration);
@@ -48,6 +61,13 @@ class Tracker {
 
  private:
   void Record(const std::vector<double>& x, const PointValue& v);
+  // Best feasible / least violation bookkeeping of Record(), without counting.
+  void Consider(const std::vector<double>& x, const PointValue& v);
+  const PointValue* Recent(const double* y) const;
+  void Remember(const double* y, const PointValue& v);
+  // 1: done; 0: fall back to differences; -1: the point failed.
+  int ExactGradients(const double* y, std::vector<double>* df, std::vector<double>* dg);
+  bool FiniteDifferences(const double* y, std::vector<double>* df, std::vector<double>* dg);
 
   NlpProblem* p_;
   OptimOptions o_;
@@ -57,6 +77,11 @@ class Tracker {
   double ctol_;
   std::size_t budget_;
   std::size_t evaluations_ = 0;
+  bool exact_ = false;                 // exact gradients in use
+  std::size_t exact_gradients_ = 0;    // GradientMany points
+  std::size_t fd_gradients_ = 0;       // central-difference gradients (fallbacks included)
+  std::size_t fd_fallbacks_ = 0;
+  std::string fallback_reason_;        // the first
   std::size_t start_ = 0;
   std::vector<std::pair<std::vector<double>, PointValue>> recent_;  // last points (y)
   bool have_best_ = false;
@@ -67,6 +92,7 @@ class Tracker {
   PointValue least_;
   std::vector<HistoryRow> history_;
   std::chrono::steady_clock::time_point t0_;
+  std::clock_t cpu0_;
 };
 
 }  // namespace optim_internal

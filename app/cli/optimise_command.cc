@@ -39,7 +39,11 @@ std::string Num(double v) { return FormatNumber(v); }
 // The progress detail of an iteration (the count, rate and ETA are the evaluations').
 std::string IterationDetail(const HistoryRow& r) {
   std::ostringstream o;
-  o << "start " << r.start << ", iteration " << r.iteration << ", objective "
+  o << "start " << r.start << ", iteration " << r.iteration;
+  if (r.exact_gradients > 0)
+    o << ", " << r.exact_gradients << " exact gradients"
+      << (r.fd_fallbacks > 0 ? " (" + std::to_string(r.fd_fallbacks) + " by differences)" : "");
+  o << ", objective "
     << std::setprecision(6) << r.objective << ", violation " << std::setprecision(3)
     << r.max_violation << ", best feasible " << std::setprecision(6) << r.best_feasible;
   return o.str();
@@ -108,6 +112,10 @@ std::function<int()> AddOptimiseCommand(CLI::App& app) {
       ->check(CLI::Range(1, 10000000));
   sub->add_option("--starts", args->starts, "multi-start count (default: solver.starts)")
       ->check(CLI::Range(1, 1000));
+  sub->add_option("--gradients", args->gradients,
+                  "gradients for ipopt and the LD_ algorithms: exact (sensitivities; differences "
+                  "where not differentiable) or finite_difference; default: solver.gradients")
+      ->check(CLI::IsMember(GradientModeNames()));
   sub->add_flag("--fresh", args->fresh, "ignore DIR/evaluations.csv of an earlier run");
   return [sub, args]() { return *sub ? RunOptimise(*args, std::cout) : -1; };
 }
@@ -122,6 +130,7 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   o.tol = pf.solver.tol;
   o.constraint_tol = pf.solver.constraint_tol;
   o.fd_step = pf.solver.fd_step;
+  o.gradients = args.gradients.empty() ? pf.solver.gradients : args.gradients;
   o.starts = static_cast<std::size_t>(args.starts > 0 ? args.starts : pf.solver.starts);
   o.seed = static_cast<unsigned>(pf.solver.seed);
   const std::size_t jobs =
@@ -153,10 +162,10 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   if (show_progress)
     report_progress = [&](const HistoryRow& h) {
       last = h;
-      progress.Update(static_cast<long>(h.evaluations), IterationDetail(h));
+      progress.Update(static_cast<long>(h.evaluations + h.exact_gradients), IterationDetail(h));
     };
   const OptimResult r = Optimise(&problem, o, report_progress);
-  progress.Finish(static_cast<long>(r.evaluations), IterationDetail(last));
+  progress.Finish(static_cast<long>(r.evaluations + r.exact_gradients), IterationDetail(last));
 
   // Outputs, from the best feasible point (or the least violation when none).
   const std::vector<double>& x = r.x.empty() ? r.x0 : r.x;
@@ -172,11 +181,12 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   WriteText(dir + "/calibration.dcm", CalibrationDcm(best.powertrain.shift, dcm));
   {
     std::ostringstream h;
-    h << "start,iteration,evaluations,objective,max_violation,best_feasible_objective,wall_time_s\n";
+    h << "start,iteration,evaluations,objective,max_violation,best_feasible_objective,wall_time_s,"
+         "exact_gradients,fd_fallbacks\n";
     for (const HistoryRow& row : r.history)
       h << row.start << "," << row.iteration << "," << row.evaluations << "," << Num(row.objective)
         << "," << Num(row.max_violation) << "," << Num(row.best_feasible) << ","
-        << Num(row.wall_time_s) << "\n";
+        << Num(row.wall_time_s) << "," << row.exact_gradients << "," << row.fd_fallbacks << "\n";
     WriteText(dir + "/history.csv", h.str());
   }
   std::vector<ShiftProblem::Detail> before, after;
@@ -189,8 +199,15 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   if (!r.feasible) s["infeasible_reason"] = r.infeasible_reason;
   s["evaluations"] = r.evaluations;
   s["simulations_from_cache"] = problem.cache_hits();
+  // Gradient cost (optim/solver.h): sensitivity runs and central-difference gradients.
+  s["gradients"] = r.gradients;
+  s["exact_gradients"] = r.exact_gradients;
+  s["fd_gradients"] = r.fd_gradients;
+  s["fd_fallbacks"] = r.fd_fallbacks;
+  if (!r.fallback_reason.empty()) s["fallback_reason"] = r.fallback_reason;
   s["iterations"] = r.iterations;
   s["wall_time_s"] = r.wall_time_s;
+  s["cpu_time_s"] = r.cpu_time_s;
   s["jobs"] = jobs;
   s["objective_definition"] = "sum over operating points and terms of weight * metric / reference";
   s["before"] = PointJson(problem, r.x0, r.value0, &before);
@@ -201,7 +218,10 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   std::ostringstream line;
   line << pf.name << ": " << (r.feasible ? "feasible" : "NO FEASIBLE POINT") << ", objective "
        << std::setprecision(6) << (r.value0.ok ? r.value0.f : NAN) << " -> "
-       << (r.value.ok ? r.value.f : NAN) << ", " << r.evaluations << " evaluations, "
+       << (r.value.ok ? r.value.f : NAN) << ", " << r.evaluations << " evaluations"
+       << (r.exact_gradients > 0 ? " + " + std::to_string(r.exact_gradients) + " exact gradients"
+                                 : std::string())
+       << ", "
        << std::setprecision(3) << r.wall_time_s << " s, " << r.status << " -> " << dir << "/\n";
   out << line.str();
   OptimiseOutcome oc;

@@ -1,5 +1,6 @@
 #pragma once
-// `wedgeshift optimise PROBLEM.yaml --out DIR [--solver ipopt | nlopt:ALGORITHM] [--jobs N]`
+// `wedgeshift optimise PROBLEM.yaml --out DIR [--solver ipopt | nlopt:ALGORITHM] [--jobs N]
+//  [--gradients exact | finite_difference]`
 // (issue 6): optimises the shift calibration a problem file describes (optim/problem_file.h)
 // and writes DIR/calibration.yaml, scenario.yaml, calibration.dcm, history.csv, summary.json,
 // report.html and evaluations.csv (the evaluation cache a rerun resumes from).
@@ -20,6 +21,7 @@ struct OptimiseArgs {
   int jobs = 0;                // 0: every core
   int max_evaluations = 0;     // 0: the problem file's
   int starts = 0;              // 0: the problem file's
+  std::string gradients;       // empty: the problem file's solver.gradients
   bool fresh = false;          // ignore DIR/evaluations.csv
 };
 

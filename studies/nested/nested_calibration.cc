@@ -56,6 +56,7 @@ CalibrationHook MakeNestedCalibration(const StudySpec& spec,
   o.tol = s.tol;
   o.constraint_tol = s.constraint_tol;
   o.fd_step = s.fd_step;
+  o.gradients = s.gradients;
   o.starts = static_cast<std::size_t>(s.starts);
   o.seed = static_cast<unsigned>(s.seed);
   bool known = o.solver == "ipopt";

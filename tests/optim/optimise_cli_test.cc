@@ -174,7 +174,8 @@ TEST_F(OptimiseCli, LowersTheObjectiveAndMeetsEveryConstraintWhenResimulated) {
   std::istringstream h(ReadText(dir_ / "opt/history.csv"));
   std::string line;
   std::getline(h, line);
-  EXPECT_EQ(line, "start,iteration,evaluations,objective,max_violation,best_feasible_objective,wall_time_s");
+  EXPECT_EQ(line, "start,iteration,evaluations,objective,max_violation,best_feasible_objective,"
+                  "wall_time_s,exact_gradients,fd_fallbacks");
   double best = 1e300;
   int rows = 0;
   while (std::getline(h, line)) {
