@@ -66,6 +66,9 @@ class Tnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    // The budget holds here too: Ipopt's restoration phase evaluates only g (it had run past
+    // max_evaluations, e.g. 136 evaluations for a cap of 80 on a toy problem).
+    if (!t_->budget_left() && !t_->Known(x)) return false;
     const PointValue& v = t_->Value(x);
     if (!v.ok) return false;
     for (Index j = 0; j < m; ++j) g[j] = v.g[j];

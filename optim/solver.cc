@@ -33,11 +33,16 @@ std::vector<std::vector<double>> LatinHypercube(std::size_t count, const std::ve
 
 std::vector<std::string> GradientModeNames() { return {"exact", "finite_difference"}; }
 
+void CheckGradientMode(const std::string& mode) {
+  const std::vector<std::string> modes = GradientModeNames();
+  if (std::find(modes.begin(), modes.end(), mode) == modes.end())
+    throw InputError("--gradients " + mode + ": unknown" + DidYouMean(mode, modes) +
+                     "; allowed: " + JoinList(modes));
+}
+
 OptimResult Optimise(NlpProblem* problem, const OptimOptions& o, const ProgressFn& progress) {
   using namespace optim_internal;
-  const std::vector<std::string> modes = GradientModeNames();
-  if (std::find(modes.begin(), modes.end(), o.gradients) == modes.end())
-    throw InputError("--gradients " + o.gradients + ": unknown; allowed: " + JoinList(modes));
+  CheckGradientMode(o.gradients);
   const bool ipopt = o.solver == "ipopt";
   std::string algorithm;
   if (!ipopt) {
@@ -64,7 +69,7 @@ OptimResult Optimise(NlpProblem* problem, const OptimOptions& o, const ProgressF
   std::size_t iterations = 0;
   for (std::size_t k = 0; k < starts.size(); ++k) {
     t.set_start(k);
-    t.set_budget(t.evaluations() + o.max_evaluations);
+    t.set_budget(t.spent() + o.max_evaluations);
     std::size_t it = 0;
     const std::string s = ipopt ? RunIpopt(&t, starts[k], o, &it, &r.derivative_test_output)
                                 : RunNlopt(&t, starts[k], o, algorithm, &it);

@@ -30,8 +30,10 @@ struct OptimOptions {
   std::string gradients = "exact";
 };
 
-// The allowed values of OptimOptions::gradients.
+// The allowed values of OptimOptions::gradients; the check throws InputError "--gradients
+// <mode>: unknown; allowed: exact, finite_difference".
 std::vector<std::string> GradientModeNames();
+void CheckGradientMode(const std::string& mode);
 
 // One row of the convergence history (history.csv).
 struct HistoryRow {
@@ -66,7 +68,9 @@ struct OptimResult {
   std::size_t fd_gradients = 0;
   std::size_t fd_fallbacks = 0;
   std::string fallback_reason;
-  std::string gradients;       // what was used: "exact" or "finite_difference"
+  // What was used: "exact" (at least one exact gradient), "finite_difference" (gradients, none
+  // exact), "none" (a derivative-free algorithm).
+  std::string gradients;
   std::size_t iterations = 0;
   double wall_time_s = 0.0;
   double cpu_time_s = 0.0;     // process CPU time over the run (all threads)

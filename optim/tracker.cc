@@ -107,6 +107,8 @@ bool Tracker::Gradients(const double* y, std::vector<double>* df, std::vector<do
     const int r = ExactGradients(y, df, dg);
     if (r != 0) return r > 0;
     ++fd_fallbacks_;
+    // A problem that found it cannot differentiate at all (optim/nlp.h) is not asked again.
+    if (!p_->HasGradients()) exact_ = false;
   }
   return FiniteDifferences(y, df, dg);
 }
@@ -136,6 +138,7 @@ int Tracker::ExactGradients(const double* y, std::vector<double>* df, std::vecto
     (*df)[i] = pg.df[i] * scale_[i];
     for (std::size_t j = 0; j < m_; ++j) (*dg)[j * n_ + i] = pg.dg[j * n_ + i] * scale_[i];
   }
+  ++exact_ok_;
   return 1;
 }
 
@@ -198,7 +201,9 @@ void Tracker::FillResult(OptimResult* r) const {
   r->fd_gradients = fd_gradients_;
   r->fd_fallbacks = fd_fallbacks_;
   r->fallback_reason = fallback_reason_;
-  r->gradients = exact_ ? "exact" : "finite_difference";
+  r->gradients = exact_ok_ > 0                                  ? "exact"
+                 : exact_gradients_ + fd_gradients_ + fd_fallbacks_ > 0 ? "finite_difference"
+                                                                        : "none";
   r->wall_time_s = elapsed();
   r->cpu_time_s = static_cast<double>(std::clock() - cpu0_) / CLOCKS_PER_SEC;
   r->history = history_;

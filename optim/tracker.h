@@ -42,6 +42,8 @@ class Tracker {
   // sensitivity run's; Value(y) then returns it without another run).
   bool Gradients(const double* y, std::vector<double>* df, std::vector<double>* dg);
   bool exact() const { return exact_; }
+  // y was evaluated recently (Value(y) costs nothing).
+  bool Known(const double* y) const { return Recent(y) != nullptr; }
   // Many points at once (multi-start, global samples); recorded like the others.
   std::vector<PointValue> ValueMany(const std::vector<std::vector<double>>& ys);
 
@@ -79,6 +81,7 @@ class Tracker {
   std::size_t evaluations_ = 0;
   bool exact_ = false;                 // exact gradients in use
   std::size_t exact_gradients_ = 0;    // GradientMany points
+  std::size_t exact_ok_ = 0;           // of them exact
   std::size_t fd_gradients_ = 0;       // central-difference gradients (fallbacks included)
   std::size_t fd_fallbacks_ = 0;
   std::string fallback_reason_;        // the first

@@ -114,8 +114,7 @@ std::function<int()> AddOptimiseCommand(CLI::App& app) {
       ->check(CLI::Range(1, 1000));
   sub->add_option("--gradients", args->gradients,
                   "gradients for ipopt and the LD_ algorithms: exact (sensitivities; differences "
-                  "where not differentiable) or finite_difference; default: solver.gradients")
-      ->check(CLI::IsMember(GradientModeNames()));
+                  "where not differentiable) or finite_difference; default: solver.gradients");
   sub->add_flag("--fresh", args->fresh, "ignore DIR/evaluations.csv of an earlier run");
   return [sub, args]() { return *sub ? RunOptimise(*args, std::cout) : -1; };
 }
@@ -131,6 +130,7 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   o.constraint_tol = pf.solver.constraint_tol;
   o.fd_step = pf.solver.fd_step;
   o.gradients = args.gradients.empty() ? pf.solver.gradients : args.gradients;
+  CheckGradientMode(o.gradients);  // before any simulation: a one-line error naming the flag
   o.starts = static_cast<std::size_t>(args.starts > 0 ? args.starts : pf.solver.starts);
   o.seed = static_cast<unsigned>(pf.solver.seed);
   const std::size_t jobs =

@@ -297,6 +297,8 @@ TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
        {"bad.yaml", "constraints[1]", "max, min or both"}},
       {"name: nlopt:LN_BOBYQA", "name: snopt", {"bad.yaml", "solver.name", "ipopt, nlopt"}},
       {"max_evaluations: 150", "max_evaluations: 0", {"bad.yaml", "solver.max_evaluations", "range"}},
+      {"tol: 1e-3", "tol: 1e-3\n  gradients: exactly",
+       {"bad.yaml", "solver.gradients", "allowed: exact, finite_difference"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.to);
@@ -313,6 +315,11 @@ TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
   const CliRun s = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LN_BOBYQ --out bad");
   EXPECT_EQ(s.code, 1);
   EXPECT_NE(s.err.find("did you mean LN_BOBYQA"), std::string::npos) << s.err;
+  const CliRun g = Run("optimise data/optim/upshift_1_2_slope_a.yaml --gradients fd --out bad");
+  EXPECT_EQ(g.code, 1);
+  EXPECT_EQ(std::count(g.err.begin(), g.err.end(), '\n'), 1) << g.err;
+  EXPECT_NE(g.err.find("--gradients fd: unknown"), std::string::npos) << g.err;
+  EXPECT_NE(g.err.find("allowed: exact, finite_difference"), std::string::npos) << g.err;
 }
 
 // The optimiser's report uses the same interactive charts as `report` (before/after runs in
