@@ -34,6 +34,9 @@ struct PointGradient {
   std::string reason;       // why not exact (one line), e.g. a metric not differentiable there
   std::vector<double> df;   // n
   std::vector<double> dg;   // m x n
+  // Which rows hold a derivative (1 + m: f, then each g_j), also when !exact (diagnostics,
+  // tests); empty: every row as `exact` says. The solvers use a point only when exact.
+  std::vector<bool> rows_exact;
 };
 
 class NlpProblem {

@@ -406,6 +406,7 @@ PointGradient ShiftProblem::GradientIn(Slot* slot, const std::vector<double>& x)
   pv.g.assign(m, 0.0);
   pg.df.assign(n, 0.0);
   pg.dg.assign(m * n, 0.0);
+  pg.rows_exact.assign(1 + m, true);
   const auto not_exact = [&](const std::string& why) {
     pg.exact = false;
     pg.reason = why;
@@ -455,7 +456,7 @@ PointGradient ShiftProblem::GradientIn(Slot* slot, const std::vector<double>& x)
     };
     // Every metric first: a value that is missing or not finite leaves the point to the plain
     // evaluation (its reason, e.g. the shift did not complete); one not differentiable here
-    // leaves the gradient to differences, the value stays.
+    // leaves the gradient to differences (its rows are marked), the value stays.
     std::string not_diff;
     for (const std::string& name : gradient_metrics_) {
       const MetricGradient* mg = find(name);
@@ -465,12 +466,17 @@ PointGradient ShiftProblem::GradientIn(Slot* slot, const std::vector<double>& x)
         not_diff += (not_diff.empty() ? "" : "; ") + name + " is not differentiable" + at +
                     (mg->note.empty() ? "" : " (" + mg->note + ")");
     }
-    const bool diff = not_diff.empty();
+    const auto diff = [&](const MetricGradient& mg) {
+      return mg.differentiable && mg.gradient.size() == n;
+    };
     for (const ObjectiveTerm& t : pf_.objective) {
       const MetricGradient& mg = *find(t.metric);
       f += t.weight * mg.value / t.reference;
-      if (diff)
-        for (std::size_t i = 0; i < n; ++i) pg.df[i] += t.weight * mg.gradient[i] / t.reference;
+      if (!diff(mg)) {
+        pg.rows_exact[0] = false;
+        continue;
+      }
+      for (std::size_t i = 0; i < n; ++i) pg.df[i] += t.weight * mg.gradient[i] / t.reference;
     }
     for (std::size_t c = 0; c < nc; ++c) {
       const MetricConstraint& mc = pf_.constraints[c];
@@ -493,12 +499,15 @@ PointGradient ShiftProblem::GradientIn(Slot* slot, const std::vector<double>& x)
         }
       }
       pv.g[row] = g;
-      if (diff)
-        for (std::size_t i = 0; i < n; ++i) pg.dg[row * n + i] = sign * mg.gradient[i] / s_active;
+      if (!diff(mg)) {
+        pg.rows_exact[1 + row] = false;
+        continue;
+      }
+      for (std::size_t i = 0; i < n; ++i) pg.dg[row * n + i] = sign * mg.gradient[i] / s_active;
     }
-    if (!std::isfinite(f)) return not_exact("objective is not finite" + at);
-    if (!diff)  // keep going: the value of every operating point is still wanted
+    if (!not_diff.empty())  // keep going: the value of every operating point is still wanted
       pg.reason += (pg.reason.empty() ? "" : "; ") + not_diff;
+    if (!std::isfinite(f)) return not_exact("objective is not finite" + at);
   }
   pv.ok = true;
   pv.f = f;
