@@ -92,7 +92,11 @@ void WriteOptimiseReport(const std::string& dir, const ShiftProblem& problem,
   std::string html = RenderHtmlReport(data, ro);
   std::ostringstream extra;
   extra << "<h2>Optimisation</h2>\n<p>Solver " << Esc(r.solver) << ", status " << Esc(r.status)
-        << ", " << r.evaluations << " evaluations, " << FormatRounded(r.wall_time_s) << " s; "
+        << ", " << r.evaluations << " evaluations, "
+        << (r.exact_gradients > 0 ? std::to_string(r.exact_gradients) + " exact gradients (" +
+                                        std::to_string(r.fd_fallbacks) + " by differences), "
+                                  : std::string())
+        << FormatRounded(r.wall_time_s) << " s; "
         << (r.feasible ? "feasible." : "<b>no feasible point</b>: " + Esc(r.infeasible_reason))
         << "</p>\n<table id=\"optimisation\" class=\"metrics\">\n<tr><th>quantity</th>"
         << "<th>before</th><th>after</th></tr>\n";

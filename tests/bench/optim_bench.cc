@@ -43,7 +43,10 @@ void BM_OptimCheckConfigScenario(benchmark::State& state) {
 // so run arg 0 first, as registered).
 // The whole 1->2 optimisation per solver, 2 threads, the problem file's cap (150 evaluations):
 // wall time per run, and the evaluations and objective as counters (README table).
-void BM_Optimise1to2(benchmark::State& state, const std::string& solver) {
+// Issue 7: ipopt and LD_SLSQP with exact gradients (the default, sensitivity runs) and with
+// central differences (_fd); counters exact_gradients and fd_fallbacks say what was used.
+void BM_Optimise1to2(benchmark::State& state, const std::string& solver,
+                     const std::string& gradients = "exact") {
   TuneAllocatorForManyRuns();
   const ProblemFile pf = LoadProblemFile(kProblem);
   OptimResult r;
@@ -54,12 +57,16 @@ void BM_Optimise1to2(benchmark::State& state, const std::string& solver) {
     o.max_evaluations = static_cast<std::size_t>(pf.solver.max_evaluations);
     o.max_iterations = static_cast<std::size_t>(pf.solver.max_iterations);
     o.tol = pf.solver.tol;
+    o.gradients = gradients;
     r = Optimise(&p, o);
   }
   state.counters["evaluations"] = static_cast<double>(r.evaluations);
   state.counters["objective_before"] = r.value0.f;
   state.counters["objective_after"] = r.value.f;
   state.counters["feasible"] = r.feasible ? 1 : 0;
+  state.counters["exact_gradients"] = static_cast<double>(r.exact_gradients);
+  state.counters["fd_fallbacks"] = static_cast<double>(r.fd_fallbacks);
+  state.counters["cpu_s"] = r.cpu_time_s;
 }
 BENCHMARK_CAPTURE(BM_Optimise1to2, ipopt, std::string("ipopt"))
     ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
@@ -68,6 +75,11 @@ BENCHMARK_CAPTURE(BM_Optimise1to2, LN_BOBYQA, std::string("nlopt:LN_BOBYQA"))
 BENCHMARK_CAPTURE(BM_Optimise1to2, LN_COBYLA, std::string("nlopt:LN_COBYLA"))
     ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Optimise1to2, LD_SLSQP, std::string("nlopt:LD_SLSQP"))
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Optimise1to2, ipopt_fd, std::string("ipopt"), std::string("finite_difference"))
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Optimise1to2, LD_SLSQP_fd, std::string("nlopt:LD_SLSQP"),
+                  std::string("finite_difference"))
     ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 // Only along the problem's free parameters (what the optimiser runs before each evaluation).

@@ -235,10 +235,31 @@ TEST_F(OptimiseCli, OneAndTwoJobsGiveTheSameResult) {
 
 TEST_F(OptimiseCli, IpoptSolverWithParallelFiniteDifferences) {
   const CliRun r = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver ipopt "
-                       "--max-evaluations 40 --out ip --jobs 2");
+                       "--gradients finite_difference --max-evaluations 40 --out ip --jobs 2");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json s = Json("ip/summary.json");
   EXPECT_LT(s["after"]["objective"].get<double>(), s["before"]["objective"].get<double>());
+  EXPECT_EQ(s["gradients"], "finite_difference");
+  EXPECT_EQ(s["exact_gradients"].get<int>(), 0);
+  EXPECT_EQ(s["fd_fallbacks"].get<int>(), 0);
+  EXPECT_GT(s["fd_gradients"].get<int>(), 0);
+  EXPECT_GT(s["cpu_time_s"].get<double>(), 0.0);
+}
+
+// The default for Ipopt and the LD_ algorithms: exact gradients (sensitivity runs), counted
+// apart from the plain evaluations; a point the gradient code cannot differentiate is
+// differenced and counted with the first reason.
+TEST_F(OptimiseCli, ExactGradientsByDefaultWithTheirCostInTheSummary) {
+  const CliRun r = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LD_SLSQP "
+                       "--max-evaluations 40 --out ex --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json s = Json("ex/summary.json");
+  EXPECT_GT(s["exact_gradients"].get<int>(), 0);
+  EXPECT_GE(s["fd_gradients"].get<int>(), s["fd_fallbacks"].get<int>());
+  if (s["fd_fallbacks"].get<int>() > 0) EXPECT_TRUE(s.contains("fallback_reason")) << s;
+  EXPECT_LE(s["evaluations"].get<int>() + s["exact_gradients"].get<int>(), 1 + 40 + 12)
+      << "the budget counts both (a stencil begun under the cap is completed)";
+  EXPECT_NE(r.out.find("exact gradients"), std::string::npos) << r.out;
 }
 
 TEST_F(OptimiseCli, RerunResumesFromTheEvaluationCache) {
