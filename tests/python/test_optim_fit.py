@@ -120,6 +120,9 @@ def test_optimise_bad_input_is_the_cli_message(tmp_path):
     assert p.stderr.strip().endswith(str(e.value)), (p.stderr, str(e.value))
     with pytest.raises(ValueError):  # InputError is a ValueError
         ws.optimise(OPTIM, max_evaluations=-1)
+    with pytest.raises(ws.InputError) as e:  # issue 7: the gradients option, as --gradients
+        ws.optimise(OPTIM, out=str(tmp_path / "w"), gradients="fd")
+    assert "--gradients fd" in str(e.value) and "exact, finite_difference" in str(e.value)
 
 
 @calib_only
