@@ -53,16 +53,11 @@ void Grad(Ctx* c, const double* y) {
 double Objective(unsigned n, const double* y, double* grad, void* data) {
   Ctx* c = static_cast<Ctx*>(data);
   if (!c->t->budget_left()) throw nlopt::forced_stop();
-  // With exact gradients, the gradient first: its sensitivity run also gives the value, so a
-  // point NLopt wants differentiated costs no plain run. Differences keep their order (value,
-  // history row, then the stencil).
-  const bool exact_first = grad && c->t->exact();
-  if (exact_first) Grad(c, y);
   const PointValue v = c->t->Value(y);
   ++c->calls;
   c->t->Iterate(y, c->calls);
   if (grad) {
-    if (!exact_first) Grad(c, y);
+    Grad(c, y);
     for (unsigned i = 0; i < n; ++i) grad[i] = c->grad_ok ? c->df[i] : 0.0;
   }
   return v.ok ? v.f : kFailF;

@@ -114,23 +114,29 @@ bool Tracker::Gradients(const double* y, std::vector<double>* df, std::vector<do
 }
 
 int Tracker::ExactGradients(const double* y, std::vector<double>* df, std::vector<double>* dg) {
+  // The plain evaluation is the point's value (what a plain re-simulation of the answer
+  // reproduces bit for bit); the sensitivity run integrates with other steps, so near an event
+  // that changes the path (two events swapping order) it can take the other branch: 1e-5 .. 1e-4
+  // relative off on the 1->2 shift where both follow one path, 1.5 % where they do not.
+  const PointValue v0 = Value(y);  // copy: Value() may evict it
+  if (!v0.ok) return -1;           // no gradient at a failed point
   const std::vector<double> x = ToX(y);
   const PointGradient pg = p_->GradientMany({x}).front();
   ++exact_gradients_;  // one sensitivity run (per operating point), counted against the budget
-  const PointValue* known = Recent(y);
-  if (known == nullptr && pg.value.ok) {
-    // The sensitivity run's value stands for the point (no plain run of it): recorded for the
-    // best feasible point like any evaluation, cached for the solver's f and g at y.
-    Consider(x, pg.value);
-    Remember(y, pg.value);
-    known = &recent_.back().second;
-  }
-  if (known != nullptr && !known->ok) return -1;  // the plain run of y failed: no gradient
-  if (!pg.exact || !pg.value.ok || pg.df.size() != n_ || pg.dg.size() != m_ * n_) {
-    if (fallback_reason_.empty())
-      fallback_reason_ = pg.reason.empty() ? "no exact gradient" : pg.reason;
-    return 0;  // central differences at this point (they evaluate y plainly if need be)
-  }
+  const auto fall_back = [&](const std::string& why) {
+    if (fallback_reason_.empty()) fallback_reason_ = why.empty() ? "no exact gradient" : why;
+    return 0;  // central differences at this point
+  };
+  if (!pg.exact || !pg.value.ok || pg.df.size() != n_ || pg.dg.size() != m_ * n_ ||
+      pg.value.g.size() != m_)
+    return fall_back(pg.reason);
+  // A gradient of another path is not the gradient of this point's value.
+  constexpr double kSamePath = 1e-3;  // relative on f, absolute on the scaled g_j
+  bool same = std::abs(pg.value.f - v0.f) <= kSamePath * std::max(1.0, std::abs(v0.f));
+  for (std::size_t j = 0; j < m_; ++j) same = same && std::abs(pg.value.g[j] - v0.g[j]) <= kSamePath;
+  if (!same)
+    return fall_back("the sensitivity run took another path than the plain run (objective " +
+                     FormatRounded(pg.value.f) + " against " + FormatRounded(v0.f) + ")");
   // The solvers see y = x / scale: d/dy = d/dx * scale.
   df->assign(n_, 0.0);
   dg->assign(m_ * n_, 0.0);

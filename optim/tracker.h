@@ -38,8 +38,8 @@ class Tracker {
   const PointValue& Value(const double* y);
   // Gradient of f (n) and Jacobian of g (m x n, row-major) at y, in y: exact or by central
   // differences (see above). Returns false when the point or every stencil point of some
-  // variable failed. An exact gradient at a point not yet evaluated also gives its value (the
-  // sensitivity run's; Value(y) then returns it without another run).
+  // variable failed. The point's value is always its plain evaluation; an exact gradient whose
+  // run disagrees with it (another event path) falls back to differences.
   bool Gradients(const double* y, std::vector<double>* df, std::vector<double>* dg);
   bool exact() const { return exact_; }
   // y was evaluated recently (Value(y) costs nothing).

@@ -2,7 +2,8 @@
 // LD_SLSQP and LD_MMA reach the known optimum with fewer evaluations than with central
 // differences; the scaled coordinates (df/dy = df/dx * scale) pass Ipopt's derivative checker
 // and a wrong gradient fails it; a point the problem cannot differentiate falls back to
-// differences and is counted; finite_difference gives the same run as a problem without
+// differences and is counted, and so is a gradient run whose value is not the plain
+// evaluation's; finite_difference gives the same run as a problem without
 // gradients; the budget counts exact gradients; the option's values and errors.
 #include <cmath>
 #include <string>
@@ -21,7 +22,8 @@ namespace {
 // constraint is active: x_i = c_i - lambda / (2 w_i), lambda = 2 (sum c - S) / sum (1 / w_i).
 // The variables' scales differ (1 .. 6), so the solvers' y = x / scale is exercised.
 // `gradients`: answers GradientMany; `df_factor`: a deliberately wrong gradient; points with
-// x_0 above `not_differentiable_above` come back not exact (like a metric at a kink).
+// x_0 above `not_differentiable_above` come back not exact (like a metric at a kink); above
+// `other_path_above` the gradient run's value is 1 % off (a run that took another event path).
 class Ellipsoid : public NlpProblem {
  public:
   static constexpr std::size_t kN = 6;
@@ -52,6 +54,7 @@ class Ellipsoid : public NlpProblem {
       ++gradient_points;
       PointGradient pg;
       pg.value = Value(x);
+      if (x[0] > other_path_above) pg.value.f *= 1.01;
       if (x[0] > not_differentiable_above) {
         pg.reason = "x0 not differentiable here";
         out.push_back(pg);
@@ -82,6 +85,7 @@ class Ellipsoid : public NlpProblem {
   std::size_t plain = 0, gradient_points = 0;
   double df_factor = 1.0;
   double not_differentiable_above = 1e9;
+  double other_path_above = 1e9;
 
  private:
   PointValue Value(const std::vector<double>& x) const {
@@ -144,15 +148,22 @@ TEST(ExactGradients, ReachTheOptimumWithFewerEvaluationsThanDifferences) {
   }
 }
 
-TEST(ExactGradients, AGradientPointGivesTheValueToo) {
-  // SLSQP asks f with its gradient at most points: there the gradient point's value serves, no
-  // plain evaluation (they are its line-search points without a gradient and the initial one).
-  // Without the reuse every gradient point would be evaluated plainly too.
-  Ellipsoid p;
-  const OptimResult r = Optimise(&p, Options("nlopt:LD_SLSQP", "exact"));
-  ExpectOptimum(p, r, 1e-4);
-  EXPECT_LT(r.evaluations, r.exact_gradients);
-  EXPECT_EQ(r.evaluations, p.plain);
+TEST(ExactGradients, ThePointsValueIsItsPlainEvaluationAndAnotherPathFallsBack) {
+  // The gradient run's value is off by 1 % from x0 > 0.3 on (a sensitivity run that took
+  // another event path than the plain run): those points are differenced; the values the
+  // solvers and the answer see are the plain evaluations', so the answer is the true optimum.
+  for (const char* solver : {"ipopt", "nlopt:LD_SLSQP"}) {
+    SCOPED_TRACE(solver);
+    Ellipsoid p;
+    p.other_path_above = 0.3;
+    const OptimResult r = Optimise(&p, Options(solver, "exact"));
+    ExpectOptimum(p, r, 1e-3);
+    EXPECT_EQ(r.value.f, p.F(r.x));  // the plain value, bit for bit
+    EXPECT_GT(r.fd_fallbacks, 0u);
+    EXPECT_NE(r.fallback_reason.find("another path"), std::string::npos) << r.fallback_reason;
+    // Every gradient point was evaluated plainly too.
+    EXPECT_GE(r.evaluations, r.exact_gradients);
+  }
 }
 
 TEST(ExactGradients, FiniteDifferenceIsTheRunOfAProblemWithoutGradients) {
@@ -213,7 +224,8 @@ TEST(ExactGradients, APointNotDifferentiableFallsBackToDifferencesAndIsCounted) 
     EXPECT_NE(r.fallback_reason.find("x0 not differentiable here"), std::string::npos)
         << r.fallback_reason;
     ASSERT_FALSE(r.history.empty());
-    EXPECT_EQ(r.history.back().fd_fallbacks, r.fd_fallbacks);
+    EXPECT_LE(r.history.back().fd_fallbacks, r.fd_fallbacks);  // a row per iteration: may lag
+    EXPECT_GT(r.history.back().fd_fallbacks, 0u);
     for (std::size_t k = 1; k < r.history.size(); ++k) {
       EXPECT_LE(r.history[k - 1].exact_gradients, r.history[k].exact_gradients);
       EXPECT_LE(r.history[k - 1].fd_fallbacks, r.history[k].fd_fallbacks);
@@ -228,9 +240,11 @@ TEST(ExactGradients, ExactGradientsCountAgainstTheBudget) {
     OptimOptions o = Options(solver, "exact");
     o.max_evaluations = 6;
     const OptimResult r = Optimise(&p, o);
-    // The initial point comes on top of the solver's budget (Optimise evaluates it first);
-    // Ipopt's restoration phase (only g) respects it too.
-    EXPECT_LE(r.evaluations + r.exact_gradients, 1u + 6u) << r.status;
+    // The initial point comes on top of the solver's budget (Optimise evaluates it first); a
+    // point begun under the cap gets its gradient (NLopt: value and gradient in one call, as a
+    // difference stencil begun under the cap is completed); Ipopt's restoration phase (only g)
+    // respects the cap too.
+    EXPECT_LE(r.evaluations + r.exact_gradients, 1u + 6u + 1u) << r.status;
     EXPECT_GT(r.exact_gradients, 0u);
   }
 }

@@ -1,6 +1,7 @@
-// ShiftProblem's exact gradients (issue 7) against its own central differences: the objective
-// (weight · metric / reference), constraints on both sides (max and min branches, scaled) and
-// the linear knot-order constraints, on a bench scenario (data/scenarios/f_bench_slope_a.yaml:
+// ShiftProblem's exact gradients (issue 7) against its own central differences: on the shipped
+// 1->2 problem at its initial point, and (objective weight · metric / reference, constraints on
+// both sides, max and min branches, scaled, and the linear knot-order constraints) on a bench
+// scenario (data/scenarios/f_bench_slope_a.yaml:
 // energies as metrics, a free wedge angle, current level and knot time); the value of the
 // sensitivity run equals the plain run's to solver tolerance; and an optimisation with exact
 // gradients ends where the one with differences does.
@@ -144,6 +145,57 @@ TEST(ShiftProblemGradient, OptimisingWithExactGradientsEndsWhereDifferencesEnd) 
     // 4 + 15 against 122 (not pinned: the counts are the solvers' business).
     EXPECT_NEAR(r[0].value.f, r[1].value.f, 0.01 * r[1].value.f)
         << "exact " << r[0].status << ", differences " << r[1].status;
+  }
+}
+
+// The shipped 1->2 problem (data/optim/upshift_1_2_slope_a.yaml, scenario a_shift_only_1_2) at
+// its initial point: every row (objective, 6 metric constraints, 2 knot-order rows) agrees with
+// central differences of step 1e-4 of each range (5 % of the row's largest component per unit
+// range; the differences carry the integrator's noise). Measured: the objective row within
+// 0.3 %, the constraints within 0.5 % of their largest component. (The optimiser's default
+// fd_step 1e-3 is too coarse here: it gets d objective / d inertia F_n_N[1] as +8.2 per range
+// against -35.6 exact and -35.7 at step 1e-4, event noise.)
+TEST(ShiftProblemGradient, Upshift1to2AgreesWithCentralDifferences) {
+  const std::string file = (kSource / "data/optim/upshift_1_2_slope_a.yaml").string();
+  ShiftProblem p(LoadProblemFile(file), file, 2);
+  ASSERT_TRUE(p.HasGradients());
+  const std::vector<double> x0 = p.initial();
+  const PointGradient g = p.GradientMany({x0})[0];
+  ASSERT_TRUE(g.value.ok) << g.value.reason;
+  ASSERT_TRUE(g.exact) << g.reason << p.gradients_off_reason();
+  const std::size_t n = x0.size(), m = p.num_constraints();
+  ASSERT_EQ(m, 8u);
+  ASSERT_EQ(g.rows_exact, std::vector<bool>(1 + m, true));
+  // The sensitivity run follows the plain run's path: the same value to its tolerance.
+  const PointValue v0 = p.EvaluateMany({x0})[0];
+  ASSERT_TRUE(v0.ok) << v0.reason;
+  EXPECT_NEAR(g.value.f, v0.f, 1e-4 * v0.f);
+  const std::vector<double> lo = p.lower(), hi = p.upper();
+  std::vector<std::vector<double>> pts;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<double> a = x0, b = x0;
+    a[i] += 1e-4 * (hi[i] - lo[i]);
+    b[i] -= 1e-4 * (hi[i] - lo[i]);
+    pts.push_back(a);
+    pts.push_back(b);
+  }
+  const std::vector<PointValue> vs = p.EvaluateMany(pts);
+  for (std::size_t r = 0; r <= m; ++r) {
+    std::vector<double> fd(n), ex(n);
+    double big = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_TRUE(vs[2 * i].ok && vs[2 * i + 1].ok);
+      const double range = hi[i] - lo[i];
+      const double up = r == 0 ? vs[2 * i].f : vs[2 * i].g[r - 1];
+      const double dn = r == 0 ? vs[2 * i + 1].f : vs[2 * i + 1].g[r - 1];
+      fd[i] = (up - dn) / (2e-4 * range) * range;  // per unit range
+      ex[i] = (r == 0 ? g.df[i] : g.dg[(r - 1) * n + i]) * range;
+      big = std::max(big, std::abs(fd[i]));
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      EXPECT_NEAR(ex[i], fd[i], 0.05 * big + 1e-12)
+          << "row " << r << " (" << (r == 0 ? "objective" : p.constraint_names()[r - 1])
+          << "), variable " << p.variable_names()[i];
   }
 }
 
