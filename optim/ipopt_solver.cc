@@ -1,5 +1,6 @@
-// Ipopt (interior point, MUMPS) on the NlpProblem: central finite-difference gradients of f and
-// of every constraint (one parallel batch of 2n points per gradient), a limited-memory
+// Ipopt (interior point, MUMPS) on the NlpProblem: the Tracker's gradients of f and of every
+// constraint (exact where the problem has them, else one parallel batch of 2n central-difference
+// points per gradient), a limited-memory
 // quasi-Newton Hessian, bounds on the scaled variables. Ipopt 3.11 has no get_curr_iterate():
 // the iterates are followed through the evaluations (the Tracker keeps the best feasible).
 #include <IpIpoptApplication.hpp>
@@ -65,6 +66,9 @@ class Tnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    // The budget holds here too: Ipopt's restoration phase evaluates only g (it had run past
+    // max_evaluations, e.g. 136 evaluations for a cap of 80 on a toy problem).
+    if (!t_->budget_left() && !t_->Known(x)) return false;
     const PointValue& v = t_->Value(x);
     if (!v.ok) return false;
     for (Index j = 0; j < m; ++j) g[j] = v.g[j];

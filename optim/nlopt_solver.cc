@@ -1,5 +1,6 @@
 // NLopt (2.7, C++ API) on the NlpProblem, the algorithm chosen by name. Derivative-based ones
-// (LD_*) get the Tracker's central finite differences; algorithms without inequality
+// (LD_*) get the Tracker's gradients (exact where the problem has them, else central finite
+// differences); algorithms without inequality
 // constraints (BOBYQA, DIRECT_L, ...) run inside AUGLAG. A point that cannot be evaluated is
 // handed to NLopt as f = 1e6 with every g_j = +1e3 (clearly infeasible; the Tracker never
 // reports it as an answer).

@@ -174,7 +174,8 @@ TEST_F(OptimiseCli, LowersTheObjectiveAndMeetsEveryConstraintWhenResimulated) {
   std::istringstream h(ReadText(dir_ / "opt/history.csv"));
   std::string line;
   std::getline(h, line);
-  EXPECT_EQ(line, "start,iteration,evaluations,objective,max_violation,best_feasible_objective,wall_time_s");
+  EXPECT_EQ(line, "start,iteration,evaluations,objective,max_violation,best_feasible_objective,"
+                  "wall_time_s,exact_gradients,fd_fallbacks");
   double best = 1e300;
   int rows = 0;
   while (std::getline(h, line)) {
@@ -234,10 +235,31 @@ TEST_F(OptimiseCli, OneAndTwoJobsGiveTheSameResult) {
 
 TEST_F(OptimiseCli, IpoptSolverWithParallelFiniteDifferences) {
   const CliRun r = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver ipopt "
-                       "--max-evaluations 40 --out ip --jobs 2");
+                       "--gradients finite_difference --max-evaluations 40 --out ip --jobs 2");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json s = Json("ip/summary.json");
   EXPECT_LT(s["after"]["objective"].get<double>(), s["before"]["objective"].get<double>());
+  EXPECT_EQ(s["gradients"], "finite_difference");
+  EXPECT_EQ(s["exact_gradients"].get<int>(), 0);
+  EXPECT_EQ(s["fd_fallbacks"].get<int>(), 0);
+  EXPECT_GT(s["fd_gradients"].get<int>(), 0);
+  EXPECT_GT(s["cpu_time_s"].get<double>(), 0.0);
+}
+
+// The default for Ipopt and the LD_ algorithms: exact gradients (sensitivity runs), counted
+// apart from the plain evaluations; a point the gradient code cannot differentiate is
+// differenced and counted with the first reason.
+TEST_F(OptimiseCli, ExactGradientsByDefaultWithTheirCostInTheSummary) {
+  const CliRun r = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LD_SLSQP "
+                       "--max-evaluations 40 --out ex --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json s = Json("ex/summary.json");
+  EXPECT_GT(s["exact_gradients"].get<int>(), 0);
+  EXPECT_GE(s["fd_gradients"].get<int>(), s["fd_fallbacks"].get<int>());
+  if (s["fd_fallbacks"].get<int>() > 0) EXPECT_TRUE(s.contains("fallback_reason")) << s;
+  EXPECT_LE(s["evaluations"].get<int>() + s["exact_gradients"].get<int>(), 1 + 40 + 12)
+      << "the budget counts both (a stencil begun under the cap is completed)";
+  EXPECT_NE(r.out.find("exact gradients"), std::string::npos) << r.out;
 }
 
 TEST_F(OptimiseCli, RerunResumesFromTheEvaluationCache) {
@@ -296,6 +318,8 @@ TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
        {"bad.yaml", "constraints[1]", "max, min or both"}},
       {"name: nlopt:LN_BOBYQA", "name: snopt", {"bad.yaml", "solver.name", "ipopt, nlopt"}},
       {"max_evaluations: 150", "max_evaluations: 0", {"bad.yaml", "solver.max_evaluations", "range"}},
+      {"tol: 1e-3", "tol: 1e-3\n  gradients: exactly",
+       {"bad.yaml", "solver.gradients", "allowed: exact, finite_difference"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.to);
@@ -312,6 +336,11 @@ TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
   const CliRun s = Run("optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LN_BOBYQ --out bad");
   EXPECT_EQ(s.code, 1);
   EXPECT_NE(s.err.find("did you mean LN_BOBYQA"), std::string::npos) << s.err;
+  const CliRun g = Run("optimise data/optim/upshift_1_2_slope_a.yaml --gradients fd --out bad");
+  EXPECT_EQ(g.code, 1);
+  EXPECT_EQ(std::count(g.err.begin(), g.err.end(), '\n'), 1) << g.err;
+  EXPECT_NE(g.err.find("--gradients fd: unknown"), std::string::npos) << g.err;
+  EXPECT_NE(g.err.find("allowed: exact, finite_difference"), std::string::npos) << g.err;
 }
 
 // The optimiser's report uses the same interactive charts as `report` (before/after runs in
