@@ -55,6 +55,17 @@ void BM_ShiftGradientExact10(benchmark::State& state) {
 }
 BENCHMARK(BM_ShiftGradientExact10)->Arg(7)->Arg(9)->Unit(benchmark::kMillisecond);
 
+// The same with solver.sensitivity_error_control = false (steps chosen for the states only).
+void BM_ShiftGradientExact10NoSensErrCon(benchmark::State& state) {
+  Scenario sc = Load(1e-7);
+  sc.solver.sensitivity_error_control = false;
+  GradientRequest rq;
+  rq.wrt = kWrt;
+  rq.metrics = kMetrics;
+  for (auto _ : state) benchmark::DoNotOptimize(ComputeGradient(sc, rq));
+}
+BENCHMARK(BM_ShiftGradientExact10NoSensErrCon)->Unit(benchmark::kMillisecond);
+
 void BM_ShiftGradientCentralFD10(benchmark::State& state) {
   const Scenario sc = Load(state.range(0) == 7 ? 1e-7 : 1e-9);
   for (auto _ : state)
