@@ -90,12 +90,12 @@ std::vector<double> BenchModel::Breakpoints() const {
 }
 
 std::vector<std::string> BenchModel::SignalNames() const {
-  return {"time_s",           "current_cmd_A",       "current_A",
-          "theta_m_rad",      "theta_wb_rad",        "theta_wb_dot_rad_s",
-          "S_wb_m",           "S_wb_dot_m_s",        "S_cp_m",
-          "F_n_N",            "T_fw_Nm",             "clutch_torque_Nm",
-          "plate_speed_rpm",  "P_elec_W",            "slope_sign",
-          "electrical_energy_J", "motor_work_J",     "clutch_friction_work_J"};
+  // From the same code that writes the values (SignalRowT), at an all-zero state.
+  std::vector<double> x(kStates, 0.0), values;
+  std::vector<std::string> names;
+  SignalRow<double> row(&values, &names);
+  SignalRowT<double>(0.0, x.data(), &row);
+  return names;
 }
 
 std::vector<double> BenchModel::Signals(double t, const double* x) const {
@@ -104,29 +104,40 @@ std::vector<double> BenchModel::Signals(double t, const double* x) const {
 
 template <typename T>
 std::vector<T> BenchModel::SignalsT(double t, const T* x) const {
+  std::vector<T> values;
+  values.reserve(20);
+  SignalRow<T> row(&values);
+  SignalRowT<T>(t, x, &row);
+  return values;
+}
+
+template <typename T>
+void BenchModel::SignalRowT(double t, const T* x, SignalRow<T>* row) const {
   // The signals come from the RHS itself, so plotted and integrated physics cannot disagree.
   std::vector<T> xdot(kStates);
   const Point<T> pt = EvalImpl<T>(t, x, xdot.data());
   const DualWedgeSignals<T>& s = pt.s;
-  return {T(t),
-          ProfileAt<T>(config_.current, t),
-          s.I_m,
-          Par<T>(config_.actuator.n) * x[kTheta],
-          x[kTheta],
-          x[kTheta + 1],
-          s.S_wb,
-          s.S_wb_dot,
-          s.S_cp,
-          s.F_n,
-          s.T_fw,
-          pt.T_c,
-          pt.slip / kRpm,
-          s.P_elec,
-          T(static_cast<double>(wedge_.mode.W)),
-          x[kEnergy + kEnergyElectrical],
-          x[kEnergy + kEnergyMotor],
-          x[kClutchWork]};
+  SignalRow<T>& r = *row;
+  r.Add("time_s", T(t));
+  r.Add("current_cmd_A", ProfileAt<T>(config_.current, t));
+  r.Add("current_A", s.I_m);
+  r.Add("theta_m_rad", Par<T>(config_.actuator.n) * x[kTheta]);
+  r.Add("theta_wb_rad", x[kTheta]);
+  r.Add("theta_wb_dot_rad_s", x[kTheta + 1]);
+  r.Add("S_wb_m", s.S_wb);
+  r.Add("S_wb_dot_m_s", s.S_wb_dot);
+  r.Add("S_cp_m", s.S_cp);
+  r.Add("F_n_N", s.F_n);
+  r.Add("T_fw_Nm", s.T_fw);
+  r.Add("clutch_torque_Nm", pt.T_c);
+  r.Add("plate_speed_rpm", pt.slip / kRpm);
+  r.Add("P_elec_W", s.P_elec);
+  r.Add("slope_sign", T(static_cast<double>(wedge_.mode.W)));
+  r.Add("electrical_energy_J", x[kEnergy + kEnergyElectrical]);
+  r.Add("motor_work_J", x[kEnergy + kEnergyMotor]);
+  r.Add("clutch_friction_work_J", x[kClutchWork]);
 }
+
 template std::vector<double> BenchModel::SignalsT<double>(double, const double*) const;
 template std::vector<SensAD> BenchModel::SignalsT<SensAD>(double, const SensAD*) const;
 

@@ -8,6 +8,7 @@
 
 #include "core/sim/autodiff_system.h"
 #include "core/sim/sensitivity_system.h"
+#include "core/sim/signal_row.h"
 #include "core/sim/scenario.h"
 #include "core/sim/sim_result.h"
 #include "core/sim/wedge_unit.h"
@@ -69,6 +70,9 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
   };
   template <typename T>
   Point<T> EvalImpl(double t, const T* x, T* xdot) const;
+  // The signal row, each signal with its name (core/sim/signal_row.h).
+  template <typename T>
+  void SignalRowT(double t, const T* x, SignalRow<T>* row) const;
 
   const BenchConfig& config_;
   WedgeUnit wedge_;

@@ -299,7 +299,7 @@ ParScalar<T> PowertrainModel::PistonCommand(int i, double t) const {
 
 template <typename T>
 void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
-                               std::vector<T>* sig) const {
+                               SignalRow<T>* sig) const {
   const T& omega_e = x[kOmegaE];
   const T* q = x + iq_;
   const T& twist = x[itwist_];
@@ -403,25 +403,54 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
     const T jerk = (T_v_dot - dTL * xdot[iv_]) / Par<T>(vp.J_v) * R_tr / i_d;
     const T v_kmh = omega_v * R_tr / i_d * 3.6;
     const auto c = [](double v) { return T(v); };
-    sig->insert(sig->end(),
-                {c(t), T(ProfileAt<T>(c_.throttle, t) / kPercent), T(omega_e / kRpm),
-                 T(omega_in / kRpm), T(omega_out / kRpm), v_kmh, T_e, tc.T_p, tc.T_t, T_v, a_v,
-                 jerk, twist, c(static_cast<double>(seq_.phase() + 1))});
-    for (int k = 0; k < S_.rows(); ++k) sig->push_back(T(Dot(S_, k, q, d_) / kRpm));
+    SignalRow<T>& r = *sig;
+    r.Add("time_s", c(t));
+    r.Add("throttle_pct", T(ProfileAt<T>(c_.throttle, t) / kPercent));
+    r.Add("engine_speed_rpm", T(omega_e / kRpm));
+    r.Add("input_speed_rpm", T(omega_in / kRpm));
+    r.Add("output_speed_rpm", T(omega_out / kRpm));
+    r.Add("vehicle_speed_kmh", v_kmh);
+    r.Add("engine_torque_Nm", T_e);
+    r.Add("pump_torque_Nm", tc.T_p);
+    r.Add("turbine_torque_Nm", tc.T_t);
+    r.Add("output_torque_Nm", T_v);
+    r.Add("vehicle_accel_m_s2", a_v);
+    r.Add("vehicle_jerk_m_s3", jerk);
+    r.Add("shaft_twist_rad", twist);
+    r.Add("shift_phase", c(static_cast<double>(seq_.phase() + 1)));
+    for (int k = 0; k < S_.rows(); ++k)
+      r.Add(c_.gearbox.clutches[k].name, "_slip_rpm", T(Dot(S_, k, q, d_) / kRpm));
     for (std::size_t i = 0; i < wedges_.size(); ++i) {
       const WedgeUnit& u = wedges_[i];
       const int k = wedge_act_[i];
       const DualWedgeSignals<T>& s = wsig[i];
-      sig->insert(sig->end(), {I_cmd[k], s.I_m, T(Par<T>(u.p->n) * x[u.state]), x[u.state],
-                               x[u.state + 1], s.S_wb, s.S_wb_dot, s.F_n, T_c[k], s.P_elec,
-                               x[u.energy + kEnergyElectrical], x[act_[k].work],
-                               c(act_[k].held ? 1.0 : 0.0), c(static_cast<double>(u.mode.W))});
+      const std::string& n = u.name;
+      r.Add(n, "_current_cmd_A", I_cmd[k]);
+      r.Add(n, "_current_A", s.I_m);
+      r.Add(n, "_theta_m_rad", T(Par<T>(u.p->n) * x[u.state]));
+      r.Add(n, "_theta_wb_rad", x[u.state]);
+      r.Add(n, "_theta_wb_dot_rad_s", x[u.state + 1]);
+      r.Add(n, "_S_wb_m", s.S_wb);
+      r.Add(n, "_S_wb_dot_m_s", s.S_wb_dot);
+      r.Add(n, "_F_n_N", s.F_n);
+      r.Add(n, "_clutch_torque_Nm", T_c[k]);
+      r.Add(n, "_P_elec_W", s.P_elec);
+      r.Add(n, "_electrical_energy_J", x[u.energy + kEnergyElectrical]);
+      r.Add(n, "_friction_work_J", x[act_[k].work]);
+      r.Add(n, "_held", c(act_[k].held ? 1.0 : 0.0));
+      r.Add(n, "_slope_sign", c(static_cast<double>(u.mode.W)));
     }
     for (std::size_t i = 0; i < pistons_.size(); ++i) {
       const HydraulicUnit& u = pistons_[i];
       const int k = piston_act_[i];
-      sig->insert(sig->end(), {T(I_cmd[k] / kBar), T(x[u.state] / kBar), x[u.state + 1], F_n[k],
-                               T_c[k], x[act_[k].work], c(act_[k].held ? 1.0 : 0.0)});
+      const std::string& n = u.name;
+      r.Add(n, "_pressure_cmd_bar", T(I_cmd[k] / kBar));
+      r.Add(n, "_pressure_bar", T(x[u.state] / kBar));
+      r.Add(n, "_stroke_m", x[u.state + 1]);
+      r.Add(n, "_F_n_N", F_n[k]);
+      r.Add(n, "_clutch_torque_Nm", T_c[k]);
+      r.Add(n, "_friction_work_J", x[act_[k].work]);
+      r.Add(n, "_held", c(act_[k].held ? 1.0 : 0.0));
     }
   }
 }
@@ -800,24 +829,13 @@ std::vector<double> PowertrainModel::Breakpoints() const {
 }
 
 std::vector<std::string> PowertrainModel::SignalNames() const {
-  std::vector<std::string> n = {"time_s",           "throttle_pct",      "engine_speed_rpm",
-                                "input_speed_rpm",  "output_speed_rpm",  "vehicle_speed_kmh",
-                                "engine_torque_Nm", "pump_torque_Nm",    "turbine_torque_Nm",
-                                "output_torque_Nm", "vehicle_accel_m_s2", "vehicle_jerk_m_s3",
-                                "shaft_twist_rad",
-                                "shift_phase"};
-  for (const auto& cl : c_.gearbox.clutches) n.push_back(cl.name + "_slip_rpm");
-  for (const auto& u : wedges_)
-    for (const char* s : {"_current_cmd_A", "_current_A", "_theta_m_rad", "_theta_wb_rad",
-                          "_theta_wb_dot_rad_s", "_S_wb_m", "_S_wb_dot_m_s", "_F_n_N",
-                          "_clutch_torque_Nm", "_P_elec_W", "_electrical_energy_J",
-                          "_friction_work_J", "_held", "_slope_sign"})
-      n.push_back(u.name + s);
-  for (const auto& u : pistons_)
-    for (const char* s : {"_pressure_cmd_bar", "_pressure_bar", "_stroke_m", "_F_n_N",
-                          "_clutch_torque_Nm", "_friction_work_J", "_held"})
-      n.push_back(u.name + s);
-  return n;
+  // The names come from the same EvalImpl that writes the values (SignalRow): one evaluation
+  // at an all-zero state, whose values are discarded (NaN is harmless there).
+  std::vector<double> x(n_, 0.0), xdot(n_), values;
+  std::vector<std::string> names;
+  SignalRow<double> row(&values, &names);
+  EvalImpl<double>(0.0, x.data(), xdot.data(), nullptr, &row);
+  return names;
 }
 
 std::vector<double> PowertrainModel::Signals(double t, const double* x) const {
@@ -826,10 +844,11 @@ std::vector<double> PowertrainModel::Signals(double t, const double* x) const {
 
 template <typename T>
 std::vector<T> PowertrainModel::SignalsT(double t, const T* x) const {
-  std::vector<T> xdot(n_), row;
-  row.reserve(96);
+  std::vector<T> xdot(n_), values;
+  values.reserve(96);
+  SignalRow<T> row(&values);
   EvalImpl<T>(t, x, xdot.data(), nullptr, &row);
-  return row;
+  return values;
 }
 template std::vector<double> PowertrainModel::SignalsT<double>(double, const double*) const;
 template std::vector<SensAD> PowertrainModel::SignalsT<SensAD>(double, const SensAD*) const;

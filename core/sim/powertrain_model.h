@@ -32,6 +32,7 @@
 #include "core/sim/hydraulic_unit.h"
 #include "core/sim/scenario.h"
 #include "core/sim/sensitivity_system.h"
+#include "core/sim/signal_row.h"
 #include "core/sim/sim_result.h"
 #include "core/sim/wedge_unit.h"
 
@@ -107,7 +108,7 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   // The RHS; it can also fill `aux` and append the signal row (same code path, so plotted
   // signals and integrated dynamics can never disagree).
   template <typename T>
-  void EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux, std::vector<T>* signals) const;
+  void EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux, SignalRow<T>* signals) const;
   // The phase time t − t_start of the commanding phase; with SensAD its start carries dτ/dp.
   template <typename T>
   ParScalar<T> PhaseTimeT(double t) const;
