@@ -69,7 +69,7 @@ struct HydraulicUnit {
         if constexpr (std::is_same_v<T, double>) {
           x[state + 1] = s;
         } else {  // snapped onto s_fill (a parameter) or onto the stop at 0
-          x[state + 1] = 0.0 * x[state] + (s == p->s_fill ? Par<T>(p->s_fill) : ParScalar<T>(s));
+          x[state + 1] = 0.0 * x[state] + (s == p->s_fill ? Par<T>(p->s_fill) : KnownGradient<T>(s, {}));
         }
         changed = true;
       }

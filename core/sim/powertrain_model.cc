@@ -283,7 +283,7 @@ T PowertrainModel::WedgeCommand(int i, double t, const T* x, T* xi_dot,
   }
   // Back-calculation anti-windup: the integral bleeds off what the saturation cut, with time
   // constant kAntiWindupTime, so it does not wind up while the limit holds.
-  *xi_dot = e + (I - I_raw) / (g.Ki > 0 ? Ki * kAntiWindupTime : ParScalar<T>(1.0));
+  *xi_dot = e + (I - I_raw) / (g.Ki > 0 ? Ki * kAntiWindupTime : KnownGradient<T>(1.0, {}));
   return I;
 }
 
@@ -516,7 +516,10 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
     }
   }
   const T zero = 0.0 * x[kOmegaE];
-  const auto lock = seq_.active() ? Par<T>(c_.shift.lock_slip) : ParScalar<T>(1.0 * kRpm);
+  // A constant as a SensAD needs the derivative layout of the seeded scope (KnownGradient): an
+  // AutoDiff operand without derivatives inside an expression silently drops them (this lost
+  // every lock time's dτ/dp in runs without a shift).
+  const auto lock = seq_.active() ? Par<T>(c_.shift.lock_slip) : KnownGradient<T>(1.0 * kRpm, {});
   for (std::size_t k = 0; k < act_.size(); ++k) {
     const Actuated& a = act_[k];
     if (a.held) {
@@ -668,7 +671,7 @@ bool PowertrainModel::OnRootsT(double t, T* x, const int* dirs) {
             // (zero whatever the event time, so the reset has no explicit time dependence).
             x[xi_[i]] = 0.0 * x[kOmegaE];
             T xi_dot;
-            const ParScalar<T> tau0 = 0.0;
+            const ParScalar<T> tau0 = KnownGradient<T>(0.0, {});
             const T I0 = WedgeCommand<T>(static_cast<int>(i), t, x, &xi_dot, &tau0);
             x[xi_[i]] = (I_before - I0) / Par<T>(c_.shift.tracking.Ki);
             changed = true;

@@ -75,6 +75,20 @@ TEST(ShiftGradient, HydraulicUpshiftMatchesFiniteDifferences) {
                   {"shift.shift_time_s", "shift.friction_energy.CB26_J"});
 }
 
+TEST(ShiftGradient, StickSlipWithoutAShiftMatchesFiniteDifferences) {
+  // The tie-up run: CB26 sticks, breaks away, CB1R sticks (no shift, so the lock threshold is a
+  // constant, not a calibration parameter: its AutoDiff form once dropped every dτ/dp of a
+  // lock here). The lock times and the speeds after them against FD.
+  Scenario sc = Load("cb26_wedge_engage_in_1st");
+  sc.t_end = 0.25;
+  sc.solver.atol = 1e-14;
+  ExpectMatchesFd(sc,
+                  {kP + "wedge_actuators[0].hardware.clutch.mu_k", kP + "engine.J_e_kgm2",
+                   kP + "wedge_actuators[0].hardware.alpha_deg"},
+                  {"event.sticks[0].time_s", "event.sticks[1].time_s", "CB26_slip_rpm@0.172",
+                   "final.vehicle_speed_kmh"});
+}
+
 TEST(ShiftGradient, PhaseStartsMoveWithTheTimerExactly) {
   // The torque phase starts when the fill timer runs out: start = command + fill duration, so
   // d(start - command)/d(fill duration) = 1 and d/d(command time) = 0, exactly.
