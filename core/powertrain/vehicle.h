@@ -68,7 +68,8 @@ T RoadLoadTorque(const VehicleParams& p, const T& omega_v) {
   using std::abs;
   using std::tanh;
   // Parameters through Par<T> (issue 7): plain doubles except in a sensitivity evaluation.
-  const auto r = Par<T>(p.R_tr) / Par<T>(p.i_d);  // m/rad, output-shaft angle → road distance
+  // ParScalar, not auto: an AutoDiff quotient of temporaries would dangle (T = SensAD).
+  const ParScalar<T> r = Par<T>(p.R_tr) / Par<T>(p.i_d);  // m/rad, output-shaft angle → road distance
   const T v = r * omega_v;
   const T abs_v = abs(v);
   const T aero = (0.5 * Par<T>(p.rho) * Par<T>(p.c_air) * Par<T>(p.A_v)) * v * abs_v;

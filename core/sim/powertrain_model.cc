@@ -262,7 +262,8 @@ T PowertrainModel::WedgeCommand(int i, double t, const T* x, T* xi_dot,
   const auto F_d = role > 0 ? ProfileAtTime<T>(ph.oncoming_force, tau)
                             : ProfileAtTime<T>(ph.offgoing_force, tau);
   const auto n = Par<T>(p.n);
-  const auto theta_m_d = n * W * (Par<T>(p.S_wb0) + F_d / Par<T>(p.k_wp)) / WedgeLeverT<T>(p);
+  const ParScalar<T> theta_m_d =  // a value, not auto: the expression holds temporaries
+      n * W * (Par<T>(p.S_wb0) + F_d / Par<T>(p.k_wp)) / WedgeLeverT<T>(p);
   const T e = theta_m_d - n * x[u.state];
   const TrackingGains& g = c_.shift.tracking;
   const auto Kp = Par<T>(g.Kp), Ki = Par<T>(g.Ki), Kd = Par<T>(g.Kd);

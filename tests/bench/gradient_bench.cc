@@ -2,8 +2,8 @@
 // 27 contact / release / slope events) by one CVODES forward-sensitivity run, against one
 // plain simulation and against central finite differences (2·10 plain runs). Run:
 //   build/tests/wedgeshift_bench --benchmark_filter=Gradient
-// The powertrain 1→2 shift is not differentiable yet (docs/gradients.md), so the issue's
-// "10 parameters of one 1→2 shift" case is measured on the bench instead.
+// The "10 parameters of one 1→2 shift" case is tests/bench/shift_gradient_bench.cc;
+// this is the same measurement on the bench.
 #include <benchmark/benchmark.h>
 
 #include <string>
