@@ -98,6 +98,10 @@ std::string RunNlopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
   Ctx ctx;
   ctx.t = t;
   ctx.gradient = NeedsGradient(algorithm);
+  // The stochastic algorithms (GN_ISRES, GN_CRS2_LM, …) seed from the clock unless told: seed
+  // them from solver.seed, so a rerun (and a killed run's replay from the cache) takes the same
+  // path.
+  nlopt::srand(o.seed);
   nlopt::opt sub(static_cast<nlopt::algorithm>(a), n);
   nlopt::opt outer(wrap ? nlopt::AUGLAG : static_cast<nlopt::algorithm>(a), n);
   nlopt::opt& opt = outer;
