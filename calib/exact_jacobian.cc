@@ -10,23 +10,11 @@
 
 #include "core/common/parameter_path.h"
 #include "core/sim/gradient.h"
+#include "calib/run_parallel.h"
 
 namespace wedgeshift {
 
 namespace {
-
-// Runs tasks on `threads` std::threads (work stealing from one counter).
-void RunParallel(std::vector<std::function<void()>>& tasks, int threads) {
-  std::atomic<std::size_t> next{0};
-  auto worker = [&]() {
-    for (std::size_t i; (i = next.fetch_add(1)) < tasks.size();) tasks[i]();
-  };
-  const int n = std::max(1, std::min<int>(threads, int(tasks.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-}
 
 GradientRequest RequestFor(const PreparedFit& fit, int log, const std::vector<int>& subset) {
   const PreparedLog& L = fit.logs[log];

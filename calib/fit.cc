@@ -17,6 +17,7 @@
 
 #include "core/common/error.h"
 #include "calib/exact_jacobian.h"
+#include "calib/run_parallel.h"
 #include "calib/multistart.h"
 #include "core/common/parameter_path.h"
 
@@ -26,19 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using Series2 = std::vector<std::vector<double>>;  // [signal][sample]
-
-// Runs tasks on `threads` std::threads (work stealing from one counter).
-void RunParallel(std::vector<std::function<void()>>& tasks, int threads) {
-  std::atomic<std::size_t> next{0};
-  auto worker = [&]() {
-    for (std::size_t i; (i = next.fetch_add(1)) < tasks.size();) tasks[i]();
-  };
-  const int n = std::max(1, std::min<int>(threads, int(tasks.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-}
 
 // All simulations of one evaluation point: the nominal run of every log and, when Ceres asks
 // for Jacobians, per log either one forward-sensitivity run (exact, calib/exact_jacobian.h) or

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -330,6 +331,24 @@ PointValue ShiftProblem::EvaluateIn(Slot* slot, const std::vector<double>& x) co
   return pv;
 }
 
+void ShiftProblem::ForEachOnSlots(std::size_t count,
+                                  const std::function<void(Slot*, std::size_t)>& f) const {
+  // Items 0..count-1 taken from one counter by one thread per slot (each slot owns its
+  // scenario copies), or on the calling thread when one slot or one item.
+  std::atomic<std::size_t> next{0};
+  const auto work = [&](Slot* slot) {
+    for (std::size_t w = next++; w < count; w = next++) f(slot, w);
+  };
+  const std::size_t nt = std::min(slots_.size(), count);
+  if (nt <= 1) {
+    work(slots_[0].get());
+    return;
+  }
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < nt; ++t) threads.emplace_back(work, slots_[t].get());
+  for (std::thread& t : threads) t.join();
+}
+
 std::string ShiftProblem::CacheKey(const std::vector<double>& x) const {
   std::string k;
   char buf[24];
@@ -361,18 +380,9 @@ std::vector<PointValue> ShiftProblem::EvaluateMany(const std::vector<std::vector
       }
     }
   }
-  std::atomic<std::size_t> next{0};
-  const auto work = [&](Slot* slot) {
-    for (std::size_t w = next++; w < todo.size(); w = next++) out[todo[w]] = EvaluateIn(slot, xs[todo[w]]);
-  };
-  const std::size_t nt = std::min(slots_.size(), todo.size());
-  if (nt <= 1) {
-    work(slots_[0].get());
-  } else {
-    std::vector<std::thread> threads;
-    for (std::size_t t = 0; t < nt; ++t) threads.emplace_back(work, slots_[t].get());
-    for (std::thread& t : threads) t.join();
-  }
+  ForEachOnSlots(todo.size(), [&](Slot* slot, std::size_t w) {
+    out[todo[w]] = EvaluateIn(slot, xs[todo[w]]);
+  });
   std::lock_guard<std::mutex> lock(cache_mutex_);
   std::ofstream file;
   if (!cache_path_.empty()) file.open(cache_path_, std::ios::app);
@@ -518,18 +528,7 @@ PointGradient ShiftProblem::GradientIn(Slot* slot, const std::vector<double>& x)
 std::vector<PointGradient> ShiftProblem::GradientMany(const std::vector<std::vector<double>>& xs) {
   // One point per slot at a time, as EvaluateMany (each slot owns its scenario copies).
   std::vector<PointGradient> out(xs.size());
-  std::atomic<std::size_t> next{0};
-  const auto work = [&](Slot* slot) {
-    for (std::size_t w = next++; w < xs.size(); w = next++) out[w] = GradientIn(slot, xs[w]);
-  };
-  const std::size_t nt = std::min(slots_.size(), xs.size());
-  if (nt <= 1) {
-    work(slots_[0].get());
-  } else {
-    std::vector<std::thread> threads;
-    for (std::size_t t = 0; t < nt; ++t) threads.emplace_back(work, slots_[t].get());
-    for (std::thread& t : threads) t.join();
-  }
+  ForEachOnSlots(xs.size(), [&](Slot* slot, std::size_t w) { out[w] = GradientIn(slot, xs[w]); });
   return out;
 }
 

@@ -20,6 +20,7 @@
 // runs are not written to the evaluation cache (a resumed run recomputes them, deterministic).
 #include <atomic>
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -101,6 +102,8 @@ class ShiftProblem : public NlpProblem {
   PointGradient GradientIn(Slot* slot, const std::vector<double>& x);
 
   std::string CacheKey(const std::vector<double>& x) const;
+  // Runs f(slot, i) for i in [0, count) over the slots' threads (EvaluateMany, GradientMany).
+  void ForEachOnSlots(std::size_t count, const std::function<void(Slot*, std::size_t)>& f) const;
   std::string Fingerprint() const;
 
   ProblemFile pf_;

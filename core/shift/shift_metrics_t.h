@@ -141,6 +141,18 @@ double FirstReachT(const std::vector<double>& t, const std::vector<T>& y, double
   return -1.0;
 }
 
+// The columns ShiftMetricsT reads (kept next to it: a caller that builds only these columns,
+// e.g. the AutoDiff window of core/sim/gradient.cc, must follow it).
+inline std::vector<std::string> ShiftMetricColumns(const ShiftTimeline& tl) {
+  std::vector<std::string> c = {"time_s", "vehicle_jerk_m_s3", "vehicle_accel_m_s2",
+                                "output_torque_Nm", "input_speed_rpm", "output_speed_rpm"};
+  for (const std::string& cl : {tl.oncoming, tl.offgoing})
+    for (const char* suffix : {"_friction_work_J", "_electrical_energy_J", "_current_A", "_F_n_N",
+                               "_clutch_torque_Nm"})
+      c.push_back(cl + suffix);
+  return c;
+}
+
 // ComputeShiftMetrics on T (shift_metrics.h documents the metrics).
 template <typename T>
 std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& tl,

@@ -145,13 +145,8 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
   };
   // Only the columns the shift metrics read (a third of the signals), built without
   // temporaries: this runs over every row of the window.
-  const ShiftTimeline tl0 = model.timeline();
-  std::vector<std::string> keep = {"time_s", "vehicle_jerk_m_s3", "vehicle_accel_m_s2",
-                                   "output_torque_Nm", "input_speed_rpm", "output_speed_rpm"};
-  for (const std::string& cl : {tl0.oncoming, tl0.offgoing})
-    for (const char* suffix : {"_friction_work_J", "_electrical_energy_J", "_current_A", "_F_n_N",
-                               "_clutch_torque_Nm"})
-      keep.push_back(cl + suffix);
+  const ShiftTimeline tl = model.timeline();
+  const std::vector<std::string> keep = shift_metrics_t::ShiftMetricColumns(tl);
   std::vector<std::string> sub_cols;
   std::vector<std::size_t> sub_index;
   for (std::size_t c = 0; c < cols.size(); ++c)
@@ -172,7 +167,6 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
     }
     rows.push_back(std::move(row));
   }
-  const ShiftTimeline tl = model.timeline();
   shift_metrics_t::Times<SensAD> times;
   std::vector<double> d_cmd(np, 0.0);
   for (int k = 0; k < np; ++k) d_cmd[k] = addr[k] == &pc.shift.command_time ? 1.0 : 0.0;
