@@ -65,12 +65,17 @@ inline ParScalar<T> Par(const double& v) {
     const parameter_seed_internal::Seeds* s = parameter_seed_internal::active;
     if (s) {
       const std::vector<const double*>& a = *s->addresses;
+      // Built in place (one SensAD, no temporary derivative vector copied in: Par runs for
+      // every parameter read of every SensAD evaluation).
+      SensAD r(v);
+      r.derivatives().setZero(s->directions);
       for (std::size_t k = 0; k < a.size(); ++k)
         if (a[k] == &v) {
           if (s->read) (*s->read)[k] = 1;
-          return SensAD(v, s->directions, s->offset + static_cast<int>(k));
+          r.derivatives()(s->offset + static_cast<int>(k)) = 1.0;
+          break;
         }
-      return SensAD(v, SensDerivVector::Zero(s->directions));
+      return r;
     }
     return SensAD(v);
   } else {

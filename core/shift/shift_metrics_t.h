@@ -23,25 +23,43 @@ T Bigger(const T& a, const T& b) { return ValueOf(a) < ValueOf(b) ? b : a; }
 template <typename T>
 T Smaller(const T& a, const T& b) { return ValueOf(b) < ValueOf(a) ? b : a; }
 
-// A trajectory on T: column names and rows, as Trajectory.
+// A trajectory on T: column names and rows, as Trajectory, or column-major (`series`: one
+// vector per column, what the AutoDiff window of core/sim/gradient.cc builds: a SensAD is a
+// few hundred bytes, so copying a column out of rows for every metric cost more than the
+// metrics). Series gives a reference either way (row-major columns are gathered once).
 template <typename T>
 struct Table {
   const std::vector<std::string>* columns = nullptr;
   const std::vector<std::vector<T>>* rows = nullptr;
   T zero;  // 0 with the derivative layout of the rows
+  const std::vector<std::vector<T>>* series = nullptr;  // column-major (rows unused when set)
+  mutable std::vector<std::vector<T>> gathered = {};     // row-major columns, gathered on use
   bool Has(const std::string& c) const {
     return std::find(columns->begin(), columns->end(), c) != columns->end();
   }
-  std::vector<T> Series(const std::string& c) const {
+  std::size_t Size() const {
+    if (series) return series->empty() ? 0 : series->front().size();
+    return rows->size();
+  }
+  const std::vector<T>& Series(const std::string& c) const {
     const std::size_t k = std::find(columns->begin(), columns->end(), c) - columns->begin();
-    std::vector<T> v;
-    v.reserve(rows->size());
-    for (const auto& r : *rows) v.push_back(r[k]);
+    if (series) return (*series)[k];
+    if (gathered.size() != columns->size()) gathered.assign(columns->size(), {});
+    std::vector<T>& v = gathered[k];
+    if (v.size() != rows->size()) {
+      v.clear();
+      v.reserve(rows->size());
+      for (const auto& r : *rows) v.push_back(r[k]);
+    }
     return v;
   }
   std::vector<double> Times() const {
     std::vector<double> t;
-    t.reserve(rows->size());
+    t.reserve(Size());
+    if (series) {
+      for (const T& v : (*series)[0]) t.push_back(ValueOf(v));
+      return t;
+    }
     for (const auto& r : *rows) t.push_back(ValueOf(r[0]));
     return t;
   }
@@ -159,7 +177,7 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
                                       const Times<T>& tm, const ShiftMetricInputs& in) {
   using std::abs;
   std::vector<MetricT<T>> m;
-  if (!tl.active || tr.rows->empty()) return m;
+  if (!tl.active || tr.Size() == 0) return m;
   const T& zero = tr.zero;
   const auto c = [&](double v) { return T(zero + v); };
   const std::vector<double> t = tr.Times();
@@ -187,16 +205,17 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
 
   // Jerk of the vehicle over the window: the model's own (vehicle_jerk_m_s3, exact at every
   // sample) when the trajectory has it, else the derivative of the sampled acceleration.
-  const std::vector<T> jerk = tr.Has("vehicle_jerk_m_s3")
-                                  ? tr.Series("vehicle_jerk_m_s3")
-                                  : DerivativeT(t, tr.Series("vehicle_accel_m_s2"), zero);
+  const std::vector<T> jerk_fd = tr.Has("vehicle_jerk_m_s3")
+                                     ? std::vector<T>{}
+                                     : DerivativeT(t, tr.Series("vehicle_accel_m_s2"), zero);
+  const std::vector<T>& jerk = tr.Has("vehicle_jerk_m_s3") ? tr.Series("vehicle_jerk_m_s3") : jerk_fd;
   bool smooth = true;
   const T jp = PeakAbsT(t, jerk, t_cmd, t1, zero, &smooth);
   m.push_back({"shift.jerk_peak_m_s3", jp, smooth});
   m.push_back({"shift.jerk_rms_m_s3", RmsT(t, jerk, t_cmd, t1, zero)});
 
   // Output torque against its pre-shift level.
-  const std::vector<T> Tv = tr.Series("output_torque_Nm");
+  const std::vector<T>& Tv = tr.Series("output_torque_Nm");
   const T T_pre = ValueAtT(t, Tv, tm.command, zero);
   T T_min = c(std::numeric_limits<double>::infinity()), T_max = c(-std::numeric_limits<double>::infinity());
   std::size_t i_min = t.size(), i_max = t.size();
@@ -228,12 +247,12 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
   for (const std::string& cl : {tl.oncoming, tl.offgoing}) {
     const std::string role = cl == tl.oncoming ? "oncoming" : "offgoing";
     if (tr.Has(cl + "_friction_work_J")) {
-      const auto w = tr.Series(cl + "_friction_work_J");
+      const auto& w = tr.Series(cl + "_friction_work_J");
       m.push_back({"shift.friction_energy." + cl + "_J",
                    T(ValueAtT(t, w, t1T, zero) - ValueAtT(t, w, tm.command, zero))});
     }
     if (tr.Has(cl + "_electrical_energy_J")) {
-      const auto w = tr.Series(cl + "_electrical_energy_J");
+      const auto& w = tr.Series(cl + "_electrical_energy_J");
       m.push_back({"shift.electrical_energy." + cl + "_J",
                    T(ValueAtT(t, w, t1T, zero) - ValueAtT(t, w, tm.command, zero))});
     }
@@ -263,7 +282,7 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
                                  ? tl.phase_starts[n_ph]
                                  : t.back();
     const double te_end = std::min(phase_end, t1);
-    const auto F = tr.Series(tl.oncoming + "_F_n_N");
+    const auto& F = tr.Series(tl.oncoming + "_F_n_N");
     const T F0 = ValueAtT(t, F, teT, zero);
     T Fp = F0;
     double tp = te;
@@ -292,8 +311,8 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
 
   // Engine flare: upshift, input speed above its value at the command; downshift, above the
   // target gear's synchronous speed.
-  const auto w_in = tr.Series("input_speed_rpm");
-  const auto w_out = tr.Series("output_speed_rpm");
+  const auto& w_in = tr.Series("input_speed_rpm");
+  const auto& w_out = tr.Series("output_speed_rpm");
   T flare = zero;
   std::size_t i_flare = t.size();
   std::vector<T> excess(t.size(), zero);
@@ -316,8 +335,8 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
 
   // Tie-up: both clutches carrying torque at once (the smaller of the two, at its worst).
   if (tr.Has(tl.oncoming + "_clutch_torque_Nm") && tr.Has(tl.offgoing + "_clutch_torque_Nm")) {
-    const auto Ton = tr.Series(tl.oncoming + "_clutch_torque_Nm");
-    const auto Toff = tr.Series(tl.offgoing + "_clutch_torque_Nm");
+    const auto& Ton = tr.Series(tl.oncoming + "_clutch_torque_Nm");
+    const auto& Toff = tr.Series(tl.offgoing + "_clutch_torque_Nm");
     T tie = zero;
     std::size_t i_tie = t.size();
     std::vector<T> both(t.size(), zero);

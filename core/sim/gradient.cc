@@ -136,7 +136,8 @@ struct ShiftSpanT {
 std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
     const PowertrainModel& model, const PowertrainConfig& pc, const std::vector<std::string>& cols,
     const std::vector<std::vector<double>>& values, const std::vector<std::vector<double>>& grads,
-    const std::vector<std::size_t>& window, const std::vector<const double*>& addr) {
+    const std::vector<int>& slot, const std::vector<std::size_t>& window,
+    const std::vector<const double*>& addr) {
   const int np = static_cast<int>(addr.size());
   const auto ad = [&](double v, const std::vector<double>& g) {
     SensDerivVector d = SensDerivVector::Zero(np);
@@ -154,18 +155,22 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
       sub_cols.push_back(cols[c]);
       sub_index.push_back(c);
     }
-  std::vector<std::vector<SensAD>> rows;
-  rows.reserve(window.size());
-  for (std::size_t r : window) {
-    std::vector<SensAD> row(sub_index.size());
-    for (std::size_t j = 0; j < sub_index.size(); ++j) {
-      const std::size_t c = sub_index[j];
-      SensDerivVector d = SensDerivVector::Zero(np);
-      if (!grads[r].empty())
-        for (int k = 0; k < np; ++k) d(k) = grads[r][c * np + k];
-      row[j] = SensAD(values[r][c], d);
+  // Column-major (one vector per kept column), so the metrics read each column in place. The
+  // columns are a few MB of SensAD (a SensAD is 33 doubles of capacity); allocating and freeing
+  // them in every call made glibc trim the heap and the next call page-fault it back in, so
+  // each thread keeps its buffer (capacity only; cleared here).
+  static thread_local std::vector<std::vector<SensAD>> series;
+  series.resize(sub_index.size());
+  for (std::size_t j = 0; j < sub_index.size(); ++j) {
+    const std::size_t c = sub_index[j];
+    std::vector<SensAD>& col = series[j];
+    col.clear();
+    col.reserve(window.size());
+    for (std::size_t r : window) {
+      col.emplace_back(values[r][c], SensDerivVector::Zero(np));
+      if (!grads[r].empty() && slot[c] >= 0)
+        for (int k = 0; k < np; ++k) col.back().derivatives()(k) = grads[r][slot[c] * np + k];
     }
-    rows.push_back(std::move(row));
   }
   shift_metrics_t::Times<SensAD> times;
   std::vector<double> d_cmd(np, 0.0);
@@ -182,7 +187,7 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
   in.time_limit = pc.shift.time_limit;
   in.ratio_from = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
   in.ratio_to = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
-  shift_metrics_t::Table<SensAD> table{&sub_cols, &rows, ad(0.0, {})};
+  shift_metrics_t::Table<SensAD> table{&sub_cols, nullptr, ad(0.0, {}), &series};
   return shift_metrics_t::ShiftMetricsT<SensAD>(table, tl, times, in);
 }
 
@@ -212,6 +217,15 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     if (s.kind == Spec::kMin) peak_cols.push_back(-s.column - 1);
   }
   std::vector<double> peak_value(peak_cols.size());
+  // Which columns keep their gradient (slot[c] >= 0: at grads[row][slot[c] * np + k]): all of
+  // them for keep_signal_gradients, else only those a metric reads (a few of the signals).
+  std::vector<int> slot(cols.size(), -1);
+  int nslots = 0;
+  const auto keep_column = [&](std::size_t c) {
+    if (slot[c] < 0) slot[c] = nslots++;
+  };
+  for (const Spec& s : specs)
+    if (s.column >= 0) keep_column(static_cast<std::size_t>(s.column));
   ShiftSpanT span;
   for (const Spec& s : specs)
     if (s.kind == Spec::kShift && sc.kind == "powertrain" && sc.powertrain.shift.active()) {
@@ -219,16 +233,33 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
       span.t_cmd = sc.powertrain.shift.command_time;
       span.t_cap = span.t_cmd + sc.powertrain.shift.time_limit + ShiftMetricInputs{}.after_lock;
     }
+  if constexpr (std::is_same_v<Model, PowertrainModel>) {
+    if (span.active) {
+      const std::vector<std::string> keep = shift_metrics_t::ShiftMetricColumns(model.timeline());
+      for (std::size_t c = 0; c < cols.size(); ++c)
+        if (std::find(keep.begin(), keep.end(), cols[c]) != keep.end()) keep_column(c);
+    }
+  }
+  if (keep_rows)
+    for (std::size_t c = 0; c < cols.size(); ++c) slot[c] = static_cast<int>(c);
+  if (keep_rows) nslots = static_cast<int>(cols.size());
   // The window's rows (indices into the sample rows); before the command only the last two.
   std::vector<std::size_t> window, before;
   const double half_dt = 0.5 / sc.sample_rate;
   const double eps_end = 1e-12 * std::max(1.0, sc.t_end);
-  auto row_needs_ad = [&](double t, const std::vector<double>& v, bool first) {
+  // Rows whose gradient is needed whatever their values (the window, the end, a requested
+  // sample time): their values come from the same AutoDiff row (no second, plain evaluation).
+  auto row_needs_ad_at = [&](double t) {
     bool need = keep_rows || (need_final && t >= sc.t_end - eps_end);
     // Shift metrics read every window row and the last two rows before the command (taken
     // from the last few sample intervals before it; rows further back are dropped).
     if (span.active && t <= span.t_cap && t >= span.t_cmd - 5.0 / sc.sample_rate) need = true;
     for (double ta : at_times) need = need || std::abs(t - ta) <= half_dt;
+    return need;
+  };
+  // A new running peak of a max./min. metric (its row needs the gradient).
+  auto row_is_new_peak = [&](const std::vector<double>& v, bool first) {
+    bool need = false;
     for (std::size_t i = 0; i < peak_cols.size(); ++i) {
       const bool mx = peak_cols[i] >= 0;
       const double y = v[mx ? peak_cols[i] : -peak_cols[i] - 1];
@@ -244,19 +275,26 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   std::vector<std::vector<double>> grads;     // [row][col * np + k]
   std::vector<double> times;
   std::vector<SensAD> xa(n);
-  auto row_gradient = [&](double t, const double* x, const double* S) {
-    for (int i = 0; i < n; ++i) {
-      SensDerivVector dv(np);
+  // The signal row on SensAD: its gradients into g (and its values into v when asked).
+  auto row_gradient = [&](double t, const double* x, const double* S, std::vector<double>* g,
+                          std::vector<double>* v) {
+    for (int i = 0; i < n; ++i) {  // in place: no temporary SensAD per state
+      xa[i].value() = x[i];
+      SensDerivVector& dv = xa[i].derivatives();
+      dv.resize(np);
       for (int k = 0; k < np; ++k) dv(k) = S[k * n + i];
-      xa[i] = SensAD(x[i], dv);
     }
     ParameterSeedScope seeds(addr, 0, np);
     const std::vector<SensAD> y = model.template SignalsT<SensAD>(t, xa.data());
-    std::vector<double> g(y.size() * np, 0.0);
+    g->assign(static_cast<std::size_t>(nslots) * np, 0.0);
     for (std::size_t c = 0; c < y.size(); ++c)
-      for (int k = 0; k < np; ++k)
-        if (y[c].derivatives().size() > k) g[c * np + k] = y[c].derivatives()(k);
-    return g;
+      if (slot[c] >= 0)
+        for (int k = 0; k < np && k < y[c].derivatives().size(); ++k)
+          (*g)[slot[c] * np + k] = y[c].derivatives()(k);
+    if (v) {
+      v->resize(y.size());
+      for (std::size_t c = 0; c < y.size(); ++c) (*v)[c] = y[c].value();
+    }
   };
   std::vector<EventRecord> events;
   std::size_t seen_events = 0;
@@ -268,8 +306,17 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
       model, addr, scale, 0.0, sc.t_end, x, S, sc.solver, 1.0 / sc.sample_rate,
       [&](double t, const double* xs, const std::function<const double*()>& Ss) {
         times.push_back(t);
-        values.push_back(model.Signals(t, xs));
+        values.emplace_back();
         grads.emplace_back();
+        const bool first = values.size() == 1;
+        if (row_needs_ad_at(t)) {
+          row_gradient(t, xs, Ss(), &grads.back(), &values.back());
+          row_is_new_peak(values.back(), first);
+        } else {
+          values.back() = model.Signals(t, xs);
+          if (row_is_new_peak(values.back(), first))
+            row_gradient(t, xs, Ss(), &grads.back(), nullptr);
+        }
         if (span.active) {
           const std::size_t r = values.size() - 1;
           if (t < span.t_cmd) {
@@ -286,8 +333,6 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
             window.push_back(r);
           }
         }
-        if (row_needs_ad(t, values.back(), values.size() == 1))
-          grads.back() = row_gradient(t, xs, Ss());
       },
       [&](double, const int*, const std::vector<double>& dtau, const double*, const double*) {
         const auto& ev = model.events();
@@ -310,7 +355,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     if (grads[row].empty())
       throw SimulationError("gradient: no signal gradient kept at row " + std::to_string(row));
     std::vector<double> g(np);
-    for (int k = 0; k < np; ++k) g[k] = grads[row][col * np + k];
+    for (int k = 0; k < np; ++k) g[k] = grads[row][slot[col] * np + k];
     return key_units(g);
   };
   const std::size_t last = values.size() - 1;
@@ -318,7 +363,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   if constexpr (std::is_same_v<Model, PowertrainModel>) {
     if (span.active) {
       if (!before.empty()) window.insert(window.end(), before.begin(), before.end());
-      shift = ShiftMetricGradients(model, sc.powertrain, cols, values, grads, window, addr);
+      shift = ShiftMetricGradients(model, sc.powertrain, cols, values, grads, slot, window, addr);
     }
   }
   for (const Spec& s : specs) {

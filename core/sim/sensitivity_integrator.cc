@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <iomanip>
 #include <sstream>
@@ -28,6 +29,15 @@ struct Data {
   std::string error, cvode_error;
   long fS_calls = 0;
   std::vector<char>* read = nullptr;
+  // The point (t, y, yS) at which ad_f was last evaluated: fQS right after fS at the same
+  // point reuses that evaluation instead of running the whole SensAD RHS again.
+  bool ad_valid = false;
+  double ad_t = 0.0;
+  std::vector<double> ad_point;  // y (m entries), then yS_k (m each)
+  // The same for the plain RHS (fQ after f at the same t, y).
+  bool f_valid = false;
+  double f_t = 0.0;
+  std::vector<double> f_point;
 };
 
 const double* Full(Data* d, N_Vector y) {
@@ -40,22 +50,51 @@ double Der(const SensAD& a, int k) {
   return a.derivatives().size() > k ? a.derivatives()(k) : 0.0;
 }
 
+// True when (t, y, yS) is the point ad_f was evaluated at (bitwise equal).
+bool SameSensPoint(const Data* d, double t, const double* x, N_Vector* yS) {
+  if (!d->ad_valid || t != d->ad_t) return false;
+  const std::size_t bytes = sizeof(double) * d->m;
+  if (std::memcmp(x, d->ad_point.data(), bytes) != 0) return false;
+  for (int k = 0; k < d->np; ++k)
+    if (std::memcmp(N_VGetArrayPointer(yS[k]), d->ad_point.data() + (k + 1) * d->m, bytes) != 0)
+      return false;
+  return true;
+}
+
 // ad_f = f(t, x + ε Σ_k s_k e_k, p + ε e_k): the directional derivatives f_x s_k + f_p,k.
 void EvalDirectional(Data* d, double t, const double* x, N_Vector* yS) {
   const int np = d->np;
-  for (int i = 0; i < d->n; ++i) {
-    SensDerivVector dv(np);
+  d->ad_valid = false;
+  for (int i = 0; i < d->n; ++i) {  // in place: no temporary SensAD per state
+    d->ad_x[i].value() = x[i];
+    SensDerivVector& dv = d->ad_x[i].derivatives();
+    dv.resize(np);
     for (int k = 0; k < np; ++k) dv(k) = i < d->m ? N_VGetArrayPointer(yS[k])[i] : 0.0;
-    d->ad_x[i] = SensAD(x[i], dv);
   }
   ParameterSeedScope seeds(*d->params, 0, np, d->read);
   d->system->RhsAD(t, d->ad_x.data(), d->ad_f.data());
+  d->ad_t = t;
+  std::copy(x, x + d->m, d->ad_point.begin());
+  for (int k = 0; k < np; ++k)
+    std::copy(N_VGetArrayPointer(yS[k]), N_VGetArrayPointer(yS[k]) + d->m,
+              d->ad_point.begin() + (k + 1) * d->m);
+  d->ad_valid = true;
+}
+
+// The plain RHS at (t, y) into full_dot (ODE rows and quadrature rows), remembering the point:
+// fQ right after f at the same point takes the quadrature rows of that evaluation.
+void EvalPlain(Data* d, double t, const double* x) {
+  d->f_valid = false;
+  d->system->Rhs(t, x, d->full_dot.data());
+  d->f_t = t;
+  std::copy(x, x + d->m, d->f_point.begin());
+  d->f_valid = true;
 }
 
 int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* d = static_cast<Data*>(user);
   try {
-    d->system->Rhs(t, Full(d, y), d->full_dot.data());
+    EvalPlain(d, t, Full(d, y));
     std::copy(d->full_dot.begin(), d->full_dot.begin() + d->m, N_VGetArrayPointer(ydot));
   } catch (const std::exception& e) {
     if (d->error.empty()) d->error = e.what();
@@ -70,7 +109,10 @@ int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
 int Quad(sunrealtype t, N_Vector y, N_Vector yQdot, void* user) {
   auto* d = static_cast<Data*>(user);
   try {
-    d->system->Rhs(t, Full(d, y), d->full_dot.data());
+    const double* x = Full(d, y);
+    const bool same = d->f_valid && t == d->f_t &&
+                      std::memcmp(x, d->f_point.data(), sizeof(double) * d->m) == 0;
+    if (!same) EvalPlain(d, t, x);  // else: the quadrature rows of f's evaluation here
     std::copy(d->full_dot.begin() + d->m, d->full_dot.end(), N_VGetArrayPointer(yQdot));
   } catch (const std::exception& e) {
     if (d->error.empty()) d->error = e.what();
@@ -120,12 +162,15 @@ int SensRhs(int np, sunrealtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector*
   return 0;
 }
 
-// fQS: the quadrature rows of the same evaluation (energies: ∫ h(x, p) dt).
+// fQS: the quadrature rows of the same evaluation (energies: ∫ h(x, p) dt). CVODES calls it
+// once per step at the corrected (y, yS), which is rarely the last point fS saw (≈ 4 % of the
+// calls on the 1→2 shift reuse it): most calls are a SensAD evaluation of their own.
 int QuadSensRhs(int np, sunrealtype t, N_Vector y, N_Vector* yS, N_Vector, N_Vector* yQSdot,
                 void* user, N_Vector, N_Vector) {
   auto* d = static_cast<Data*>(user);
   try {
-    EvalDirectional(d, t, Full(d, y), yS);
+    const double* x = Full(d, y);
+    if (!SameSensPoint(d, t, x, yS)) EvalDirectional(d, t, x, yS);
     for (int k = 0; k < np; ++k) {
       double* out = N_VGetArrayPointer(yQSdot[k]);
       for (int i = d->m; i < d->n; ++i) out[i - d->m] = Der(d->ad_f[i], k);
@@ -252,6 +297,8 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   d.full_dot.assign(n, 0.0);
   d.ad_x.resize(n);
   d.ad_f.resize(n);
+  d.ad_point.assign(static_cast<std::size_t>(m) * (np + 1), 0.0);
+  d.f_point.assign(m, 0.0);
 
   Session s;
   s.np = np;
@@ -357,6 +404,9 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     if (stepped) s_current = false;
   };
   auto restart = [&](double t) {
+    // The mode (and with it f) changed: no cached evaluation survives a restart.
+    d.ad_valid = false;
+    d.f_valid = false;
     sync_sens();
     SensitivityStats c = current();
     c.sens_rhs_evals = 0;
