@@ -7,7 +7,7 @@
 
 #include "core/actuator/hydraulic.h"
 #include "core/common/profile.h"
-#include "core/sim/wedge_unit.h"  // ModelEvent
+#include "core/sim/model_event.h"
 
 namespace wedgeshift {
 

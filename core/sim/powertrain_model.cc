@@ -14,6 +14,7 @@
 #include "core/powertrain/engine.h"
 #include "core/powertrain/torque_converter.h"
 #include "core/powertrain/vehicle.h"
+#include "core/sim/clutch_actuators.h"
 
 namespace wedgeshift {
 namespace {
@@ -34,10 +35,6 @@ T Dot(const Eigen::RowVectorXd& r, const T* q, int d) {
 
 // Torque-phase end: the off-going torque has fallen to this (N·m).
 constexpr double kTorqueZero = 1.0;
-// Position tracking: the current saturates smoothly above this fraction of its limit, and the
-// integral's anti-windup time constant (s).
-constexpr double kSaturationKnee = 0.9;
-constexpr double kAntiWindupTime = 0.02;
 
 }  // namespace
 
@@ -93,48 +90,28 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config)
   itwist_ = iq_ + d_;
   iv_ = itwist_ + 1;
   int next = iv_ + 1;
-  for (std::size_t i = 0; i < c_.wedge_actuators.size(); ++i) {
-    const auto& slot = c_.wedge_actuators[i];
-    const std::string key = "wedge_actuators[" + std::to_string(i) + "]";
-    if (slot.orientation == 0)
-      throw InputError(where + "." + key + ".orientation: must be +1 or -1, got 0");
+  for (NamedActuator& na : MakeClutchActuators(c_, where)) {
     Actuated a;
-    a.clutch = claim(slot.clutch, key);
-    a.wedge = true;
-    a.unit = static_cast<int>(wedges_.size());
-    WedgeUnit u;
-    u.name = slot.clutch;
-    u.p = &slot.hardware;
-    u.current = &slot.current;
-    u.orientation = slot.orientation;
-    u.creep = CreepLimitOf(slot.hardware.clutch);
-    u.state = next;
-    next += 2;
-    wedges_.push_back(u);
-    wedge_act_.push_back(static_cast<int>(act_.size()));
-    act_.push_back(a);
+    a.clutch = claim(na.actuator->clutch_name(), na.key);
+    a.unit = std::move(na.actuator);
+    act_.push_back(std::move(a));
   }
-  for (std::size_t i = 0; i < c_.hydraulic_actuators.size(); ++i) {
-    const auto& slot = c_.hydraulic_actuators[i];
-    Actuated a;
-    a.clutch = claim(slot.clutch, "hydraulic_actuators[" + std::to_string(i) + "]");
-    a.wedge = false;
-    a.unit = static_cast<int>(pistons_.size());
-    HydraulicUnit u;
-    u.name = slot.clutch;
-    u.p = &slot.hardware;
-    u.pressure = &slot.pressure;
-    u.state = next;
-    next += 2;
-    pistons_.push_back(u);
-    piston_act_.push_back(static_cast<int>(act_.size()));
-    act_.push_back(a);
+  // The state groups in this order whatever the actuators (the header's state layout).
+  std::vector<ActuatorStates> at(act_.size());
+  for (std::size_t k = 0; k < act_.size(); ++k) {
+    at[k].state = next;
+    next += act_[k].unit->num_states();
   }
-  for (std::size_t i = 0; i < wedges_.size(); ++i) xi_.push_back(next++);
+  for (std::size_t k = 0; k < act_.size(); ++k) {
+    at[k].controller = next;
+    next += act_[k].unit->num_controller_states();
+  }
   first_energy_ = next;
-  for (auto& u : wedges_) {
-    u.energy = next;
-    next += kWedgeEnergyCount;
+  for (std::size_t k = 0; k < act_.size(); ++k) {
+    at[k].energy = next;
+    next += act_[k].unit->num_energy_states();
+    act_[k].unit->Place(at[k]);
+    act_[k].controller = at[k].controller;
   }
   for (auto& a : act_) a.work = next++;
   n_ = next;
@@ -189,10 +166,8 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config)
     off_ = actuated_index(off[0], "shift.from_gear (its off-going clutch)");
     seq_ = ShiftSequencer(&c_.shift);
   }
-  W_cmd_.assign(wedges_.size(), 1);
-
-  root_act_ = static_cast<int>(wedges_.size()) * kDualWedgeRoots +
-              static_cast<int>(pistons_.size()) * kHydraulicRoots;
+  root_act_ = 0;
+  for (const auto& a : act_) root_act_ += a.unit->num_roots();
   root_shift_ = root_act_ + static_cast<int>(act_.size());
   n_roots_ = root_shift_ + (seq_.active() ? kShiftRoots : 0);
 }
@@ -207,8 +182,7 @@ int PowertrainModel::Role(int actuated) const {
 template <typename T>
 T PowertrainModel::Capacity(int k, const T& F_n) const {
   using std::max;
-  const Actuated& a = act_[k];
-  const ClutchParams& cl = a.wedge ? wedges_[a.unit].p->clutch : pistons_[a.unit].p->clutch;
+  const ClutchParams& cl = act_[k].unit->clutch_params();
   const T F_pos = ValueOf(F_n) > 0.0 ? F_n : T(0.0 * F_n);
   return Par<T>(cl.mu_s) * static_cast<double>(cl.N) * Par<T>(cl.R_cp) * F_pos;
 }
@@ -235,67 +209,18 @@ ParScalar<T> PowertrainModel::PhaseTimeT(double t) const {
 }
 
 template <typename T>
-T PowertrainModel::WedgeCommand(int i, double t, const T* x, T* xi_dot,
-                                const ParScalar<T>* tau_at) const {
-  using std::exp;
-  const WedgeUnit& u = wedges_[i];
-  const int role = Role(wedge_act_[i]);
-  *xi_dot = 0.0 * x[kOmegaE];
-  if (role == 0 || !seq_.commanded()) return T(ProfileAt<T>(*u.current, t)) + 0.0 * x[kOmegaE];
-  const ShiftPhase& ph = seq_.command_phase();
-  const ParScalar<T> tau = tau_at ? *tau_at : PhaseTimeT<T>(t);
-  const double W = W_cmd_[i];
-  // The calibration's limit, never above the hardware's (DualWedgeDynamics clamps at I_max).
-  const double I_lim = c_.shift.current_limit > 0 ? std::min(c_.shift.current_limit, u.p->I_max)
-                                                  : u.p->I_max;
-  if (c_.shift.control == "current") {
-    const T I = T(role > 0 ? ProfileAtTime<T>(ph.oncoming_current, tau)
-                           : ProfileAtTime<T>(ph.offgoing_current, tau)) + 0.0 * x[kOmegaE];
-    const T WI = W * I;
-    if (ValueOf(WI) > I_lim) return T(0.0 * x[kOmegaE]) + I_lim;
-    if (ValueOf(WI) < -I_lim) return T(0.0 * x[kOmegaE]) - I_lim;
-    return WI;
+ActuatorCommandContext<T> PowertrainModel::CommandContext(int k, double t, const T& zero) const {
+  ActuatorCommandContext<T> c;
+  c.t = t;
+  c.zero = zero;
+  c.shift = &c_.shift;
+  const int role = Role(k);
+  if (role != 0 && seq_.commanded()) {
+    c.role = role;
+    c.phase = &seq_.command_phase();
+    c.tau = PhaseTimeT<T>(t);
   }
-  // Position tracking: desired F_n -> desired θ_m by the inverse of eq 18 without its dynamic
-  // terms (S_cp = F_n / k_wp) and eq 9 on slope W; then PI with rate feedback, saturated.
-  const DualWedgeParams& p = *u.p;
-  const auto F_d = role > 0 ? ProfileAtTime<T>(ph.oncoming_force, tau)
-                            : ProfileAtTime<T>(ph.offgoing_force, tau);
-  const auto n = Par<T>(p.n);
-  const ParScalar<T> theta_m_d =  // a value, not auto: the expression holds temporaries
-      n * W * (Par<T>(p.S_wb0) + F_d / Par<T>(p.k_wp)) / WedgeLeverT<T>(p);
-  const T e = theta_m_d - n * x[u.state];
-  const TrackingGains& g = c_.shift.tracking;
-  const auto Kp = Par<T>(g.Kp), Ki = Par<T>(g.Ki), Kd = Par<T>(g.Kd);
-  const T I_raw = Kp * e + Ki * x[xi_[i]] - Kd * n * x[u.state + 1];
-  // Saturation that is smooth (C¹): linear up to 90 % of the limit, then an exponential knee
-  // towards it. A hard clamp would put a kink in the RHS that Newton iterations straddle at
-  // every step while the current rides the limit (seen: 30 000 convergence failures in one
-  // saturated run); with the knee the Jacobian stays valid.
-  const double a = kSaturationKnee * I_lim, span = I_lim - a;
-  T I = I_raw;
-  const double Iv = ValueOf(I_raw);
-  if (Iv > a) {
-    const T over = (I_raw - a) / span;
-    I = I_lim - span * exp(-over);
-  } else if (Iv < -a) {
-    const T over = (-I_raw - a) / span;
-    I = -(I_lim - span * exp(-over));
-  }
-  // Back-calculation anti-windup: the integral bleeds off what the saturation cut, with time
-  // constant kAntiWindupTime, so it does not wind up while the limit holds.
-  *xi_dot = e + (I - I_raw) / (g.Ki > 0 ? Ki * kAntiWindupTime : KnownGradient<T>(1.0, {}));
-  return I;
-}
-
-template <typename T>
-ParScalar<T> PowertrainModel::PistonCommand(int i, double t) const {
-  const int role = Role(piston_act_[i]);
-  if (role == 0 || !seq_.commanded()) return ProfileAt<T>(*pistons_[i].pressure, t);
-  const ShiftPhase& ph = seq_.command_phase();
-  const ParScalar<T> tau = PhaseTimeT<T>(t);
-  return role > 0 ? ProfileAtTime<T>(ph.oncoming_pressure, tau)
-                  : ProfileAtTime<T>(ph.offgoing_pressure, tau);
+  return c;
 }
 
 template <typename T>
@@ -327,23 +252,15 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
 
   // Actuators first (their F_n depends on their state only), then the slipping clutches.
   const int na = static_cast<int>(act_.size());
-  T slip[kMaxStates], F_n[kMaxStates], T_c[kMaxStates], I_cmd[kMaxStates];
-  std::vector<DualWedgeSignals<T>> wsig;
-  for (int i = 0; i < static_cast<int>(wedges_.size()); ++i) {
-    const WedgeUnit& u = wedges_[i];
-    const int k = wedge_act_[i];
-    slip[k] = Dot(S_, act_[k].clutch, q, d_);
-    I_cmd[k] = WedgeCommand<T>(i, t, x, &xdot[xi_[i]]);
-    const T omega_plate = double(u.orientation) * slip[k];
-    const DualWedgeSignals<T> s = u.Eval(x, I_cmd[k], omega_plate, xdot);
-    F_n[k] = s.F_n;
-    if (sig) wsig.push_back(s);
-  }
-  for (int i = 0; i < static_cast<int>(pistons_.size()); ++i) {
-    const int k = piston_act_[i];
-    slip[k] = Dot(S_, act_[k].clutch, q, d_);
-    I_cmd[k] = T(PistonCommand<T>(i, t)) + 0.0 * omega_e;
-    F_n[k] = pistons_[i].Eval(x, I_cmd[k], xdot);
+  const T zero = 0.0 * omega_e;
+  T slip[kMaxStates], F_n[kMaxStates], T_c[kMaxStates], cmd[kMaxStates];
+  for (int k = 0; k < na; ++k) {
+    const Actuated& a = act_[k];
+    slip[k] = Dot(S_, a.clutch, q, d_);
+    const ClutchActuator& u = *a.unit;
+    // ξ and the other controller states sit at the actuator's first controller state.
+    cmd[k] = u.Command(CommandContext<T>(k, t, zero), x, xdot + a.controller);
+    F_n[k] = u.Dynamics(x, cmd[k], slip[k], nullptr, xdot);
   }
   int held = -1;
   for (int k = 0; k < na; ++k) {
@@ -352,8 +269,7 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
       held = k;
       continue;
     }
-    const ClutchParams& cl = a.wedge ? wedges_[a.unit].p->clutch : pistons_[a.unit].p->clutch;
-    T_c[k] = ClutchTorque(cl, slip[k], F_n[k]);  // eq 20, all N interfaces
+    T_c[k] = ClutchTorque(a.unit->clutch_params(), slip[k], F_n[k]);  // eq 20, all N interfaces
     for (int j = 0; j < d_; ++j) Q[j] = Q[j] - S_(a.clutch, j) * T_c[k];
     xdot[a.work] = T_c[k] * slip[k];
   }
@@ -366,15 +282,9 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
     T_c[held] = num / a.a;
     for (int j = 0; j < d_; ++j) Q[j] = Q[j] - S_(a.clutch, j) * T_c[held];
     xdot[a.work] = 0.0 * omega_e;  // no slip, no friction work
-    if (a.wedge) {
-      // The reaction per interface in the actuator's frame; the wedge interface carries it
-      // through the creep form of MODEL.md §3 (λ/N at rest, damped when the block moves).
-      const WedgeUnit& u = wedges_[a.unit];
-      const T share = (double(u.orientation) / u.p->clutch.N) * T_c[held];
-      const T omega_plate = double(u.orientation) * slip[held];
-      const DualWedgeSignals<T> s = u.Eval(x, I_cmd[held], omega_plate, xdot, &share);
-      if (sig) wsig[a.unit] = s;
-    }
+    // The actuator again, now with the reaction it carries (MODEL.md §3: the dual wedge's
+    // interface follows the creep form while held).
+    a.unit->Dynamics(x, cmd[held], slip[held], &T_c[held], xdot);
   }
 
   for (int i = 0; i < d_; ++i) {
@@ -421,37 +331,11 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
     r.Add("shift_phase", c(static_cast<double>(seq_.phase() + 1)));
     for (int k = 0; k < S_.rows(); ++k)
       r.Add(c_.gearbox.clutches[k].name, "_slip_rpm", T(Dot(S_, k, q, d_) / kRpm));
-    for (std::size_t i = 0; i < wedges_.size(); ++i) {
-      const WedgeUnit& u = wedges_[i];
-      const int k = wedge_act_[i];
-      const DualWedgeSignals<T>& s = wsig[i];
-      const std::string& n = u.name;
-      r.Add(n, "_current_cmd_A", I_cmd[k]);
-      r.Add(n, "_current_A", s.I_m);
-      r.Add(n, "_theta_m_rad", T(Par<T>(u.p->n) * x[u.state]));
-      r.Add(n, "_theta_wb_rad", x[u.state]);
-      r.Add(n, "_theta_wb_dot_rad_s", x[u.state + 1]);
-      r.Add(n, "_S_wb_m", s.S_wb);
-      r.Add(n, "_S_wb_dot_m_s", s.S_wb_dot);
-      r.Add(n, "_F_n_N", s.F_n);
-      r.Add(n, "_clutch_torque_Nm", T_c[k]);
-      r.Add(n, "_P_elec_W", s.P_elec);
-      r.Add(n, "_electrical_energy_J", x[u.energy + kEnergyElectrical]);
-      r.Add(n, "_friction_work_J", x[act_[k].work]);
-      r.Add(n, "_held", c(act_[k].held ? 1.0 : 0.0));
-      r.Add(n, "_slope_sign", c(static_cast<double>(u.mode.W)));
-    }
-    for (std::size_t i = 0; i < pistons_.size(); ++i) {
-      const HydraulicUnit& u = pistons_[i];
-      const int k = piston_act_[i];
-      const std::string& n = u.name;
-      r.Add(n, "_pressure_cmd_bar", T(I_cmd[k] / kBar));
-      r.Add(n, "_pressure_bar", T(x[u.state] / kBar));
-      r.Add(n, "_stroke_m", x[u.state + 1]);
-      r.Add(n, "_F_n_N", F_n[k]);
-      r.Add(n, "_clutch_torque_Nm", T_c[k]);
-      r.Add(n, "_friction_work_J", x[act_[k].work]);
-      r.Add(n, "_held", c(act_[k].held ? 1.0 : 0.0));
+    if constexpr (!std::is_same_v<T, AD>) {  // rows exist on double and SensAD only
+      for (int k = 0; k < na; ++k) {
+        const Actuated& a = act_[k];
+        a.unit->AddSignals(sig, x, {cmd[k], slip[k], F_n[k], T_c[k], a.held, a.work});
+      }
     }
   }
 }
@@ -470,17 +354,7 @@ void PowertrainModel::StateScales(double* s) const {
   for (int j = 0; j < d_; ++j) s[iq_ + j] = 100.0;     // rad/s
   s[itwist_] = 0.01;                                   // rad (T_v = k_v φ: 150 N·m per 0.01)
   s[iv_] = 10.0;                                       // rad/s
-  for (std::size_t i = 0; i < wedges_.size(); ++i) {
-    const WedgeUnit& u = wedges_[i];
-    s[u.state] = 0.1;
-    s[u.state + 1] = 1.0;
-    s[xi_[i]] = 1.0;
-    for (int e = 0; e < kWedgeEnergyCount; ++e) s[u.energy + e] = 100.0;
-  }
-  for (const auto& u : pistons_) {
-    s[u.state] = 1e5;       // Pa
-    s[u.state + 1] = 1e-3;  // m
-  }
+  for (const auto& a : act_) a.unit->StateScales(s);
   for (const auto& a : act_) s[a.work] = 1000.0;
 }
 
@@ -491,15 +365,9 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
   using std::abs;
   constexpr bool kDouble = std::is_same_v<T, double>;
   int r = 0;
-  for (const auto& u : wedges_) {
-    if constexpr (kDouble) u.Roots(x, g + r);
-    else u.template RootsT<T>(x, g + r);
-    r += kDualWedgeRoots;
-  }
-  for (const auto& u : pistons_) {
-    if constexpr (kDouble) u.Roots(x, g + r);
-    else u.template RootsT<T>(x, g + r);
-    r += kHydraulicRoots;
+  for (const auto& a : act_) {
+    a.unit->Roots(x, g + r);
+    r += a.unit->num_roots();
   }
   // Stick/slip: a held clutch breaks away when λ² exceeds its capacity², a slipping one
   // sticks when slip² falls below lock_slip².
@@ -609,13 +477,9 @@ template <typename T>
 bool PowertrainModel::OnRootsT(double t, T* x, const int* dirs) {
   bool changed = false;
   int r = 0;
-  for (auto& u : wedges_) {
-    changed |= u.template OnRootsT<T>(t, x, dirs + r, &events_);
-    r += kDualWedgeRoots;
-  }
-  for (auto& u : pistons_) {
-    changed |= u.template OnRootsT<T>(t, x, dirs + r, &events_);
-    r += kHydraulicRoots;
+  for (auto& a : act_) {
+    changed |= a.unit->OnRoots(t, x, dirs + r, &events_);
+    r += a.unit->num_roots();
   }
   for (std::size_t k = 0; k < act_.size(); ++k) {
     if (dirs[root_act_ + k] >= 0) continue;  // both switches are falling crossings
@@ -652,31 +516,15 @@ bool PowertrainModel::OnRootsT(double t, T* x, const int* dirs) {
         events_.push_back({t, "shift", "phase skipped (duration_s = 0): " +
                                            c_.shift.phases[i].name, 0.0});
       if (!was_commanded) {
-        // The slope rule of paper §4.1: W = sign of the on-coming slip in the actuator's frame
-        // at the command; the off-going actuator keeps the slope it works. Position tracking
-        // starts bumpless: the integral is set so the first command equals the current before.
-        for (std::size_t i = 0; i < wedges_.size(); ++i) {
-          const int role = Role(wedge_act_[i]);
-          const WedgeUnit& u = wedges_[i];
-          const T I_before = T(ProfileAt<T>(*u.current, t)) + 0.0 * x[kOmegaE];
-          if (role > 0) {
-            const double slip = ValueOf(Dot(S_, act_[wedge_act_[i]].clutch, x + iq_, d_));
-            int W = u.orientation * slip >= 0 ? +1 : -1;
-            if (c_.shift.wrong_slope) W = -W;
-            W_cmd_[i] = W;
-          } else if (role < 0) {
-            W_cmd_[i] = u.mode.W;
-          }
-          if (role != 0 && c_.shift.control == "position" && c_.shift.tracking.Ki > 0) {
-            // x_ξ⁺ = (I_before − I_0(x⁻)) / K_i with I_0 the first command at phase time 0
-            // (zero whatever the event time, so the reset has no explicit time dependence).
-            x[xi_[i]] = 0.0 * x[kOmegaE];
-            T xi_dot;
-            const ParScalar<T> tau0 = KnownGradient<T>(0.0, {});
-            const T I0 = WedgeCommand<T>(static_cast<int>(i), t, x, &xi_dot, &tau0);
-            x[xi_[i]] = (I_before - I0) / Par<T>(c_.shift.tracking.Ki);
-            changed = true;
-          }
+        // Each actuator with a role starts its shift commands (the dual wedge: the slope rule
+        // of paper §4.1 and a bumpless start of position tracking), at phase time 0.
+        const T zero = 0.0 * x[kOmegaE];
+        for (std::size_t k = 0; k < act_.size(); ++k) {
+          if (Role(static_cast<int>(k)) == 0) continue;
+          ActuatorCommandContext<T> c0 = CommandContext<T>(static_cast<int>(k), t, zero);
+          c0.tau = KnownGradient<T>(0.0, {});
+          const double slip = ValueOf(Dot(S_, act_[k].clutch, x + iq_, d_));
+          changed |= act_[k].unit->OnShiftCommand(c0, x, slip);
         }
       }
       const char* what = seq_.done() ? "shift phases done" : "phase starts";
@@ -688,22 +536,18 @@ bool PowertrainModel::OnRootsT(double t, T* x, const int* dirs) {
     // The command may have started a wedge at the neutral.
     std::vector<double> xv(n_);
     for (int i = 0; i < n_; ++i) xv[i] = ValueOf(x[i]);
-    ResetRestingWedges(t, xv.data());
+    OnRestart(t, xv.data());
   }
   return changed;
 }
 
-void PowertrainModel::OnBreakpoint(double t, const double* x) { ResetRestingWedges(t, x); }
+void PowertrainModel::OnBreakpoint(double t, const double* x) { OnRestart(t, x); }
 
-void PowertrainModel::ResetRestingWedges(double t, const double* x) {
-  // A wedge resting exactly on the neutral starts on the slope its command is about to drive
-  // (WedgeUnit::ResetMode): the command just after t.
-  for (std::size_t i = 0; i < wedges_.size(); ++i)
-    if (x[wedges_[i].state] == 0.0 && x[wedges_[i].state + 1] == 0.0) {
-      double xi_dot;
-      const double I = WedgeCommand<double>(static_cast<int>(i), t + kJustAfter, x, &xi_dot);
-      wedges_[i].ResetMode(x, I);
-    }
+void PowertrainModel::OnRestart(double t, const double* x) {
+  // Each actuator sees the command that is about to act, just after t (a dual wedge resting
+  // on the neutral takes the slope it drives, WedgeUnit::ResetMode).
+  for (std::size_t k = 0; k < act_.size(); ++k)
+    act_[k].unit->OnRestart(CommandContext<double>(static_cast<int>(k), t + kJustAfter, 0.0), x);
 }
 
 std::vector<double> PowertrainModel::InitialState() {
@@ -753,18 +597,7 @@ std::vector<double> PowertrainModel::InitialState() {
     x[iq_] = q(0);
     x[iq_ + 1] = q(1);
   }
-  for (std::size_t i = 0; i < wedges_.size(); ++i) {
-    x[wedges_[i].state] = c_.wedge_actuators[i].theta_wb0;
-    x[wedges_[i].state + 1] = c_.wedge_actuators[i].theta_wb_dot0;
-    wedges_[i].ResetMode(x.data(), c_.wedge_actuators[i].current(kJustAfter));
-    wedges_[i].switch_loss = 0.0;
-  }
-  for (std::size_t i = 0; i < pistons_.size(); ++i) {
-    x[pistons_[i].state] = c_.hydraulic_actuators[i].p0;
-    x[pistons_[i].state + 1] = c_.hydraulic_actuators[i].s0;
-    pistons_[i].ResetMode(x.data());
-  }
-  W_cmd_.assign(wedges_.size(), 1);
+  for (auto& a : act_) a.unit->InitialState(x.data());
   events_.clear();
   event_dtau_.clear();
   lock_grad_.clear();
@@ -802,33 +635,20 @@ std::vector<SensAD> PowertrainModel::InitialStateAD() const {
     x[iq_] = Ai(0, 0) * b0 + Ai(0, 1) * x[iv_];
     x[iq_ + 1] = Ai(1, 0) * b0 + Ai(1, 1) * x[iv_];
   }
-  for (std::size_t i = 0; i < wedges_.size(); ++i) {
-    x[wedges_[i].state] = Par<SensAD>(c_.wedge_actuators[i].theta_wb0);
-    x[wedges_[i].state + 1] = Par<SensAD>(c_.wedge_actuators[i].theta_wb_dot0);
-  }
-  for (std::size_t i = 0; i < pistons_.size(); ++i) {
-    x[pistons_[i].state] = Par<SensAD>(c_.hydraulic_actuators[i].p0);
-    x[pistons_[i].state + 1] = Par<SensAD>(c_.hydraulic_actuators[i].s0);
-  }
+  for (const auto& a : act_) a.unit->InitialStateAD(x.data());
   return x;
 }
 
 std::vector<SensAD> PowertrainModel::BreakpointsAD() const {
   std::vector<SensAD> b;
   for (const double& tk : c_.throttle.time) b.push_back(Par<SensAD>(tk));
-  for (const auto& s : c_.wedge_actuators)
-    for (const double& tk : s.current.time) b.push_back(Par<SensAD>(tk));
-  for (const auto& s : c_.hydraulic_actuators)
-    for (const double& tk : s.pressure.time) b.push_back(Par<SensAD>(tk));
+  for (const auto& a : act_) a.unit->AppendBreakpointsAD(&b);
   return b;
 }
 
 std::vector<double> PowertrainModel::Breakpoints() const {
   std::vector<double> b = c_.throttle.breakpoints();
-  for (const auto& s : c_.wedge_actuators)
-    b.insert(b.end(), s.current.breakpoints().begin(), s.current.breakpoints().end());
-  for (const auto& s : c_.hydraulic_actuators)
-    b.insert(b.end(), s.pressure.breakpoints().begin(), s.pressure.breakpoints().end());
+  for (const auto& a : act_) a.unit->AppendBreakpoints(&b);
   return b;
 }
 
@@ -859,29 +679,13 @@ template std::vector<SensAD> PowertrainModel::SignalsT<SensAD>(double, const Sen
 
 std::vector<std::pair<std::string, int>> PowertrainModel::FinalStateMetrics() const {
   std::vector<std::pair<std::string, int>> m;
-  for (std::size_t i = 0; i < wedges_.size(); ++i) {
-    const std::string k = "clutch." + wedges_[i].name + ".";
-    m.push_back({k + "friction_work_J", act_[wedge_act_[i]].work});
-    m.push_back({k + "electrical_energy_J", wedges_[i].energy + kEnergyElectrical});
-    m.push_back({k + "motor_work_J", wedges_[i].energy + kEnergyMotor});
-  }
-  for (std::size_t i = 0; i < pistons_.size(); ++i)
-    m.push_back({"clutch." + pistons_[i].name + ".friction_work_J", act_[piston_act_[i]].work});
+  for (const auto& a : act_) a.unit->AppendFinalStateMetrics(a.work, &m);
   return m;
 }
 
 std::vector<Metric> PowertrainModel::FinalMetrics(const double* x) const {
   std::vector<Metric> m;
-  for (std::size_t i = 0; i < wedges_.size(); ++i) {
-    const WedgeUnit& u = wedges_[i];
-    const std::string k = "clutch." + u.name + ".";
-    m.push_back({k + "friction_work_J", x[act_[wedge_act_[i]].work]});
-    m.push_back({k + "electrical_energy_J", x[u.energy + kEnergyElectrical]});
-    m.push_back({k + "motor_work_J", x[u.energy + kEnergyMotor]});
-    m.push_back({k + "switch_loss_J", u.switch_loss});
-  }
-  for (std::size_t i = 0; i < pistons_.size(); ++i)
-    m.push_back({"clutch." + pistons_[i].name + ".friction_work_J", x[act_[piston_act_[i]].work]});
+  for (const auto& a : act_) a.unit->AppendFinalMetrics(x, a.work, &m);
   m.push_back({"gearbox.dof", static_cast<double>(d_)});
   return m;
 }
@@ -897,7 +701,7 @@ ShiftTimeline PowertrainModel::timeline() const {
   tl.phase_starts = seq_.phase_starts();
   tl.lock_time = lock_time_;
   tl.release_time = release_time_;
-  tl.oncoming_slope = act_[on_].wedge ? W_cmd_[act_[on_].unit] : 0;
+  tl.oncoming_slope = act_[on_].unit->commanded_slope();
   return tl;
 }
 

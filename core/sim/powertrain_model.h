@@ -3,9 +3,11 @@
 // actuator (dual-wedge or hydraulic) per actuated clutch, stick/slip of the actuated clutches
 // and an optional clutch-to-clutch shift sequencer (MODEL.md §2–6, paper §4 and Appendix).
 //
-// State: ω_e | q (gearbox free speeds, 1 or 2) | φ = θ_out − θ_v | ω_v | per wedge θ_wb, θ̇_wb |
-// per piston p, s | per wedge ξ (position-tracking integral) | energy integrals (per wedge:
-// WedgeEnergy and the clutch's friction work; per piston: the clutch's friction work).
+// State: ω_e | q (gearbox free speeds, 1 or 2) | φ = θ_out − θ_v | ω_v | each actuator's
+// dynamic states (dual wedge θ_wb, θ̇_wb; piston p, s) | each actuator's controller states
+// (dual wedge: the position-tracking integral ξ) | quadratures: each actuator's energy
+// integrals (dual wedge: WedgeEnergy), then each actuated clutch's friction work. The
+// actuators are reached through one interface, core/sim/clutch_actuator.h: no branch per kind.
 //
 //   J_e ω̇_e = T_e(ω_e, α_th) − T_p                                              (A.1)
 //   M q̇ = r_inᵀ T_t − r_outᵀ T_v − Σ_k s_kᵀ T_c,k,  M = Gᵀ J G + J_t r_inᵀ r_in + J_out r_outᵀ r_out
@@ -19,6 +21,7 @@
 // lock_slip with a reaction within its static capacity μ_s N R_cp F_n (the speeds are projected
 // onto zero slip, momentum conserved); a held clutch breaks away when |λ| exceeds it. The
 // hybrid alternative of MODEL.md §3, so a locked gear is exactly locked.
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,12 +32,11 @@
 #include "core/shift/shift_sequencer.h"
 #include "core/shift/shift_timeline.h"
 #include "core/sim/autodiff_system.h"
-#include "core/sim/hydraulic_unit.h"
+#include "core/sim/clutch_actuator.h"
 #include "core/sim/scenario.h"
 #include "core/sim/sensitivity_system.h"
 #include "core/sim/signal_row.h"
 #include "core/sim/sim_result.h"
-#include "core/sim/wedge_unit.h"
 
 namespace wedgeshift {
 
@@ -88,11 +90,13 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   ShiftTimeline timeline() const;
 
  private:
+  // One actuated clutch: its actuator (any kind, core/sim/clutch_actuator.h) and the clutch's
+  // stick/slip state, which the model owns.
   struct Actuated {
-    int clutch;        // gearbox clutch index
-    bool wedge;        // dual-wedge (else hydraulic)
-    int unit;          // index into wedges_ / pistons_
-    int work;          // state index of the friction work ∫ T_c slip dt
+    int clutch = 0;    // gearbox clutch index
+    std::unique_ptr<ClutchActuator> unit;
+    int work = 0;      // state index of the friction work ∫ T_c slip dt
+    int controller = 0;  // its first controller state
     bool held = false;
     double a = 1.0;    // s M⁻¹ sᵀ
   };
@@ -112,11 +116,10 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   // The phase time t − t_start of the commanding phase; with SensAD its start carries dτ/dp.
   template <typename T>
   ParScalar<T> PhaseTimeT(double t) const;
-  // `tau`: the phase time to command at (nullptr: PhaseTimeT(t)).
+  // What actuator k's command depends on at t: its role in the shift, the commanding phase
+  // and the phase time. zero: 0 in the evaluation's derivative layout.
   template <typename T>
-  T WedgeCommand(int i, double t, const T* x, T* xi_dot, const ParScalar<T>* tau = nullptr) const;
-  template <typename T>
-  ParScalar<T> PistonCommand(int i, double t) const;
+  ActuatorCommandContext<T> CommandContext(int k, double t, const T& zero) const;
   int Role(int actuated) const;  // +1 on-coming, −1 off-going, 0 neither
   template <typename T>
   T Capacity(int k, const T& F_n) const;
@@ -126,7 +129,7 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   bool OnRootsT(double t, T* x, const int* dirs);
   template <typename T>
   bool TryLock(int k, double t, T* x);
-  void ResetRestingWedges(double t, const double* x);
+  void OnRestart(double t, const double* x);
   int HeldCount() const;
 
   const PowertrainConfig& c_;
@@ -135,14 +138,9 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   Eigen::MatrixXd Minv_;        // d × d
   Eigen::RowVectorXd r_in_, r_out_;
   Eigen::MatrixXd S_;           // clutch slip map
-  std::vector<WedgeUnit> wedges_;
-  std::vector<HydraulicUnit> pistons_;
-  std::vector<int> xi_;         // tracking-integral state of each wedge
   std::vector<Actuated> act_;
-  std::vector<int> wedge_act_, piston_act_;  // actuated index of each unit
   ShiftSequencer seq_;
   int on_ = -1, off_ = -1;      // actuated indices of the shift's clutches
-  std::vector<int> W_cmd_;      // per wedge: slope sign its shift commands use
   double lock_time_ = -1.0, release_time_ = -1.0;
   int n_ = 0, n_roots_ = 0, root_act_ = 0, root_shift_ = 0;
   int first_energy_ = 0;        // energies and friction work from here on (quadratures)

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "core/sim/cvode_integrator.h"
-#include "core/sim/wedge_unit.h"
+#include "core/sim/model_event.h"
 
 namespace wedgeshift {
 

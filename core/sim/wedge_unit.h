@@ -8,6 +8,7 @@
 
 #include "core/actuator/dual_wedge.h"
 #include "core/common/profile.h"
+#include "core/sim/model_event.h"
 
 namespace wedgeshift {
 
@@ -21,16 +22,6 @@ enum WedgeEnergy {
   kEnergyWormLoss,         // ∫ P_worm_loss dt
   kWedgeEnergyCount
 };
-
-struct ModelEvent {
-  double time_s;
-  std::string actuator;
-  std::string what;   // "slope", "contact", "release", "force>0", "force<0", ...
-  double value;       // e.g. S_wb at the event, m
-};
-
-// "Just after" a restart time, for reading the command that is about to act (s).
-inline constexpr double kJustAfter = 1e-9;
 
 // Mechanical energy the actuator holds in `mode`: kinetic, plus the spring pack's while the
 // plate is pushed (in the released branch the spring's energy leaves with the plate).
