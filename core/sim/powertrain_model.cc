@@ -49,6 +49,9 @@ GearboxKinematics BuildKinematics(const PowertrainConfig& c) {
 }  // namespace
 
 PowertrainModel::PowertrainModel(const PowertrainConfig& config)
+    : PowertrainModel(config, {}) {}
+
+PowertrainModel::PowertrainModel(const PowertrainConfig& config, std::vector<NamedActuator> extra)
     : c_(config), kin_(BuildKinematics(config)) {
   const std::string where = "powertrain";
   d_ = kin_.dof();
@@ -90,7 +93,9 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config)
   itwist_ = iq_ + d_;
   iv_ = itwist_ + 1;
   int next = iv_ + 1;
-  for (NamedActuator& na : MakeClutchActuators(c_, where)) {
+  std::vector<NamedActuator> units = MakeClutchActuators(c_, where);
+  for (NamedActuator& na : extra) units.push_back(std::move(na));
+  for (NamedActuator& na : units) {
     Actuated a;
     a.clutch = claim(na.actuator->clutch_name(), na.key);
     a.unit = std::move(na.actuator);

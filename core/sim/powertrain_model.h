@@ -32,7 +32,7 @@
 #include "core/shift/shift_sequencer.h"
 #include "core/shift/shift_timeline.h"
 #include "core/sim/autodiff_system.h"
-#include "core/sim/clutch_actuator.h"
+#include "core/sim/clutch_actuators.h"
 #include "core/sim/scenario.h"
 #include "core/sim/sensitivity_system.h"
 #include "core/sim/signal_row.h"
@@ -46,6 +46,9 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   // locked clutch, two actuators on one clutch, an over/under-constrained locked set, a shift
   // whose clutches have no actuator).
   explicit PowertrainModel(const PowertrainConfig& config);
+  // The same with further actuators of any kind (after the config's own, in this order): an
+  // actuator kind that is not in the config format yet plugs in through ClutchActuator alone.
+  PowertrainModel(const PowertrainConfig& config, std::vector<NamedActuator> extra);
   // It points into `config` and into itself (units -> profiles, sequencer -> calibration):
   // build a new model instead of copying one.
   PowertrainModel(const PowertrainModel&) = delete;
