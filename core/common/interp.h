@@ -16,9 +16,11 @@
 #include <algorithm>
 #include <cstddef>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/common/parameter_seed.h"
 
 namespace wedgeshift {
 
@@ -125,10 +127,21 @@ T PchipOnInterval(const std::vector<double>& x, const Y& y, std::size_t i, const
 // y(v) by monotone piecewise cubic (pchip) interpolation: through every table point, C¹
 // inside the table, monotone on each interval where the data are, no overshoot of the
 // data's range; constant beyond the ends (clamped: the slope jumps to 0 there).
+// With T = SensAD and one of the table's values y seeded (core/common/parameter_seed.h), the
+// values are read through Par: the result carries ∂y/∂y_k (issue 7: converter and engine
+// tables as parameters); otherwise the double arithmetic.
 template <typename T>
 T Pchip1D(const std::vector<double>& x, const std::vector<double>& y, const T& v) {
   const double vv = ValueOf(v);
   const std::size_t n = x.size() - 1;
+  if constexpr (std::is_same_v<T, SensAD>) {
+    if (AnySeeded(y)) {
+      const auto yp = [&](std::size_t i) -> SensAD { return Par<SensAD>(y[i]); };
+      if (vv <= x[0]) return yp(0) + 0.0 * v;
+      if (vv >= x[n]) return yp(n) + 0.0 * v;
+      return interp_internal::PchipOnInterval(x, yp, FindInterval(x, vv), v);
+    }
+  }
   if (vv <= x[0]) return T(y[0]) + 0.0 * v;
   if (vv >= x[n]) return T(y[n]) + 0.0 * v;
   return interp_internal::PchipOnInterval(x, [&](std::size_t i) { return y[i]; },

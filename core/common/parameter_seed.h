@@ -13,6 +13,7 @@
 // what ResolveParameter (core/common/parameter_path.h) returns for a dotted name, so any
 // Quantity or profile knot reachable by name can be seeded without naming it in the model.
 #include <cstddef>
+#include <functional>
 #include <type_traits>
 #include <vector>
 
@@ -77,6 +78,20 @@ inline ParScalar<T> Par(const double& v) {
     return v;
   }
 }
+
+// True while a sensitivity scope on this thread seeds one of the `count` doubles from `first`
+// (a table's values): a function can then read them through Par, and keep its double
+// arithmetic (bit for bit, and cheaper) when none is seeded.
+inline bool AnySeeded(const double* first, std::size_t count) {
+  const parameter_seed_internal::Seeds* s = parameter_seed_internal::active;
+  if (!s || count == 0) return false;
+  const std::less<const double*> lt;
+  for (const double* a : *s->addresses)
+    if (!lt(a, first) && lt(a, first + count)) return true;
+  return false;
+}
+inline bool AnySeeded(const std::vector<double>& v) { return AnySeeded(v.data(), v.size()); }
+inline bool IsSeeded(const double& v) { return AnySeeded(&v, 1); }
 
 // A value whose derivatives with respect to the seeded parameters are known (`d[k]` for
 // parameter k, e.g. an event time's dτ/dp), as the scalar T: with SensAD in the active scope's

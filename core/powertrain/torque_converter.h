@@ -7,6 +7,7 @@
 // synchronous point), so the pump torque passes through zero at λ = 1 without a jump.
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/common/field.h"
@@ -53,6 +54,25 @@ struct ConverterTorques {
 // slope jumps at every table point and at λ_last, where the integrator cut its steps), and
 // C(1) = 0, C'(1) as before, so T_p stays C¹ through λ = 1 (see TorqueConverter). Clamped
 // below the first point.
+namespace converter_internal {
+// The closing segment of C on [λ_last, 1] from the table's last K and its pchip slope there;
+// P = double, or SensAD when a K knot is a seeded parameter.
+template <typename T, typename P>
+T CapacityTail(const TorqueConverterParams& p, const T& lambda, const P& K_last, const P& dK) {
+  const double lam_last = p.lambda.back();
+  const P C_last = 1.0 / (K_last * K_last);
+  const double h = 1.0 - lam_last;
+  const P d0 = -2.0 * dK / (K_last * K_last * K_last);  // C'(λ_last) of the table side
+  const P d1 = -C_last / h;                               // C'(1): the secant, as before
+  const T s = (lambda - lam_last) / h;
+  const T s2 = s * s, s3 = s2 * s;
+  // Hermite basis on [λ_last, 1]: value C_last at s = 0, 0 at s = 1.
+  const T C = (2.0 * s3 - 3.0 * s2 + 1.0) * C_last + (s3 - 2.0 * s2 + s) * (h * d0) +
+              (s3 - s2) * (h * d1);
+  return C;
+}
+}  // namespace converter_internal
+
 template <typename T>
 T CapacityFactor(const TorqueConverterParams& p, const T& lambda) {
   const double lam_last = p.lambda.back();
@@ -61,18 +81,18 @@ T CapacityFactor(const TorqueConverterParams& p, const T& lambda) {
     const T C = 1.0 / (K * K);
     return C;
   }
+  const std::size_t last = p.lambda.size() - 1;
+  if constexpr (std::is_same_v<T, SensAD>) {
+    if (AnySeeded(p.K_factor)) {  // the K knots as parameters (issue 7)
+      const auto Kp = [&](std::size_t i) -> SensAD { return Par<SensAD>(p.K_factor[i]); };
+      const SensAD K_last = Kp(last);
+      const SensAD dK = interp_internal::PchipKnotSlope<SensAD>(p.lambda, Kp, last);
+      return converter_internal::CapacityTail(p, lambda, K_last, dK);
+    }
+  }
   const double K_last = p.K_factor.back();
-  const double C_last = 1.0 / (K_last * K_last);
-  const double h = 1.0 - lam_last;
-  const double dK = Pchip1DKnotSlope(p.lambda, p.K_factor, p.lambda.size() - 1);
-  const double d0 = -2.0 * dK / (K_last * K_last * K_last);  // C'(λ_last) of the table side
-  const double d1 = -C_last / h;                               // C'(1): the secant, as before
-  const T s = (lambda - lam_last) / h;
-  const T s2 = s * s, s3 = s2 * s;
-  // Hermite basis on [λ_last, 1]: value C_last at s = 0, 0 at s = 1.
-  const T C = (2.0 * s3 - 3.0 * s2 + 1.0) * C_last + (s3 - 2.0 * s2 + s) * (h * d0) +
-              (s3 - s2) * (h * d1);
-  return C;
+  const double dK = Pchip1DKnotSlope(p.lambda, p.K_factor, last);
+  return converter_internal::CapacityTail(p, lambda, K_last, dK);
 }
 
 // Torque ratio t(λ), a monotone cubic (Pchip1D) through the table, clamped at both ends
@@ -120,8 +140,9 @@ ConverterTorques<T> TorqueConverter(const TorqueConverterParams& p, const T& ome
     return ConverterTorques<T>{T_p, T_t};
   }
   if (wt < 0.0) {
-    const double C0 = 1.0 / (p.K_factor.front() * p.K_factor.front());
-    const double t0 = p.torque_ratio.front();
+    const auto K0 = Par<T>(p.K_factor.front());
+    const ParScalar<T> C0 = 1.0 / (K0 * K0);
+    const ParScalar<T> t0 = Par<T>(p.torque_ratio.front());
     const T wp2 = omega_p * omega_p;
     const T wt2 = omega_t * omega_t;
     const T T_p = C0 * (wp2 + wt2);

@@ -251,6 +251,11 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
   xdot[itwist_] = dw;
   xdot[iv_] = (T_v - T_L) / Par<T>(c_.vehicle.J_v);
 
+  // M⁻¹: the precomputed matrix, or with an inertia seeded (SensAD) M(p)⁻¹ (issue 7).
+  SensAD Mi[2][2];
+  bool var_inertia = false;
+  if constexpr (std::is_same_v<T, SensAD>) var_inertia = ReducedInertiaInverse(Mi);
+
   // Generalized forces on q: turbine in, shaft out, clutch friction (virtual work).
   T Q[2];
   for (int j = 0; j < d_; ++j) Q[j] = r_in_(j) * tc.T_t - r_out_(j) * T_v;
@@ -282,9 +287,22 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
     // Stuck clutch: the reaction that keeps its slip constant, λ = s M⁻¹ Q / (s M⁻¹ sᵀ).
     const Actuated& a = act_[held];
     T num = 0.0 * omega_e;
-    for (int i = 0; i < d_; ++i)
-      for (int j = 0; j < d_; ++j) num = num + (S_(a.clutch, i) * Minv_(i, j)) * Q[j];
-    T_c[held] = num / a.a;
+    if constexpr (std::is_same_v<T, SensAD>) {
+      if (var_inertia) {
+        SensAD a_p = 0.0 * omega_e;  // s M(p)⁻¹ sᵀ
+        for (int i = 0; i < d_; ++i)
+          for (int j = 0; j < d_; ++j) {
+            num = num + (S_(a.clutch, i) * Mi[i][j]) * Q[j];
+            a_p = a_p + (S_(a.clutch, i) * S_(a.clutch, j)) * Mi[i][j];
+          }
+        T_c[held] = num / a_p;
+      }
+    }
+    if (!var_inertia) {
+      for (int i = 0; i < d_; ++i)
+        for (int j = 0; j < d_; ++j) num = num + (S_(a.clutch, i) * Minv_(i, j)) * Q[j];
+      T_c[held] = num / a.a;
+    }
     for (int j = 0; j < d_; ++j) Q[j] = Q[j] - S_(a.clutch, j) * T_c[held];
     xdot[a.work] = 0.0 * omega_e;  // no slip, no friction work
     // The actuator again, now with the reaction it carries (MODEL.md §3: the dual wedge's
@@ -293,6 +311,14 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
   }
 
   for (int i = 0; i < d_; ++i) {
+    if constexpr (std::is_same_v<T, SensAD>) {
+      if (var_inertia) {
+        T acc = Mi[i][0] * Q[0];
+        for (int j = 1; j < d_; ++j) acc = acc + Mi[i][j] * Q[j];
+        xdot[iq_ + i] = acc;
+        continue;
+      }
+    }
     T acc = Minv_(i, 0) * Q[0];
     for (int j = 1; j < d_; ++j) acc = acc + Minv_(i, j) * Q[j];
     xdot[iq_ + i] = acc;
@@ -444,7 +470,8 @@ bool PowertrainModel::TryLock(int k, double t, T* x) {
     return false;
   }
   // Plastic lock: project q onto zero slip in the kinetic-energy metric (momentum conserved):
-  // q⁺ = q − M⁻¹ sᵀ (s q) / (s M⁻¹ sᵀ), linear in q (so R_x is the projector, R_p = 0).
+  // q⁺ = q − M⁻¹ sᵀ (s q) / (s M⁻¹ sᵀ), linear in q (so R_x is the projector; R_p = 0 unless
+  // an inertia is a seeded parameter, then M(p) gives it).
   std::vector<double> trial(n_);
   for (int i = 0; i < n_; ++i) trial[i] = ValueOf(x[i]);
   Eigen::VectorXd qv = Eigen::Map<Eigen::VectorXd>(trial.data() + iq_, d_);
@@ -466,9 +493,23 @@ bool PowertrainModel::TryLock(int k, double t, T* x) {
     T* q = x + iq_;
     T sq = s(0) * q[0];
     for (int j = 1; j < d_; ++j) sq = sq + s(j) * q[j];
-    const Eigen::VectorXd m = Minv_ * s.transpose() / a.a;
     std::vector<T> out(d_);
-    for (int j = 0; j < d_; ++j) out[j] = q[j] - m(j) * sq;
+    SensAD Mi[2][2];
+    if (ReducedInertiaInverse(Mi)) {
+      // M(p): the projection's R_p, m = M⁻¹ sᵀ / (s M⁻¹ sᵀ) with the seeded inertias.
+      SensAD a_p = 0.0 * sq, m[2];
+      for (int i = 0; i < d_; ++i)
+        for (int j = 0; j < d_; ++j) a_p = a_p + (s(i) * s(j)) * Mi[i][j];
+      for (int j = 0; j < d_; ++j) {
+        m[j] = 0.0 * sq;
+        for (int l = 0; l < d_; ++l) m[j] = m[j] + Mi[j][l] * s(l);
+        m[j] = m[j] / a_p;
+      }
+      for (int j = 0; j < d_; ++j) out[j] = q[j] - m[j] * sq;
+    } else {
+      const Eigen::VectorXd m = Minv_ * s.transpose() / a.a;
+      for (int j = 0; j < d_; ++j) out[j] = q[j] - m(j) * sq;
+    }
     for (int j = 0; j < d_; ++j) q[j] = out[j];
   }
   return true;
@@ -547,6 +588,34 @@ bool PowertrainModel::OnRootsT(double t, T* x, const int* dirs) {
 }
 
 void PowertrainModel::OnBreakpoint(double t, const double* x) { OnRestart(t, x); }
+
+bool PowertrainModel::ReducedInertiaInverse(SensAD Mi[2][2]) const {
+  // M = Gᵀ diag(J_m) G + J_t r_inᵀ r_in + J_out r_outᵀ r_out (MODEL.md §4–5), on SensAD only
+  // when one of its inertias is seeded; else the caller keeps the precomputed M⁻¹.
+  bool seeded = IsSeeded(c_.converter.J_t) || IsSeeded(c_.J_out);
+  for (const auto& m : c_.gearbox.members) seeded = seeded || IsSeeded(m.J);
+  if (!seeded) return false;
+  const Eigen::MatrixXd& G = kin_.member_speed_map();
+  const SensAD J_t = Par<SensAD>(c_.converter.J_t), J_out = Par<SensAD>(c_.J_out);
+  SensAD M[2][2];
+  for (int i = 0; i < d_; ++i)
+    for (int j = 0; j < d_; ++j) {
+      SensAD v = J_t * (r_in_(i) * r_in_(j)) + J_out * (r_out_(i) * r_out_(j));
+      for (int m = 0; m < G.rows(); ++m)
+        v = v + Par<SensAD>(c_.gearbox.members[m].J) * (G(m, i) * G(m, j));
+      M[i][j] = v;
+    }
+  if (d_ == 1) {
+    Mi[0][0] = 1.0 / M[0][0];
+    return true;
+  }
+  const SensAD det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+  Mi[0][0] = M[1][1] / det;
+  Mi[0][1] = -M[0][1] / det;
+  Mi[1][0] = -M[1][0] / det;
+  Mi[1][1] = M[0][0] / det;
+  return true;
+}
 
 void PowertrainModel::OnRestart(double t, const double* x) {
   // Each actuator sees the command that is about to act, just after t (a dual wedge resting

@@ -133,6 +133,9 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   template <typename T>
   bool TryLock(int k, double t, T* x);
   void OnRestart(double t, const double* x);
+  // With a seeded inertia (members' J, J_t, J_out) in the active sensitivity scope: M(p)⁻¹ on
+  // SensAD in Mi (d × d), true. Else false (the precomputed Minv_ holds).
+  bool ReducedInertiaInverse(SensAD Mi[2][2]) const;
   int HeldCount() const;
 
   const PowertrainConfig& c_;

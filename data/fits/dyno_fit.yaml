@@ -31,9 +31,12 @@ parameters:
   - {name: powertrain.converter.J_t_kgm2, initial: 0.06, lower: 0.02, upper: 0.2}
   - {name: offset.output_torque_Nm, initial: 0, lower: -50, upper: 50, scale: 1}
 loss: {kind: huber, scale: 3}
-# Central-difference Jacobians, on purpose: the exact ones (sensitivities) are the pointwise
-# derivative of each sample, which misses the jump of the sampled torque and speeds where the
-# lock moves across a sample; from the multistart's best start they lead the solver into a wrong
-# minimum (s² 4.1, k_v at its bound) where central differences reach the truth (calib/README.md).
-# K_factor[12] and J_t do not reach the sensitivities yet either.
+# Central-difference Jacobians, kept on purpose: the exact ones (sensitivities) are the pointwise
+# derivative of each sample and miss the jump of the sampled torque and speeds where the lock
+# moves across a sample. Since K_factor[12] and J_t reach the sensitivities (the reduced inertia
+# M(p) and the converter's pchip read through Par), `jacobian: exact` reaches the same minimum
+# (s² 0.910 vs 0.910, every parameter within 0.1 σ; 44 iterations, 75 runs + 105 sensitivity
+# runs, 13 s CPU, against 63 iterations, 1155 runs, 16 s CPU), but its σ of μ_k and J_t are
+# 2–2.5× smaller than central's, which see those jumps: central's are the cautious ones
+# (calib/README.md). Before, with K_factor[12] and J_t held, exact ended in a wrong minimum.
 solver: {max_iterations: 80, threads: 2, multistart: 8, screen_iterations: 12, jacobian: central}

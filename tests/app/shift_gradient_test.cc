@@ -116,16 +116,31 @@ TEST(ShiftGradient, FlagsAndSampleTimesAreReportedNotDifferentiable) {
   EXPECT_TRUE(g.metrics[2].differentiable);
 }
 
+TEST(ShiftGradient, InertiasAndMapsMatchFiniteDifferences) {
+  // The reduced inertia M(p) = Gᵀ diag(J_m) G + J_t r_inᵀ r_in + J_out r_outᵀ r_out on SensAD
+  // when one of them is seeded (RHS, held reaction λ, lock projection), and the converter's
+  // K-factor and torque-ratio knots and an engine-map cell through the pchip's Par reads.
+  // K_factor[12] is the last knot: the coupling-side closing segment of C(λ) carries it too.
+  ExpectMatchesFd(Load("a_shift_only_1_2"),
+                  {kP + "converter.J_t_kgm2", kP + "J_out_kgm2",
+                   kP + "converter.K_factor_rad_s_per_sqrtNm[5]",
+                   kP + "converter.K_factor_rad_s_per_sqrtNm[12]",
+                   kP + "converter.torque_ratio[3]", kP + "engine.torque_Nm[7][4]"},
+                  {"shift.shift_time_s", "shift.friction_energy.CB26_J", "shift.engine_flare_rpm",
+                   "final.engine_speed_rpm"});
+}
+
 TEST(ShiftGradient, ParameterTheModelDoesNotDifferentiateIsNamed) {
-  // The turbine inertia enters only the precomputed reduced inertia M⁻¹: the sensitivity model
-  // never reads it, so its (zero) gradient is flagged instead of passing as exact.
+  // A converter table's knot position (λ_5) enters the pchip as a double, not through Par:
+  // the sensitivity model never reads it, so its (zero) gradient is flagged instead of
+  // passing as exact.
   const Scenario sc = Load("a_shift_only_1_2");
   GradientRequest rq;
-  rq.wrt = {kP + "converter.J_t_kgm2", kP + "engine.J_e_kgm2"};
+  rq.wrt = {kP + "converter.lambda[5]", kP + "engine.J_e_kgm2"};
   rq.metrics = {"shift.shift_time_s"};
   const GradientResult g = ComputeGradient(sc, rq);
   ASSERT_EQ(g.unread.size(), 1u);
-  EXPECT_EQ(g.unread[0], kP + "converter.J_t_kgm2");
+  EXPECT_EQ(g.unread[0], kP + "converter.lambda[5]");
 }
 
 TEST(ShiftGradient, UnknownShiftMetricIsAOneLineError) {

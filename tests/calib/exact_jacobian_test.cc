@@ -100,22 +100,28 @@ TEST(ExactJacobian, SupportCheckNamesWhatTheSensitivitiesDoNotCover) {
   EXPECT_EQ(why.find('\n'), std::string::npos) << why;
 }
 
-// A parameter that ComputeGradient accepts but that does not reach the AutoDiff evaluation
-// (read as a plain double): on the powertrain, the converter's K-factor table entries and the
-// turbine inertia (main at 37431e7; core reports them as unread too). The dyno log goes central
-// with both named; μ_s, μ_k, k_v and c_v pass the check. (Before 37431e7 the check also caught
-// a wrong μ_s column: d CB26_F_n_N@8.832 s / d μ_s +69.9 exact vs −189.9 FD; now −189.87 both.)
-TEST(ExactJacobian, DynoLogWithParametersTheSensitivitiesDoNotReachStaysCentral) {
+// The dyno log's parameters all reach the sensitivities now (μ_s, μ_k, k_v, c_v, and since
+// the reduced inertia M(p) and the converter's pchip read through Par also K_factor[12] and
+// J_t). A parameter that ComputeGradient accepts but that does not reach the AutoDiff
+// evaluation (read as a plain double: a converter table's knot position λ_0) keeps the log
+// central, named. (Before 37431e7 the check also caught a wrong μ_s column: d CB26_F_n_N@8.832 s
+// / d μ_s +69.9 exact vs −189.9 FD; now −189.87 both.)
+TEST(ExactJacobian, DynoLogIsCoveredAndAKnotPositionIsNot) {
   const PreparedFit fit = PrepareFit(LoadFitProblem(kSrc + "/data/fits/dyno_fit.yaml"));
   const std::vector<double> x = Initial(fit);
   std::string why;
-  EXPECT_FALSE(ExactJacobianSupported(fit, 0, x, 2, &why));
-  EXPECT_NE(why.find("K_factor_rad_s_per_sqrtNm[12]"), std::string::npos) << why;
-  EXPECT_NE(why.find("J_t_kgm2"), std::string::npos) << why;
+  EXPECT_TRUE(ExactJacobianSupported(fit, 0, x, 2, &why)) << why;
+  PreparedFit knot = fit;
+  int jt = -1;
+  for (std::size_t j = 0; j < knot.problem.parameters.size(); ++j)
+    if (knot.problem.parameters[j].name == "powertrain.converter.J_t_kgm2") jt = int(j);
+  ASSERT_GE(jt, 0);
+  knot.problem.parameters[jt].name = "powertrain.converter.lambda[0]";  // 0.06: still increasing
+  EXPECT_FALSE(ExactJacobianSupported(knot, 0, x, 2, &why));
+  EXPECT_NE(why.find("lambda[0]"), std::string::npos) << why;
+  EXPECT_NE(why.find("read by no AutoDiff evaluation"), std::string::npos) << why;
+  EXPECT_EQ(why.find("K_factor"), std::string::npos) << why;
   EXPECT_EQ(why.find("mu_s"), std::string::npos) << why;
-  std::printf("dyno: %s\n", why.c_str());
-  EXPECT_EQ(why.find("mu_k"), std::string::npos) << why;
-  EXPECT_EQ(why.find("k_v_Nm_per_rad"), std::string::npos) << why;
   EXPECT_EQ(why.find('\n'), std::string::npos) << why;
 }
 
