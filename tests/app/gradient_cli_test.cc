@@ -89,5 +89,61 @@ TEST(GradientCli, PowertrainShiftPrintsShiftMetricsAndNamesUnreadParameters) {
   EXPECT_NE(r.out.find("note: powertrain.J_out_kgm2 was never read"), std::string::npos) << r.out;
 }
 
+// μ_s (key `mu_s`) is a coefficient: no "per s" after its derivative, no unit in the JSON, and
+// the same number in both outputs.
+TEST(GradientCli, MuSIsPrintedWithoutAUnit) {
+  const std::string mu_s = "powertrain.wedge_actuators[1].hardware.clutch.mu_s";
+  const std::string args = "data/scenarios/a_shift_only_1_2.yaml --metrics shift.shift_time_s "
+                           "--wrt powertrain.shift.command_time_s," + mu_s;
+  const Out text = RunCli(args);
+  ASSERT_EQ(text.code, 0) << text.err;
+  std::string mu_line, time_line;
+  for (const std::string& l : cli_text::Lines(text.out)) {
+    if (l.find("d/d " + mu_s + " = ") != std::string::npos) mu_line = l;
+    if (l.find("d/d powertrain.shift.command_time_s = ") != std::string::npos) time_line = l;
+  }
+  ASSERT_FALSE(mu_line.empty()) << text.out;
+  EXPECT_EQ(mu_line.find(" per "), std::string::npos) << mu_line;
+  EXPECT_NE(time_line.find(" per s"), std::string::npos) << time_line;  // a real `_s` key
+  const Out json = RunCli(args + " --json");
+  ASSERT_EQ(json.code, 0) << json.err;
+  const nlohmann::json j = nlohmann::json::parse(json.out);
+  ASSERT_EQ(j["parameters"].size(), 2u);
+  EXPECT_EQ(j["parameters"][0]["unit"], "s");
+  EXPECT_EQ(j["parameters"][1]["path"], mu_s);
+  EXPECT_EQ(j["parameters"][1]["unit"], "");
+  EXPECT_DOUBLE_EQ(j["parameters"][1]["value"].get<double>(), 0.14);
+  const double d = j["metrics"][0]["gradient"][mu_s].get<double>();
+  EXPECT_NE(d, 0.0);
+  EXPECT_NE(mu_line.find(" = "), std::string::npos);
+  EXPECT_NEAR(std::stod(mu_line.substr(mu_line.rfind(" = ") + 3)), d, 1e-9 * std::abs(d));
+  ASSERT_TRUE(j.contains("unread_parameters")) << json.out;
+  EXPECT_TRUE(j.at("unread_parameters").empty()) << j.at("unread_parameters");
+}
+
+// A parameter the powertrain model never reads (the turbine inertia J_t enters only the
+// precomputed reduced inertia, whose sensitivity the model does not carry): listed under unread_parameters in the JSON, and the
+// text says so in one note line; a parameter it reads is not listed.
+TEST(GradientCli, UnreadParameterIsListedInJsonAndNoted) {
+  const std::string args = "data/scenarios/a_shift_only_1_2.yaml --metrics shift.shift_time_s "
+                           "--wrt powertrain.engine.J_e_kgm2,powertrain.converter.J_t_kgm2";
+  const Out json = RunCli(args + " --json");
+  ASSERT_EQ(json.code, 0) << json.err;
+  const nlohmann::json j = nlohmann::json::parse(json.out);
+  ASSERT_TRUE(j.contains("unread_parameters")) << json.out;
+  EXPECT_EQ(j.at("unread_parameters"), nlohmann::json::array({"powertrain.converter.J_t_kgm2"}));
+  EXPECT_EQ(j["metrics"][0]["gradient"]["powertrain.converter.J_t_kgm2"].get<double>(), 0.0);
+  EXPECT_NE(j["metrics"][0]["gradient"]["powertrain.engine.J_e_kgm2"].get<double>(), 0.0);
+  const Out text = RunCli(args);
+  ASSERT_EQ(text.code, 0) << text.err;
+  int notes = 0;
+  for (const std::string& l : cli_text::Lines(text.out))
+    if (l.rfind("note: ", 0) == 0) {
+      ++notes;
+      EXPECT_EQ(l.rfind("note: powertrain.converter.J_t_kgm2 was never read", 0), 0u) << l;
+    }
+  EXPECT_EQ(notes, 1) << text.out;
+}
+
 }  // namespace
 }  // namespace wedgeshift
