@@ -5,6 +5,7 @@
 // finite-difference gradients.
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -36,6 +37,7 @@ class Disc : public NlpProblem {
     std::vector<PointValue> out;
     for (const auto& x : xs) {
       ++evaluations;
+      points.push_back(x);
       PointValue v;
       if (x[0] > fail_above_) {
         v.reason = "x too large to evaluate";
@@ -51,6 +53,7 @@ class Disc : public NlpProblem {
     return out;
   }
   std::size_t evaluations = 0;
+  std::vector<std::vector<double>> points;  // every evaluated point, in order
 
  private:
   bool constrained_;
@@ -116,6 +119,28 @@ TEST(ToyProblem, NloptGlobal) {
     ASSERT_TRUE(r.feasible) << a;
     EXPECT_NEAR(r.value.f, 0.5, 0.05) << a << " " << r.status;
   }
+}
+
+// NLopt's stochastic algorithms draw from a generator seeded by solver.seed (optim/
+// nlopt_solver.cc), not the clock: the same seed walks the same path (a rerun, or a killed run
+// replayed from its cache, meets the same points), another seed another path.
+TEST(ToyProblem, StochasticGlobalIsReproducibleBySeed) {
+  const auto run = [](unsigned seed) {
+    Disc p;
+    OptimOptions o = Options("nlopt:GN_ISRES");
+    o.max_evaluations = 300;
+    o.constraint_tol = 1e-3;
+    o.seed = seed;
+    const OptimResult r = Optimise(&p, o);
+    EXPECT_EQ(r.evaluations, p.points.size());
+    return std::make_pair(p.points, r.x);
+  };
+  const auto a = run(1), b = run(1), c = run(2);
+  ASSERT_GT(a.first.size(), 100u);
+  EXPECT_EQ(a.first, b.first);  // bit for bit
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_NE(a.first, c.first);
+  EXPECT_NE(a.second, c.second);
 }
 
 TEST(ToyProblem, OptimumOnABound) {
