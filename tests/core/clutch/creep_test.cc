@@ -3,12 +3,15 @@
 // softened share near the peak, and T_fw itself (λ/N at rest, damped when the block moves).
 #include "core/clutch/creep.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/common/autodiff.h"
+#include "core/common/parameter_seed.h"
 
 namespace wedgeshift {
 namespace {
@@ -187,6 +190,140 @@ TEST(Creep, HeldInterfaceAutoDiffMatchesCentralDifferences) {
       }
     }
   }
+}
+
+// Parametric derivatives (issue 7): with SensAD and the parameters seeded (Par<SensAD>), the
+// creep slip carries −(∂μ/∂p)/μ' (implicit function theorem) and the softened share's knee and
+// cap carry dμ_peak/dp = ∂μ/∂p(ω_peak) (envelope theorem). Checked against central differences
+// of the double functions with the creep limit recomputed from the perturbed parameters, for
+// the five parameters of eq 21 and the state inputs together.
+constexpr int kParams = 5;  // μ_s, μ_k, ς, ξ, R_cp: derivative directions 0..4
+constexpr int kInputs = 3;  // the state inputs: directions 5..7
+constexpr int kDirs = kParams + kInputs;
+
+std::vector<const double*> ParameterAddresses(const ClutchParams& p) {
+  return {&p.mu_s, &p.mu_k, &p.varsigma, &p.xi, &p.R_cp};
+}
+
+double& ParameterOf(ClutchParams& p, int k) {
+  double* f[kParams] = {&p.mu_s, &p.mu_k, &p.varsigma, &p.xi, &p.R_cp};
+  return *f[k];
+}
+
+SensAD Input(double v, int i) { return SensAD(v, kDirs, kParams + i); }
+
+// Central difference of f(p, x) in parameter k (relative step) or input i (x[i]).
+template <class F>
+double CentralInParameter(const ClutchParams& p, const std::vector<double>& x, int k, F f) {
+  ClutchParams up = p, down = p;
+  const double h = 1e-6 * std::abs(ParameterOf(up, k));
+  ParameterOf(up, k) += h;
+  ParameterOf(down, k) -= h;
+  return (f(up, x) - f(down, x)) / (2 * h);
+}
+template <class F>
+double CentralInInput(const ClutchParams& p, const std::vector<double>& x, int i, F f) {
+  const double h = 1e-6 * std::max(1e-2, std::abs(x[i]));
+  std::vector<double> up = x, down = x;
+  up[i] += h;
+  down[i] -= h;
+  return (f(p, up) - f(p, down)) / (2 * h);
+}
+
+// Every derivative direction of `ad` against the central differences of f (double), within
+// 1e-6 of the largest |p_k ∂/∂p_k| or |∂/∂x_i| (scaled so the directions compare).
+template <class F>
+void ExpectDerivativesMatch(const ClutchParams& p, const std::vector<double>& x, const SensAD& ad,
+                            F f, const std::string& what) {
+  ASSERT_EQ(ad.derivatives().size(), kDirs) << what;
+  ClutchParams q = p;
+  std::vector<double> fd(kDirs, 0.0), ex(kDirs, 0.0);
+  double norm = 0.0;
+  for (int k = 0; k < kParams; ++k) {
+    const double pk = ParameterOf(q, k);
+    fd[k] = CentralInParameter(p, x, k, f) * pk;  // per relative change of p_k
+    ex[k] = ad.derivatives()(k) * pk;
+  }
+  for (int i = 0; i < static_cast<int>(x.size()); ++i) {
+    fd[kParams + i] = CentralInInput(p, x, i, f);
+    ex[kParams + i] = ad.derivatives()(kParams + i);
+  }
+  for (double v : fd) norm = std::max(norm, std::abs(v));
+  ASSERT_GT(norm, 0.0) << what;
+  for (int d = 0; d < kParams + static_cast<int>(x.size()); ++d)
+    EXPECT_NEAR(ex[d], fd[d], 1e-6 * norm) << what << ", direction " << d;
+}
+
+TEST(CreepParameters, CreepSlipCarriesTheImplicitParameterDerivative) {
+  const ClutchParams p;
+  const std::vector<const double*> addresses = ParameterAddresses(p);  // the scope keeps a pointer
+  const ParameterSeedScope seeds(addresses, 0, kDirs);
+  const CreepLimit c = CreepLimitOf(p);
+  const auto f = [](const ClutchParams& q, const std::vector<double>& x) {
+    return CreepSlip(q, CreepLimitOf(q), x[0]);
+  };
+  for (double m : {0.002, 0.04, 0.1, 0.12, -0.07}) {
+    const SensAD w = CreepSlip(p, c, Input(m, 0));
+    EXPECT_EQ(w.value(), CreepSlip(p, c, m));
+    ExpectDerivativesMatch(p, {m}, w, f, "m_eff " + std::to_string(m));
+    // μ_s acts at every share (μ'(0) = μ_s ξ R_cp): a zero here is a lost derivative.
+    EXPECT_NE(w.derivatives()(0), 0.0);
+  }
+}
+
+TEST(CreepParameters, KneeAndCapCarryThePeakDerivative) {
+  const ClutchParams p;
+  const std::vector<const double*> addresses = ParameterAddresses(p);  // the scope keeps a pointer
+  const ParameterSeedScope seeds(addresses, 0, kDirs);
+  const CreepLimit c = CreepLimitOf(p);
+  // The knee and the cap themselves: fixed fractions of μ_peak, whose derivative is ∂μ/∂p at
+  // the fixed ω_peak (the envelope theorem) — what CreepShare evaluates on SensAD.
+  const SensAD mu_peak = FrictionCoefficient(p, SensAD(c.omega_peak, SensDerivVector::Zero(kDirs)));
+  ExpectDerivativesMatch(p, {}, SensAD(kCreepKnee * mu_peak),
+                         [](const ClutchParams& q, const std::vector<double>&) {
+                           return CreepLimitOf(q).m_knee;
+                         },
+                         "m_knee");
+  ExpectDerivativesMatch(p, {}, SensAD(kCreepCap * mu_peak),
+                         [](const ClutchParams& q, const std::vector<double>&) {
+                           return CreepLimitOf(q).m_cap;
+                         },
+                         "m_cap");
+  // The softened share above the knee (and its sign mirror); below it m_eff = m exactly, so
+  // the parameters drop out.
+  const auto f = [](const ClutchParams& q, const std::vector<double>& x) {
+    return CreepShare(CreepLimitOf(q), x[0]);
+  };
+  for (double r : {0.96, 0.98, 1.0, 1.1, -0.97, -1.05}) {
+    const double m = r * c.mu_peak;
+    const SensAD e = CreepShare(c, Input(m, 0), &p);
+    EXPECT_EQ(e.value(), CreepShare(c, m));
+    ExpectDerivativesMatch(p, {m}, e, f, "m/mu_peak " + std::to_string(r));
+    EXPECT_NE(e.derivatives()(0), 0.0) << r;  // μ_s moves the peak
+  }
+  const SensAD below = CreepShare(c, Input(0.5 * c.m_knee, 0), &p);
+  for (int k = 0; k < kParams; ++k) EXPECT_EQ(below.derivatives()(k), 0.0);
+  EXPECT_EQ(below.derivatives()(kParams), 1.0);
+}
+
+TEST(CreepParameters, HeldInterfaceTorqueParameterAndStateDerivatives) {
+  const ClutchParams p;
+  const std::vector<const double*> addresses = ParameterAddresses(p);  // the scope keeps a pointer
+  const ParameterSeedScope seeds(addresses, 0, kDirs);
+  const CreepLimit c = CreepLimitOf(p);
+  const auto f = [](const ClutchParams& q, const std::vector<double>& x) {
+    return HeldInterfaceTorque(q, CreepLimitOf(q), x[0], x[1], x[2]);
+  };
+  const double F_n = 1400.0, cap = p.R_cp * F_n;
+  for (double r : {0.3, 0.9, 0.97, 1.05, -0.6, -1.02})
+    for (double omega_w : {0.0, 0.03, -0.15}) {
+      const std::vector<double> x = {r * c.mu_peak * cap, omega_w, F_n};
+      const SensAD T = HeldInterfaceTorque(p, c, Input(x[0], 0), Input(x[1], 1), Input(x[2], 2));
+      EXPECT_EQ(T.value(), HeldInterfaceTorque(p, c, x[0], x[1], x[2]));
+      ExpectDerivativesMatch(p, x, T, f,
+                             "share/peak " + std::to_string(r) + " omega_w " +
+                                 std::to_string(omega_w));
+    }
 }
 
 }  // namespace
