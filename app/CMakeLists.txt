@@ -1,4 +1,4 @@
-# wedgeshift_io: strict YAML configs, overrides, CSV; wedgeshift: the command-line tool.
+# wedgeshift_io: strict YAML configs, overrides, CSV, SQLite stores; wedgeshift: the command-line tool.
 file(GLOB IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cc)
 # The report's charts: dygraphs (Debian libjs-dygraphs) and io/report_charts.js, embedded at build
 # time so that a report opens offline; without the package, reports keep their SVG only.
@@ -22,7 +22,10 @@ add_custom_command(OUTPUT ${report_scripts_cc}
           ${dygraphs_js} ${dygraphs_css} ${dygraphs_sync}
   COMMENT "Embedding the report scripts (dygraphs, report_charts.js)" VERBATIM)
 add_library(wedgeshift_io STATIC ${IO_SOURCES} ${report_scripts_cc})
-target_link_libraries(wedgeshift_io PUBLIC wedgeshift_core yaml-cpp nlohmann_json::nlohmann_json)
+# SQLite: the stores of long jobs (io/sqlite_store.h, used by studies/ and optim/design/).
+find_package(SQLite3 REQUIRED)
+target_link_libraries(wedgeshift_io PUBLIC wedgeshift_core yaml-cpp nlohmann_json::nlohmann_json
+                      PRIVATE SQLite::SQLite3)
 target_compile_options(wedgeshift_io PRIVATE -Wall -Wextra)
 wedgeshift_install_library(wedgeshift_io io HEADERS app/io)
 

@@ -44,49 +44,27 @@ std::string HashText(const std::string& text) {
   return buf;
 }
 
-StudyStore::StudyStore(const std::string& path) : path_(path), cache_(new Cache) {
+namespace {
+// The store's folder is created with it (a study's --out need not exist yet).
+const std::string& WithParentFolder(const std::string& path) {
   const std::filesystem::path p(path);
   std::error_code ec;
   if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
-  if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
-    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw InputError(path + ": cannot open the results store: " + msg);
-  }
-  sqlite3_busy_timeout(db_, 5000);
-  Exec("PRAGMA journal_mode=WAL");
-  Exec("PRAGMA synchronous=NORMAL");
-  Exec("CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT)");
+  return path;
+}
+}  // namespace
+
+StudyStore::StudyStore(const std::string& path)
+    : store_(WithParentFolder(path), "results store"), cache_(new Cache) {
   cache_->inputs = JsonList(Meta("inputs"));
   cache_->outputs = JsonList(Meta("outputs"));
 }
 
-StudyStore::~StudyStore() {
-  if (db_) sqlite3_close(db_);
-}
-
-void StudyStore::Exec(const std::string& sql) const {
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    const std::string msg = err ? err : "unknown error";
-    sqlite3_free(err);
-    throw InputError(path_ + ": results store: " + msg);
-  }
-}
+StudyStore::~StudyStore() = default;
 
 bool StudyStore::initialised() const { return !Meta("study_hash").empty(); }
 
-std::string StudyStore::Meta(const std::string& key) const {
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = ?", -1, &st, nullptr);
-  sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-  std::string v;
-  if (sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0))
-    v = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-  sqlite3_finalize(st);
-  return v;
-}
+std::string StudyStore::Meta(const std::string& key) const { return store_.Meta(key); }
 
 void StudyStore::Initialise(const std::string& hash, const std::string& study_file,
                             const std::string& text, const std::vector<std::string>& inputs,
@@ -100,14 +78,7 @@ void StudyStore::Initialise(const std::string& hash, const std::string& study_fi
   for (const std::string& c : outputs) sql += ", " + Ident(c) + " REAL";
   Exec(sql + ")");
   Exec("DELETE FROM meta");
-  auto put = [&](const std::string& k, const std::string& v) {
-    sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(db_, "INSERT INTO meta(key, value) VALUES(?, ?)", -1, &st, nullptr);
-    sqlite3_bind_text(st, 1, k.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 2, v.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_step(st);
-    sqlite3_finalize(st);
-  };
+  auto put = [&](const std::string& k, const std::string& v) { store_.SetMeta(k, v); };
   put("study_file", study_file);
   put("study_text", text);
   put("inputs", nlohmann::json(inputs).dump());
@@ -123,7 +94,7 @@ void StudyStore::Initialise(const std::string& hash, const std::string& study_fi
 std::vector<long> StudyStore::DonePoints() const {
   std::vector<long> out;
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, "SELECT point FROM results ORDER BY point", -1, &st, nullptr);
+  sqlite3_prepare_v2(store_.db(), "SELECT point FROM results ORDER BY point", -1, &st, nullptr);
   while (sqlite3_step(st) == SQLITE_ROW) out.push_back(sqlite3_column_int64(st, 0));
   sqlite3_finalize(st);
   return out;
@@ -143,10 +114,10 @@ void StudyStore::Write(const std::vector<EvalResult>& rows,
                           "wall_time_s = excluded.wall_time_s, rank = excluded.rank";
   Exec("BEGIN");
   sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
-    const std::string msg = sqlite3_errmsg(db_);
+  if (sqlite3_prepare_v2(store_.db(), sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
+    const std::string msg = sqlite3_errmsg(store_.db());
     Exec("ROLLBACK");
-    throw InputError(path_ + ": results store: " + msg);
+    throw InputError(path() + ": results store: " + msg);
   }
   auto real = [&](int i, double v) {
     if (std::isnan(v)) sqlite3_bind_null(st, i);
@@ -164,10 +135,10 @@ void StudyStore::Write(const std::vector<EvalResult>& rows,
     for (double v : inputs[r]) real(i++, v);
     for (double v : e.outputs) real(i++, v);
     if (sqlite3_step(st) != SQLITE_DONE) {
-      const std::string msg = sqlite3_errmsg(db_);
+      const std::string msg = sqlite3_errmsg(store_.db());
       sqlite3_finalize(st);
       Exec("ROLLBACK");
-      throw InputError(path_ + ": results store: " + msg);
+      throw InputError(path() + ": results store: " + msg);
     }
     sqlite3_reset(st);
     sqlite3_clear_bindings(st);
@@ -190,8 +161,8 @@ std::vector<StoredRow> StudyStore::ReadAll() const {
   for (const std::string& c : out) sql += ", " + Ident(c);
   sql += " FROM results ORDER BY point";
   sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK)
-    throw InputError(path_ + ": results store: " + sqlite3_errmsg(db_));
+  if (sqlite3_prepare_v2(store_.db(), sql.c_str(), -1, &st, nullptr) != SQLITE_OK)
+    store_.Fail();
   auto real = [&](int i) {
     return sqlite3_column_type(st, i) == SQLITE_NULL ? std::numeric_limits<double>::quiet_NaN()
                                                      : sqlite3_column_double(st, i);

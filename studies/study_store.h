@@ -12,9 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "app/io/sqlite_store.h"
 #include "studies/evaluator.h"
-
-struct sqlite3;
 
 namespace wedgeshift {
 
@@ -52,12 +51,11 @@ class StudyStore {
   std::vector<std::string> InputNames() const;
   std::vector<std::string> OutputNames() const;
 
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return store_.path(); }
 
  private:
-  void Exec(const std::string& sql) const;
-  std::string path_;
-  sqlite3* db_ = nullptr;
+  void Exec(const std::string& sql) const { store_.Exec(sql); }
+  SqliteStore store_;  // WAL, meta table (app/io/sqlite_store.h)
   struct Cache;
   std::unique_ptr<Cache> cache_;
 };

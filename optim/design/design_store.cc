@@ -90,49 +90,23 @@ DesignRecord RecordFromJson(const std::string& text) {
 }
 
 DesignStore::DesignStore(const std::string& path, const std::string& problem_hash, bool restart)
-    : path_(path) {
-  if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
-    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw InputError(path + ": cannot open the design store: " + msg);
-  }
-  sqlite3_busy_timeout(db_, 5000);
-  Exec("PRAGMA journal_mode=WAL");
-  Exec("PRAGMA synchronous=NORMAL");
-  Exec("CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT)");
-  Exec("CREATE TABLE IF NOT EXISTS designs(key TEXT PRIMARY KEY, seq INTEGER, record TEXT, "
-       "evaluations INTEGER)");
-  std::string stored;
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key='problem_hash'", -1, &st, nullptr);
-  if (sqlite3_step(st) == SQLITE_ROW)
-    stored = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-  sqlite3_finalize(st);
+    : store_(path, "design store") {
+  store_.Exec("CREATE TABLE IF NOT EXISTS designs(key TEXT PRIMARY KEY, seq INTEGER, record TEXT, "
+              "evaluations INTEGER)");
+  const std::string stored = store_.Meta("problem_hash");
   if (!stored.empty() && stored != problem_hash) {
     if (!restart)
       throw InputError(path + ": holds the designs of a different problem (hash " + stored +
                        ", this problem " + problem_hash +
                        "); use --restart to discard them, or another --out");
-    Exec("DELETE FROM designs");
+    store_.Exec("DELETE FROM designs");
   }
-  Exec("INSERT OR REPLACE INTO meta(key, value) VALUES('problem_hash', '" + problem_hash + "')");
-}
-
-DesignStore::~DesignStore() { sqlite3_close(db_); }
-
-void DesignStore::Exec(const std::string& sql) const {
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    const std::string msg = err ? err : "unknown error";
-    sqlite3_free(err);
-    throw InputError(path_ + ": design store: " + msg);
-  }
+  store_.SetMeta("problem_hash", problem_hash);
 }
 
 void DesignStore::Put(const std::string& key, const DesignRecord& r) {
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_,
+  sqlite3_prepare_v2(store_.db(),
                      "INSERT INTO designs(key, seq, record, evaluations) VALUES(?, ?, ?, 1) "
                      "ON CONFLICT(key) DO UPDATE SET record=excluded.record, "
                      "evaluations=evaluations+1",
@@ -143,13 +117,13 @@ void DesignStore::Put(const std::string& key, const DesignRecord& r) {
   sqlite3_bind_text(st, 3, text.c_str(), -1, SQLITE_TRANSIENT);
   const int rc = sqlite3_step(st);
   sqlite3_finalize(st);
-  if (rc != SQLITE_DONE) throw InputError(path_ + ": design store: " + sqlite3_errmsg(db_));
+  if (rc != SQLITE_DONE) store_.Fail();
 }
 
 std::vector<std::pair<std::string, DesignRecord>> DesignStore::All() const {
   std::vector<std::pair<std::string, DesignRecord>> out;
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, "SELECT key, record FROM designs ORDER BY seq", -1, &st, nullptr);
+  sqlite3_prepare_v2(store_.db(), "SELECT key, record FROM designs ORDER BY seq", -1, &st, nullptr);
   while (sqlite3_step(st) == SQLITE_ROW)
     out.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)),
                      RecordFromJson(reinterpret_cast<const char*>(sqlite3_column_text(st, 1))));
@@ -159,7 +133,7 @@ std::vector<std::pair<std::string, DesignRecord>> DesignStore::All() const {
 
 long DesignStore::TotalWrites() const {
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, "SELECT COALESCE(SUM(evaluations), 0) FROM designs", -1, &st, nullptr);
+  sqlite3_prepare_v2(store_.db(), "SELECT COALESCE(SUM(evaluations), 0) FROM designs", -1, &st, nullptr);
   long n = 0;
   if (sqlite3_step(st) == SQLITE_ROW) n = static_cast<long>(sqlite3_column_int64(st, 0));
   sqlite3_finalize(st);

@@ -10,9 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "app/io/sqlite_store.h"
 #include "optim/design/design_engine.h"
-
-struct sqlite3;
 
 namespace wedgeshift {
 
@@ -21,19 +20,14 @@ class DesignStore {
   // Opens or creates `path`. A store of another problem (hash) is refused, naming the file,
   // unless `restart` (then it is emptied). Throws InputError.
   DesignStore(const std::string& path, const std::string& problem_hash, bool restart);
-  ~DesignStore();
-  DesignStore(const DesignStore&) = delete;
-  DesignStore& operator=(const DesignStore&) = delete;
 
   void Put(const std::string& key, const DesignRecord& r);
   std::vector<std::pair<std::string, DesignRecord>> All() const;  // by seq
   long TotalWrites() const;  // Σ evaluations (== rows when nothing was evaluated twice)
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return store_.path(); }
 
  private:
-  void Exec(const std::string& sql) const;
-  std::string path_;
-  sqlite3* db_ = nullptr;
+  SqliteStore store_;  // WAL, meta table (app/io/sqlite_store.h)
 };
 
 std::string RecordToJson(const DesignRecord& r);
