@@ -1,6 +1,7 @@
 # wedgeshift_studies: design trade studies (study files, samplers, evaluation, SQLite store,
-# analysis, report). Depends on core + io + SQLite. MPI lives in wedgeshift_studies_mpi (one
-# TU), so everything else builds without it.
+# analysis, report). Depends on core + io + SQLite. MPI lives in wedgeshift_studies_mpi (the
+# study's MPI runner and the coordinator/worker loop it shares with optim/design's,
+# mpi/mpi_farm.h), so everything else builds without it.
 find_package(SQLite3 REQUIRED)
 file(GLOB STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(wedgeshift_studies STATIC ${STUDIES_SOURCES})
@@ -12,7 +13,8 @@ target_link_libraries(wedgeshift_studies PUBLIC Threads::Threads)
 
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
-  add_library(wedgeshift_studies_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_runner.cc)
+  add_library(wedgeshift_studies_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_runner.cc
+              ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_farm.cc)
   target_link_libraries(wedgeshift_studies_mpi PUBLIC wedgeshift_studies PRIVATE MPI::MPI_CXX)
   set(WEDGESHIFT_HAVE_MPI ON CACHE INTERNAL "studies built with MPI")
 else()

@@ -2,20 +2,18 @@
 
 #include <mpi.h>
 
-#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <iostream>
-#include <mutex>
-#include <thread>
+#include <memory>
 
 #include "core/common/error.h"
+#include "studies/mpi/mpi_farm.h"
 #include "studies/progress.h"
 
 namespace wedgeshift {
 namespace {
-
-constexpr int kTagReady = 1, kTagResult = 2, kTagWork = 3;
 
 void Put(std::vector<char>* b, const void* p, std::size_t n) {
   const char* c = static_cast<const char*>(p);
@@ -66,18 +64,17 @@ EvalResult Unpack(const std::vector<char>& b) {
 
 void Worker(PreparedStudy& study, int rank) {
   EvalContext ctx(*study.evaluator);
-  MPI_Send(nullptr, 0, MPI_BYTE, 0, kTagReady, MPI_COMM_WORLD);
-  for (;;) {
+  ServeMpiJobs([&](const MpiBytes& message) {
     std::int64_t point = -1;
-    MPI_Recv(&point, 1, MPI_INT64_T, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (point < 0) return;
+    std::memcpy(&point, message.data(), 8);
     EvalResult r = ctx.Evaluate(point, study.design.values[point]);
     r.rank = rank;
-    const std::vector<char> b = Pack(r);
-    MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, 0, kTagResult, MPI_COMM_WORLD);
-  }
+    return Pack(r);
+  });
 }
 
+// Rank 0: the pending points over every rank (studies/mpi/mpi_farm.h); the results of a pass
+// are written in one transaction.
 StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size) {
   const auto t0 = std::chrono::steady_clock::now();
   StudySummary s;
@@ -86,71 +83,27 @@ StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size
   CountStored(*study->store, &s.failed, &s.infeasible);
   Progress progress(opt.log, StudyProgressOptions(opt, s));
   const std::vector<long>& pending = study->pending;
-  std::atomic<std::size_t> next{0};
-  std::mutex mu;
-  std::vector<EvalResult> local;
-  std::atomic<bool> local_running{true};
-  std::string local_error;
-  // Rank 0 evaluates too, on one thread, while this thread talks MPI (MPI_THREAD_FUNNELED).
-  std::thread evaluator([&] {
-    try {
-      EvalContext ctx(*study->evaluator);
-      for (;;) {
-        const std::size_t k = next.fetch_add(1);
-        if (k >= pending.size()) break;
-        EvalResult r = ctx.Evaluate(pending[k], study->design.values[pending[k]]);
-        std::lock_guard<std::mutex> lock(mu);
-        local.push_back(std::move(r));
-      }
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(mu);
-      local_error = e.what();
-    }
-    local_running = false;
-  });
-  struct JoinOnExit {
-    std::thread* t;
-    std::atomic<std::size_t>* next;
-    std::size_t end;
-    ~JoinOnExit() {
-      next->store(end);
-      if (t->joinable()) t->join();
-    }
-  } join_on_exit{&evaluator, &next, pending.size()};
-  int remote = size - 1;
   long done = s.done_before;
-  std::vector<char> buf;
-  auto local_pending = [&] {
-    const bool running = local_running;  // read first: its last push happened before it ended
-    std::lock_guard<std::mutex> lock(mu);
-    return running || !local.empty();
+  std::vector<EvalResult> batch;
+  std::unique_ptr<EvalContext> ctx;  // rank 0's evaluator thread's own
+  MpiFarmJobs jobs;
+  jobs.count = pending.size();
+  jobs.message = [&](std::size_t k) {
+    const std::int64_t point = pending[k];
+    MpiBytes b(8);
+    std::memcpy(b.data(), &point, 8);
+    return b;
   };
-  while (remote > 0 || local_pending()) {
-    std::vector<EvalResult> batch;
-    int flag = 0;
-    MPI_Status st;
-    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-    while (flag) {
-      int count = 0;
-      MPI_Get_count(&st, MPI_BYTE, &count);
-      buf.resize(count);
-      MPI_Recv(buf.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (st.MPI_TAG == kTagResult) batch.push_back(Unpack(buf));
-      const std::size_t k = next.fetch_add(1);
-      const std::int64_t point = k < pending.size() ? pending[k] : -1;
-      MPI_Send(&point, 1, MPI_INT64_T, st.MPI_SOURCE, kTagWork, MPI_COMM_WORLD);
-      if (point < 0) --remote;
-      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-    }
-    {
-      std::lock_guard<std::mutex> lock(mu);
-      for (EvalResult& r : local) batch.push_back(std::move(r));
-      local.clear();
-    }
+  jobs.local = [&](std::size_t k) -> std::function<void()> {
+    if (!ctx) ctx = std::make_unique<EvalContext>(*study->evaluator);
+    auto r = std::make_shared<EvalResult>(ctx->Evaluate(pending[k], study->design.values[pending[k]]));
+    return [&batch, r] { batch.push_back(std::move(*r)); };
+  };
+  jobs.on_reply = [&](const MpiBytes& reply) { batch.push_back(Unpack(reply)); };
+  jobs.after_sweep = [&](bool) {
     if (batch.empty()) {
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
       progress.Update(done, StudyProgressDetail(s));
-      continue;
+      return;
     }
     std::vector<std::vector<double>> inputs;
     for (const EvalResult& r : batch) {
@@ -161,10 +114,13 @@ StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size
     study->store->Write(batch, inputs);
     done += static_cast<long>(batch.size());
     s.evaluated += static_cast<long>(batch.size());
+    batch.clear();
     progress.Update(done, StudyProgressDetail(s));
-  }
-  evaluator.join();
-  if (!local_error.empty()) throw InputError(local_error);
+  };
+  // A local failure leaves the remote ranks the rest (what they evaluate is stored), then ends
+  // the study with its message.
+  jobs.stop_on_local_error = false;
+  RunMpiFarm(size, jobs);
   progress.Finish(done, StudyProgressDetail(s));
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
@@ -199,6 +155,7 @@ int RunStudyMpi(const StudyOptions& opt) {
     try {
       if (opt.log) *opt.log << "study: " << size << " MPI ranks, " << study.pending.size() << " points to evaluate\n";
       const StudySummary s = Coordinator(&study, opt, size);
+      StopMpiWorkers(size);
       FinishStudy(study, opt, s);
     } catch (const std::exception& e) {
       std::cerr << "wedgeshift: error: " << e.what() << "\n";
