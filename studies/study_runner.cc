@@ -75,6 +75,19 @@ void CountStored(const StudyStore& store, long* failed, long* infeasible) {
   }
 }
 
+void StoreBatch(PreparedStudy* study, const std::vector<EvalResult>& batch, StudySummary* s,
+                long* done) {
+  std::vector<std::vector<double>> inputs;
+  for (const EvalResult& r : batch) {
+    inputs.push_back(study->design.values[r.point]);
+    if (r.status == EvalStatus::kFailed) ++s->failed;
+    if (r.status == EvalStatus::kInfeasible) ++s->infeasible;
+  }
+  study->store->Write(batch, inputs);
+  *done += static_cast<long>(batch.size());
+  s->evaluated += static_cast<long>(batch.size());
+}
+
 StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   StudySummary s;
@@ -136,17 +149,7 @@ StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
       batch.swap(queue);
       finished = running == 0 && batch.empty();
     }
-    if (!batch.empty()) {
-      std::vector<std::vector<double>> inputs;
-      for (const EvalResult& r : batch) {
-        inputs.push_back(study->design.values[r.point]);
-        if (r.status == EvalStatus::kFailed) ++s.failed;
-        if (r.status == EvalStatus::kInfeasible) ++s.infeasible;
-      }
-      study->store->Write(batch, inputs);
-      done += static_cast<long>(batch.size());
-      s.evaluated += static_cast<long>(batch.size());
-    }
+    if (!batch.empty()) StoreBatch(study, batch, &s, &done);
     if (finished) break;
     progress.Update(done, StudyProgressDetail(s));
   }

@@ -58,6 +58,11 @@ struct StudySummary {
 // Counts failed / infeasible rows already in the store.
 void CountStored(const StudyStore& store, long* failed, long* infeasible);
 
+// Writes a batch of results in one transaction and counts it into *s (evaluated, failed,
+// infeasible) and *done (the threaded and the MPI runner).
+void StoreBatch(PreparedStudy* study, const std::vector<EvalResult>& batch, StudySummary* s,
+                long* done);
+
 // Evaluates the pending points on opt.jobs threads; results are written to the store as they
 // arrive (one transaction per batch).
 StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt);

@@ -101,19 +101,7 @@ StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size
   };
   jobs.on_reply = [&](const MpiBytes& reply) { batch.push_back(Unpack(reply)); };
   jobs.after_sweep = [&](bool) {
-    if (batch.empty()) {
-      progress.Update(done, StudyProgressDetail(s));
-      return;
-    }
-    std::vector<std::vector<double>> inputs;
-    for (const EvalResult& r : batch) {
-      inputs.push_back(study->design.values[r.point]);
-      if (r.status == EvalStatus::kFailed) ++s.failed;
-      if (r.status == EvalStatus::kInfeasible) ++s.infeasible;
-    }
-    study->store->Write(batch, inputs);
-    done += static_cast<long>(batch.size());
-    s.evaluated += static_cast<long>(batch.size());
+    if (!batch.empty()) StoreBatch(study, batch, &s, &done);
     batch.clear();
     progress.Update(done, StudyProgressDetail(s));
   };
