@@ -11,6 +11,7 @@
 
 #include "app/io/atomic_dir.h"
 #include "app/io/csv_writer.h"
+#include "app/io/output_files.h"
 #include "calib/fit_report.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -26,7 +27,7 @@ void WriteText(const std::string& path, const std::string& text) {
   if (!o) throw InputError(path + ": error while writing");
 }
 
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json Num(double v) { return JsonNumber(v); }
 
 }  // namespace
 

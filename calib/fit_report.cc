@@ -6,24 +6,13 @@
 #include <sstream>
 
 #include "app/io/html_report.h"
+#include "app/io/output_files.h"
 #include "app/io/report_charts.h"
 #include "core/common/parameter_path.h"
 
 namespace wedgeshift {
 
 namespace {
-
-std::string Esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
 
 std::string F(double v, int digits = 4) {
   if (!std::isfinite(v)) return "–";
@@ -62,7 +51,7 @@ void Plot(std::ostringstream& o, const std::string& title, const std::string& yl
   const auto Y = [&](double y) { return kT + (y1 - y) / (y1 - y0) * (kH - kT - kB); };
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << kW << " " << kH
     << "\" width=\"" << kW << "\" height=\"" << kH << "\">"
-    << "<text class=\"title\" x=\"" << kL << "\" y=\"16\">" << Esc(title) << "</text>"
+    << "<text class=\"title\" x=\"" << kL << "\" y=\"16\">" << HtmlEscape(title) << "</text>"
     << "<rect class=\"frame\" x=\"" << kL << "\" y=\"" << kT << "\" width=\"" << kW - kL - kR
     << "\" height=\"" << kH - kT - kB << "\"/>";
   for (int i = 0; i <= 4; ++i) {
@@ -74,7 +63,7 @@ void Plot(std::ostringstream& o, const std::string& title, const std::string& yl
   }
   o << "<text class=\"label\" x=\"" << kW - kR << "\" y=\"" << kH - 4
     << "\" text-anchor=\"end\">time_s</text><text class=\"label\" x=\"4\" y=\"16\">"
-    << Esc(ylabel) << "</text>";
+    << HtmlEscape(ylabel) << "</text>";
   for (const Line& l : lines) {
     const std::vector<std::size_t> keep = DownsampleMinMax(*l.y, 1200);
     if (l.dots) {
@@ -117,7 +106,7 @@ void Histogram(std::ostringstream& o, const std::string& title, const std::vecto
   const auto Y = [&](double y) { return kT + (top - y) / top * (kH - kT - kB); };
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << kW << " " << kH
     << "\" width=\"" << kW << "\" height=\"" << kH << "\"><text class=\"title\" x=\"" << kL
-    << "\" y=\"16\">" << Esc(title) << "</text><rect class=\"frame\" x=\"" << kL << "\" y=\""
+    << "\" y=\"16\">" << HtmlEscape(title) << "</text><rect class=\"frame\" x=\"" << kL << "\" y=\""
     << kT << "\" width=\"" << kW - kL - kR << "\" height=\"" << kH - kT - kB << "\"/>";
   for (int b = 0; b < bins; ++b)
     o << "<rect class=\"bar\" fill=\"#8fb3d9\" x=\"" << F(X(-lim + b * width), 6) << "\" y=\""
@@ -153,7 +142,7 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
   std::ostringstream o;
   const std::string title = "wedgeshift fit: " + fit.problem.name;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>"
-    << Esc(title) << "</title>\n<style>"
+    << HtmlEscape(title) << "</title>\n<style>"
     << "body{font-family:'DejaVu Sans','Liberation Sans',Arial,sans-serif;margin:18px;color:#222}"
        "h1{font-size:22px;margin:0 0 8px}h2{font-size:17px;margin:18px 0 6px}"
        "h3{font-size:14px;margin:12px 0 4px}"
@@ -164,15 +153,15 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
        "th{background:#f2f2f2}td.num{text-align:right;font-variant-numeric:tabular-nums}"
        ".warn{color:#b00020}.legend span{margin-right:14px}.row{display:flex;flex-wrap:wrap;gap:8px}"
        ".row .panel{flex:1 1 560px;min-width:560px}.dim{color:#666}"
-    << ChartStyle() << "</style>\n</head>\n<body>\n<h1>" << Esc(title) << "</h1>\n<p>Problem <code>"
-    << Esc(fit.problem.file) << "</code>: " << Esc(r.termination) << " after " << r.iterations
+    << ChartStyle() << "</style>\n</head>\n<body>\n<h1>" << HtmlEscape(title) << "</h1>\n<p>Problem <code>"
+    << HtmlEscape(fit.problem.file) << "</code>: " << HtmlEscape(r.termination) << " after " << r.iterations
     << " iterations, cost " << F(r.cost_initial, 6) << " → " << F(r.cost_final, 6) << ", "
     << r.residuals << " residuals, residual variance s² = " << F(r.residual_variance, 4)
     << " (1 when the σ's are right), " << r.simulations << " simulations in "
-    << F(r.wall_time_s, 3) << " s. Loss: " << Esc(fit.problem.loss.kind) << ".</p>\n";
+    << F(r.wall_time_s, 3) << " s. Loss: " << HtmlEscape(fit.problem.loss.kind) << ".</p>\n";
   if (!r.warnings.empty()) {
     o << "<h2>Warnings</h2>\n<ul class=\"warn\">\n";
-    for (const std::string& w : r.warnings) o << "<li>" << Esc(w) << "</li>\n";
+    for (const std::string& w : r.warnings) o << "<li>" << HtmlEscape(w) << "</li>\n";
     o << "</ul>\n";
   }
   o << "<h2>Parameters</h2>\n<table class=\"params\"><tr><th>parameter</th><th>unit</th>"
@@ -180,7 +169,7 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
        "<th>95 % interval</th><th>bounds</th>"
        "<th>identifiable</th></tr>\n";
   for (const FitParameterResult& p : r.parameters)
-    o << "<tr><td><code>" << Esc(p.label) << "</code></td><td>" << Esc(p.unit)
+    o << "<tr><td><code>" << HtmlEscape(p.label) << "</code></td><td>" << HtmlEscape(p.unit)
       << "</td><td class=\"num\">" << F(p.initial, 6) << "</td><td class=\"num\">"
       << F(p.value, 6) << "</td><td class=\"num\">" << F(p.sigma, 3) << "</td><td class=\"num\">"
       << F(p.sigma_drive, 3) << "</td><td class=\"num\">["
@@ -194,12 +183,12 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
     << "\" height=\"" << n * cell + 10 << "\">";
   for (int a = 0; a < n; ++a) {
     o << "<text class=\"tick\" x=\"" << lab - 6 << "\" y=\"" << a * cell + cell / 2 + 4
-      << "\" text-anchor=\"end\">" << a + 1 << ". " << Esc(r.parameters[a].label) << "</text>";
+      << "\" text-anchor=\"end\">" << a + 1 << ". " << HtmlEscape(r.parameters[a].label) << "</text>";
     for (int b = 0; b < n; ++b) {
       const double c = r.correlation[a][b];
       o << "<rect x=\"" << lab + b * cell << "\" y=\"" << a * cell << "\" width=\"" << cell - 1
         << "\" height=\"" << cell - 1 << "\" fill=\"" << HeatColor(c) << "\"><title>"
-        << Esc(r.parameters[a].label) << " / " << Esc(r.parameters[b].label) << ": " << F(c, 3)
+        << HtmlEscape(r.parameters[a].label) << " / " << HtmlEscape(r.parameters[b].label) << ": " << F(c, 3)
         << "</title></rect><text class=\"tick\" x=\"" << lab + b * cell + cell / 2 << "\" y=\""
         << a * cell + cell / 2 + 4 << "\" text-anchor=\"middle\">" << F(c, 2) << "</text>";
     }
@@ -213,7 +202,7 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
   // the fallback.
   std::vector<ChartPanel> charts;
   for (const FitBlockResult& b : r.blocks) {
-    o << "<h3>" << Esc(b.log) << ": " << Esc(b.signal) << " (rms " << F(b.rms, 3) << " vs σ "
+    o << "<h3>" << HtmlEscape(b.log) << ": " << HtmlEscape(b.signal) << " (rms " << F(b.rms, 3) << " vs σ "
       << F(b.sigma, 3) << ", lag-1 autocorrelation " << F(b.rho1, 2) << ")</h3>\n<div class=\"row\">"
       << "<div class=\"panel\">";
     Plot(o, b.log + ": " + b.signal, b.signal,

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "app/io/output_files.h"
 #include "app/io/report_charts.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -17,18 +18,6 @@ namespace wedgeshift {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '&') o += "&amp;";
-    else if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
 
 std::string G(double v, int digits = 4) {
   if (std::isnan(v)) return "";
@@ -110,10 +99,10 @@ struct Plot {
     }
     if (!xlabel.empty())
       o << "<text class=\"label\" x=\"" << G(x0 + w / 2, 6) << "\" y=\"" << G(y0 + h + 28, 6)
-        << "\" text-anchor=\"middle\">" << Esc(xlabel) << "</text>\n";
+        << "\" text-anchor=\"middle\">" << HtmlEscape(xlabel) << "</text>\n";
     if (!ylabel.empty())
       o << "<text class=\"label\" transform=\"translate(" << G(x0 - 44, 6) << "," << G(y0 + h / 2, 6)
-        << ") rotate(-90)\" text-anchor=\"middle\">" << Esc(ylabel) << "</text>\n";
+        << ") rotate(-90)\" text-anchor=\"middle\">" << HtmlEscape(ylabel) << "</text>\n";
   }
 };
 
@@ -168,13 +157,13 @@ void ScatterMatrix(const Data& d, const std::vector<std::size_t>& outs, std::ost
       p.Axes(o, "", "", false);
       if (r == c) {
         o << "<text class=\"label\" x=\"" << G(p.x0 + p.w / 2, 6) << "\" y=\"" << G(p.y0 + p.h / 2, 6)
-          << "\" text-anchor=\"middle\">" << Esc(dims[r].name.size() > 26 ? "…" + dims[r].name.substr(dims[r].name.size() - 25) : dims[r].name)
+          << "\" text-anchor=\"middle\">" << HtmlEscape(dims[r].name.size() > 26 ? "…" + dims[r].name.substr(dims[r].name.size() - 25) : dims[r].name)
           << "</text>\n<text class=\"tick\" x=\"" << G(p.x0 + p.w / 2, 6) << "\" y=\""
           << G(p.y0 + p.h / 2 + 16, 6) << "\" text-anchor=\"middle\">" << G(p.xr.lo) << " … "
           << G(p.xr.hi) << "</text>\n";
         continue;
       }
-      o << "<g class=\"cell\" data-x=\"" << Esc(dims[c].name) << "\" data-y=\"" << Esc(dims[r].name) << "\">";
+      o << "<g class=\"cell\" data-x=\"" << HtmlEscape(dims[c].name) << "\" data-y=\"" << HtmlEscape(dims[r].name) << "\">";
       for (std::size_t i : rows) {
         const double x = cols[c][i], y = cols[r][i];
         if (!std::isfinite(x) || !std::isfinite(y)) continue;
@@ -196,8 +185,8 @@ void ParetoPlots(const StudySpec& spec, const Data& d, const std::vector<std::si
     const std::vector<double> xs = d.Column(false, oc[0], true), ys = d.Column(false, oc[j], true);
     Plot p{70, 30, 420, 300, RangeOf(xs), RangeOf(ys)};
     o << "<div class=\"panel\"><svg class=\"pareto\" viewBox=\"0 0 520 380\" xmlns=\"http://www.w3.org/2000/svg\">\n"
-      << "<text class=\"title\" x=\"10\" y=\"18\">Pareto front: " << Esc(spec.objectives[0].output) << " ("
-      << spec.objectives[0].sense << ") vs " << Esc(spec.objectives[j].output) << " ("
+      << "<text class=\"title\" x=\"10\" y=\"18\">Pareto front: " << HtmlEscape(spec.objectives[0].output) << " ("
+      << spec.objectives[0].sense << ") vs " << HtmlEscape(spec.objectives[j].output) << " ("
       << spec.objectives[j].sense << ")</text>\n";
     p.Axes(o, spec.objectives[0].output, spec.objectives[j].output);
     for (std::size_t i = 0; i < xs.size(); ++i)
@@ -230,7 +219,7 @@ void MainEffectPlots(const Data& d, const std::vector<std::size_t>& outs, std::o
        "position within its sampled range (0 = lowest, 1 = highest). Infeasible points count (they keep "
        "their outputs); failed points do not.</p>\n<p>";
   for (std::size_t v = 0; v < d.in.size(); ++v)
-    o << "<span class=\"swatch\" style=\"background:" << Colour(v) << "\"></span>" << Esc(d.in[v]) << " &#160; ";
+    o << "<span class=\"swatch\" style=\"background:" << Colour(v) << "\"></span>" << HtmlEscape(d.in[v]) << " &#160; ";
   o << "</p>\n" << ChartControls() << "<div class=\"grid-panels\">\n";
   for (std::size_t k : outs) {
     const std::vector<double> y = d.Column(false, k, false);
@@ -247,9 +236,9 @@ void MainEffectPlots(const Data& d, const std::vector<std::size_t>& outs, std::o
       all.insert(all.end(), me.back().mean.begin(), me.back().mean.end());
     }
     Plot p{70, 30, 420, 230, {-0.04, 1.04}, RangeOf(all)};
-    o << "<div class=\"panel\"><svg class=\"main-effect\" data-output=\"" << Esc(d.out[k])
+    o << "<div class=\"panel\"><svg class=\"main-effect\" data-output=\"" << HtmlEscape(d.out[k])
       << "\" viewBox=\"0 0 520 300\" xmlns=\"http://www.w3.org/2000/svg\">\n<text class=\"title\" x=\"10\" y=\"18\">"
-      << Esc(d.out[k]) << "</text>\n";
+      << HtmlEscape(d.out[k]) << "</text>\n";
     p.Axes(o, "variable position in its range", "");
     for (std::size_t v = 0; v < me.size(); ++v) {
       if (me[v].x.empty()) continue;
@@ -319,9 +308,9 @@ void SensitivityBars(const Sens& s, const Data& d, const std::vector<std::size_t
     if (s.method == "spearman") all = {-1.0, 1.0};
     const double rowh = 34;
     Plot p{150, 30, 340, rowh * nv, RangeOf(all), {0, double(nv)}};
-    o << "<div class=\"panel\"><svg class=\"sensitivity\" data-output=\"" << Esc(d.out[k]) << "\" viewBox=\"0 0 520 "
+    o << "<div class=\"panel\"><svg class=\"sensitivity\" data-output=\"" << HtmlEscape(d.out[k]) << "\" viewBox=\"0 0 520 "
       << G(80 + rowh * nv, 6) << "\" xmlns=\"http://www.w3.org/2000/svg\">\n<text class=\"title\" x=\"10\" y=\"18\">"
-      << Esc(d.out[k]) << "</text>\n";
+      << HtmlEscape(d.out[k]) << "</text>\n";
     o << "<rect class=\"frame\" x=\"" << G(p.x0, 6) << "\" y=\"" << G(p.y0, 6) << "\" width=\"" << G(p.w, 6)
       << "\" height=\"" << G(p.h, 6) << "\"/>\n";
     for (double t : Ticks(p.xr))
@@ -331,11 +320,11 @@ void SensitivityBars(const Sens& s, const Data& d, const std::vector<std::size_t
     for (std::size_t v = 0; v < nv; ++v) {
       const double y = p.y0 + v * rowh;
       o << "<text class=\"label\" x=\"" << G(p.x0 - 6, 6) << "\" y=\"" << G(y + rowh / 2 + 4, 6)
-        << "\" text-anchor=\"end\">" << Esc(d.in[v]) << "</text>\n";
+        << "\" text-anchor=\"end\">" << HtmlEscape(d.in[v]) << "</text>\n";
       auto bar = [&](double val, double lo, double hi, double yy, double hh, const char* col) {
         if (!std::isfinite(val)) return;
         const double x1 = p.X(val);
-        o << "<rect class=\"bar\" data-variable=\"" << Esc(d.in[v]) << "\" data-value=\"" << G(val, 6) << "\" x=\""
+        o << "<rect class=\"bar\" data-variable=\"" << HtmlEscape(d.in[v]) << "\" data-value=\"" << G(val, 6) << "\" x=\""
           << G(std::min(zero, x1), 6) << "\" y=\"" << G(yy, 6) << "\" width=\"" << G(std::abs(x1 - zero), 6)
           << "\" height=\"" << G(hh, 6) << "\" fill=\"" << col << "\"/>";
         if (std::isfinite(lo) && std::isfinite(hi))
@@ -458,13 +447,13 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
 
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>study "
-    << Esc(spec.name) << "</title>\n<style>" << kStyle << ChartStyle() << "</style>\n</head>\n<body>\n<h1>Study "
-    << Esc(spec.name) << "</h1>\n<p>" << Esc(spec.file) << " — sampler " << spec.sampler.kind << ", "
+    << HtmlEscape(spec.name) << "</title>\n<style>" << kStyle << ChartStyle() << "</style>\n</head>\n<body>\n<h1>Study "
+    << HtmlEscape(spec.name) << "</h1>\n<p>" << HtmlEscape(spec.file) << " — sampler " << spec.sampler.kind << ", "
     << design.size() << " points, " << d.rows.size() << " evaluated: <span class=\"ok\">" << n_ok
     << " ok</span>, " << n_inf << " infeasible, <span class=\"" << (n_failed ? "fail" : "dim") << "\">"
     << n_failed << " failed</span>. Scenarios: ";
   for (std::size_t i = 0; i < spec.scenarios.size(); ++i)
-    h << (i ? ", " : "") << "<b>" << Esc(spec.scenarios[i].label) << "</b> (" << Esc(spec.scenarios[i].file) << ")";
+    h << (i ? ", " : "") << "<b>" << HtmlEscape(spec.scenarios[i].label) << "</b> (" << HtmlEscape(spec.scenarios[i].file) << ")";
   h << ".</p>\n";
   h << "<h2>Scatter matrix</h2>\n<p class=\"dim\">Inputs and the main outputs; blue ok, orange "
        "infeasible (failed points have no outputs).</p>\n";
@@ -475,8 +464,8 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
       << " feasible points (red; pareto.csv), grey the others.</p>\n";
     ParetoPlots(spec, d, front, h);
     h << "<details><summary>The non-dominated points</summary>\n<table id=\"pareto\"><tr><th>point</th>";
-    for (const std::string& v : d.in) h << "<th>" << Esc(v) << "</th>";
-    for (const StudyObjective& ob : spec.objectives) h << "<th>" << Esc(ob.output) << " (" << ob.sense << ")</th>";
+    for (const std::string& v : d.in) h << "<th>" << HtmlEscape(v) << "</th>";
+    for (const StudyObjective& ob : spec.objectives) h << "<th>" << HtmlEscape(ob.output) << " (" << ob.sense << ")</th>";
     h << "</tr>\n";
     for (std::size_t i : front) {
       h << "<tr><td>" << d.rows[i].point << "</td>";
@@ -494,10 +483,10 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
   h << "<h2>Sensitivity</h2>\n";
   SensitivityBars(sens, d, outs, h);
   h << "<h2>Correlations</h2>\n<table id=\"correlations\"><tr><th>output</th>";
-  for (const std::string& v : d.in) h << "<th>" << Esc(v) << " (Spearman / Pearson)</th>";
+  for (const std::string& v : d.in) h << "<th>" << HtmlEscape(v) << " (Spearman / Pearson)</th>";
   h << "</tr>\n";
   for (std::size_t k = 0; k < d.out.size(); ++k) {
-    h << "<tr><td class=\"text\">" << Esc(d.out[k]) << "</td>";
+    h << "<tr><td class=\"text\">" << HtmlEscape(d.out[k]) << "</td>";
     for (std::size_t v = 0; v < d.in.size(); ++v) {
       const std::vector<double> x = d.Column(true, v, true), y = d.Column(false, k, true);
       h << "<td>" << G(SpearmanCorrelation(x, y), 3) << " / " << G(PearsonCorrelation(x, y), 3) << "</td>";
@@ -509,7 +498,7 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
     h << "<p class=\"ok\">None.</p>\n";
   } else {
     h << "<table id=\"failed\"><tr><th>point</th><th>status</th>";
-    for (const std::string& v : d.in) h << "<th>" << Esc(v) << "</th>";
+    for (const std::string& v : d.in) h << "<th>" << HtmlEscape(v) << "</th>";
     h << "<th>reason</th></tr>\n";
     long shown = 0;
     for (const StoredRow& r : d.rows) {
@@ -518,7 +507,7 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
       h << "<tr><td>" << r.point << "</td><td class=\"text " << (r.status == "failed" ? "fail" : "") << "\">"
         << r.status << "</td>";
       for (double v : r.inputs) h << "<td>" << G(v, 6) << "</td>";
-      h << "<td class=\"text\">" << Esc(r.reason) << "</td></tr>\n";
+      h << "<td class=\"text\">" << HtmlEscape(r.reason) << "</td></tr>\n";
     }
     h << "</table>\n";
     if (shown > 500) h << "<p class=\"dim\">First 500 shown; all are in results.csv.</p>\n";

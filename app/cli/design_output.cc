@@ -11,6 +11,7 @@
 
 #include "app/cli/run_output.h"
 #include "app/io/html_report.h"
+#include "app/io/output_files.h"
 #include "app/io/yaml_archive.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -21,27 +22,8 @@ namespace {
 
 using nlohmann::ordered_json;
 
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream o(path);
-  if (!o) throw InputError(path + ": cannot write");
-  o << text;
-  o.close();
-  if (!o) throw InputError(path + ": error while writing");
-}
-
-std::string Esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
-  }
-  return o;
-}
-
 std::string Num(double v) { return std::isfinite(v) ? FormatNumber(v) : ""; }
-ordered_json J(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+ordered_json J(double v) { return JsonNumber<ordered_json>(v); }
 
 ordered_json RecordJson(const ActuatorDesignModel& model, const DesignEvaluator& ev,
                         const DesignRecord& d) {
@@ -131,13 +113,13 @@ std::string ScatterSvg(const std::string& id, const std::vector<Dot>& dots, cons
       << "\" fill=\"" << (d.hollow ? std::string("none") : Rgb(red, blue)) << "\" stroke=\""
       << (d.mark ? std::string("black") : d.hollow ? Rgb(red, blue) : std::string("none"))
       << "\" stroke-width=\"2\""
-      << "><title>" << Esc(d.title) << "</title></circle>";
+      << "><title>" << HtmlEscape(d.title) << "</title></circle>";
   }
   o << "<text x=\"" << L + W / 2 << "\" y=\"" << H + 35 << "\" text-anchor=\"middle\" font-size=\"12\">"
-    << Esc(xl) << " (" << FormatRounded(x0) << " to " << FormatRounded(x1) << ")</text>"
+    << HtmlEscape(xl) << " (" << FormatRounded(x0) << " to " << FormatRounded(x1) << ")</text>"
     << "<text x=\"15\" y=\"" << 10 + H / 2 << "\" font-size=\"12\" transform=\"rotate(-90 15 "
-    << 10 + H / 2 << ")\" text-anchor=\"middle\">" << Esc(yl) << " (" << FormatRounded(y0) << " to "
-    << FormatRounded(y1) << ")</text></svg>\n<p class=\"dim\">Colour: " << Esc(cl) << " from "
+    << 10 + H / 2 << ")\" text-anchor=\"middle\">" << HtmlEscape(yl) << " (" << FormatRounded(y0) << " to "
+    << FormatRounded(y1) << ")</text></svg>\n<p class=\"dim\">Colour: " << HtmlEscape(cl) << " from "
     << FormatRounded(c0) << " (blue) to " << FormatRounded(c1) << " (red).</p>\n";
   return o.str();
 }
@@ -166,7 +148,7 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
   const DesignRecord& best = r.best != nullptr ? *r.best : *r.paper;
   const auto vars = model.variables();
   const auto tn = model.task_names();
-  WriteText(out.Path("design.yaml"),
+  WriteTextFile(out.Path("design.yaml"),
             DesignOverlayYaml(model, best,
                               (r.best != nullptr ? "Optimum design of " : "NO FEASIBLE DESIGN; paper design of ") +
                                   problem_file + " (wedgeshift design)"));
@@ -182,7 +164,7 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
     WriteYamlFile(d + "/scenario.yaml", sc);
     dcm += CalibrationDcmBlocks(sc.powertrain.shift);
   }
-  WriteText(out.Path("calibrations/calibrations.dcm"), dcm);
+  WriteTextFile(out.Path("calibrations/calibrations.dcm"), dcm);
 
   // evaluations.csv: every design evaluated.
   {
@@ -205,7 +187,7 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
       std::replace(reason.begin(), reason.end(), '"', '\'');
       c << ",\"" << reason << "\"\n";
     }
-    WriteText(out.Path("evaluations.csv"), c.str());
+    WriteTextFile(out.Path("evaluations.csv"), c.str());
   }
   // pareto.csv: the ε-constraint sweep.
   {
@@ -226,7 +208,7 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
         << Num(p.record->Metric("self_locking_margin_rel")) << "," << Num(ev.Objective(*p.record))
         << "," << (p.non_dominated ? 1 : 0) << "\n";
     }
-    WriteText(out.Path("pareto.csv"), c.str());
+    WriteTextFile(out.Path("pareto.csv"), c.str());
   }
   // summary.json: the optimum and the paper design side by side.
   {
@@ -260,7 +242,7 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
     s["wall_time_s"] = r.wall_time_s;
     s["jobs"] = jobs;
     s["store"] = store_path;
-    WriteText(out.Path("summary.json"), s.dump(2) + "\n");
+    WriteTextFile(out.Path("summary.json"), s.dump(2) + "\n");
   }
   // Run folders of the paper design and the optimum, per shift (nominal friction).
   std::vector<std::string> runs;
@@ -281,8 +263,8 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
     }
     ReportOptions ro;
     ro.title = "wedgeshift design: " + tn[t] + ", paper design vs optimum (nominal friction)";
-    WriteText(out.Path("shifts/" + tn[t] + ".html"), RenderHtmlReport(pair, ro));
-    links << "<li><a href=\"shifts/" << tn[t] << ".html\">" << Esc(tn[t])
+    WriteTextFile(out.Path("shifts/" + tn[t] + ".html"), RenderHtmlReport(pair, ro));
+    links << "<li><a href=\"shifts/" << tn[t] << ".html\">" << HtmlEscape(tn[t])
           << ": paper design vs optimum</a></li>\n";
   }
   std::vector<RunData> data;
@@ -297,7 +279,7 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
   x << "<h2>Design optimum vs paper design</h2>\n<table id=\"design\" class=\"metrics\">\n"
     << "<tr><th>quantity</th><th>paper</th><th>optimum</th></tr>\n";
   for (std::size_t i = 0; i < vars.size(); ++i)
-    x << "<tr><td>" << Esc(vars[i].name) << "</td><td>" << FormatRounded(r.paper->x[i]) << "</td><td>"
+    x << "<tr><td>" << HtmlEscape(vars[i].name) << "</td><td>" << FormatRounded(r.paper->x[i]) << "</td><td>"
       << FormatRounded(best.x[i]) << "</td></tr>\n";
   x << "<tr><td>objective</td><td>" << FormatRounded(ev.Objective(*r.paper)) << "</td><td>"
     << FormatRounded(ev.Objective(best)) << "</td></tr>\n";
@@ -305,7 +287,7 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
     x << "<tr><td>" << m << "</td><td>" << FormatRounded(r.paper->Metric(m)) << "</td><td>"
       << FormatRounded(best.Metric(m)) << "</td></tr>\n";
   for (std::size_t c = 0; c < best.g.size(); ++c)
-    x << "<tr><td>" << Esc(best.constraint_names[c]) << " (scaled, &lt;= 0 holds)</td><td>"
+    x << "<tr><td>" << HtmlEscape(best.constraint_names[c]) << " (scaled, &lt;= 0 holds)</td><td>"
       << (c < r.paper->g.size() ? FormatRounded(r.paper->g[c]) : "") << "</td><td>"
       << FormatRounded(best.g[c]) << "</td></tr>\n";
   x << "</table>\n<h2>Pareto front (epsilon-constraint sweep)</h2>\n";
@@ -339,7 +321,7 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
   x << "<h2>Per shift</h2>\n<ul>\n" << links.str() << "</ul>\n";
   const std::size_t body = html.rfind("</body>");
   html.insert(body == std::string::npos ? html.size() : body, x.str());
-  WriteText(out.Path("report.html"), html);
+  WriteTextFile(out.Path("report.html"), html);
 }
 
 }  // namespace wedgeshift

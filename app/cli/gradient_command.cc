@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/io/overrides.h"
+#include "app/io/output_files.h"
 #include "app/io/scenario_file.h"
 #include "core/common/error.h"
 #include "core/sim/gradient.h"
@@ -31,8 +32,6 @@ std::string Num(double v) {
   return o.str();
 }
 
-// JSON has no NaN: a missing value is null.
-nlohmann::json JsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 int Run(const GradientArgs& args, std::ostream& out) {
   Scenario sc;

@@ -15,6 +15,7 @@
 #include "app/cli/optimise_batch.h"
 #include "app/cli/optimise_report.h"
 #include "app/cli/run_output.h"
+#include "app/io/output_files.h"
 #include "app/io/progress.h"
 #include "app/io/yaml_archive.h"
 #include "core/common/error.h"
@@ -25,14 +26,6 @@
 
 namespace wedgeshift {
 namespace {
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream o(path);
-  if (!o) throw InputError(path + ": cannot write");
-  o << text;
-  o.close();
-  if (!o) throw InputError(path + ": error while writing");
-}
 
 std::string Num(double v) { return FormatNumber(v); }
 
@@ -178,7 +171,7 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   dcm.comment = "wedgeshift optimise " + args.problem + " (" + r.solver + ")\n" +
                 "shift calibration " + best.powertrain.shift.name + ": status " + r.status +
                 (r.feasible ? "" : " -- NO FEASIBLE POINT");
-  WriteText(dir + "/calibration.dcm", CalibrationDcm(best.powertrain.shift, dcm));
+  WriteTextFile(dir + "/calibration.dcm", CalibrationDcm(best.powertrain.shift, dcm));
   {
     std::ostringstream h;
     h << "start,iteration,evaluations,objective,max_violation,best_feasible_objective,wall_time_s,"
@@ -187,7 +180,7 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
       h << row.start << "," << row.iteration << "," << row.evaluations << "," << Num(row.objective)
         << "," << Num(row.max_violation) << "," << Num(row.best_feasible) << ","
         << Num(row.wall_time_s) << "," << row.exact_gradients << "," << row.fd_fallbacks << "\n";
-    WriteText(dir + "/history.csv", h.str());
+    WriteTextFile(dir + "/history.csv", h.str());
   }
   std::vector<ShiftProblem::Detail> before, after;
   nlohmann::ordered_json s;
@@ -212,7 +205,7 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   s["objective_definition"] = "sum over operating points and terms of weight * metric / reference";
   s["before"] = PointJson(problem, r.x0, r.value0, &before);
   s["after"] = PointJson(problem, x, r.value, &after);
-  WriteText(dir + "/summary.json", s.dump(2) + "\n");
+  WriteTextFile(dir + "/summary.json", s.dump(2) + "\n");
   WriteOptimiseReport(dir, problem, before, after, r);
 
   std::ostringstream line;

@@ -7,23 +7,12 @@
 
 #include "app/cli/run_output.h"
 #include "app/io/html_report.h"
+#include "app/io/output_files.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 
 namespace wedgeshift {
 namespace {
-
-std::string Esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
 
 // Best feasible objective over evaluations, as an inline SVG polyline.
 std::string ConvergenceSvg(const OptimResult& r) {
@@ -91,24 +80,24 @@ void WriteOptimiseReport(const std::string& dir, const ShiftProblem& problem,
   ro.title = "wedgeshift optimise: " + problem.problem().name + " (" + r.solver + ")";
   std::string html = RenderHtmlReport(data, ro);
   std::ostringstream extra;
-  extra << "<h2>Optimisation</h2>\n<p>Solver " << Esc(r.solver) << ", status " << Esc(r.status)
+  extra << "<h2>Optimisation</h2>\n<p>Solver " << HtmlEscape(r.solver) << ", status " << HtmlEscape(r.status)
         << ", " << r.evaluations << " evaluations, "
         << (r.exact_gradients > 0 ? std::to_string(r.exact_gradients) + " exact gradients (" +
                                         std::to_string(r.fd_fallbacks) + " by differences), "
                                   : std::string())
         << FormatRounded(r.wall_time_s) << " s; "
-        << (r.feasible ? "feasible." : "<b>no feasible point</b>: " + Esc(r.infeasible_reason))
+        << (r.feasible ? "feasible." : "<b>no feasible point</b>: " + HtmlEscape(r.infeasible_reason))
         << "</p>\n<table id=\"optimisation\" class=\"metrics\">\n<tr><th>quantity</th>"
         << "<th>before</th><th>after</th></tr>\n";
   extra << "<tr><td>objective</td><td>" << (r.value0.ok ? FormatRounded(r.value0.f) : "failed")
         << "</td><td>" << (r.value.ok ? FormatRounded(r.value.f) : "failed") << "</td></tr>\n";
   const auto names = problem.variable_names();
   for (std::size_t i = 0; i < names.size() && i < r.x.size(); ++i)
-    extra << "<tr><td>" << Esc(names[i]) << "</td><td>" << FormatRounded(r.x0[i]) << "</td><td>"
+    extra << "<tr><td>" << HtmlEscape(names[i]) << "</td><td>" << FormatRounded(r.x0[i]) << "</td><td>"
           << FormatRounded(r.x[i]) << "</td></tr>\n";
   const auto cn = problem.constraint_names();
   for (std::size_t c = 0; c < cn.size(); ++c)
-    extra << "<tr><td>" << Esc(cn[c]) << " (scaled, &lt;= 0 holds)</td><td>"
+    extra << "<tr><td>" << HtmlEscape(cn[c]) << " (scaled, &lt;= 0 holds)</td><td>"
           << (r.value0.ok ? FormatRounded(r.value0.g[c]) : "&#8212;") << "</td><td>"
           << (r.value.ok ? FormatRounded(r.value.g[c]) : "&#8212;") << "</td></tr>\n";
   for (std::size_t k = 0; k < problem.num_points(); ++k)
@@ -117,7 +106,7 @@ void WriteOptimiseReport(const std::string& dir, const ShiftProblem& problem,
                             "shift.engine_flare_rpm", "shift.tie_up_torque_Nm",
                             "shift.oncoming_peak_F_n_N"})
       extra << "<tr><td>" << key
-            << (problem.num_points() > 1 ? " @ " + Esc(problem.point_name(k)) : "") << "</td><td>"
+            << (problem.num_points() > 1 ? " @ " + HtmlEscape(problem.point_name(k)) : "") << "</td><td>"
             << Value(before[k].metrics, key) << "</td><td>" << Value(after[k].metrics, key)
             << "</td></tr>\n";
   for (const auto& m : before.empty() ? std::vector<Metric>{} : before[0].metrics)

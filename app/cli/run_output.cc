@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/io/csv.h"
+#include "app/io/output_files.h"
 #include "app/io/yaml_archive.h"
 #include "core/common/error.h"
 
@@ -45,20 +46,9 @@ const std::vector<std::string>& RunFolderFiles() {
   return kFiles;
 }
 
-namespace {
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  out.close();
-  if (!out) throw InputError(path + ": cannot write");
-}
-
-}  // namespace
-
 RunFolderWriter::RunFolderWriter(const std::string& dir) : out_(dir, RunFolderFiles()) {
   // What a reader of a stale staging folder (a killed writer) finds.
-  WriteText(out_.Path("metrics.json"),
+  WriteTextFile(out_.Path("metrics.json"),
             "{\n  \"completed\": false,\n  \"error\": \"incomplete: the run was still being "
             "written (or its writer was killed)\"\n}\n");
 }
@@ -77,7 +67,7 @@ void RunFolderWriter::Finish(const Scenario& resolved, const SimulateOutcome& ou
   } catch (const InputError&) {
     if (outcome.ok()) throw;  // else the run's error already says what went wrong
   }
-  WriteText(out_.Path("metrics.json"), MetricsJson(outcome));
+  WriteTextFile(out_.Path("metrics.json"), MetricsJson(outcome));
   WriteYamlFile(out_.Path("config.yaml"), resolved);
   out_.Commit();
 }

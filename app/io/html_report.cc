@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/io/atomic_dir.h"
+#include "app/io/output_files.h"
 #include "app/io/report_charts.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -34,23 +35,6 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 }
 bool StartsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
-}
-
-// Text and attribute values alike.
-std::string Escape(const std::string& s) {
-  std::string r;
-  r.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': r += "&amp;"; break;
-      case '<': r += "&lt;"; break;
-      case '>': r += "&gt;"; break;
-      case '"': r += "&quot;"; break;
-      case '\'': r += "&#39;"; break;
-      default: r += c;
-    }
-  }
-  return r;
 }
 
 std::string Printf(const char* format, double v) {
@@ -318,7 +302,7 @@ void RenderPanel(const Panel& p, char letter, const std::vector<std::string>& la
   o << "<div class=\"panel\"><svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 "
     << W << " " << H << "\" width=\"" << W << "\" height=\"" << H << "\" role=\"img\">\n";
   o << "<text class=\"title\" x=\"" << left << "\" y=\"20\">(" << letter << ") "
-    << Escape(p.title) << "</text>\n";
+    << HtmlEscape(p.title) << "</text>\n";
   o << "<rect class=\"frame\" x=\"" << left << "\" y=\"" << top << "\" width=\"" << plot_w
     << "\" height=\"" << plot_h << "\"/>\n";
   o << "<g class=\"xaxis\">\n";
@@ -337,14 +321,14 @@ void RenderPanel(const Panel& p, char letter, const std::vector<std::string>& la
       << "\" dy=\"4\" text-anchor=\"end\">" << TickLabel(v, ay) << "</text>\n";
   }
   o << "<text class=\"label\" transform=\"translate(14," << top + plot_h / 2
-    << ") rotate(-90)\" text-anchor=\"middle\">" << Escape(p.y_axis) << "</text>\n</g>\n";
+    << ") rotate(-90)\" text-anchor=\"middle\">" << HtmlEscape(p.y_axis) << "</text>\n</g>\n";
   for (const Series& s : p.series) {
     std::ostringstream d;
     for (std::size_t i = 0; i < s.t.size(); ++i)
       d << (i ? " L" : "M") << Printf("%.2f", X(s.t[i])) << "," << Printf("%.2f", Y(s.y[i]));
     const char* dash = kDashes[s.index_in_run % (sizeof kDashes / sizeof *kDashes)];
-    o << "<path class=\"series\" data-run=\"" << Escape(labels[s.run]) << "\" data-signal=\""
-      << Escape(s.column) << "\" data-points=\"" << s.t.size() << "\" stroke=\""
+    o << "<path class=\"series\" data-run=\"" << HtmlEscape(labels[s.run]) << "\" data-signal=\""
+      << HtmlEscape(s.column) << "\" data-points=\"" << s.t.size() << "\" stroke=\""
       << Colour(s.run) << "\"" << (*dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : "")
       << " d=\"" << d.str() << "\"/>\n";
   }
@@ -357,7 +341,7 @@ void RenderPanel(const Panel& p, char letter, const std::vector<std::string>& la
     o << "<line x1=\"" << x << "\" y1=\"" << y - 4 << "\" x2=\"" << x + 26 << "\" y2=\"" << y - 4
       << "\" stroke=\"" << Colour(s.run) << "\" stroke-width=\"2\""
       << (*dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : "")
-      << "/><text class=\"tick\" x=\"" << x + 31 << "\" y=\"" << y << "\">" << Escape(legend[i])
+      << "/><text class=\"tick\" x=\"" << x + 31 << "\" y=\"" << y << "\">" << HtmlEscape(legend[i])
       << "</text>\n";
   }
   o << "</g>\n</svg>";
@@ -400,11 +384,11 @@ void RenderMetrics(const std::vector<RunData>& runs, const std::vector<std::stri
 
   const auto header = [&]() {
     o << "<tr><th>metric</th>";
-    for (const std::string& l : labels) o << "<th>" << Escape(l) << "</th>";
+    for (const std::string& l : labels) o << "<th>" << HtmlEscape(l) << "</th>";
     o << "</tr>\n";
   };
   const auto row = [&](const std::string& k) {
-    o << "<tr data-key=\"" << Escape(k) << "\"><td class=\"key\">" << Escape(k) << "</td>";
+    o << "<tr data-key=\"" << HtmlEscape(k) << "\"><td class=\"key\">" << HtmlEscape(k) << "</td>";
     for (const RunData& r : runs) {
       const double* v = r.Metric(k);
       o << "<td class=\"num\">" << (v ? Sig4(*v) : "—") << "</td>";
@@ -479,22 +463,22 @@ std::string Render(const std::vector<RunData>& runs, const ReportOptions& option
 
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>"
-    << Escape(options.title) << "</title>\n<style>" << kStyle;
+    << HtmlEscape(options.title) << "</title>\n<style>" << kStyle;
   o << ChartStyle();
   o << "</style>\n</head>\n<body>\n";
-  o << "<h1>" << Escape(options.title) << "</h1>\n<h2>Runs</h2>\n<ul class=\"runs\">\n";
+  o << "<h1>" << HtmlEscape(options.title) << "</h1>\n<h2>Runs</h2>\n<ul class=\"runs\">\n";
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const RunData& run = runs[r];
     const CsvTable& t = run.trajectory;
-    o << "<li data-run=\"" << Escape(labels[r]) << "\" data-run-index=\"" << r
+    o << "<li data-run=\"" << HtmlEscape(labels[r]) << "\" data-run-index=\"" << r
       << "\"><span class=\"swatch\" style=\"background:"
-      << Colour(r) << "\"></span><b>" << Escape(labels[r]) << "</b> — ";
+      << Colour(r) << "\"></span><b>" << HtmlEscape(labels[r]) << "</b> — ";
     if (run.completed)
       o << "<span class=\"ok\">completed</span>";
     else
       o << "<span class=\"fail\">not completed" << (run.error.empty() ? "" : ": ")
-        << Escape(run.error) << "</span>";
-    o << " <span class=\"dim\">(" << Escape(run.dir) << "; " << t.rows.size() << " samples";
+        << HtmlEscape(run.error) << "</span>";
+    o << " <span class=\"dim\">(" << HtmlEscape(run.dir) << "; " << t.rows.size() << " samples";
     if (!t.rows.empty()) {
       const std::size_t it = t.ColumnIndex("time_s");
       o << ", t = " << Sig4(t.rows.front()[it]) << " … " << Sig4(t.rows.back()[it]) << " s";

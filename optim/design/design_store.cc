@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/io/output_files.h"
 #include "core/common/error.h"
 
 namespace wedgeshift {
@@ -16,7 +17,7 @@ using nlohmann::json;
 
 // JSON has no NaN/inf: they are written as null and read back as NaN (inf only arises for a
 // self-locking-free margin, which the engine never stores as inf).
-json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json Num(double v) { return JsonNumber(v); }
 double Get(const json& j) {
   return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
 }
