@@ -14,6 +14,7 @@
 #include "core/common/error.h"
 #include "optim/nlp.h"
 #include "optim/solver.h"
+#include "tests/optim/toy_problems.h"
 
 namespace wedgeshift {
 namespace {
@@ -249,56 +250,13 @@ TEST(ExactGradients, ExactGradientsCountAgainstTheBudget) {
   }
 }
 
-// The Disc of toy_problems_test.cc with a gradient, and points above x = 0.6 that fail: the
-// failed points stay infeasible on the exact path too.
-class FailingDisc : public NlpProblem {
- public:
-  std::size_t num_variables() const override { return 2; }
-  std::vector<std::string> variable_names() const override { return {"x", "y"}; }
-  std::vector<std::string> constraint_names() const override { return {"x + y <= 2"}; }
-  std::vector<double> lower() const override { return {0.0, 0.0}; }
-  std::vector<double> upper() const override { return {3.0, 3.0}; }
-  std::vector<double> initial() const override { return {0.2, 0.3}; }
-  std::vector<double> scale() const override { return {1.0, 2.0}; }
-  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
-    std::vector<PointValue> out;
-    for (const auto& x : xs) out.push_back(Value(x));
-    return out;
-  }
-  bool HasGradients() const override { return true; }
-  std::vector<PointGradient> GradientMany(const std::vector<std::vector<double>>& xs) override {
-    std::vector<PointGradient> out;
-    for (const auto& x : xs) {
-      PointGradient pg;
-      pg.value = Value(x);
-      pg.exact = pg.value.ok;
-      if (!pg.exact) pg.reason = pg.value.reason;
-      pg.df = {2 * (x[0] - 1), 2 * (x[1] - 2)};
-      pg.dg = {1.0, 1.0};
-      out.push_back(pg);
-    }
-    return out;
-  }
-
- private:
-  static PointValue Value(const std::vector<double>& x) {
-    PointValue v;
-    v.g = {0.0};
-    if (x[0] > 0.6) {
-      v.reason = "x too large to evaluate";
-      return v;
-    }
-    v.ok = true;
-    v.f = (x[0] - 1) * (x[0] - 1) + (x[1] - 2) * (x[1] - 2);
-    v.g = {x[0] + x[1] - 2};
-    return v;
-  }
-};
+// The toy Disc (tests/optim/toy_problems.h) with exact gradients; points with x > 0.6 fail.
+toy::Disc FailingDisc() { return toy::Disc(true, 0.6, 2.0, true); }
 
 TEST(ExactGradients, FailedPointsAreNeverTheAnswer) {
   for (const char* solver : {"ipopt", "nlopt:LD_SLSQP"}) {
     SCOPED_TRACE(solver);
-    FailingDisc p;
+    toy::Disc p = FailingDisc();
     const OptimResult r = Optimise(&p, Options(solver, "exact"));
     ASSERT_TRUE(r.feasible);
     EXPECT_TRUE(r.value.ok);
@@ -310,19 +268,7 @@ TEST(ExactGradients, FailedPointsAreNeverTheAnswer) {
 
 TEST(ExactGradients, TheDefaultInterfaceHasNone) {
   // A problem that does not override the gradient interface: not exact, with the reason.
-  class Plain : public NlpProblem {
-   public:
-    std::size_t num_variables() const override { return 1; }
-    std::vector<std::string> variable_names() const override { return {"x"}; }
-    std::vector<std::string> constraint_names() const override { return {}; }
-    std::vector<double> lower() const override { return {0.0}; }
-    std::vector<double> upper() const override { return {1.0}; }
-    std::vector<double> initial() const override { return {0.5}; }
-    std::vector<double> scale() const override { return {1.0}; }
-    std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
-      return std::vector<PointValue>(xs.size());
-    }
-  } p;
+  toy::OneVariable p(0.0, 1.0, 0.5, [](double) { return PointValue(); });
   EXPECT_FALSE(p.HasGradients());
   const std::vector<PointGradient> g = p.GradientMany({{0.5}, {0.2}});
   ASSERT_EQ(g.size(), 2u);

@@ -13,53 +13,12 @@
 #include "core/common/error.h"
 #include "optim/nlp.h"
 #include "optim/solver.h"
+#include "tests/optim/toy_problems.h"
 
 namespace wedgeshift {
 namespace {
 
-// min (x-1)^2 + (y-2)^2  s.t.  x + y <= 2,  0 <= x, y <= 3: optimum (0.5, 1.5), f = 0.5.
-// fail_above: points with x above it cannot be evaluated (like a failed simulation).
-class Disc : public NlpProblem {
- public:
-  explicit Disc(bool constrained = true, double fail_above = 1e9, double limit = 2.0)
-      : constrained_(constrained), fail_above_(fail_above), limit_(limit) {}
-  std::size_t num_variables() const override { return 2; }
-  std::vector<std::string> variable_names() const override { return {"x", "y"}; }
-  std::vector<std::string> constraint_names() const override {
-    if (!constrained_) return {};
-    return {"x + y <= " + std::to_string(limit_)};
-  }
-  std::vector<double> lower() const override { return {0.0, 0.0}; }
-  std::vector<double> upper() const override { return {3.0, 3.0}; }
-  std::vector<double> initial() const override { return {0.2, 0.3}; }
-  std::vector<double> scale() const override { return {1.0, 2.0}; }
-  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
-    std::vector<PointValue> out;
-    for (const auto& x : xs) {
-      ++evaluations;
-      points.push_back(x);
-      PointValue v;
-      if (x[0] > fail_above_) {
-        v.reason = "x too large to evaluate";
-        v.g.assign(num_constraints(), 0.0);
-        out.push_back(v);
-        continue;
-      }
-      v.ok = true;
-      v.f = (x[0] - 1) * (x[0] - 1) + (x[1] - 2) * (x[1] - 2);
-      if (constrained_) v.g = {x[0] + x[1] - limit_};
-      out.push_back(v);
-    }
-    return out;
-  }
-  std::size_t evaluations = 0;
-  std::vector<std::vector<double>> points;  // every evaluated point, in order
-
- private:
-  bool constrained_;
-  double fail_above_;
-  double limit_;
-};
+using toy::Disc;
 
 OptimOptions Options(const std::string& solver) {
   OptimOptions o;
@@ -187,30 +146,15 @@ TEST(ToyProblem, EveryPointFailing) {
 
 // Two basins: f = min((x-0.2)^2 + 0.1, (x-2.5)^2) on [0, 3]; from x0 = 0 a local solver stays
 // in the first (f = 0.1); multi-start finds the global one at 2.5 (f = 0).
-class TwoBasins : public NlpProblem {
- public:
-  std::size_t num_variables() const override { return 1; }
-  std::vector<std::string> variable_names() const override { return {"x"}; }
-  std::vector<std::string> constraint_names() const override { return {}; }
-  std::vector<double> lower() const override { return {0.0}; }
-  std::vector<double> upper() const override { return {3.0}; }
-  std::vector<double> initial() const override { return {0.0}; }
-  std::vector<double> scale() const override { return {1.0}; }
-  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
-    std::vector<PointValue> out;
-    for (const auto& x : xs) {
-      PointValue v;
-      v.ok = true;
-      const double a = (x[0] - 0.2) * (x[0] - 0.2) + 0.1, b = (x[0] - 2.5) * (x[0] - 2.5);
-      v.f = a < b ? a : b;
-      out.push_back(v);
-    }
-    return out;
-  }
-};
+toy::OneVariable TwoBasins() {
+  return toy::OneVariable(0.0, 3.0, 0.0, [](double x) {
+    const double a = (x - 0.2) * (x - 0.2) + 0.1, b = (x - 2.5) * (x - 2.5);
+    return toy::Ok(a < b ? a : b);
+  });
+}
 
 TEST(ToyProblem, MultiStartKeepsTheBestFeasible) {
-  TwoBasins p;
+  toy::OneVariable p = TwoBasins();
   OptimOptions o = Options("nlopt:LN_BOBYQA");
   const OptimResult one = Optimise(&p, o);
   EXPECT_NEAR(one.value.f, 0.1, 1e-6);
@@ -251,29 +195,8 @@ TEST(Ipopt, DerivativeCheckerAcceptsTheFiniteDifferenceGradients) {
 
 // f = x^4 on [0, 3]: central differences err by 4 x h^2, so a step of a tenth of the range
 // (h = 0.3) gives a gradient 90 % off at x = 0.4: the checker must say so.
-class Quartic : public NlpProblem {
- public:
-  std::size_t num_variables() const override { return 1; }
-  std::vector<std::string> variable_names() const override { return {"x"}; }
-  std::vector<std::string> constraint_names() const override { return {}; }
-  std::vector<double> lower() const override { return {0.0}; }
-  std::vector<double> upper() const override { return {3.0}; }
-  std::vector<double> initial() const override { return {0.4}; }
-  std::vector<double> scale() const override { return {1.0}; }
-  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
-    std::vector<PointValue> out;
-    for (const auto& x : xs) {
-      PointValue v;
-      v.ok = true;
-      v.f = x[0] * x[0] * x[0] * x[0];
-      out.push_back(v);
-    }
-    return out;
-  }
-};
-
 TEST(Ipopt, DerivativeCheckerFlagsAWrongGradient) {
-  Quartic p;
+  toy::OneVariable p(0.0, 3.0, 0.4, [](double x) { return toy::Ok(x * x * x * x); });
   OptimOptions o = Options("ipopt");
   o.derivative_test = true;
   o.fd_step = 0.1;
