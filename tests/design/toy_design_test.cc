@@ -172,54 +172,81 @@ TEST(ToyDesign, SelfLockingConstraintBindsWhenTheSpreadIsRaised) {
   EXPECT_LT(d2s[1], d2s[0] - 0.05);      // the optimum moved to keep it
 }
 
-TEST(ToyDesign, ResumesAfterSigkillWithoutLosingOrRedoingDesigns) {
+void ExpectSameRecords(const DesignEvaluator& a, const DesignEvaluator& b, const std::string& what) {
+  ASSERT_EQ(a.Records().size(), b.Records().size()) << what;
+  for (std::size_t i = 0; i < a.Records().size(); ++i) {
+    const DesignRecord& x = *a.Records()[i];
+    const DesignRecord& y = *b.Records()[i];
+    EXPECT_EQ(x.x, y.x) << what << " design " << i;
+    EXPECT_EQ(x.metrics, y.metrics) << what << " design " << i;
+    EXPECT_EQ(x.g, y.g) << what << " design " << i;
+    ASSERT_EQ(x.tasks.size(), y.tasks.size()) << what;
+    for (std::size_t t = 0; t < x.tasks.size(); ++t)
+      EXPECT_EQ(x.tasks[t].calibration, y.tasks[t].calibration) << what << " design " << i;
+  }
+}
+
+// Kill-and-resume (the design run's restart file): the design on `settings` with `threads`,
+// in a child process killed (SIGKILL, from the model) after kills[i] more task runs each, on
+// one store, then resumed here. Expected: the uninterrupted run's designs in the same order and
+// its optimum, bit for bit, and nothing evaluated twice. Returns how many designs the killed
+// runs had stored (the resumed run evaluated the rest).
+long ExpectResumeAfterKills(const std::string& tag, const DesignSettings& settings,
+                            std::size_t threads, const std::vector<int>& kills,
+                            std::size_t* total_out) {
   const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("wedgeshift_design_resume_" + std::to_string(getpid()));
+      std::filesystem::temp_directory_path() / (tag + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string store_path = (dir / "designs.sqlite").string();
   // Uninterrupted reference.
   ToyModel ref_model(0.2);
-  DesignEvaluator ref(&ref_model, ToySettings(), nullptr, 1);
+  DesignEvaluator ref(&ref_model, settings, nullptr, 1);
   const DesignResult rr = SolveDesign(&ref);
   const std::size_t total = ref.Records().size();
-  ASSERT_GT(total, 20u);
-  // Killed four times (after 7, 19, 33 and 100 more task runs: the last past the global stage,
-  // where the local start must not see stored designs the path has not reached), resumed each time.
-  for (int kill : {7, 19, 33, 100}) {
+  *total_out = total;
+  for (int kill : kills) {
     const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
+    EXPECT_GE(pid, 0);
+    if (pid < 0) return -1;
     if (pid == 0) {
       ToyModel m(0.2);
       m.kill_after = kill;
       DesignStore store(store_path, "toy", false);
-      DesignEvaluator ev(&m, ToySettings(), &store, 1);
+      DesignEvaluator ev(&m, settings, &store, threads);
       SolveDesign(&ev);
       _exit(0);  // not reached when killed
     }
     int status = 0;
     waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "kill after " << kill;
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "kill after " << kill;
   }
   ToyModel m(0.2);
   DesignStore store(store_path, "toy", false);
   const long stored_before = static_cast<long>(store.All().size());
-  EXPECT_GT(stored_before, 10);
-  DesignEvaluator ev(&m, ToySettings(), &store, 1);
+  DesignEvaluator ev(&m, settings, &store, threads);
   const DesignResult r = SolveDesign(&ev);
-  // Same designs in the same order, same optimum, bit for bit.
-  ASSERT_EQ(ev.Records().size(), total);
-  for (std::size_t i = 0; i < total; ++i) {
-    EXPECT_EQ(ev.Records()[i]->x, ref.Records()[i]->x) << i;
+  ExpectSameRecords(ev, ref, tag + " resumed");
+  for (std::size_t i = 0; i < total && i < ev.Records().size(); ++i)
     EXPECT_EQ(ev.Objective(*ev.Records()[i]), ref.Objective(*ref.Records()[i])) << i;
-  }
   EXPECT_EQ(r.best->x, rr.best->x);
-  // Nothing evaluated twice: one write per stored design, and the final session evaluated
-  // exactly the ones the killed sessions had not stored.
+  // One write per stored design, and the final session evaluated exactly the ones the killed
+  // sessions had not stored.
   EXPECT_EQ(store.TotalWrites(), static_cast<long>(total));
   EXPECT_EQ(static_cast<long>(ev.evaluated()), static_cast<long>(total) - stored_before);
   EXPECT_EQ(static_cast<long>(ev.from_store()), stored_before);
   std::filesystem::remove_all(dir);
+  return stored_before;
+}
+
+TEST(ToyDesign, ResumesAfterSigkillWithoutLosingOrRedoingDesigns) {
+  // Killed four times (after 7, 19, 33 and 100 more task runs: the last past the global stage,
+  // where the local start must not see stored designs the path has not reached), resumed each time.
+  std::size_t total = 0;
+  const long stored_before = ExpectResumeAfterKills("wedgeshift_design_resume", ToySettings(), 1,
+                                                    {7, 19, 33, 100}, &total);
+  EXPECT_GT(total, 20u);
+  EXPECT_GT(stored_before, 10);
 }
 
 TEST(ToyDesign, StoreRefusesAnotherProblem) {
@@ -313,20 +340,6 @@ DesignSettings SampledToySettings() {
   return s;
 }
 
-void ExpectSameRecords(const DesignEvaluator& a, const DesignEvaluator& b, const std::string& what) {
-  ASSERT_EQ(a.Records().size(), b.Records().size()) << what;
-  for (std::size_t i = 0; i < a.Records().size(); ++i) {
-    const DesignRecord& x = *a.Records()[i];
-    const DesignRecord& y = *b.Records()[i];
-    EXPECT_EQ(x.x, y.x) << what << " design " << i;
-    EXPECT_EQ(x.metrics, y.metrics) << what << " design " << i;
-    EXPECT_EQ(x.g, y.g) << what << " design " << i;
-    ASSERT_EQ(x.tasks.size(), y.tasks.size()) << what;
-    for (std::size_t t = 0; t < x.tasks.size(); ++t)
-      EXPECT_EQ(x.tasks[t].calibration, y.tasks[t].calibration) << what << " design " << i;
-  }
-}
-
 TEST(ToyDesign, SampledBatchOnThreadsMatchesSequentialBitForBit) {
   ToyModel m1(0.2), m4(0.2), mr(0.2);
   DesignEvaluator seq(&m1, SampledToySettings(), nullptr, 1);
@@ -377,45 +390,13 @@ TEST(ToyDesign, SampledGlobalThenPolishReachesTheKnownOptimum) {
 }
 
 TEST(ToyDesign, SampledBatchResumesMidBatchAfterSigkill) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("wedgeshift_design_batch_resume_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  const std::string store_path = (dir / "designs.sqlite").string();
-  ToyModel ref_model(0.2);
-  DesignEvaluator ref(&ref_model, SampledToySettings(), nullptr, 1);
-  const DesignResult rr = SolveDesign(&ref);
-  const std::size_t total = ref.Records().size();
   // The paper design is 2 task runs and the batch 32: killed inside the batch (on 2 threads),
   // again inside it, then in the local polish.
-  for (int kill : {9, 11, 30}) {
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      ToyModel m(0.2);
-      m.kill_after = kill;
-      DesignStore store(store_path, "toy", false);
-      DesignEvaluator ev(&m, SampledToySettings(), &store, 2);
-      SolveDesign(&ev);
-      _exit(0);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "kill after " << kill;
-  }
-  ToyModel m(0.2);
-  DesignStore store(store_path, "toy", false);
-  const long stored_before = static_cast<long>(store.All().size());
+  std::size_t total = 0;
+  const long stored_before = ExpectResumeAfterKills("wedgeshift_design_batch_resume",
+                                                    SampledToySettings(), 2, {9, 11, 30}, &total);
   EXPECT_GT(stored_before, 4);
   EXPECT_LT(stored_before, static_cast<long>(total));
-  DesignEvaluator ev(&m, SampledToySettings(), &store, 2);
-  const DesignResult r = SolveDesign(&ev);
-  ExpectSameRecords(ev, ref, "resumed");
-  EXPECT_EQ(r.best->x, rr.best->x);
-  EXPECT_EQ(store.TotalWrites(), static_cast<long>(total));  // nothing evaluated twice
-  EXPECT_EQ(static_cast<long>(ev.evaluated()), static_cast<long>(total) - stored_before);
-  EXPECT_EQ(static_cast<long>(ev.from_store()), stored_before);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
