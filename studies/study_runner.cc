@@ -75,6 +75,14 @@ void CountStored(const StudyStore& store, long* failed, long* infeasible) {
   }
 }
 
+StudySummary StartSummary(const PreparedStudy& study) {
+  StudySummary s;
+  s.total = study.design.size();
+  s.done_before = study.done_before;
+  CountStored(*study.store, &s.failed, &s.infeasible);
+  return s;
+}
+
 void StoreBatch(PreparedStudy* study, const std::vector<EvalResult>& batch, StudySummary* s,
                 long* done) {
   std::vector<std::vector<double>> inputs;
@@ -90,10 +98,7 @@ void StoreBatch(PreparedStudy* study, const std::vector<EvalResult>& batch, Stud
 
 StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  StudySummary s;
-  s.total = study->design.size();
-  s.done_before = study->done_before;
-  CountStored(*study->store, &s.failed, &s.infeasible);
+  StudySummary s = StartSummary(*study);
   Progress progress(opt.log, StudyProgressOptions(opt, s));
 
   const std::vector<long>& pending = study->pending;

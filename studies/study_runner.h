@@ -58,6 +58,9 @@ struct StudySummary {
 // Counts failed / infeasible rows already in the store.
 void CountStored(const StudyStore& store, long* failed, long* infeasible);
 
+// The summary of a run about to start: the design's size and what the store holds already.
+StudySummary StartSummary(const PreparedStudy& study);
+
 // Writes a batch of results in one transaction and counts it into *s (evaluated, failed,
 // infeasible) and *done (the threaded and the MPI runner).
 void StoreBatch(PreparedStudy* study, const std::vector<EvalResult>& batch, StudySummary* s,

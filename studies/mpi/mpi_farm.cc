@@ -16,6 +16,17 @@ namespace {
 constexpr int kTagJob = 1, kTagStop = 2, kTagResult = 3;
 }  // namespace
 
+void InitMpiFunneled(int* rank, int* size) {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  *rank = 0;
+  *size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, rank);
+  MPI_Comm_size(MPI_COMM_WORLD, size);
+}
+
+void FinalizeMpi() { MPI_Finalize(); }
+
 void RunMpiFarm(int ranks, const MpiFarmJobs& jobs) {
   const std::size_t n = jobs.count;
   std::atomic<std::size_t> next{0};

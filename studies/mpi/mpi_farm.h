@@ -4,7 +4,7 @@
 // whichever rank is free (dynamic distribution), evaluates jobs itself on one thread meanwhile
 // (MPI_THREAD_FUNNELED: only the calling thread talks MPI) and receives every result; the other
 // ranks only serve jobs. Messages are bytes: what a job and a result hold is the caller's.
-// In wedgeshift_studies_mpi (the TU with <mpi.h>); MPI must be initialised.
+// In wedgeshift_studies_mpi (the TU with <mpi.h>).
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -12,6 +12,11 @@
 namespace wedgeshift {
 
 using MpiBytes = std::vector<char>;
+
+// MPI_Init_thread with MPI_THREAD_FUNNELED (only the thread that runs the farm talks MPI), then
+// this process's rank and the world's size.
+void InitMpiFunneled(int* rank, int* size);
+void FinalizeMpi();
 
 struct MpiFarmJobs {
   std::size_t count = 0;  // jobs 0 .. count-1

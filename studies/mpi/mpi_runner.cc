@@ -77,10 +77,7 @@ void Worker(PreparedStudy& study, int rank) {
 // are written in one transaction.
 StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size) {
   const auto t0 = std::chrono::steady_clock::now();
-  StudySummary s;
-  s.total = study->design.size();
-  s.done_before = study->done_before;
-  CountStored(*study->store, &s.failed, &s.infeasible);
+  StudySummary s = StartSummary(*study);
   Progress progress(opt.log, StudyProgressOptions(opt, s));
   const std::vector<long>& pending = study->pending;
   long done = s.done_before;
@@ -119,11 +116,8 @@ StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size
 bool MpiAvailable() { return true; }
 
 int RunStudyMpi(const StudyOptions& opt) {
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   int rank = 0, size = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  InitMpiFunneled(&rank, &size);
   int code = 0;
   if (rank == 0) {
     PreparedStudy study;

@@ -1,7 +1,5 @@
 #include "optim/design/design_mpi.h"
 
-#include <mpi.h>
-
 #include <cstdint>
 #include <cstring>
 #include <iostream>
@@ -114,11 +112,8 @@ bool DesignMpiAvailable() { return true; }
 
 int RunDesignMpi(const std::function<int(const DesignBatchRunner&, int)>& rank0,
                  const std::function<std::unique_ptr<DesignModel>()>& make_model, std::size_t jobs) {
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   int rank = 0, size = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  InitMpiFunneled(&rank, &size);
   int code = 0;
   if (rank == 0) {
     try {
@@ -131,7 +126,7 @@ int RunDesignMpi(const std::function<int(const DesignBatchRunner&, int)>& rank0,
   } else {
     Worker(make_model, rank);
   }
-  MPI_Finalize();
+  FinalizeMpi();
   return code;
 }
 
