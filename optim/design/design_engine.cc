@@ -69,8 +69,10 @@ DesignEvaluator::DesignEvaluator(const DesignModel* model, const DesignSettings&
       vars_(model->variables()) {
   if (store_ == nullptr) return;
   for (auto& [key, rec] : store_->All()) {
+    // The stored seq, not the position in the store: a run killed inside a batch on several
+    // threads may have stored a later design of the batch before an earlier one, and the
+    // resumed batch gives the missing one its own seq (EvaluateBatch).
     auto r = std::make_unique<DesignRecord>(rec);
-    r->seq = order_.size();
     Finish(r.get());
     order_.push_back(r.get());
     stored_.insert(key);

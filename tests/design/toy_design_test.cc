@@ -399,5 +399,36 @@ TEST(ToyDesign, SampledBatchResumesMidBatchAfterSigkill) {
   EXPECT_LT(stored_before, static_cast<long>(total));
 }
 
+// A batch on several threads finishes out of order: a run killed inside it can have stored a
+// later design of the batch and not an earlier one. Resumed from such a store (built here from
+// an uninterrupted run's store, without the batch's third design and everything after its
+// fifth), the run must give the missing design its own place, not renumber the stored ones.
+TEST(ToyDesign, ResumesFromABatchStoredOutOfOrder) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("wedgeshift_design_gap_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  ToyModel ref_model(0.2);
+  DesignStore full((dir / "full.sqlite").string(), "toy", false);
+  DesignEvaluator ref(&ref_model, SampledToySettings(), &full, 2);
+  const DesignResult rr = SolveDesign(&ref);
+  DesignStore gap((dir / "gap.sqlite").string(), "toy", false);
+  std::size_t copied = 0;
+  for (const auto& [key, rec] : full.All())
+    if (rec.seq <= 5 && rec.seq != 3) {
+      gap.Put(key, rec);
+      ++copied;
+    }
+  ASSERT_EQ(copied, 5u);
+  ToyModel m(0.2);
+  DesignEvaluator ev(&m, SampledToySettings(), &gap, 2);
+  const DesignResult r = SolveDesign(&ev);
+  ExpectSameRecords(ev, ref, "resumed over a gap");
+  for (std::size_t i = 0; i < ev.Records().size(); ++i) EXPECT_EQ(ev.Records()[i]->seq, i);
+  EXPECT_EQ(r.best->x, rr.best->x);
+  EXPECT_EQ(static_cast<long>(ev.from_store()), 5);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace wedgeshift
