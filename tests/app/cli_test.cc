@@ -40,39 +40,19 @@ std::string Edit(std::string text, const std::string& from, const std::string& t
   return text;
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using cli_text::CliRun;
 
 // A per-test scratch folder holding a copy of data/ (so broken copies of shipped files keep
 // their relative component references) in which the CLI is run.
 class Cli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("wedgeshift_cli_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    fs::copy(kSource / "data", dir_ / "data", fs::copy_options::recursive);
-  }
+  void SetUp() override { dir_ = cli_text::ScratchFolder("wedgeshift_cli_test", kSource / "data"); }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
   }
 
   // Runs `wedgeshift <args>` in the scratch folder; args are passed to the shell as written.
-  CliRun Run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd " + Quote(dir_.string()) + " && " + Quote(kCli) + " " + args +
-                            " >" + Quote(out.string()) + " 2>" + Quote(err.string());
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadText(out);
-    r.err = ReadText(err);
-    return r;
-  }
+  CliRun Run(const std::string& args) { return cli_text::RunIn(dir_, kCli, args); }
 
   // A user error: non-zero exit, nothing half-written on stdout matters, exactly one line
   // on stderr that contains every one of `parts`.

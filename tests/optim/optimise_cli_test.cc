@@ -34,10 +34,7 @@ const std::string kCli = WEDGESHIFT_CLI;
 using cli_text::Quote;
 using cli_text::ReadText;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using cli_text::CliRun;
 
 // The objective and constraints of data/optim/upshift_1_2_slope_a.yaml, recomputed here from
 // a metrics.json (nested on the dots).
@@ -110,28 +107,11 @@ std::map<std::string, DcmBlock> ReadDcm(const std::string& text, std::string* fo
 
 class OptimiseCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("wedgeshift_optimise_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    fs::copy(kSource / "data", dir_ / "data", fs::copy_options::recursive);
-  }
+  void SetUp() override { dir_ = cli_text::ScratchFolder("wedgeshift_optimise_test", kSource / "data"); }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
   }
-  CliRun Run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd " + Quote(dir_.string()) + " && " + Quote(kCli) + " " + args +
-                            " >" + Quote(out.string()) + " 2>" + Quote(err.string());
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadText(out);
-    r.err = ReadText(err);
-    return r;
-  }
+  CliRun Run(const std::string& args) { return cli_text::RunIn(dir_, kCli, args); }
   nlohmann::json Json(const std::string& rel) { return nlohmann::json::parse(ReadText(dir_ / rel)); }
   void Write(const std::string& rel, const std::string& text) {
     std::ofstream o(dir_ / rel);

@@ -39,10 +39,7 @@ using cli_text::Quote;
 using cli_text::ReadText;
 using cli_text::WriteText;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using cli_text::CliRun;
 
 // results.csv without the columns that legitimately differ between runs (wall_time_s, rank,
 // evaluations: the last three).
@@ -79,25 +76,12 @@ std::string StudyText(int points, const std::string& extra = "", const std::stri
 
 class StudyCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("wedgeshift_study_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = cli_text::ScratchFolder("wedgeshift_study_test"); }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
   }
   CliRun Run(const std::string& args, const std::string& prefix = "") {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd " + Quote(dir_.string()) + " && " + prefix + Quote(kCli) + " " + args + " >" +
-                            Quote(out.string()) + " 2>" + Quote(err.string());
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadText(out);
-    r.err = ReadText(err);
-    return r;
+    return cli_text::RunIn(dir_, kCli, args, prefix);
   }
   // Starts `wedgeshift study FILE --out DIR args` and SIGKILLs it after `after`; returns true
   // if it was still running (i.e. really interrupted).
