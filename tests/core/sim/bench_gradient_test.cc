@@ -8,25 +8,14 @@
 #include <gtest/gtest.h>
 
 #include "core/sim/gradient.h"
+#include "tests/core/test_support/bench_f_short.h"
 
 namespace wedgeshift {
 namespace {
 
 // Scenario (f), Slope A, shortened to the first engage and release (1 contact, 1 force<0,
 // 1 open), at tight tolerances so the FD floor sits well below the 1e-4 agreement.
-Scenario BenchF() {
-  Scenario sc;
-  sc.name = "bench_f_short";
-  sc.kind = "bench";
-  sc.t_end = 0.35;
-  sc.sample_rate = 1000;
-  sc.solver.rtol = 1e-10;
-  sc.solver.atol = 1e-12;
-  sc.solver.max_steps = 200000;
-  sc.bench.plate_speed = Profile::Constant(100.0 * kRpm);
-  sc.bench.current = Profile{{0.0, 0.05, 0.15, 0.2}, {0.0, 2.0, 2.0, 0.0}};
-  return sc;
-}
+Scenario BenchF() { return test_support::BenchFShort("bench_f_short", 1e-10, 1e-12); }
 
 const std::vector<std::string> kWrt = {
     "bench.actuator.alpha_deg",     "bench.actuator.n",        "bench.actuator.k_wp_N_per_m",

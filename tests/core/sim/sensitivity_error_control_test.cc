@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/sim/gradient.h"
+#include "tests/core/test_support/bench_f_short.h"
 
 namespace wedgeshift {
 namespace {
@@ -18,16 +19,8 @@ namespace {
 // sensitivities to the wedge angle and the ramp time swing through the contact while the
 // states barely change, which is where the sensitivity error test adds steps.
 Scenario BenchF(bool sensitivity_error_control) {
-  Scenario sc;
-  sc.name = "bench_f_error_control";
-  sc.kind = "bench";
-  sc.t_end = 0.35;
-  sc.sample_rate = 1000;
-  sc.solver.rtol = 1e-8;
-  sc.solver.atol = 1e-10;
+  Scenario sc = test_support::BenchFShort("bench_f_error_control", 1e-8, 1e-10);
   sc.solver.sensitivity_error_control = sensitivity_error_control;
-  sc.bench.plate_speed = Profile::Constant(100.0 * kRpm);
-  sc.bench.current = Profile{{0.0, 0.05, 0.15, 0.2}, {0.0, 2.0, 2.0, 0.0}};
   return sc;
 }
 
