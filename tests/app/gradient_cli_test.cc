@@ -79,14 +79,16 @@ TEST(GradientCli, BadMetricParameterAndKindAreOneLineErrors) {
 }
 
 TEST(GradientCli, PowertrainShiftPrintsShiftMetricsAndNamesUnreadParameters) {
-  // A whole 1->2 shift: the calibration optimiser's metrics by default; J_out enters only the
-  // precomputed reduced inertia, so the tool says its zero gradient is not a derivative.
+  // A whole 1->2 shift: the calibration optimiser's metrics by default; the engine map's speed
+  // knot enters the pchip as a plain double, so the tool says its zero gradient is not a
+  // derivative.
   const Out r = RunCli("data/scenarios/a_shift_only_1_2.yaml --wrt "
-                       "powertrain.engine.J_e_kgm2,powertrain.J_out_kgm2");
+                       "powertrain.engine.J_e_kgm2,powertrain.engine.speed_rpm[3]");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("shift.shift_time_s = "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("shift.jerk_rms_m_s3 = "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("note: powertrain.J_out_kgm2 was never read"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("note: powertrain.engine.speed_rpm[3] was never read"), std::string::npos)
+      << r.out;
 }
 
 // μ_s (key `mu_s`) is a coefficient: no "per s" after its derivative, no unit in the JSON, and
@@ -121,18 +123,19 @@ TEST(GradientCli, MuSIsPrintedWithoutAUnit) {
   EXPECT_TRUE(j.at("unread_parameters").empty()) << j.at("unread_parameters");
 }
 
-// A parameter the powertrain model never reads (the turbine inertia J_t enters only the
-// precomputed reduced inertia, whose sensitivity the model does not carry): listed under unread_parameters in the JSON, and the
-// text says so in one note line; a parameter it reads is not listed.
+// A parameter the powertrain model never reads (a converter table's knot position λ_5 enters
+// the pchip as a plain double, so the model carries no sensitivity to it): listed under
+// unread_parameters in the JSON, and the text says so in one note line; a parameter it reads
+// is not listed.
 TEST(GradientCli, UnreadParameterIsListedInJsonAndNoted) {
   const std::string args = "data/scenarios/a_shift_only_1_2.yaml --metrics shift.shift_time_s "
-                           "--wrt powertrain.engine.J_e_kgm2,powertrain.converter.J_t_kgm2";
+                           "--wrt powertrain.engine.J_e_kgm2,powertrain.converter.lambda[5]";
   const Out json = RunCli(args + " --json");
   ASSERT_EQ(json.code, 0) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
   ASSERT_TRUE(j.contains("unread_parameters")) << json.out;
-  EXPECT_EQ(j.at("unread_parameters"), nlohmann::json::array({"powertrain.converter.J_t_kgm2"}));
-  EXPECT_EQ(j["metrics"][0]["gradient"]["powertrain.converter.J_t_kgm2"].get<double>(), 0.0);
+  EXPECT_EQ(j.at("unread_parameters"), nlohmann::json::array({"powertrain.converter.lambda[5]"}));
+  EXPECT_EQ(j["metrics"][0]["gradient"]["powertrain.converter.lambda[5]"].get<double>(), 0.0);
   EXPECT_NE(j["metrics"][0]["gradient"]["powertrain.engine.J_e_kgm2"].get<double>(), 0.0);
   const Out text = RunCli(args);
   ASSERT_EQ(text.code, 0) << text.err;
@@ -140,7 +143,7 @@ TEST(GradientCli, UnreadParameterIsListedInJsonAndNoted) {
   for (const std::string& l : cli_text::Lines(text.out))
     if (l.rfind("note: ", 0) == 0) {
       ++notes;
-      EXPECT_EQ(l.rfind("note: powertrain.converter.J_t_kgm2 was never read", 0), 0u) << l;
+      EXPECT_EQ(l.rfind("note: powertrain.converter.lambda[5] was never read", 0), 0u) << l;
     }
   EXPECT_EQ(notes, 1) << text.out;
 }
