@@ -73,14 +73,16 @@ T WedgeActuator::CommandT(const ActuatorCommandContext<T>& c, const T* x, T* xi_
   const ParScalar<T>& tau = c.tau;
   const double W = W_cmd_;
   const DualWedgeParams& p = slot_.hardware;
-  // The calibration's limit, never above the hardware's (DualWedgeDynamics clamps at I_max).
-  const double I_lim = shift.current_limit > 0 ? std::min(shift.current_limit, p.I_max) : p.I_max;
+  // The calibration's limit, never above the hardware's (DualWedgeDynamics clamps at I_max);
+  // a parameter either way (issue 7: d/d current_limit_A, d/d I_max_A where it binds).
+  const bool own = shift.current_limit > 0 && !(p.I_max < shift.current_limit);
+  const ParScalar<T> I_lim = own ? Par<T>(shift.current_limit) : Par<T>(p.I_max);
   if (shift.control == "current") {
     const T I = T(c.role > 0 ? ProfileAtTime<T>(ph.oncoming_current, tau)
                              : ProfileAtTime<T>(ph.offgoing_current, tau)) + c.zero;
     const T WI = W * I;
-    if (ValueOf(WI) > I_lim) return T(c.zero) + I_lim;
-    if (ValueOf(WI) < -I_lim) return T(c.zero) - I_lim;
+    if (ValueOf(WI) > ValueOf(I_lim)) return T(c.zero) + I_lim;
+    if (ValueOf(WI) < -ValueOf(I_lim)) return T(c.zero) - I_lim;
     return WI;
   }
   // Position tracking: desired F_n -> desired θ_m by the inverse of eq 18 without its dynamic
@@ -98,13 +100,14 @@ T WedgeActuator::CommandT(const ActuatorCommandContext<T>& c, const T* x, T* xi_
   // towards it. A hard clamp would put a kink in the RHS that Newton iterations straddle at
   // every step while the current rides the limit (seen: 30 000 convergence failures in one
   // saturated run); with the knee the Jacobian stays valid.
-  const double a = kSaturationKnee * I_lim, span = I_lim - a;
+  const ParScalar<T> a = kSaturationKnee * I_lim;
+  const ParScalar<T> span = I_lim - a;
   T I = I_raw;
   const double Iv = ValueOf(I_raw);
-  if (Iv > a) {
+  if (Iv > ValueOf(a)) {
     const T over = (I_raw - a) / span;
     I = I_lim - span * exp(-over);
-  } else if (Iv < -a) {
+  } else if (Iv < -ValueOf(a)) {
     const T over = (-I_raw - a) / span;
     I = -(I_lim - span * exp(-over));
   }

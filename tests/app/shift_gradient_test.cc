@@ -130,6 +130,19 @@ TEST(ShiftGradient, InertiasAndMapsMatchFiniteDifferences) {
                    "final.engine_speed_rpm"});
 }
 
+TEST(ShiftGradient, TrackingCurrentLimitMatchesFiniteDifferences) {
+  // Position tracking saturates smoothly towards the limit (scenario (a) peaks at 3.9995 A of
+  // I_max = 4 A): the limit is a parameter of the knee, I_max_A of the on-coming actuator by
+  // default, the calibration's current_limit_A when that is lower.
+  const std::vector<std::string> metrics = {"shift.shift_time_s", "shift.peak_current_A",
+                                            "shift.friction_energy.CB26_J"};
+  ExpectMatchesFd(Load("a_shift_only_1_2"),
+                  {kP + "wedge_actuators[0].hardware.I_max_A", kP + "engine.J_e_kgm2"}, metrics);
+  Scenario limited = Load("a_shift_only_1_2");
+  limited.powertrain.shift.current_limit = 3.5;
+  ExpectMatchesFd(limited, {kP + "shift.current_limit_A", kP + "engine.J_e_kgm2"}, metrics);
+}
+
 TEST(ShiftGradient, ParameterTheModelDoesNotDifferentiateIsNamed) {
   // A converter table's knot position (λ_5) enters the pchip as a double, not through Par:
   // the sensitivity model never reads it, so its (zero) gradient is flagged instead of
