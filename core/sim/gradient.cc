@@ -240,9 +240,10 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
         if (std::find(keep.begin(), keep.end(), cols[c]) != keep.end()) keep_column(c);
     }
   }
-  if (keep_rows)
+  if (keep_rows) {
     for (std::size_t c = 0; c < cols.size(); ++c) slot[c] = static_cast<int>(c);
-  if (keep_rows) nslots = static_cast<int>(cols.size());
+    nslots = static_cast<int>(cols.size());
+  }
   // The window's rows (indices into the sample rows); before the command only the last two.
   std::vector<std::size_t> window, before;
   const double half_dt = 0.5 / sc.sample_rate;
@@ -352,8 +353,9 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     return g;
   };
   auto column_grad = [&](std::size_t row, int col) {
-    if (grads[row].empty())
-      throw SimulationError("gradient: no signal gradient kept at row " + std::to_string(row));
+    if (grads[row].empty() || slot[col] < 0)
+      throw SimulationError("gradient: no signal gradient kept at row " + std::to_string(row) +
+                            " for column " + cols[col]);
     std::vector<double> g(np);
     for (int k = 0; k < np; ++k) g[k] = grads[row][slot[col] * np + k];
     return key_units(g);

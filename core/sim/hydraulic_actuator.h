@@ -3,13 +3,13 @@
 // HydraulicUnit (pressure, stroke, fill mode; core/sim/hydraulic_unit.h) commanded by the
 // slot's pressure profile, or in a shift by the phase's on-coming/off-going pressure.
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "core/sim/clutch_actuator.h"
 #include "core/sim/hydraulic_unit.h"
 #include "core/sim/scenario.h"
+#include "core/sim/unit_roots.h"
 
 namespace wedgeshift {
 
@@ -44,10 +44,7 @@ class HydraulicActuator final : public ClutchActuator {
   template <typename T>
   void AddSignalsT(SignalRow<T>* row, const T* x, const ActuatorPoint<T>& pt) const;
   template <typename T>
-  void RootsT(const T* x, T* g) const {
-    if constexpr (std::is_same_v<T, double>) unit_.Roots(x, g);  // the plain run's functions
-    else unit_.RootsT<T>(x, g);
-  }
+  void RootsT(const T* x, T* g) const { UnitRoots(unit_, x, g); }
   template <typename T>
   bool OnRootsT(double t, T* x, const int* dirs, std::vector<ModelEvent>* log) {
     return unit_.OnRootsT<T>(t, x, dirs, log);

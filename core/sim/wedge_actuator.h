@@ -5,12 +5,12 @@
 // F_n through position tracking (a PI with rate feedback and a smooth current limit, whose
 // integral ξ is this actuator's controller state).
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "core/sim/clutch_actuator.h"
 #include "core/sim/scenario.h"
+#include "core/sim/unit_roots.h"
 #include "core/sim/wedge_unit.h"
 
 namespace wedgeshift {
@@ -48,10 +48,7 @@ class WedgeActuator final : public ClutchActuator {
   template <typename T>
   void AddSignalsT(SignalRow<T>* row, const T* x, const ActuatorPoint<T>& pt) const;
   template <typename T>
-  void RootsT(const T* x, T* g) const {
-    if constexpr (std::is_same_v<T, double>) unit_.Roots(x, g);  // the plain run's functions
-    else unit_.RootsT<T>(x, g);
-  }
+  void RootsT(const T* x, T* g) const { UnitRoots(unit_, x, g); }
   template <typename T>
   bool OnRootsT(double t, T* x, const int* dirs, std::vector<ModelEvent>* log) {
     return unit_.OnRootsT<T>(t, x, dirs, log);

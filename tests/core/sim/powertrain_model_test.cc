@@ -565,6 +565,17 @@ TEST(PowertrainModel, LaunchInFirstGear) {
 
 using test_support::ExpectInputError;
 
+TEST(PowertrainModelErrors, WedgeOrientationZeroNamesTheSlot) {
+  // A zero orientation would cut the wedge off its clutch's slip (MODEL.md §2); the slot's key
+  // and what is allowed are named (WedgeActuator, core/sim/wedge_actuator.cc).
+  PowertrainConfig c = BaseConfig({"C1234"});
+  c.wedge_actuators.push_back({});
+  c.wedge_actuators[0].clutch = "CB26";
+  c.wedge_actuators[0].orientation = 0;
+  ExpectInputError([&] { PowertrainModel m(c); },
+                   {"powertrain.wedge_actuators[0].orientation", "must be +1 or -1, got 0"});
+}
+
 TEST(PowertrainModelErrors, ActuatorOnUnknownClutch) {
   PowertrainConfig c = BaseConfig({"C1234"});
   c.hydraulic_actuators.push_back({});
