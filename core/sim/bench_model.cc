@@ -94,7 +94,8 @@ std::vector<std::string> BenchModel::SignalNames() const {
   std::vector<double> x(kStates, 0.0), values;
   std::vector<std::string> names;
   SignalRow<double> row(&values, &names);
-  SignalRowT<double>(0.0, x.data(), &row);
+  std::vector<double> xdot(kStates);
+  SignalRowT<double>(0.0, x.data(), &row, xdot.data());
   return names;
 }
 
@@ -104,18 +105,25 @@ std::vector<double> BenchModel::Signals(double t, const double* x) const {
 
 template <typename T>
 std::vector<T> BenchModel::SignalsT(double t, const T* x) const {
-  std::vector<T> values;
-  values.reserve(20);
-  SignalRow<T> row(&values);
-  SignalRowT<T>(t, x, &row);
+  std::vector<T> values, xdot;
+  SignalsT<T>(t, x, &values, &xdot);
   return values;
 }
 
 template <typename T>
-void BenchModel::SignalRowT(double t, const T* x, SignalRow<T>* row) const {
+void BenchModel::SignalsT(double t, const T* x, std::vector<T>* values,
+                          std::vector<T>* xdot) const {
+  values->clear();
+  values->reserve(20);
+  xdot->resize(kStates);
+  SignalRow<T> row(values);
+  SignalRowT<T>(t, x, &row, xdot->data());
+}
+
+template <typename T>
+void BenchModel::SignalRowT(double t, const T* x, SignalRow<T>* row, T* xdot) const {
   // The signals come from the RHS itself, so plotted and integrated physics cannot disagree.
-  std::vector<T> xdot(kStates);
-  const Point<T> pt = EvalImpl<T>(t, x, xdot.data());
+  const Point<T> pt = EvalImpl<T>(t, x, xdot);
   const DualWedgeSignals<T>& s = pt.s;
   SignalRow<T>& r = *row;
   r.Add("time_s", T(t));
@@ -140,6 +148,8 @@ void BenchModel::SignalRowT(double t, const T* x, SignalRow<T>* row) const {
 
 template std::vector<double> BenchModel::SignalsT<double>(double, const double*) const;
 template std::vector<SensAD> BenchModel::SignalsT<SensAD>(double, const SensAD*) const;
+template void BenchModel::SignalsT<SensAD>(double, const SensAD*, std::vector<SensAD>*,
+                                           std::vector<SensAD>*) const;
 
 std::vector<Metric> BenchModel::FinalMetrics(const double* x) const {
   const DualWedgeParams& p = config_.actuator;

@@ -43,6 +43,10 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
   // Signals() on any scalar (same code path: with T = double exactly Signals()).
   template <typename T>
   std::vector<T> SignalsT(double t, const T* x) const;
+  // The same into *values, with *xdot as scratch: a caller that asks for many rows (the
+  // gradient's sample rows on SensAD, 272 bytes a scalar) keeps both buffers' capacity.
+  template <typename T>
+  void SignalsT(double t, const T* x, std::vector<T>* values, std::vector<T>* xdot) const;
 
   std::vector<double> InitialState();
   std::vector<double> Breakpoints() const;
@@ -72,7 +76,7 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
   Point<T> EvalImpl(double t, const T* x, T* xdot) const;
   // The signal row, each signal with its name (core/sim/signal_row.h).
   template <typename T>
-  void SignalRowT(double t, const T* x, SignalRow<T>* row) const;
+  void SignalRowT(double t, const T* x, SignalRow<T>* row, T* xdot) const;  // xdot: scratch
 
   const BenchConfig& config_;
   WedgeUnit wedge_;

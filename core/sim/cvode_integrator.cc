@@ -16,6 +16,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "core/common/error.h"
+#include "core/sim/serial_vector_ops.h"
 
 namespace wedgeshift {
 namespace {
@@ -169,10 +170,12 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   CvodeSession s;
   if (SUNContext_Create(nullptr, &s.ctx) != 0) throw SimulationError("SUNContext_Create failed");
   s.y = N_VNew_Serial(m, s.ctx);
+  UseCompiledSerialOps(s.y);  // before CVodeInit clones it (core/sim/serial_vector_ops.h)
   s.abstol = N_VNew_Serial(m, s.ctx);
   std::copy(x.begin(), x.begin() + m, N_VGetArrayPointer(s.y));
   if (nq > 0) {
     s.yQ = N_VNew_Serial(nq, s.ctx);
+    UseCompiledSerialOps(s.yQ);
     std::copy(x.begin() + m, x.end(), N_VGetArrayPointer(s.yQ));
   }
   {

@@ -275,7 +275,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   std::vector<std::vector<double>> values;    // [row][col]
   std::vector<std::vector<double>> grads;     // [row][col * np + k]
   std::vector<double> times;
-  std::vector<SensAD> xa(n);
+  std::vector<SensAD> xa(n), y, y_xdot;  // y, y_xdot: kept across rows (their capacity)
   // The signal row on SensAD: its gradients into g (and its values into v when asked).
   auto row_gradient = [&](double t, const double* x, const double* S, std::vector<double>* g,
                           std::vector<double>* v) {
@@ -286,7 +286,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
       for (int k = 0; k < np; ++k) dv(k) = S[k * n + i];
     }
     ParameterSeedScope seeds(addr, 0, np);
-    const std::vector<SensAD> y = model.template SignalsT<SensAD>(t, xa.data());
+    model.template SignalsT<SensAD>(t, xa.data(), &y, &y_xdot);
     g->assign(static_cast<std::size_t>(nslots) * np, 0.0);
     for (std::size_t c = 0; c < y.size(); ++c)
       if (slot[c] >= 0)

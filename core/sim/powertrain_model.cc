@@ -742,14 +742,24 @@ std::vector<double> PowertrainModel::Signals(double t, const double* x) const {
 
 template <typename T>
 std::vector<T> PowertrainModel::SignalsT(double t, const T* x) const {
-  std::vector<T> xdot(n_), values;
-  values.reserve(96);
-  SignalRow<T> row(&values);
-  EvalImpl<T>(t, x, xdot.data(), nullptr, &row);
+  std::vector<T> values, xdot;
+  SignalsT<T>(t, x, &values, &xdot);
   return values;
+}
+
+template <typename T>
+void PowertrainModel::SignalsT(double t, const T* x, std::vector<T>* values,
+                               std::vector<T>* xdot) const {
+  values->clear();
+  values->reserve(96);
+  xdot->resize(n_);
+  SignalRow<T> row(values);
+  EvalImpl<T>(t, x, xdot->data(), nullptr, &row);
 }
 template std::vector<double> PowertrainModel::SignalsT<double>(double, const double*) const;
 template std::vector<SensAD> PowertrainModel::SignalsT<SensAD>(double, const SensAD*) const;
+template void PowertrainModel::SignalsT<SensAD>(double, const SensAD*, std::vector<SensAD>*,
+                                                std::vector<SensAD>*) const;
 
 std::vector<std::pair<std::string, int>> PowertrainModel::FinalStateMetrics() const {
   std::vector<std::pair<std::string, int>> m;

@@ -74,6 +74,10 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   void SetEventTimeGradient(const std::vector<double>& dtau) override { event_dtau_ = dtau; }
   template <typename T>
   std::vector<T> SignalsT(double t, const T* x) const;
+  // The same into *values, with *xdot as scratch: a caller that asks for many rows (the
+  // gradient's sample rows on SensAD, 272 bytes a scalar) keeps both buffers' capacity.
+  template <typename T>
+  void SignalsT(double t, const T* x, std::vector<T>* values, std::vector<T>* xdot) const;
   // The final metrics that are one state each (friction work, electrical energy per clutch):
   // key and state index, so their gradients are rows of the sensitivity matrix.
   std::vector<std::pair<std::string, int>> FinalStateMetrics() const;

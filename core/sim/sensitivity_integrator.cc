@@ -2,130 +2,85 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+#include <cstdlib>
 #include <exception>
 #include <iomanip>
 #include <sstream>
 #include <string>
 
+#include <Eigen/Dense>
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
+#include <sundials/sundials_linearsolver.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "core/common/error.h"
 #include "core/common/parameter_seed.h"
+#include "core/sim/serial_vector_ops.h"
 
 namespace wedgeshift {
 namespace {
 
+// Y = [x; s_1; …; s_np]: group g (0 = the state, k + 1 = s_k) holds n entries, the m ODE
+// states first, then the nq quadratures (energies).
 struct Data {
   SensitivitySystem* system = nullptr;
   const std::vector<const double*>* params = nullptr;
-  int n = 0, m = 0, np = 0;
-  std::vector<double> full, full_dot;
+  int n = 0, m = 0, np = 0, G = 1;
+  std::vector<double> full;
   std::vector<SensAD> ad_x, ad_f;
   std::string error, cvode_error;
-  long fS_calls = 0;
+  long evals = 0;
   std::vector<char>* read = nullptr;
-  // The point (t, y, yS) at which ad_f was last evaluated: fQS right after fS at the same
-  // point reuses that evaluation instead of running the whole SensAD RHS again.
-  bool ad_valid = false;
-  double ad_t = 0.0;
-  std::vector<double> ad_point;  // y (m entries), then yS_k (m each)
-  // The same for the plain RHS (fQ after f at the same t, y).
-  bool f_valid = false;
-  double f_t = 0.0;
-  std::vector<double> f_point;
+  double rtol = 0.0;
+  std::vector<double> abstol;  // per entry of Y
+  // The Newton matrix I − γJ of the ODE states, LU-factored with partial pivoting.
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::MatrixXd LU;                   // its packed factors
+  std::vector<int> perm;                // row i of P·b is b[perm[i]]
+  std::vector<double> work;             // one permuted group
 };
-
-const double* Full(Data* d, N_Vector y) {
-  const double* yy = N_VGetArrayPointer(y);
-  std::copy(yy, yy + d->m, d->full.begin());
-  return d->full.data();
-}
 
 double Der(const SensAD& a, int k) {
   return a.derivatives().size() > k ? a.derivatives()(k) : 0.0;
 }
 
-// True when (t, y, yS) is the point ad_f was evaluated at (bitwise equal).
-bool SameSensPoint(const Data* d, double t, const double* x, N_Vector* yS) {
-  if (!d->ad_valid || t != d->ad_t) return false;
-  const std::size_t bytes = sizeof(double) * d->m;
-  if (std::memcmp(x, d->ad_point.data(), bytes) != 0) return false;
-  for (int k = 0; k < d->np; ++k)
-    if (std::memcmp(N_VGetArrayPointer(yS[k]), d->ad_point.data() + (k + 1) * d->m, bytes) != 0)
-      return false;
-  return true;
-}
-
-// ad_f = f(t, x + ε Σ_k s_k e_k, p + ε e_k): the directional derivatives f_x s_k + f_p,k.
-void EvalDirectional(Data* d, double t, const double* x, N_Vector* yS) {
-  const int np = d->np;
-  d->ad_valid = false;
-  for (int i = 0; i < d->n; ++i) {  // in place: no temporary SensAD per state
-    d->ad_x[i].value() = x[i];
-    SensDerivVector& dv = d->ad_x[i].derivatives();
-    dv.resize(np);
-    for (int k = 0; k < np; ++k) dv(k) = i < d->m ? N_VGetArrayPointer(yS[k])[i] : 0.0;
-  }
-  ParameterSeedScope seeds(*d->params, 0, np, d->read);
-  d->system->RhsAD(t, d->ad_x.data(), d->ad_f.data());
-  d->ad_t = t;
-  std::copy(x, x + d->m, d->ad_point.begin());
-  for (int k = 0; k < np; ++k)
-    std::copy(N_VGetArrayPointer(yS[k]), N_VGetArrayPointer(yS[k]) + d->m,
-              d->ad_point.begin() + (k + 1) * d->m);
-  d->ad_valid = true;
-}
-
-// The plain RHS at (t, y) into full_dot (ODE rows and quadrature rows), remembering the point:
-// fQ right after f at the same point takes the quadrature rows of that evaluation.
-void EvalPlain(Data* d, double t, const double* x) {
-  d->f_valid = false;
-  d->system->Rhs(t, x, d->full_dot.data());
-  d->f_t = t;
-  std::copy(x, x + d->m, d->f_point.begin());
-  d->f_valid = true;
-}
-
+// Ẏ from one SensAD evaluation: the values are f(t, x), derivative k is f_x s_k + f_p,k.
 int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* d = static_cast<Data*>(user);
+  const int n = d->n, np = d->np;
+  const double* Y = N_VGetArrayPointer(y);
+  double* F = N_VGetArrayPointer(ydot);
   try {
-    EvalPlain(d, t, Full(d, y));
-    std::copy(d->full_dot.begin(), d->full_dot.begin() + d->m, N_VGetArrayPointer(ydot));
+    ++d->evals;
+    for (int i = 0; i < n; ++i) {  // in place: no temporary SensAD per state
+      d->ad_x[i].value() = Y[i];
+      SensDerivVector& dv = d->ad_x[i].derivatives();
+      dv.resize(np);
+      for (int k = 0; k < np; ++k) dv(k) = Y[(k + 1) * n + i];
+    }
+    ParameterSeedScope seeds(*d->params, 0, np, d->read);
+    d->system->RhsAD(t, d->ad_x.data(), d->ad_f.data());
+    for (int i = 0; i < n; ++i) {
+      F[i] = d->ad_f[i].value();
+      for (int k = 0; k < np; ++k) F[(k + 1) * n + i] = Der(d->ad_f[i], k);
+    }
   } catch (const std::exception& e) {
     if (d->error.empty()) d->error = e.what();
     return -1;
   }
-  const double* f = N_VGetArrayPointer(ydot);
-  for (int i = 0; i < d->m; ++i)
-    if (!std::isfinite(f[i])) return 1;
+  for (int i = 0; i < n * d->G; ++i)
+    if (!std::isfinite(F[i])) return 1;  // recoverable: CVODE retries with a smaller step
   return 0;
 }
 
-int Quad(sunrealtype t, N_Vector y, N_Vector yQdot, void* user) {
-  auto* d = static_cast<Data*>(user);
-  try {
-    const double* x = Full(d, y);
-    const bool same = d->f_valid && t == d->f_t &&
-                      std::memcmp(x, d->f_point.data(), sizeof(double) * d->m) == 0;
-    if (!same) EvalPlain(d, t, x);  // else: the quadrature rows of f's evaluation here
-    std::copy(d->full_dot.begin() + d->m, d->full_dot.end(), N_VGetArrayPointer(yQdot));
-  } catch (const std::exception& e) {
-    if (d->error.empty()) d->error = e.what();
-    return -1;
-  }
-  return 0;
-}
-
+// ∂f/∂x of the ODE states (the model's AD Jacobian, m × m): the one block of the Newton matrix.
 int Jac(sunrealtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector,
         N_Vector) {
   auto* d = static_cast<Data*>(user);
   try {
-    d->system->Jacobian(t, Full(d, y), SUNDenseMatrix_Data(J));
+    d->system->Jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J));
   } catch (const std::exception& e) {
     if (d->error.empty()) d->error = e.what();
     return -1;
@@ -136,7 +91,7 @@ int Jac(sunrealtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, 
 int Root(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
   auto* d = static_cast<Data*>(user);
   try {
-    d->system->Roots(t, Full(d, y), g);
+    d->system->Roots(t, N_VGetArrayPointer(y), g);
   } catch (const std::exception& e) {
     if (d->error.empty()) d->error = e.what();
     return -1;
@@ -144,41 +99,81 @@ int Root(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
   return 0;
 }
 
-// fS: all sensitivities from one SensAD evaluation.
-int SensRhs(int np, sunrealtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot,
-            void* user, N_Vector, N_Vector) {
+// CVODE's error weights 1 / (rtol |Y_i| + atol_i), with atol_i per entry (the sensitivities'
+// atol · state scale / |p_k|, what CVODES' own default with pbar = p gives).
+int ErrorWeights(N_Vector y, N_Vector ewt, void* user) {
   auto* d = static_cast<Data*>(user);
-  try {
-    ++d->fS_calls;
-    EvalDirectional(d, t, Full(d, y), yS);
-    for (int k = 0; k < np; ++k) {
-      double* out = N_VGetArrayPointer(ySdot[k]);
-      for (int i = 0; i < d->m; ++i) out[i] = Der(d->ad_f[i], k);
-    }
-  } catch (const std::exception& e) {
-    if (d->error.empty()) d->error = e.what();
-    return -1;
+  const double* Y = N_VGetArrayPointer(y);
+  double* w = N_VGetArrayPointer(ewt);
+  const std::size_t N = d->abstol.size();
+  for (std::size_t i = 0; i < N; ++i) {
+    const double den = d->rtol * std::abs(Y[i]) + d->abstol[i];
+    if (!(den > 0.0)) return -1;
+    w[i] = 1.0 / den;
   }
   return 0;
 }
 
-// fQS: the quadrature rows of the same evaluation (energies: ∫ h(x, p) dt). CVODES calls it
-// once per step at the corrected (y, yS), which is rarely the last point fS saw (≈ 4 % of the
-// calls on the 1→2 shift reuse it): most calls are a SensAD evaluation of their own.
-int QuadSensRhs(int np, sunrealtype t, N_Vector y, N_Vector* yS, N_Vector, N_Vector* yQSdot,
-                void* user, N_Vector, N_Vector) {
-  auto* d = static_cast<Data*>(user);
-  try {
-    const double* x = Full(d, y);
-    if (!SameSensPoint(d, t, x, yS)) EvalDirectional(d, t, x, yS);
-    for (int k = 0; k < np; ++k) {
-      double* out = N_VGetArrayPointer(yQSdot[k]);
-      for (int i = d->m; i < d->n; ++i) out[i - d->m] = Der(d->ad_f[i], k);
+// The linear solver of the Newton iteration. The sensitivity system's Jacobian is block lower
+// triangular, [[J, 0], [∂(J s_k + f_p,k)/∂x, J]]; like CVODES' simultaneous corrector this
+// keeps its block diagonal diag(I − γJ, …, I − γJ) (the Newton iteration converges to the same
+// BDF solution; the dropped blocks only slow its rate), so one LU of the m × m block serves
+// the states and every sensitivity. The quadrature rows do not feed back into f: their block
+// is the identity (the BDF solution for them is then the one CVODES' quadratures get).
+// CVLS builds A = I − γJ in the m × m dense matrix it is given (its size is not checked
+// against the vectors for a custom solver).
+SUNLinearSolver_Type BlockType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID BlockId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+
+int BlockSetup(SUNLinearSolver S, SUNMatrix A) {
+  auto* d = static_cast<Data*>(S->content);
+  const int m = d->m;
+  d->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), m, m));
+  d->LU = d->lu.matrixLU();
+  for (int i = 0; i < m; ++i)
+    if (!(d->LU(i, i) != 0.0) || !std::isfinite(d->LU(i, i))) return 1;  // recoverable
+  // Eigen's P: (P b)_i = b_{perm[i]}.
+  const auto& P = d->lu.permutationP().indices();
+  d->perm.assign(m, 0);
+  for (int i = 0; i < m; ++i) d->perm[P(i)] = i;
+  d->work.assign(m, 0.0);
+  return 0;
+}
+
+// x = M⁻¹ b group by group: L U x = P b (forward, then back substitution), column-oriented.
+int BlockSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+  auto* d = static_cast<Data*>(S->content);
+  const int m = d->m, n = d->n, G = d->G;
+  double* X = N_VGetArrayPointer(x);
+  const double* B = N_VGetArrayPointer(b);
+  if (X != B) std::copy(B, B + static_cast<std::size_t>(n) * G, X);
+  const double* lu = d->LU.data();
+  double* w = d->work.data();
+  for (int g = 0; g < G; ++g) {
+    double* xg = X + static_cast<std::size_t>(g) * n;
+    for (int i = 0; i < m; ++i) w[i] = xg[d->perm[i]];
+    for (int j = 0; j < m; ++j) {  // L (unit diagonal)
+      const double wj = w[j];
+      if (wj == 0.0) continue;
+      const double* col = lu + static_cast<std::size_t>(j) * m;
+      for (int i = j + 1; i < m; ++i) w[i] -= col[i] * wj;
     }
-  } catch (const std::exception& e) {
-    if (d->error.empty()) d->error = e.what();
-    return -1;
+    for (int j = m - 1; j >= 0; --j) {  // U
+      const double* col = lu + static_cast<std::size_t>(j) * m;
+      w[j] /= col[j];
+      const double wj = w[j];
+      if (wj == 0.0) continue;
+      for (int i = 0; i < j; ++i) w[i] -= col[i] * wj;
+    }
+    std::copy(w, w + m, xg);
   }
+  return 0;
+}
+
+int BlockFree(SUNLinearSolver S) {
+  if (S == nullptr) return 0;
+  S->content = nullptr;  // the Data belongs to the integration
+  SUNLinSolFreeEmpty(S);
   return 0;
 }
 
@@ -194,30 +189,22 @@ std::string FormatTime(double t) {
 
 struct Session {
   SUNContext ctx = nullptr;
-  N_Vector y = nullptr, abstol = nullptr, yQ = nullptr, abstolQ = nullptr;
-  N_Vector* yS = nullptr;
-  N_Vector* yQS = nullptr;
-  N_Vector* abstolS = nullptr;
-  N_Vector* abstolQS = nullptr;
-  int np = 0;
+  N_Vector y = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   void* mem = nullptr;
   ~Session() {
     if (mem) CVodeFree(&mem);
-    if (LS) SUNLinSolFree(LS);
+    if (LS) BlockFree(LS);
     if (A) SUNMatDestroy(A);
-    for (N_Vector* v : {yS, yQS, abstolS, abstolQS})
-      if (v) N_VDestroyVectorArray(v, np);
-    for (N_Vector v : {y, abstol, yQ, abstolQ})
-      if (v) N_VDestroy(v);
+    if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
   }
 };
 
 void Check(int flag, const std::string& call, const Data& d) {
   if (flag >= 0) return;
-  std::string msg = "CVODES " + call + " failed (flag " + std::to_string(flag) + ")";
+  std::string msg = "CVODE " + call + " failed (flag " + std::to_string(flag) + ")";
   if (!d.error.empty()) msg += ": " + d.error;
   else if (!d.cvode_error.empty()) msg += ": " + d.cvode_error;
   throw SimulationError(msg);
@@ -232,7 +219,6 @@ void Accumulate(void* mem, SensitivityStats* s) {
   CVodeGetNumNonlinSolvIters(mem, &v); s->solver.nonlinear_iters += v;
   CVodeGetNumErrTestFails(mem, &v); s->solver.error_test_failures += v;
   CVodeGetNumNonlinSolvConvFails(mem, &v); s->solver.convergence_failures += v;
-  CVodeGetSensNumErrTestFails(mem, &v); s->sens_error_test_failures += v;
 }
 
 }  // namespace
@@ -248,6 +234,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   const int nq = system.num_quadratures();
   const int m = n - nq;
   const int np = static_cast<int>(params.size());
+  const int G = np + 1;
   if (static_cast<int>(x.size()) != n)
     throw SimulationError("initial state has " + std::to_string(x.size()) + " entries, model " +
                           std::to_string(n));
@@ -293,74 +280,58 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   d.n = n;
   d.m = m;
   d.np = np;
+  d.G = G;
   d.full = x;
-  d.full_dot.assign(n, 0.0);
   d.ad_x.resize(n);
   d.ad_f.resize(n);
-  d.ad_point.assign(static_cast<std::size_t>(m) * (np + 1), 0.0);
-  d.f_point.assign(m, 0.0);
-
+  d.rtol = options.rtol;
   Session s;
-  s.np = np;
   if (SUNContext_Create(nullptr, &s.ctx) != 0) throw SimulationError("SUNContext_Create failed");
   std::vector<double> scale(n, 1.0);
   system.StateScales(scale.data());
-  s.y = N_VNew_Serial(m, s.ctx);
-  // Fused vector operations: one call per vector array instead of one per sensitivity (the
-  // vectors are short, so the call overhead is what costs).
-  N_VEnableFusedOps_Serial(s.y, SUNTRUE);
-  s.abstol = N_VNew_Serial(m, s.ctx);
-  std::copy(x.begin(), x.begin() + m, N_VGetArrayPointer(s.y));
-  for (int i = 0; i < m; ++i) N_VGetArrayPointer(s.abstol)[i] = options.atol * scale[i];
-  s.yS = N_VCloneVectorArray(np, s.y);
-  s.abstolS = N_VCloneVectorArray(np, s.y);
   auto pscale = [&](int k) {
     const double a = k < static_cast<int>(param_scale.size()) ? std::abs(param_scale[k]) : 1.0;
     return a > 0.0 && std::isfinite(a) ? a : 1.0;
   };
+  d.abstol.assign(static_cast<std::size_t>(n) * G, 0.0);
+  for (int i = 0; i < n; ++i) d.abstol[i] = options.atol * scale[i];
   for (int k = 0; k < np; ++k)
-    for (int i = 0; i < m; ++i) {
-      N_VGetArrayPointer(s.yS[k])[i] = S[k * n + i];
-      N_VGetArrayPointer(s.abstolS[k])[i] = options.atol * scale[i] / pscale(k);
-    }
+    for (int i = 0; i < n; ++i) d.abstol[(k + 1) * n + i] = options.atol * scale[i] / pscale(k);
+  // The error test (and the Newton convergence test) on each group apart: the states, the
+  // quadratures and each sensitivity must each pass it, as CVODES' own corrector does with
+  // sensitivity error control on; off, the states and quadratures alone choose the steps.
+  s.y = NewGroupedSerialVector(G, n, m, options.sensitivity_error_control ? G : 1, s.ctx);
+  if (!s.y) throw SimulationError("could not allocate the sensitivity state");
+  double* Y = N_VGetArrayPointer(s.y);
+  auto store = [&]() {  // (x, S) → Y
+    std::copy(d.full.begin(), d.full.end(), Y);
+    std::copy(S.begin(), S.end(), Y + n);
+  };
+  auto load = [&]() {  // Y → (x, S)
+    std::copy(Y, Y + n, d.full.begin());
+    std::copy(Y + n, Y + static_cast<std::size_t>(n) * G, S.begin());
+  };
+  store();
   s.mem = CVodeCreate(CV_BDF, s.ctx);
   if (!s.mem) throw SimulationError("CVodeCreate failed");
   CVodeSetErrHandlerFn(s.mem, ErrorHandler, &d);
   Check(CVodeInit(s.mem, Rhs, t0, s.y), "CVodeInit", d);
-  Check(CVodeSVtolerances(s.mem, options.rtol, s.abstol), "CVodeSVtolerances", d);
+  Check(CVodeWFtolerances(s.mem, ErrorWeights), "CVodeWFtolerances", d);
   Check(CVodeSetUserData(s.mem, &d), "CVodeSetUserData", d);
   s.A = SUNDenseMatrix(m, m, s.ctx);
-  s.LS = SUNLinSol_Dense(s.y, s.A, s.ctx);
+  s.LS = SUNLinSolNewEmpty(s.ctx);
+  s.LS->content = &d;
+  if (!s.LS) throw SimulationError("could not allocate the sensitivity linear solver");
+  s.LS->ops->gettype = BlockType;
+  s.LS->ops->getid = BlockId;
+  s.LS->ops->setup = BlockSetup;
+  s.LS->ops->solve = BlockSolve;
+  s.LS->ops->free = BlockFree;
   Check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver", d);
   Check(CVodeSetJacFn(s.mem, Jac), "CVodeSetJacFn", d);
   Check(CVodeSetMaxOrd(s.mem, options.max_order), "CVodeSetMaxOrd", d);
   if (options.max_step > 0) Check(CVodeSetMaxStep(s.mem, options.max_step), "CVodeSetMaxStep", d);
   if (options.initial_step > 0) Check(CVodeSetInitStep(s.mem, options.initial_step), "CVodeSetInitStep", d);
-  // Forward sensitivities: user fS (AutoDiff), staggered corrector, error control on.
-  Check(CVodeSensInit(s.mem, np, CV_STAGGERED, SensRhs, s.yS), "CVodeSensInit", d);
-  Check(CVodeSensSVtolerances(s.mem, options.rtol, s.abstolS), "CVodeSensSVtolerances", d);
-  Check(CVodeSetSensErrCon(s.mem, options.sensitivity_error_control ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon", d);
-  if (nq > 0) {
-    s.yQ = N_VNew_Serial(nq, s.ctx);
-    N_VEnableFusedOps_Serial(s.yQ, SUNTRUE);
-    s.abstolQ = N_VNew_Serial(nq, s.ctx);
-    std::copy(x.begin() + m, x.end(), N_VGetArrayPointer(s.yQ));
-    for (int i = 0; i < nq; ++i) N_VGetArrayPointer(s.abstolQ)[i] = options.atol * scale[m + i];
-    Check(CVodeQuadInit(s.mem, Quad, s.yQ), "CVodeQuadInit", d);
-    Check(CVodeQuadSVtolerances(s.mem, options.rtol, s.abstolQ), "CVodeQuadSVtolerances", d);
-    Check(CVodeSetQuadErrCon(s.mem, SUNTRUE), "CVodeSetQuadErrCon", d);
-    s.yQS = N_VCloneVectorArray(np, s.yQ);
-    s.abstolQS = N_VCloneVectorArray(np, s.yQ);
-    for (int k = 0; k < np; ++k)
-      for (int i = 0; i < nq; ++i) {
-        N_VGetArrayPointer(s.yQS[k])[i] = S[k * n + m + i];
-        N_VGetArrayPointer(s.abstolQS[k])[i] = options.atol * scale[m + i] / pscale(k);
-      }
-    Check(CVodeQuadSensInit(s.mem, QuadSensRhs, s.yQS), "CVodeQuadSensInit", d);
-    Check(CVodeQuadSensSVtolerances(s.mem, options.rtol, s.abstolQS),
-          "CVodeQuadSensSVtolerances", d);
-    Check(CVodeSetQuadSensErrCon(s.mem, options.sensitivity_error_control ? SUNTRUE : SUNFALSE), "CVodeSetQuadSensErrCon", d);
-  }
   const int nroots = system.num_roots();
   std::vector<int> dirs(std::max(nroots, 1), 0);
   if (nroots > 0) Check(CVodeRootInit(s.mem, nroots, Root), "CVodeRootInit", d);
@@ -369,60 +340,15 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   auto current = [&]() {
     SensitivityStats c = base;
     Accumulate(s.mem, &c);
-    c.sens_rhs_evals = d.fS_calls;
+    c.sens_rhs_evals = d.evals;
     return c;
   };
-  bool stepped = false;
-  // The whole state and S at the current time (ODE part from CVODES, quadratures from
-  // CVodeGetQuad/CVodeGetQuadSens at the same time).
-  // The sensitivities are interpolated only when asked for (a sample row that needs them,
-  // an event, a restart, the end): at most sample rows they are not needed, and fetching them
-  // is most of a sample's cost.
-  bool s_current = true;
-  auto sync_sens = [&]() {
-    if (s_current) return;
-    double tr = 0.0;
-    Check(CVodeGetSens(s.mem, &tr, s.yS), "CVodeGetSens", d);
-    for (int k = 0; k < np; ++k)
-      for (int i = 0; i < m; ++i) S[k * n + i] = N_VGetArrayPointer(s.yS[k])[i];
-    if (nq > 0) {
-      Check(CVodeGetQuadSens(s.mem, &tr, s.yQS), "CVodeGetQuadSens", d);
-      for (int k = 0; k < np; ++k)
-        for (int i = 0; i < nq; ++i) S[k * n + m + i] = N_VGetArrayPointer(s.yQS[k])[i];
-    }
-    s_current = true;
-  };
-  auto sync = [&]() {
-    double tr = 0.0;
-    const double* yy = N_VGetArrayPointer(s.y);
-    std::copy(yy, yy + m, d.full.begin());
-    if (nq > 0 && stepped) {
-      Check(CVodeGetQuad(s.mem, &tr, s.yQ), "CVodeGetQuad", d);
-      const double* q = N_VGetArrayPointer(s.yQ);
-      std::copy(q, q + nq, d.full.begin() + m);
-    }
-    if (stepped) s_current = false;
-  };
   auto restart = [&](double t) {
-    // The mode (and with it f) changed: no cached evaluation survives a restart.
-    d.ad_valid = false;
-    d.f_valid = false;
-    sync_sens();
     SensitivityStats c = current();
     c.sens_rhs_evals = 0;
     base = c;
-    std::copy(d.full.begin(), d.full.begin() + m, N_VGetArrayPointer(s.y));
-    for (int k = 0; k < np; ++k)
-      for (int i = 0; i < m; ++i) N_VGetArrayPointer(s.yS[k])[i] = S[k * n + i];
+    store();
     Check(CVodeReInit(s.mem, t, s.y), "CVodeReInit", d);
-    Check(CVodeSensReInit(s.mem, CV_STAGGERED, s.yS), "CVodeSensReInit", d);
-    if (nq > 0) {
-      std::copy(d.full.begin() + m, d.full.end(), N_VGetArrayPointer(s.yQ));
-      for (int k = 0; k < np; ++k)
-        for (int i = 0; i < nq; ++i) N_VGetArrayPointer(s.yQS[k])[i] = S[k * n + m + i];
-      Check(CVodeQuadReInit(s.mem, s.yQ), "CVodeQuadReInit", d);
-      Check(CVodeQuadSensReInit(s.mem, s.yQS), "CVodeQuadSensReInit", d);
-    }
     if (options.initial_step > 0) CVodeSetInitStep(s.mem, options.initial_step);
     ++base.solver.restarts;
   };
@@ -451,10 +377,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
   double last_emitted = t0;
   auto emit = [&](double te) {
-    if (observer) observer(te, y, [&]() -> const double* {
-        sync_sens();
-        return S.data();
-      });
+    if (observer) observer(te, y, [&]() -> const double* { return S.data(); });
     last_emitted = te;
   };
   emit(t0);
@@ -486,13 +409,11 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       Check(CVodeSetMaxNumSteps(s.mem, left), "CVodeSetMaxNumSteps", d);
     }
     const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
-    stepped = true;
     if (flag < 0) Check(flag, "at t = " + FormatTime(t) + " s: CVode", d);
-    sync();
+    load();
     if (flag == CV_ROOT_RETURN) {
       CVodeGetRootInfo(s.mem, dirs.data());
       ++base.solver.events;
-      sync_sens();
       int r = 0;
       while (r < nroots && dirs[r] == 0) ++r;
       system.Rhs(t, y, f_minus.data());
@@ -549,7 +470,6 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       dtau[k] = Der(bps[next_bp], k);
       moves = moves || dtau[k] != 0.0;
     }
-    sync_sens();
     system.Rhs(t, y, f_minus.data());
     ++next_bp;
     system.OnBreakpoint(t, y);
@@ -561,8 +481,6 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     Check(CVodeSetStopTime(s.mem, bps[next_bp].value()), "CVodeSetStopTime", d);
   }
   SensitivityStats out = current();
-  sync();
-  sync_sens();
   std::copy(d.full.begin(), d.full.end(), x.begin());
   return out;
 }

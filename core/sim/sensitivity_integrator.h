@@ -1,17 +1,28 @@
 #pragma once
-// Forward parametric sensitivities through a hybrid run (issue 7): CVODES integrates
-// s_k = ∂x/∂p_k with the model's own AutoDiff fS (one AD evaluation gives f_x s_k + f_p,k for
-// every k), with error control on the sensitivities and on the quadrature (energy)
-// sensitivities. At every event and at every breakpoint the sensitivities jump as in Galán,
-// Feehery & Barton, Appl. Numer. Math. 31 (1999) 17–47, eqs (29)–(31):
+// Forward parametric sensitivities through a hybrid run (issue 7). CVODE (BDF) integrates the
+// state and its sensitivities s_k = ∂x/∂p_k as one system Y = [x; s_1; …; s_np],
+//   ẋ = f(t, x, p),   ṡ_k = f_x s_k + f_p,k,
+// whose right-hand side is one AutoDiff evaluation of the model (values f, derivative k the
+// k-th sensitivity's RHS). This is the simultaneous corrector of CVODES (Maly & Petzold 1996)
+// written over CVODE: the Newton matrix keeps its block diagonal diag(I − γJ, …), so one LU of
+// the m × m state block serves every sensitivity; the error test runs on the states, the
+// quadratures and each sensitivity apart (the largest of their WRMS norms, as CVODES with
+// CVodeSetSensErrCon), or on the states and quadratures alone with
+// solver.sensitivity_error_control false. Why not CVODES' own staggered corrector: with the
+// Debian SUNDIALS build (compiled without optimisation, core/sim/serial_vector_ops.h) its
+// per-sensitivity vector and dense-solve loops made a 10-parameter gradient ≈ 10× a plain run;
+// here the whole system runs through one set of compiled kernels (docs/gradients.md, "Cost").
+//
+// At every event and at every breakpoint the sensitivities jump as in Galán, Feehery & Barton,
+// Appl. Numer. Math. 31 (1999) 17–47, eqs (29)–(31):
 //   dτ/dp = −(g_x s⁻ + g_p) / (g_x f⁻)                       (a root g(x, p) = 0 at τ)
 //   dτ/dp = ∂t_b/∂p                                          (a breakpoint, e.g. a knot time)
 //   s⁺ = R_x s⁻ + R_p + (R_x f⁻ − f⁺) dτ/dp                 (reset map x⁺ = R(x⁻, p))
 // with R_x s⁻ + R_p and R_x f⁻ from one AD evaluation of the model's reset map (identity at a
 // breakpoint or a mode switch without a jump: then only (f⁻ − f⁺) dτ/dp remains), followed by
-// CVodeReInit + CVodeSensReInit (+ the quadrature re-inits).
+// CVodeReInit of the whole system.
 //
-// The plain Integrate (core/sim/cvode_integrator.h) is untouched: a run without sensitivities
+// The plain Integrate (core/sim/cvode_integrator.h) is separate: a run without sensitivities
 // costs what it did and gives the same numbers.
 #include <functional>
 #include <vector>
@@ -34,8 +45,7 @@ using EventObserver = std::function<void(double t, const int* dirs,
 
 struct SensitivityStats {
   SolverStats solver;
-  long sens_rhs_evals = 0;     // fS calls (each one AD evaluation for all parameters)
-  long sens_error_test_failures = 0;
+  long sens_rhs_evals = 0;     // RHS evaluations (each one AD evaluation: f and every f_x s_k + f_p,k)
   long jumps = 0;              // sensitivity jumps applied (events + moving breakpoints)
   long tangential_events = 0;  // g_x f⁻ ≈ 0 at an event: dτ/dp undefined (reported, set 0)
 };
