@@ -360,7 +360,9 @@ TEST(Fit, OutputsOpenAndFittedYamlIsADerivedScenario) {
 }
 
 std::string ProblemError(const std::string& name, const std::string& text) {
-  const std::string d = Dir("errors");
+  // One folder per test: ctest runs the FitProblem tests in parallel, and Dir() empties it.
+  const std::string d =
+      Dir(std::string("errors_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   Write(d + "/log.csv", "t;x\n0;0\n0,5;1\n1;2\n");
   Write(d + "/map.yaml", "time: {column: t}\nsignals: {F_n_N: {column: x}}\n");
   Write(d + "/" + name, text);

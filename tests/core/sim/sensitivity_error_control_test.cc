@@ -1,8 +1,9 @@
-// solver.sensitivity_error_control (issue 7, core/sim/solver_options.h): with it off CVODES
-// chooses the steps for the states alone (CVodeSetSensErrCon / CVodeSetQuadSensErrCon false),
-// so a run whose sensitivities vary faster than its states takes fewer steps and no
-// sensitivity error-test failures; the gradients are then as accurate as that step sequence
-// makes them, still close to finite differences at a looser tolerance.
+// solver.sensitivity_error_control (issue 7, core/sim/solver_options.h): with it off the error
+// test of the sensitivity system runs on the states and quadratures alone (as CVODES'
+// CVodeSetSensErrCon / CVodeSetQuadSensErrCon false), so a run whose sensitivities vary faster
+// than its states takes fewer steps and fewer error-test failures; the gradients are then as
+// accurate as that step sequence makes them, still close to finite differences at a looser
+// tolerance.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -45,9 +46,11 @@ TEST(SensitivityErrorControl, OffTakesFewerStepsThanOn) {
     EXPECT_NEAR(on.metrics[i].value, off.metrics[i].value,
                 1e-5 * std::max(1.0, std::abs(on.metrics[i].value)))
         << kMetrics[i];
-  // On, the sensitivities' error test rejects steps and shortens them; off, it never runs.
-  EXPECT_GT(on.stats.sens_error_test_failures, 0);
-  EXPECT_EQ(off.stats.sens_error_test_failures, 0);
+  // On, the sensitivities' error test rejects steps and shortens them; off, only the states'
+  // can.
+  EXPECT_GT(on.stats.solver.error_test_failures, off.stats.solver.error_test_failures)
+      << "on " << on.stats.solver.error_test_failures << ", off "
+      << off.stats.solver.error_test_failures;
   EXPECT_GT(on.stats.solver.steps, off.stats.solver.steps + off.stats.solver.steps / 10)
       << "on " << on.stats.solver.steps << " steps, off " << off.stats.solver.steps;
 }
