@@ -37,9 +37,8 @@ struct Data {
   std::vector<double> abstol;  // per entry of Y
   // The Newton matrix I − γJ of the ODE states, LU-factored with partial pivoting.
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  Eigen::MatrixXd LU;                   // its packed factors
-  std::vector<int> perm;                // row i of P·b is b[perm[i]]
-  std::vector<double> work;             // one permuted group
+  Eigen::MatrixXd Minv;                 // (I − γJ)⁻¹
+  std::vector<double> work;             // one group
 };
 
 double Der(const SensAD& a, int k) {
@@ -129,42 +128,40 @@ int BlockSetup(SUNLinearSolver S, SUNMatrix A) {
   auto* d = static_cast<Data*>(S->content);
   const int m = d->m;
   d->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), m, m));
-  d->LU = d->lu.matrixLU();
+  const Eigen::MatrixXd& lu = d->lu.matrixLU();
   for (int i = 0; i < m; ++i)
-    if (!(d->LU(i, i) != 0.0) || !std::isfinite(d->LU(i, i))) return 1;  // recoverable
-  // Eigen's P: (P b)_i = b_{perm[i]}.
-  const auto& P = d->lu.permutationP().indices();
-  d->perm.assign(m, 0);
-  for (int i = 0; i < m; ++i) d->perm[P(i)] = i;
+    if (!(lu(i, i) != 0.0) || !std::isfinite(lu(i, i))) return 1;  // recoverable: CVODE retries
+  // The explicit inverse of the m × m block (m ≈ 10: the solve is then one short column-
+  // oriented product per group, which vectorises; the Newton iteration tolerates the
+  // inverse's rounding as it does a stale Jacobian).
+  d->Minv = d->lu.inverse();
+  if (!d->Minv.allFinite()) return 1;
   d->work.assign(m, 0.0);
   return 0;
 }
 
-// x = M⁻¹ b group by group: L U x = P b (forward, then back substitution), column-oriented.
+// out = M⁻¹ b for one group's m ODE rows (restrict: the compiler keeps out in registers).
+void ApplyInverse(const double* __restrict Mi, const double* __restrict b, double* __restrict out,
+                  int m) {
+  for (int i = 0; i < m; ++i) out[i] = 0.0;
+  for (int j = 0; j < m; ++j) {
+    const double bj = b[j];
+    const double* __restrict col = Mi + static_cast<std::size_t>(j) * m;
+    for (int i = 0; i < m; ++i) out[i] += col[i] * bj;
+  }
+}
+
+// x = M⁻¹ b group by group (the quadrature rows: identity).
 int BlockSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   auto* d = static_cast<Data*>(S->content);
   const int m = d->m, n = d->n, G = d->G;
   double* X = N_VGetArrayPointer(x);
   const double* B = N_VGetArrayPointer(b);
   if (X != B) std::copy(B, B + static_cast<std::size_t>(n) * G, X);
-  const double* lu = d->LU.data();
   double* w = d->work.data();
   for (int g = 0; g < G; ++g) {
     double* xg = X + static_cast<std::size_t>(g) * n;
-    for (int i = 0; i < m; ++i) w[i] = xg[d->perm[i]];
-    for (int j = 0; j < m; ++j) {  // L (unit diagonal)
-      const double wj = w[j];
-      if (wj == 0.0) continue;
-      const double* col = lu + static_cast<std::size_t>(j) * m;
-      for (int i = j + 1; i < m; ++i) w[i] -= col[i] * wj;
-    }
-    for (int j = m - 1; j >= 0; --j) {  // U
-      const double* col = lu + static_cast<std::size_t>(j) * m;
-      w[j] /= col[j];
-      const double wj = w[j];
-      if (wj == 0.0) continue;
-      for (int i = 0; i < j; ++i) w[i] -= col[i] * wj;
-    }
+    ApplyInverse(d->Minv.data(), xg, w, m);
     std::copy(w, w + m, xg);
   }
   return 0;

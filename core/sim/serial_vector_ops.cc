@@ -14,17 +14,48 @@ using Index = sunindextype;
 inline Index Len(N_Vector v) { return NV_LENGTH_S(v); }
 inline Real* Dat(N_Vector v) { return NV_DATA_S(v); }
 
+// Elementwise z_i = op(x_i, y_i) where z may be x or y (CVODE updates in place: the Nordsieck
+// prediction zn[j−1] += zn[j] runs q(q+1)/2 times a step). The three restrict-qualified loops
+// let the compiler vectorise each case without its overlap test (which an exact alias fails).
+template <class Op>
+inline void Zip(Op op, const Real* __restrict x, const Real* __restrict y, Real* __restrict z,
+                Index n) {
+  for (Index i = 0; i < n; ++i) z[i] = op(x[i], y[i]);
+}
+template <class Op>
+inline void ZipIntoX(Op op, Real* __restrict xz, const Real* __restrict y, Index n) {
+  for (Index i = 0; i < n; ++i) xz[i] = op(xz[i], y[i]);
+}
+template <class Op>
+inline void ZipIntoY(Op op, const Real* __restrict x, Real* __restrict yz, Index n) {
+  for (Index i = 0; i < n; ++i) yz[i] = op(x[i], yz[i]);
+}
+template <class Op>
+inline void ZipAny(Op op, const Real* x, const Real* y, Real* z, Index n) {
+  if (z == x && z == y) {
+    for (Index i = 0; i < n; ++i) z[i] = op(z[i], z[i]);
+  } else if (z == x) {
+    ZipIntoX(op, z, y, n);
+  } else if (z == y) {
+    ZipIntoY(op, x, z, n);
+  } else {
+    Zip(op, x, y, z, n);
+  }
+}
+
 // z = a x + b y with nvector_serial.c's rounding: a = b (not ±1) is a (x + y) and a = −b (not
 // ±1) is a (x − y); every other special case there (axpy, sum, difference, a = ±1) has the
-// same value as a x + b y.
+// same value as a x + b y, and x + y when a = b = 1.
 void Lin(Real a, const Real* x, Real b, const Real* y, Real* z, Index n) {
   const bool unit = a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0;
   if (!unit && a == b) {
-    for (Index i = 0; i < n; ++i) z[i] = a * (x[i] + y[i]);
+    ZipAny([a](Real u, Real v) { return a * (u + v); }, x, y, z, n);
   } else if (!unit && a == -b) {
-    for (Index i = 0; i < n; ++i) z[i] = a * (x[i] - y[i]);
+    ZipAny([a](Real u, Real v) { return a * (u - v); }, x, y, z, n);
+  } else if (a == 1.0 && b == 1.0) {
+    ZipAny([](Real u, Real v) { return u + v; }, x, y, z, n);
   } else {
-    for (Index i = 0; i < n; ++i) z[i] = (a * x[i]) + (b * y[i]);
+    ZipAny([a, b](Real u, Real v) { return (a * u) + (b * v); }, x, y, z, n);
   }
 }
 
@@ -50,9 +81,7 @@ void Div(N_Vector x, N_Vector y, N_Vector z) {
 }
 
 void Scale(Real c, N_Vector x, N_Vector z) {
-  const Real* xd = Dat(x);
-  Real* zd = Dat(z);
-  for (Index i = 0, n = Len(x); i < n; ++i) zd[i] = c * xd[i];
+  ZipAny([c](Real u, Real) { return c * u; }, Dat(x), Dat(x), Dat(z), Len(x));
 }
 
 void Abs(N_Vector x, N_Vector z) {
@@ -200,16 +229,17 @@ void Combine(int nvec, const Real* c, N_Vector* X, N_Vector z) {
     return;
   }
   if (X[0] == z) {
-    if (c[0] != 1.0)
-      for (Index j = 0; j < n; ++j) zd[j] *= c[0];
+    if (c[0] != 1.0) {
+      const Real c0 = c[0];
+      ZipAny([c0](Real u, Real) { return u * c0; }, zd, zd, zd, n);
+    }
   } else {
-    const Real* xd = Dat(X[0]);
-    for (Index j = 0; j < n; ++j) zd[j] = c[0] * xd[j];
+    const Real c0 = c[0];
+    ZipAny([c0](Real u, Real) { return c0 * u; }, Dat(X[0]), Dat(X[0]), zd, n);
   }
   for (int i = 1; i < nvec; ++i) {
-    const Real* xd = Dat(X[i]);
     const Real ci = c[i];
-    for (Index j = 0; j < n; ++j) zd[j] += ci * xd[j];
+    ZipAny([ci](Real zj, Real xj) { return zj + ci * xj; }, zd, Dat(X[i]), zd, n);
   }
 }
 
@@ -224,10 +254,8 @@ int ScaleAddMulti(int nvec, Real* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
   const Index n = Len(x);
   const Real* xd = Dat(x);
   for (int i = 0; i < nvec; ++i) {
-    const Real* yd = Dat(Y[i]);
-    Real* zd = Dat(Z[i]);
     const Real ai = a[i];
-    for (Index j = 0; j < n; ++j) zd[j] = ai * xd[j] + yd[j];
+    ZipAny([ai](Real u, Real v) { return ai * u + v; }, xd, Dat(Y[i]), Dat(Z[i]), n);
   }
   return 0;
 }
@@ -277,10 +305,8 @@ int ScaleAddMultiVectorArray(int nvec, int nsum, Real* a, N_Vector* X, N_Vector*
   for (int i = 0; i < nvec; ++i) {
     const Real* xd = Dat(X[i]);
     for (int j = 0; j < nsum; ++j) {
-      const Real* yd = Dat(Y[j][i]);
-      Real* zd = Dat(Z[j][i]);
       const Real aj = a[j];
-      for (Index k = 0; k < n; ++k) zd[k] = aj * xd[k] + yd[k];
+      ZipAny([aj](Real u, Real v) { return aj * u + v; }, xd, Dat(Y[j][i]), Dat(Z[j][i]), n);
     }
   }
   return 0;
