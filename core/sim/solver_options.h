@@ -12,8 +12,8 @@ struct SolverOptions {
   int max_steps = 200000;    // per simulation
   int max_order = 5;
   // Error test on the forward sensitivities too (issue 7: on by default). Off, the steps are
-  // chosen for the states alone (about half the steps of a sensitivity run, so ~1.5x faster);
-  // the sensitivities are then as accurate as the step sequence happens to make them.
+  // chosen for the states and energies alone (on the 1→2 shift 1.9× fewer steps); the
+  // sensitivities are then as accurate as that step sequence happens to make them.
   bool sensitivity_error_control = true;
 
   template <class Archive>
