@@ -35,8 +35,9 @@ loss: {kind: huber, scale: 3}
 # derivative of each sample and miss the jump of the sampled torque and speeds where the lock
 # moves across a sample. Since K_factor[12] and J_t reach the sensitivities (the reduced inertia
 # M(p) and the converter's pchip read through Par), `jacobian: exact` reaches the same minimum
-# (s² 0.910 vs 0.910, every parameter within 0.1 σ; 44 iterations, 75 runs + 105 sensitivity
-# runs, 13 s CPU, against 63 iterations, 1155 runs, 16 s CPU), but its σ of μ_k and J_t are
+# (s² 0.910 vs 0.910, every parameter within 0.1 σ; 37 iterations, 68 runs + the sensitivity
+# runs, 7.4 s CPU / 4.7 s wall, against 63 iterations, 1155 runs, 13.5 s CPU / 7.8 s wall:
+# session 5, calib/README.md), but its σ of μ_k and J_t are
 # 2–2.5× smaller than central's, which see those jumps: central's are the cautious ones
 # (calib/README.md). Before, with K_factor[12] and J_t held, exact ended in a wrong minimum.
 solver: {max_iterations: 80, threads: 2, multistart: 8, screen_iterations: 12, jacobian: central}
