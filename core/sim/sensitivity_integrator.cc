@@ -22,6 +22,14 @@
 namespace wedgeshift {
 namespace {
 
+// Hot loops compiled for AVX2 and for baseline x86-64, picked at load time (as the vector
+// kernels, core/sim/serial_vector_ops.cc).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define WEDGESHIFT_LOOP_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define WEDGESHIFT_LOOP_CLONES
+#endif
+
 // Y = [x; s_1; …; s_np]: group g (0 = the state, k + 1 = s_k) holds n entries, the m ODE
 // states first, then the nq quadratures (energies).
 struct Data {
@@ -100,16 +108,20 @@ int Root(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
 
 // CVODE's error weights 1 / (rtol |Y_i| + atol_i), with atol_i per entry (the sensitivities'
 // atol · state scale / |p_k|, what CVODES' own default with pbar = p gives).
+// (Three plain loops, so the compiler vectorises them: the weights are recomputed every step.)
+WEDGESHIFT_LOOP_CLONES
 int ErrorWeights(N_Vector y, N_Vector ewt, void* user) {
   auto* d = static_cast<Data*>(user);
-  const double* Y = N_VGetArrayPointer(y);
-  double* w = N_VGetArrayPointer(ewt);
+  const double* __restrict Y = N_VGetArrayPointer(y);
+  double* __restrict w = N_VGetArrayPointer(ewt);
+  const double* __restrict atol = d->abstol.data();
+  const double rtol = d->rtol;
   const std::size_t N = d->abstol.size();
-  for (std::size_t i = 0; i < N; ++i) {
-    const double den = d->rtol * std::abs(Y[i]) + d->abstol[i];
-    if (!(den > 0.0)) return -1;
-    w[i] = 1.0 / den;
-  }
+  for (std::size_t i = 0; i < N; ++i) w[i] = rtol * std::abs(Y[i]) + atol[i];
+  int bad = 0;
+  for (std::size_t i = 0; i < N; ++i) bad |= !(w[i] > 0.0);  // also NaN
+  if (bad) return -1;
+  for (std::size_t i = 0; i < N; ++i) w[i] = 1.0 / w[i];
   return 0;
 }
 
@@ -141,6 +153,7 @@ int BlockSetup(SUNLinearSolver S, SUNMatrix A) {
 }
 
 // out = M⁻¹ b for one group's m ODE rows (restrict: the compiler keeps out in registers).
+WEDGESHIFT_LOOP_CLONES
 void ApplyInverse(const double* __restrict Mi, const double* __restrict b, double* __restrict out,
                   int m) {
   for (int i = 0; i < m; ++i) out[i] = 0.0;

@@ -8,6 +8,16 @@
 namespace wedgeshift {
 namespace {
 
+// The loops below are compiled twice, for AVX2 and for the baseline x86-64 (SSE2), and the
+// loader picks the one the CPU runs (GCC function multi-versioning). Elementwise operations
+// only: no reassociation, and no FMA contraction (not in the avx2 target), so both versions
+// give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define WEDGESHIFT_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define WEDGESHIFT_VECTOR_CLONES
+#endif
+
 using Real = sunrealtype;
 using Index = sunindextype;
 
@@ -46,6 +56,7 @@ inline void ZipAny(Op op, const Real* x, const Real* y, Real* z, Index n) {
 // z = a x + b y with nvector_serial.c's rounding: a = b (not ±1) is a (x + y) and a = −b (not
 // ±1) is a (x − y); every other special case there (axpy, sum, difference, a = ±1) has the
 // same value as a x + b y, and x + y when a = b = 1.
+WEDGESHIFT_VECTOR_CLONES
 void Lin(Real a, const Real* x, Real b, const Real* y, Real* z, Index n) {
   const bool unit = a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0;
   if (!unit && a == b) {
@@ -63,6 +74,7 @@ void LinearSum(Real a, N_Vector x, Real b, N_Vector y, N_Vector z) {
   Lin(a, Dat(x), b, Dat(y), Dat(z), Len(x));
 }
 
+WEDGESHIFT_VECTOR_CLONES
 void Const(Real c, N_Vector z) {
   Real* zd = Dat(z);
   for (Index i = 0, n = Len(z); i < n; ++i) zd[i] = c;
@@ -80,6 +92,7 @@ void Div(N_Vector x, N_Vector y, N_Vector z) {
   for (Index i = 0, n = Len(x); i < n; ++i) zd[i] = xd[i] / yd[i];
 }
 
+WEDGESHIFT_VECTOR_CLONES
 void Scale(Real c, N_Vector x, N_Vector z) {
   ZipAny([c](Real u, Real) { return c * u; }, Dat(x), Dat(x), Dat(z), Len(x));
 }
@@ -216,6 +229,7 @@ Real MinQuotient(N_Vector num, N_Vector denom) {
 }
 
 // z = Σ c_i X_i, accumulated vector by vector as the library does (same rounding per element).
+WEDGESHIFT_VECTOR_CLONES
 void Combine(int nvec, const Real* c, N_Vector* X, N_Vector z) {
   const Index n = Len(z);
   Real* zd = Dat(z);
@@ -249,6 +263,7 @@ int LinearCombination(int nvec, Real* c, N_Vector* X, N_Vector z) {
   return 0;
 }
 
+WEDGESHIFT_VECTOR_CLONES
 int ScaleAddMulti(int nvec, Real* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
   if (nvec < 1) return -1;
   const Index n = Len(x);
@@ -298,6 +313,7 @@ int WrmsNormMaskVectorArray(int nvec, N_Vector* X, N_Vector* W, N_Vector id, Rea
 }
 
 // Z[j][i] = a_j X_i + Y[j][i].
+WEDGESHIFT_VECTOR_CLONES
 int ScaleAddMultiVectorArray(int nvec, int nsum, Real* a, N_Vector* X, N_Vector** Y,
                                     N_Vector** Z) {
   if (nvec < 1 || nsum < 1) return -1;
