@@ -124,6 +124,31 @@ struct EventRecord {
   std::vector<double> dtau;  // SI
 };
 
+// The sample rows of a sensitivity run in two flat arrays (values[row · ncol + c], and
+// gradients[row · gwidth + slot · np + k] where the row kept them), reserved for the run's
+// rows: one vector per row was a malloc per sample and, freed at the end of every call, made
+// glibc trim the heap and the next call page-fault it back in.
+struct RowStore {
+  std::size_t ncol = 0, gwidth = 0;
+  std::vector<double> values, grads;
+  std::vector<char> has_grad;
+  std::size_t rows() const { return has_grad.size(); }
+  void Reserve(std::size_t n) {
+    values.reserve(n * ncol);
+    grads.reserve(n * gwidth);
+    has_grad.reserve(n);
+  }
+  void AddRow() {
+    values.resize(values.size() + ncol, 0.0);
+    grads.resize(grads.size() + gwidth, 0.0);
+    has_grad.push_back(0);
+  }
+  double* V(std::size_t r) { return values.data() + r * ncol; }
+  const double* V(std::size_t r) const { return values.data() + r * ncol; }
+  double* G(std::size_t r) { return grads.data() + r * gwidth; }
+  const double* G(std::size_t r) const { return grads.data() + r * gwidth; }
+};
+
 // Rows the shift metrics read (as simulate.cc's ShiftWindow): the last two samples before the
 // command, then every sample up to command + time_limit + after_lock.
 struct ShiftSpanT {
@@ -135,8 +160,7 @@ struct ShiftSpanT {
 // and the model's event times with dτ/dp (core/shift/shift_metrics_t.h), all SI.
 std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
     const PowertrainModel& model, const PowertrainConfig& pc, const std::vector<std::string>& cols,
-    const std::vector<std::vector<double>>& values, const std::vector<std::vector<double>>& grads,
-    const std::vector<int>& slot, const std::vector<std::size_t>& window,
+    const RowStore& rows, const std::vector<int>& slot, const std::vector<std::size_t>& window,
     const std::vector<const double*>& addr) {
   const int np = static_cast<int>(addr.size());
   const auto ad = [&](double v, const std::vector<double>& g) {
@@ -167,9 +191,9 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
     col.clear();
     col.reserve(window.size());
     for (std::size_t r : window) {
-      col.emplace_back(values[r][c], SensDerivVector::Zero(np));
-      if (!grads[r].empty() && slot[c] >= 0)
-        for (int k = 0; k < np; ++k) col.back().derivatives()(k) = grads[r][slot[c] * np + k];
+      col.emplace_back(rows.V(r)[c], SensDerivVector::Zero(np));
+      if (rows.has_grad[r] && slot[c] >= 0)
+        for (int k = 0; k < np; ++k) col.back().derivatives()(k) = rows.G(r)[slot[c] * np + k];
     }
   }
   shift_metrics_t::Times<SensAD> times;
@@ -259,7 +283,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     return need;
   };
   // A new running peak of a max./min. metric (its row needs the gradient).
-  auto row_is_new_peak = [&](const std::vector<double>& v, bool first) {
+  auto row_is_new_peak = [&](const double* v, bool first) {
     bool need = false;
     for (std::size_t i = 0; i < peak_cols.size(); ++i) {
       const bool mx = peak_cols[i] >= 0;
@@ -272,13 +296,15 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     return need;
   };
   // Per row: the signal values (all) and, when needed, their gradients (SI).
-  std::vector<std::vector<double>> values;    // [row][col]
-  std::vector<std::vector<double>> grads;     // [row][col * np + k]
+  RowStore rows;
+  rows.ncol = cols.size();
+  rows.gwidth = static_cast<std::size_t>(nslots) * np;
+  rows.Reserve(static_cast<std::size_t>(sc.t_end * sc.sample_rate) + 64);
   std::vector<double> times;
   std::vector<SensAD> xa(n), y, y_xdot;  // y, y_xdot: kept across rows (their capacity)
-  // The signal row on SensAD: its gradients into g (and its values into v when asked).
-  auto row_gradient = [&](double t, const double* x, const double* S, std::vector<double>* g,
-                          std::vector<double>* v) {
+  // The signal row on SensAD: its gradients into row r (and its values, when asked).
+  auto row_gradient = [&](double t, const double* x, const double* S, std::size_t r,
+                          bool values_too) {
     for (int i = 0; i < n; ++i) {  // in place: no temporary SensAD per state
       xa[i].value() = x[i];
       SensDerivVector& dv = xa[i].derivatives();
@@ -287,14 +313,19 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     }
     ParameterSeedScope seeds(addr, 0, np);
     model.template SignalsT<SensAD>(t, xa.data(), &y, &y_xdot);
-    g->assign(static_cast<std::size_t>(nslots) * np, 0.0);
+    if (y.size() != rows.ncol)
+      throw SimulationError("gradient: the signal row has " + std::to_string(y.size()) +
+                            " columns, the names " + std::to_string(rows.ncol));
+    double* g = rows.G(r);
+    std::fill(g, g + rows.gwidth, 0.0);
     for (std::size_t c = 0; c < y.size(); ++c)
       if (slot[c] >= 0)
         for (int k = 0; k < np && k < y[c].derivatives().size(); ++k)
-          (*g)[slot[c] * np + k] = y[c].derivatives()(k);
-    if (v) {
-      v->resize(y.size());
-      for (std::size_t c = 0; c < y.size(); ++c) (*v)[c] = y[c].value();
+          g[slot[c] * np + k] = y[c].derivatives()(k);
+    rows.has_grad[r] = 1;
+    if (values_too) {
+      double* v = rows.V(r);
+      for (std::size_t c = 0; c < y.size(); ++c) v[c] = y[c].value();
     }
   };
   std::vector<EventRecord> events;
@@ -307,25 +338,24 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
       model, addr, scale, 0.0, sc.t_end, x, S, sc.solver, 1.0 / sc.sample_rate,
       [&](double t, const double* xs, const std::function<const double*()>& Ss) {
         times.push_back(t);
-        values.emplace_back();
-        grads.emplace_back();
-        const bool first = values.size() == 1;
+        rows.AddRow();
+        const std::size_t r = rows.rows() - 1;
+        const bool first = r == 0;
         if (row_needs_ad_at(t)) {
-          row_gradient(t, xs, Ss(), &grads.back(), &values.back());
-          row_is_new_peak(values.back(), first);
+          row_gradient(t, xs, Ss(), r, true);
+          row_is_new_peak(rows.V(r), first);
         } else {
-          values.back() = model.Signals(t, xs);
-          if (row_is_new_peak(values.back(), first))
-            row_gradient(t, xs, Ss(), &grads.back(), nullptr);
+          const std::vector<double> v = model.Signals(t, xs);
+          if (v.size() != rows.ncol)
+            throw SimulationError("gradient: the signal row has " + std::to_string(v.size()) +
+                                  " columns, the names " + std::to_string(rows.ncol));
+          std::copy(v.begin(), v.end(), rows.V(r));
+          if (row_is_new_peak(rows.V(r), first)) row_gradient(t, xs, Ss(), r, false);
         }
         if (span.active) {
-          const std::size_t r = values.size() - 1;
           if (t < span.t_cmd) {
             before.push_back(r);
-            if (before.size() > 2) {
-              grads[before.front()].clear();  // not in the window after all
-              before.erase(before.begin());
-            }
+            if (before.size() > 2) before.erase(before.begin());  // not in the window after all
           } else if (t <= span.t_cap) {
             if (!before.empty()) {
               window.insert(window.end(), before.begin(), before.end());
@@ -353,19 +383,19 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     return g;
   };
   auto column_grad = [&](std::size_t row, int col) {
-    if (grads[row].empty() || slot[col] < 0)
+    if (!rows.has_grad[row] || slot[col] < 0)
       throw SimulationError("gradient: no signal gradient kept at row " + std::to_string(row) +
                             " for column " + cols[col]);
     std::vector<double> g(np);
-    for (int k = 0; k < np; ++k) g[k] = grads[row][slot[col] * np + k];
+    for (int k = 0; k < np; ++k) g[k] = rows.G(row)[slot[col] * np + k];
     return key_units(g);
   };
-  const std::size_t last = values.size() - 1;
+  const std::size_t last = rows.rows() - 1;
   std::vector<shift_metrics_t::MetricT<SensAD>> shift;
   if constexpr (std::is_same_v<Model, PowertrainModel>) {
     if (span.active) {
       if (!before.empty()) window.insert(window.end(), before.begin(), before.end());
-      shift = ShiftMetricGradients(model, sc.powertrain, cols, values, grads, slot, window, addr);
+      shift = ShiftMetricGradients(model, sc.powertrain, cols, rows, slot, window, addr);
     }
   }
   for (const Spec& s : specs) {
@@ -380,29 +410,29 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
         break;
       }
       case Spec::kFinal:
-        m.value = values[last][s.column];
+        m.value = rows.V(last)[s.column];
         m.gradient = column_grad(last, s.column);
         break;
       case Spec::kAt: {
         const double half = 0.5 / sc.sample_rate;
-        std::size_t row = values.size();
+        std::size_t row = rows.rows();
         for (std::size_t r = 0; r < times.size(); ++r)
           if (std::abs(times[r] - s.time) <= half) {
             row = r;
             break;
           }
-        if (row == values.size())
+        if (row == rows.rows())
           throw InputError("--metrics " + s.name + ": no sample at that time (the run covers 0 to " +
                            FormatNumber(sc.t_end) + " s)");
-        m.value = values[row][s.column];
+        m.value = rows.V(row)[s.column];
         m.gradient = column_grad(row, s.column);
         break;
       }
       case Spec::kMax:
       case Spec::kMin: {
         const bool mx = s.kind == Spec::kMax;
-        std::vector<double> v(values.size());
-        for (std::size_t r = 0; r < v.size(); ++r) v[r] = values[r][s.column];
+        std::vector<double> v(rows.rows());
+        for (std::size_t r = 0; r < v.size(); ++r) v[r] = rows.V(r)[s.column];
         std::size_t best = 0;
         for (std::size_t r = 1; r < v.size(); ++r)
           if (mx ? v[r] > v[best] : v[r] < v[best]) best = r;
@@ -485,13 +515,15 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     out->metrics.push_back(m);
   }
   if (keep_rows) {
-    out->trajectory.rows = std::move(values);
-    out->signal_gradients.resize(grads.size());
-    for (std::size_t r = 0; r < grads.size(); ++r) {
-      std::vector<double>& g = grads[r];
+    // Every row kept its gradient of every column (slot[c] = c).
+    out->trajectory.rows.resize(rows.rows());
+    out->signal_gradients.resize(rows.rows());
+    for (std::size_t r = 0; r < rows.rows(); ++r) {
+      out->trajectory.rows[r].assign(rows.V(r), rows.V(r) + rows.ncol);
+      std::vector<double>& g = out->signal_gradients[r];
+      g.assign(rows.G(r), rows.G(r) + rows.gwidth);
       for (std::size_t c = 0; c < cols.size(); ++c)
         for (int k = 0; k < np; ++k) g[c * np + k] *= to_si[k];
-      out->signal_gradients[r] = std::move(g);
     }
   }
 }
