@@ -64,11 +64,11 @@ template <typename T>
 inline ParScalar<T> Par(const double& v) {
   if constexpr (std::is_same_v<T, SensAD>) {
     const parameter_seed_internal::Seeds* s = parameter_seed_internal::active;
+    // Built in place and returned through the one named object (so the copy is elided: Par
+    // runs for every parameter read of every SensAD evaluation, and a SensAD is 272 bytes).
+    SensAD r(v);
     if (s) {
       const std::vector<const double*>& a = *s->addresses;
-      // Built in place (one SensAD, no temporary derivative vector copied in: Par runs for
-      // every parameter read of every SensAD evaluation).
-      SensAD r(v);
       r.derivatives().setZero(s->directions);
       for (std::size_t k = 0; k < a.size(); ++k)
         if (a[k] == &v) {
@@ -76,9 +76,8 @@ inline ParScalar<T> Par(const double& v) {
           r.derivatives()(s->offset + static_cast<int>(k)) = 1.0;
           break;
         }
-      return r;
     }
-    return SensAD(v);
+    return r;
   } else {
     return v;
   }

@@ -64,14 +64,19 @@ int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     for (int i = 0; i < n; ++i) {  // in place: no temporary SensAD per state
       d->ad_x[i].value() = Y[i];
       SensDerivVector& dv = d->ad_x[i].derivatives();
-      dv.resize(np);
-      for (int k = 0; k < np; ++k) dv(k) = Y[(k + 1) * n + i];
+      if (dv.size() != np) dv.resize(np);
+      double* dvp = dv.data();
+      for (int k = 0; k < np; ++k) dvp[k] = Y[(k + 1) * n + i];
     }
     ParameterSeedScope seeds(*d->params, 0, np, d->read);
     d->system->RhsAD(t, d->ad_x.data(), d->ad_f.data());
     for (int i = 0; i < n; ++i) {
       F[i] = d->ad_f[i].value();
-      for (int k = 0; k < np; ++k) F[(k + 1) * n + i] = Der(d->ad_f[i], k);
+      const SensDerivVector& g = d->ad_f[i].derivatives();
+      const int have = std::min<int>(np, static_cast<int>(g.size()));  // a constant row: none
+      const double* gp = g.data();
+      for (int k = 0; k < have; ++k) F[(k + 1) * n + i] = gp[k];
+      for (int k = have; k < np; ++k) F[(k + 1) * n + i] = 0.0;
     }
   } catch (const std::exception& e) {
     if (d->error.empty()) d->error = e.what();

@@ -357,6 +357,27 @@ static_assert(offsetof(GroupedContent, data) ==
 
 GroupedContent* Grouped(N_Vector v) { return static_cast<GroupedContent*>(v->content); }
 
+// Σ (x_i w_i)² with four partial sums (a grouped vector is not the library's: its rounding
+// need not match nvector_serial.c, and the four sums let the loop vectorise).
+WEDGESHIFT_VECTOR_CLONES
+Real WSqrSum4(const Real* __restrict xd, const Real* __restrict wd, Index n) {
+  Real a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+  Index i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const Real p0 = xd[i] * wd[i], p1 = xd[i + 1] * wd[i + 1];
+    const Real p2 = xd[i + 2] * wd[i + 2], p3 = xd[i + 3] * wd[i + 3];
+    a0 += p0 * p0;
+    a1 += p1 * p1;
+    a2 += p2 * p2;
+    a3 += p3 * p3;
+  }
+  for (; i < n; ++i) {
+    const Real p = xd[i] * wd[i];
+    a0 += p * p;
+  }
+  return (a0 + a1) + (a2 + a3);
+}
+
 Real GroupedWrmsNorm(N_Vector x, N_Vector w) {
   const GroupedContent* c = Grouped(x);
   const Real *xd = Dat(x), *wd = Dat(w);
@@ -365,8 +386,8 @@ Real GroupedWrmsNorm(N_Vector x, N_Vector w) {
   for (int g = 0; g < c->norm_groups; ++g) {
     const Real* xg = xd + g * c->group_size;
     const Real* wg = wd + g * c->group_size;
-    if (h > 0) worst = std::max(worst, WSqrSum(xg, wg, h) / static_cast<Real>(h));
-    if (tail > 0) worst = std::max(worst, WSqrSum(xg + h, wg + h, tail) / static_cast<Real>(tail));
+    if (h > 0) worst = std::max(worst, WSqrSum4(xg, wg, h) / static_cast<Real>(h));
+    if (tail > 0) worst = std::max(worst, WSqrSum4(xg + h, wg + h, tail) / static_cast<Real>(tail));
   }
   return std::sqrt(worst);
 }
