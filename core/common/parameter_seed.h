@@ -13,6 +13,7 @@
 // what ResolveParameter (core/common/parameter_path.h) returns for a dotted name, so any
 // Quantity or profile knot reachable by name can be seeded without naming it in the model.
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <type_traits>
 #include <vector>
@@ -22,11 +23,49 @@
 namespace wedgeshift {
 
 namespace parameter_seed_internal {
+// Which parameter an address is: an open-addressing table of the seeded addresses, so Par
+// finds one in a probe or two instead of comparing with every seeded address (Par runs ≈ 120
+// times per SensAD evaluation of the powertrain; the linear search was 10 % of a gradient).
+inline constexpr int kSlots = 64;  // a power of two, at least twice kMaxSensDirections
+static_assert(kSlots >= 2 * kMaxSensDirections, "the table must stay at most half full");
+inline int SlotOf(const double* p) {
+  const auto h = static_cast<unsigned long long>(reinterpret_cast<std::uintptr_t>(p) >> 3);
+  return static_cast<int>((h * 0x9E3779B97F4A7C15ull) >> 58);  // the top 6 bits
+}
 struct Seeds {
   const std::vector<const double*>* addresses = nullptr;
   int offset = 0;      // derivative index of parameter 0
   int directions = 0;  // length of every derivative vector
   std::vector<char>* read = nullptr;  // optional: read[k] = 1 once parameter k was read
+  const double* slot_address[kSlots] = {};
+  int slot_index[kSlots] = {};
+  bool linear = false;  // more addresses than the table holds: search the list
+  void Build() {
+    const std::vector<const double*>& a = *addresses;
+    if (a.size() > static_cast<std::size_t>(kSlots / 2)) {
+      linear = true;
+      return;
+    }
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      int h = SlotOf(a[k]);
+      while (slot_address[h] != nullptr && slot_address[h] != a[k]) h = (h + 1) & (kSlots - 1);
+      if (slot_address[h] == a[k]) continue;  // the same address twice: the first wins
+      slot_address[h] = a[k];
+      slot_index[h] = static_cast<int>(k);
+    }
+  }
+  // Parameter index of address p, or −1.
+  int Find(const double* p) const {
+    if (linear) {
+      for (std::size_t k = 0; k < addresses->size(); ++k)
+        if ((*addresses)[k] == p) return static_cast<int>(k);
+      return -1;
+    }
+    for (int h = SlotOf(p);; h = (h + 1) & (kSlots - 1)) {
+      if (slot_address[h] == p) return slot_index[h];
+      if (slot_address[h] == nullptr) return -1;
+    }
+  }
 };
 inline thread_local const Seeds* active = nullptr;
 }  // namespace parameter_seed_internal
@@ -43,7 +82,12 @@ class ParameterSeedScope {
   // silent zero) from one whose derivative is zero.
   ParameterSeedScope(const std::vector<const double*>& addresses, int offset, int directions,
                      std::vector<char>* read = nullptr)
-      : seeds_{&addresses, offset, directions, read}, previous_(parameter_seed_internal::active) {
+      : previous_(parameter_seed_internal::active) {
+    seeds_.addresses = &addresses;
+    seeds_.offset = offset;
+    seeds_.directions = directions;
+    seeds_.read = read;
+    seeds_.Build();
     parameter_seed_internal::active = &seeds_;
   }
   ~ParameterSeedScope() { parameter_seed_internal::active = previous_; }
@@ -68,14 +112,12 @@ inline ParScalar<T> Par(const double& v) {
     // runs for every parameter read of every SensAD evaluation, and a SensAD is 272 bytes).
     SensAD r(v);
     if (s) {
-      const std::vector<const double*>& a = *s->addresses;
       r.derivatives().setZero(s->directions);
-      for (std::size_t k = 0; k < a.size(); ++k)
-        if (a[k] == &v) {
-          if (s->read) (*s->read)[k] = 1;
-          r.derivatives()(s->offset + static_cast<int>(k)) = 1.0;
-          break;
-        }
+      const int k = s->Find(&v);
+      if (k >= 0) {
+        if (s->read) (*s->read)[k] = 1;
+        r.derivatives()(s->offset + k) = 1.0;
+      }
     }
     return r;
   } else {
