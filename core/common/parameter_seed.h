@@ -15,6 +15,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -39,13 +41,12 @@ struct Seeds {
   std::vector<char>* read = nullptr;  // optional: read[k] = 1 once parameter k was read
   const double* slot_address[kSlots] = {};
   int slot_index[kSlots] = {};
-  bool linear = false;  // more addresses than the table holds: search the list
   void Build() {
     const std::vector<const double*>& a = *addresses;
-    if (a.size() > static_cast<std::size_t>(kSlots / 2)) {
-      linear = true;
-      return;
-    }
+    // More addresses than derivative directions cannot be seeded anyway (kMaxSensDirections).
+    if (a.size() > static_cast<std::size_t>(kSlots / 2))
+      throw std::invalid_argument("ParameterSeedScope: " + std::to_string(a.size()) +
+                                  " addresses, at most " + std::to_string(kSlots / 2));
     for (std::size_t k = 0; k < a.size(); ++k) {
       int h = SlotOf(a[k]);
       while (slot_address[h] != nullptr && slot_address[h] != a[k]) h = (h + 1) & (kSlots - 1);
@@ -56,11 +57,6 @@ struct Seeds {
   }
   // Parameter index of address p, or −1.
   int Find(const double* p) const {
-    if (linear) {
-      for (std::size_t k = 0; k < addresses->size(); ++k)
-        if ((*addresses)[k] == p) return static_cast<int>(k);
-      return -1;
-    }
     for (int h = SlotOf(p);; h = (h + 1) & (kSlots - 1)) {
       if (slot_address[h] == p) return slot_index[h];
       if (slot_address[h] == nullptr) return -1;
