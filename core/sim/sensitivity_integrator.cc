@@ -24,7 +24,9 @@ namespace {
 
 // Hot loops compiled for AVX2 and for baseline x86-64, picked at load time (as the vector
 // kernels, core/sim/serial_vector_ops.cc).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under ThreadSanitizer: the clones' ifunc resolvers run while the program is being
+// relocated, before the TSan runtime is up, and crash it (GCC defines __SANITIZE_THREAD__).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define WEDGESHIFT_LOOP_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define WEDGESHIFT_LOOP_CLONES

@@ -12,7 +12,9 @@ namespace {
 // loader picks the one the CPU runs (GCC function multi-versioning). Elementwise operations
 // only: no reassociation, and no FMA contraction (not in the avx2 target), so both versions
 // give the same bits.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under ThreadSanitizer: the clones' ifunc resolvers run while the program is being
+// relocated, before the TSan runtime is up, and crash it (GCC defines __SANITIZE_THREAD__).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define WEDGESHIFT_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define WEDGESHIFT_VECTOR_CLONES
