@@ -100,13 +100,8 @@ std::vector<std::string> BenchModel::SignalNames() const {
 }
 
 std::vector<double> BenchModel::Signals(double t, const double* x) const {
-  return SignalsT<double>(t, x);
-}
-
-template <typename T>
-std::vector<T> BenchModel::SignalsT(double t, const T* x) const {
-  std::vector<T> values, xdot;
-  SignalsT<T>(t, x, &values, &xdot);
+  std::vector<double> values, xdot;
+  SignalsT<double>(t, x, &values, &xdot);
   return values;
 }
 
@@ -146,8 +141,8 @@ void BenchModel::SignalRowT(double t, const T* x, SignalRow<T>* row, T* xdot) co
   r.Add("clutch_friction_work_J", x[kClutchWork]);
 }
 
-template std::vector<double> BenchModel::SignalsT<double>(double, const double*) const;
-template std::vector<SensAD> BenchModel::SignalsT<SensAD>(double, const SensAD*) const;
+template void BenchModel::SignalsT<double>(double, const double*, std::vector<double>*,
+                                           std::vector<double>*) const;
 template void BenchModel::SignalsT<SensAD>(double, const SensAD*, std::vector<SensAD>*,
                                            std::vector<SensAD>*) const;
 

@@ -40,11 +40,9 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
   }
   std::vector<SensAD> BreakpointsAD() const override;
   std::vector<SensAD> InitialStateAD() const override;
-  // Signals() on any scalar (same code path: with T = double exactly Signals()).
-  template <typename T>
-  std::vector<T> SignalsT(double t, const T* x) const;
-  // The same into *values, with *xdot as scratch: a caller that asks for many rows (the
-  // gradient's sample rows on SensAD, 272 bytes a scalar) keeps both buffers' capacity.
+  // Signals() on any scalar (same code path: with T = double exactly Signals()), into
+  // *values with *xdot as scratch: a caller that asks for many rows (the gradient's sample
+  // rows, on SensAD 272 bytes a scalar) keeps both buffers' capacity.
   template <typename T>
   void SignalsT(double t, const T* x, std::vector<T>* values, std::vector<T>* xdot) const;
 

@@ -16,19 +16,24 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "core/common/error.h"
+#include "core/sim/cvode_support.h"
 #include "core/sim/serial_vector_ops.h"
 
 namespace wedgeshift {
 namespace {
 
-// Everything CVODE's C callbacks need; exceptions never cross into C (STYLE.md).
-struct CallbackData {
-  OdeSystem* system;
+using cvode_support::Accumulate;
+using cvode_support::Check;
+using cvode_support::FormatTime;
+using cvode_support::Guard;
+
+// Everything CVODE's C callbacks need; exceptions never cross into C (STYLE.md), the errors
+// (cvode_support::Errors) are what Check reports.
+struct CallbackData : cvode_support::Errors {
+  OdeSystem* system = nullptr;
   int n_ode = 0;                // unknowns CVODE solves for; the rest are quadratures
   std::vector<double> full;     // the whole state: ODE part from CVODE, quadratures last known
   std::vector<double> full_dot;
-  std::string error;        // first exception message from a callback
-  std::string cvode_error;  // last message of CVODE's own error handler
 };
 
 // The model works on the whole state; CVODE holds the ODE part in y.
@@ -40,60 +45,43 @@ const double* Full(CallbackData* data, N_Vector y) {
 
 int RhsCallback(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* data = static_cast<CallbackData*>(user);
-  try {
+  return Guard(data, [&] {
     data->system->Rhs(t, Full(data, y), data->full_dot.data());
     std::copy(data->full_dot.begin(), data->full_dot.begin() + data->n_ode,
               N_VGetArrayPointer(ydot));
-  } catch (const std::exception& e) {
-    if (data->error.empty()) data->error = e.what();
-    return -1;
-  }
-  const sunindextype n = N_VGetLength(ydot);
-  const double* f = N_VGetArrayPointer(ydot);
-  for (sunindextype i = 0; i < n; ++i)
-    if (!std::isfinite(f[i])) return 1;  // recoverable: CVODE retries with a smaller step
-  return 0;
+    const sunindextype n = N_VGetLength(ydot);
+    const double* f = N_VGetArrayPointer(ydot);
+    for (sunindextype i = 0; i < n; ++i)
+      if (!std::isfinite(f[i])) return 1;  // recoverable: CVODE retries with a smaller step
+    return 0;
+  });
 }
 
 int QuadCallback(sunrealtype t, N_Vector y, N_Vector yQdot, void* user) {
   auto* data = static_cast<CallbackData*>(user);
-  try {
+  return Guard(data, [&] {
     data->system->Rhs(t, Full(data, y), data->full_dot.data());
     std::copy(data->full_dot.begin() + data->n_ode, data->full_dot.end(),
               N_VGetArrayPointer(yQdot));
-  } catch (const std::exception& e) {
-    if (data->error.empty()) data->error = e.what();
-    return -1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 int JacCallback(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user,
                 N_Vector, N_Vector, N_Vector) {
   auto* data = static_cast<CallbackData*>(user);
-  try {
+  return Guard(data, [&] {
     data->system->Jacobian(t, Full(data, y), SUNDenseMatrix_Data(J));
-  } catch (const std::exception& e) {
-    if (data->error.empty()) data->error = e.what();
-    return -1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 int RootCallback(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
   auto* data = static_cast<CallbackData*>(user);
-  try {
+  return Guard(data, [&] {
     data->system->Roots(t, Full(data, y), g);
-  } catch (const std::exception& e) {
-    if (data->error.empty()) data->error = e.what();
-    return -1;
-  }
-  return 0;
-}
-
-void ErrorHandler(int, const char*, const char* function, char* msg, void* user) {
-  auto* data = static_cast<CallbackData*>(user);
-  data->cvode_error = std::string(function) + ": " + msg;
+    return 0;
+  });
 }
 
 // RAII for the SUNDIALS objects of one run.
@@ -114,32 +102,6 @@ struct CvodeSession {
     if (ctx) SUNContext_Free(&ctx);
   }
 };
-
-void Check(int flag, const char* call, const CallbackData& data) {
-  if (flag >= 0) return;
-  std::string msg = std::string("CVODE ") + call + " failed (flag " + std::to_string(flag) + ")";
-  if (!data.error.empty()) msg += ": " + data.error;
-  else if (!data.cvode_error.empty()) msg += ": " + data.cvode_error;
-  throw SimulationError(msg);
-}
-
-// Times in messages: 6 significant digits ("3.09", "0.0123", "1e+04").
-std::string FormatTime(double t) {
-  std::ostringstream o;
-  o << std::setprecision(6) << t;
-  return o.str();
-}
-
-void Accumulate(void* mem, SolverStats* s) {
-  long v = 0;
-  CVodeGetNumSteps(mem, &v); s->steps += v;
-  CVodeGetNumRhsEvals(mem, &v); s->rhs_evals += v;
-  CVodeGetNumJacEvals(mem, &v); s->jac_evals += v;
-  CVodeGetNumGEvals(mem, &v); s->root_evals += v;
-  CVodeGetNumNonlinSolvIters(mem, &v); s->nonlinear_iters += v;
-  CVodeGetNumErrTestFails(mem, &v); s->error_test_failures += v;
-  CVodeGetNumNonlinSolvConvFails(mem, &v); s->convergence_failures += v;
-}
 
 }  // namespace
 
@@ -166,7 +128,11 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
 
   const int nq = system.num_quadratures();
   const int m = n - nq;
-  CallbackData data{&system, m, x, std::vector<double>(n, 0.0), {}, {}};
+  CallbackData data;
+  data.system = &system;
+  data.n_ode = m;
+  data.full = x;
+  data.full_dot.assign(n, 0.0);
   CvodeSession s;
   if (SUNContext_Create(nullptr, &s.ctx) != 0) throw SimulationError("SUNContext_Create failed");
   s.y = N_VNew_Serial(m, s.ctx);
@@ -186,7 +152,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   }
   s.mem = CVodeCreate(CV_BDF, s.ctx);
   if (!s.mem) throw SimulationError("CVodeCreate failed");
-  CVodeSetErrHandlerFn(s.mem, ErrorHandler, &data);
+  CVodeSetErrHandlerFn(s.mem, cvode_support::Handler, static_cast<cvode_support::Errors*>(&data));
   Check(CVodeInit(s.mem, RhsCallback, t0, s.y), "CVodeInit", data);
   Check(CVodeSVtolerances(s.mem, options.rtol, s.abstol), "CVodeSVtolerances", data);
   Check(CVodeSetUserData(s.mem, &data), "CVodeSetUserData", data);
@@ -328,7 +294,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     if (flag < 0) {
       failed_at_tn = true;
       if (flag == CV_TOO_MUCH_WORK) throw budget_error(t);  // our mxstep: the budget's rest
-      Check(flag, ("at t = " + FormatTime(t) + " s: CVode").c_str(), data);
+      Check(flag, "at t = " + FormatTime(t) + " s: CVode", data);
     }
     sync();
     last_good.assign(data.full.begin(), data.full.end());

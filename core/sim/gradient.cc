@@ -302,6 +302,14 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   rows.Reserve(static_cast<std::size_t>(sc.t_end * sc.sample_rate) + 64);
   std::vector<double> times;
   std::vector<SensAD> xa(n), y, y_xdot;  // y, y_xdot: kept across rows (their capacity)
+  std::vector<double> v_plain, v_xdot;    // the same for the rows without gradients
+  // A model's signal row and its names come from the same code (core/sim/signal_row.h): a
+  // row of another width is a bug in the model, said so rather than read out of range.
+  const auto check_width = [&](std::size_t width) {
+    if (width != rows.ncol)
+      throw SimulationError("gradient: the signal row has " + std::to_string(width) +
+                            " columns, the names " + std::to_string(rows.ncol));
+  };
   // The signal row on SensAD: its gradients into row r (and its values, when asked).
   auto row_gradient = [&](double t, const double* x, const double* S, std::size_t r,
                           bool values_too) {
@@ -313,9 +321,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     }
     ParameterSeedScope seeds(addr, 0, np);
     model.template SignalsT<SensAD>(t, xa.data(), &y, &y_xdot);
-    if (y.size() != rows.ncol)
-      throw SimulationError("gradient: the signal row has " + std::to_string(y.size()) +
-                            " columns, the names " + std::to_string(rows.ncol));
+    check_width(y.size());
     double* g = rows.G(r);
     std::fill(g, g + rows.gwidth, 0.0);
     for (std::size_t c = 0; c < y.size(); ++c)
@@ -345,11 +351,9 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
           row_gradient(t, xs, Ss(), r, true);
           row_is_new_peak(rows.V(r), first);
         } else {
-          const std::vector<double> v = model.Signals(t, xs);
-          if (v.size() != rows.ncol)
-            throw SimulationError("gradient: the signal row has " + std::to_string(v.size()) +
-                                  " columns, the names " + std::to_string(rows.ncol));
-          std::copy(v.begin(), v.end(), rows.V(r));
+          model.template SignalsT<double>(t, xs, &v_plain, &v_xdot);
+          check_width(v_plain.size());
+          std::copy(v_plain.begin(), v_plain.end(), rows.V(r));
           if (row_is_new_peak(rows.V(r), first)) row_gradient(t, xs, Ss(), r, false);
         }
         if (span.active) {

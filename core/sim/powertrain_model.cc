@@ -737,13 +737,8 @@ std::vector<std::string> PowertrainModel::SignalNames() const {
 }
 
 std::vector<double> PowertrainModel::Signals(double t, const double* x) const {
-  return SignalsT<double>(t, x);
-}
-
-template <typename T>
-std::vector<T> PowertrainModel::SignalsT(double t, const T* x) const {
-  std::vector<T> values, xdot;
-  SignalsT<T>(t, x, &values, &xdot);
+  std::vector<double> values, xdot;
+  SignalsT<double>(t, x, &values, &xdot);
   return values;
 }
 
@@ -756,8 +751,8 @@ void PowertrainModel::SignalsT(double t, const T* x, std::vector<T>* values,
   SignalRow<T> row(values);
   EvalImpl<T>(t, x, xdot->data(), nullptr, &row);
 }
-template std::vector<double> PowertrainModel::SignalsT<double>(double, const double*) const;
-template std::vector<SensAD> PowertrainModel::SignalsT<SensAD>(double, const SensAD*) const;
+template void PowertrainModel::SignalsT<double>(double, const double*, std::vector<double>*,
+                                                std::vector<double>*) const;
 template void PowertrainModel::SignalsT<SensAD>(double, const SensAD*, std::vector<SensAD>*,
                                                 std::vector<SensAD>*) const;
 

@@ -2,10 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <exception>
-#include <iomanip>
-#include <sstream>
 #include <string>
 
 #include <Eigen/Dense>
@@ -17,6 +13,7 @@
 
 #include "core/common/error.h"
 #include "core/common/parameter_seed.h"
+#include "core/sim/cvode_support.h"
 #include "core/sim/serial_vector_ops.h"
 
 namespace wedgeshift {
@@ -32,15 +29,18 @@ namespace {
 #define WEDGESHIFT_LOOP_CLONES
 #endif
 
+using cvode_support::Check;
+using cvode_support::FormatTime;
+using cvode_support::Guard;
+
 // Y = [x; s_1; …; s_np]: group g (0 = the state, k + 1 = s_k) holds n entries, the m ODE
 // states first, then the nq quadratures (energies).
-struct Data {
+struct Data : cvode_support::Errors {
   SensitivitySystem* system = nullptr;
   const std::vector<const double*>* params = nullptr;
   int n = 0, m = 0, np = 0, G = 1;
   std::vector<double> full;
   std::vector<SensAD> ad_x, ad_f;
-  std::string error, cvode_error;
   long evals = 0;
   std::vector<char>* read = nullptr;
   double rtol = 0.0;
@@ -61,7 +61,7 @@ int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   const int n = d->n, np = d->np;
   const double* Y = N_VGetArrayPointer(y);
   double* F = N_VGetArrayPointer(ydot);
-  try {
+  return Guard(d, [&] {
     ++d->evals;
     for (int i = 0; i < n; ++i) {  // in place: no temporary SensAD per state
       d->ad_x[i].value() = Y[i];
@@ -80,37 +80,28 @@ int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
       for (int k = 0; k < have; ++k) F[(k + 1) * n + i] = gp[k];
       for (int k = have; k < np; ++k) F[(k + 1) * n + i] = 0.0;
     }
-  } catch (const std::exception& e) {
-    if (d->error.empty()) d->error = e.what();
-    return -1;
-  }
-  for (int i = 0; i < n * d->G; ++i)
-    if (!std::isfinite(F[i])) return 1;  // recoverable: CVODE retries with a smaller step
-  return 0;
+    for (int i = 0; i < n * d->G; ++i)
+      if (!std::isfinite(F[i])) return 1;  // recoverable: CVODE retries with a smaller step
+    return 0;
+  });
 }
 
 // ∂f/∂x of the ODE states (the model's AD Jacobian, m × m): the one block of the Newton matrix.
 int Jac(sunrealtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector,
         N_Vector) {
   auto* d = static_cast<Data*>(user);
-  try {
+  return Guard(d, [&] {
     d->system->Jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J));
-  } catch (const std::exception& e) {
-    if (d->error.empty()) d->error = e.what();
-    return -1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 int Root(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
   auto* d = static_cast<Data*>(user);
-  try {
+  return Guard(d, [&] {
     d->system->Roots(t, N_VGetArrayPointer(y), g);
-  } catch (const std::exception& e) {
-    if (d->error.empty()) d->error = e.what();
-    return -1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 // CVODE's error weights 1 / (rtol |Y_i| + atol_i), with atol_i per entry (the sensitivities'
@@ -194,16 +185,6 @@ int BlockFree(SUNLinearSolver S) {
   return 0;
 }
 
-void ErrorHandler(int, const char*, const char* function, char* msg, void* user) {
-  static_cast<Data*>(user)->cvode_error = std::string(function) + ": " + msg;
-}
-
-std::string FormatTime(double t) {
-  std::ostringstream o;
-  o << std::setprecision(6) << t;
-  return o.str();
-}
-
 struct Session {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
@@ -219,24 +200,7 @@ struct Session {
   }
 };
 
-void Check(int flag, const std::string& call, const Data& d) {
-  if (flag >= 0) return;
-  std::string msg = "CVODE " + call + " failed (flag " + std::to_string(flag) + ")";
-  if (!d.error.empty()) msg += ": " + d.error;
-  else if (!d.cvode_error.empty()) msg += ": " + d.cvode_error;
-  throw SimulationError(msg);
-}
-
-void Accumulate(void* mem, SensitivityStats* s) {
-  long v = 0;
-  CVodeGetNumSteps(mem, &v); s->solver.steps += v;
-  CVodeGetNumRhsEvals(mem, &v); s->solver.rhs_evals += v;
-  CVodeGetNumJacEvals(mem, &v); s->solver.jac_evals += v;
-  CVodeGetNumGEvals(mem, &v); s->solver.root_evals += v;
-  CVodeGetNumNonlinSolvIters(mem, &v); s->solver.nonlinear_iters += v;
-  CVodeGetNumErrTestFails(mem, &v); s->solver.error_test_failures += v;
-  CVodeGetNumNonlinSolvConvFails(mem, &v); s->solver.convergence_failures += v;
-}
+void Accumulate(void* mem, SensitivityStats* s) { cvode_support::Accumulate(mem, &s->solver); }
 
 }  // namespace
 
@@ -331,7 +295,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   store();
   s.mem = CVodeCreate(CV_BDF, s.ctx);
   if (!s.mem) throw SimulationError("CVodeCreate failed");
-  CVodeSetErrHandlerFn(s.mem, ErrorHandler, &d);
+  CVodeSetErrHandlerFn(s.mem, cvode_support::Handler, static_cast<cvode_support::Errors*>(&d));
   Check(CVodeInit(s.mem, Rhs, t0, s.y), "CVodeInit", d);
   Check(CVodeWFtolerances(s.mem, ErrorWeights), "CVodeWFtolerances", d);
   Check(CVodeSetUserData(s.mem, &d), "CVodeSetUserData", d);
