@@ -19,15 +19,6 @@
 namespace wedgeshift {
 namespace {
 
-// Hot loops compiled for AVX2 and for baseline x86-64, picked at load time (as the vector
-// kernels, core/sim/serial_vector_ops.cc).
-// Not under ThreadSanitizer: the clones' ifunc resolvers run while the program is being
-// relocated, before the TSan runtime is up, and crash it (GCC defines __SANITIZE_THREAD__).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
-#define WEDGESHIFT_LOOP_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define WEDGESHIFT_LOOP_CLONES
-#endif
 
 using cvode_support::Check;
 using cvode_support::FormatTime;
@@ -106,8 +97,9 @@ int Root(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
 
 // CVODE's error weights 1 / (rtol |Y_i| + atol_i), with atol_i per entry (the sensitivities'
 // atol · state scale / |p_k|, what CVODES' own default with pbar = p gives).
-// (Three plain loops, so the compiler vectorises them: the weights are recomputed every step.)
-WEDGESHIFT_LOOP_CLONES
+// (Three plain loops, so the compiler vectorises them: the weights are recomputed every step;
+// WEDGESHIFT_VECTOR_CLONES: core/sim/serial_vector_ops.h.)
+WEDGESHIFT_VECTOR_CLONES
 int ErrorWeights(N_Vector y, N_Vector ewt, void* user) {
   auto* d = static_cast<Data*>(user);
   const double* __restrict Y = N_VGetArrayPointer(y);
@@ -151,7 +143,7 @@ int BlockSetup(SUNLinearSolver S, SUNMatrix A) {
 }
 
 // out = M⁻¹ b for one group's m ODE rows (restrict: the compiler keeps out in registers).
-WEDGESHIFT_LOOP_CLONES
+WEDGESHIFT_VECTOR_CLONES
 void ApplyInverse(const double* __restrict Mi, const double* __restrict b, double* __restrict out,
                   int m) {
   for (int i = 0; i < m; ++i) out[i] = 0.0;

@@ -8,17 +8,7 @@
 namespace wedgeshift {
 namespace {
 
-// The loops below are compiled twice, for AVX2 and for the baseline x86-64 (SSE2), and the
-// loader picks the one the CPU runs (GCC function multi-versioning). Elementwise operations
-// only: no reassociation, and no FMA contraction (not in the avx2 target), so both versions
-// give the same bits.
-// Not under ThreadSanitizer: the clones' ifunc resolvers run while the program is being
-// relocated, before the TSan runtime is up, and crash it (GCC defines __SANITIZE_THREAD__).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
-#define WEDGESHIFT_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define WEDGESHIFT_VECTOR_CLONES
-#endif
+// The elementwise loops below carry WEDGESHIFT_VECTOR_CLONES (serial_vector_ops.h).
 
 using Real = sunrealtype;
 using Index = sunindextype;

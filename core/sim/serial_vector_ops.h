@@ -13,6 +13,18 @@
 // library's: tests/core/sim/serial_vector_ops_test.cc compares every operation on random data.
 #include <nvector/nvector_serial.h>
 
+// Hot loops compiled twice, for AVX2 and for the baseline x86-64 (SSE2), the loader picking
+// the one the CPU runs (GCC function multi-versioning). Only for loops whose arithmetic order
+// is written out (elementwise, or explicit partial sums): the compiler reassociates nothing and
+// contracts no FMA (not in the avx2 target), so both give the same bits.
+// Not under ThreadSanitizer: the clones' ifunc resolvers run while the program is being
+// relocated, before the TSan runtime is up, and crash it (GCC defines __SANITIZE_THREAD__).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
+#define WEDGESHIFT_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define WEDGESHIFT_VECTOR_CLONES
+#endif
+
 namespace wedgeshift {
 
 // Installs the compiled operations (elementwise, reductions, fused and vector-array ones) in
