@@ -22,14 +22,16 @@ find_package(nlohmann_json REQUIRED)
 # cmake --install: libraries, headers, the executable, the wedgeshift CMake package.
 include(cmake/WedgeshiftInstall.cmake)
 
-# Libraries, one per top-level folder. core knows Eigen and SUNDIALS only.
+# Libraries, one per top-level folder, in dependency order (nothing includes or links upwards;
+# .ci/layering checks it): core (Eigen + SUNDIALS) → io (files) → optim, calib → studies →
+# design → app (the command-line tool), python.
 add_subdirectory(core)
-add_subdirectory(app)
+add_subdirectory(io)
+add_subdirectory(optim)
 add_subdirectory(calib)
 add_subdirectory(studies)
-# optim/, calib/, studies/ join here as their issues land (they depend on core only).
-add_subdirectory(optim)
-add_subdirectory(optim/design)  # issue 10: actuator design optimisation
+add_subdirectory(design)
+add_subdirectory(app)
 
 # The scenarios and their component files, for installed users (share/wedgeshift/data).
 install(DIRECTORY data DESTINATION ${CMAKE_INSTALL_DATADIR}/wedgeshift)

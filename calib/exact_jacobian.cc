@@ -10,7 +10,7 @@
 
 #include "core/common/parameter_path.h"
 #include "core/sim/gradient.h"
-#include "calib/run_parallel.h"
+#include "core/common/parallel_for.h"
 
 namespace wedgeshift {
 
@@ -81,7 +81,8 @@ bool ExactJacobianSupported(const PreparedFit& fit, int log, const std::vector<d
       std::string e;
       ok[q] = PredictLog(fit, log, xp, &plus[q], &e, DriveKnotChange{}, jr) ? 1 : 0;
     });
-  RunParallel(tasks, threads);
+  ParallelFor(tasks.size(), static_cast<std::size_t>(std::max(1, threads)),
+              [&](std::size_t i, std::size_t) { tasks[i](); });
   if (simulations) *simulations += np + 1;
   if (sensitivity_runs) *sensitivity_runs += 1;
   if (!exact_ok) {

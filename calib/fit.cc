@@ -17,7 +17,7 @@
 
 #include "core/common/error.h"
 #include "calib/exact_jacobian.h"
-#include "calib/run_parallel.h"
+#include "core/common/parallel_for.h"
 #include "calib/multistart.h"
 #include "core/common/parameter_path.h"
 
@@ -71,7 +71,8 @@ class SimulationCache : public ceres::EvaluationCallback {
         ok_[l] = PredictLog(fit_, int(l), x_, &pred_[l], &err) ? 1 : 0;
         if (!ok_[l]) SetError(err);
       });
-    RunParallel(tasks, threads_);
+    ParallelFor(tasks.size(), static_cast<std::size_t>(std::max(1, threads_)),
+                [&](std::size_t i, std::size_t) { tasks[i](); });
     simulations_ += long(tasks.size());
     have_point_ = true;
     have_jacobian_ = false;
@@ -173,7 +174,8 @@ class SimulationCache : public ceres::EvaluationCallback {
           e.ok = LogSignalJacobian(fit_, e.log, x_, e.subset, jacobian_rtol_, &e.run, &e.error);
         });
       for (Job& j : jobs) tasks.push_back([&central_task, &j]() { central_task(j); });
-      RunParallel(tasks, threads_);
+      ParallelFor(tasks.size(), static_cast<std::size_t>(std::max(1, threads_)),
+                  [&](std::size_t i, std::size_t) { tasks[i](); });
     }
     sensitivity_runs_ += long(exact_jobs.size());
     // A failed sensitivity run: that log falls back to central differences at this point.
@@ -191,7 +193,8 @@ class SimulationCache : public ceres::EvaluationCallback {
       central_jobs(&more);
       std::vector<std::function<void()>> tasks;
       for (Job& j : more) tasks.push_back([&central_task, &j]() { central_task(j); });
-      RunParallel(tasks, threads_);
+      ParallelFor(tasks.size(), static_cast<std::size_t>(std::max(1, threads_)),
+                  [&](std::size_t i, std::size_t) { tasks[i](); });
       for (Job& j : more) jobs.push_back(std::move(j));
       for (std::size_t l = 0; l < nl; ++l) central[l] = !exact_[l] || fell_back[l];
     }
@@ -419,7 +422,8 @@ DriveShare DriveCovariance(const PreparedFit& fit, const SimulationCache& cache,
                                    &err, c);
         (side > 0 ? kn.ok_plus : kn.ok_minus) = ok;
       });
-  RunParallel(tasks, threads);
+  ParallelFor(tasks.size(), static_cast<std::size_t>(std::max(1, threads)),
+              [&](std::size_t i, std::size_t) { tasks[i](); });
   out.simulations = long(tasks.size());
 
   // B = J̃ᵀ J̃_v (n × knots), accumulated block by block at the solution.
@@ -552,8 +556,7 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
 
   std::vector<double> z(n);
   for (std::size_t v = 0; v < n; ++v) z[v] = fit.vars[v].initial / fit.vars[v].scale;
-  const int threads = p.solver.threads > 0 ? p.solver.threads
-                                           : int(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = static_cast<int>(ThreadCount(p.solver.threads));
   // Jacobian source per log (solver.jacobian): exact where the sensitivities cover the log's
   // model kind and every one of its model variables, else central differences, with the reason.
   std::vector<char> exact;

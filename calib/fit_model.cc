@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "app/io/overrides.h"
-#include "app/io/scenario_file.h"
+#include "io/overrides.h"
+#include "io/scenario_file.h"
 #include "calib/profile_path.h"
 #include "calib/resample.h"
 #include "core/common/error.h"

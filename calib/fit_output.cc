@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/io/atomic_dir.h"
-#include "app/io/csv_writer.h"
-#include "app/io/output_files.h"
+#include "io/atomic_dir.h"
+#include "io/csv_writer.h"
+#include "io/output_files.h"
 #include "calib/fit_report.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"

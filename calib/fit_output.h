@@ -15,7 +15,7 @@ namespace wedgeshift {
 
 std::string FittedYaml(const PreparedFit& fit, const FitResult& result, const std::string& out_dir);
 std::string SummaryJson(const PreparedFit& fit, const FitResult& result);
-// Writes all four files into out_dir as one folder (app/io/atomic_dir.h: all or nothing).
+// Writes all four files into out_dir as one folder (io/atomic_dir.h: all or nothing).
 // Throws InputError when it cannot write.
 void WriteFitOutputs(const PreparedFit& fit, const FitResult& result, const std::string& out_dir);
 

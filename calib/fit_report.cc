@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <sstream>
 
-#include "app/io/html_report.h"
-#include "app/io/output_files.h"
-#include "app/io/report_charts.h"
+#include "io/html_report.h"
+#include "io/output_files.h"
+#include "io/report_charts.h"
 #include "core/common/parameter_path.h"
 
 namespace wedgeshift {
@@ -198,7 +198,7 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
        "</span><span style=\"color:#999\">— initial</span><span style=\"color:#1f77b4\">— "
        "fitted</span></p>\n" << ChartControls();
   // Each log's measured / initial / fitted signal is also an interactive chart (the same as
-  // the simulation reports': app/io/report_charts.h), all zoomed together; its SVG stays as
+  // the simulation reports': io/report_charts.h), all zoomed together; its SVG stays as
   // the fallback.
   std::vector<ChartPanel> charts;
   for (const FitBlockResult& b : r.blocks) {

@@ -1,5 +1,5 @@
 #pragma once
-// The calibration log reader: CSV as bench and dyno tools export it. Unlike app/io/csv.h (the
+// The calibration log reader: CSV as bench and dyno tools export it. Unlike io/csv.h (the
 // strict numeric tables of profile inputs) a log may have
 //   - ';' or ',' separators (detected from the header row), decimal commas when ';' separates,
 //   - quoted fields ("Motor_I [mA]", "1,25", "a ""quoted"" word"),

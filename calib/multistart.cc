@@ -1,26 +1,10 @@
 #include "calib/multistart.h"
 
+#include "core/common/samplers.h"
+
 #include <stdexcept>
 
 namespace wedgeshift {
-
-std::vector<double> HaltonPoint(long index, int d) {
-  static const int kPrimes[32] = {2,  3,  5,  7,  11, 13, 17, 19, 23, 29, 31, 37,  41,  43,  47,  53,
-                                  59, 61, 67, 71, 73, 79, 83, 89, 97, 101, 103, 107, 109, 113, 127, 131};
-  if (d < 0 || d > 32) throw std::invalid_argument("HaltonPoint: dimension must be 0-32");
-  std::vector<double> u(d);
-  for (int j = 0; j < d; ++j) {
-    // Radical inverse of index + 1 in base p (index + 1 skips the all-zero first point).
-    const int p = kPrimes[j];
-    double f = 1.0, r = 0.0;
-    for (long i = index + 1; i > 0; i /= p) {
-      f /= p;
-      r += f * double(i % p);
-    }
-    u[j] = r;
-  }
-  return u;
-}
 
 std::vector<std::vector<double>> MultistartPoints(const std::vector<double>& initial,
                                                   const std::vector<double>& lower,

@@ -5,18 +5,12 @@
 // polish of the best), the lowest final cost wins. A local least-squares solver ends in the
 // basin it starts in; a low-discrepancy set covers the box evenly with few points (unlike
 // random starts, no two land close together), so K points sample K basins at most.
-//
-// Halton rather than studies/samplers.h: calib must not depend on studies (studies may well
-// come to use fits), and the sequence is ten lines.
+// (HaltonPoint: core/common/samplers.h, the toolkit's one sampler family.)
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace wedgeshift {
-
-// Point `index` (0-based; index 0 is the sequence's first point, not the origin) of the
-// d-dimensional Halton sequence in [0, 1)^d, bases the first d primes (d ≤ 32).
-std::vector<double> HaltonPoint(long index, int d);
 
 // The K start points: start 0 is `initial`, start k ≥ 1 is lower + u_k (upper − lower) with
 // u_k the (k−1)-th Halton point shifted by half a cell so no start sits on a bound.

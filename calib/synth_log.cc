@@ -8,8 +8,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "app/io/overrides.h"
-#include "app/io/scenario_file.h"
+#include "io/overrides.h"
+#include "io/scenario_file.h"
 #include "calib/resample.h"
 #include "calib/yaml_util.h"
 #include "core/common/error.h"

@@ -1,5 +1,5 @@
 # The installed CMake package: `cmake --install build --prefix P` puts the libraries in P/lib,
-# their headers in P/include/wedgeshift (the #include paths stay "core/...", "app/io/...") and
+# their headers in P/include/wedgeshift (the #include paths stay "core/...", "io/...") and
 # P/lib/cmake/wedgeshift/wedgeshiftConfig.cmake, so that another project does
 #
 #   find_package(wedgeshift CONFIG REQUIRED)       # with CMAKE_PREFIX_PATH=P

@@ -17,4 +17,3 @@ target_compile_options(wedgeshift_optim PRIVATE -Wall -Wextra)
 # library on purpose: Debian's MUMPS (Ipopt's linear solver) ships libmpiseq, which exports
 # dummy C MPI symbols (MPI_Init, MPI_Comm_rank); with Ipopt first in the executable's
 # libraries they shadow OpenMPI's and every `study` rank believes it is rank 0 of 1.
-target_link_libraries(wedgeshift PRIVATE wedgeshift_optim)

@@ -101,7 +101,7 @@ std::string RunNlopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
   // The stochastic algorithms (GN_ISRES, GN_CRS2_LM, MLSL, ESCH, STOGO_RAND) seed from the
   // clock unless told: seed them from solver.seed, so a rerun (and a killed run's replay from
   // the cache) takes the same path. Only them: NLopt's generator is shared by the thread, and a
-  // caller's own stochastic search around this one (optim/design's outer stage) keeps its stream.
+  // caller's own stochastic search around this one (design's outer stage) keeps its stream.
   for (const char* r : {"ISRES", "CRS", "MLSL", "ESCH", "STOGO_RAND"})
     if (algorithm.find(r) != std::string::npos) {
       nlopt::srand(o.seed);

@@ -1,6 +1,6 @@
 #pragma once
 // The optimisation problem file (YAML, data/optim/*.yaml), read by the strict reader of
-// app/io/yaml_archive.h (unknown keys, types and ranges give one-line errors naming the file
+// io/yaml_archive.h (unknown keys, types and ranges give one-line errors naming the file
 // and the key):
 //
 //   name: upshift_1_2_slope_a

@@ -13,11 +13,12 @@
 #include <sstream>
 #include <thread>
 
-#include "app/io/overrides.h"
-#include "app/io/scenario_file.h"
-#include "app/io/yaml_archive.h"
+#include "io/overrides.h"
+#include "io/scenario_file.h"
+#include "io/yaml_archive.h"
 #include "core/common/config_check.h"
 #include "core/common/error.h"
+#include "core/common/parallel_for.h"
 #include "core/sim/gradient.h"
 
 namespace wedgeshift {
@@ -333,20 +334,11 @@ PointValue ShiftProblem::EvaluateIn(Slot* slot, const std::vector<double>& x) co
 
 void ShiftProblem::ForEachOnSlots(std::size_t count,
                                   const std::function<void(Slot*, std::size_t)>& f) const {
-  // Items 0..count-1 taken from one counter by one thread per slot (each slot owns its
-  // scenario copies), or on the calling thread when one slot or one item.
-  std::atomic<std::size_t> next{0};
-  const auto work = [&](Slot* slot) {
-    for (std::size_t w = next++; w < count; w = next++) f(slot, w);
-  };
-  const std::size_t nt = std::min(slots_.size(), count);
-  if (nt <= 1) {
-    work(slots_[0].get());
-    return;
-  }
-  std::vector<std::thread> threads;
-  for (std::size_t t = 0; t < nt; ++t) threads.emplace_back(work, slots_[t].get());
-  for (std::thread& t : threads) t.join();
+  // Items 0..count-1 on one worker per slot (each slot owns its scenario copies), the calling
+  // thread being the first.
+  ParallelFor(count, slots_.size(), [&](std::size_t w, std::size_t worker) {
+    f(slots_[worker].get(), w);
+  });
 }
 
 std::string ShiftProblem::CacheKey(const std::vector<double>& x) const {

@@ -8,28 +8,10 @@
 
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
+#include "core/common/samplers.h"
 #include "optim/solver_internal.h"
 
 namespace wedgeshift {
-
-std::vector<std::vector<double>> LatinHypercube(std::size_t count, const std::vector<double>& lo,
-                                                const std::vector<double>& hi, unsigned seed) {
-  // One stratum per point and variable, the strata shuffled per variable (McKay et al. 1979);
-  // std::mt19937 and integer arithmetic only, so the points are the same on every platform.
-  std::mt19937 rng(seed);
-  const std::size_t n = lo.size();
-  std::vector<std::vector<double>> pts(count, std::vector<double>(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<std::size_t> perm(count);
-    std::iota(perm.begin(), perm.end(), 0);
-    for (std::size_t k = count; k > 1; --k) std::swap(perm[k - 1], perm[rng() % k]);
-    for (std::size_t k = 0; k < count; ++k) {
-      const double u = (static_cast<double>(perm[k]) + (rng() % 1000000) / 1e6) / count;
-      pts[k][i] = lo[i] + u * (hi[i] - lo[i]);
-    }
-  }
-  return pts;
-}
 
 std::vector<std::string> GradientModeNames() { return {"exact", "finite_difference"}; }
 
@@ -63,7 +45,9 @@ OptimResult Optimise(NlpProblem* problem, const OptimOptions& o, const ProgressF
 
   std::vector<std::vector<double>> starts = {y0};
   if (o.starts > 1)
-    for (const auto& x : LatinHypercube(o.starts - 1, problem->lower(), problem->upper(), o.seed))
+    for (const auto& x : ScaleToBox(LatinHypercube(static_cast<int>(problem->lower().size()),
+                                                   static_cast<long>(o.starts - 1), o.seed, 1),
+                                    problem->lower(), problem->upper()))
       starts.push_back(t.ToY(x));
   std::string status;
   std::size_t iterations = 0;

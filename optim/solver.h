@@ -86,10 +86,6 @@ using ProgressFn = std::function<void(const HistoryRow&)>;
 OptimResult Optimise(NlpProblem* problem, const OptimOptions& options,
                      const ProgressFn& progress = {});
 
-// `count` seeded Latin-hypercube points in the box [lo, hi] (the multi-start points).
-std::vector<std::vector<double>> LatinHypercube(std::size_t count, const std::vector<double>& lo,
-                                                const std::vector<double>& hi, unsigned seed);
-
 // The NLopt algorithms accepted after "nlopt:" (for messages and --help).
 std::vector<std::string> NloptAlgorithmNames();
 

@@ -33,13 +33,11 @@ if(TARGET wedgeshift_calib)
   target_link_libraries(wedgeshift_python PRIVATE wedgeshift_calib)
   target_compile_definitions(wedgeshift_python PRIVATE WEDGESHIFT_HAVE_CALIB)
 endif()
-# optimise: the one-problem run with its outputs lives with the CLI (app/cli/optimise_*.cc,
-# run_output.cc); the module compiles those four files rather than duplicating them.
+# optimise: RunShiftOptimisation (optim/optimise_job.h), the call the CLI makes; the module
+# compiles no app/ source.
 if(TARGET wedgeshift_optim)
-  target_sources(wedgeshift_python PRIVATE bind_optim.cc
-    ${PROJECT_SOURCE_DIR}/app/cli/optimise_command.cc ${PROJECT_SOURCE_DIR}/app/cli/optimise_batch.cc
-    ${PROJECT_SOURCE_DIR}/app/cli/optimise_report.cc ${PROJECT_SOURCE_DIR}/app/cli/run_output.cc)
-  target_link_libraries(wedgeshift_python PRIVATE wedgeshift_optim CLI11::CLI11)
+  target_sources(wedgeshift_python PRIVATE bind_optim.cc)
+  target_link_libraries(wedgeshift_python PRIVATE wedgeshift_optim)
   target_compile_definitions(wedgeshift_python PRIVATE WEDGESHIFT_HAVE_OPTIM)
 endif()
 # Installed next to the Python of the prefix: <prefix>/lib/python3/dist-packages.

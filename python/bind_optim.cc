@@ -1,7 +1,6 @@
 // wedgeshift.optimise(problem, out, ...): a shift-calibration optimisation as `wedgeshift
-// optimise` runs it (app/cli/optimise_command.h: OptimiseOne, compiled into the module with
-// the report writer), with the GIL released while the solver and the simulations run;
-// returns summary.json as a dict.
+// optimise` runs it (optim/optimise_job.h: RunShiftOptimisation), with the GIL released while
+// the solver and the simulations run; returns the job's summary as a dict.
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -9,7 +8,7 @@
 
 #include <pybind11/pybind11.h>
 
-#include "app/cli/optimise_command.h"
+#include "optim/optimise_job.h"
 #include "core/common/error.h"
 #include "optim/shift_problem.h"
 #include "python/bindings.h"
@@ -26,7 +25,7 @@ void BindOptim(py::module_& m) {
         for (const auto& [name, v] : {std::pair<const char*, int>{"max_evaluations", max_evaluations},
                                       {"starts", starts}, {"jobs", jobs}})
           if (v < 0) throw InputError(std::string("optimise: ") + name + " " + std::to_string(v) + " is below 0");
-        OptimiseArgs a;
+        ShiftOptimisationOptions a;
         a.problem = problem;
         a.out_dir = out;
         a.solver = solver;
@@ -39,14 +38,9 @@ void BindOptim(py::module_& m) {
         {
           py::gil_scoped_release free;
           TuneAllocatorForManyRuns();
-          std::ostringstream lines;  // the CLI's summary line; the dict carries the same
-          const OptimiseOutcome oc = OptimiseOne(a, lines, /*show_progress=*/false);
+          const ShiftOptimisationSummary oc = RunShiftOptimisation(a);
           dir = oc.dir;
-          std::ifstream in(dir + "/summary.json");
-          std::stringstream s;
-          s << in.rdbuf();
-          summary = s.str();
-          if (summary.empty()) throw InputError(dir + "/summary.json: missing after the run");
+          summary = oc.summary_json;
         }
         py::dict d = py::module_::import("json").attr("loads")(summary);
         d["out_dir"] = dir;

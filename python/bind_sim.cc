@@ -9,8 +9,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "app/io/overrides.h"
-#include "app/io/scenario_file.h"
+#include "io/overrides.h"
+#include "io/scenario_file.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 #include "core/sim/scenario.h"

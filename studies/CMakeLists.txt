@@ -1,6 +1,6 @@
 # wedgeshift_studies: design trade studies (study files, samplers, evaluation, SQLite store,
 # analysis, report). Depends on core + io + SQLite. MPI lives in wedgeshift_studies_mpi (the
-# study's MPI runner and the coordinator/worker loop it shares with optim/design's,
+# study's MPI runner and the coordinator/worker loop it shares with design's,
 # mpi/mpi_farm.h), so everything else builds without it.
 find_package(SQLite3 REQUIRED)
 file(GLOB STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
@@ -26,7 +26,6 @@ target_compile_options(wedgeshift_studies_mpi PRIVATE -Wall -Wextra)
 wedgeshift_install_library(wedgeshift_studies_mpi studies_mpi NO_HEADERS)
 
 # The `study` and `study-report` subcommands (app/cli/study_command.cc) need these.
-target_link_libraries(wedgeshift PRIVATE wedgeshift_studies_mpi)
 
 # Per-point calibration (studies/nested/): the evaluator's hook bound to optim/. A library of its
 # own, linked into the tool after wedgeshift_studies_mpi (see optim/CMakeLists.txt: MUMPS's
@@ -34,4 +33,3 @@ target_link_libraries(wedgeshift PRIVATE wedgeshift_studies_mpi)
 add_library(wedgeshift_studies_nested STATIC ${CMAKE_CURRENT_SOURCE_DIR}/nested/nested_calibration.cc)
 target_link_libraries(wedgeshift_studies_nested PUBLIC wedgeshift_studies wedgeshift_optim)
 target_compile_options(wedgeshift_studies_nested PRIVATE -Wall -Wextra)
-target_link_libraries(wedgeshift PRIVATE wedgeshift_studies_nested)

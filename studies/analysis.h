@@ -5,15 +5,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "studies/samplers.h"
+#include "core/common/pareto.h"
+#include "core/common/samplers.h"
 
 namespace wedgeshift {
 
-// Indices of the non-dominated rows of objs[row][k]; minimise[k] false = maximise. Rows with a
-// non-finite objective are skipped. A row dominates another when it is no worse in every
-// objective and better in one; equal rows are all kept. Increasing order.
-std::vector<std::size_t> ParetoFront(const std::vector<std::vector<double>>& objs,
-                                     const std::vector<bool>& minimise);
 
 // Mean of y over the rows whose x falls in each bin: the distinct values when there are at
 // most `max_levels` of them (levels, grids), else `bins` equal-count (quantile) bins.

@@ -3,7 +3,7 @@
 // levels or distribution. The same on every thread and rank (deterministic from the file).
 #include <vector>
 
-#include "studies/samplers.h"
+#include "core/common/samplers.h"
 #include "studies/study_spec.h"
 
 namespace wedgeshift {

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 
-#include "app/io/overrides.h"
-#include "app/io/scenario_file.h"
-#include "app/io/yaml_archive.h"
+#include "io/overrides.h"
+#include "io/scenario_file.h"
+#include "io/yaml_archive.h"
 #include "core/actuator/wedge_statics.h"
 #include "core/common/error.h"
 #include "core/sim/simulate.h"

@@ -50,7 +50,7 @@ using CalibrationBinder =
 
 // Per-point run folders, on request (`study --run-folders`): called after each scenario run
 // with the point, the scenario label, the resolved scenario and the outcome. The CLI binds it
-// to app/cli/run_output.h's WriteRunFolder (DIR/runs/<point>/<label>/).
+// to io/run_output.h's WriteRunFolder (DIR/runs/<point>/<label>/).
 using RunFolderHook = std::function<void(long point, const std::string& scenario_label,
                                          const Scenario& scenario, const SimulateOutcome& outcome)>;
 

@@ -1,9 +1,9 @@
 #pragma once
-// A study's progress line: the common Progress (app/io/progress.h) counting points, with the
+// A study's progress line: the common Progress (io/progress.h) counting points, with the
 // failed / infeasible counts as its detail. Shared by the thread and the MPI runner.
 #include <string>
 
-#include "app/io/progress.h"
+#include "io/progress.h"
 #include "studies/study_runner.h"
 
 namespace wedgeshift {

@@ -8,8 +8,8 @@
 #include <limits>
 #include <sstream>
 
-#include "app/io/output_files.h"
-#include "app/io/report_charts.h"
+#include "io/output_files.h"
+#include "io/report_charts.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 #include "studies/analysis.h"
@@ -209,7 +209,7 @@ void ParetoPlots(const StudySpec& spec, const Data& d, const std::vector<std::si
   o << "</div>\n";
 }
 
-// Each main-effect panel is also an interactive chart (app/io/report_charts.h, as in the
+// Each main-effect panel is also an interactive chart (io/report_charts.h, as in the
 // simulation, optimiser and fit reports): the same x (position in the range) on all, so
 // zooming one zooms all; the values under the cursor. The SVG stays as the fallback.
 void MainEffectPlots(const Data& d, const std::vector<std::size_t>& outs, std::ostream& o,

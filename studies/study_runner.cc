@@ -9,11 +9,13 @@
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
 
 #include "core/common/error.h"
+#include "core/common/parallel_for.h"
 #include "studies/progress.h"
 #include "studies/study_report.h"
 
@@ -102,63 +104,62 @@ StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
   Progress progress(opt.log, StudyProgressOptions(opt, s));
 
   const std::vector<long>& pending = study->pending;
-  std::atomic<std::size_t> next{0};
+  const std::size_t jobs = static_cast<std::size_t>(std::max(1, opt.jobs));
   std::mutex mu;
   std::condition_variable cv;
   std::vector<EvalResult> queue;
-  int running = std::max(1, opt.jobs);
+  bool running = true;
   std::string worker_error;
+  std::atomic<bool> stop{false};
 
-  auto work = [&]() {
+  // The evaluations on the shared pool (core/common/parallel_for.h), run from one background
+  // thread while this one stores the finished batches; one EvalContext per worker.
+  std::vector<std::unique_ptr<EvalContext>> contexts(jobs);
+  std::thread pool([&] {
     try {
-      EvalContext ctx(*study->evaluator);
-      for (;;) {
-        const std::size_t k = next.fetch_add(1);
-        if (k >= pending.size()) break;
+      ParallelFor(pending.size(), jobs, [&](std::size_t k, std::size_t worker) {
+        if (stop) return;
+        if (!contexts[worker]) contexts[worker] = std::make_unique<EvalContext>(*study->evaluator);
         const long point = pending[k];
-        EvalResult r = ctx.Evaluate(point, study->design.values[point]);
+        EvalResult r = contexts[worker]->Evaluate(point, study->design.values[point]);
         std::lock_guard<std::mutex> lock(mu);
         queue.push_back(std::move(r));
         cv.notify_one();
-      }
+      });
     } catch (const std::exception& e) {
       std::lock_guard<std::mutex> lock(mu);
       if (worker_error.empty()) worker_error = e.what();
     }
     std::lock_guard<std::mutex> lock(mu);
-    --running;
+    running = false;
     cv.notify_one();
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, opt.jobs); ++j) threads.emplace_back(work);
+  });
 
   long done = s.done_before;
   // On an error here (the store cannot be written) stop the workers before unwinding: a
   // joinable std::thread must not be destroyed.
-  struct JoinAll {
-    std::vector<std::thread>* threads;
-    std::atomic<std::size_t>* next;
-    std::size_t end;
-    ~JoinAll() {
-      next->store(end);
-      for (std::thread& t : *threads)
-        if (t.joinable()) t.join();
+  struct JoinOnExit {
+    std::thread* pool;
+    std::atomic<bool>* stop;
+    ~JoinOnExit() {
+      stop->store(true);
+      if (pool->joinable()) pool->join();
     }
-  } join_all{&threads, &next, pending.size()};
+  } join_on_exit{&pool, &stop};
   for (;;) {
     std::vector<EvalResult> batch;
     bool finished = false;
     {
       std::unique_lock<std::mutex> lock(mu);
-      cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return !queue.empty() || running == 0; });
+      cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return !queue.empty() || !running; });
       batch.swap(queue);
-      finished = running == 0 && batch.empty();
+      finished = !running && batch.empty();
     }
     if (!batch.empty()) StoreBatch(study, batch, &s, &done);
     if (finished) break;
     progress.Update(done, StudyProgressDetail(s));
   }
-  for (std::thread& t : threads) t.join();
+  pool.join();
   if (!worker_error.empty()) throw InputError(worker_error);
   progress.Finish(done, StudyProgressDetail(s));
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

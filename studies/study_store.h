@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "app/io/sqlite_store.h"
+#include "io/sqlite_store.h"
 #include "studies/evaluator.h"
 
 namespace wedgeshift {
@@ -55,7 +55,7 @@ class StudyStore {
 
  private:
   void Exec(const std::string& sql) const { store_.Exec(sql); }
-  SqliteStore store_;  // WAL, meta table (app/io/sqlite_store.h)
+  SqliteStore store_;  // WAL, meta table (io/sqlite_store.h)
   struct Cache;
   std::unique_ptr<Cache> cache_;
 };

@@ -8,6 +8,13 @@ target_link_libraries(core_tests PRIVATE wedgeshift_core GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
+# io/ (files: YAML, CSV, SQLite, run folders): its own binary, no tool needed.
+file(GLOB_RECURSE IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cc)
+add_executable(io_tests ${IO_TESTS})
+target_link_libraries(io_tests PRIVATE wedgeshift_io GTest::gtest_main)
+target_compile_definitions(io_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
+
 file(GLOB_RECURSE APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cc)
 add_executable(app_tests ${APP_TESTS})
 target_link_libraries(app_tests PRIVATE wedgeshift_io GTest::gtest_main)
@@ -64,7 +71,7 @@ target_compile_definitions(optim_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_
                                                WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>")
 add_dependencies(optim_tests wedgeshift)
 gtest_discover_tests(optim_tests DISCOVERY_TIMEOUT 60)
-# optim/design/ (issue 10): the design search on a toy nested problem (known optimum, resume
+# design/ (issue 10): the design search on a toy nested problem (known optimum, resume
 # after SIGKILL, the self-locking constraint binding) and `wedgeshift design` on a tiny problem
 # (threads, 2 MPI ranks, SIGKILL inside the sampled batch).
 file(GLOB_RECURSE DESIGN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/design/*_test.cc)

@@ -13,14 +13,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/cli/design_output.h"
-#include "app/io/atomic_dir.h"
-#include "app/io/progress.h"
+#include "design/design_output.h"
+#include "io/atomic_dir.h"
+#include "io/progress.h"
 #include "core/common/error.h"
-#include "optim/design/design_engine.h"
-#include "optim/design/design_model.h"
-#include "optim/design/design_mpi.h"
-#include "optim/design/design_store.h"
+#include "core/common/parallel_for.h"
+#include "design/design_engine.h"
+#include "design/design_model.h"
+#include "design/design_mpi.h"
+#include "design/design_store.h"
 #include "optim/shift_problem.h"
 #include "studies/mpi_runner.h"
 #include "studies/study_store.h"
@@ -47,7 +48,7 @@ std::string ProblemHash(const DesignProblemFile& pf, const std::string& file) {
 }
 
 // Evaluations, rate and ETA against the search's budget, through the common progress line
-// (app/io/progress.h): refreshed in place on a terminal, a plain line every 10 s otherwise.
+// (io/progress.h): refreshed in place on a terminal, a plain line every 10 s otherwise.
 class DesignProgressLine {
  public:
   DesignProgressLine(std::size_t budget, std::size_t stored) : progress_(&std::cerr, Options(budget, stored)) {}
@@ -107,8 +108,7 @@ int RunDesign(const DesignArgs& args, std::ostream& out, const DesignBatchRunner
   TuneAllocatorForManyRuns();
   const DesignProblemFile pf = LoadDesignProblemFile(args.problem);
   const std::string dir = args.out_dir.empty() ? "runs/design/" + pf.name : args.out_dir;
-  const std::size_t jobs = args.jobs > 0 ? static_cast<std::size_t>(args.jobs)
-                                         : std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t jobs = ThreadCount(args.jobs);
   ActuatorDesignModel model(pf, args.problem);
   // Lock and stage the output first (a second run on DIR is refused before any work).
   AtomicDir outdir(dir, {});

@@ -1,7 +1,7 @@
 #pragma once
 // `wedgeshift design PROBLEM.yaml --out DIR [--jobs N] [--restart]` (issue 10): the actuator
-// design optimisation of optim/design/ (α, n and the rest, each design judged with its own
-// robust calibrations). Writes, all-or-nothing (app/io/atomic_dir.h):
+// design optimisation of design/ (α, n and the rest, each design judged with its own
+// robust calibrations). Writes, all-or-nothing (io/atomic_dir.h):
 //   DIR/design.yaml                 the optimum as a `set:` overlay of hardware keys
 //   DIR/calibrations/<shift>/       calibration.yaml, scenario.yaml (design + calibration)
 //   DIR/calibrations/calibrations.dcm   every shift's calibration (ASAM DCM 2.0)
@@ -14,7 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "optim/design/design_engine.h"
+#include "design/design_engine.h"
 
 namespace wedgeshift {
 

@@ -13,8 +13,8 @@
 #include "calib/fit_output.h"
 #include "calib/fit_problem.h"
 #include "calib/paper_losses.h"
-#include "app/io/progress.h"
-#include "app/io/scenario_file.h"
+#include "io/progress.h"
+#include "io/scenario_file.h"
 #include "calib/synth_log.h"
 #include "core/common/parameter_path.h"
 

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/commands.h"
-#include "app/io/yaml_archive.h"
+#include "io/yaml_archive.h"
 #include "core/powertrain/gearbox.h"
 
 namespace wedgeshift {

@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/io/overrides.h"
-#include "app/io/output_files.h"
-#include "app/io/scenario_file.h"
+#include "io/overrides.h"
+#include "io/output_files.h"
+#include "io/scenario_file.h"
 #include "core/common/error.h"
 #include "core/sim/gradient.h"
 

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "app/cli/report_command.h"
-#include "app/cli/run_output.h"
-#include "app/io/csv_writer.h"
-#include "app/io/progress.h"
-#include "app/io/scenario_file.h"
+#include "io/run_output.h"
+#include "io/csv_writer.h"
+#include "io/progress.h"
+#include "io/scenario_file.h"
 #include "core/common/error.h"
 #include "core/sim/simulate.h"
 

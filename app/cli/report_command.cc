@@ -1,6 +1,6 @@
 #include "app/cli/report_command.h"
 
-#include "app/io/html_report.h"
+#include "io/html_report.h"
 
 namespace wedgeshift {
 

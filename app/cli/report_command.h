@@ -1,6 +1,6 @@
 #pragma once
 // `wedgeshift report RUN_DIR... [--out FILE.html]`: one self-contained HTML file over several run
-// folders, the paper's Figs 11–13 overlaid per run plus a metrics table (app/io/html_report.h).
+// folders, the paper's Figs 11–13 overlaid per run plus a metrics table (io/html_report.h).
 #include <ostream>
 #include <string>
 #include <vector>

@@ -5,10 +5,10 @@
 #include <iostream>
 
 #include "app/cli/commands.h"
-#include "app/cli/run_output.h"
-#include "app/io/overrides.h"
-#include "app/io/scenario_file.h"
-#include "app/io/yaml_archive.h"
+#include "io/run_output.h"
+#include "io/overrides.h"
+#include "io/scenario_file.h"
+#include "io/yaml_archive.h"
 #include "core/common/parameter_path.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulate.h"

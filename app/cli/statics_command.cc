@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/commands.h"
-#include "app/io/yaml_archive.h"
+#include "io/yaml_archive.h"
 #include "core/actuator/dual_wedge.h"
 #include "core/actuator/wedge_statics.h"
 

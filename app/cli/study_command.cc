@@ -9,7 +9,8 @@
 #include <iostream>
 #include <thread>
 
-#include "app/cli/run_output.h"
+#include "core/common/parallel_for.h"
+#include "io/run_output.h"
 #include "studies/mpi_runner.h"
 #include "studies/nested/nested_calibration.h"
 #include "studies/study_report.h"
@@ -62,8 +63,7 @@ int StudyCommands::Run(std::ostream& out) const {
   StudyOptions opt;
   opt.study_file = study_file;
   opt.out_dir = out_dir.empty() ? "runs/" + std::filesystem::path(study_file).stem().string() : out_dir;
-  const unsigned cores = std::thread::hardware_concurrency();
-  opt.jobs = jobs > 0 ? jobs : static_cast<int>(cores > 0 ? cores : 1);
+  opt.jobs = static_cast<int>(ThreadCount(jobs));
   opt.restart = restart;
   opt.log = &std::cerr;
   opt.tty = ::isatty(2) != 0;

@@ -12,7 +12,7 @@
 // `list.2`) or, if the element has a Text field `name`, by that name (`list.CB26`).
 //
 // The string helpers below (path splitting, nearest-name suggestions, number and unit
-// formatting) are shared with the YAML archives in app/io so that every message reads alike.
+// formatting) are shared with the YAML archives in io/ so that every message reads alike.
 #include <cstddef>
 #include <string>
 #include <utility>

@@ -20,7 +20,7 @@ constexpr double kSnapTol = 1e-12;
 
 // "<file>: key" at a file's root, "<file>: a.key" deeper (core/common/parameter_path.h); a
 // bare key path ("gearbox", from Build()) just gets ".key". A file's root may be shown as
-// "<file> (for powertrain.gearbox)" (app/io/yaml_archive.h).
+// "<file> (for powertrain.gearbox)" (io/yaml_archive.h).
 std::string Key(const std::string& where, const std::string& sub) {
   if (where.empty()) return sub;
   const auto ends = [&](const char* tail) {

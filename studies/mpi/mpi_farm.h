@@ -1,6 +1,6 @@
 #pragma once
 // The coordinator/worker loop of every MPI job of the tool (`study` and `design` under mpirun,
-// studies/mpi_runner.h, optim/design/design_mpi.h): rank 0 hands jobs out one at a time to
+// studies/mpi_runner.h, design/design_mpi.h): rank 0 hands jobs out one at a time to
 // whichever rank is free (dynamic distribution), evaluates jobs itself on one thread meanwhile
 // (MPI_THREAD_FUNNELED: only the calling thread talks MPI) and receives every result; the other
 // ranks only serve jobs. Messages are bytes: what a job and a result hold is the caller's.

@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "app/io/scenario_file.h"
+#include "io/scenario_file.h"
 #include "core/shift/shift_calibration.h"
-#include "app/io/yaml_archive.h"
+#include "io/yaml_archive.h"
 #include "core/actuator/dual_wedge.h"
 #include "core/actuator/hydraulic.h"
 #include "core/clutch/friction.h"

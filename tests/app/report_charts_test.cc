@@ -1,4 +1,4 @@
-// The report's interactive charts (dygraphs, app/io/report_charts.js): the default view, the
+// The report's interactive charts (dygraphs, io/report_charts.js): the default view, the
 // data the page carries, and the page in headless Chromium (charts drawn, zoom synchronised).
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/io/html_report.h"
-#include "app/io/report_scripts.h"
+#include "io/html_report.h"
+#include "io/report_scripts.h"
 #include "tests/app/test_support/chromium.h"
 #include "tests/app/test_support/cli_text.h"
 #include "core/common/error.h"

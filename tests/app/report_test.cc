@@ -1,4 +1,4 @@
-#include "app/io/html_report.h"
+#include "io/html_report.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "app/io/report_scripts.h"
+#include "io/report_scripts.h"
 #include "tests/app/test_support/chromium.h"
 #include "tests/app/test_support/cli_text.h"
 #include "core/common/error.h"

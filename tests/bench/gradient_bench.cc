@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "app/io/scenario_file.h"
+#include "io/scenario_file.h"
 #include "core/sim/gradient.h"
 #include "core/sim/simulate.h"
 

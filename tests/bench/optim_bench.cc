@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "app/io/scenario_file.h"
+#include "io/scenario_file.h"
 #include "core/common/config_check.h"
 #include "optim/shift_problem.h"
 #include "optim/solver.h"

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "app/io/scenario_file.h"
-#include "app/io/yaml_archive.h"
+#include "io/scenario_file.h"
+#include "io/yaml_archive.h"
 #include "core/sim/simulate.h"
 
 namespace wedgeshift {

@@ -16,7 +16,7 @@
 #include "calib/fit_problem.h"
 #include "calib/synth_log.h"
 #include "core/common/error.h"
-#include "app/io/report_charts.h"
+#include "io/report_charts.h"
 #include "tests/app/test_support/chromium.h"
 
 namespace wedgeshift {

@@ -19,13 +19,13 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "app/io/scenario_file.h"
-#include "app/io/yaml_archive.h"
+#include "io/scenario_file.h"
+#include "io/yaml_archive.h"
 #include "core/actuator/wedge_statics.h"
 #include "core/sim/simulate.h"
-#include "optim/design/design_engine.h"
-#include "optim/design/design_model.h"
-#include "optim/design/design_problem.h"
+#include "design/design_engine.h"
+#include "design/design_model.h"
+#include "design/design_problem.h"
 #include "optim/problem_file.h"
 #include "optim/shift_problem.h"
 #include "tests/app/test_support/cli_text.h"

@@ -19,12 +19,12 @@
 
 #include <gtest/gtest.h>
 
-#include "optim/design/design_engine.h"
-#include "optim/design/design_model.h"
-#include "optim/design/design_store.h"
+#include "design/design_engine.h"
+#include "design/design_model.h"
+#include "design/design_store.h"
 #include "optim/nlp.h"
 #include "optim/solver.h"
-#include "studies/samplers.h"
+#include "core/common/samplers.h"
 
 namespace wedgeshift {
 namespace {

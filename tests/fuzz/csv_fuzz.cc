@@ -5,7 +5,7 @@
 // throw InputError.
 #include <cmath>
 
-#include "app/io/csv.h"
+#include "io/csv.h"
 #include "tests/fuzz/fuzz_support.h"
 
 using namespace wedgeshift;

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/io/yaml_archive.h"
+#include "io/yaml_archive.h"
 #include "core/common/field.h"
 #include "core/common/profile.h"
 #include "tests/fuzz/fuzz_support.h"

@@ -6,9 +6,9 @@
 // back to the same text, and whose every listed parameter resolves.
 #include <cstdio>
 
-#include "app/io/overrides.h"
-#include "app/io/scenario_file.h"
-#include "app/io/yaml_archive.h"
+#include "io/overrides.h"
+#include "io/scenario_file.h"
+#include "io/yaml_archive.h"
 #include "core/common/parameter_path.h"
 #include "core/sim/scenario.h"
 #include "tests/fuzz/fuzz_support.h"

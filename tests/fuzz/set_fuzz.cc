@@ -7,9 +7,9 @@
 // written YAML loads back to the same text.
 #include <cstdlib>
 
-#include "app/io/overrides.h"
-#include "app/io/scenario_file.h"
-#include "app/io/yaml_archive.h"
+#include "io/overrides.h"
+#include "io/scenario_file.h"
+#include "io/yaml_archive.h"
 #include "core/common/parameter_path.h"
 #include "core/sim/scenario.h"
 #include "tests/fuzz/fuzz_support.h"

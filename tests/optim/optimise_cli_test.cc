@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "app/io/yaml_archive.h"
+#include "io/yaml_archive.h"
 #include "core/shift/shift_calibration.h"
 #include "tests/app/test_support/chromium.h"
 #include "tests/app/test_support/cli_text.h"

@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/io/scenario_file.h"
+#include "io/scenario_file.h"
 #include "optim/shift_problem.h"
 #include "optim/solver.h"
 

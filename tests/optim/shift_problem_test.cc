@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/io/scenario_file.h"
+#include "io/scenario_file.h"
 #include "core/common/config_check.h"
 #include "optim/shift_problem.h"
 

@@ -164,23 +164,6 @@ TEST(ToyProblem, MultiStartKeepsTheBestFeasible) {
   EXPECT_NEAR(many.value.f, 0.0, 1e-6);
 }
 
-TEST(LatinHypercube, OnePointPerStratumAndSeeded) {
-  const auto a = LatinHypercube(10, {0.0, -1.0}, {1.0, 1.0}, 7);
-  const auto b = LatinHypercube(10, {0.0, -1.0}, {1.0, 1.0}, 7);
-  EXPECT_EQ(a, b);
-  for (std::size_t i = 0; i < 2; ++i) {
-    std::vector<int> hits(10, 0);
-    for (const auto& p : a) {
-      const double u = i == 0 ? p[0] : (p[1] + 1.0) / 2.0;
-      ASSERT_GE(u, 0.0);
-      ASSERT_LT(u, 1.0);
-      ++hits[static_cast<int>(u * 10)];
-    }
-    for (int h : hits) EXPECT_EQ(h, 1);
-  }
-  EXPECT_NE(LatinHypercube(10, {0.0}, {1.0}, 8), LatinHypercube(10, {0.0}, {1.0}, 7));
-}
-
 TEST(Ipopt, DerivativeCheckerAcceptsTheFiniteDifferenceGradients) {
   Disc p;
   OptimOptions o = Options("ipopt");

@@ -24,8 +24,8 @@ file(REMOVE_RECURSE "${WORK_DIR}")
 run("install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 foreach(f lib/cmake/wedgeshift/wedgeshiftConfig.cmake
           lib/cmake/wedgeshift/wedgeshiftConfigVersion.cmake
-          include/wedgeshift/core/sim/simulate.h include/wedgeshift/app/io/scenario_file.h
-          include/wedgeshift/optim/design/design_engine.h
+          include/wedgeshift/core/sim/simulate.h include/wedgeshift/io/scenario_file.h
+          include/wedgeshift/design/design_engine.h
           bin/wedgeshift share/wedgeshift/data/scenarios/a_shift_only_1_2.yaml)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "package_test: the install lacks ${f}")

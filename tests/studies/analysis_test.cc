@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "studies/samplers.h"
+#include "core/common/samplers.h"
 
 namespace wedgeshift {
 namespace {

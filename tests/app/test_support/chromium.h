@@ -2,7 +2,7 @@
 // Headless Chromium for the report tests (tests/app/report_test.cc, report_charts_test.cc,
 // tests/optim/optimise_cli_test.cc): one set of flags (offline, no sandbox: CI runs as root; a
 // private profile), --dump-dom of a page, and the checks of a page with interactive charts
-// (app/io/report_charts.js markers: <html data-charts data-default-window data-js-errors>,
+// (io/report_charts.js markers: <html data-charts data-default-window data-js-errors>,
 // chart <div data-drawn data-ink data-window>).
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/io/scenario_file.h"
+#include "io/scenario_file.h"
 #include "core/common/error.h"
 #include "core/sim/simulate.h"
 
