@@ -6,7 +6,7 @@
 
 #include "io/overrides.h"
 #include "io/scenario_file.h"
-#include "calib/profile_path.h"
+#include "core/common/parameter_path.h"
 #include "calib/resample.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"

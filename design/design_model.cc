@@ -11,7 +11,7 @@
 #include "core/common/parameter_path.h"
 #include "optim/shift_problem.h"
 #include "optim/solver.h"
-#include "studies/count_path.h"
+#include "core/common/parameter_path.h"
 
 namespace wedgeshift {
 namespace {

@@ -26,7 +26,7 @@ void Values(std::ostringstream& o, const char* tag, const std::vector<double>& v
   }
 }
 
-struct ProfileRef {
+struct DcmProfile {
   const char* key;
   const char* unit;
   double to_si;
@@ -34,7 +34,7 @@ struct ProfileRef {
   const Profile* p;
 };
 
-std::vector<ProfileRef> Profiles(const ShiftPhase& ph) {
+std::vector<DcmProfile> Profiles(const ShiftPhase& ph) {
   return {{"oncoming_force", "N", 1.0, "desired on-coming F_n (position tracking)", &ph.oncoming_force},
           {"offgoing_force", "N", 1.0, "desired off-going F_n (position tracking)", &ph.offgoing_force},
           {"oncoming_current", "A", 1.0, "on-coming motor current (Slope A sign)", &ph.oncoming_current},
@@ -84,7 +84,7 @@ std::string CalibrationDcmBlocks(const ShiftCalibration& c) {
              ph.name + " phase length" +
                  (ph.end_when == "duration" ? std::string() : " (maximum; ends on " + ph.end_when + ")"),
              "s", ph.duration);
-    for (const ProfileRef& r : Profiles(ph)) {
+    for (const DcmProfile& r : Profiles(ph)) {
       if (IsDefault(*r.p)) continue;
       std::vector<double> v;
       for (double x : r.p->value) v.push_back(ToKeyUnits(x, r.to_si));
@@ -120,7 +120,7 @@ std::string CalibrationMapsDcmBlocks(const std::string& name,
     Values(o, "ST/X", throttle);
     Values(o, "WERT", d);
     o << "END\n\n";
-    const std::vector<ProfileRef> r0 = Profiles(c0.phases[p]);
+    const std::vector<DcmProfile> r0 = Profiles(c0.phases[p]);
     for (std::size_t k = 0; k < r0.size(); ++k) {
       if (IsDefault(*r0[k].p)) continue;
       const std::size_t nx = r0[k].p->time.size();

@@ -13,7 +13,7 @@
 #include "core/sim/scenario.h"
 #include "core/sim/sim_result.h"
 #include "core/sim/simulate.h"
-#include "studies/count_path.h"
+#include "core/common/parameter_path.h"
 #include "studies/study_spec.h"
 
 namespace wedgeshift {

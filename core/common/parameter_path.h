@@ -84,6 +84,21 @@ struct ParameterRef {
   double GetInKeyUnits() const { return ToKeyUnits(*value, to_si); }
 };
 
+// One integer count (orientation, N_interfaces), resolved by ResolveCount.
+struct CountRef {
+  int* value = nullptr;
+  int min = 0, max = 0;
+};
+
+// One whole time-profile input (bench.current, powertrain.throttle): where a fit feeds a
+// logged signal into the model. Resolved by ResolveProfile.
+struct ProfileRef {
+  Profile* value = nullptr;
+  std::string value_key;  // e.g. "plate_speed_rpm": the unit its values are written in
+  double to_si = 1.0;
+  double min = 0.0, max = 0.0;  // value range in value_key units
+};
+
 namespace parameter_path_internal {
 
 // Finds the value of a Text field named "name" (the list element's name).
@@ -131,6 +146,7 @@ class Lister {
     if (counts_) counts_->push_back({JoinKey(prefix_, c.key), *c.value});
   }
   void set_counts(std::vector<std::pair<std::string, int>>* counts) { counts_ = counts; }
+  void set_profiles(std::vector<std::string>* profiles) { profiles_ = profiles; }
   void Visit(const Series& s) {
     if (!series_) return;
     for (std::size_t i = 0; i < s.value->size(); ++i)
@@ -142,8 +158,9 @@ class Lister {
       for (std::size_t c = 0; c < (*g.value)[r].size(); ++c)
         out_->push_back(IndexKey(IndexKey(JoinKey(prefix_, g.key), r), c));
   }
-  // Every knot of a profile: its value and its time (issue 6).
+  // Every knot of a profile: its value and its time (issue 6); the profile itself when asked.
   void Visit(const ProfileField& f) {
+    if (profiles_) profiles_->push_back(JoinKey(prefix_, f.key));
     if (!series_) return;
     const std::string key = JoinKey(prefix_, f.key);
     for (std::size_t i = 0; i < f.value->time.size(); ++i) {
@@ -155,6 +172,7 @@ class Lister {
   void Visit(const Nested<S>& n) {
     Lister sub(JoinKey(prefix_, n.key), series_, names_, out_, by_name_only_);
     sub.set_counts(counts_);
+    sub.set_profiles(profiles_);
     n.value->Serialize(&sub);
   }
   template <class S>
@@ -166,11 +184,15 @@ class Lister {
       if (name.empty() || !by_name_only_) {
         Lister sub(IndexKey(key, i), series_, names_, out_, by_name_only_);
         sub.set_counts(counts_);
+        sub.set_profiles(profiles_);
         e->Serialize(&sub);
       }
       if (!name.empty()) {
         Lister by_name(JoinKey(key, name), series_, by_name_only_, out_, by_name_only_);
-        if (by_name_only_) by_name.set_counts(counts_);
+        if (by_name_only_) {
+          by_name.set_counts(counts_);
+          by_name.set_profiles(profiles_);
+        }
         e->Serialize(&by_name);
       }
     }
@@ -185,21 +207,29 @@ class Lister {
   bool by_name_only_;
   std::vector<std::string>* out_;
   std::vector<std::pair<std::string, int>>* counts_ = nullptr;
+  std::vector<std::string>* profiles_ = nullptr;
+};
+
+// What a path is resolved to: one walk over Serialize() for the three kinds of target.
+struct Targets {
+  ParameterRef* real = nullptr;     // ResolveParameter
+  CountRef* count = nullptr;        // ResolveCount
+  ProfileRef* profile = nullptr;    // ResolveProfile
 };
 
 // Walks Serialize() along the path segments segs[pos...].
 class Resolver {
  public:
-  Resolver(const std::vector<std::string>* segs, std::size_t pos, ParameterRef* out,
+  Resolver(const std::vector<std::string>* segs, std::size_t pos, Targets out,
            std::string* problem)
-      : segs_(segs), pos_(pos), out_(out), problem_(problem) {}
+      : segs_(segs), pos_(pos), targets_(out), out_(out.real), problem_(problem) {}
 
   void Visit(const Quantity& q) {
-    if (!Here(q.key) || !Last()) return;
+    if (!out_ || !Here(q.key) || !Last()) return;
     Found(q.value, q.to_si, q.min, q.max, q.key, q.doc);
   }
   void Visit(const Series& s) {
-    if (!Here(s.key)) return;
+    if (!out_ || !Here(s.key)) return;
     if (Last()) {
       *problem_ = "is a list; address one element, e.g. " + std::string(s.key) + "[0]";
       return;
@@ -214,7 +244,7 @@ class Resolver {
     Found(&(*s.value)[i], s.to_si, s.min, s.max, s.key, s.doc);
   }
   void Visit(const Grid& g) {
-    if (!Here(g.key)) return;
+    if (!out_ || !Here(g.key)) return;
     std::size_t r = 0, c = 0;
     if (pos_ + 3 != segs_->size() || !ParseIndex((*segs_)[pos_ + 1], &r) ||
         !ParseIndex((*segs_)[pos_ + 2], &c)) {
@@ -227,14 +257,19 @@ class Resolver {
     }
     Found(&(*g.value)[r][c], g.to_si, g.min, g.max, g.key, g.doc);
   }
-  void Visit(const Count& f) { NotReal(f.key, "an integer count"); }
+  void Visit(const Count& f) {
+    if (targets_.count && Here(f.key) && Last()) *targets_.count = CountRef{f.value, f.min, f.max};
+    NotReal(f.key, "an integer count");
+  }
   void Visit(const Flag& f) { NotReal(f.key, "a flag"); }
   void Visit(const Text& f) { NotReal(f.key, "text"); }
   void Visit(const Choice& f) { NotReal(f.key, "a choice"); }
   void Visit(const TextList& f) { NotReal(f.key, "a list of words"); }
   // A knot of a profile: `key.<value_key>[i]` (its value) or `key.time_s[i]` (its time).
   void Visit(const ProfileField& f) {
-    if (!Here(f.key)) return;
+    if (targets_.profile && Here(f.key) && Last())
+      *targets_.profile = ProfileRef{f.value, f.value_key, f.to_si, f.min, f.max};
+    if (!out_ || !Here(f.key)) return;
     const std::string vk = f.value_key;
     const std::string hint = "is a time profile; address one knot, e.g. " + std::string(f.key) +
                              "." + vk + "[0] (value) or " + f.key + ".time_s[0] (time)";
@@ -273,7 +308,7 @@ class Resolver {
       *problem_ = "is a group of parameters, not one parameter";
       return;
     }
-    Resolver sub(segs_, pos_ + 1, out_, problem_);
+    Resolver sub(segs_, pos_ + 1, targets_, problem_);
     n.value->Serialize(&sub);
   }
   template <class S>
@@ -302,7 +337,7 @@ class Resolver {
         }
       if (element == nullptr) return;
     }
-    Resolver sub(segs_, pos_ + 2, out_, problem_);
+    Resolver sub(segs_, pos_ + 2, targets_, problem_);
     element->Serialize(&sub);
   }
 
@@ -310,7 +345,7 @@ class Resolver {
   bool Here(const char* key) const { return pos_ < segs_->size() && (*segs_)[pos_] == key; }
   bool Last() const { return pos_ + 1 == segs_->size(); }
   void NotReal(const char* key, const char* what) {
-    if (Here(key) && Last())
+    if (out_ && Here(key) && Last())
       *problem_ = std::string("is ") + what + ", not a real-valued parameter";
   }
   void Found(double* v, double to_si, double min, double max, const char* key, const char* doc) {
@@ -324,7 +359,8 @@ class Resolver {
 
   const std::vector<std::string>* segs_;
   std::size_t pos_;
-  ParameterRef* out_;
+  Targets targets_;
+  ParameterRef* out_;  // targets_.real
   std::string* problem_;
 };
 
@@ -367,13 +403,52 @@ ParameterRef ResolveParameter(S* config, const std::string& dotted_path) {
   ParameterRef ref;
   ref.path = dotted_path;
   std::string problem;
-  parameter_path_internal::Resolver resolver(&segs, 0, &ref, &problem);
+  parameter_path_internal::Targets targets;
+  targets.real = &ref;
+  parameter_path_internal::Resolver resolver(&segs, 0, targets, &problem);
   config->Serialize(&resolver);
   if (ref.value != nullptr) return ref;
   std::vector<std::string> candidates;
   parameter_path_internal::Lister lister("", true, true, &candidates);
   config->Serialize(&lister);
   parameter_path_internal::ThrowUnresolved(dotted_path, problem, candidates);
+}
+
+// Resolves `path` to an integer count (e.g. "powertrain.wedge_actuators[0].hardware.clutch.
+// N_interfaces"; list elements by index or name). Throws InputError "parameter '<path>' is not
+// an integer count" when absent.
+template <class S>
+CountRef ResolveCount(S* config, const std::string& path) {
+  const std::vector<std::string> segs = SplitParameterPath(path);
+  CountRef ref;
+  std::string problem;
+  parameter_path_internal::Targets targets;
+  targets.count = &ref;
+  parameter_path_internal::Resolver r(&segs, 0, targets, &problem);
+  config->Serialize(&r);
+  if (ref.value == nullptr) throw InputError("parameter '" + path + "' is not an integer count");
+  return ref;
+}
+
+// Resolves `path` to a whole time profile ("bench.current",
+// "powertrain.wedge_actuators.CB26.current"). Throws InputError "unknown profile '<path>' (did
+// you mean ...?); profiles: ..." when absent.
+template <class S>
+ProfileRef ResolveProfile(S* config, const std::string& path) {
+  const std::vector<std::string> segs = SplitParameterPath(path);
+  ProfileRef ref;
+  std::string problem;
+  parameter_path_internal::Targets targets;
+  targets.profile = &ref;
+  parameter_path_internal::Resolver r(&segs, 0, targets, &problem);
+  config->Serialize(&r);
+  if (ref.value) return ref;
+  std::vector<std::string> all, unused;
+  parameter_path_internal::Lister lister("", false, true, &unused, true);
+  lister.set_profiles(&all);
+  config->Serialize(&lister);
+  throw InputError("unknown profile '" + path + "'" + DidYouMean(path, all) +
+                   "; profiles: " + JoinList(all));
 }
 
 }  // namespace wedgeshift
