@@ -76,23 +76,24 @@ void Progress::Print(long done, const std::string& detail, bool final) {
 }
 
 JobObserver TerminalObserver(const std::string& label, const std::string& unit,
-                             std::ostream* messages) {
+                             std::ostream* messages, double plain_interval_s) {
   auto bar = std::make_shared<std::unique_ptr<Progress>>();
   JobObserver ob;
-  ob.progress = [bar, label, unit](long done, long total, const std::string& detail, bool final) {
+  ob.progress = [bar, label, unit, plain_interval_s](const JobProgress& p) {
     if (!*bar) {
       ProgressOptions po;
       po.label = label;
       po.unit = unit;
-      po.total = total;  // the budget: the ETA is an upper bound
+      po.total = p.total;  // the budget: the ETA is an upper bound
+      po.done_before = p.done_before;
       po.tty = StderrIsTerminal();
-      po.plain_interval_s = 2.0;
+      po.plain_interval_s = plain_interval_s;
       *bar = std::make_unique<Progress>(&std::cerr, po);
     }
-    if (final)
-      (*bar)->Finish(done, detail);
+    if (p.final)
+      (*bar)->Finish(p.done, p.detail);
     else
-      (*bar)->Update(done, detail);
+      (*bar)->Update(p.done, p.detail);
   };
   if (messages)
     ob.message = [messages](const std::string& line) { *messages << line << std::flush; };

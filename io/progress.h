@@ -61,21 +61,28 @@ class Progress {
   bool open_line_ = false;  // a refreshed line without its newline yet
 };
 
-// What a library job (RunShiftOptimisation, ...) tells its caller while it runs: no ostream in
-// a job's signature, so the CLI draws a bar, Python stays quiet, a test records the calls.
-// Either member may be empty.
+// One progress report of a library job.
+struct JobProgress {
+  long done = 0;         // work done so far (evaluations, designs, points)
+  long total = 0;        // the budget; <= 0: not known
+  long done_before = 0;  // of `done`, taken from an earlier run's store (not in the rate)
+  std::string detail;    // one-line detail ("start 1, iteration 4, objective ...")
+  bool final = false;    // the job's last report
+};
+
+// What a library job (RunShiftOptimisation, RunDesign, ...) tells its caller while it runs:
+// no ostream in a job's signature, so the CLI draws a bar, Python stays quiet, a test records
+// the calls. Either member may be empty.
 struct JobObserver {
-  // Work done so far against the budget (total <= 0: not known) and a one-line detail;
-  // `final` on the last call of the job.
-  std::function<void(long done, long total, const std::string& detail, bool final)> progress;
+  std::function<void(const JobProgress&)> progress;
   // A line the job has to say (resumed from a cache, one problem of a batch finished).
   std::function<void(const std::string& line)> message;
 };
 
-// The command line's observer: a Progress labelled `label` counting `unit` on stderr (a
-// refreshed line on a terminal), created on the first call once the budget is known, and the
-// messages on `messages`.
+// The command line's observer: a Progress on stderr (a refreshed line on a terminal, else a
+// plain line every `plain_interval_s`) labelled `label`, counting `unit`, created on the first
+// report once the budget is known; the messages go to `messages`.
 JobObserver TerminalObserver(const std::string& label, const std::string& unit,
-                             std::ostream* messages);
+                             std::ostream* messages, double plain_interval_s = 2.0);
 
 }  // namespace wedgeshift

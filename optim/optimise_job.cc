@@ -149,17 +149,17 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   ProgressFn report_progress;
   HistoryRow last;
   if (observer.progress) {
-    observer.progress(0, budget, "", false);
+    observer.progress({0, budget, 0, "", false});
     report_progress = [&](const HistoryRow& h) {
       last = h;
-      observer.progress(static_cast<long>(h.evaluations + h.exact_gradients), budget,
-                        IterationDetail(h), false);
+      observer.progress({static_cast<long>(h.evaluations + h.exact_gradients), budget, 0,
+                         IterationDetail(h), false});
     };
   }
   const OptimResult r = Optimise(&problem, o, report_progress);
   if (observer.progress)
-    observer.progress(static_cast<long>(r.evaluations + r.exact_gradients), budget,
-                      IterationDetail(last), true);
+    observer.progress({static_cast<long>(r.evaluations + r.exact_gradients), budget, 0,
+                       IterationDetail(last), true});
 
   // Outputs, from the best feasible point (or the least violation when none).
   const std::vector<double>& x = r.x.empty() ? r.x0 : r.x;
