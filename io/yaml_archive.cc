@@ -1,5 +1,7 @@
 #include "io/yaml_archive.h"
 
+#include <iostream>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -604,6 +606,36 @@ void YamlReader::Visit(const TextList& f) {
   *f.value = std::move(v);
 }
 
+void YamlReader::Visit(const OverrideMap& f) {
+  const std::string expected = "a map of dotted parameter keys to values";
+  Source s;
+  if (!Take(f.key, f.required, expected, f.doc, &s)) return;
+  std::vector<std::string> v;
+  if (s.node.IsSequence()) {
+    // The older form of the optimiser's problem files: ["key=value", ...].
+    for (std::size_t i = 0; i < s.node.size(); ++i)
+      v.push_back(ReadText(Source{s.node[i], s.file, s.dir, IndexKey(s.path, i)},
+                           "\"key=value\"", f.doc));
+    std::cerr << "wedgeshift: note: " << Loc(s) << ": a list of \"key=value\" is deprecated; "
+              << "write " << f.key << ": as a map {key: value}\n";
+  } else if (s.node.IsMap()) {
+    for (const auto& kv : s.node) {
+      const std::string key = kv.first.as<std::string>();
+      const Source vs{kv.second, s.file, s.dir, JoinKey(s.path, key)};
+      if (kv.second.IsScalar()) {
+        v.push_back(key + "=" + kv.second.Scalar());
+      } else {
+        YAML::Emitter e;  // a list or map value, as --set takes it: in flow form
+        e << YAML::Flow << kv.second;
+        v.push_back(key + "=" + e.c_str());
+      }
+    }
+  } else {
+    ThrowType(s, expected, f.doc);
+  }
+  *f.value = std::move(v);
+}
+
 void YamlReader::Visit(const Nested<NoKeys>& f) {
   // Scenario reads only the section of its kind: content in the other one, or an override
   // reaching into it, is an error that says so (not "unknown key" with no keys to offer).
@@ -696,6 +728,16 @@ void YamlWriter::Visit(const TextList& f) {
   *e_ << YAML::Key << f.key << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const std::string& s : *f.value) EmitText(e_, s);
   *e_ << YAML::EndSeq;
+}
+
+void YamlWriter::Visit(const OverrideMap& f) {
+  *e_ << YAML::Key << f.key << YAML::Value << YAML::BeginMap;
+  for (const std::string& kv : *f.value) {
+    const std::size_t eq = kv.find('=');
+    *e_ << YAML::Key << kv.substr(0, eq) << YAML::Value;
+    EmitText(e_, eq == std::string::npos ? std::string() : kv.substr(eq + 1));
+  }
+  *e_ << YAML::EndMap;
 }
 
 void YamlWriter::Visit(const ProfileField& f) {

@@ -215,6 +215,7 @@ class YamlReader {
   void Visit(const Series& f);
   void Visit(const Grid& f);
   void Visit(const TextList& f);
+  void Visit(const OverrideMap& f);
   void Visit(const ProfileField& f);
   // A section the scenario's kind does not read (core/common/field.h NoKeys).
   void Visit(const Nested<NoKeys>& f);
@@ -369,6 +370,7 @@ class YamlWriter {
   void Visit(const Series& f);
   void Visit(const Grid& f);
   void Visit(const TextList& f);
+  void Visit(const OverrideMap& f);
   void Visit(const ProfileField& f);
 
   template <class S>

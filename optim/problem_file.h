@@ -6,7 +6,7 @@
 //   name: upshift_1_2_slope_a
 //   scenario: ../scenarios/a_shift_only_1_2.yaml    # base scenario, relative to this file
 //   operating_points:                                # optional; default: the scenario as is
-//     - {name: 50pct, set: ["powertrain.throttle=50"]}
+//     - {name: 50pct, set: {powertrain.throttle: 50}}
 //   variables:                                       # free variables by dotted name (`params`)
 //     - {parameter: powertrain.shift.phases.inertia.oncoming_force.F_n_N[1], lower: 800,
 //        upper: 2500}                                # initial: the scenario's; scale: the range
@@ -39,9 +39,9 @@ struct OperatingPoint {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(Text{"name", &name, "operating point name (used in constraint names and reports)"});
-    a->Visit(TextList{"set", &set,
-                      "overrides of the base scenario, \"key=value\" as with --set "
-                      "(e.g. powertrain.throttle=15)", false});
+    a->Visit(OverrideMap{"set", &set,
+                         "overrides of the base scenario, dotted key: value as with --set "
+                         "(e.g. {powertrain.throttle: 15})", false});
   }
 };
 

@@ -123,6 +123,17 @@ struct TextList {
   bool required = true;
 };
 
+// `set:` — overrides of a base scenario, the same everywhere (scenario files, study scenarios,
+// optimiser operating points): a map of dotted key to value, {powertrain.throttle: 15}, as
+// `--set key=value` gives them. Held as "key=value" strings. The older list form
+// ["key=value", ...] of the optimiser's problem files is still read, with a deprecation note.
+struct OverrideMap {
+  const char* key;
+  std::vector<std::string>* value;
+  const char* doc;
+  bool required = true;
+};
+
 // A nested struct with its own Serialize().
 template <class S>
 struct Nested {

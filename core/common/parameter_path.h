@@ -265,6 +265,7 @@ class Resolver {
   void Visit(const Text& f) { NotReal(f.key, "text"); }
   void Visit(const Choice& f) { NotReal(f.key, "a choice"); }
   void Visit(const TextList& f) { NotReal(f.key, "a list of words"); }
+  void Visit(const OverrideMap& f) { NotReal(f.key, "a map of overrides"); }
   // A knot of a profile: `key.<value_key>[i]` (its value) or `key.time_s[i]` (its time).
   void Visit(const ProfileField& f) {
     if (targets_.profile && Here(f.key) && Last())

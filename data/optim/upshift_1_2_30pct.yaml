@@ -3,7 +3,7 @@
 name: upshift_1_2_30pct
 scenario: ../scenarios/a_upshift_1_2_slope_a.yaml
 operating_points:
-  - {name: 30pct, set: ["powertrain.throttle=30"]}
+  - {name: 30pct, set: {powertrain.throttle: 30}}
 variables:
   - parameter: "powertrain.shift.phases.torque.duration_s"
     lower: 0.05

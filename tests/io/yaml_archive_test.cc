@@ -362,6 +362,33 @@ TEST(YamlReaderErrors, ProfileErrors) {
 
 // ---- Writing --------------------------------------------------------------------------------
 
+// `set:` (OverrideMap): a map of dotted key to value everywhere; the optimiser's older list
+// of "key=value" strings reads to the same overrides.
+struct PointWithSet {
+  std::vector<std::string> set;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit(OverrideMap{"set", &set, "overrides", false});
+  }
+};
+
+TEST(YamlReader, SetIsAMapAndTheOldListFormReadsTheSame) {
+  PointWithSet m, l;
+  LoadYamlString("set: {powertrain.throttle: 30, t_end_s: 0.9}\n", "p.yaml", &m);
+  EXPECT_EQ(m.set, (std::vector<std::string>{"powertrain.throttle=30", "t_end_s=0.9"}));
+  LoadYamlString("set: [\"powertrain.throttle=30\", \"t_end_s=0.9\"]\n", "p.yaml", &l);
+  EXPECT_EQ(l.set, m.set);
+  PointWithSet bad;
+  try {
+    LoadYamlString("set: 3\n", "p.yaml", &bad);
+    FAIL() << "a scalar set: was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("p.yaml: set"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("map of dotted parameter keys"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(YamlWriter, RoundTripIsExact) {
   Scenario a;
   LoadYamlFile(kData + "scenario.yaml", &a);
