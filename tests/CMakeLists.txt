@@ -8,6 +8,14 @@ target_link_libraries(core_tests PRIVATE wedgeshift_core GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
+# The dependency order of the tree (.ci/layering): the tree passes, a planted upward include
+# or link fails.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering.tree COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/layering
+         --root ${PROJECT_SOURCE_DIR})
+add_test(NAME layering.planted_violations_fail
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/planted_violation_test.py)
+
 # io/ (files: YAML, CSV, SQLite, run folders): its own binary, no tool needed.
 file(GLOB_RECURSE IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cc)
 add_executable(io_tests ${IO_TESTS})
