@@ -143,14 +143,8 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
   const std::string title = "wedgeshift fit: " + fit.problem.name;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>"
     << HtmlEscape(title) << "</title>\n<style>"
-    << "body{font-family:'DejaVu Sans','Liberation Sans',Arial,sans-serif;margin:18px;color:#222}"
-       "h1{font-size:22px;margin:0 0 8px}h2{font-size:17px;margin:18px 0 6px}"
-       "h3{font-size:14px;margin:12px 0 4px}"
-       "svg text{font-family:'DejaVu Sans','Liberation Sans',Arial,sans-serif}"
-       "svg .title{font-size:13px;font-weight:bold}svg .tick{font-size:10px;fill:#333}"
-       "svg .label{font-size:11px}svg .frame{fill:none;stroke:#444;stroke-width:1}"
-       "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;padding:2px 6px}"
-       "th{background:#f2f2f2}td.num{text-align:right;font-variant-numeric:tabular-nums}"
+    << ReportStyle()
+    << "svg .title{font-size:13px}svg .tick{font-size:10px}svg .label{font-size:11px}"
        ".warn{color:#b00020}.legend span{margin-right:14px}.row{display:flex;flex-wrap:wrap;gap:8px}"
        ".row .panel{flex:1 1 560px;min-width:560px}.dim{color:#666}"
     << ChartStyle() << "</style>\n</head>\n<body>\n<h1>" << HtmlEscape(title) << "</h1>\n<p>Problem <code>"

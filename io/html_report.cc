@@ -413,22 +413,10 @@ void RenderMetrics(const std::vector<RunData>& runs, const std::vector<std::stri
   }
 }
 
+// The run report's own rules, after the shared ReportStyle() (io/report_charts.h).
 const char* const kStyle =
-    "body{font-family:'DejaVu Sans','Liberation Sans',Arial,sans-serif;margin:18px;color:#222}"
-    "h1{font-size:22px;margin:0 0 8px}h2{font-size:17px;margin:18px 0 6px}"
     "ul.runs{padding-left:0;list-style:none;font-size:13px}ul.runs li{margin:3px 0}"
-    ".swatch{display:inline-block;width:22px;height:4px;vertical-align:middle;margin-right:6px}"
-    ".fail{color:#b00020;font-weight:bold}.ok{color:#1b7f2a}.dim{color:#666}"
-    ".grid-panels{display:grid;grid-template-columns:repeat(auto-fill,minmax(520px,1fr));gap:10px}"
-    ".panel{border:1px solid #ddd;background:#fff}.panel svg{width:100%;height:auto;display:block}"
-    "svg text{font-family:'DejaVu Sans','Liberation Sans',Arial,sans-serif}"
-    "svg .title{font-size:14px;font-weight:bold}svg .tick{font-size:11px;fill:#333}"
-    "svg .label{font-size:12px}svg .frame{fill:none;stroke:#444;stroke-width:1}"
-    "svg .grid{stroke:#e3e3e3;stroke-width:1}"
-    "svg .series{fill:none;stroke-width:1.6;stroke-linejoin:round}"
-    "table.metrics{border-collapse:collapse;font-size:12px}"
-    "table.metrics th,table.metrics td{border:1px solid #ccc;padding:2px 8px}"
-    "table.metrics th{background:#f2f2f2}td.num{text-align:right;font-variant-numeric:tabular-nums}"
+    "table.metrics th,table.metrics td{padding:2px 8px}"
     "td.key{font-family:'DejaVu Sans Mono',monospace}";
 
 // ---- Interactive charts (dygraphs, io/report_charts.h) -------------------------------------
@@ -463,7 +451,7 @@ std::string Render(const std::vector<RunData>& runs, const ReportOptions& option
 
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>"
-    << HtmlEscape(options.title) << "</title>\n<style>" << kStyle;
+    << HtmlEscape(options.title) << "</title>\n<style>" << ReportStyle() << kStyle;
   o << ChartStyle();
   o << "</style>\n</head>\n<body>\n";
   o << "<h1>" << HtmlEscape(options.title) << "</h1>\n<h2>Runs</h2>\n<ul class=\"runs\">\n";

@@ -46,6 +46,23 @@ std::string JsonText(const std::string& s) {
 
 bool HaveCharts() { return report_scripts::HaveDygraphs(); }
 
+const char* ReportStyle() {
+  return "body{font-family:'DejaVu Sans','Liberation Sans',Arial,sans-serif;margin:18px;color:#222}"
+         "h1{font-size:22px;margin:0 0 8px}h2{font-size:17px;margin:18px 0 6px}"
+         "h3{font-size:14px;margin:12px 0 4px}"
+         ".swatch{display:inline-block;width:22px;height:4px;vertical-align:middle;margin-right:6px}"
+         ".fail{color:#b00020;font-weight:bold}.ok{color:#1b7f2a}.dim{color:#666}"
+         ".grid-panels{display:grid;grid-template-columns:repeat(auto-fill,minmax(520px,1fr));gap:10px}"
+         ".panel{border:1px solid #ddd;background:#fff}.panel svg{width:100%;height:auto;display:block}"
+         "svg text{font-family:'DejaVu Sans','Liberation Sans',Arial,sans-serif}"
+         "svg .title{font-size:14px;font-weight:bold}svg .tick{font-size:11px;fill:#333}"
+         "svg .label{font-size:12px}svg .frame{fill:none;stroke:#444;stroke-width:1}"
+         "svg .grid{stroke:#e3e3e3;stroke-width:1}"
+         "svg .series{fill:none;stroke-width:1.6;stroke-linejoin:round}"
+         "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;padding:2px 6px}"
+         "th{background:#f2f2f2}td.num{text-align:right;font-variant-numeric:tabular-nums}";
+}
+
 std::string ChartStyle() {
   return HaveCharts() ? std::string(kChartStyle) + report_scripts::kDygraphsCss : std::string();
 }

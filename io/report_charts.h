@@ -30,6 +30,9 @@ struct ChartPanel {
 };
 
 bool HaveCharts();
+// The CSS every report page shares (page, headings, run swatches, status colours, the panel
+// grid, SVG axes and tables); a page appends its own rules after it.
+const char* ReportStyle();
 std::string ChartStyle();
 // The chart and legend boxes of panel k (ids chart-k, legend-k).
 std::string ChartBox(std::size_t k);

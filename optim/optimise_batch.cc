@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "io/report_charts.h"
 #include "io/yaml_archive.h"
 #include "core/common/error.h"
 #include "core/common/parallel_for.h"
@@ -110,8 +111,7 @@ ShiftOptimisationBatchSummary RunShiftOptimisationBatch(const ShiftOptimisationO
   bool all_feasible = true;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"/><title>" << b.name
-    << "</title><style>body{font-family:sans-serif}td,th{padding:2px 8px;border-bottom:1px solid #ddd}"
-    << "</style></head><body>\n<h1>wedgeshift optimise: " << b.name << "</h1>\n<p>"
+    << "</title><style>" << ReportStyle() << "</style></head><body>\n<h1>wedgeshift optimise: " << b.name << "</h1>\n<p>"
     << each.size() << " problems on " << threads << " threads, " << FormatRounded(wall)
     << " s wall time.</p>\n<table id=\"batch\"><tr><th>problem</th><th>status</th>"
     << "<th>objective before</th><th>after</th><th>evaluations</th><th>wall time (s)</th></tr>\n";

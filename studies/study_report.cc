@@ -347,19 +347,11 @@ void SensitivityBars(const Sens& s, const Data& d, const std::vector<std::size_t
   o << "</div>\n";
 }
 
+// The study report's own rules, after the shared ReportStyle() (io/report_charts.h).
 const char* const kStyle =
-    "body{font-family:'DejaVu Sans','Liberation Sans',Arial,sans-serif;margin:18px;color:#222}"
-    "h1{font-size:22px;margin:0 0 8px}h2{font-size:17px;margin:18px 0 6px}"
-    ".swatch{display:inline-block;width:22px;height:4px;vertical-align:middle;margin-right:6px}"
-    ".fail{color:#b00020;font-weight:bold}.ok{color:#1b7f2a}.dim{color:#666}"
-    ".grid-panels{display:grid;grid-template-columns:repeat(auto-fill,minmax(520px,1fr));gap:10px}"
-    ".panel{border:1px solid #ddd;background:#fff}.panel svg{width:100%;height:auto;display:block}"
     "#scatter-matrix{max-width:1100px;width:100%;height:auto}"
-    "svg text{font-family:'DejaVu Sans','Liberation Sans',Arial,sans-serif}"
-    "svg .title{font-size:14px;font-weight:bold}svg .tick{font-size:10px;fill:#333}"
-    "svg .label{font-size:11px}svg .frame{fill:none;stroke:#444;stroke-width:1}"
-    "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
-    "th{background:#f3f3f3}td.text{text-align:left}";
+    "svg .tick{font-size:10px}svg .label{font-size:11px}"
+    "td,th{text-align:right}td.text{text-align:left}";
 
 void WriteText(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
@@ -447,7 +439,7 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
 
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>study "
-    << HtmlEscape(spec.name) << "</title>\n<style>" << kStyle << ChartStyle() << "</style>\n</head>\n<body>\n<h1>Study "
+    << HtmlEscape(spec.name) << "</title>\n<style>" << ReportStyle() << kStyle << ChartStyle() << "</style>\n</head>\n<body>\n<h1>Study "
     << HtmlEscape(spec.name) << "</h1>\n<p>" << HtmlEscape(spec.file) << " — sampler " << spec.sampler.kind << ", "
     << design.size() << " points, " << d.rows.size() << " evaluated: <span class=\"ok\">" << n_ok
     << " ok</span>, " << n_inf << " infeasible, <span class=\"" << (n_failed ? "fail" : "dim") << "\">"
