@@ -124,35 +124,25 @@ std::string ScatterSvg(const std::string& id, const std::vector<Dot>& dots, cons
   return o.str();
 }
 
-}  // namespace
+// What every part of the design's output folder is written from.
+struct DesignOutputs {
+  const AtomicDir& out;
+  const ActuatorDesignModel& model;
+  const DesignEvaluator& ev;
+  const DesignResult& r;
+  const DesignRecord& best;  // the optimum, or the paper design when none is feasible
+  std::vector<DesignVariableInfo> vars;
+  std::vector<std::string> tn;  // the shifts (tasks)
+};
 
-std::string DesignOverlayYaml(const ActuatorDesignModel& model, const DesignRecord& d,
-                              const std::string& comment) {
-  std::ostringstream o;
-  o << "# " << comment << "\n"
-    << "# Every key under set: is a dual-wedge hardware key, set on every wedge actuator of every\n"
-    << "# shift of the problem (as --set powertrain.wedge_actuators[k].hardware.<key>=<value>).\n"
-    << "name: " << model.problem().name << "_optimum\nset:\n";
-  const auto v = model.variables();
-  for (std::size_t i = 0; i < v.size(); ++i)
-    o << "  " << v[i].name << ": "
-      << (v[i].integer ? std::to_string(std::lround(d.x[i])) : FormatNumber(d.x[i])) << "\n";
-  return o.str();
-}
-
-void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
-                        const DesignEvaluator& ev, const DesignResult& r,
-                        const std::string& problem_file, const std::string& store_path,
-                        std::size_t jobs) {
+// calibrations/<shift>/ and calibrations/calibrations.dcm: the optimum's calibration of every
+// shift.
+void WriteCalibrations(const DesignOutputs& o, const std::string& problem_file) {
   namespace fs = std::filesystem;
-  const DesignRecord& best = r.best != nullptr ? *r.best : *r.paper;
-  const auto vars = model.variables();
-  const auto tn = model.task_names();
-  WriteTextFile(out.Path("design.yaml"),
-            DesignOverlayYaml(model, best,
-                              (r.best != nullptr ? "Optimum design of " : "NO FEASIBLE DESIGN; paper design of ") +
-                                  problem_file + " (wedgeshift design)"));
-  // Calibrations of the optimum, per shift, and one DCM with all of them.
+  const AtomicDir& out = o.out;
+  const ActuatorDesignModel& model = o.model;
+  const DesignRecord& best = o.best;
+  const std::vector<std::string>& tn = o.tn;
   fs::create_directories(out.Path("calibrations"));
   std::string dcm = DcmHeader(DcmOptions{"wedgeshift design " + problem_file +
                                          ": the optimum design's calibration of every shift"});
@@ -165,88 +155,114 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
     dcm += CalibrationDcmBlocks(sc.powertrain.shift);
   }
   WriteTextFile(out.Path("calibrations/calibrations.dcm"), dcm);
+}
 
-  // evaluations.csv: every design evaluated.
-  {
-    std::ostringstream c;
-    c << "seq";
-    for (const auto& v : vars) c << "," << v.name;
-    c << ",evaluated,feasible,objective";
-    for (const auto& m : DesignMetricNames()) c << "," << m;
-    c << ",max_scaled_violation";
-    for (const auto& t : tn) c << "," << t << ".calibration_objective," << t << ".shift_time_s";
-    c << ",reason\n";
-    for (const DesignRecord* d : ev.Records()) {
-      c << d->seq;
-      for (double x : d->x) c << "," << Num(x);
-      c << "," << (d->ok ? 1 : 0) << "," << (ev.Feasible(*d) ? 1 : 0) << "," << Num(ev.Objective(*d));
-      for (double m : d->metrics) c << "," << Num(m);
-      c << "," << Num(d->MaxViolation());
-      for (const TaskOutcome& o : d->tasks) c << "," << Num(o.calibration_objective) << "," << Num(o.shift_time_s);
-      std::string reason = d->reason;
-      std::replace(reason.begin(), reason.end(), '"', '\'');
-      c << ",\"" << reason << "\"\n";
+// evaluations.csv: every design evaluated.
+void WriteEvaluationsCsv(const DesignOutputs& o) {
+  const AtomicDir& out = o.out;
+  const DesignEvaluator& ev = o.ev;
+  const std::vector<DesignVariableInfo>& vars = o.vars;
+  const std::vector<std::string>& tn = o.tn;
+  std::ostringstream c;
+  c << "seq";
+  for (const auto& v : vars) c << "," << v.name;
+  c << ",evaluated,feasible,objective";
+  for (const auto& m : DesignMetricNames()) c << "," << m;
+  c << ",max_scaled_violation";
+  for (const auto& t : tn) c << "," << t << ".calibration_objective," << t << ".shift_time_s";
+  c << ",reason\n";
+  for (const DesignRecord* d : ev.Records()) {
+    c << d->seq;
+    for (double x : d->x) c << "," << Num(x);
+    c << "," << (d->ok ? 1 : 0) << "," << (ev.Feasible(*d) ? 1 : 0) << "," << Num(ev.Objective(*d));
+    for (double m : d->metrics) c << "," << Num(m);
+    c << "," << Num(d->MaxViolation());
+    for (const TaskOutcome& o : d->tasks) c << "," << Num(o.calibration_objective) << "," << Num(o.shift_time_s);
+    std::string reason = d->reason;
+    std::replace(reason.begin(), reason.end(), '"', '\'');
+    c << ",\"" << reason << "\"\n";
+  }
+  WriteTextFile(out.Path("evaluations.csv"), c.str());
+}
+
+// pareto.csv: the ε-constraint sweep.
+void WriteParetoCsv(const DesignOutputs& o) {
+  const AtomicDir& out = o.out;
+  const DesignEvaluator& ev = o.ev;
+  const DesignResult& r = o.r;
+  const std::vector<DesignVariableInfo>& vars = o.vars;
+  std::ostringstream c;
+  c << "energy_level_J,margin_level_rel";
+  for (const auto& v : vars) c << "," << v.name;
+  c << ",shift_time_s,electrical_energy_J,self_locking_margin_rel,objective,non_dominated\n";
+  for (const ParetoPoint& p : r.pareto) {
+    c << Num(p.energy_level) << "," << Num(p.margin_level);
+    if (p.record == nullptr) {
+      for (std::size_t i = 0; i < vars.size() + 4; ++i) c << ",";
+      c << ",0\n";
+      continue;
     }
-    WriteTextFile(out.Path("evaluations.csv"), c.str());
+    for (double x : p.record->x) c << "," << Num(x);
+    c << "," << Num(p.record->Metric("shift_time_s")) << ","
+      << Num(p.record->Metric("electrical_energy_J")) << ","
+      << Num(p.record->Metric("self_locking_margin_rel")) << "," << Num(ev.Objective(*p.record))
+      << "," << (p.non_dominated ? 1 : 0) << "\n";
   }
-  // pareto.csv: the ε-constraint sweep.
-  {
-    std::ostringstream c;
-    c << "energy_level_J,margin_level_rel";
-    for (const auto& v : vars) c << "," << v.name;
-    c << ",shift_time_s,electrical_energy_J,self_locking_margin_rel,objective,non_dominated\n";
-    for (const ParetoPoint& p : r.pareto) {
-      c << Num(p.energy_level) << "," << Num(p.margin_level);
-      if (p.record == nullptr) {
-        for (std::size_t i = 0; i < vars.size() + 4; ++i) c << ",";
-        c << ",0\n";
-        continue;
-      }
-      for (double x : p.record->x) c << "," << Num(x);
-      c << "," << Num(p.record->Metric("shift_time_s")) << ","
-        << Num(p.record->Metric("electrical_energy_J")) << ","
-        << Num(p.record->Metric("self_locking_margin_rel")) << "," << Num(ev.Objective(*p.record))
-        << "," << (p.non_dominated ? 1 : 0) << "\n";
-    }
-    WriteTextFile(out.Path("pareto.csv"), c.str());
-  }
-  // summary.json: the optimum and the paper design side by side.
-  {
-    const DesignProblemFile& pf = model.problem();
-    ordered_json s;
-    s["problem"] = problem_file;
-    s["name"] = pf.name;
-    s["feasible_optimum_found"] = r.best != nullptr;
-    s["objective_definition"] =
-        "sum of weight * metric / reference; design metrics sum over the shifts of each shift's "
-        "value aggregated over the friction cases (" + pf.friction.aggregation +
-        (pf.friction.aggregation == "mean_sd" ? ", k_sigma " + FormatNumber(pf.friction.k_sigma) : "") +
-        "), each shift with its own calibration optimised for all cases at once";
-    ordered_json cases = ordered_json::array();
-    for (const FrictionCase& c : model.cases()) cases.push_back({{"mu_s_factor", c.s()}, {"mu_k_factor", c.k()}});
-    s["friction_cases"] = cases;
-    s["optimum"] = RecordJson(model, ev, best);
-    s["paper"] = RecordJson(model, ev, *r.paper);
-    const double fo = ev.Objective(best), fp = ev.Objective(*r.paper);
-    s["objective_optimum_minus_paper"] = J(fo - fp);
-    s["global_stage"] = {{"algorithm", pf.solver.global}, {"status", r.global_status},
-                         {"solver_calls", r.global_evaluations}};
-    s["local_stage"] = {{"algorithm", pf.solver.local}, {"status", r.local_status},
-                        {"solver_calls", r.local_evaluations},
-                        {"integer_variables", "held at the global stage's best design"}};
-    s["pareto_solver_calls"] = r.pareto_evaluations;
-    s["designs"] = ev.Records().size();
-    s["designs_evaluated_this_run"] = ev.evaluated();
-    s["designs_from_store"] = ev.from_store();
-    s["shift_calibrations_this_run"] = ev.task_runs();
-    s["wall_time_s"] = r.wall_time_s;
-    s["jobs"] = jobs;
-    s["store"] = store_path;
-    WriteTextFile(out.Path("summary.json"), s.dump(2) + "\n");
-  }
-  // Run folders of the paper design and the optimum, per shift (nominal friction).
+  WriteTextFile(out.Path("pareto.csv"), c.str());
+}
+
+// summary.json: the optimum and the paper design side by side.
+void WriteSummaryJson(const DesignOutputs& o, const std::string& problem_file,
+                      const std::string& store_path, std::size_t jobs) {
+  const AtomicDir& out = o.out;
+  const ActuatorDesignModel& model = o.model;
+  const DesignEvaluator& ev = o.ev;
+  const DesignResult& r = o.r;
+  const DesignRecord& best = o.best;
+  const DesignProblemFile& pf = model.problem();
+  ordered_json s;
+  s["problem"] = problem_file;
+  s["name"] = pf.name;
+  s["feasible_optimum_found"] = r.best != nullptr;
+  s["objective_definition"] =
+      "sum of weight * metric / reference; design metrics sum over the shifts of each shift's "
+      "value aggregated over the friction cases (" + pf.friction.aggregation +
+      (pf.friction.aggregation == "mean_sd" ? ", k_sigma " + FormatNumber(pf.friction.k_sigma) : "") +
+      "), each shift with its own calibration optimised for all cases at once";
+  ordered_json cases = ordered_json::array();
+  for (const FrictionCase& c : model.cases()) cases.push_back({{"mu_s_factor", c.s()}, {"mu_k_factor", c.k()}});
+  s["friction_cases"] = cases;
+  s["optimum"] = RecordJson(model, ev, best);
+  s["paper"] = RecordJson(model, ev, *r.paper);
+  const double fo = ev.Objective(best), fp = ev.Objective(*r.paper);
+  s["objective_optimum_minus_paper"] = J(fo - fp);
+  s["global_stage"] = {{"algorithm", pf.solver.global}, {"status", r.global_status},
+                       {"solver_calls", r.global_evaluations}};
+  s["local_stage"] = {{"algorithm", pf.solver.local}, {"status", r.local_status},
+                      {"solver_calls", r.local_evaluations},
+                      {"integer_variables", "held at the global stage's best design"}};
+  s["pareto_solver_calls"] = r.pareto_evaluations;
+  s["designs"] = ev.Records().size();
+  s["designs_evaluated_this_run"] = ev.evaluated();
+  s["designs_from_store"] = ev.from_store();
+  s["shift_calibrations_this_run"] = ev.task_runs();
+  s["wall_time_s"] = r.wall_time_s;
+  s["jobs"] = jobs;
+  s["store"] = store_path;
+  WriteTextFile(out.Path("summary.json"), s.dump(2) + "\n");
+}
+
+// runs/<shift>_paper, runs/<shift>_optimum and shifts/<shift>.html (nominal friction); returns
+// the run folders and the report's links to the per-shift pages.
+std::vector<std::string> WriteShiftRuns(const DesignOutputs& o, std::ostringstream* links_out) {
+  namespace fs = std::filesystem;
+  const AtomicDir& out = o.out;
+  const ActuatorDesignModel& model = o.model;
+  const DesignResult& r = o.r;
+  const DesignRecord& best = o.best;
+  const std::vector<std::string>& tn = o.tn;
   std::vector<std::string> runs;
-  std::ostringstream links;
+  std::ostringstream& links = *links_out;
   fs::create_directories(out.Path("shifts"));
   for (std::size_t t = 0; t < tn.size(); ++t) {
     std::vector<RunData> pair;
@@ -267,6 +283,19 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
     links << "<li><a href=\"shifts/" << tn[t] << ".html\">" << HtmlEscape(tn[t])
           << ": paper design vs optimum</a></li>\n";
   }
+  return runs;
+}
+
+// report.html: the run report of every shift run, then the design tables and plots.
+void WriteReport(const DesignOutputs& o, const std::vector<std::string>& runs,
+                 const std::string& links) {
+  namespace fs = std::filesystem;
+  const AtomicDir& out = o.out;
+  const ActuatorDesignModel& model = o.model;
+  const DesignEvaluator& ev = o.ev;
+  const DesignResult& r = o.r;
+  const DesignRecord& best = o.best;
+  const std::vector<DesignVariableInfo>& vars = o.vars;
   std::vector<RunData> data;
   for (const std::string& d : runs) {
     data.push_back(LoadRunFolder(d));
@@ -318,10 +347,45 @@ void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
          "outline: paper design and optimum)</h2>\n"
       << ScatterSvg("alpha_n", ad, "alpha, deg", "n", "objective");
   }
-  x << "<h2>Per shift</h2>\n<ul>\n" << links.str() << "</ul>\n";
+  x << "<h2>Per shift</h2>\n<ul>\n" << links << "</ul>\n";
   const std::size_t body = html.rfind("</body>");
   html.insert(body == std::string::npos ? html.size() : body, x.str());
   WriteTextFile(out.Path("report.html"), html);
+}
+
+}  // namespace
+
+std::string DesignOverlayYaml(const ActuatorDesignModel& model, const DesignRecord& d,
+                              const std::string& comment) {
+  std::ostringstream o;
+  o << "# " << comment << "\n"
+    << "# Every key under set: is a dual-wedge hardware key, set on every wedge actuator of every\n"
+    << "# shift of the problem (as --set powertrain.wedge_actuators[k].hardware.<key>=<value>).\n"
+    << "name: " << model.problem().name << "_optimum\nset:\n";
+  const auto v = model.variables();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    o << "  " << v[i].name << ": "
+      << (v[i].integer ? std::to_string(std::lround(d.x[i])) : FormatNumber(d.x[i])) << "\n";
+  return o.str();
+}
+
+void WriteDesignOutputs(const AtomicDir& out, const ActuatorDesignModel& model,
+                        const DesignEvaluator& ev, const DesignResult& r,
+                        const std::string& problem_file, const std::string& store_path,
+                        std::size_t jobs) {
+  const DesignRecord& best = r.best != nullptr ? *r.best : *r.paper;
+  const DesignOutputs o{out, model, ev, r, best, model.variables(), model.task_names()};
+  WriteTextFile(out.Path("design.yaml"),
+            DesignOverlayYaml(model, best,
+                              (r.best != nullptr ? "Optimum design of " : "NO FEASIBLE DESIGN; paper design of ") +
+                                  problem_file + " (wedgeshift design)"));
+  WriteCalibrations(o, problem_file);
+  WriteEvaluationsCsv(o);
+  WriteParetoCsv(o);
+  WriteSummaryJson(o, problem_file, store_path, jobs);
+  std::ostringstream links;
+  const std::vector<std::string> runs = WriteShiftRuns(o, &links);
+  WriteReport(o, runs, links.str());
 }
 
 }  // namespace wedgeshift
