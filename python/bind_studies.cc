@@ -7,6 +7,7 @@
 
 #include "core/common/error.h"
 #include "python/bindings.h"
+#include "io/progress.h"
 #include "studies/study_runner.h"
 
 namespace py = pybind11;
@@ -23,15 +24,14 @@ void BindStudies(py::module_& m) {
         opt.out_dir = out;
         opt.jobs = jobs;
         opt.restart = restart;
-        opt.log = verbose ? &std::cerr : nullptr;  // the CLI's periodic progress lines
+        // The CLI's progress and summary lines on stderr, when asked.
+        if (verbose) opt.observer = TerminalObserver("study", "points", &std::cerr, 5.0);
         StudySummary s;
         std::string name;
         {
           py::gil_scoped_release free;
-          PreparedStudy p = PrepareStudy(opt, true);
-          name = p.spec.name;
-          s = RunStudyThreads(&p, opt);
-          FinishStudy(p, opt, s);
+          s = RunStudy(opt);
+          name = s.name;
         }
         py::dict d;
         d["name"] = name;

@@ -16,7 +16,7 @@ bool LaunchedByMpirun();
 bool MpiAvailable();
 
 // Runs the study on all ranks; returns the exit code (0 ok). Errors are printed once, by
-// rank 0, as "wedgeshift: error: ..." on opt.log's stream (std::cerr in the CLI).
+// rank 0, as "wedgeshift: error: ..." on std::cerr.
 int RunStudyMpi(const StudyOptions& opt);
 
 }  // namespace wedgeshift

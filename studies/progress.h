@@ -1,6 +1,7 @@
 #pragma once
-// A study's progress line: the common Progress (io/progress.h) counting points, with the
-// failed / infeasible counts as its detail. Shared by the thread and the MPI runner.
+// A study's progress: points done against the study's total, through the job's observer
+// (io/progress.h), with the failed / infeasible counts as its detail. Shared by the thread and
+// the MPI runner.
 #include <string>
 
 #include "io/progress.h"
@@ -8,7 +9,8 @@
 
 namespace wedgeshift {
 
-ProgressOptions StudyProgressOptions(const StudyOptions& opt, const StudySummary& s);
 std::string StudyProgressDetail(const StudySummary& s);  // "1 failed, 2 infeasible"
+// Reports `done` of the study's points through opt.observer (no-op without one).
+void ReportStudyProgress(const StudyOptions& opt, const StudySummary& s, long done, bool final);
 
 }  // namespace wedgeshift

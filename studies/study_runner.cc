@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "core/common/error.h"
@@ -101,7 +102,7 @@ void StoreBatch(PreparedStudy* study, const std::vector<EvalResult>& batch, Stud
 StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   StudySummary s = StartSummary(*study);
-  Progress progress(opt.log, StudyProgressOptions(opt, s));
+  ReportStudyProgress(opt, s, s.done_before, false);
 
   const std::vector<long>& pending = study->pending;
   const std::size_t jobs = static_cast<std::size_t>(std::max(1, opt.jobs));
@@ -157,11 +158,11 @@ StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
     }
     if (!batch.empty()) StoreBatch(study, batch, &s, &done);
     if (finished) break;
-    progress.Update(done, StudyProgressDetail(s));
+    ReportStudyProgress(opt, s, done, false);
   }
   pool.join();
   if (!worker_error.empty()) throw InputError(worker_error);
-  progress.Finish(done, StudyProgressDetail(s));
+  ReportStudyProgress(opt, s, done, true);
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
@@ -170,14 +171,28 @@ void FinishStudy(const PreparedStudy& study, const StudyOptions& opt, const Stud
   const std::filesystem::path dir(opt.out_dir);
   ExportResultsCsv(*study.store, (dir / "results.csv").string());
   const std::vector<std::string> files = WriteStudyAnalysis(study.spec, study.design, *study.store, opt.out_dir);
-  if (opt.log) {
-    *opt.log << "study " << study.spec.name << ": " << s.total << " points, " << s.evaluated
-             << " evaluated now (" << s.done_before << " from before), " << s.failed << " failed, "
-             << s.infeasible << " infeasible, " << FormatRounded(s.wall_s) << " s -> "
-             << (dir / "results.sqlite").string() << ", " << (dir / "results.csv").string();
-    for (const std::string& f : files) *opt.log << ", " << f;
-    *opt.log << "\n";
+  if (opt.observer.message) {
+    std::ostringstream line;
+    line << "study " << study.spec.name << ": " << s.total << " points, " << s.evaluated
+         << " evaluated now (" << s.done_before << " from before), " << s.failed << " failed, "
+         << s.infeasible << " infeasible, " << FormatRounded(s.wall_s) << " s -> "
+         << (dir / "results.sqlite").string() << ", " << (dir / "results.csv").string();
+    for (const std::string& f : files) line << ", " << f;
+    line << "\n";
+    opt.observer.message(line.str());
   }
+}
+
+StudySummary RunStudy(const StudyOptions& opt) {
+  PreparedStudy p = PrepareStudy(opt, true);
+  if (opt.observer.message)
+    opt.observer.message("study " + p.spec.name + ": " + std::to_string(p.design.size()) +
+                         " points, " + std::to_string(p.pending.size()) + " to evaluate on " +
+                         std::to_string(opt.jobs) + " thread" + (opt.jobs > 1 ? "s" : "") + "\n");
+  StudySummary s = RunStudyThreads(&p, opt);
+  s.name = p.spec.name;
+  FinishStudy(p, opt, s);
+  return s;
 }
 
 }  // namespace wedgeshift

@@ -3,9 +3,10 @@
 // points on threads (here) or MPI ranks (studies/mpi_runner.h), then export results.csv and
 // the analysis (report.html, pareto.csv, sensitivity.csv).
 #include <memory>
-#include <ostream>
 #include <string>
 #include <vector>
+
+#include "io/progress.h"
 
 #include "studies/design.h"
 #include "studies/evaluator.h"
@@ -19,9 +20,7 @@ struct StudyOptions {
   std::string out_dir;
   int jobs = 1;
   bool restart = false;
-  std::ostream* log = nullptr;   // progress and summary lines (stderr in the CLI)
-  bool tty = false;              // refresh the progress line in place
-  double progress_interval_s = 5.0;
+  JobObserver observer;          // progress and summary lines (a terminal bar in the CLI)
   CalibrationBinder calibration;  // per-point calibration (optim/), when linked
   RunFolderHook run_folder;      // per-point run folders, on request
 };
@@ -51,6 +50,7 @@ struct PreparedStudy {
 PreparedStudy PrepareStudy(const StudyOptions& opt, bool open_store);
 
 struct StudySummary {
+  std::string name;  // the study's
   long total = 0, done_before = 0, evaluated = 0, failed = 0, infeasible = 0;
   double wall_s = 0;
 };
@@ -70,7 +70,13 @@ void StoreBatch(PreparedStudy* study, const std::vector<EvalResult>& batch, Stud
 // arrive (one transaction per batch).
 StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt);
 
-// results.csv, then the analysis files and report.html; prints their names to opt.log.
+// results.csv, then the analysis files and report.html; names them through opt.observer.
 void FinishStudy(const PreparedStudy& study, const StudyOptions& opt, const StudySummary& s);
+
+// The study job on threads (Ceres' Solve shape; `wedgeshift study` and the Python module call
+// it; under mpirun the CLI calls RunStudyMpi instead): opens or resumes DIR/results.sqlite,
+// evaluates the pending points on opt.jobs threads, exports results.csv and the analysis.
+// Throws InputError for a bad study file or a folder another run holds.
+StudySummary RunStudy(const StudyOptions& opt);
 
 }  // namespace wedgeshift

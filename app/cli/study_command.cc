@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/common/parallel_for.h"
+#include "io/progress.h"
 #include "io/run_output.h"
 #include "studies/mpi_runner.h"
 #include "studies/nested/nested_calibration.h"
@@ -65,8 +66,7 @@ int StudyCommands::Run(std::ostream& out) const {
   opt.out_dir = out_dir.empty() ? "runs/" + std::filesystem::path(study_file).stem().string() : out_dir;
   opt.jobs = static_cast<int>(ThreadCount(jobs));
   opt.restart = restart;
-  opt.log = &std::cerr;
-  opt.tty = ::isatty(2) != 0;
+  opt.observer = TerminalObserver("study", "points", &std::cerr, 5.0);
   opt.calibration = MakeNestedCalibration;  // per-point calibration (studies/nested/)
   if (run_folders) {
     const std::filesystem::path runs = std::filesystem::path(opt.out_dir) / "runs";
@@ -76,11 +76,7 @@ int StudyCommands::Run(std::ostream& out) const {
     };
   }
   if (LaunchedByMpirun()) return RunStudyMpi(opt);
-  PreparedStudy p = PrepareStudy(opt, true);
-  std::cerr << "study " << p.spec.name << ": " << p.design.size() << " points, " << p.pending.size()
-            << " to evaluate on " << opt.jobs << " thread" << (opt.jobs > 1 ? "s" : "") << "\n";
-  const StudySummary s = RunStudyThreads(&p, opt);
-  FinishStudy(p, opt, s);
+  RunStudy(opt);
   return 0;
 }
 

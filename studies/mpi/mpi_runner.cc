@@ -78,7 +78,7 @@ void Worker(PreparedStudy& study, int rank) {
 StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size) {
   const auto t0 = std::chrono::steady_clock::now();
   StudySummary s = StartSummary(*study);
-  Progress progress(opt.log, StudyProgressOptions(opt, s));
+  ReportStudyProgress(opt, s, s.done_before, false);
   const std::vector<long>& pending = study->pending;
   long done = s.done_before;
   std::vector<EvalResult> batch;
@@ -100,13 +100,13 @@ StudySummary Coordinator(PreparedStudy* study, const StudyOptions& opt, int size
   jobs.after_sweep = [&](bool) {
     if (!batch.empty()) StoreBatch(study, batch, &s, &done);
     batch.clear();
-    progress.Update(done, StudyProgressDetail(s));
+    ReportStudyProgress(opt, s, done, false);
   };
   // A local failure leaves the remote ranks the rest (what they evaluate is stored), then ends
   // the study with its message.
   jobs.stop_on_local_error = false;
   RunMpiFarm(size, jobs);
-  progress.Finish(done, StudyProgressDetail(s));
+  ReportStudyProgress(opt, s, done, true);
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
@@ -135,7 +135,9 @@ int RunStudyMpi(const StudyOptions& opt) {
       return 1;
     }
     try {
-      if (opt.log) *opt.log << "study: " << size << " MPI ranks, " << study.pending.size() << " points to evaluate\n";
+      if (opt.observer.message)
+        opt.observer.message("study: " + std::to_string(size) + " MPI ranks, " +
+                             std::to_string(study.pending.size()) + " points to evaluate\n");
       const StudySummary s = Coordinator(&study, opt, size);
       StopMpiWorkers(size);
       FinishStudy(study, opt, s);

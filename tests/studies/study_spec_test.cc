@@ -3,6 +3,7 @@
 #include "studies/study_spec.h"
 
 #include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -134,29 +135,35 @@ TEST(StudySpec, MissingFileIsOneLine) {
   }
 }
 
-TEST(StudyProgress, LineCountsPointsAndNamesFailures) {
-  std::ostringstream tty, plain;
+TEST(StudyProgress, ReportsPointsAgainstTheTotalAndNamesFailures) {
+  // The runners report through the job's observer: points done of the study's total, the
+  // stored ones as done_before (not in the rate), failures in the detail.
+  std::vector<JobProgress> seen;
   StudyOptions opt;
+  opt.observer.progress = [&](const JobProgress& p) { seen.push_back(p); };
   StudySummary sum;
   sum.total = 100;
   sum.done_before = 10;
   sum.failed = 1;
   sum.infeasible = 2;
-  opt.tty = true;
-  Progress a(&tty, StudyProgressOptions(opt, sum));
-  opt.tty = false;
-  opt.progress_interval_s = 0.0;
-  Progress b(&plain, StudyProgressOptions(opt, sum));
-  a.Finish(50, StudyProgressDetail(sum));
-  b.Update(50, StudyProgressDetail(sum));
-  b.Finish(100, StudyProgressDetail(sum));
-  EXPECT_EQ(tty.str().rfind("\r\033[Kstudy: 50/100 points (50.0 %), ", 0), 0u) << tty.str();
-  EXPECT_NE(tty.str().find("1 failed, 2 infeasible\n"), std::string::npos);
-  const std::string p = plain.str();
-  EXPECT_EQ(p.find('\r'), std::string::npos);
-  EXPECT_NE(p.find("study: 50/100 points (50.0 %)"), std::string::npos) << p;
-  EXPECT_NE(p.find("ETA"), std::string::npos);
-  EXPECT_NE(p.find("study: 100/100 points (100.0 %)"), std::string::npos) << p;
+  ReportStudyProgress(opt, sum, 50, false);
+  ReportStudyProgress(opt, sum, 100, true);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].done, 50);
+  EXPECT_EQ(seen[0].total, 100);
+  EXPECT_EQ(seen[0].done_before, 10);
+  EXPECT_EQ(seen[0].detail, "1 failed, 2 infeasible");
+  EXPECT_FALSE(seen[0].final);
+  EXPECT_TRUE(seen[1].final);
+  // Without an observer nothing is reported (and nothing breaks).
+  ReportStudyProgress(StudyOptions{}, sum, 1, false);
+  // The line the CLI's observer prints from such a report (io/progress.h).
+  ProgressOptions po;
+  po.label = "study";
+  po.unit = "points";
+  po.total = 100;
+  po.done_before = 10;
+  EXPECT_EQ(FormatProgressLine(po, 50, 8.0, seen[0].detail).rfind("study: 50/100 points (50.0 %), ", 0), 0u);
 }
 
 }  // namespace
