@@ -16,6 +16,14 @@ add_test(NAME layering.tree COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/
 add_test(NAME layering.planted_violations_fail
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/planted_violation_test.py)
 
+# The golden check (tests/golden/golden.py): the shipped paper, optimise, fit, study and design
+# jobs' outputs, number for number, against tests/data/golden/digests.json. Release only
+# (.ci/sanitize leaves it out): the outputs name build/golden/.
+add_test(NAME golden.shipped_jobs
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py
+                 --tool $<TARGET_FILE:wedgeshift>)
+set_tests_properties(golden.shipped_jobs PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
 # io/ (files: YAML, CSV, SQLite, run folders): its own binary, no tool needed.
 file(GLOB_RECURSE IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cc)
 add_executable(io_tests ${IO_TESTS})
