@@ -8,6 +8,7 @@
 #include "app/cli/design_command.h"
 #include "app/cli/fit_command.h"
 #include "app/cli/gradient_command.h"
+#include "app/cli/keys_command.h"
 #include "app/cli/optimise_command.h"
 #include "app/cli/paper_command.h"
 #include "app/cli/report_command.h"
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
   const auto optimise = AddOptimiseCommand(app);
   const auto design = AddDesignCommand(app);
   const auto gradient = AddGradientCommand(app);
+  const auto keys = AddKeysCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
     if (const int rc = optimise(); rc >= 0) return rc;
     if (const int rc = design(); rc >= 0) return rc;
     if (const int rc = gradient(); rc >= 0) return rc;
+    if (const int rc = keys(); rc >= 0) return rc;
   } catch (const std::exception& e) {
     std::cerr << "wedgeshift: error: " << e.what() << "\n";
     return 1;
