@@ -108,3 +108,15 @@ if(TARGET wedgeshift_python)
     "PYTHONPATH=$<TARGET_FILE_DIR:wedgeshift_python>;WEDGESHIFT_SOURCE_DIR=${PROJECT_SOURCE_DIR};WEDGESHIFT_CLI=$<TARGET_FILE:wedgeshift>")
   add_dependencies(app_tests wedgeshift_python)  # `ninja app_tests` builds what ctest runs
 endif()
+
+# The docs check (.ci/docs, also a stage of .ci/run): no dead relative links or anchors in
+# README.md and docs/, and docs/keys/*.md equal to `wedgeshift keys` (every key of every
+# format documented); and its own tests on planted trees (tests/ci/docs_test.py).
+find_program(WEDGESHIFT_PYTHON3 python3 REQUIRED)
+add_test(NAME docs.check
+  COMMAND ${WEDGESHIFT_PYTHON3} ${PROJECT_SOURCE_DIR}/.ci/docs --root ${PROJECT_SOURCE_DIR}
+          --tool $<TARGET_FILE:wedgeshift>)
+add_test(NAME docs.check_fails_on_dead_links_and_stale_keys
+  COMMAND ${WEDGESHIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ci/docs_test.py
+          ${PROJECT_SOURCE_DIR}/.ci/docs)
+set_tests_properties(docs.check docs.check_fails_on_dead_links_and_stale_keys PROPERTIES TIMEOUT 120)

@@ -87,7 +87,7 @@ TEST(KeyReference, EveryDescriptorKindGivesItsTypeRangeDefaultAndDoc) {
   EXPECT_EQ(Row(rows, "K").default_value, "[1.5, 2]");
   EXPECT_EQ(Row(rows, "K").range, "[1, 5], at least 2 values");
   EXPECT_EQ(Row(rows, "map_Nm").default_value, "[[1, 2], [3, 4]]");
-  EXPECT_EQ(Row(rows, "map_Nm").range, "[-500, 500] N·m");
+  EXPECT_EQ(Row(rows, "map_Nm").range, "[-500, 500] Nm");
   EXPECT_EQ(Row(rows, "locked").default_value, "[CB26]");
   const KeyRow& current = Row(rows, "current");
   EXPECT_NE(current.type.find("current_A: [...]"), std::string::npos) << current.type;
