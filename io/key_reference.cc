@@ -28,6 +28,11 @@ std::string Words(const std::vector<std::string>& words) {
 
 std::string Code(const std::string& s) { return "`" + s + "`"; }
 
+// A number's default; NaN is a struct's "not given" (e.g. a factor that falls back to another).
+std::string Default(double si, double to_si) {
+  return std::isnan(si) ? "none" : FormatNumber(ToKeyUnits(si, to_si));
+}
+
 }  // namespace
 
 void KeyLister::Add(const char* key, std::string type, std::string range,
@@ -41,9 +46,11 @@ std::string KeyLister::ListDefault(std::size_t size) {
   return size == 0 ? "[]" : std::to_string(size) + " entries";
 }
 
+// Ranges are in the key's own unit, its suffix (io/yaml_archive.h), so the range shows no
+// unit of its own: a suffix read back as a unit can mislead (`margin_min` is not minutes).
 void KeyLister::Visit(const Quantity& f) {
-  Add(f.key, "number", RangeText(f.min, f.max, UnitOfKey(f.key)),
-      FormatNumber(ToKeyUnits(*f.value, f.to_si)), f.required, f.doc);
+  Add(f.key, "number", RangeText(f.min, f.max, ""), Default(*f.value, f.to_si), f.required,
+      f.doc);
 }
 
 void KeyLister::Visit(const Count& f) {
@@ -67,7 +74,7 @@ void KeyLister::Visit(const Choice& f) {
 }
 
 void KeyLister::Visit(const Series& f) {
-  std::string range = RangeText(f.min, f.max, UnitOfKey(f.key));
+  std::string range = RangeText(f.min, f.max, "");
   if (f.min_size > 1) range += ", at least " + std::to_string(f.min_size) + " values";
   const std::string def = f.value->size() <= kMaxListedNumbers
                               ? Numbers(*f.value, f.to_si)
@@ -88,7 +95,7 @@ void KeyLister::Visit(const Grid& f) {
     def = std::to_string(f.value->size()) + " rows";
   }
   Add(f.key, "list of rows of numbers (rows of equal length)",
-      RangeText(f.min, f.max, UnitOfKey(f.key)), def, f.required, f.doc);
+      RangeText(f.min, f.max, ""), def, f.required, f.doc);
 }
 
 void KeyLister::Visit(const TextList& f) {
@@ -102,10 +109,11 @@ void KeyLister::Visit(const ProfileField& f) {
   const Profile& p = *f.value;
   std::string def;
   if (p.time.size() == 1 && p.value.size() == 1)
-    def = FormatNumber(ToKeyUnits(p.value[0], f.to_si));
+    def = Default(p.value[0], f.to_si);
   else
     def = std::to_string(p.time.size()) + " knots";
-  Add(f.key, type, RangeText(f.min, f.max, UnitOfKey(f.value_key)), def, f.required, f.doc);
+  // The values are in the unit of value_key's suffix; the key itself has none.
+  Add(f.key, type, RangeText(f.min, f.max, "") + " " + f.value_key, def, f.required, f.doc);
 }
 
 }  // namespace key_reference_internal

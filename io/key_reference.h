@@ -23,8 +23,8 @@ namespace wedgeshift {
 struct KeyRow {
   std::string key;            // full path: "powertrain.engine.J_e_kgm2", "phases[].name"
   std::string type;           // "number", "integer", "text", "one of `a`, `b`", "section", ...
-  std::string range;          // "[0.5, 45] deg" (key units), "" when there is none
-  std::string default_value;  // in key units; "" for a required key
+  std::string range;          // "[0.5, 45]" in the key's units (its suffix), "" when none
+  std::string default_value;  // in key units; "" for a required key, "none" for NaN (unset)
   bool required = true;
   std::string doc;
 };
@@ -80,7 +80,7 @@ class KeyLister {
 // defaults are those of a default-constructed S.
 template <class S>
 std::vector<KeyRow> ListKeys() {
-  S root{};
+  S root = S();  // value-initialised: a member without a default initialiser reads 0
   std::vector<KeyRow> rows;
   key_reference_internal::KeyLister lister("", &rows);
   root.Serialize(&lister);

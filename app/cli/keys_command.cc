@@ -41,8 +41,8 @@ const std::vector<Format>& Formats() {
        "core/sim/scenario.h",
        "A scenario may instead be `base: FILE` plus `set: {dotted.key: value, ...}`: the base "
        "scenario (relative to this file) with those overrides, checked like `--set` "
-       "(io/scenario_file.h). Only the section that `kind` selects (`bench` or `powertrain`) "
-       "may be present.",
+       "(io/scenario_file.h). The section that `kind` selects is required (`bench` with "
+       "`kind: bench`, `powertrain` with `kind: powertrain`) and the other must be absent.",
        &ListKeys<Scenario>},
       {"problem", "A shift-calibration optimisation problem (`data/optim/*.yaml`), read by "
                   "`optimise`, by a study's `calibration:` and by a design problem's shifts.",

@@ -10,10 +10,12 @@ TOOL=${1:-build/app/wedgeshift}
 [[ -x $TOOL ]] || { echo "gen_keys: $TOOL: no such executable (build the wedgeshift target)" >&2; exit 1; }
 mkdir -p docs/keys
 mapfile -t FORMATS < <("$TOOL" keys --list)
+declare -A KNOWN=()
+for fmt in "${FORMATS[@]}"; do KNOWN[$fmt]=1; done
 for f in docs/keys/*.md; do
   [[ -e $f ]] || continue
   name=$(basename "$f" .md)
-  printf '%s\n' "${FORMATS[@]}" | grep -qx "$name" || { echo "gen_keys: removing $f"; rm "$f"; }
+  [[ -n ${KNOWN[$name]:-} ]] || { echo "gen_keys: removing $f"; rm "$f"; }
 done
 for fmt in "${FORMATS[@]}"; do
   "$TOOL" keys "$fmt" > "docs/keys/$fmt.md.tmp"

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <regex>
 #include <string>
 #include <vector>
@@ -29,6 +30,7 @@ struct Rig {
   std::string kind = "bench";
   double alpha = 10 * kDeg;
   double speed = 0.0;
+  double factor = std::numeric_limits<double>::quiet_NaN();  // unset: falls back to another
   int n_plates = 8;
   bool check = true;
   std::string label = "rig";
@@ -44,6 +46,7 @@ struct Rig {
     a->Visit(Choice{"kind", &kind, {"bench", "dyno"}, "which rig"});
     a->Visit(Quantity{"alpha_deg", &alpha, kDeg, 0.5, 45.0, "wedge angle α"});
     a->Visit(Quantity{"speed_rpm", &speed, kRpm, -100.0, 100.0, "plate speed", false});
+    a->Visit(Quantity{"factor", &factor, kUnit, 0.1, 5.0, "factor", false});
     a->Visit(Count{"n_plates", &n_plates, 1, 20, "plates", false});
     a->Visit(Flag{"check", &check, "check self-locking"});
     a->Visit(Text{"label", &label, "label", false});
@@ -70,14 +73,15 @@ TEST(KeyReference, EveryDescriptorKindGivesItsTypeRangeDefaultAndDoc) {
   const std::vector<KeyRow> rows = ListKeys<Rig>();
   const KeyRow& alpha = Row(rows, "alpha_deg");
   EXPECT_EQ(alpha.type, "number");
-  EXPECT_EQ(alpha.range, "[0.5, 45] deg");
+  EXPECT_EQ(alpha.range, "[0.5, 45]");  // in the key's unit: its suffix
   EXPECT_TRUE(alpha.required);
   EXPECT_EQ(alpha.default_value, "");  // required: no default shown
   EXPECT_EQ(alpha.doc, "wedge angle α");
   // Optional quantities show their default in key units, not SI.
   EXPECT_EQ(Row(rows, "speed_rpm").default_value, "0");
-  EXPECT_EQ(Row(rows, "speed_rpm").range, "[-100, 100] rpm");
+  EXPECT_EQ(Row(rows, "speed_rpm").range, "[-100, 100]");
   EXPECT_FALSE(Row(rows, "speed_rpm").required);
+  EXPECT_EQ(Row(rows, "factor").default_value, "none");
   EXPECT_EQ(Row(rows, "n_plates").type, "integer");
   EXPECT_EQ(Row(rows, "n_plates").range, "[1, 20]");
   EXPECT_EQ(Row(rows, "n_plates").default_value, "8");
@@ -87,11 +91,11 @@ TEST(KeyReference, EveryDescriptorKindGivesItsTypeRangeDefaultAndDoc) {
   EXPECT_EQ(Row(rows, "K").default_value, "[1.5, 2]");
   EXPECT_EQ(Row(rows, "K").range, "[1, 5], at least 2 values");
   EXPECT_EQ(Row(rows, "map_Nm").default_value, "[[1, 2], [3, 4]]");
-  EXPECT_EQ(Row(rows, "map_Nm").range, "[-500, 500] Nm");
+  EXPECT_EQ(Row(rows, "map_Nm").range, "[-500, 500]");
   EXPECT_EQ(Row(rows, "locked").default_value, "[CB26]");
   const KeyRow& current = Row(rows, "current");
   EXPECT_NE(current.type.find("current_A: [...]"), std::string::npos) << current.type;
-  EXPECT_EQ(current.range, "[-10, 10] A");
+  EXPECT_EQ(current.range, "[-10, 10] current_A");  // the key has no suffix
   EXPECT_EQ(current.default_value, "2");
 }
 
