@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Tests of .ci/docs on small planted trees: it passes a clean tree and fails, naming the page,
-the line and the link, on a dead link, a dead anchor and a key table that is out of date.
+the line and the link, on a dead link, a dead anchor, a key table that is out of date and a
+command without its page.
 
     python3 tests/ci/docs_test.py [path/to/.ci/docs]
 """
@@ -14,9 +15,10 @@ import unittest
 CHECK = os.path.abspath(sys.argv.pop(1) if len(sys.argv) > 1 else
                         os.path.join(os.path.dirname(__file__), "..", "..", ".ci", "docs"))
 
-# A stand-in for `wedgeshift keys`: two formats, fixed tables.
+# A stand-in for `wedgeshift --help` (two commands) and `wedgeshift keys` (two formats).
 FAKE_TOOL = textwrap.dedent("""\
     #!/bin/sh
+    if [ "$1" = --help ]; then printf 'Usage: tool\\n\\nSubcommands:\\n  run    Run it\\n  keys   Keys\\n'; exit 0; fi
     [ "$1" = keys ] || exit 2
     case "$2" in
       --list) printf 'alpha\\nbeta\\n' ;;
@@ -50,6 +52,8 @@ class DocsCheck(unittest.TestCase):
         with open(self.tool, "w") as f:
             f.write(FAKE_TOOL)
         os.chmod(self.tool, 0o755)
+        self.write("docs/commands/run.md", "# run\n")
+        self.write("docs/commands/keys.md", "# keys\n")
         for fmt in ("alpha", "beta"):
             out = subprocess.run([self.tool, "keys", fmt], capture_output=True, text=True).stdout
             self.write(f"docs/keys/{fmt}.md", out, dedent=False)
@@ -100,6 +104,12 @@ class DocsCheck(unittest.TestCase):
         self.assertIn("-| `old_key_m` |", r.stderr)
         self.assertIn("docs/keys/beta.md: missing", r.stderr)
         self.assertIn("docs/keys/gamma.md: not a format of `wedgeshift keys --list`", r.stderr)
+
+    def test_command_without_a_page_fails(self):
+        os.remove(os.path.join(self.root, "docs/commands/run.md"))
+        r = self.run_check()
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("docs/commands/run.md: missing (`wedgeshift run` is a command", r.stderr)
 
     def test_missing_tool_is_named(self):
         r = subprocess.run([sys.executable, CHECK, "--root", self.root, "--tool",
