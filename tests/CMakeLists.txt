@@ -120,3 +120,7 @@ add_test(NAME docs.check_fails_on_dead_links_and_stale_keys
   COMMAND ${WEDGESHIFT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ci/docs_test.py
           ${PROJECT_SOURCE_DIR}/.ci/docs)
 set_tests_properties(docs.check docs.check_fails_on_dead_links_and_stale_keys PROPERTIES TIMEOUT 120)
+# `ninja docs_keys` regenerates docs/keys/*.md with the tool just built (what docs.check compares).
+add_custom_target(docs_keys
+  COMMAND bash ${PROJECT_SOURCE_DIR}/docs/scripts/gen_keys.sh $<TARGET_FILE:wedgeshift>
+  DEPENDS wedgeshift VERBATIM)

@@ -5,8 +5,9 @@
 #
 #   bash docs/scripts/gen_keys.sh [path/to/wedgeshift]     # default build/app/wedgeshift
 set -euo pipefail
+TOOL=${1:+$(realpath -m "$1")}   # as given, from the caller's folder
 cd "$(dirname "$0")/../.."
-TOOL=${1:-build/app/wedgeshift}
+TOOL=${TOOL:-build/app/wedgeshift}
 [[ -x $TOOL ]] || { echo "gen_keys: $TOOL: no such executable (build the wedgeshift target)" >&2; exit 1; }
 mkdir -p docs/keys
 mapfile -t FORMATS < <("$TOOL" keys --list)
