@@ -1,6 +1,8 @@
 #include "io/key_reference.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace wedgeshift {
@@ -11,11 +13,21 @@ namespace {
 // (an engine map's grid has no place in a key reference).
 constexpr std::size_t kMaxListedNumbers = 8;
 
+// A number's default in key units; NaN is a struct's "not given" (e.g. a factor that falls
+// back to another). A default written in SI (50 * kRpm) need not map back onto the key-unit
+// number a person would type, so it is shown to 15 digits: 50, not 50.00000000000001.
+std::string Default(double si, double to_si) {
+  if (std::isnan(si)) return "none";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", ToKeyUnits(si, to_si));
+  return FormatNumber(std::strtod(buf, nullptr));
+}
+
 std::string Numbers(const std::vector<double>& si, double to_si) {
   std::string s = "[";
   for (std::size_t i = 0; i < si.size(); ++i) {
     if (i > 0) s += ", ";
-    s += FormatNumber(ToKeyUnits(si[i], to_si));
+    s += Default(si[i], to_si);
   }
   return s + "]";
 }
@@ -27,11 +39,6 @@ std::string Words(const std::vector<std::string>& words) {
 }
 
 std::string Code(const std::string& s) { return "`" + s + "`"; }
-
-// A number's default; NaN is a struct's "not given" (e.g. a factor that falls back to another).
-std::string Default(double si, double to_si) {
-  return std::isnan(si) ? "none" : FormatNumber(ToKeyUnits(si, to_si));
-}
 
 }  // namespace
 
@@ -89,7 +96,8 @@ void KeyLister::Visit(const Grid& f) {
   if (f.value->empty()) {
     def = "[]";
   } else if (n <= kMaxListedNumbers) {
-    for (const std::vector<double>& row : *f.value) def += (def.empty() ? "" : ", ") + Numbers(row, f.to_si);
+    for (const std::vector<double>& row : *f.value)
+      def += (def.empty() ? "" : ", ") + Numbers(row, f.to_si);
     def = "[" + def + "]";
   } else {
     def = std::to_string(f.value->size()) + " rows";

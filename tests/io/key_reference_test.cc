@@ -29,7 +29,7 @@ struct Plate {
 struct Rig {
   std::string kind = "bench";
   double alpha = 10 * kDeg;
-  double speed = 0.0;
+  double speed = 50 * kRpm;  // 50 rpm in SI: does not map back onto exactly 50
   double factor = std::numeric_limits<double>::quiet_NaN();  // unset: falls back to another
   int n_plates = 8;
   bool check = true;
@@ -78,7 +78,7 @@ TEST(KeyReference, EveryDescriptorKindGivesItsTypeRangeDefaultAndDoc) {
   EXPECT_EQ(alpha.default_value, "");  // required: no default shown
   EXPECT_EQ(alpha.doc, "wedge angle α");
   // Optional quantities show their default in key units, not SI.
-  EXPECT_EQ(Row(rows, "speed_rpm").default_value, "0");
+  EXPECT_EQ(Row(rows, "speed_rpm").default_value, "50");
   EXPECT_EQ(Row(rows, "speed_rpm").range, "[-100, 100]");
   EXPECT_FALSE(Row(rows, "speed_rpm").required);
   EXPECT_EQ(Row(rows, "factor").default_value, "none");
