@@ -144,7 +144,7 @@ int RunPaper(const std::string& data_dir, const std::string& out_dir, std::ostre
   }
   csv.Close();
   out << table.str();
-  out << "\nWhy we differ: README.md, section 'Paper comparison'.\n";
+  out << "\nWhy we differ: docs/paper.md.\n";
   RunReport(dirs, out_dir + "/report.html", out);
   for (const auto& [fig, ids] : kFigures) {
     std::vector<std::string> fig_dirs;
