@@ -84,6 +84,13 @@ class DocsCheck(unittest.TestCase):
         self.assertIn("docs/guide.md:5: link 'commands/missing.md': "
                       "docs/commands/missing.md does not exist", r.stderr)
 
+    def test_dead_reference_definition_fails(self):
+        with open(os.path.join(self.root, "docs/guide.md"), "a") as f:
+            f.write("See [the spec][spec].\n\n[spec]: ../spec.md \"The spec\"\n")
+        r = self.run_check("--links-only")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("docs/guide.md:7: link '../spec.md': spec.md does not exist", r.stderr)
+
     def test_dead_anchor_fails_with_the_nearest_heading(self):
         with open(os.path.join(self.root, "README.md"), "a") as f:
             f.write("Also [setup](docs/guide.md#set-up-the-tool).\n")
