@@ -110,6 +110,11 @@ void KeyLister::Visit(const TextList& f) {
   Add(f.key, "list of words", "", Words(*f.value), f.required, f.doc);
 }
 
+void KeyLister::Visit(const OverrideMap& f) {
+  Add(f.key, "map of dotted parameter key: value (as --set key=value)", "",
+      f.value->empty() ? "{}" : Words(*f.value), f.required, f.doc);
+}
+
 void KeyLister::Visit(const ProfileField& f) {
   // The three forms the reader takes (io/yaml_archive.h): a constant, inline knots, a CSV.
   const std::string type = std::string("profile: a number, {time_s: [...], ") + f.value_key +

@@ -45,6 +45,7 @@ class KeyLister {
   void Visit(const Series& f);
   void Visit(const Grid& f);
   void Visit(const TextList& f);
+  void Visit(const OverrideMap& f);
   void Visit(const ProfileField& f);
   void Visit(const Nested<NoKeys>&) {}  // never visited with kListsAllKeys; no keys anyway
 
