@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -92,6 +93,8 @@ class SimulationCache : public ceres::EvaluationCallback {
   // d pred / d z of the log's i-th model variable.
   const Series2& dpred(int log, int i) const { return dpred_[log][i]; }
   const std::vector<double>& x() const { return x_; }
+  // Forget the cached point (the held set changed: the same x may now run other tied values).
+  void Invalidate() { have_point_ = false; have_jacobian_ = false; }
   long simulations() const { return simulations_; }
   long sensitivity_runs() const { return sensitivity_runs_; }
   long sensitivity_failures() const { return sensitivity_failures_; }
@@ -327,9 +330,10 @@ class BlockCost : public ceres::CostFunction {
 
 class ProgressForwarder : public ceres::IterationCallback {
  public:
-  ProgressForwarder(const FitProgressCallback& cb, const SimulationCache* cache, Clock::time_point t0,
-                    const int* start, int starts)
-      : cb_(cb), cache_(cache), t0_(t0), start_(start), starts_(starts) {}
+  ProgressForwarder(const FitProgressCallback& cb, std::function<long()> simulations,
+                    Clock::time_point t0, const int* start, int starts, const int* stage)
+      : cb_(cb), sims_(std::move(simulations)), t0_(t0), start_(start), starts_(starts),
+        stage_(stage) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (cb_) {
       FitProgress p;
@@ -338,7 +342,8 @@ class ProgressForwarder : public ceres::IterationCallback {
       p.iteration = s.iteration;
       p.cost = s.cost;
       p.step_norm = s.step_norm;
-      p.simulations = cache_->simulations();
+      p.simulations = sims_();
+      p.stage = *stage_;
       p.elapsed_s = std::chrono::duration<double>(Clock::now() - t0_).count();
       cb_(p);
     }
@@ -347,10 +352,11 @@ class ProgressForwarder : public ceres::IterationCallback {
 
  private:
   FitProgressCallback cb_;
-  const SimulationCache* cache_;
+  std::function<long()> sims_;
   Clock::time_point t0_;
   const int* start_;
   int starts_;
+  const int* stage_;
 };
 
 ceres::LossFunction* MakeLoss(const FitLossSpec& l) {
@@ -490,6 +496,228 @@ std::vector<FitLogJacobian> JacobianSources(const PreparedFit& fit, const std::s
   return out;
 }
 
+
+// Weighted JᵀJ (no loss) of the scaled solver variables at the cache's current point, whose
+// Jacobians must be filled (SimulationCache::EnsureJacobians).
+Eigen::MatrixXd WeightedJtJ(const PreparedFit& fit, const SimulationCache& cache) {
+  const int n = int(fit.vars.size());
+  Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(n, n);
+  for (const FitBlock& b : fit.blocks) {
+    const PreparedLog& L = fit.logs[b.log];
+    std::vector<int> all = L.model_vars;
+    if (b.offset_var >= 0) all.push_back(b.offset_var);
+    Eigen::VectorXd row(all.size());
+    for (std::size_t r = 0; r < b.rows.size(); ++r) {
+      for (std::size_t i = 0; i < L.model_vars.size(); ++i)
+        row[int(i)] = b.weight * cache.dpred(b.log, int(i))[b.signal][b.rows[r]];
+      if (b.offset_var >= 0) row[int(L.model_vars.size())] = b.weight * fit.vars[b.offset_var].scale;
+      for (std::size_t a = 0; a < all.size(); ++a)
+        for (std::size_t c = 0; c < all.size(); ++c) JtJ(all[a], all[c]) += row[a] * row[c];
+    }
+  }
+  return JtJ;
+}
+
+// Columns the data does not see: ‖J_v‖ ≤ fraction · max_u ‖J_u‖ (calib/fit.h).
+std::vector<char> UnseenColumns(const Eigen::MatrixXd& JtJ, double fraction) {
+  const int n = int(JtJ.rows());
+  double largest = 0.0;
+  for (int v = 0; v < n; ++v) largest = std::max(largest, std::sqrt(std::max(0.0, JtJ(v, v))));
+  std::vector<char> out(n, 0);
+  for (int v = 0; v < n; ++v)
+    out[v] = !(std::sqrt(std::max(0.0, JtJ(v, v))) > fraction * largest);
+  return out;
+}
+
+// Lag-1 autocorrelation of residuals e on model rows `rows` (pairs of adjacent rows only).
+double Lag1(const std::vector<double>& e, const std::vector<int>& rows) {
+  if (e.empty()) return 0.0;
+  double mean = 0;
+  for (double x : e) mean += x;
+  mean /= double(e.size());
+  double s0 = 0, s1 = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    s0 += (e[i] - mean) * (e[i] - mean);
+    if (i + 1 < e.size() && rows[i + 1] == rows[i] + 1) s1 += (e[i] - mean) * (e[i + 1] - mean);
+  }
+  return s0 > 0 ? s1 / s0 : 0.0;
+}
+
+// s² of the weighted residuals at the cache's point z (robust losses: (1.4826 MAD)², so
+// outliers do not inflate it) and the mean lag-1 autocorrelation over the blocks.
+struct ResidualStats {
+  double s2 = 0.0;
+  double rho1_mean = 0.0;
+};
+ResidualStats ResidualStatistics(const PreparedFit& fit, const SimulationCache& cache,
+                                 const std::vector<double>& z, double cost, int free_vars) {
+  ResidualStats st;
+  std::vector<double> a;
+  double rho = 0.0;
+  for (const FitBlock& b : fit.blocks) {
+    const std::vector<double>& y = cache.pred(b.log)[b.signal];
+    const double off = b.offset_var >= 0 ? z[b.offset_var] * fit.vars[b.offset_var].scale : 0.0;
+    std::vector<double> e;
+    for (std::size_t i = 0; i < b.rows.size(); ++i) {
+      e.push_back(b.measured[i] - y[b.rows[i]] - off);
+      a.push_back(std::abs(b.weight * e.back()));
+    }
+    rho += Lag1(e, b.rows);
+  }
+  st.rho1_mean = fit.blocks.empty() ? 0.0 : rho / double(fit.blocks.size());
+  const int dof = int(a.size()) - free_vars;
+  if (dof <= 0) return st;
+  st.s2 = 2.0 * cost / dof;
+  if (fit.problem.loss.kind != "squared" && !a.empty()) {
+    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+    const double mad = 1.4826 * a[a.size() / 2];
+    st.s2 = mad * mad * double(a.size()) / dof;
+  }
+  return st;
+}
+
+// The basin test (calib/fit.h): s² ≫ 1 with autocorrelated residuals.
+bool FailsBasinTest(const ResidualStats& st, double basin_s2) {
+  return !(st.s2 <= basin_s2) && st.rho1_mean > 0.5;
+}
+
+std::vector<std::string> Labels(const PreparedFit& fit, const std::vector<char>& which) {
+  std::vector<std::string> out;
+  for (std::size_t v = 0; v < which.size(); ++v)
+    if (which[v]) out.push_back(fit.vars[v].label);
+  return out;
+}
+
+// One local least-squares problem over a fit (the whole window, or a continuation stage's
+// WindowedFit): its own copy of the prepared fit (whose held flags it sets), simulation
+// cache and Ceres problem. Not movable: the cache and the cost functions point into it.
+class LocalFit {
+ public:
+  LocalFit(PreparedFit fit, const std::vector<char>& exact, int threads, ceres::IterationCallback* cb)
+      : fit_(std::move(fit)), z_(fit_.vars.size()),
+        cache_(fit_, &z_, threads, fit_.problem.solver.fd_step, exact,
+               fit_.problem.solver.jacobian_rtol) {
+    const std::size_t n = fit_.vars.size();
+    ceres::Problem::Options po;
+    po.evaluation_callback = &cache_;
+    problem_ = std::make_unique<ceres::Problem>(po);
+    // Bounds: a candidate outside them is an invalid step (the cost functions fail, the trust
+    // region shrinks) rather than a Ceres bound: with bounds Ceres follows every rejected step
+    // with a projected line search that needs Jacobians, i.e. 2n simulations per trial point.
+    for (std::size_t v = 0; v < n; ++v) problem_->AddParameterBlock(&z_[v], 1);
+    used_.assign(n, 0);
+    for (const FitBlock& b : fit_.blocks) {
+      auto* cost = new BlockCost(&cache_, &fit_, &b, MakeLoss(fit_.problem.loss));
+      std::vector<double*> blocks;
+      for (int v : cost->vars()) {
+        blocks.push_back(&z_[v]);
+        used_[v] = 1;
+      }
+      problem_->AddResidualBlock(cost, nullptr, blocks);
+    }
+    const FitSolverSpec& sp = fit_.problem.solver;
+    so_.minimizer_type = ceres::TRUST_REGION;
+    so_.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    so_.linear_solver_type = ceres::DENSE_QR;
+    so_.function_tolerance = sp.function_tolerance;
+    so_.parameter_tolerance = sp.parameter_tolerance;
+    so_.gradient_tolerance = sp.gradient_tolerance;
+    so_.num_threads = 1;  // the simulations are the parallel part
+    so_.max_num_consecutive_invalid_steps = 100;  // out-of-bound candidates cost no simulation
+    so_.logging_type = ceres::SILENT;
+    if (cb) so_.callbacks.push_back(cb);
+  }
+  LocalFit(const LocalFit&) = delete;
+  LocalFit& operator=(const LocalFit&) = delete;
+
+  const PreparedFit& fit() const { return fit_; }
+  SimulationCache& cache() { return cache_; }
+  ceres::Problem& problem() { return *problem_; }
+  std::vector<double>& z() { return z_; }
+
+  void SetHeld(const std::vector<char>& held) {
+    if (held == fit_.held) return;
+    // The held flags change what the model runs only through the order rules' ties.
+    bool ties = false;
+    for (const FitOrderRule& r : fit_.order_rules)
+      ties = ties || held[r.lower] != fit_.held[r.lower] || held[r.upper] != fit_.held[r.upper];
+    fit_.held = held;
+    if (ties) cache_.Invalidate();
+    for (std::size_t v = 0; v < held.size(); ++v) {
+      if (!used_[v]) continue;  // a block-less variable is not in Ceres' reduced program
+      if (held[v]) problem_->SetParameterBlockConstant(&z_[v]);
+      else problem_->SetParameterBlockVariable(&z_[v]);
+    }
+  }
+
+  // Runs every log at z0 (the held set as it is); false with *error when the model fails.
+  bool Evaluate(const std::vector<double>& z0, std::string* error) {
+    std::copy(z0.begin(), z0.end(), z_.begin());  // in place: Ceres and the cache hold &z[v]
+    cache_.PrepareForEvaluation(false, true);
+    for (std::size_t l = 0; l < fit_.logs.size(); ++l)
+      if (!cache_.ok(int(l))) {
+        if (error) *error = cache_.error();
+        return false;
+      }
+    return true;
+  }
+
+  // The variables the data does not see at z0 (plus any no residual block uses), from one
+  // Jacobian evaluation there (the solver's first iteration reuses it). Empty when the model
+  // fails at z0.
+  std::vector<char> Unseen(const std::vector<double>& z0, const std::vector<char>& held,
+                           std::string* error) {
+    SetHeld(held);
+    if (!Evaluate(z0, error)) return {};
+    cache_.PrepareForEvaluation(true, true);
+    cache_.EnsureJacobians();
+    std::vector<char> u = UnseenColumns(WeightedJtJ(fit_, cache_), fit_.problem.solver.unseen_fraction);
+    for (std::size_t v = 0; v < u.size(); ++v) u[v] = u[v] || !used_[v];
+    return u;
+  }
+
+  // The local solver from z0 with `held` constant; the cache is left at the end point.
+  LocalOutcome Solve(const std::vector<double>& z0, int iterations, const std::vector<char>& held,
+                     int* successful_steps, ResidualStats* stats) {
+    LocalOutcome o;
+    SetHeld(held);
+    std::string err;
+    if (!Evaluate(z0, &err)) {
+      o.x = z0;
+      o.usable = false;
+      o.status = "MODEL_FAILS";
+      o.message = err;
+      return o;
+    }
+    so_.max_num_iterations = iterations;
+    ceres::Solver::Summary sm;
+    ceres::Solve(so_, problem_.get(), &sm);
+    o.x = z_;
+    o.cost_initial = sm.initial_cost;
+    o.cost_final = sm.final_cost;
+    o.iterations = int(sm.iterations.size()) - 1;
+    o.status = ceres::TerminationTypeToString(sm.termination_type);
+    o.message = sm.message;
+    o.converged = sm.termination_type == ceres::CONVERGENCE;
+    o.usable = sm.termination_type != ceres::FAILURE && std::isfinite(sm.final_cost);
+    if (!o.usable && o.message.empty()) o.message = cache_.error();
+    if (successful_steps) *successful_steps = sm.num_successful_steps;
+    if (stats && o.usable && Evaluate(o.x, nullptr)) {
+      int free_vars = 0;
+      for (std::size_t v = 0; v < held.size(); ++v) free_vars += held[v] || !used_[v] ? 0 : 1;
+      *stats = ResidualStatistics(fit_, cache_, z_, o.cost_final, free_vars);
+    }
+    return o;
+  }
+
+ private:
+  PreparedFit fit_;
+  std::vector<double> z_;
+  SimulationCache cache_;
+  std::unique_ptr<ceres::Problem> problem_;
+  ceres::Solver::Options so_;
+  std::vector<char> used_;
+};
 }  // namespace
 
 ResidualJacobian EvaluateResidualJacobian(const PreparedFit& fit, const std::vector<double>& x,
@@ -543,17 +771,30 @@ double StudentT975(int dof) {
          (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
 }
 
-FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
+FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress) {
   const auto t_start = Clock::now();
-  const FitProblem& p = fit.problem;
-  const std::size_t n = fit.vars.size();
+  const FitProblem& p = fit_in.problem;
+  const std::size_t n = fit_in.vars.size();
   FitResult res;
-  res.warnings = fit.warnings;
-
-  std::vector<double> z(n);
-  for (std::size_t v = 0; v < n; ++v) z[v] = fit.vars[v].initial / fit.vars[v].scale;
+  res.warnings = fit_in.warnings;
   const int threads = p.solver.threads > 0 ? p.solver.threads
                                            : int(std::max(1u, std::thread::hardware_concurrency()));
+
+  // The model's order rules at the start (μ_s ≥ μ_k): a guess that breaks one would be refused
+  // by the model; the upper variable starts at the lower one's value instead (within bounds).
+  PreparedFit fit0 = fit_in;
+  for (const FitOrderRule& r : fit0.order_rules) {
+    FitVariable& lo = fit0.vars[r.lower];
+    FitVariable& hi = fit0.vars[r.upper];
+    if (lo.initial <= hi.initial) continue;
+    const double moved = std::min(hi.upper, lo.initial);
+    res.warnings.push_back("initial " + hi.label + " = " + Fmt(hi.initial) + " is below " +
+                           lo.label + " = " + Fmt(lo.initial) + ", which the model forbids: " +
+                           hi.label + " starts at " + Fmt(moved));
+    hi.initial = moved;
+  }
+  const PreparedFit& fit = fit0;
+
   // Jacobian source per log (solver.jacobian): exact where the sensitivities cover the log's
   // model kind and every one of its model variables, else central differences, with the reason.
   std::vector<char> exact;
@@ -566,49 +807,66 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   }
   for (const FitLogJacobian& lj : res.jacobians)
     if (lj.jacobian == "central" && p.solver.jacobian == "exact")
-      res.warnings.push_back(lj.log + ": central-difference Jacobians (the sensitivities do not "
-                             "cover this log: " + lj.reason + ")");
+      res.warnings.push_back(lj.log + ": central-difference Jacobians for this log (the exact "
+                             "Jacobian's support check failed: " + lj.reason + ")");
   res.jacobian_rtol = p.solver.jacobian_rtol;
-  SimulationCache cache(fit, &z, threads, p.solver.fd_step, exact, p.solver.jacobian_rtol);
 
-  // The initial run, for the report and a clear error when the model cannot run at all.
-  cache.PrepareForEvaluation(false, true);
-  std::vector<Series2> initial_pred;
-  for (std::size_t l = 0; l < fit.logs.size(); ++l) {
-    if (!cache.ok(int(l)))
-      throw SimulationError(p.file + ": the model fails at the initial parameter values: " +
-                            cache.error());
-    initial_pred.push_back(cache.pred(int(l)));
-  }
-
-  ceres::Problem::Options po;
-  po.evaluation_callback = &cache;
-  ceres::Problem problem(po);
-  // Bounds: a candidate outside them is an invalid step (the cost functions fail, the trust
-  // region shrinks) rather than a Ceres bound: with bounds Ceres follows every rejected step
-  // with a projected line search that needs Jacobians, i.e. 2n simulations per trial point.
-  for (std::size_t v = 0; v < n; ++v) problem.AddParameterBlock(&z[v], 1);
-  for (const FitBlock& b : fit.blocks) {
-    auto* cost = new BlockCost(&cache, &fit, &b, MakeLoss(p.loss));
-    std::vector<double*> blocks;
-    for (int v : cost->vars()) blocks.push_back(&z[v]);
-    problem.AddResidualBlock(cost, nullptr, blocks);
-  }
-
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = p.solver.max_iterations;
-  so.function_tolerance = p.solver.function_tolerance;
-  so.parameter_tolerance = p.solver.parameter_tolerance;
-  so.gradient_tolerance = p.solver.gradient_tolerance;
-  so.num_threads = 1;  // the simulations are the parallel part
-  so.max_num_consecutive_invalid_steps = 100;  // out-of-bound candidates cost no simulation
-  so.logging_type = ceres::SILENT;
-  // Multistart (solver.multistart = K): the given start plus K − 1 Halton points inside the
-  // bounds, each run by the local solver, the lowest final cost wins (calib/multistart.h).
   const int K = p.solver.multistart;
+  int current_start = 0, current_stage = -1;
+  std::vector<std::unique_ptr<LocalFit>> stage_fits(p.solver.continuation_windows.size());
+  std::function<long()> sims;
+  ProgressForwarder fwd(progress, [&]() { return sims(); }, t_start, &current_start, K,
+                        &current_stage);
+  auto full_ptr = std::make_unique<LocalFit>(fit, exact, threads, &fwd);
+  LocalFit& full = *full_ptr;
+  SimulationCache& cache = full.cache();
+  ceres::Problem& problem = full.problem();
+  std::vector<double>& z = full.z();
+  sims = [&]() {
+    long s = cache.simulations();
+    for (const auto& st : stage_fits) s += st ? st->cache().simulations() : 0;
+    return s;
+  };
+
+  std::vector<double> z0(n);
+  for (std::size_t v = 0; v < n; ++v) z0[v] = fit.vars[v].initial / fit.vars[v].scale;
+  // The initial run, for the report and a clear error when the model cannot run at all; and
+  // the structural identifiability check: what no fitted signal depends on is held.
+  std::string err;
+  std::vector<char> held = full.Unseen(z0, std::vector<char>(n, 0), &err);
+  if (held.empty())
+    throw SimulationError(p.file + ": the model fails at the initial parameter values: " + err);
+  std::vector<Series2> initial_pred;
+  for (std::size_t l = 0; l < fit.logs.size(); ++l) initial_pred.push_back(cache.pred(int(l)));
+  const double initial_cost = [&]() {
+    double c = 0.0;
+    problem.Evaluate(ceres::Problem::EvaluateOptions(), &c, nullptr, nullptr, nullptr);
+    return c;
+  }();
+  res.held = Labels(fit, held);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!held[v]) continue;
+    std::string tie;
+    for (const FitOrderRule& r : fit.order_rules) {
+      if (int(v) == r.upper && !held[r.lower])
+        tie = " (raised to " + fit.vars[r.lower].label + " where the model's rule " +
+              fit.vars[v].label + " >= " + fit.vars[r.lower].label + " needs it)";
+      if (int(v) == r.lower && !held[r.upper])
+        tie = " (lowered to " + fit.vars[r.upper].label + " where the model's rule " +
+              fit.vars[r.upper].label + " >= " + fit.vars[v].label + " needs it)";
+    }
+    res.warnings.push_back("no fitted signal depends on " + fit.vars[v].label + " in these logs "
+                           "(its Jacobian column is below " + Fmt(p.solver.unseen_fraction) +
+                           " of the largest at the initial values): held at its initial value" +
+                           tie);
+  }
+  if (std::count(held.begin(), held.end(), 0) == 0)
+    throw SimulationError(p.file + ": no fitted signal depends on any fitted parameter in these "
+                          "logs");
+
+  // Multistart (solver.multistart = K): the given start plus K − 1 Halton points inside the
+  // bounds (held variables keep their values), each through the local solver and, where the
+  // single solve fails the basin test, the continuation over the data.
   const int max_it = p.solver.max_iterations;
   const int screen_it = K > 1 && p.solver.screen_iterations > 0
                             ? std::min(p.solver.screen_iterations, max_it) : max_it;
@@ -617,40 +875,94 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     zlo[v] = fit.vars[v].lower / fit.vars[v].scale;
     zhi[v] = fit.vars[v].upper / fit.vars[v].scale;
   }
-  int current_start = 0;
-  ProgressForwarder fwd(progress, &cache, t_start, &current_start, K);
-  so.callbacks.push_back(&fwd);
-  const LocalSolve solve = [&](const std::vector<double>& s0, int iterations, int index) {
-    LocalOutcome o;
-    current_start = index;
-    std::copy(s0.begin(), s0.end(), z.begin());  // in place: Ceres and the cache hold &z[v]
-    if (index > 0) {  // the given start was checked above
-      cache.PrepareForEvaluation(false, true);
-      for (std::size_t l = 0; l < fit.logs.size(); ++l)
-        if (!cache.ok(int(l))) {
-          o.x = s0;
-          o.usable = false;
-          o.status = "MODEL_FAILS";
-          o.message = cache.error();
-          return o;
-        }
+  struct StartExtra {
+    bool continued = false;
+    double s2 = 0.0;
+    int successful_steps = 0;
+    std::vector<FitStageResult> stages;
+  };
+  std::map<int, StartExtra> extras;
+  auto stage_record = [&](const LocalFit& lf, int stage, double fraction, const LocalOutcome& o,
+                          const ResidualStats& st, const std::vector<char>& h) {
+    FitStageResult r;
+    r.stage = stage;
+    r.window_fraction = fraction;
+    r.cost_initial = o.cost_initial;
+    r.cost_final = o.cost_final;
+    r.residual_variance = st.s2;
+    r.iterations = o.iterations;
+    r.status = o.status;
+    r.held = Labels(lf.fit(), h);
+    return r;
+  };
+  // The continuation over the data from s0: growing windows, each warm-started, then all.
+  auto continuation = [&](const std::vector<double>& s0, int iterations, StartExtra* ex) {
+    std::vector<double> zs = s0;
+    ex->stages.clear();
+    ex->continued = true;
+    for (std::size_t i = 0; i < stage_fits.size(); ++i) {
+      const double f = p.solver.continuation_windows[i];
+      if (!stage_fits[i])
+        stage_fits[i] = std::make_unique<LocalFit>(WindowedFit(fit, f), exact, threads, &fwd);
+      LocalFit& sf = *stage_fits[i];
+      current_stage = int(i);
+      std::vector<char> h = sf.Unseen(zs, held, nullptr);
+      if (h.empty()) continue;  // the model fails here on this window: next stage
+      for (std::size_t v = 0; v < n; ++v) h[v] = h[v] || held[v];
+      if (std::count(h.begin(), h.end(), 0) == 0) continue;
+      ResidualStats st;
+      const LocalOutcome o = sf.Solve(zs, iterations, h, nullptr, &st);
+      ex->stages.push_back(stage_record(sf, int(i), f, o, st, h));
+      if (o.usable) zs = o.x;
     }
-    so.max_num_iterations = iterations;
-    ceres::Solver::Summary sm;
-    ceres::Solve(so, &problem, &sm);
-    o.x = z;
-    o.cost_initial = sm.initial_cost;
-    o.cost_final = sm.final_cost;
-    o.iterations = int(sm.iterations.size()) - 1;
-    o.status = ceres::TerminationTypeToString(sm.termination_type);
-    o.message = sm.message;
-    o.converged = sm.termination_type == ceres::CONVERGENCE;
-    o.usable = sm.termination_type != ceres::FAILURE && std::isfinite(sm.final_cost);
-    if (!o.usable && o.message.empty()) o.message = cache.error();
+    current_stage = int(stage_fits.size());
+    ResidualStats st;
+    LocalOutcome o = full.Solve(zs, iterations, held, &ex->successful_steps, &st);
+    ex->stages.push_back(stage_record(full, int(stage_fits.size()), 1.0, o, st, held));
+    ex->s2 = st.s2;
+    return o;
+  };
+  const LocalSolve solve = [&](const std::vector<double>& s0_in, int iterations, int index) {
+    current_start = index;
+    std::vector<double> s0 = s0_in;
+    for (std::size_t v = 0; v < n; ++v)
+      if (held[v]) s0[v] = z0[v];
+    StartExtra ex;
+    if (p.solver.continuation == "on" && index >= 0 && !stage_fits.empty()) {
+      const LocalOutcome o = continuation(s0, iterations, &ex);
+      extras[index] = ex;
+      return o;
+    }
+    current_stage = -1;
+    ResidualStats st;
+    LocalOutcome o = full.Solve(s0, iterations, held, &ex.successful_steps, &st);
+    ex.s2 = st.s2;
+    if (p.solver.continuation == "auto" && index >= 0 && o.usable && !stage_fits.empty() &&
+        FailsBasinTest(st, p.solver.basin_s2)) {
+      StartExtra ec;
+      const LocalOutcome c = continuation(s0, iterations, &ec);
+      if (c.usable && c.cost_final < o.cost_final) {
+        ec.stages.insert(ec.stages.begin(), FitStageResult{});  // the single solve, marked −1
+        FitStageResult& single = ec.stages.front();
+        single.stage = -1;
+        single.cost_initial = o.cost_initial;
+        single.cost_final = o.cost_final;
+        single.residual_variance = st.s2;
+        single.iterations = o.iterations;
+        single.status = o.status;
+        single.held = Labels(fit, held);
+        extras[index] = ec;
+        return c;
+      }
+      // The continuation did no better: keep the single solve (the cache is moved back there).
+      full.Evaluate(o.x, nullptr);
+      ex.stages = ec.stages;
+    }
+    extras[index] = ex;
     return o;
   };
   const MultistartResult ms =
-      RunMultistart(MultistartPoints(z, zlo, zhi, K), screen_it, max_it, solve);
+      RunMultistart(MultistartPoints(z0, zlo, zhi, K), screen_it, max_it, solve);
   const LocalOutcome& best = ms.final_outcome;
   std::copy(best.x.begin(), best.x.end(), z.begin());
   current_start = ms.best;
@@ -668,12 +980,19 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     fr.cost_final = sr.outcome.cost_final;
     fr.iterations = sr.outcome.iterations;
     fr.status = sr.outcome.status;
+    const StartExtra& ex = extras[sr.index];
+    fr.residual_variance = ex.s2;
+    fr.continued = ex.continued;
+    fr.stages = ex.stages;
     if (sr.outcome.usable &&
         sr.outcome.cost_final <= ms.starts[ms.best].outcome.cost_final * 1.01 + 1e-12)
       ++res.starts_at_best;
     res.starts.push_back(std::move(fr));
   }
-  res.cost_initial = ms.starts[0].outcome.cost_initial;
+  res.stages = extras[ms.best].stages;
+  const int successful_steps =
+      (ms.polished ? extras[-1].successful_steps : 0) + extras[ms.best].successful_steps;
+  res.cost_initial = ms.starts[0].outcome.usable ? ms.starts[0].outcome.cost_initial : initial_cost;
   res.cost_final = best.cost_final;
   res.iterations = best.iterations;
   res.termination = best.status;
@@ -688,6 +1007,13 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   else if (best.status == "NO_CONVERGENCE")
     res.warnings.push_back("the solver stopped after " + std::to_string(res.iterations) +
                            " iterations without converging (solver.max_iterations)");
+  for (const FitStartResult& fr : res.starts)
+    if (fr.continued && fr.index == ms.best)
+      res.warnings.push_back("continuation over the data: start " + std::to_string(fr.index) +
+                             " ran through " + std::to_string(fr.stages.size()) + " stages "
+                             "(its single solve failed the basin test)");
+  full.SetHeld(held);
+  full.Evaluate(z, nullptr);
 
   // Covariance at the solution (the cache is re-filled there, with Jacobians).
   std::vector<double> C(n * n, std::numeric_limits<double>::quiet_NaN());
@@ -707,23 +1033,25 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   cache.PrepareForEvaluation(true, true);  // the exact solution point, with Jacobians
   cache.EnsureJacobians();
 
-  res.residuals = fit.residual_count();
-  res.dof = int(res.residuals) - int(n);
-  res.residual_variance = res.dof > 0 ? 2.0 * res.cost_final / res.dof : 1.0;
-  if (p.loss.kind != "squared" && res.dof > 0) {
-    // A robust loss expects outliers: their linear cost would inflate s². Take the scale
-    // of the bulk instead, s = 1.4826 MAD of the weighted residuals (the normal's σ).
-    std::vector<double> a;
-    for (const FitBlock& b : fit.blocks) {
-      const std::vector<double>& y = cache.pred(b.log)[b.signal];
-      const double off = b.offset_var >= 0 ? z[b.offset_var] * fit.vars[b.offset_var].scale : 0.0;
-      for (std::size_t i = 0; i < b.rows.size(); ++i)
-        a.push_back(std::abs(b.weight * (y[b.rows[i]] + off - b.measured[i])));
-    }
-    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
-    const double mad = 1.4826 * a[a.size() / 2];
-    res.residual_variance = mad * mad * double(res.residuals) / res.dof;
+  // The same check at the solution: columns that vanished there (a parameter that only
+  // mattered far from it) are named; their σ is undefined too.
+  const Eigen::MatrixXd JtJ = WeightedJtJ(fit, cache);
+  std::vector<char> unseen_end = UnseenColumns(JtJ, p.solver.unseen_fraction);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (held[v] || !unseen_end[v]) continue;
+    res.warnings.push_back("no fitted signal depends on " + fit.vars[v].label + " at the "
+                           "solution (its Jacobian column is below " +
+                           Fmt(p.solver.unseen_fraction) + " of the largest): its value is not "
+                           "determined by these logs");
   }
+  std::vector<char> blind(n, 0);  // held, or unseen at the end: σ undefined
+  for (std::size_t v = 0; v < n; ++v) blind[v] = held[v] || unseen_end[v];
+  const int n_free = int(std::count(held.begin(), held.end(), 0));
+
+  res.residuals = fit.residual_count();
+  res.dof = int(res.residuals) - n_free;
+  res.residual_variance =
+      res.dof > 0 ? ResidualStatistics(full.fit(), cache, z, res.cost_final, n_free).s2 : 1.0;
   const double t975 = StudentT975(std::max(1, res.dof));
 
   // Covariance of the solver variables: the fitted signals' noise, s² C, plus the driving
@@ -737,36 +1065,30 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   if (res.covariance_ok && Cz.allFinite()) {
     const std::unique_ptr<ceres::LossFunction> loss(MakeLoss(p.loss));
     const DriveShare share =
-        DriveCovariance(fit, cache, z, Cz, loss.get(), threads, p.solver.fd_step);
+        DriveCovariance(full.fit(), cache, z, Cz, loss.get(), threads, p.solver.fd_step);
     Cd = share.cov;
     drive_simulations = share.simulations;
   }
   const Eigen::MatrixXd Ct = res.residual_variance * Cz + Cd;
 
-  // Scaled, weighted Jacobian (no loss) for the singular values and null directions.
-  Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(int(n), int(n));
-  for (const FitBlock& b : fit.blocks) {
-    const PreparedLog& L = fit.logs[b.log];
-    std::vector<int> cols;
-    std::vector<const std::vector<double>*> d;
-    for (std::size_t i = 0; i < L.model_vars.size(); ++i) {
-      cols.push_back(L.model_vars[i]);
-      d.push_back(&cache.dpred(b.log, int(i))[b.signal]);
-    }
-    Eigen::VectorXd row(cols.size() + (b.offset_var >= 0 ? 1 : 0));
-    std::vector<int> all = cols;
-    if (b.offset_var >= 0) all.push_back(b.offset_var);
-    for (std::size_t r = 0; r < b.rows.size(); ++r) {
-      for (std::size_t i = 0; i < cols.size(); ++i) row[i] = b.weight * (*d[i])[b.rows[r]];
-      if (b.offset_var >= 0) row[cols.size()] = b.weight * fit.vars[b.offset_var].scale;
-      for (std::size_t a = 0; a < all.size(); ++a)
-        for (std::size_t c = 0; c < all.size(); ++c) JtJ(all[a], all[c]) += row[a] * row[c];
-    }
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(JtJ);
+  // Singular values and null directions of the scaled, weighted Jacobian (no loss), over the
+  // variables the data sees: a held column is zero and would only name a spurious partner.
+  std::vector<int> seen;
+  for (std::size_t v = 0; v < n; ++v)
+    if (!blind[v]) seen.push_back(int(v));
+  const int ns = int(seen.size());
+  Eigen::MatrixXd JtJs(ns, ns);
+  for (int a = 0; a < ns; ++a)
+    for (int b = 0; b < ns; ++b) JtJs(a, b) = JtJ(seen[a], seen[b]);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(JtJs);
   const Eigen::VectorXd lam = eig.eigenvalues().cwiseMax(0.0);
-  for (int i = int(n) - 1; i >= 0; --i) res.singular_values.push_back(std::sqrt(lam[i]));
+  for (int i = ns - 1; i >= 0; --i) res.singular_values.push_back(std::sqrt(lam[i]));
   const double smax = res.singular_values.empty() ? 0.0 : res.singular_values.front();
+  const std::vector<double> x_end = [&]() {
+    std::vector<double> x(n);
+    for (std::size_t v = 0; v < n; ++v) x[v] = z[v] * fit.vars[v].scale;
+    return TiedValues(full.fit(), x);
+  }();
 
   for (std::size_t v = 0; v < n; ++v) {
     const FitVariable& var = fit.vars[v];
@@ -780,7 +1102,8 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     const std::string last = spec.name.substr(spec.name.find_last_of('.') + 1);
     if (last == "mu_s") r.unit = "";
     r.initial = var.initial;
-    r.value = z[v] * var.scale;
+    r.value = x_end[v];
+    r.held = held[v] != 0;
     r.lower = var.lower;
     r.upper = var.upper;
     const double tol = 1e-3 * (var.upper - var.lower);
@@ -789,26 +1112,34 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     r.sigma_drive = var.scale * std::sqrt(std::max(0.0, Cd(int(v), int(v))));
     r.lo95 = r.value - t975 * r.sigma;
     r.hi95 = r.value + t975 * r.sigma;
+    if (blind[v]) {
+      r.sigma = r.sigma_drive = r.lo95 = r.hi95 = std::numeric_limits<double>::quiet_NaN();
+      r.identifiable = false;
+      r.at_bound = false;  // held where it started, or not determined: no bound question
+    }
     res.parameters.push_back(r);
   }
   res.correlation.assign(n, std::vector<double>(n, std::numeric_limits<double>::quiet_NaN()));
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b) {
       const double d = std::sqrt(Ct(int(a), int(a)) * Ct(int(b), int(b)));
-      if (d > 0 && std::isfinite(d)) res.correlation[a][b] = Ct(int(a), int(b)) / d;
+      if (d > 0 && std::isfinite(d) && !blind[a] && !blind[b])
+        res.correlation[a][b] = Ct(int(a), int(b)) / d;
     }
 
   // Identifiability: null directions of J, then strong correlations.
-  for (int i = 0; i < int(n); ++i) {
+  for (int i = 0; i < ns; ++i) {
     const double s = std::sqrt(lam[i]);
     if (smax > 0 && s > 1e-6 * smax) continue;
     const Eigen::VectorXd dir = eig.eigenvectors().col(i);
     int a = 0;
-    for (int k = 1; k < int(n); ++k)
+    for (int k = 1; k < ns; ++k)
       if (std::abs(dir[k]) > std::abs(dir[a])) a = k;
-    int b = a == 0 ? (n > 1 ? 1 : 0) : 0;
-    for (int k = 0; k < int(n); ++k)
+    int b = a == 0 ? (ns > 1 ? 1 : 0) : 0;
+    for (int k = 0; k < ns; ++k)
       if (k != a && std::abs(dir[k]) > std::abs(dir[b])) b = k;
+    a = seen[a];
+    b = seen[b];
     res.parameters[a].identifiable = false;
     if (b != a) res.parameters[b].identifiable = false;
     res.warnings.push_back(
@@ -820,6 +1151,7 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
   }
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b) {
+      if (blind[a] || blind[b]) continue;  // only among the variables the data sees
       // What the fitted logs can tell apart: the correlation of C alone. The drives' share
       // can correlate parameters too (one noisy speed moves several), but that is not a
       // question of identifiability, and res.correlation reports it.
@@ -848,7 +1180,7 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
     br.sigma = p.fit[b.signal].sigma;
     const double off = b.offset_var >= 0 ? res.parameters[b.offset_var].value : 0.0;
     const double off0 = b.offset_var >= 0 ? fit.vars[b.offset_var].initial : 0.0;
-    double ss = 0, s0 = 0, s1 = 0;
+    double ss = 0;
     std::vector<double> e;
     for (std::size_t i = 0; i < b.rows.size(); ++i) {
       br.time.push_back(b.time[i]);
@@ -858,29 +1190,64 @@ FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress) {
       e.push_back(br.measured.back() - br.fitted.back());
       ss += e.back() * e.back();
     }
-    double mean = 0;
-    for (double x : e) mean += x;
-    mean /= double(e.size());
-    for (std::size_t i = 0; i < e.size(); ++i) {
-      s0 += (e[i] - mean) * (e[i] - mean);
-      if (i + 1 < e.size() && b.rows[i + 1] == b.rows[i] + 1)
-        s1 += (e[i] - mean) * (e[i + 1] - mean);
-    }
     br.rms = std::sqrt(ss / double(e.size()));
-    br.rho1 = s0 > 0 ? s1 / s0 : 0.0;
+    br.rho1 = Lag1(e, b.rows);
     if (br.rho1 > 0.5)
       res.warnings.push_back(br.log + ": " + br.signal + ": lag-1 residual autocorrelation " +
                              Fmt(br.rho1) + ": the residuals are not white noise (a model "
                              "error or unmodelled dynamics); the intervals are optimistic");
     res.blocks.push_back(std::move(br));
   }
-  res.simulations = cache.simulations() + drive_simulations + check_sims;
+  res.simulations = sims() + drive_simulations + check_sims;
   res.jacobian_evaluations = cache.jacobian_evaluations();
   res.sensitivity_runs = cache.sensitivity_runs() + check_sens;
+  for (const auto& st : stage_fits)
+    if (st) {
+      res.jacobian_evaluations += st->cache().jacobian_evaluations();
+      res.sensitivity_runs += st->cache().sensitivity_runs();
+    }
   if (cache.sensitivity_failures() > 0)
     res.warnings.push_back(std::to_string(cache.sensitivity_failures()) +
                            " sensitivity run(s) failed; those Jacobians fell back to central "
                            "differences (" + cache.error() + ")");
+  // The verdict (calib/fit.h): a Ceres CONVERGENCE is not yet a trustworthy fit.
+  double rho_mean = 0.0;
+  for (const FitBlockResult& b : res.blocks) rho_mean += b.rho1;
+  rho_mean /= std::max<std::size_t>(1, res.blocks.size());
+  std::vector<std::string> bound;
+  for (const FitParameterResult& r : res.parameters)
+    if (r.at_bound) bound.push_back(r.label);
+  const std::string s2 = Fmt(res.residual_variance);
+  if (best.status == "FAILURE" || !best.usable) {
+    res.status = "FAILURE";
+    res.status_message = "the solver failed: " + best.message;
+  } else if (successful_steps == 0 && max_it > 0) {
+    res.status = "NO_STEP_ACCEPTED";
+    res.status_message = "no step accepted: every value is where it started (cost " +
+                         Fmt(res.cost_final) + "); the start may be where the model fails to "
+                         "run nearby, or the problem's σ are far off";
+  } else if (best.status == "NO_CONVERGENCE") {
+    res.status = "NO_CONVERGENCE";
+    res.status_message = "not converged after " + std::to_string(res.iterations) +
+                         " iterations (solver.max_iterations)";
+  } else if (!(res.residual_variance <= p.solver.basin_s2) && rho_mean > 0.5) {
+    res.status = "WRONG_BASIN";
+    res.status_message = "converged with s² = " + s2 + " >> 1 and autocorrelated residuals "
+                         "(mean lag-1 " + Fmt(rho_mean) + "): probably a wrong basin; try "
+                         "solver.continuation: on, solver.multistart, or a closer start";
+  } else if (!(res.residual_variance <= p.solver.basin_s2)) {
+    res.status = "S2_HIGH";
+    res.status_message = "converged with s² = " + s2 + " > " + Fmt(p.solver.basin_s2) +
+                         " but white residuals: the problem's σ are too small (intervals scaled "
+                         "by s)";
+  } else if (!bound.empty()) {
+    res.status = "AT_BOUND";
+    res.status_message = "converged with a parameter at its bound: " + JoinList(bound);
+  } else {
+    res.status = "CONVERGED";
+    res.status_message = "converged, s² = " + s2;
+  }
+  res.trustworthy = res.status == "CONVERGED";
   res.wall_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return res;
 }

@@ -11,6 +11,27 @@
 // (or all with `jacobian: central`), all runs of one evaluation in parallel on std::threads
 // (one-sided at a bound); sensor offsets enter linearly and get their exact derivative.
 //
+// Parameters the logs cannot see (issue 23): at the start point, a variable whose Jacobian
+// column (weighted, scaled) is below solver.unseen_fraction (1e-6) of the largest column is
+// named ("no fitted signal depends on … in these logs: held at its initial value"), held
+// constant, and reported with σ undefined (NaN); the same check at the solution names columns
+// that vanished there. The identifiability and correlation warnings consider only the
+// variables the data sees. Held variables follow the model's order rules (μ_s ≥ μ_k,
+// calib/fit_model.h: FitOrderRule), so fitted.yaml always simulates.
+//
+// Continuation over the data (solver.continuation: auto | on | off, windows
+// solver.continuation_windows): a least-squares fit of a dynamic model from a rough start
+// often ends in a wrong basin (the simulated response is out of phase with the log, and
+// every local step makes it worse). Fitting the first 20 %, 40 %, 70 % of every log, each stage
+// warm-started from the last, the final stage on everything, keeps the model close to the log
+// while it is short. `auto` (default) runs it for a start whose single solve fails the basin
+// test (s² > solver.basin_s2 with mean lag-1 residual autocorrelation > 0.5) and keeps the
+// better end; `on` for every start. Multistart starts go through the same path.
+//
+// Status (FitResult::status): CONVERGENCE of Ceres is not a trustworthy fit; the verdict
+// also asks whether a step was accepted, whether s² is near 1, whether a seen parameter
+// sits at its bound. `wedgeshift fit` exits 0 only for CONVERGED.
+//
 // Uncertainty: ceres::Covariance with DENSE_SVD (a rank-deficient Jacobian gives the
 // pseudo-inverse instead of failing), scaled by the residual variance s² = 2 cost / (m − n)
 // (robust losses: s = 1.4826 MAD of the weighted residuals, so outliers do not inflate it);
@@ -41,6 +62,7 @@ struct FitParameterResult {
   double sigma_drive = 0;   // the driving signals' share of σ (σ² = σ_noise² + σ_drive²)
   bool at_bound = false;
   bool identifiable = true;
+  bool held = false;        // no fitted signal depends on it: held, σ and interval undefined (NaN)
 };
 
 struct FitBlockResult {
@@ -59,6 +81,19 @@ struct FitProgress {
   double step_norm = 0.0;
   long simulations = 0;
   double elapsed_s = 0.0;
+  int stage = -1;            // continuation stage (−1: none; the last is the whole window)
+};
+
+// One stage of the continuation over the data (solver.continuation): the fit on the first
+// `window_fraction` of every log's window, warm-started from the previous stage.
+struct FitStageResult {
+  int stage = 0;                  // 0, 1, …; the last is the whole window
+  double window_fraction = 1.0;
+  double cost_initial = 0.0, cost_final = 0.0;
+  double residual_variance = 0.0; // s² of the stage (its own residuals)
+  int iterations = 0;
+  std::string status;             // Ceres' termination type
+  std::vector<std::string> held;  // variables held in this stage (no signal in its window)
 };
 
 // One start of the multistart stage (solver.multistart), in key units.
@@ -68,6 +103,9 @@ struct FitStartResult {
   double cost_initial = 0.0, cost_final = 0.0;
   int iterations = 0;
   std::string status;               // Ceres' termination type, or MODEL_FAILS
+  double residual_variance = 0.0;   // s² at its end
+  bool continued = false;           // ran through the continuation stages
+  std::vector<FitStageResult> stages;  // the continuation's stages (empty: a single solve)
 };
 
 // The Jacobian source of one log (solver.jacobian and what the sensitivities cover).
@@ -88,7 +126,15 @@ struct FitResult {
   int iterations = 0;
   std::string termination;     // Ceres' termination type
   std::string message;         // Ceres' message
-  bool converged = false;
+  bool converged = false;      // Ceres' CONVERGENCE (says nothing about the basin: see status)
+  // The fit's verdict (FitStatus): CONVERGED (trustworthy), NO_STEP_ACCEPTED, NO_CONVERGENCE,
+  // WRONG_BASIN (s² ≫ 1 with autocorrelated residuals), S2_HIGH (white but s² ≫ 1: σ too
+  // small), AT_BOUND (a seen parameter at its bound), FAILURE; status_message says it in words.
+  std::string status;
+  std::string status_message;
+  bool trustworthy = false;    // status == CONVERGED
+  std::vector<std::string> held;        // labels held because no fitted signal depends on them
+  std::vector<FitStageResult> stages;   // the best start's continuation stages (may be empty)
   bool covariance_ok = false;
   std::vector<double> singular_values;  // of the scaled, weighted Jacobian
   std::vector<std::string> warnings;    // problem's + identifiability + autocorrelation

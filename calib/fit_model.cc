@@ -8,6 +8,7 @@
 #include "app/io/scenario_file.h"
 #include "calib/profile_path.h"
 #include "calib/resample.h"
+#include "core/common/config_check.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 #include "core/sim/bench_model.h"
@@ -110,7 +111,14 @@ PreparedFit PrepareFit(const FitProblem& problem) {
                          ", drives " + ds.profile + "): every cell is missing; a driving "
                          "signal needs data");
       const std::vector<double> v = MedianFilter(s.value, ds.median_samples);
-      const std::vector<std::size_t> keep = SimplifyPolyline(tm, v, ds.tolerance);
+      double tol_used = 0.0;
+      const std::vector<std::size_t> keep = DriveKnots(tm, v, ds.tolerance, ds.max_knots, &tol_used);
+      if (ds.max_knots > 0 && tol_used > ds.tolerance && ds.tolerance >= 0.0 && keep.size() > 2)
+        fit.warnings.push_back(spec.file + ": " + ds.signal + " (drives " + ds.profile + "): " +
+                               "tolerance " + FormatRounded(ds.tolerance) + " gives more than " +
+                               std::to_string(ds.max_knots) + " knots (drive max_knots); used " +
+                               FormatRounded(tol_used) + " (" + std::to_string(keep.size()) +
+                               " knots); `tolerance: auto` takes it from the signal's scatter");
       std::vector<double> kt;
       for (std::size_t k : keep) kt.push_back(tm[k]);
       // DP keeps noisy samples as knots; refit the knot values to all samples.
@@ -199,6 +207,24 @@ PreparedFit PrepareFit(const FitProblem& problem) {
     }
   if (fit.blocks.empty())
     throw InputError(p.file + ": fit: no log has data for any fitted signal");
+  // The model's order rules between fitted variables of one scope (both shared, or one log's).
+  // Only μ_k ≤ μ_s of one clutch orders two parameters (core/clutch/friction.cc); the other
+  // cross-field rules (T_c_m < K_t I_max, core/actuator/dual_wedge.cc) are products, left to
+  // CheckConfig as invalid points.
+  const std::pair<const char*, const char*> kOrders[] = {{"mu_k", "mu_s"}};
+  for (std::size_t a = 0; a < fit.vars.size(); ++a)
+    for (std::size_t b = 0; b < fit.vars.size(); ++b) {
+      const std::string& na = p.parameters[fit.vars[a].param].name;
+      const std::string& nb = p.parameters[fit.vars[b].param].name;
+      const std::size_t da = na.find_last_of('.'), db = nb.find_last_of('.');
+      if (da == std::string::npos || db == std::string::npos || fit.vars[a].log != fit.vars[b].log ||
+          na.substr(0, da) != nb.substr(0, db))
+        continue;
+      for (const auto& o : kOrders)
+        if (na.substr(da + 1) == o.first && nb.substr(db + 1) == o.second)
+          fit.order_rules.push_back({int(a), int(b)});
+    }
+  fit.held.assign(fit.vars.size(), 0);
   for (FitBlock& b : fit.blocks)
     for (std::size_t v = 0; v < fit.vars.size(); ++v) {
       const FitVariable& var = fit.vars[v];
@@ -215,13 +241,53 @@ Scenario LogScenarioAt(const PreparedFit& fit, int log, const std::vector<double
   const PreparedLog& L = fit.logs[log];
   const FitProblem& p = fit.problem;
   Scenario sc = L.scenario;
+  const std::vector<double> xt = TiedValues(fit, x);
   for (int v : L.model_vars)
-    ResolveParameter(&sc, p.parameters[fit.vars[v].param].name).SetInKeyUnits(x[v]);
+    ResolveParameter(&sc, p.parameters[fit.vars[v].param].name).SetInKeyUnits(xt[v]);
   if (change.drive >= 0) {
     const DriveProfileFit& df = L.drives[change.drive];
     ResolveProfile(&sc, p.drive[df.drive].profile).value->value.at(change.knot) = change.value;
   }
+  if (!L.model_vars.empty()) CheckConfig(&sc, L.name + ": the fit's parameter values");
   return sc;
+}
+
+std::vector<double> TiedValues(const PreparedFit& fit, const std::vector<double>& x) {
+  std::vector<double> xt = x;
+  for (const FitOrderRule& r : fit.order_rules) {
+    if (r.lower < 0 || r.upper < 0 || xt[r.lower] <= xt[r.upper]) continue;
+    const bool held_upper = r.upper < int(fit.held.size()) && fit.held[r.upper];
+    const bool held_lower = r.lower < int(fit.held.size()) && fit.held[r.lower];
+    if (held_upper && !held_lower) xt[r.upper] = xt[r.lower];
+    else if (held_lower && !held_upper) xt[r.lower] = xt[r.upper];
+  }
+  return xt;
+}
+
+PreparedFit WindowedFit(const PreparedFit& fit, double fraction) {
+  PreparedFit w = fit;
+  if (fraction >= 1.0) return w;
+  const double rate = fit.problem.sample_rate;
+  for (std::size_t l = 0; l < w.logs.size(); ++l) {
+    PreparedLog& L = w.logs[l];
+    const double w0 = fit.problem.logs[l].window0;
+    const double t1 = w0 + fraction * (L.scenario.t_end - w0);
+    L.scenario.t_end = t1;
+    L.n_samples = std::min(L.n_samples, int(std::floor(t1 * rate + 1e-9)) + 1);
+  }
+  std::vector<FitBlock> kept;
+  for (FitBlock& b : w.blocks) {
+    const int n = w.logs[b.log].n_samples;
+    std::size_t m = 0;
+    while (m < b.rows.size() && b.rows[m] < n) ++m;
+    if (m == 0) continue;
+    b.rows.resize(m);
+    b.time.resize(m);
+    b.measured.resize(m);
+    kept.push_back(std::move(b));
+  }
+  w.blocks = std::move(kept);
+  return w;
 }
 
 std::vector<int> SampleRows(const Trajectory& tr, double sample_rate, int n_samples) {

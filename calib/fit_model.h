@@ -61,14 +61,33 @@ struct PreparedLog {
   std::vector<DriveProfileFit> drives;  // one per problem.drive entry
 };
 
+// An order the model's own validity rules demand between two fitted variables (core's
+// Validate(): μ_s ≥ μ_k, core/clutch/friction.cc, MODEL.md §3): value(lower) ≤ value(upper).
+// While both are free, a step that breaks it is an invalid point (LogScenarioAt runs the
+// scenario's CheckConfig); when one is held (the logs do not see it), it follows the free one
+// where the rule needs it (TiedValues), so the held value never blocks the free one.
+struct FitOrderRule {
+  int lower = -1, upper = -1;   // variables
+};
+
 struct PreparedFit {
   FitProblem problem;
   std::vector<PreparedLog> logs;
   std::vector<FitBlock> blocks;
   std::vector<FitVariable> vars;
+  std::vector<FitOrderRule> order_rules;
+  std::vector<char> held;             // per variable: held at its value (set by RunFit)
   std::vector<std::string> warnings;  // gaps, dead sensors, one line each
   std::size_t residual_count() const;
 };
+
+// x with the order rules applied to held variables (FitOrderRule): what the model is run at.
+std::vector<double> TiedValues(const PreparedFit& fit, const std::vector<double>& x);
+
+// The fit on the first `fraction` (0, 1] of each log's window [window0, end]: each log's run
+// ends there (shorter runs), its residual blocks keep the rows up to it; blocks left without
+// rows are dropped. The continuation stages of RunFit (calib/fit.h).
+PreparedFit WindowedFit(const PreparedFit& fit, double fraction);
 
 // Throws InputError naming the problem file and key (or the log file, column and row).
 PreparedFit PrepareFit(const FitProblem& problem);
@@ -86,9 +105,11 @@ bool PredictLog(const PreparedFit& fit, int log, const std::vector<double>& x,
 // Tightens sc's solver tolerances to `rtol` (atol by the same factor); never loosens them.
 void TightenTolerances(Scenario* sc, double rtol);
 
-// The log's scenario with the model variables set to `x` (key units) and `change` applied:
-// what PredictLog simulates and the exact Jacobian differentiates. Throws InputError when a
-// value is out of its range.
+// The log's scenario with the model variables set to TiedValues(x) (key units) and `change`
+// applied: what PredictLog simulates and the exact Jacobian differentiates. Throws InputError
+// when a value is out of its range or the scenario breaks one of the model's validity rules
+// (CheckConfig: μ_s ≥ μ_k, T_c_m < K_t I_max, …), so a fit never steps where `simulate`
+// would refuse the fitted scenario.
 Scenario LogScenarioAt(const PreparedFit& fit, int log, const std::vector<double>& x,
                        const DriveKnotChange& change = DriveKnotChange{});
 

@@ -40,8 +40,10 @@ std::string FittedYaml(const PreparedFit& fit, const FitResult& result, const st
   o << "# Fitted by `wedgeshift fit " << p.file << "`: the base scenario with the fitted\n"
     << "# parameters (shared across logs). Run it with `wedgeshift simulate` from any folder.\n"
     << "# Intervals and correlations: summary.json, report.html.\n";
+  o << "# Status: " << result.status << " (" << result.status_message << ")\n";
   for (const std::string& w : result.warnings)
-    if (w.rfind("unidentifiable", 0) == 0) o << "# WARNING " << w << "\n";
+    if (w.rfind("unidentifiable", 0) == 0 || w.rfind("no fitted signal", 0) == 0)
+      o << "# WARNING " << w << "\n";
   o << "base: " << base << "\nset:\n";
   bool any = false;
   for (const FitParameterResult& r : result.parameters) {
@@ -53,8 +55,11 @@ std::string FittedYaml(const PreparedFit& fit, const FitResult& result, const st
       o << "  # " << r.name << " per log: " << r.log << " = " << FormatNumber(r.value) << "\n";
       continue;
     }
-    o << "  " << r.name << ": " << FormatNumber(r.value) << "   # ± " << FormatRounded(r.sigma)
-      << " " << r.unit << " (1σ)\n";
+    if (r.held)
+      o << "  " << r.name << ": " << FormatNumber(r.value) << "   # held: not seen by the logs\n";
+    else
+      o << "  " << r.name << ": " << FormatNumber(r.value) << "   # ± " << FormatRounded(r.sigma)
+        << " " << r.unit << " (1σ)\n";
     any = true;
   }
   if (!any) o << "  {}\n";
@@ -65,8 +70,30 @@ std::string SummaryJson(const PreparedFit& fit, const FitResult& r) {
   nlohmann::json j;
   j["problem"] = fit.problem.file;
   j["name"] = fit.problem.name;
-  j["status"] = r.termination;
+  j["status"] = r.status;              // the verdict (calib/fit.h: FitResult::status)
+  j["status_message"] = r.status_message;
+  j["trustworthy"] = r.trustworthy;
+  j["termination"] = r.termination;    // Ceres' termination type
   j["converged"] = r.converged;
+  j["held"] = r.held;
+  {  // the best start's continuation stages (calib/fit.h); stage −1: the single solve before
+    nlohmann::json st = nlohmann::json::array();
+    for (const FitStageResult& s : r.stages)
+      st.push_back({{"stage", s.stage}, {"window_fraction", s.window_fraction},
+                    {"iterations", s.iterations}, {"cost_initial", Num(s.cost_initial)},
+                    {"cost_final", Num(s.cost_final)}, {"residual_variance", Num(s.residual_variance)},
+                    {"status", s.status}, {"held", s.held}});
+    j["continuation"] = {{"mode", fit.problem.solver.continuation},
+                         {"windows", fit.problem.solver.continuation_windows}, {"stages", st}};
+  }
+  {  // knots of each log's drive profiles (calib/fit_model.h)
+    nlohmann::json dk = nlohmann::json::array();
+    for (const PreparedLog& L : fit.logs)
+      for (std::size_t d = 0; d < L.drive_knots.size() && d < fit.problem.drive.size(); ++d)
+        dk.push_back({{"log", L.name}, {"signal", fit.problem.drive[d].signal},
+                      {"profile", fit.problem.drive[d].profile}, {"knots", L.drive_knots[d]}});
+    j["drive_knots"] = dk;
+  }
   j["message"] = r.message;
   j["iterations"] = r.iterations;
   j["cost_initial"] = r.cost_initial;
@@ -96,7 +123,9 @@ std::string SummaryJson(const PreparedFit& fit, const FitResult& r) {
         en[fit.vars[v].label] = s.end[v];
       }
       nlohmann::json c = {{"index", s.index}, {"status", s.status},
-                          {"iterations", s.iterations}, {"start", st}, {"end", en}};
+                          {"iterations", s.iterations}, {"start", st}, {"end", en},
+                          {"residual_variance", Num(s.residual_variance)},
+                          {"continued", s.continued}, {"stages", int(s.stages.size())}};
       c["cost_initial"] = std::isfinite(s.cost_initial) ? nlohmann::json(s.cost_initial) : nlohmann::json();
       c["cost_final"] = std::isfinite(s.cost_final) ? nlohmann::json(s.cost_final) : nlohmann::json();
       runs.push_back(c);
@@ -114,7 +143,8 @@ std::string SummaryJson(const PreparedFit& fit, const FitResult& r) {
                   {"initial", p.initial},   {"value", p.value},
                   {"sigma", Num(p.sigma)},  {"sigma_drive", Num(p.sigma_drive)},  {"ci95", {Num(p.lo95), Num(p.hi95)}},
                   {"lower", p.lower},       {"upper", p.upper},
-                  {"at_bound", p.at_bound}, {"identifiable", p.identifiable}});
+                  {"at_bound", p.at_bound}, {"identifiable", p.identifiable},
+                  {"held", p.held}});
   }
   j["parameters"] = ps;
   nlohmann::json corr = nlohmann::json::array();

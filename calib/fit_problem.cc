@@ -101,11 +101,15 @@ FitProblem LoadFitProblem(const std::string& path) {
     const std::string w = Item(path, "drive", i);
     const YAML::Node& n = drive[i];
     if (!n.IsMap()) throw InputError(w + ": expected {signal: ..., profile: ...}");
-    CheckKeys(n, w, {"signal", "profile", "tolerance", "median_samples"});
+    CheckKeys(n, w, {"signal", "profile", "tolerance", "max_knots", "median_samples"});
     FitDriveSpec d;
     d.signal = ReadText(n, "signal", w);
     d.profile = ReadText(n, "profile", w);
-    d.tolerance = ReadNumberOr(n, "tolerance", w, 0.0, 1e9, 0.0);
+    if (n["tolerance"] && n["tolerance"].IsScalar() && n["tolerance"].Scalar() == "auto")
+      d.tolerance = -1.0;  // from the signal's own scatter (calib/resample.h: DriveKnots)
+    else
+      d.tolerance = ReadNumberOr(n, "tolerance", w, 0.0, 1e9, 0.0);
+    d.max_knots = ReadIntOr(n, "max_knots", w, 0, 100000, d.max_knots);
     d.median_samples = ReadIntOr(n, "median_samples", w, 1, 101, 1);
     if (d.median_samples % 2 == 0)
       throw InputError(KeyWhere(w, "median_samples") + ": must be odd (1, 3, 5, ...)");
@@ -190,7 +194,8 @@ FitProblem LoadFitProblem(const std::string& path) {
     if (!n.IsMap()) throw InputError(w + ": expected a map of solver options");
     CheckKeys(n, w, {"max_iterations", "function_tolerance", "parameter_tolerance",
                      "gradient_tolerance", "threads", "fd_step", "progress", "multistart",
-                     "screen_iterations", "jacobian", "jacobian_rtol"});
+                     "screen_iterations", "jacobian", "jacobian_rtol", "unseen_fraction",
+                     "continuation", "continuation_windows", "basin_s2"});
     FitSolverSpec& s = p.solver;
     s.max_iterations = ReadIntOr(n, "max_iterations", w, 0, 10000, s.max_iterations);
     s.function_tolerance = ReadNumberOr(n, "function_tolerance", w, 0.0, 1.0, s.function_tolerance);
@@ -206,6 +211,32 @@ FitProblem LoadFitProblem(const std::string& path) {
       throw InputError(KeyWhere(w, "jacobian") + ": '" + s.jacobian +
                        "' is not a Jacobian source; allowed: exact, central");
     s.jacobian_rtol = ReadNumberOr(n, "jacobian_rtol", w, 1e-13, 1e-4, s.jacobian_rtol);
+    s.unseen_fraction = ReadNumberOr(n, "unseen_fraction", w, 0.0, 0.1, s.unseen_fraction);
+    s.continuation = ReadTextOr(n, "continuation", w, s.continuation);
+    if (s.continuation != "auto" && s.continuation != "on" && s.continuation != "off")
+      throw InputError(KeyWhere(w, "continuation") + ": '" + s.continuation +
+                       "' is not allowed; allowed: auto, on, off");
+    if (n["continuation_windows"]) {
+      const std::string cw = KeyWhere(w, "continuation_windows");
+      const YAML::Node& c = n["continuation_windows"];
+      if (!c.IsSequence() || c.size() == 0)
+        throw InputError(cw + ": expected a non-empty list of window fractions in (0, 1), "
+                         "increasing (the whole window is always the last stage)");
+      s.continuation_windows.clear();
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        double f = 0.0;
+        try {
+          f = c[i].as<double>();
+        } catch (const YAML::Exception&) {
+          throw InputError(cw + "[" + std::to_string(i) + "]: expected a number in (0, 1)");
+        }
+        if (!(f > 0.0 && f < 1.0) || (!s.continuation_windows.empty() && !(f > s.continuation_windows.back())))
+          throw InputError(cw + "[" + std::to_string(i) + "]: " + FormatNumber(f) +
+                           ": fractions must lie in (0, 1) and increase");
+        s.continuation_windows.push_back(f);
+      }
+    }
+    s.basin_s2 = ReadNumberOr(n, "basin_s2", w, 1.0, 1e6, s.basin_s2);
   }
   return p;
 }

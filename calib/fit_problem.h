@@ -9,7 +9,7 @@
 //     - {file: ../logs/bench_a_100rpm.csv, mapping: ../logs/bench_mapping.yaml,
 //        window_s: [0.0, 1.5], set: {bench.orientation: 1}}
 //   drive:                       # logged signals fed into the model as profiles
-//     - {signal: current_A, profile: bench.current, tolerance: 0.005}
+//     - {signal: current_A, profile: bench.current, tolerance: 0.005}   # or auto; max_knots: 200
 //     - {signal: plate_speed_rpm, profile: bench.plate_speed, tolerance: 2}
 //   fit:                         # logged signals compared with the model's
 //     - {signal: F_n_N, sigma: 20}           # noise σ in the signal's unit (or weight: w)
@@ -41,7 +41,9 @@ struct FitLogSpec {
 struct FitDriveSpec {
   std::string signal;        // mapped log signal, e.g. current_A
   std::string profile;       // scenario profile path, e.g. bench.current
-  double tolerance = 0.0;    // signal units: a knot is kept where the line misses a sample by more
+  double tolerance = 0.0;    // signal units: a knot is kept where the line misses a sample by
+                             // more; < 0 (`tolerance: auto`): 5× the signal's own scatter
+  int max_knots = 200;       // knot budget per log: the tolerance grows until it is met (0: none)
   int median_samples = 1;    // odd window of the median filter (spikes), 1 = none
 };
 
@@ -81,6 +83,15 @@ struct FitSolverSpec {
   // differences of whole simulations (fd_step) for every log.
   std::string jacobian = "exact";
   double jacobian_rtol = 1e-8;   // rtol of the sensitivity runs (the residual runs keep theirs)
+  // Parameters the logs cannot see (calib/fit.h): a Jacobian column below this fraction of the
+  // largest (weighted, in the solver's scaled variables) is held at its value.
+  double unseen_fraction = 1e-6;
+  // Continuation over the data (calib/fit.h): auto | on | off, and the window fractions of its
+  // stages before the whole window (increasing, each in (0, 1)).
+  std::string continuation = "auto";
+  std::vector<double> continuation_windows = {0.2, 0.4, 0.7};
+  // Basin test: s² above this with autocorrelated residuals is a wrong basin.
+  double basin_s2 = 2.0;
 };
 
 struct FitProblem {

@@ -154,7 +154,9 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
        ".warn{color:#b00020}.legend span{margin-right:14px}.row{display:flex;flex-wrap:wrap;gap:8px}"
        ".row .panel{flex:1 1 560px;min-width:560px}.dim{color:#666}"
     << ChartStyle() << "</style>\n</head>\n<body>\n<h1>" << HtmlEscape(title) << "</h1>\n<p>Problem <code>"
-    << HtmlEscape(fit.problem.file) << "</code>: " << HtmlEscape(r.termination) << " after " << r.iterations
+    << HtmlEscape(fit.problem.file) << "</code>: <b" << (r.trustworthy ? "" : " class=\"warn\"")
+    << ">" << HtmlEscape(r.status) << "</b> (" << HtmlEscape(r.status_message) << "; Ceres: "
+    << HtmlEscape(r.termination) << ") after " << r.iterations
     << " iterations, cost " << F(r.cost_initial, 6) << " → " << F(r.cost_final, 6) << ", "
     << r.residuals << " residuals, residual variance s² = " << F(r.residual_variance, 4)
     << " (1 when the σ's are right), " << r.simulations << " simulations in "
@@ -163,6 +165,21 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
     o << "<h2>Warnings</h2>\n<ul class=\"warn\">\n";
     for (const std::string& w : r.warnings) o << "<li>" << HtmlEscape(w) << "</li>\n";
     o << "</ul>\n";
+  }
+  if (!r.stages.empty()) {
+    // The continuation over the data (calib/fit.h): stage −1 is the single solve that failed
+    // the basin test, the last stage the whole window.
+    o << "<h2>Continuation over the data</h2>\n<table class=\"stages\"><tr><th>stage</th>"
+         "<th>window</th><th>iterations</th><th>cost</th><th>s²</th><th>Ceres</th>"
+         "<th>held</th></tr>\n";
+    for (const FitStageResult& st : r.stages)
+      o << "<tr><td class=\"num\">" << (st.stage < 0 ? "single solve" : std::to_string(st.stage))
+        << "</td><td class=\"num\">" << F(100.0 * st.window_fraction, 3) << " %</td><td class=\"num\">"
+        << st.iterations << "</td><td class=\"num\">" << F(st.cost_initial, 6) << " → "
+        << F(st.cost_final, 6) << "</td><td class=\"num\">" << F(st.residual_variance, 4)
+        << "</td><td>" << HtmlEscape(st.status) << "</td><td>" << HtmlEscape(JoinList(st.held))
+        << "</td></tr>\n";
+    o << "</table>\n";
   }
   o << "<h2>Parameters</h2>\n<table class=\"params\"><tr><th>parameter</th><th>unit</th>"
        "<th>initial</th><th>fitted</th><th>σ</th><th>of it from the drives</th>"
@@ -175,7 +192,8 @@ std::string RenderFitReport(const PreparedFit& fit, const FitResult& r) {
       << F(p.sigma_drive, 3) << "</td><td class=\"num\">["
       << F(p.lo95, 6) << ", " << F(p.hi95, 6) << "]</td><td class=\"num\">[" << F(p.lower, 4)
       << ", " << F(p.upper, 4) << "]" << (p.at_bound ? " <b>at bound</b>" : "") << "</td><td>"
-      << (p.identifiable ? "yes" : "<b class=\"warn\">no</b>") << "</td></tr>\n";
+      << (p.held ? "<b class=\"warn\">no: held, no fitted signal depends on it</b>"
+                 : p.identifiable ? "yes" : "<b class=\"warn\">no</b>") << "</td></tr>\n";
   o << "</table>\n<h2>Correlation matrix</h2>\n";
   const int n = int(r.parameters.size());
   const int cell = 34, lab = 260;

@@ -92,6 +92,43 @@ std::vector<std::size_t> SimplifyPolyline(const std::vector<double>& t,
   return out;
 }
 
+double NoiseScatter(const std::vector<double>& v) {
+  std::vector<double> d2;
+  for (std::size_t i = 1; i + 1 < v.size(); ++i) {
+    const double d = v[i + 1] - 2.0 * v[i] + v[i - 1];
+    if (std::isfinite(d)) d2.push_back(std::abs(d));
+  }
+  if (d2.empty()) return 0.0;
+  std::nth_element(d2.begin(), d2.begin() + d2.size() / 2, d2.end());
+  return 1.4826 * d2[d2.size() / 2] / std::sqrt(6.0);
+}
+
+std::vector<std::size_t> DriveKnots(const std::vector<double>& t, const std::vector<double>& v,
+                                    double tolerance, int max_knots, double* used) {
+  double tol = tolerance;
+  if (tol < 0.0) {
+    tol = 5.0 * NoiseScatter(v);
+    if (!(tol > 0.0)) {  // noise-free: its resolution (smallest nonzero step)
+      double step = 0.0;
+      for (std::size_t i = 1; i < v.size(); ++i) {
+        const double d = std::abs(v[i] - v[i - 1]);
+        if (std::isfinite(d) && d > 0.0 && (step == 0.0 || d < step)) step = d;
+      }
+      tol = 0.6 * step;
+    }
+  }
+  std::vector<std::size_t> keep = SimplifyPolyline(t, v, tol);
+  while (max_knots > 0 && int(keep.size()) > max_knots) {
+    double range = 0.0;
+    for (double x : v)
+      if (std::isfinite(x)) range = std::max(range, std::abs(x));
+    tol = tol > 0.0 ? 1.5 * tol : 1e-6 * std::max(range, 1e-300);
+    keep = SimplifyPolyline(t, v, tol);
+  }
+  if (used) *used = tol;
+  return keep;
+}
+
 std::vector<double> FitPolylineValues(const std::vector<double>& t, const std::vector<double>& v,
                                       const std::vector<double>& knot_t) {
   const std::size_t K = knot_t.size();

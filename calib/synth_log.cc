@@ -116,7 +116,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
   for (std::size_t li = 0; li < logs.size(); ++li) {
     const std::string w = KeyWhere(f, "logs[" + std::to_string(li) + "]");
     const YAML::Node& ln = logs[li];
-    CheckKeys(ln, w, {"name", "set", "t_end_s", "start_s", "gap"});
+    CheckKeys(ln, w, {"name", "set", "t_end_s", "start_s", "gap", "offsets"});
     const std::string name = ReadText(ln, "name", w);
     Overrides ov = truth;
     if (ln["set"]) {
@@ -125,6 +125,22 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
         YAML::Emitter e;
         e << YAML::Flow << kv.second;
         ov.Set(kv.first.as<std::string>(), std::string(e.c_str()));
+      }
+    }
+    // This log's own sensor offsets (added to the column's `offset`): each bench run zeroes
+    // its sensors differently, which a fit finds as a per_log offset.
+    std::vector<double> log_offset(cols.size(), 0.0);
+    if (ln["offsets"]) {
+      const std::string ow = KeyWhere(w, "offsets");
+      if (!ln["offsets"].IsMap())
+        throw InputError(ow + ": expected a map of column signals to offsets (signal units)");
+      for (const auto& kv : ln["offsets"]) {
+        const std::string sig = kv.first.as<std::string>();
+        std::size_t c = 0;
+        while (c < cols.size() && cols[c].signal != sig) ++c;
+        if (c == cols.size())
+          throw InputError(KeyWhere(ow, sig) + ": '" + sig + "' is not a column's signal");
+        log_offset[c] = ReadNumber(ln["offsets"], sig, ow, -1e12, 1e12);
       }
     }
     Scenario sc;
@@ -176,7 +192,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
       const std::vector<double> v = ResampleLinear(t_u, v_u, ts);
       raw[c].resize(n);
       for (int k = 0; k < n; ++k) {
-        double y = v[k] + sc_col.offset + sc_col.sigma * gauss(rng);
+        double y = v[k] + sc_col.offset + log_offset[c] + sc_col.sigma * gauss(rng);
         if (sc_col.spikes && unif(rng) < spike_fraction)
           y += (spike_sign == "positive" || unif(rng) < 0.5 ? 1.0 : -1.0) * spike_size * sc_col.sigma;
         double x = y / sc_col.scale;

@@ -25,6 +25,7 @@
 //       t_end_s: 1.5
 //       start_s: 0                                # first logged time (the model runs from 0)
 //       gap: {signal: F_n_N, start_s: 0.8, end_s: 0.85}   # cells left empty
+//       offsets: {F_n_N: 25}                      # this log's sensor offsets (added to `offset`)
 //
 // `offset` is the sensor's offset in the model signal's unit (the mapping file does not know
 // it: a fit finds it as offset.<signal>); `resolution` rounds the raw value (an ADC step).

@@ -1,6 +1,7 @@
 #include "app/cli/fit_command.h"
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iomanip>
 #include <iostream>
@@ -45,6 +46,7 @@ int RunFit(const FitArgs& args, std::ostream& out) {
     char s[48] = "";
     if (p.starts > 1 && p.start >= 0) std::snprintf(s, sizeof s, "start %d/%d, ", p.start + 1, p.starts);
     if (p.starts > 1 && p.start < 0) std::snprintf(s, sizeof s, "polish of the best, ");
+    if (p.stage >= 0) std::snprintf(s + std::strlen(s), sizeof s - std::strlen(s), "stage %d, ", p.stage);
     std::snprintf(b, sizeof b, "%scost %.6g, step %.3g, %ld simulations", s, p.cost, p.step_norm,
                   p.simulations);
     return std::string(b);
@@ -77,19 +79,35 @@ int RunFit(const FitArgs& args, std::ostream& out) {
         << (lj.jacobian == "exact" ? " (forward sensitivities, rtol " + FormatRounded(r.jacobian_rtol) + ")"
                                    : " (central differences: " + lj.reason + ")")
         << "\n";
-  out << r.termination << " after " << r.iterations << " iterations: cost " << r.cost_initial
+  for (const FitStageResult& st : r.stages)
+    out << "  stage " << (st.stage < 0 ? std::string("single") : std::to_string(st.stage)) << " ("
+        << FormatRounded(100.0 * st.window_fraction) << " % of each log): " << st.status
+        << " after " << st.iterations << " iterations, cost " << st.cost_initial << " -> "
+        << st.cost_final << ", s^2 = " << FormatRounded(st.residual_variance) << "\n";
+  out << r.status << ": " << r.status_message << "\n";
+  out << "Ceres " << r.termination << " after " << r.iterations << " iterations: cost " << r.cost_initial
       << " -> " << r.cost_final << ", s^2 = " << FormatRounded(r.residual_variance) << ", "
       << r.simulations << " simulations, " << r.sensitivity_runs << " sensitivity runs ("
       << r.jacobian_evaluations << " Jacobians), "
       << std::setprecision(3) << r.wall_time_s << " s\n";
   out << std::setprecision(6);
+  for (const PreparedLog& L : fit.logs)
+    for (std::size_t d = 0; d < L.drive_knots.size() && d < problem.drive.size(); ++d)
+      out << "drive " << L.name << ": " << problem.drive[d].signal << " -> " << L.drive_knots[d]
+          << " knots\n";
   for (const FitParameterResult& p : r.parameters)
+    if (p.held)
+      out << "  " << p.label << " = " << p.value << " " << p.unit
+          << "  HELD (no fitted signal depends on it; sigma undefined)\n";
+    else
     out << "  " << p.label << " = " << p.value << " ± " << FormatRounded(p.sigma) << " " << p.unit
         << "  95% [" << p.lo95 << ", " << p.hi95 << "]" << (p.identifiable ? "" : "  UNIDENTIFIABLE")
         << (p.at_bound ? "  AT BOUND" : "") << "\n";
   for (const std::string& w : r.warnings) out << "warning: " << w << "\n";
   out << "-> " << dir << "/ (fitted.yaml, summary.json, residuals.csv, report.html)\n";
-  return r.termination == "FAILURE" ? 1 : 0;
+  // Exit code: 0 a trustworthy fit (CONVERGED), 3 outputs written but not trustworthy
+  // (the status says why), 1 an error.
+  return r.status == "FAILURE" ? 1 : r.trustworthy ? 0 : 3;
 }
 
 int RunSynthLog(const std::string& spec, const std::string& out_dir, std::ostream& out) {

@@ -1,0 +1,251 @@
+// Fits from a rough guess (issue 23, calib/fit.h): on the shipped logs of
+// data/logs/rough_synth.yaml (Slope A 100 rpm, Slope B 150 rpm: the slip never falls below
+// ~44 rpm, so no signal depends on μ_s), from starts 30–50 % off the truth in every fitted
+// parameter, the fit names and holds μ_s, keeps μ_s ≥ μ_k, runs the continuation over the data
+// where a single solve ends in a wrong basin, and ends with the truth inside the 95 % intervals
+// and s² near 1 — or says which status it is in instead of CONVERGENCE.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "app/io/scenario_file.h"
+#include "calib/fit.h"
+#include "calib/fit_model.h"
+#include "calib/fit_output.h"
+#include "calib/fit_problem.h"
+#include "calib/resample.h"
+#include "core/common/error.h"
+#include "core/sim/simulate.h"
+
+namespace wedgeshift {
+namespace {
+
+const std::string kProblem = std::string(WEDGESHIFT_SOURCE_DIR) + "/data/fits/rough_start_fit.yaml";
+const std::string kMuS = "bench.actuator.clutch.mu_s";
+const std::string kMuK = "bench.actuator.clutch.mu_k";
+
+// data/logs/rough_synth.yaml's truth, by variable label.
+const std::map<std::string, double> kTruth = {
+    {kMuS, 0.15},
+    {kMuK, 0.11},
+    {"bench.actuator.k_wp_N_per_m", 1.2e6},
+    {"bench.actuator.c_wp_Ns_per_m", 150},
+    {"bench.actuator.S_wb0_m", 0.0021},
+    {"bench.actuator.K_t_Nm_per_A", 0.027},
+    {"offset.F_n_N@rough_A_100rpm", 25},
+    {"offset.F_n_N@rough_B_150rpm", -15},
+};
+
+const FitParameterResult& Param(const FitResult& r, const std::string& label) {
+  for (const FitParameterResult& p : r.parameters)
+    if (p.label == label) return p;
+  throw std::runtime_error("no parameter " + label);
+}
+
+// What issue 23 asks of one fit: μ_s held (named), every other truth inside its 95 % interval,
+// s² within 0.5–2, the verdict CONVERGED, μ_s ≥ μ_k. Returns "" or what failed.
+std::string Verdict(const FitResult& r) {
+  std::string why;
+  const FitParameterResult& ms = Param(r, kMuS);
+  if (!ms.held || !std::isnan(ms.sigma)) why += " mu_s not held;";
+  if (!(ms.value >= Param(r, kMuK).value)) why += " mu_s < mu_k;";
+  for (const auto& [label, truth] : kTruth) {
+    if (label == kMuS) continue;
+    const FitParameterResult& p = Param(r, label);
+    if (!(p.lo95 <= truth && truth <= p.hi95))
+      why += " " + label + " = " + std::to_string(p.value) + " ± " + std::to_string(p.sigma) +
+             " misses " + std::to_string(truth) + ";";
+  }
+  if (!(r.residual_variance >= 0.5 && r.residual_variance <= 2.0))
+    why += " s2 = " + std::to_string(r.residual_variance) + ";";
+  if (r.status != "CONVERGED") why += " status " + r.status + " (" + r.status_message + ");";
+  return why;
+}
+
+TEST(RoughStart, ShippedProblemHoldsMuSAndFindsTheTruth) {
+  const PreparedFit fit = PrepareFit(LoadFitProblem(kProblem));
+  const FitResult r = RunFit(fit);
+  EXPECT_EQ(Verdict(r), "");
+  EXPECT_TRUE(r.trustworthy);
+  ASSERT_EQ(r.held.size(), 1u);
+  EXPECT_EQ(r.held[0], kMuS);
+  bool named = false, raised = false;
+  for (const std::string& w : r.warnings) {
+    named = named || w.find("no fitted signal depends on " + kMuS) != std::string::npos;
+    raised = raised || w.find("initial " + kMuS) != std::string::npos;
+    // The correlation and null-direction warnings do not name the held variable.
+    if (w.rfind("unidentifiable", 0) == 0) EXPECT_EQ(w.find(kMuS), std::string::npos) << w;
+  }
+  EXPECT_TRUE(named);
+  EXPECT_TRUE(raised);  // its initial 0.09 < μ_k's 0.154 broke the model's rule
+  // fitted.yaml simulates (the model's validity rules held while fitting).
+  const std::string dir = (std::filesystem::temp_directory_path() / "wedgeshift_rough_start").string();
+  WriteFitOutputs(fit, r, dir);
+  Scenario sc;
+  ASSERT_NO_THROW(LoadScenarioFile(dir + "/fitted.yaml", &sc));
+  EXPECT_TRUE(Simulate(sc).ok());
+}
+
+TEST(RoughStart, SingleSolveWithoutContinuationSaysWrongBasin) {
+  FitProblem p = LoadFitProblem(kProblem);
+  p.solver.continuation = "off";
+  const FitResult r = RunFit(PrepareFit(p));
+  // From this start a single local solve stalls far from the truth; the verdict says so
+  // instead of CONVERGENCE.
+  if (r.status == "CONVERGED") GTEST_SKIP() << "the single solve found the truth this time";
+  EXPECT_FALSE(r.trustworthy);
+  EXPECT_NE(r.status_message.find("s² ="), std::string::npos) << r.status_message;
+  EXPECT_TRUE(r.status == "WRONG_BASIN" || r.status == "NO_CONVERGENCE" ||
+              r.status == "NO_STEP_ACCEPTED")
+      << r.status;
+}
+
+// The issue's acceptance check: 10 seeded random starts 30–50 % off the truth in every fitted
+// parameter (random sign, clamped into the bounds), no hand staging; ≥ 9 must pass Verdict and
+// μ_s must be named and held in all 10. Wall time per fit is printed (not asserted: timing is
+// for benchmarks; scripts/… reports it).
+TEST(RoughStart, TenSeededRandomStartsThirtyToFiftyPercentOff) {
+  const FitProblem base = LoadFitProblem(kProblem);
+  int good = 0, held = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    FitProblem p = base;
+    std::mt19937_64 rng(std::uint64_t(seed) * 7919u);
+    std::uniform_real_distribution<double> off(0.30, 0.50);
+    std::bernoulli_distribution sign(0.5);
+    for (FitParameterSpec& s : p.parameters) {
+      for (const auto& [label, truth] : kTruth) {
+        if (label.rfind(s.name, 0) != 0) continue;
+        if (s.per_log) continue;
+        const double f = 1.0 + (sign(rng) ? 1.0 : -1.0) * off(rng);
+        s.initial = std::min(std::max(truth * f, s.lower), s.upper);
+      }
+    }
+    // The per-log offsets (one problem entry, one variable per log): each 30–50 % off its own
+    // truth (+25 N, −15 N).
+    PreparedFit fit = PrepareFit(p);
+    for (FitVariable& v : fit.vars) {
+      if (!fit.problem.parameters[v.param].per_log) continue;
+      const double truth = kTruth.at(v.label);
+      const double f = 1.0 + (sign(rng) ? 1.0 : -1.0) * off(rng);
+      v.initial = truth * f;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const FitResult r = RunFit(fit);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string why = Verdict(r);
+    good += why.empty() ? 1 : 0;
+    const FitParameterResult& ms = Param(r, kMuS);
+    held += ms.held ? 1 : 0;
+    std::printf("start %2d: %s  s2 %.3f  %zu stages  %.1f s wall  %s\n", seed, r.status.c_str(),
+                r.residual_variance, r.stages.size(), wall, why.c_str());
+  }
+  EXPECT_GE(good, 9);
+  EXPECT_EQ(held, 10);
+}
+
+TEST(RoughStart, HeldUpperVariableFollowsItsOrderRule) {
+  PreparedFit fit = PrepareFit(LoadFitProblem(kProblem));
+  ASSERT_EQ(fit.order_rules.size(), 1u);
+  const int lo = fit.order_rules[0].lower, hi = fit.order_rules[0].upper;
+  EXPECT_EQ(fit.vars[lo].label, kMuK);
+  EXPECT_EQ(fit.vars[hi].label, kMuS);
+  std::vector<double> x;
+  for (const FitVariable& v : fit.vars) x.push_back(v.initial);
+  x[lo] = 0.2;
+  x[hi] = 0.1;
+  // Both free: no tie, and the model refuses the point with the rule's own message.
+  EXPECT_EQ(TiedValues(fit, x)[hi], 0.1);
+  try {
+    LogScenarioAt(fit, 0, x);
+    ADD_FAILURE() << "mu_s < mu_k accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("must be >= mu_k"), std::string::npos) << e.what();
+  }
+  // μ_s held: it follows μ_k up, and the point runs.
+  fit.held[hi] = 1;
+  EXPECT_EQ(TiedValues(fit, x)[hi], 0.2);
+  EXPECT_NO_THROW(LogScenarioAt(fit, 0, x));
+  x[lo] = 0.05;
+  EXPECT_EQ(TiedValues(fit, x)[hi], 0.1);  // above μ_k: its own (held) value
+}
+
+TEST(RoughStart, WindowedFitKeepsTheFirstPartOfEveryLog) {
+  const PreparedFit fit = PrepareFit(LoadFitProblem(kProblem));
+  const PreparedFit w = WindowedFit(fit, 0.4);
+  ASSERT_EQ(w.logs.size(), fit.logs.size());
+  for (std::size_t l = 0; l < w.logs.size(); ++l) {
+    EXPECT_NEAR(w.logs[l].scenario.t_end, 0.4 * fit.logs[l].scenario.t_end, 1e-12);
+    EXPECT_EQ(w.logs[l].n_samples, int(std::floor(w.logs[l].scenario.t_end * 500 + 1e-9)) + 1);
+  }
+  for (const FitBlock& b : w.blocks) {
+    ASSERT_FALSE(b.rows.empty());
+    EXPECT_LT(b.rows.back(), w.logs[b.log].n_samples);
+    EXPECT_EQ(b.rows.size(), b.measured.size());
+  }
+  EXPECT_LT(w.residual_count(), fit.residual_count() / 2);
+}
+
+TEST(DriveKnots, NoiseAwareToleranceAndBudget) {
+  // A measured current: steps 0 → 2 → 4 A at 1 kHz with white noise σ = 0.02 A.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 0.02);
+  std::vector<double> t, v, clean;
+  for (int k = 0; k <= 1500; ++k) {
+    t.push_back(k * 1e-3);
+    clean.push_back(k < 50 ? 0.0 : k < 500 ? 2.0 : 4.0);
+    v.push_back(clean.back() + g(rng));
+  }
+  EXPECT_NEAR(NoiseScatter(v), 0.02, 0.003);
+  EXPECT_EQ(NoiseScatter(clean), 0.0);
+  // "Below the signal's resolution" (the old advice) keeps nearly every sample...
+  double used = 0.0;
+  EXPECT_GT(DriveKnots(t, v, 0.001, 0, &used).size(), 500u);
+  // ...5 σ̂ keeps the steps' corners and hardly any noise...
+  const std::vector<std::size_t> a = DriveKnots(t, v, -1.0, 0, &used);
+  EXPECT_NEAR(used, 0.1, 0.015);
+  EXPECT_LE(a.size(), 12u);
+  EXPECT_GE(a.size(), 4u);
+  // ...and a budget is met by raising the tolerance.
+  const std::vector<std::size_t> b = DriveKnots(t, v, 0.001, 20, &used);
+  EXPECT_LE(b.size(), 20u);
+  EXPECT_GT(used, 0.001);
+}
+
+TEST(FitProblem, ContinuationKeysAreChecked) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "wedgeshift_rough_keys").string();
+  std::filesystem::create_directories(dir);
+  auto with = [&](const std::string& solver) {
+    std::ifstream in(kProblem);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // The shipped problem with absolute paths, in a temporary folder, and another solver: line.
+    const std::string data = std::string(WEDGESHIFT_SOURCE_DIR) + "/data/";
+    for (std::size_t at; (at = text.find("../")) != std::string::npos;) text.replace(at, 3, data);
+    const std::string f = dir + "/problem.yaml";
+    std::ofstream(f) << text.substr(0, text.find("\nsolver:")) << "\nsolver: " << solver << "\n";
+    std::string msg;
+    try {
+      LoadFitProblem(f);
+    } catch (const InputError& e) {
+      msg = e.what();
+    }
+    std::filesystem::remove(f);
+    return msg;
+  };
+  EXPECT_NE(with("{continuation: sometimes}").find("solver.continuation: 'sometimes' is not allowed; allowed: auto, on, off"), std::string::npos)
+      << with("{continuation: sometimes}");
+  EXPECT_NE(with("{continuation_windows: [0.5, 0.3]}").find("continuation_windows[1]"), std::string::npos)
+      << with("{continuation_windows: [0.5, 0.3]}");
+  EXPECT_NE(with("{continuation_windows: [0.5, 1.0]}").find("(0, 1)"), std::string::npos);
+  EXPECT_EQ(with("{continuation: on, continuation_windows: [0.3, 0.6], unseen_fraction: 1e-5}"), "");
+}
+
+}  // namespace
+}  // namespace wedgeshift
