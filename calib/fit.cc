@@ -518,14 +518,21 @@ Eigen::MatrixXd WeightedJtJ(const PreparedFit& fit, const SimulationCache& cache
   return JtJ;
 }
 
-// Columns the data does not see: ‖J_v‖ ≤ fraction · max_u ‖J_u‖ (calib/fit.h).
-std::vector<char> UnseenColumns(const Eigen::MatrixXd& JtJ, double fraction) {
+// Columns the data does not see (calib/fit.h): ‖J_v‖ ≤ fraction · max_u ‖J_u‖, and moving the
+// variable across its whole bound range would change the weighted residuals by less than one
+// σ (‖J_v‖ (z_hi − z_lo) < 1). The second condition keeps a relative test from holding what
+// the data does see when another column is huge (a start near self-locking makes d F_n / d μ_k
+// 10⁶ times a sensor offset's column).
+std::vector<char> UnseenColumns(const PreparedFit& fit, const Eigen::MatrixXd& JtJ, double fraction) {
   const int n = int(JtJ.rows());
   double largest = 0.0;
   for (int v = 0; v < n; ++v) largest = std::max(largest, std::sqrt(std::max(0.0, JtJ(v, v))));
   std::vector<char> out(n, 0);
-  for (int v = 0; v < n; ++v)
-    out[v] = !(std::sqrt(std::max(0.0, JtJ(v, v))) > fraction * largest);
+  for (int v = 0; v < n; ++v) {
+    const double c = std::sqrt(std::max(0.0, JtJ(v, v)));
+    const double range = (fit.vars[v].upper - fit.vars[v].lower) / fit.vars[v].scale;
+    out[v] = !(c > fraction * largest) && !(c * range >= 1.0);
+  }
   return out;
 }
 
@@ -671,7 +678,7 @@ class LocalFit {
     if (!Evaluate(z0, error)) return {};
     cache_.PrepareForEvaluation(true, true);
     cache_.EnsureJacobians();
-    std::vector<char> u = UnseenColumns(WeightedJtJ(fit_, cache_), fit_.problem.solver.unseen_fraction);
+    std::vector<char> u = UnseenColumns(fit_, WeightedJtJ(fit_, cache_), fit_.problem.solver.unseen_fraction);
     for (std::size_t v = 0; v < u.size(); ++v) u[v] = u[v] || !used_[v];
     return u;
   }
@@ -780,18 +787,25 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
   const int threads = p.solver.threads > 0 ? p.solver.threads
                                            : int(std::max(1u, std::thread::hardware_concurrency()));
 
-  // The model's order rules at the start (μ_s ≥ μ_k): a guess that breaks one would be refused
-  // by the model; the upper variable starts at the lower one's value instead (within bounds).
+  // The model's order rules at the start (μ_s ≥ μ_k): a guess that breaks one contradicts the
+  // model, and neither guess is more trustworthy than the other: both move to their mean, the
+  // lower one 5 % below it and the upper one 5 % above (within bounds). Not onto the rule
+  // itself: while both are free a step across it is an invalid point, and from a start on it
+  // every step that lowers the upper one faster would be invalid, however short.
   PreparedFit fit0 = fit_in;
   for (const FitOrderRule& r : fit0.order_rules) {
     FitVariable& lo = fit0.vars[r.lower];
     FitVariable& hi = fit0.vars[r.upper];
     if (lo.initial <= hi.initial) continue;
-    const double moved = std::min(hi.upper, lo.initial);
+    const double m = 0.5 * (lo.initial + hi.initial);
+    const double a = std::max(lo.lower, std::min(lo.upper, m / 1.05));
+    const double b = std::max(hi.lower, std::min(hi.upper, std::max(a * 1.1, m * 1.05)));
     res.warnings.push_back("initial " + hi.label + " = " + Fmt(hi.initial) + " is below " +
                            lo.label + " = " + Fmt(lo.initial) + ", which the model forbids: " +
-                           hi.label + " starts at " + Fmt(moved));
-    hi.initial = moved;
+                           "they start at " + Fmt(b) + " and " + Fmt(a) + " (5 % either side of "
+                           "their mean)");
+    lo.initial = a;
+    hi.initial = b;
   }
   const PreparedFit& fit = fit0;
 
@@ -880,6 +894,7 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
     double s2 = 0.0;
     int successful_steps = 0;
     std::vector<FitStageResult> stages;
+    std::vector<char> held;   // this start's held set (the initial one plus what vanished)
   };
   std::map<int, StartExtra> extras;
   auto stage_record = [&](const LocalFit& lf, int stage, double fraction, const LocalOutcome& o,
@@ -895,6 +910,19 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
     r.held = Labels(lf.fit(), h);
     return r;
   };
+  // Whether a parameter is seen depends on where the model is: far from the truth the block
+  // may run fast enough in free travel for the slip to pass zero, and μ_s shows. After each
+  // stage the whole window is checked again at its end; what no signal depends on there is
+  // held from then on, back at its initial value (one Jacobian per stage).
+  auto hold_vanished = [&](std::vector<double>* zs, std::vector<char>* hs) {
+    const std::vector<char> u = full.Unseen(*zs, *hs, nullptr);
+    if (u.empty()) return;
+    for (std::size_t v = 0; v < n; ++v)
+      if (u[v] && !(*hs)[v] && std::count(u.begin(), u.end(), 0) > 0) {
+        (*hs)[v] = 1;
+        (*zs)[v] = z0[v];
+      }
+  };
   // The continuation over the data from s0: growing windows, each warm-started, then all.
   auto continuation = [&](const std::vector<double>& s0, int iterations, StartExtra* ex) {
     std::vector<double> zs = s0;
@@ -906,57 +934,68 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
         stage_fits[i] = std::make_unique<LocalFit>(WindowedFit(fit, f), exact, threads, &fwd);
       LocalFit& sf = *stage_fits[i];
       current_stage = int(i);
-      std::vector<char> h = sf.Unseen(zs, held, nullptr);
+      std::vector<char> h = sf.Unseen(zs, ex->held, nullptr);
       if (h.empty()) continue;  // the model fails here on this window: next stage
-      for (std::size_t v = 0; v < n; ++v) h[v] = h[v] || held[v];
+      for (std::size_t v = 0; v < n; ++v) h[v] = h[v] || ex->held[v];
       if (std::count(h.begin(), h.end(), 0) == 0) continue;
       ResidualStats st;
       const LocalOutcome o = sf.Solve(zs, iterations, h, nullptr, &st);
       ex->stages.push_back(stage_record(sf, int(i), f, o, st, h));
       if (o.usable) zs = o.x;
+      hold_vanished(&zs, &ex->held);
     }
     current_stage = int(stage_fits.size());
     ResidualStats st;
-    LocalOutcome o = full.Solve(zs, iterations, held, &ex->successful_steps, &st);
-    ex->stages.push_back(stage_record(full, int(stage_fits.size()), 1.0, o, st, held));
+    LocalOutcome o = full.Solve(zs, iterations, ex->held, &ex->successful_steps, &st);
+    ex->stages.push_back(stage_record(full, int(stage_fits.size()), 1.0, o, st, ex->held));
     ex->s2 = st.s2;
     return o;
   };
+  std::vector<char> best_held = held;  // of the lowest cost so far (for the polish)
+  double best_cost = std::numeric_limits<double>::infinity();
   const LocalSolve solve = [&](const std::vector<double>& s0_in, int iterations, int index) {
     current_start = index;
+    StartExtra ex;
+    ex.held = index >= 0 ? held : best_held;
     std::vector<double> s0 = s0_in;
     for (std::size_t v = 0; v < n; ++v)
       if (held[v]) s0[v] = z0[v];
-    StartExtra ex;
+    LocalOutcome o;
     if (p.solver.continuation == "on" && index >= 0 && !stage_fits.empty()) {
-      const LocalOutcome o = continuation(s0, iterations, &ex);
-      extras[index] = ex;
-      return o;
-    }
-    current_stage = -1;
-    ResidualStats st;
-    LocalOutcome o = full.Solve(s0, iterations, held, &ex.successful_steps, &st);
-    ex.s2 = st.s2;
-    if (p.solver.continuation == "auto" && index >= 0 && o.usable && !stage_fits.empty() &&
-        FailsBasinTest(st, p.solver.basin_s2)) {
-      StartExtra ec;
-      const LocalOutcome c = continuation(s0, iterations, &ec);
-      if (c.usable && c.cost_final < o.cost_final) {
-        ec.stages.insert(ec.stages.begin(), FitStageResult{});  // the single solve, marked −1
-        FitStageResult& single = ec.stages.front();
-        single.stage = -1;
-        single.cost_initial = o.cost_initial;
-        single.cost_final = o.cost_final;
-        single.residual_variance = st.s2;
-        single.iterations = o.iterations;
-        single.status = o.status;
-        single.held = Labels(fit, held);
-        extras[index] = ec;
-        return c;
+      o = continuation(s0, iterations, &ex);
+    } else {
+      current_stage = -1;
+      ResidualStats st;
+      o = full.Solve(s0, iterations, ex.held, &ex.successful_steps, &st);
+      ex.s2 = st.s2;
+      if (p.solver.continuation == "auto" && index >= 0 && o.usable && !stage_fits.empty() &&
+          FailsBasinTest(st, p.solver.basin_s2)) {
+        StartExtra ec;
+        ec.held = ex.held;
+        const LocalOutcome c = continuation(s0, iterations, &ec);
+        if (c.usable && c.cost_final < o.cost_final) {
+          FitStageResult single;  // the single solve, marked −1
+          single.stage = -1;
+          single.cost_initial = o.cost_initial;
+          single.cost_final = o.cost_final;
+          single.residual_variance = st.s2;
+          single.iterations = o.iterations;
+          single.status = o.status;
+          single.held = Labels(fit, ex.held);
+          ec.stages.insert(ec.stages.begin(), single);
+          ex = ec;
+          o = c;
+        } else {
+          // The continuation did no better: keep the single solve (the cache moves back there).
+          full.SetHeld(ex.held);
+          full.Evaluate(o.x, nullptr);
+          ex.stages = ec.stages;
+        }
       }
-      // The continuation did no better: keep the single solve (the cache is moved back there).
-      full.Evaluate(o.x, nullptr);
-      ex.stages = ec.stages;
+    }
+    if (o.usable && o.cost_final < best_cost) {
+      best_cost = o.cost_final;
+      best_held = ex.held;
     }
     extras[index] = ex;
     return o;
@@ -990,6 +1029,18 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
     res.starts.push_back(std::move(fr));
   }
   res.stages = extras[ms.best].stages;
+  {
+    const std::vector<char>& hb = ms.polished ? extras[-1].held : extras[ms.best].held;
+    for (std::size_t v = 0; v < n; ++v)
+      if (hb[v] && !held[v])
+        res.warnings.push_back("no fitted signal depends on " + fit.vars[v].label + " in these "
+                               "logs where the fit went (its Jacobian column fell below " +
+                               Fmt(p.solver.unseen_fraction) + " of the largest at the end of a "
+                               "stage; it showed only far from the solution): held at its "
+                               "initial value from there on");
+    held = hb;
+    res.held = Labels(fit, held);
+  }
   const int successful_steps =
       (ms.polished ? extras[-1].successful_steps : 0) + extras[ms.best].successful_steps;
   res.cost_initial = ms.starts[0].outcome.usable ? ms.starts[0].outcome.cost_initial : initial_cost;
@@ -1036,7 +1087,7 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
   // The same check at the solution: columns that vanished there (a parameter that only
   // mattered far from it) are named; their σ is undefined too.
   const Eigen::MatrixXd JtJ = WeightedJtJ(fit, cache);
-  std::vector<char> unseen_end = UnseenColumns(JtJ, p.solver.unseen_fraction);
+  std::vector<char> unseen_end = UnseenColumns(fit, JtJ, p.solver.unseen_fraction);
   for (std::size_t v = 0; v < n; ++v) {
     if (held[v] || !unseen_end[v]) continue;
     res.warnings.push_back("no fitted signal depends on " + fit.vars[v].label + " at the "

@@ -144,8 +144,11 @@ TEST(RoughStart, TenSeededRandomStartsThirtyToFiftyPercentOff) {
     good += why.empty() ? 1 : 0;
     const FitParameterResult& ms = Param(r, kMuS);
     held += ms.held ? 1 : 0;
-    std::printf("start %2d: %s  s2 %.3f  %zu stages  %.1f s wall  %s\n", seed, r.status.c_str(),
-                r.residual_variance, r.stages.size(), wall, why.c_str());
+    std::string start;
+    for (const FitVariable& v : fit.vars) start += " " + std::to_string(v.initial);
+    std::printf("start %2d: %s  s2 %.3f  %zu stages  %.1f s wall  %s\n   from%s\n", seed,
+                r.status.c_str(), r.residual_variance, r.stages.size(), wall, why.c_str(),
+                start.c_str());
   }
   EXPECT_GE(good, 9);
   EXPECT_EQ(held, 10);
