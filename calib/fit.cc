@@ -968,8 +968,10 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
       ResidualStats st;
       o = full.Solve(s0, iterations, ex.held, &ex.successful_steps, &st);
       ex.s2 = st.s2;
-      if (p.solver.continuation == "auto" && index >= 0 && o.usable && !stage_fits.empty() &&
-          FailsBasinTest(st, p.solver.basin_s2)) {
+      // Only after a solve with the full budget: a screening run (solver.screen_iterations)
+      // is cut short on purpose, and its s² says nothing about the basin yet.
+      if (p.solver.continuation == "auto" && index >= 0 && iterations >= max_it && o.usable &&
+          !stage_fits.empty() && FailsBasinTest(st, p.solver.basin_s2)) {
         StartExtra ec;
         ec.held = ex.held;
         const LocalOutcome c = continuation(s0, iterations, &ec);

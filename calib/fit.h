@@ -24,9 +24,12 @@
 // often ends in a wrong basin (the simulated response is out of phase with the log, and
 // every local step makes it worse). Fitting the first 20 %, 40 %, 70 % of every log, each stage
 // warm-started from the last, the final stage on everything, keeps the model close to the log
-// while it is short. `auto` (default) runs it for a start whose single solve fails the basin
-// test (s² > solver.basin_s2 with mean lag-1 residual autocorrelation > 0.5) and keeps the
-// better end; `on` for every start. Multistart starts go through the same path.
+// while it is short. `auto` (default) runs it for a start whose single solve, with the full
+// iteration budget, fails the basin test (s² > solver.basin_s2 with mean lag-1 residual
+// autocorrelation > 0.5) and keeps the better end; `on` for every start. Multistart starts go
+// through the same path (with `auto`, only when they are not screened: screening cuts a solve
+// short on purpose). After each stage the whole window is checked again: what no signal
+// depends on at the stage's end is held from then on.
 //
 // Status (FitResult::status): CONVERGENCE of Ceres is not a trustworthy fit; the verdict
 // also asks whether a step was accepted, whether s² is near 1, whether a seen parameter

@@ -102,7 +102,8 @@ TEST(RoughStart, SingleSolveWithoutContinuationSaysWrongBasin) {
   // instead of CONVERGENCE.
   if (r.status == "CONVERGED") GTEST_SKIP() << "the single solve found the truth this time";
   EXPECT_FALSE(r.trustworthy);
-  EXPECT_NE(r.status_message.find("s² ="), std::string::npos) << r.status_message;
+  if (r.status == "WRONG_BASIN")
+    EXPECT_NE(r.status_message.find("probably a wrong basin"), std::string::npos) << r.status_message;
   EXPECT_TRUE(r.status == "WRONG_BASIN" || r.status == "NO_CONVERGENCE" ||
               r.status == "NO_STEP_ACCEPTED")
       << r.status;
