@@ -4,8 +4,8 @@
 # offsets +25 / -15 N), started 30-45 % off the truth in every parameter. What the tool does
 # without hand staging:
 #  - mu_s: the slip never falls below ~44 rpm, so no fitted signal depends on it: named and
-#    held (it follows mu_k where mu_s >= mu_k needs it, so fitted.yaml simulates);
-#  - its initial 0.09 < mu_k's 0.154 breaks the model's rule: mu_s starts at mu_k instead;
+#    held at its initial value (it would follow mu_k up where mu_s >= mu_k needs it, so
+#    fitted.yaml always simulates);
 #  - the single solve from here ends in a wrong basin (s² >> 1, autocorrelated residuals), so
 #    the continuation over the data (20 %, 40 %, 70 %, all of each log) takes over.
 # Run: wedgeshift fit data/fits/rough_start_fit.yaml --out runs/rough_start_fit
@@ -22,7 +22,7 @@ fit:
   - {signal: F_n_N, sigma: 15}
   - {signal: theta_m_rad, sigma: 0.02}
 parameters:
-  - {name: bench.actuator.clutch.mu_s, initial: 0.09, lower: 0.05, upper: 0.4}
+  - {name: bench.actuator.clutch.mu_s, initial: 0.21, lower: 0.05, upper: 0.4}
   - {name: bench.actuator.clutch.mu_k, initial: 0.154, lower: 0.05, upper: 0.3}
   - {name: bench.actuator.k_wp_N_per_m, initial: 7.2e+5, lower: 2.0e+5, upper: 5.0e+6, scale: 1.2e+6}
   - {name: bench.actuator.c_wp_Ns_per_m, initial: 210, lower: 1, upper: 2000, scale: 150}

@@ -77,15 +77,14 @@ TEST(RoughStart, ShippedProblemHoldsMuSAndFindsTheTruth) {
   EXPECT_TRUE(r.trustworthy);
   ASSERT_EQ(r.held.size(), 1u);
   EXPECT_EQ(r.held[0], kMuS);
-  bool named = false, raised = false;
+  bool named = false;
   for (const std::string& w : r.warnings) {
     named = named || w.find("no fitted signal depends on " + kMuS) != std::string::npos;
-    raised = raised || w.find("initial " + kMuS) != std::string::npos;
     // The correlation and null-direction warnings do not name the held variable.
     if (w.rfind("unidentifiable", 0) == 0) EXPECT_EQ(w.find(kMuS), std::string::npos) << w;
   }
   EXPECT_TRUE(named);
-  EXPECT_TRUE(raised);  // its initial 0.09 < μ_k's 0.154 broke the model's rule
+  EXPECT_EQ(Param(r, kMuS).value, 0.21);  // held at its initial value
   // fitted.yaml simulates (the model's validity rules held while fitting).
   const std::string dir = (std::filesystem::temp_directory_path() / "wedgeshift_rough_start").string();
   WriteFitOutputs(fit, r, dir);
@@ -97,7 +96,19 @@ TEST(RoughStart, ShippedProblemHoldsMuSAndFindsTheTruth) {
 TEST(RoughStart, SingleSolveWithoutContinuationSaysWrongBasin) {
   FitProblem p = LoadFitProblem(kProblem);
   p.solver.continuation = "off";
+  // A guess that breaks μ_s ≥ μ_k (0.09 < 0.154): the model would refuse it; both start 5 %
+  // either side of their mean instead, with a warning.
+  p.parameters[0].initial = 0.09;
+  ASSERT_EQ(p.parameters[0].name, kMuS);
+  ASSERT_EQ(p.parameters[1].name, kMuK);
   const FitResult r = RunFit(PrepareFit(p));
+  bool repaired = false;
+  for (const std::string& w : r.warnings)
+    repaired = repaired || w.find("initial " + kMuS + " = 0.09 is below " + kMuK +
+                                  " = 0.154, which the model forbids: they start at") !=
+                               std::string::npos;
+  EXPECT_TRUE(repaired);
+  EXPECT_GE(Param(r, kMuS).value, Param(r, kMuK).value);
   // From this start a single local solve stalls far from the truth; the verdict says so
   // instead of CONVERGENCE.
   if (r.status == "CONVERGED") GTEST_SKIP() << "the single solve found the truth this time";
