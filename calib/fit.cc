@@ -1062,9 +1062,12 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
                            " iterations without converging (solver.max_iterations)");
   for (const FitStartResult& fr : res.starts)
     if (fr.continued && fr.index == ms.best)
-      res.warnings.push_back("continuation over the data: start " + std::to_string(fr.index) +
-                             " ran through " + std::to_string(fr.stages.size()) + " stages "
-                             "(its single solve failed the basin test)");
+      res.warnings.push_back(
+          "continuation over the data: start " + std::to_string(fr.index) + " ran through " +
+          std::to_string(std::count_if(fr.stages.begin(), fr.stages.end(),
+                                       [](const FitStageResult& st) { return st.stage >= 0; })) +
+          " stages" + (p.solver.continuation == "on" ? std::string()
+                                                     : " (its single solve failed the basin test)"));
   full.SetHeld(held);
   full.Evaluate(z, nullptr);
 

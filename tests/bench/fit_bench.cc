@@ -82,5 +82,25 @@ BENCHMARK(BM_FitBench8Params10kSamples)
     ->Arg(0)->Arg(7)->Arg(8)->Arg(9)
     ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
 
+// Issue 23: the shipped rough-start problem (data/fits/rough_start_fit.yaml: 2 bench logs,
+// 8 variables, 30–45 % off the truth, μ_s unseen and held), whose single solve fails the basin
+// test and which the continuation over the data (4 stages) brings to the truth. Arg: 1 = auto
+// continuation (default), 0 = off (the single solve alone, WRONG_BASIN / NO_CONVERGENCE).
+void BM_FitRoughStart(benchmark::State& state) {
+  FitProblem p = LoadFitProblem(std::string(WEDGESHIFT_SOURCE_DIR) + "/data/fits/rough_start_fit.yaml");
+  p.solver.progress = false;
+  p.solver.continuation = state.range(0) ? "auto" : "off";
+  const PreparedFit fit = PrepareFit(p);
+  FitResult r;
+  for (auto _ : state) r = RunFit(fit);
+  state.counters["iterations"] = r.iterations;
+  state.counters["stages"] = double(r.stages.size());
+  state.counters["simulations"] = double(r.simulations);
+  state.counters["s2"] = r.residual_variance;
+  state.counters["trustworthy"] = r.trustworthy ? 1 : 0;
+}
+BENCHMARK(BM_FitRoughStart)->Arg(1)->Arg(0)
+    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+
 }  // namespace
 }  // namespace wedgeshift

@@ -124,9 +124,17 @@ TEST(RoughStart, SingleSolveWithoutContinuationSaysWrongBasin) {
 // parameter (random sign, clamped into the bounds), no hand staging; ≥ 9 must pass Verdict and
 // μ_s must be named and held in all 10. Wall time per fit is printed (not asserted: timing is
 // for benchmarks; scripts/… reports it).
-TEST(RoughStart, TenSeededRandomStartsThirtyToFiftyPercentOff) {
-  const FitProblem base = LoadFitProblem(kProblem);
+struct TenStarts {
   int good = 0, held = 0;
+};
+// `consistent`: μ_s is always guessed above the truth (30–50 % high), so the guess never breaks
+// μ_s ≥ μ_k; otherwise a low μ_s guess below a high μ_k guess starts both at their mean ± 5 %
+// (calib/fit.cc), which brings μ_k closer to the truth than the 30–50 % drawn for it.
+TenStarts RunTenStarts(bool consistent) {
+  const FitProblem base = LoadFitProblem(kProblem);
+  TenStarts out;
+  int& good = out.good;
+  int& held = out.held;
   for (int seed = 1; seed <= 10; ++seed) {
     FitProblem p = base;
     std::mt19937_64 rng(std::uint64_t(seed) * 7919u);
@@ -136,7 +144,8 @@ TEST(RoughStart, TenSeededRandomStartsThirtyToFiftyPercentOff) {
       for (const auto& [label, truth] : kTruth) {
         if (label.rfind(s.name, 0) != 0) continue;
         if (s.per_log) continue;
-        const double f = 1.0 + (sign(rng) ? 1.0 : -1.0) * off(rng);
+        const bool up = sign(rng) || (consistent && s.name == kMuS);
+        const double f = 1.0 + (up ? 1.0 : -1.0) * off(rng);
         s.initial = std::min(std::max(truth * f, s.lower), s.upper);
       }
     }
@@ -158,13 +167,30 @@ TEST(RoughStart, TenSeededRandomStartsThirtyToFiftyPercentOff) {
     held += ms.held ? 1 : 0;
     std::string start;
     for (const FitVariable& v : fit.vars) start += " " + std::to_string(v.initial);
-    std::printf("start %2d: %s  s2 %.3f  %zu stages  %.1f s wall  %s\n   from%s\n", seed,
+    std::printf("%sstart %2d: %s  s2 %.3f  %zu stages  %.1f s wall  %s\n   from%s\n", consistent ? "consistent " : "", seed,
                 r.status.c_str(), r.residual_variance, r.stages.size(), wall, why.c_str(),
                 start.c_str());
   }
-  EXPECT_GE(good, 9);
-  EXPECT_EQ(held, 10);
+  return out;
 }
+
+TEST(RoughStart, TenSeededRandomStartsThirtyToFiftyPercentOff) {
+  const TenStarts t = RunTenStarts(false);
+  EXPECT_GE(t.good, 9);
+  EXPECT_EQ(t.held, 10);
+}
+
+// The same starts with μ_s guessed consistently high. Measured: 9/10 pass; start 3 (μ_k 50 %
+// high, 0.165, where μ_k R_cp is 98 % of R_wb tan α: the reinforced force is 50× its truth; K_t
+// +34 %, S_wb0 −50 %) ends WRONG_BASIN, correctly so reported, and there the free travel runs
+// the block fast enough for the slip to pass zero, so μ_s is seen at the start and never
+// vanishes (not held). `multistart: 4` solves it (CONVERGED, μ_s held, 7.5 s wall).
+TEST(RoughStart, TenSeededRandomStartsWithAConsistentMuSGuess) {
+  const TenStarts t = RunTenStarts(true);
+  EXPECT_GE(t.good, 9);
+  EXPECT_GE(t.held, 9);
+}
+
 
 TEST(RoughStart, HeldUpperVariableFollowsItsOrderRule) {
   PreparedFit fit = PrepareFit(LoadFitProblem(kProblem));
