@@ -85,6 +85,26 @@ TEST(RoughStart, ShippedProblemHoldsMuSAndFindsTheTruth) {
   }
   EXPECT_TRUE(named);
   EXPECT_EQ(Param(r, kMuS).value, 0.21);  // held at its initial value
+  // The 150 rpm log rattles: its exact and FD columns disagree, and the fallback says so
+  // (not "the sensitivities do not cover this log").
+  bool fallback = false;
+  for (const std::string& w : r.warnings)
+    fallback = fallback || w.find("rough_B_150rpm: central-difference Jacobians for this log (the "
+                                  "exact Jacobian's support check failed: exact and "
+                                  "finite-difference columns disagree") != std::string::npos;
+  EXPECT_TRUE(fallback);
+  // `tolerance: auto` drives: the staircase current and the noisy (σ 0.3 rpm) plate speed in
+  // few knots (3 σ̂ kept 133 for the plate speed; a fixed 0.0006 A keeps 27–49 for the current).
+  for (const PreparedLog& L : fit.logs) {
+    ASSERT_EQ(L.drive_knots.size(), 2u);
+    EXPECT_LE(L.drive_knots[0], 40) << L.name;
+    EXPECT_EQ(L.drive_knots[1], 2) << L.name;
+  }
+  // Stages in the result: the single solve (−1), then 20 %, 40 %, 70 %, all.
+  ASSERT_EQ(r.stages.size(), 5u);
+  EXPECT_EQ(r.stages.front().stage, -1);
+  EXPECT_EQ(r.stages.back().window_fraction, 1.0);
+  EXPECT_GT(r.stages.front().residual_variance, 100.0);
   // fitted.yaml simulates (the model's validity rules held while fitting).
   const std::string dir = (std::filesystem::temp_directory_path() / "wedgeshift_rough_start").string();
   WriteFitOutputs(fit, r, dir);
@@ -191,6 +211,45 @@ TEST(RoughStart, TenSeededRandomStartsWithAConsistentMuSGuess) {
   EXPECT_GE(t.held, 9);
 }
 
+
+// Multistart starts go through the same continuation: the start the single-start check cannot
+// rescue (consistent start 3: μ_k 50 % high, near self-locking) with `multistart: 4`.
+TEST(RoughStart, MultistartStartsRunTheContinuationToo) {
+  FitProblem p = LoadFitProblem(kProblem);
+  const std::map<std::string, double> start = {
+      {kMuS, 0.205863}, {kMuK, 0.164693}, {"bench.actuator.k_wp_N_per_m", 703072.5},
+      {"bench.actuator.c_wp_Ns_per_m", 216.38}, {"bench.actuator.S_wb0_m", 0.001052},
+      {"bench.actuator.K_t_Nm_per_A", 0.036066}, {"offset.F_n_N", 16.17}};
+  for (FitParameterSpec& s : p.parameters) s.initial = start.at(s.name);
+  p.solver.multistart = 4;
+  const FitResult r = RunFit(PrepareFit(p));
+  EXPECT_EQ(Verdict(r), "");
+  ASSERT_EQ(r.starts.size(), 4u);
+  EXPECT_NE(r.best_start, 0);
+  EXPECT_TRUE(r.starts[r.best_start].continued);
+  EXPECT_FALSE(r.stages.empty());
+  EXPECT_NE(r.starts[0].status, "");
+  EXPECT_GT(r.starts[0].residual_variance, 1e3);  // the given start stays in its wrong basin
+}
+
+// White residuals with the problem's σ three times too small: S2_HIGH, not trustworthy.
+TEST(RoughStart, SigmaTooSmallIsS2High) {
+  FitProblem p = LoadFitProblem(kProblem);
+  for (FitParameterSpec& s : p.parameters)
+    if (!s.per_log) s.initial = kTruth.at(s.name);
+  for (FitSignalSpec& f : p.fit) {
+    f.sigma /= 3.0;
+    f.weight = 1.0 / f.sigma;
+  }
+  p.solver.continuation = "off";
+  PreparedFit fit = PrepareFit(p);
+  for (FitVariable& v : fit.vars)
+    if (fit.problem.parameters[v.param].per_log) v.initial = kTruth.at(v.label);
+  const FitResult r = RunFit(fit);
+  EXPECT_EQ(r.status, "S2_HIGH") << r.status_message;
+  EXPECT_FALSE(r.trustworthy);
+  EXPECT_NEAR(r.residual_variance, 9.0 * 0.92, 1.5);
+}
 
 TEST(RoughStart, HeldUpperVariableFollowsItsOrderRule) {
   PreparedFit fit = PrepareFit(LoadFitProblem(kProblem));
