@@ -12,11 +12,14 @@
 // (one-sided at a bound); sensor offsets enter linearly and get their exact derivative.
 //
 // Parameters the logs cannot see (issue 23): at the start point, a variable whose Jacobian
-// column (weighted, scaled) is below solver.unseen_fraction (1e-6) of the largest column is
-// named ("no fitted signal depends on … in these logs: held at its initial value"), held
+// column (weighted, scaled) is below solver.unseen_fraction (1e-6) of the largest column, and
+// whose whole bound range would move the weighted residuals by less than one σ, is named ("no fitted signal depends on … in these logs: held at its initial value"), held
 // constant, and reported with σ undefined (NaN); the same check at the solution names columns
 // that vanished there. The identifiability and correlation warnings consider only the
-// variables the data sees. Held variables follow the model's order rules (μ_s ≥ μ_k,
+// variables the data sees. Whether a column is small depends on the point (far from the truth
+// a block in fast free travel can make the slip pass zero, and μ_s shows), so the check is
+// repeated on the whole window at the end of every continuation stage, and what vanished is
+// held from then on, back at its initial value. Held variables follow the model's order rules (μ_s ≥ μ_k,
 // calib/fit_model.h: FitOrderRule), so fitted.yaml always simulates.
 //
 // Continuation over the data (solver.continuation: auto | on | off, windows
