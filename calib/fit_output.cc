@@ -135,10 +135,21 @@ std::string SummaryJson(const PreparedFit& fit, const FitResult& r) {
   return j.dump(2) + "\n";
 }
 
+const std::vector<std::string>& FitFolderFiles() {
+  static const std::vector<std::string> kFiles = {"fitted.yaml", "summary.json", "residuals.csv",
+                                                  "report.html"};
+  return kFiles;
+}
+
 void WriteFitOutputs(const PreparedFit& fit, const FitResult& result, const std::string& out_dir) {
   // All four files appear together or not at all (a killed fit leaves the previous folder).
-  AtomicDir dir(out_dir, {"fitted.yaml", "summary.json", "residuals.csv", "report.html"});
-  WriteText(dir.Path("fitted.yaml"), FittedYaml(fit, result, out_dir));
+  AtomicDir dir(out_dir, FitFolderFiles());
+  WriteFitOutputs(fit, result, &dir);
+}
+
+void WriteFitOutputs(const PreparedFit& fit, const FitResult& result, AtomicDir* out) {
+  AtomicDir& dir = *out;
+  WriteText(dir.Path("fitted.yaml"), FittedYaml(fit, result, dir.dir()));
   WriteText(dir.Path("summary.json"), SummaryJson(fit, result));
   std::ostringstream csv;
   csv << "log,signal,time_s,measured,fitted,residual,weighted_residual\n";

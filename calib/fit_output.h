@@ -7,6 +7,9 @@
 //                 weighted residual;
 //   report.html   calib/fit_report.h.
 #include <string>
+#include <vector>
+
+#include "app/io/atomic_dir.h"
 
 #include "calib/fit.h"
 #include "calib/fit_model.h"
@@ -18,5 +21,10 @@ std::string SummaryJson(const PreparedFit& fit, const FitResult& result);
 // Writes all four files into out_dir as one folder (app/io/atomic_dir.h: all or nothing).
 // Throws InputError when it cannot write.
 void WriteFitOutputs(const PreparedFit& fit, const FitResult& result, const std::string& out_dir);
+// The same into a folder the caller locked and staged before the fit began (the `fit` command
+// does, so an identical concurrent fit is refused before it does any work); commits it.
+void WriteFitOutputs(const PreparedFit& fit, const FitResult& result, AtomicDir* dir);
+// The entries of a fit folder written before AtomicDir (it may be replaced).
+const std::vector<std::string>& FitFolderFiles();
 
 }  // namespace wedgeshift

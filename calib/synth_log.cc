@@ -75,6 +75,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
     throw InputError(f + ": separator: '" + sep + "'; allowed: \";\" (decimal commas) or \",\"");
   const bool comma = sep == ";";
   const std::string mapping_name = ReadTextOr(doc, "mapping", f, "mapping.yaml");
+  CheckPlainFileName(mapping_name, KeyWhere(f, "mapping"));
   Overrides truth;
   if (doc["truth"]) {
     if (!doc["truth"].IsMap()) throw InputError(f + ": truth: expected a map of dotted names to values");
@@ -105,14 +106,40 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
     c.offset = ReadNumberOr(cn[i], "offset", w, -1e12, 1e12, 0.0);
     c.resolution = ReadNumberOr(cn[i], "resolution", w, 0.0, 1e12, 0.0);
     c.spikes = ReadFlagOr(cn[i], "spikes", w, false);
+    // Two columns of one name make a log no mapping can read back.
+    if (c.column == time_col)
+      throw InputError(KeyWhere(w, "column") + ": '" + c.column + "' is the time column's name");
+    for (std::size_t j = 0; j < cols.size(); ++j)
+      if (cols[j].column == c.column)
+        throw InputError(KeyWhere(w, "column") + ": '" + c.column + "' is already columns[" +
+                         std::to_string(j) + "].column; each column needs its own name");
     cols.push_back(c);
   }
 
-  std::filesystem::create_directories(out_dir);
   SynthLogSummary out;
   const YAML::Node logs = doc["logs"];
   if (!logs || !logs.IsSequence() || logs.size() == 0)
     throw InputError(f + ": logs: expected a non-empty list of {name, t_end_s, set}");
+  // Every file name checked before anything is written: inside --out, one file per log.
+  {
+    std::vector<std::string> names;
+    for (std::size_t li = 0; li < logs.size(); ++li) {
+      const std::string w = KeyWhere(f, "logs[" + std::to_string(li) + "]");
+      const std::string name = ReadText(logs[li], "name", w);
+      CheckPlainFileName(name + ".csv", KeyWhere(w, "name"));
+      for (std::size_t j = 0; j < names.size(); ++j)
+        if (names[j] == name)
+          throw InputError(KeyWhere(w, "name") + ": '" + name + "' is already logs[" +
+                           std::to_string(j) + "].name; each log needs its own name (the second "
+                           "would overwrite the first)");
+      if (name + ".csv" == mapping_name)
+        throw InputError(KeyWhere(w, "name") + ": '" + name + ".csv' is the mapping file's name");
+      names.push_back(name);
+    }
+  }
+  std::error_code mkdir_ec;
+  std::filesystem::create_directories(out_dir, mkdir_ec);
+  if (mkdir_ec) throw InputError(out_dir + ": cannot create the output folder: " + mkdir_ec.message());
   for (std::size_t li = 0; li < logs.size(); ++li) {
     const std::string w = KeyWhere(f, "logs[" + std::to_string(li) + "]");
     const YAML::Node& ln = logs[li];
@@ -190,6 +217,9 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
       const std::string gs = ReadText(ln["gap"], "signal", gw);
       const double g0 = ReadNumber(ln["gap"], "start_s", gw, 0.0, 1e4);
       const double g1 = ReadNumber(ln["gap"], "end_s", gw, 0.0, 1e4);
+      if (!(g1 > g0))
+        throw InputError(KeyWhere(gw, "end_s") + ": " + FormatNumber(g1) +
+                         " s must be after start_s (" + FormatNumber(g0) + " s)");
       bool found = false;
       for (std::size_t c = 0; c < cols.size(); ++c)
         if (cols[c].signal == gs) {
@@ -213,6 +243,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
       }
       o << "\n";
     }
+    o.close();
     if (!o) throw InputError(file + ": error while writing the log");
     out.files.push_back(file);
     out.rows.push_back(std::size_t(n));
@@ -227,6 +258,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
   for (const SynthColumn& c : cols)
     m << "  " << c.signal << ": {column: " << YamlQuote(c.column) << ", scale: "
       << FormatNumber(c.scale) << "}\n";
+  m.close();
   if (!m) throw InputError(mfile + ": cannot write the mapping file");
   out.files.push_back(mfile);
   return out;

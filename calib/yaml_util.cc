@@ -98,3 +98,16 @@ std::string RelativeTo(const std::string& file, const std::string& name) {
 }
 
 }  // namespace wedgeshift
+
+namespace wedgeshift {
+
+void CheckPlainFileName(const std::string& name, const std::string& where) {
+  const bool bad = name.empty() || name == "." || name == ".." ||
+                   name.find_first_of("/\\") != std::string::npos ||
+                   name.find('\0') != std::string::npos;
+  if (bad)
+    throw InputError(where + ": '" + name + "' is not a plain file name; outputs are written " +
+                     "inside --out, so give a name without '/', '\\', '..' or an absolute path");
+}
+
+}  // namespace wedgeshift

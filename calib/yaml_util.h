@@ -28,6 +28,10 @@ std::string ReadTextOr(const YAML::Node& n, const std::string& key, const std::s
                        const std::string& fallback);
 // "<where>.<key>" for a root "<file>" gives "<file>: <key>".
 std::string KeyWhere(const std::string& where, const std::string& key);
+// A file name an output may take inside the output folder: one plain name (no folder part, not
+// absolute, not "." or "..", no NUL); InputError "<where>: '<name>' ..." otherwise, so a
+// spec can never make a command write outside its --out (issue 21 §2).
+void CheckPlainFileName(const std::string& name, const std::string& where);
 // `name` relative to the directory of `file` (absolute names unchanged).
 std::string RelativeTo(const std::string& file, const std::string& name);
 

@@ -18,6 +18,7 @@
 #include "app/io/yaml_archive.h"
 #include "core/common/config_check.h"
 #include "core/common/error.h"
+#include "core/common/hash.h"
 #include "core/sim/gradient.h"
 
 namespace wedgeshift {
@@ -73,15 +74,6 @@ std::string BaseScenarioPath(const ProblemFile& pf, const std::string& file) {
 std::vector<OperatingPoint> PointsOf(const ProblemFile& pf) {
   if (!pf.operating_points.empty()) return pf.operating_points;
   return {OperatingPoint{"base", {}}};
-}
-
-std::uint64_t Fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 const Metric* FindMetric(const std::vector<Metric>& ms, const std::string& key) {
@@ -384,19 +376,12 @@ std::vector<PointValue> ShiftProblem::EvaluateMany(const std::vector<std::vector
     out[todo[w]] = EvaluateIn(slot, xs[todo[w]]);
   });
   std::lock_guard<std::mutex> lock(cache_mutex_);
-  std::ofstream file;
-  if (!cache_path_.empty()) file.open(cache_path_, std::ios::app);
+  std::vector<std::pair<std::string, PointValue>> rows;
   for (std::size_t i : todo) {
     cache_[keys[i]] = out[i];
-    if (file) {
-      file << keys[i] << "," << (out[i].ok ? 1 : 0) << "," << FormatNumber(out[i].f);
-      for (double g : out[i].g) file << "," << FormatNumber(g);
-      std::string why = out[i].reason;
-      for (char& c : why)
-        if (c == '\n' || c == '\r') c = ' ';
-      file << "," << why << "\n";
-    }
+    if (cache_file_) rows.emplace_back(keys[i], out[i]);
   }
+  if (cache_file_ && !rows.empty()) cache_file_->Append(rows);  // throws: a write error is fatal
   for (std::size_t i = 0; i < xs.size(); ++i)
     if (out[i].g.empty() && !out[i].ok) out[i] = cache_[keys[i]];  // duplicates in the batch
   return out;
@@ -535,49 +520,15 @@ std::vector<PointGradient> ShiftProblem::GradientMany(const std::vector<std::vec
 std::string ShiftProblem::Fingerprint() const {
   std::string s = ToYaml(pf_);
   for (const Scenario& sc : points_) s += ToYaml(sc);
-  char buf[24];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(Fnv1a(s)));
-  return buf;
+  return Fnv1aHex(s);
 }
 
-std::size_t ShiftProblem::UseCacheFile(const std::string& path) {
-  const std::string header = "# wedgeshift optimise evaluation cache, problem " + Fingerprint();
-  std::size_t loaded = 0;
-  std::ifstream in(path);
-  std::string line;
-  const std::size_t m = constraint_names_.size();
-  if (in && std::getline(in, line) && line == header) {
-    std::getline(in, line);  // column names
-    while (std::getline(in, line)) {
-      // key,ok,f,g_0..g_{m-1},reason   (the reason is the rest of the line)
-      std::vector<std::string> cells;
-      std::size_t start = 0;
-      while (cells.size() < 3 + m) {
-        const std::size_t comma = line.find(',', start);
-        if (comma == std::string::npos) break;
-        cells.push_back(line.substr(start, comma - start));
-        start = comma + 1;
-      }
-      if (cells.size() != 3 + m) break;  // a torn last line (killed mid-write): drop it
-      PointValue pv;
-      pv.ok = cells[1] == "1";
-      pv.f = std::strtod(cells[2].c_str(), nullptr);
-      for (std::size_t j = 0; j < m; ++j) pv.g.push_back(std::strtod(cells[3 + j].c_str(), nullptr));
-      pv.reason = line.substr(start);
-      cache_[cells[0]] = pv;
-      ++loaded;
-    }
-    in.close();
-  } else {
-    in.close();
-    std::ofstream out(path, std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write the evaluation cache");
-    out << header << "\n" << "x_bits,ok,objective";
-    for (std::size_t j = 0; j < m; ++j) out << ",g" << j;
-    out << ",reason\n";
-  }
-  cache_path_ = path;
-  return loaded;
+std::size_t ShiftProblem::UseCacheFile(const std::string& path, const std::string& seed_path) {
+  cache_file_ = std::make_unique<EvaluationCache>(path, Fingerprint(), constraint_names_.size(),
+                                                  seed_path);
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  for (const auto& [key, v] : cache_file_->loaded()) cache_[key] = v;
+  return cache_file_->loaded().size();
 }
 
 void ShiftProblem::CheckMetricNames() {

@@ -7,7 +7,7 @@
 // A point whose set breaks the config (CheckConfig), whose simulation fails, or that lacks a
 // metric (a shift that did not lock has no shift time) comes back ok = false with the reason.
 // Every evaluation is cached by the exact bits of x and, with a cache file, appended to it as
-// one CSV line: a killed run, rerun with the same problem, replays the same solver path from
+// one checksummed CSV line (optim/evaluation_cache.h): a killed run, rerun with the same problem, replays the same solver path from
 // the cache without simulating again (the solvers are deterministic given the values).
 //
 // Exact gradients (issue 7): per operating point one run with CVODES forward sensitivities
@@ -30,6 +30,7 @@
 #include "core/common/parameter_path.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulate.h"
+#include "optim/evaluation_cache.h"
 #include "optim/nlp.h"
 #include "optim/problem_file.h"
 
@@ -71,9 +72,13 @@ class ShiftProblem : public NlpProblem {
   // Checks every objective and constraint metric against a run of the initial point (a name
   // no run produces is an InputError naming the problem file and key).
   void CheckMetricNames();
-  // Persists evaluations to `path` (CSV); loads the ones already there if the file belongs to
-  // this problem (same variables, objective and constraints). Returns how many were loaded.
-  std::size_t UseCacheFile(const std::string& path);
+  // Persists evaluations to `path` (optim/evaluation_cache.h: one checksummed CSV row each);
+  // loads the verified ones already there (or, when `path` is missing, in `seed_path`) if the
+  // file belongs to this problem (same variables, objective and constraints). Returns how many
+  // were loaded; cache_rows_dropped() says how many failed the check (recomputed when needed).
+  // A write error later is an InputError out of EvaluateMany.
+  std::size_t UseCacheFile(const std::string& path, const std::string& seed_path = "");
+  std::size_t cache_rows_dropped() const { return cache_file_ ? cache_file_->dropped() : 0; }
 
   // The scenario of operating point `k` with x set, and its full simulation (report, summary).
   Scenario ScenarioAt(const std::vector<double>& x, std::size_t k) const;
@@ -118,7 +123,7 @@ class ShiftProblem : public NlpProblem {
   std::vector<std::unique_ptr<Slot>> slots_;
   std::mutex cache_mutex_;
   std::map<std::string, PointValue> cache_;
-  std::string cache_path_;
+  std::unique_ptr<EvaluationCache> cache_file_;
   std::size_t cache_hits_ = 0;
   std::vector<std::string> gradient_metrics_;  // objective and constraint metrics, once each
   std::atomic<bool> gradients_off_{false};

@@ -8,11 +8,13 @@
 #include <limits>
 #include <sstream>
 
+#include "app/io/atomic_dir.h"
 #include "app/io/output_files.h"
 #include "app/io/report_charts.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 #include "studies/analysis.h"
+#include "studies/study_runner.h"
 
 namespace wedgeshift {
 namespace {
@@ -361,26 +363,16 @@ const char* const kStyle =
     "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
     "th{background:#f3f3f3}td.text{text-align:left}";
 
-void WriteText(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw InputError(path + ": cannot write");
-    f << text;
-    if (!f) throw InputError(path + ": error while writing");
-  }
-  std::filesystem::rename(tmp, path);
-}
+void WriteText(const std::string& path, const std::string& text) { WriteFileAtomically(path, text); }
 
 }  // namespace
 
 std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDesign& design,
-                                            const StudyStore& store, const std::string& dir) {
+                                            const StudyStore& store, FileSet* set) {
   Data d;
   d.in = store.InputNames();
   d.out = store.OutputNames();
   d.rows = store.ReadAll();
-  const std::filesystem::path folder(dir);
   std::vector<std::string> files;
   long n_ok = 0, n_failed = 0, n_inf = 0;
   for (const StoredRow& r : d.rows) (r.status == "ok" ? n_ok : r.status == "failed" ? n_failed : n_inf)++;
@@ -409,9 +401,8 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
       for (double v : d.rows[i].outputs) c << "," << Csv(v);
       c << "\n";
     }
-    const std::string f = (folder / "pareto.csv").string();
-    WriteText(f, c.str());
-    files.push_back(f);
+    WriteText(set->Stage("pareto.csv"), c.str());
+    files.push_back(set->Final("pareto.csv"));
   }
 
   const Sens sens = ComputeSensitivity(spec, design, d);
@@ -430,9 +421,9 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
         else c << "," << Csv(sens.b[k][v]);
         c << "\n";
       }
-    const std::string f = (folder / (sens.method == "spearman" ? "correlations.csv" : "sensitivity.csv")).string();
-    WriteText(f, c.str());
-    files.push_back(f);
+    const std::string f = sens.method == "spearman" ? "correlations.csv" : "sensitivity.csv";
+    WriteText(set->Stage(f), c.str());
+    files.push_back(set->Final(f));
   }
 
   // Outputs shown in plots: objectives first, then the rest, at most 12.
@@ -513,9 +504,8 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
     if (shown > 500) h << "<p class=\"dim\">First 500 shown; all are in results.csv.</p>\n";
   }
   h << ChartScripts(charts, nullptr) << "</body>\n</html>\n";
-  const std::string f = (folder / "report.html").string();
-  WriteText(f, h.str());
-  files.push_back(f);
+  WriteText(set->Stage("report.html"), h.str());
+  files.push_back(set->Final("report.html"));
   return files;
 }
 
@@ -523,13 +513,22 @@ std::vector<std::string> RebuildStudyReport(const std::string& dir) {
   const std::string db = (std::filesystem::path(dir) / "results.sqlite").string();
   if (!std::filesystem::exists(db))
     throw InputError(db + ": no results store here (run `wedgeshift study STUDY.yaml --out " + dir + "` first)");
+  const PreparedStudy::Lock lock = LockStudyFolder(dir);  // one writer of the exports
   StudyStore store(db);
   if (!store.initialised()) throw InputError(db + ": not a study results store (no study_hash in meta)");
   const StudySpec spec = ParseStudyText(store.Meta("study_text"), store.Meta("study_file"));
   const StudyDesign design = BuildDesign(spec);
-  ExportResultsCsv(store, (std::filesystem::path(dir) / "results.csv").string());
-  std::vector<std::string> files{(std::filesystem::path(dir) / "results.csv").string()};
-  for (const std::string& f : WriteStudyAnalysis(spec, design, store, dir)) files.push_back(f);
+  return PublishStudyExports(spec, design, store, dir);
+}
+
+std::vector<std::string> PublishStudyExports(const StudySpec& spec, const StudyDesign& design,
+                                             const StudyStore& store, const std::string& dir) {
+  FileSet set(dir, {"results.csv", "pareto.csv", "sensitivity.csv", "correlations.csv",
+                    "report.html"});
+  ExportResultsCsv(store, set.Stage("results.csv"));
+  std::vector<std::string> files{set.Final("results.csv")};
+  for (const std::string& f : WriteStudyAnalysis(spec, design, store, &set)) files.push_back(f);
+  set.Publish();
   return files;
 }
 

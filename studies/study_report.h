@@ -7,15 +7,21 @@
 #include <string>
 #include <vector>
 
+#include "app/io/file_set.h"
 #include "studies/design.h"
 #include "studies/study_spec.h"
 #include "studies/study_store.h"
 
 namespace wedgeshift {
 
-// Writes the files into `dir`; returns their paths.
+// Stages the analysis files in `set` (app/io/file_set.h); returns their final paths.
 std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDesign& design,
-                                            const StudyStore& store, const std::string& dir);
+                                            const StudyStore& store, FileSet* set);
+
+// results.csv and the analysis files, published into `dir` as one set (a kill leaves the
+// previous set or the new one, never a mixture; issue 21 §1). Returns their paths.
+std::vector<std::string> PublishStudyExports(const StudySpec& spec, const StudyDesign& design,
+                                             const StudyStore& store, const std::string& dir);
 
 // `wedgeshift study-report DIR`: rebuilds results.csv and the analysis from DIR/results.sqlite
 // alone (the study file's text is kept in the store). Throws InputError naming the file.

@@ -32,6 +32,18 @@ PreparedStudy::Lock::~Lock() {
   if (fd >= 0) ::close(fd);
 }
 
+PreparedStudy::Lock LockStudyFolder(const std::string& dir) {
+  const std::string lock = (std::filesystem::path(dir) / "results.lock").string();
+  PreparedStudy::Lock l;
+  l.fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (l.fd < 0) throw InputError(lock + ": cannot create the lock file of the results store");
+  if (::flock(l.fd, LOCK_EX | LOCK_NB) != 0)
+    throw InputError((std::filesystem::path(dir) / "results.sqlite").string() +
+                     ": another `wedgeshift study` run is using this folder; wait for it or "
+                     "use another --out folder");
+  return l;
+}
+
 PreparedStudy PrepareStudy(const StudyOptions& opt, bool open_store) {
   PreparedStudy p;
   p.spec = LoadStudyFile(opt.study_file);
@@ -42,12 +54,7 @@ PreparedStudy PrepareStudy(const StudyOptions& opt, bool open_store) {
   const std::string db = (std::filesystem::path(opt.out_dir) / "results.sqlite").string();
   std::error_code ec;
   std::filesystem::create_directories(opt.out_dir, ec);
-  const std::string lock = (std::filesystem::path(opt.out_dir) / "results.lock").string();
-  p.lock.fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (p.lock.fd < 0) throw InputError(lock + ": cannot create the lock file of the results store");
-  if (::flock(p.lock.fd, LOCK_EX | LOCK_NB) != 0)
-    throw InputError(db + ": another `wedgeshift study` run is using this folder; wait for it or "
-                     "use another --out folder");
+  p.lock = LockStudyFolder(opt.out_dir);
   p.store = std::make_unique<StudyStore>(db);
   const std::vector<std::string> in = p.spec.InputColumns(), out = p.spec.OutputColumns();
   if (p.store->initialised()) {
@@ -167,13 +174,13 @@ StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
 
 void FinishStudy(const PreparedStudy& study, const StudyOptions& opt, const StudySummary& s) {
   const std::filesystem::path dir(opt.out_dir);
-  ExportResultsCsv(*study.store, (dir / "results.csv").string());
-  const std::vector<std::string> files = WriteStudyAnalysis(study.spec, study.design, *study.store, opt.out_dir);
+  const std::vector<std::string> files =
+      PublishStudyExports(study.spec, study.design, *study.store, opt.out_dir);
   if (opt.log) {
     *opt.log << "study " << study.spec.name << ": " << s.total << " points, " << s.evaluated
              << " evaluated now (" << s.done_before << " from before), " << s.failed << " failed, "
              << s.infeasible << " infeasible, " << FormatRounded(s.wall_s) << " s -> "
-             << (dir / "results.sqlite").string() << ", " << (dir / "results.csv").string();
+             << (dir / "results.sqlite").string();
     for (const std::string& f : files) *opt.log << ", " << f;
     *opt.log << "\n";
   }

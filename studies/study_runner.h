@@ -46,6 +46,10 @@ struct PreparedStudy {
   } lock;
 };
 
+// Takes DIR/results.lock (non-blocking); throws InputError naming the store when another
+// study or study-report holds it.
+PreparedStudy::Lock LockStudyFolder(const std::string& dir);
+
 // Loads and checks everything. With `open_store`: opens DIR/results.sqlite, refuses a store
 // of a different study (hash) unless restart, and lists the pending points.
 PreparedStudy PrepareStudy(const StudyOptions& opt, bool open_store);

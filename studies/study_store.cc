@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
+#include "core/common/hash.h"
 #include "core/common/parameter_path.h"
 
 namespace wedgeshift {
@@ -33,16 +34,7 @@ struct StudyStore::Cache {
   std::vector<std::string> inputs, outputs;
 };
 
-std::string HashText(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
+std::string HashText(const std::string& text) { return Fnv1aHex(text); }
 
 namespace {
 // The store's folder is created with it (a study's --out need not exist yet).

@@ -24,6 +24,9 @@ int RunFit(const FitArgs& args, std::ostream& out) {
   FitProblem problem = LoadFitProblem(args.problem);
   if (args.threads > 0) problem.solver.threads = args.threads;
   const std::string dir = args.out_dir.empty() ? "runs/fit_" + problem.name : args.out_dir;
+  // Lock and stage the output before the logs are read and fitted: a second fit into DIR is
+  // refused at once, not after doing all its work (issue 21 §1).
+  AtomicDir outdir(dir, FitFolderFiles());
   const PreparedFit fit = PrepareFit(problem);
   out << problem.name << ": " << fit.logs.size() << " logs, " << fit.blocks.size()
       << " residual blocks, " << fit.residual_count() << " residuals, " << fit.vars.size()
@@ -71,7 +74,7 @@ int RunFit(const FitArgs& args, std::ostream& out) {
           << " iterations, cost " << s.cost_initial << " -> " << s.cost_final
           << (s.index == r.best_start ? "  BEST" : "") << "\n";
   }
-  WriteFitOutputs(fit, r, dir);
+  WriteFitOutputs(fit, r, &outdir);
   for (const FitLogJacobian& lj : r.jacobians)
     out << "jacobian " << lj.log << ": " << lj.jacobian
         << (lj.jacobian == "exact" ? " (forward sensitivities, rtol " + FormatRounded(r.jacobian_rtol) + ")"

@@ -1,4 +1,5 @@
 // wedgeshift: simulate dual-wedge clutch actuators and the AT powertrain from config files.
+#include <csignal>
 #include <exception>
 #include <iostream>
 
@@ -16,6 +17,9 @@
 
 int main(int argc, char** argv) {
   using namespace wedgeshift;
+  // A file-size limit (ulimit -f) must fail the write (EFBIG: an error naming the file) instead
+  // of killing the process with SIGXFSZ half-way through a row (issue 21 §1).
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"wedgeshift: dual-wedge clutch actuator and automatic-transmission simulator"};
   app.require_subcommand(1);
   // Parse errors on one line, like every other error of the tool.

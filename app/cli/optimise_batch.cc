@@ -12,6 +12,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "app/io/atomic_dir.h"
 #include "app/io/yaml_archive.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -52,6 +53,14 @@ int RunOptimiseBatch(const OptimiseArgs& args, std::ostream& out) {
                          std::to_string(j) + "]; each problem needs its own name");
     each.push_back(a);
   }
+  // One batch writer at a time (each problem's folder has its own AtomicDir and lock inside).
+  std::filesystem::path norm = std::filesystem::path(dir).lexically_normal();
+  if (norm.filename().empty()) norm = norm.parent_path();
+  std::error_code ec;
+  std::filesystem::create_directories(norm, ec);
+  if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
+  const FolderLock batch_lock(
+      dir, (norm.parent_path() / ("." + norm.filename().string() + ".lock")).string());
   const std::size_t threads =
       std::min<std::size_t>(each.size(), args.jobs > 0 ? args.jobs
                                                       : std::max(1u, std::thread::hardware_concurrency()));
@@ -100,11 +109,7 @@ int RunOptimiseBatch(const OptimiseArgs& args, std::ostream& out) {
   }
   for (const auto& [name, m] : maps)
     if (m.first.size() >= 2) dcm += CalibrationMapsDcmBlocks(name, m.first, m.second);
-  {
-    std::ofstream o(dir + "/calibration.dcm");
-    if (!o) throw InputError(dir + "/calibration.dcm: cannot write");
-    o << dcm;
-  }
+  WriteFileAtomically(dir + "/calibration.dcm", dcm);
   // One report: the table of problems, each linking its own before/after report.
   bool all_feasible = true;
   std::ostringstream h;
@@ -130,11 +135,7 @@ int RunOptimiseBatch(const OptimiseArgs& args, std::ostream& out) {
       << "</td><td>" << FormatRounded(r.wall_time_s) << "</td></tr>\n";
   }
   h << "</table>\n</body></html>\n";
-  {
-    std::ofstream o(dir + "/report.html");
-    if (!o) throw InputError(dir + "/report.html: cannot write");
-    o << h.str();
-  }
+  WriteFileAtomically(dir + "/report.html", h.str());
   out << b.name << ": " << each.size() << " problems, " << FormatRounded(wall) << " s -> " << dir
       << "/ (calibration.dcm, report.html)\n";
   return all_feasible ? 0 : 2;

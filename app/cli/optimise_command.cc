@@ -15,6 +15,7 @@
 #include "app/cli/optimise_batch.h"
 #include "app/cli/optimise_report.h"
 #include "app/cli/run_output.h"
+#include "app/io/atomic_dir.h"
 #include "app/io/output_files.h"
 #include "app/io/progress.h"
 #include "app/io/yaml_archive.h"
@@ -86,6 +87,15 @@ nlohmann::ordered_json PointJson(const ShiftProblem& p, const std::vector<double
 
 }  // namespace
 
+std::vector<std::string> OptimiseFolderFiles(const ShiftProblem& problem) {
+  std::vector<std::string> f = {"calibration.yaml", "scenario.yaml", "calibration.dcm",
+                                "history.csv",      "summary.json",  "report.html",
+                                "evaluations.csv",  "runs"};
+  for (std::size_t k = 1; k < problem.num_points(); ++k)
+    f.push_back("scenario_" + problem.point_name(k) + ".yaml");
+  return f;
+}
+
 std::function<int()> AddOptimiseCommand(CLI::App& app) {
   auto args = std::make_shared<OptimiseArgs>();
   CLI::App* sub = app.add_subcommand(
@@ -130,18 +140,28 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
       args.jobs > 0 ? static_cast<std::size_t>(args.jobs)
                     : std::max<std::size_t>(1, std::thread::hardware_concurrency());
   const std::string dir = args.out_dir.empty() ? "runs/optim/" + pf.name : args.out_dir;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
 
   ShiftProblem problem(pf, args.problem, jobs);
+  // Lock and stage the folder before any simulation: a second writer is refused at once, and a
+  // reader sees the previous complete folder until the new one replaces it as a whole.
+  AtomicDir outdir(dir, OptimiseFolderFiles(problem));
   problem.CheckMetricNames();
-  // The evaluation cache: a killed run, rerun, replays its solver path from here.
-  const std::string cache = dir + "/evaluations.csv";
+  // The evaluation cache lives beside the folder (DIR.evaluations.csv, as design's
+  // DIR.designs.sqlite), so a killed run keeps what it computed; DIR/evaluations.csv is its
+  // published copy and seeds a missing cache. Rows are checksummed (optim/evaluation_cache.h).
+  std::string norm = dir;
+  while (norm.size() > 1 && norm.back() == '/') norm.pop_back();
+  const std::string cache = norm + ".evaluations.csv";
+  std::error_code ec;
   if (args.fresh) std::filesystem::remove(cache, ec);
-  const std::size_t resumed = problem.UseCacheFile(cache);
+  const std::size_t resumed =
+      problem.UseCacheFile(cache, args.fresh ? std::string() : dir + "/evaluations.csv");
   if (resumed > 0)
     out << pf.name << ": resuming from " << resumed << " cached evaluations in " << cache << "\n";
+  if (problem.cache_rows_dropped() > 0)
+    out << pf.name << ": " << problem.cache_rows_dropped() << " cache row"
+        << (problem.cache_rows_dropped() > 1 ? "s" : "") << " in " << cache
+        << " failed the checksum (torn or altered) and will be recomputed\n";
 
   ProgressOptions po;
   po.label = "optimise " + pf.name;
@@ -163,15 +183,15 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   // Outputs, from the best feasible point (or the least violation when none).
   const std::vector<double>& x = r.x.empty() ? r.x0 : r.x;
   const Scenario best = problem.ScenarioAt(x, 0);
-  WriteYamlFile(dir + "/calibration.yaml", best.powertrain.shift);
-  WriteYamlFile(dir + "/scenario.yaml", best);
+  WriteYamlFile(outdir.Path("calibration.yaml"), best.powertrain.shift);
+  WriteYamlFile(outdir.Path("scenario.yaml"), best);
   for (std::size_t k = 1; k < problem.num_points(); ++k)
-    WriteYamlFile(dir + "/scenario_" + problem.point_name(k) + ".yaml", problem.ScenarioAt(x, k));
+    WriteYamlFile(outdir.Path("scenario_" + problem.point_name(k) + ".yaml"), problem.ScenarioAt(x, k));
   DcmOptions dcm;
   dcm.comment = "wedgeshift optimise " + args.problem + " (" + r.solver + ")\n" +
                 "shift calibration " + best.powertrain.shift.name + ": status " + r.status +
                 (r.feasible ? "" : " -- NO FEASIBLE POINT");
-  WriteTextFile(dir + "/calibration.dcm", CalibrationDcm(best.powertrain.shift, dcm));
+  WriteTextFile(outdir.Path("calibration.dcm"), CalibrationDcm(best.powertrain.shift, dcm));
   {
     std::ostringstream h;
     h << "start,iteration,evaluations,objective,max_violation,best_feasible_objective,wall_time_s,"
@@ -180,7 +200,7 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
       h << row.start << "," << row.iteration << "," << row.evaluations << "," << Num(row.objective)
         << "," << Num(row.max_violation) << "," << Num(row.best_feasible) << ","
         << Num(row.wall_time_s) << "," << row.exact_gradients << "," << row.fd_fallbacks << "\n";
-    WriteTextFile(dir + "/history.csv", h.str());
+    WriteTextFile(outdir.Path("history.csv"), h.str());
   }
   std::vector<ShiftProblem::Detail> before, after;
   nlohmann::ordered_json s;
@@ -205,8 +225,14 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   s["objective_definition"] = "sum over operating points and terms of weight * metric / reference";
   s["before"] = PointJson(problem, r.x0, r.value0, &before);
   s["after"] = PointJson(problem, x, r.value, &after);
-  WriteTextFile(dir + "/summary.json", s.dump(2) + "\n");
-  WriteOptimiseReport(dir, problem, before, after, r);
+  WriteTextFile(outdir.Path("summary.json"), s.dump(2) + "\n");
+  WriteOptimiseReport(outdir.staging(), problem, before, after, r);
+
+  // The cache's published copy, then the whole folder in one step.
+  std::filesystem::copy_file(cache, outdir.Path("evaluations.csv"), ec);
+  if (ec) throw InputError(outdir.Path("evaluations.csv") + ": cannot copy the evaluation cache " +
+                           cache + ": " + ec.message());
+  outdir.Commit();
 
   std::ostringstream line;
   line << pf.name << ": " << (r.feasible ? "feasible" : "NO FEASIBLE POINT") << ", objective "

@@ -3,9 +3,11 @@
 //  [--gradients exact | finite_difference]`
 // (issue 6): optimises the shift calibration a problem file describes (optim/problem_file.h)
 // and writes DIR/calibration.yaml, scenario.yaml, calibration.dcm, history.csv, summary.json,
-// report.html and evaluations.csv (the evaluation cache a rerun resumes from).
+// report.html and evaluations.csv (a copy of the evaluation cache DIR.evaluations.csv a rerun
+// resumes from). DIR is written as a whole by one writer at a time (app/io/atomic_dir.h).
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -22,7 +24,7 @@ struct OptimiseArgs {
   int max_evaluations = 0;     // 0: the problem file's
   int starts = 0;              // 0: the problem file's
   std::string gradients;       // empty: the problem file's solver.gradients
-  bool fresh = false;          // ignore DIR/evaluations.csv
+  bool fresh = false;          // ignore DIR.evaluations.csv and DIR/evaluations.csv
 };
 
 // Adds the subcommand; the returned function runs it when it was selected and returns the exit
@@ -40,5 +42,9 @@ struct OptimiseOutcome {
   OptimResult result;
 };
 OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool show_progress);
+
+// The entries of an optimise folder written before AtomicDir (it may be replaced).
+class ShiftProblem;
+std::vector<std::string> OptimiseFolderFiles(const ShiftProblem& problem);
 
 }  // namespace wedgeshift

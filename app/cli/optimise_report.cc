@@ -117,9 +117,7 @@ void WriteOptimiseReport(const std::string& dir, const ShiftProblem& problem,
   extra << "</table>\n" << ConvergenceSvg(r);
   const std::size_t body = html.rfind("</body>");
   html.insert(body == std::string::npos ? html.size() : body, extra.str());
-  std::ofstream o(dir + "/report.html");
-  if (!o) throw InputError(dir + "/report.html: cannot write");
-  o << html;
+  WriteTextFile(dir + "/report.html", html);
 }
 
 }  // namespace wedgeshift

@@ -37,6 +37,37 @@ std::vector<fs::path> OwnedSiblings(const fs::path& parent, const std::string& p
 
 }  // namespace
 
+FolderLock::FolderLock(const std::string& dir, const std::string& lock_path)
+    : lock_path_(lock_path) {
+  fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(dir + ": cannot create the lock file " + lock_path_ + ": " + Errno());
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string pid;
+    {
+      std::ifstream in(lock_path_);
+      std::getline(in, pid);
+    }
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw InputError(dir + ": another run is writing this folder" +
+                       (pid.empty() ? std::string() : " (pid " + pid + ")") + ", lock " +
+                       lock_path_ + "; wait for it to finish or choose another folder");
+    throw InputError(dir + ": cannot lock " + lock_path_ + ": " + std::strerror(err));
+  }
+  if (::ftruncate(fd_, 0) == 0) {
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::write(fd_, pid.data(), pid.size()) < 0) {
+      // the pid is only for the message of a second writer
+    }
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
+}
+
 AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_entries)
     : dir_(dir) {
   fs::path p = fs::path(dir).lexically_normal();
@@ -53,30 +84,7 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
   if (ec) throw InputError(dir + ": cannot create the parent folder " + parent_ + ": " + ec.message());
 
   // One writer at a time: flock on a sibling lock file (released by the kernel if we die).
-  lock_path_ = (parent / ("." + name + ".lock")).string();
-  lock_fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) throw InputError(dir + ": cannot create the lock file " + lock_path_ + ": " + Errno());
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
-    std::string pid;
-    {
-      std::ifstream in(lock_path_);
-      std::getline(in, pid);
-    }
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    if (err == EWOULDBLOCK)
-      throw InputError(dir + ": another run is writing this folder" +
-                       (pid.empty() ? std::string() : " (pid " + pid + ")") + ", lock " +
-                       lock_path_ + "; wait for it to finish or choose another folder");
-    throw InputError(dir + ": cannot lock " + lock_path_ + ": " + std::strerror(err));
-  }
-  if (::ftruncate(lock_fd_, 0) == 0) {
-    const std::string pid = std::to_string(::getpid()) + "\n";
-    if (::write(lock_fd_, pid.data(), pid.size()) < 0) {
-      // the pid is only for the message of a second writer
-    }
-  }
+  lock_ = std::make_unique<FolderLock>(dir, (parent / ("." + name + ".lock")).string());
 
   try {
     // Leftovers of a writer that was killed: its staging folder, and (fallback Commit only)
@@ -120,8 +128,6 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
     if (!marker) throw InputError(Path(kMarker) + ": cannot write");
   } catch (...) {
     if (!staging_.empty()) fs::remove_all(staging_, ec);
-    ::close(lock_fd_);
-    lock_fd_ = -1;
     throw;
   }
 }
@@ -129,8 +135,7 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
 AtomicDir::~AtomicDir() {
   std::error_code ec;
   if (!committed_ && !staging_.empty()) fs::remove_all(staging_, ec);
-  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
-}
+}  // lock_ released after the staging folder is gone
 
 void AtomicDir::Commit() {
   if (committed_) throw InputError(dir_ + ": already committed");

@@ -24,10 +24,27 @@
 //
 // One AtomicDir per folder per process; objects for different folders are independent and
 // may live on different threads.
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace wedgeshift {
+
+// The writers' lock of a folder on its own (flock on `lock_path`, non-blocking, held for the
+// object's life; the file holds the holder's pid for the message of a second writer). Throws
+// InputError naming `dir` when another process holds it. AtomicDir uses one; a folder that is
+// written in place (a batch's top folder around its AtomicDir sub-folders) uses it alone.
+class FolderLock {
+ public:
+  FolderLock(const std::string& dir, const std::string& lock_path);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  std::string lock_path_;
+  int fd_ = -1;
+};
 
 class AtomicDir {
  public:
@@ -53,8 +70,8 @@ class AtomicDir {
   bool committed() const { return committed_; }
 
  private:
-  std::string dir_, parent_, name_, staging_, lock_path_;
-  int lock_fd_ = -1;
+  std::string dir_, parent_, name_, staging_;
+  std::unique_ptr<FolderLock> lock_;
   bool committed_ = false;
 };
 
