@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 
+#include "app/io/input_file.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 
@@ -119,6 +120,7 @@ std::vector<double> LogTable::ParseColumn(std::size_t column) const {
 }
 
 LogTable ReadLogTable(const std::string& path) {
+  CheckInputFile(path, "a CSV log", kMaxLogFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open log file (" + std::strerror(errno) + ")");
   LogTable t;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "app/io/input_file.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 
@@ -14,8 +15,11 @@ std::string KeyWhere(const std::string& where, const std::string& key) {
 
 YAML::Node LoadYamlDoc(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
+  const std::string text = ReadInputFile(path, "a YAML file");
+  if (text.find('\0') != std::string::npos)
+    throw InputError(path + ": not a text file (it holds a NUL byte); expected YAML text");
   try {
-    return YAML::LoadFile(path);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML (" +
                      e.msg + ")");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "app/io/input_file.h"
 #include "app/io/overrides.h"
 #include "app/io/scenario_file.h"
 #include "app/io/yaml_archive.h"
@@ -129,10 +130,7 @@ StudyEvaluator::StudyEvaluator(const StudySpec& spec, bool check_outputs, Calibr
   if (spec_.calibration.enabled) {
     calibration_ = calibration(spec_, scenarios_);
     const std::string f = RelativeTo(spec_.dir, spec_.calibration.problem);
-    std::ifstream in(f, std::ios::binary);
-    std::stringstream bytes;
-    bytes << in.rdbuf();
-    calibration_text_ = bytes.str();
+    calibration_text_ = ReadInputFile(f, "a calibration problem file (YAML)");
   }
   if (!check_outputs) return;
   for (std::size_t j = 0; j < scenarios_.size(); ++j) {

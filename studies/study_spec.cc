@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "app/io/input_file.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 
@@ -354,11 +355,7 @@ StudySpec ParseStudyText(const std::string& text, const std::string& file) {
 }
 
 StudySpec LoadStudyFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open study file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return ParseStudyText(s.str(), path);
+  return ParseStudyText(ReadInputFile(path, "a study file (YAML)"), path);
 }
 
 }  // namespace wedgeshift

@@ -15,6 +15,7 @@
 
 #include "app/cli/design_output.h"
 #include "app/io/atomic_dir.h"
+#include "app/io/input_file.h"
 #include "app/io/progress.h"
 #include "core/common/error.h"
 #include "optim/design/design_engine.h"
@@ -28,12 +29,7 @@
 namespace wedgeshift {
 namespace {
 
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string Bytes(const std::string& path) { return ReadInputFile(path, "a design input file"); }
 
 // The problem's identity for the store: its bytes and those of every file it names.
 std::string ProblemHash(const DesignProblemFile& pf, const std::string& file) {

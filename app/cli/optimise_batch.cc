@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "app/io/atomic_dir.h"
+#include "app/io/input_file.h"
 #include "app/io/yaml_archive.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -22,6 +23,7 @@
 namespace wedgeshift {
 
 bool IsBatchFile(const std::string& path) {
+  CheckInputFile(path, "a problem or batch file (YAML)", kMaxConfigFileBytes);  // not /dev/zero
   try {
     const YAML::Node n = YAML::LoadFile(path);
     return n.IsMap() && n["problems"].IsDefined();

@@ -90,7 +90,7 @@ nlohmann::ordered_json PointJson(const ShiftProblem& p, const std::vector<double
 std::vector<std::string> OptimiseFolderFiles(const ShiftProblem& problem) {
   std::vector<std::string> f = {"calibration.yaml", "scenario.yaml", "calibration.dcm",
                                 "history.csv",      "summary.json",  "report.html",
-                                "evaluations.csv",  "runs"};
+                                "evaluations.csv",  "runs/"};
   for (std::size_t k = 1; k < problem.num_points(); ++k)
     f.push_back("scenario_" + problem.point_name(k) + ".yaml");
   return f;

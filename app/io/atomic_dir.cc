@@ -27,6 +27,33 @@ bool IsOwnedSibling(const std::string& entry, const std::string& prefix) {
   return true;
 }
 
+constexpr const char* kMarkerTitle =
+    "written by wedgeshift (all files or none, see app/io/atomic_dir.h)";
+constexpr const char* kMarkerListTitle = "entries:";
+
+// The marker: its title, then (since issue 21) "entries:" and the names this tool wrote.
+void WriteMarker(const std::string& folder, const std::vector<std::string>& entries) {
+  std::string text = std::string(kMarkerTitle) + "\n" + kMarkerListTitle + "\n";
+  for (const std::string& e : entries) text += e + "\n";
+  const std::string path = folder + "/" + AtomicDir::kMarker;
+  std::ofstream marker(path, std::ios::trunc);
+  marker << text;
+  marker.close();
+  if (!marker) throw InputError(path + ": cannot write");
+}
+
+// False for a marker of an older version (no list: every entry counts as written by us).
+bool ReadMarkerList(const std::string& path, std::vector<std::string>* entries) {
+  std::ifstream in(path);
+  std::string line;
+  bool listed = false;
+  while (std::getline(in, line)) {
+    if (listed) entries->push_back(line);
+    listed = listed || line == kMarkerListTitle;
+  }
+  return listed;
+}
+
 std::vector<fs::path> OwnedSiblings(const fs::path& parent, const std::string& prefix) {
   std::vector<fs::path> out;
   std::error_code ec;
@@ -97,13 +124,27 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
     if (fs::exists(p, ec)) {
       if (!fs::is_directory(p, ec))
         throw InputError(dir + ": exists and is not a folder; choose another folder");
-      bool ours = fs::exists(p / kMarker, ec);
+      // Replaced only when every entry is one this tool wrote: listed in the marker (folders
+      // published since issue 21), or, without a marker, one of the legacy entries of the right
+      // kind ("NAME" a regular file, "NAME/" a folder). A user's sub-folder that happens to be
+      // called trajectory.csv is therefore never deleted.
+      std::vector<std::string> written;
+      const bool ours = fs::exists(p / kMarker, ec);
+      const bool listed = ours && ReadMarkerList((p / kMarker).string(), &written);
       std::vector<std::string> foreign;
-      if (!ours) {
+      if (!ours || listed) {
         for (fs::directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec)) {
           const std::string e = it->path().filename().string();
+          if (e == kMarker) continue;
           bool known = false;
-          for (const std::string& l : legacy_entries) known |= (e == l);
+          if (listed) {
+            for (const std::string& w : written) known |= (e == w);
+          } else {
+            const bool is_dir = it->is_directory(ec);
+            const bool is_file = it->is_regular_file(ec);
+            for (const std::string& l : legacy_entries)
+              known |= (is_file && e == l) || (is_dir && e + "/" == l);
+          }
           if (!known) foreign.push_back(e);
         }
       }
@@ -123,9 +164,7 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
     if (!fs::create_directory(staging_, ec) || ec)
       throw InputError(dir + ": cannot create the staging folder " + staging_ + ": " +
                        (ec ? ec.message() : std::string("exists")));
-    std::ofstream marker(Path(kMarker));
-    marker << "written by wedgeshift (all files or none, see app/io/atomic_dir.h)\n";
-    if (!marker) throw InputError(Path(kMarker) + ": cannot write");
+    WriteMarker(staging_, {});
   } catch (...) {
     if (!staging_.empty()) fs::remove_all(staging_, ec);
     throw;
@@ -141,6 +180,11 @@ void AtomicDir::Commit() {
   if (committed_) throw InputError(dir_ + ": already committed");
   const fs::path target = fs::path(parent_) / name_;
   std::error_code ec;
+  std::vector<std::string> entries;
+  for (fs::directory_iterator it(staging_, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().filename() != kMarker) entries.push_back(it->path().filename().string());
+  if (ec) throw InputError(dir_ + ": cannot list the staging folder " + staging_ + ": " + ec.message());
+  WriteMarker(staging_, entries);
   if (!fs::exists(target, ec)) {
     if (std::rename(staging_.c_str(), target.c_str()) != 0)
       throw InputError(dir_ + ": cannot move the finished folder into place: " + Errno());

@@ -17,10 +17,13 @@
 // which the next writer of P/NAME removes. A writer that throws before Commit() removes its
 // staging folder (destructor). Not crash-safe against power loss (nothing is fsync'ed).
 //
-// Safety: an existing P/NAME is replaced only if it is empty, was written by an AtomicDir (it
-// holds the marker file kMarker) or holds nothing but the `legacy_entries` the caller names
-// (folders written before this helper existed); anything else is refused, so `--out .` or
-// `--out ~/notes` never deletes a user's files.
+// Safety: an existing P/NAME is replaced only if it is empty, or holds nothing but what this
+// tool wrote: the entries listed in its marker file kMarker (written on Commit), or, in a
+// folder without a marker (written before this helper existed), the `legacy_entries` the
+// caller names, each of the right kind ("NAME" a regular file, "NAME/" a folder). Anything
+// else is refused, so `--out .`, `--out ~/notes` or a user's sub-folder that happens to be
+// called trajectory.csv is never deleted (issue 21 §2). A marker of an older version (no
+// list) still marks the whole folder as ours.
 //
 // One AtomicDir per folder per process; objects for different folders are independent and
 // may live on different threads.

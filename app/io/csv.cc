@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "app/io/csv_writer.h"
+#include "app/io/input_file.h"
 #include "app/io/text.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -100,6 +101,7 @@ void CsvTable::CheckStrictlyIncreasing(const std::string& name) const {
 }
 
 CsvTable ReadCsv(const std::string& path) {
+  CheckInputFile(path, "a CSV file", kMaxLogFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open CSV file (" + std::strerror(errno) + ")");
   CsvTable t;

@@ -12,6 +12,7 @@
 #include <yaml-cpp/depthguard.h>
 
 #include "app/io/csv.h"
+#include "app/io/input_file.h"
 
 namespace wedgeshift {
 namespace yaml_internal {
@@ -275,8 +276,10 @@ YAML::Node LoadDocument(const std::string& path, const std::string& context,
                       hint);
   };
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw fail("it is a directory; expected a YAML file");
+  if (std::filesystem::exists(path, ec)) {  // a folder, FIFO, device or huge file: say so
+    const std::string why = InputFileProblem(path, "a YAML file", kMaxConfigFileBytes);
+    if (!why.empty()) throw fail(why);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw fail(std::strerror(errno));
   std::string text;
