@@ -163,9 +163,16 @@ FitProblem LoadFitProblem(const std::string& path) {
     if (f.is_offset()) {
       bool fitted = false;
       for (const FitSignalSpec& s : p.fit) fitted = fitted || s.signal == f.offset_signal();
-      if (!fitted)
-        throw InputError(KeyWhere(w, "name") + ": '" + f.name + "': " + f.offset_signal() +
-                         " is not a fitted signal (fit:); an offset needs one");
+      if (!fitted) {
+        std::vector<std::string> listed;
+        for (const FitSignalSpec& s : p.fit) listed.push_back(s.signal);
+        throw InputError(KeyWhere(w, "name") + ": '" + f.name + "': the offset of signal '" +
+                         f.offset_signal() + "', which fit: does not list" +
+                         DidYouMean(f.offset_signal(), listed) +
+                         (listed.empty() ? std::string("; fit: is empty")
+                                         : "; fit: lists " + JoinList(listed)) +
+                         " (an offset needs its signal in fit:)");
+      }
     }
     if (f.scale == 0.0)
       f.scale = f.initial != 0.0 ? std::abs(f.initial) : 0.1 * (f.upper - f.lower);

@@ -2,6 +2,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +21,7 @@
 #include "core/common/error.h"
 #include "core/common/hash.h"
 #include "core/sim/gradient.h"
+#include "optim/solver.h"
 
 namespace wedgeshift {
 
@@ -62,6 +64,15 @@ void ProblemFile::Validate(const std::string& where) const {
   if (solver.name != "ipopt" && solver.name.rfind("nlopt:", 0) != 0)
     throw InputError(FieldWhere(where, "solver.name") + ": '" + solver.name +
                      "' is not a solver; allowed: ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
+  // The algorithm too, here: the solver would blame a --solver flag that was never given.
+  if (solver.name.rfind("nlopt:", 0) == 0) {
+    const std::string algorithm = solver.name.substr(6);
+    const std::vector<std::string> names = NloptAlgorithmNames();
+    if (std::find(names.begin(), names.end(), algorithm) == names.end())
+      throw InputError(FieldWhere(where, "solver.name") + ": '" + solver.name +
+                       "': unknown NLopt algorithm" + DidYouMean(algorithm, names) +
+                       "; allowed: " + JoinList(names));
+  }
 }
 
 namespace {

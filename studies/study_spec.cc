@@ -194,6 +194,39 @@ StudyVariable ReadVariable(const YAML::Node& n, const Ctx& c) {
   return v;
 }
 
+// The design's size before it is built (issue 21 §3): a grid's product of levels or a
+// sampler's point count far beyond what a study can evaluate is refused here, naming the keys,
+// instead of a bad_alloc (or a minute of silence) in BuildDesign.
+void CheckDesignSize(const StudySpec& spec, const Ctx& c) {
+  const StudySampler& s = spec.sampler;
+  const double dims = static_cast<double>(spec.variables.size());
+  double points = static_cast<double>(s.points);
+  std::string how = "sampler.points = " + std::to_string(s.points);
+  if (s.kind == "full_factorial") {
+    points = 1.0;
+    how = "the product of the variables' levels (sampler.grid_levels = " +
+          std::to_string(s.grid_levels) + " for a range, or the length of variables[i].levels)";
+    for (const StudyVariable& v : spec.variables)
+      points *= v.kind == "levels" ? static_cast<double>(v.levels.size()) : s.grid_levels;
+  } else if (s.kind == "morris") {
+    points *= dims + 1.0;
+    how += " trajectories x (" + std::to_string(spec.variables.size()) + " variables + 1)";
+  } else if (s.kind == "saltelli") {
+    points *= dims + 2.0;
+    how += " base rows x (" + std::to_string(spec.variables.size()) + " variables + 2)";
+  }
+  if (points > static_cast<double>(kMaxStudyPoints))
+    c.Fail("the design has " + FormatRounded(points) + " points (" + how +
+           "), above the limit of " + std::to_string(kMaxStudyPoints) +
+           " points a study may hold; use fewer levels or points");
+  // Maximin LHS compares every pair of points of every candidate.
+  if (s.kind == "lhs" && s.maximin_candidates > 1 && s.points > kMaxMaximinPoints)
+    c.Sub("maximin_candidates")
+        .Fail("maximin needs every pair of points: at most " + std::to_string(kMaxMaximinPoints) +
+              " points with maximin_candidates > 1 (sampler.points = " +
+              std::to_string(s.points) + "); use maximin_candidates: 1 for more points");
+}
+
 StudySampler ReadSampler(const YAML::Node& n, const Ctx& c) {
   StudySampler s;
   CheckKeys(n, c, {"kind", "points", "seed", "maximin_candidates", "grid_levels",
@@ -292,6 +325,7 @@ StudySpec ParseStudyText(const std::string& text, const std::string& file) {
                                  std::to_string(spec.variables.size()) + " given)");
   if (spec.sampler.kind == "sobol" && spec.variables.size() > 21)
     root.Sub("variables").Fail("sobol supports at most 21 variables");
+  CheckDesignSize(spec, root.Sub("sampler"));
 
   spec.outputs = StrList(Required(doc, root, "outputs"), root.Sub("outputs"));
   for (std::size_t i = 0; i < spec.outputs.size(); ++i) {

@@ -31,6 +31,12 @@ struct StudyVariable {
   bool integer = false;             // levels only: the paths are integer counts
 };
 
+// Bounds checked when the study file is read (issue 21 §3): the design's points (a grid's
+// product of levels; Morris' r (d + 1); Saltelli's N (d + 2)), and the points of a maximin
+// Latin hypercube (every pair is compared, per candidate).
+constexpr long kMaxStudyPoints = 1000000;
+constexpr long kMaxMaximinPoints = 20000;
+
 struct StudySampler {
   std::string kind;        // full_factorial | lhs | sobol | morris | saltelli
   long points = 0;         // lhs, sobol: points; saltelli: base samples N; morris: trajectories r

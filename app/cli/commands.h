@@ -11,6 +11,7 @@ struct SimulateArgs {
   std::string scenario;
   std::vector<std::string> sets;  // "key=value"
   std::string out_dir;            // empty: runs/<scenario name>
+  double max_output_GB = 2.0;     // trajectory.csv estimated before the run (issue 21 §3)
 };
 int RunSimulate(const SimulateArgs& args, std::ostream& out);
 

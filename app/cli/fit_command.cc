@@ -163,7 +163,8 @@ void AddCalibCommands(CLI::App& app) {
       ->required()->check(CLI::ExistingFile);
   f->add_option("--out", fit->out_dir, "output folder (default runs/fit_<problem name>)");
   f->add_option("--threads", fit->threads, "simulations run in parallel (default: the problem's "
-                                           "solver.threads, 0 = all cores)");
+                                           "solver.threads, 0 = all cores)")
+      ->check(CLI::Range(0, 1024));
   f->add_flag("--quiet", fit->quiet, "no progress lines");
   f->callback([fit]() { Finish([&]() { return RunFit(*fit, std::cout); }); });
 

@@ -14,6 +14,7 @@
 #include "app/io/output_files.h"
 #include "app/io/scenario_file.h"
 #include "core/common/error.h"
+#include "core/common/parameter_path.h"
 #include "core/sim/gradient.h"
 
 namespace wedgeshift {
@@ -23,6 +24,7 @@ struct GradientArgs {
   std::string scenario;
   std::vector<std::string> wrt, metrics, sets;
   std::vector<double> fd_steps;
+  double max_memory_GB = 2.0;
   bool json = false;
 };
 
@@ -33,12 +35,28 @@ std::string Num(double v) {
 }
 
 
+// The flags' own errors name the flag, before the scenario is read (issue 21 §4).
+void CheckFlags(const GradientArgs& args) {
+  for (const std::string& w : args.wrt)
+    if (w.find_first_not_of(" \t") == std::string::npos)
+      throw InputError("--wrt: an empty parameter name; give dotted names such as "
+                       "bench.actuator.alpha_deg (see `wedgeshift params SCENARIO`)");
+  for (double h : args.fd_steps)
+    if (!(h > 0.0 && h <= 0.5))
+      throw InputError("--fd-steps: " + FormatNumber(h) +
+                       " is not a relative step; allowed: (0, 0.5], e.g. 1e-3,1e-5");
+  if (!(args.max_memory_GB > 0.0))
+    throw InputError("--max-memory-GB: " + FormatNumber(args.max_memory_GB) + " must be > 0");
+}
+
 int Run(const GradientArgs& args, std::ostream& out) {
+  CheckFlags(args);
   Scenario sc;
   LoadScenarioFile(args.scenario, &sc, Overrides::Parse(args.sets));
   GradientRequest rq;
   rq.wrt = args.wrt;
   rq.metrics = args.metrics;
+  rq.max_stored_bytes = args.max_memory_GB * (1 << 30);
   GradientResult g;
   try {
     g = ComputeGradient(sc, rq);
@@ -147,6 +165,9 @@ std::function<int()> AddGradientCommand(CLI::App& app) {
                   "also print central finite differences at these relative steps, "
                   "comma-separated (e.g. 1e-3,1e-5)")
       ->delimiter(',');
+  sub->add_option("--max-memory-GB", args->max_memory_GB,
+                  "memory the sensitivity run may hold for its sample rows, checked before it "
+                  "starts (rows = t_end_s x sample_rate_Hz; default 2 GiB)");
   sub->add_flag("--json", args->json, "print JSON instead of text");
   return [sub, args]() -> int {
     if (!*sub) return -1;

@@ -36,6 +36,10 @@ int main(int argc, char** argv) {
                        "override a parameter by its dotted name, e.g. "
                        "--set bench.actuator.alpha_deg=9.5 (repeatable; see `params`)");
   simulate->add_option("--out", sim.out_dir, "run folder (default runs/<scenario name>)");
+  simulate->add_option("--max-output-GB", sim.max_output_GB,
+                       "largest trajectory.csv to write, estimated before the run as "
+                       "(t_end_s x sample_rate_Hz + 1) rows x columns x 12 bytes (default 2)")
+      ->check(CLI::PositiveNumber);
 
   std::string gearbox_file;
   bool gears_json = false;

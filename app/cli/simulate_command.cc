@@ -20,13 +20,35 @@ namespace {
 
 // Forwards the rows to the run folder and, for runs longer than a few seconds of wall time,
 // shows how far the run is: a refreshing line on a terminal, a plain line every 10 s else.
+//
+// Before the first row it estimates trajectory.csv and refuses a run above the limit
+// (issue 21 §3): the columns are known only to the model, so the check sits here; refused()
+// then holds the message and the run folder is not published.
 class ProgressSink : public RowSink {
  public:
-  ProgressSink(RowSink* next, double t_end) : next_(next), t_end_(t_end), tty_(::isatty(2) != 0) {}
+  // About 12 bytes a value in trajectory.csv (a sign, up to 9 digits, a separator).
+  static constexpr double kBytesPerValue = 12.0;
+
+  ProgressSink(RowSink* next, const Scenario& sc, double max_output_GB)
+      : next_(next), t_end_(sc.t_end), rate_(sc.sample_rate), max_bytes_(max_output_GB * 1e9),
+        tty_(::isatty(2) != 0) {}
   ~ProgressSink() override {
     if (shown_ && tty_) std::cerr << "\n";
   }
-  void Begin(const std::vector<std::string>& columns) override { next_->Begin(columns); }
+  void Begin(const std::vector<std::string>& columns) override {
+    const double rows = t_end_ * rate_ + 1.0;
+    const double bytes = rows * static_cast<double>(columns.size()) * kBytesPerValue;
+    if (bytes > max_bytes_) {
+      refused_ = "t_end_s = " + FormatNumber(t_end_) + " s at sample_rate_Hz = " +
+                 FormatNumber(rate_) + " is " + FormatRounded(rows) + " rows of " +
+                 std::to_string(columns.size()) + " columns, about " + FormatRounded(bytes / 1e9) +
+                 " GB of trajectory.csv, above the limit of " + FormatRounded(max_bytes_ / 1e9) +
+                 " GB; lower t_end_s or sample_rate_Hz, or raise --max-output-GB";
+      throw InputError(refused_);
+    }
+    next_->Begin(columns);
+  }
+  const std::string& refused() const { return refused_; }
   void Row(const std::vector<double>& row) override {
     next_->Row(row);
     if ((++rows_ & 255) != 0) return;  // the clock every 256 rows
@@ -41,8 +63,9 @@ class ProgressSink : public RowSink {
 
  private:
   RowSink* next_;
-  double t_end_;
+  double t_end_, rate_, max_bytes_;
   bool tty_;
+  std::string refused_;
   bool shown_ = false;
   std::size_t rows_ = 0;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
@@ -56,7 +79,7 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
   const std::string dir = args.out_dir.empty() ? "runs/" + sc.name : args.out_dir;
   // Locks the folder before the run: a second writer is refused at once, not after the run.
   RunFolderWriter writer(dir);
-  ProgressSink progress(&writer, sc.t_end);
+  ProgressSink progress(&writer, sc, args.max_output_GB);
   SimulateOptions options;
   options.keep_rows = false;  // streamed to trajectory.csv: memory does not grow with t_end_s
   options.sink = &progress;
@@ -66,6 +89,8 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
   } catch (const InputError& e) {
     throw InputError(args.scenario + ": " + e.what());
   }
+  if (!progress.refused().empty())  // nothing written: the folder stays as it was
+    throw InputError(args.scenario + ": " + progress.refused());
   // Published whether or not the run finished: a partial trajectory is kept, not lost.
   try {
     writer.Finish(sc, r);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/parameter_path.h"
 #include "core/common/parameter_seed.h"
 #include "core/powertrain/gearbox.h"
 #include "core/shift/shift_metrics_t.h"
@@ -217,7 +218,7 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
 
 template <class Model>
 void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
-                      const std::vector<Spec>& specs, bool keep_rows) {
+                      const std::vector<Spec>& specs, bool keep_rows, double max_stored_bytes) {
   const std::vector<ParameterRef>& refs = out->parameters;
   const int np = static_cast<int>(refs.size());
   std::vector<const double*> addr;
@@ -299,6 +300,18 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   RowStore rows;
   rows.ncol = cols.size();
   rows.gwidth = static_cast<std::size_t>(nslots) * np;
+  {
+    // Up front, not a bad_alloc after minutes: every row holds its values and gradient slots.
+    const double n_rows = sc.t_end * sc.sample_rate + 64.0;
+    const double bytes = n_rows * 8.0 * static_cast<double>(rows.ncol + rows.gwidth);
+    if (bytes > max_stored_bytes)
+      throw InputError("t_end_s = " + FormatRounded(sc.t_end) + " s at sample_rate_Hz = " +
+                       FormatRounded(sc.sample_rate) + " is " + FormatRounded(n_rows) + " sample rows of " +
+                       std::to_string(rows.ncol) + " signals and " + std::to_string(rows.gwidth) +
+                       " gradient slots, about " + FormatRounded(bytes / (1 << 30)) +
+                       " GiB, above the limit of " + FormatRounded(max_stored_bytes / (1 << 30)) +
+                       " GiB (--max-memory-GB); lower sample_rate_Hz or t_end_s");
+  }
   rows.Reserve(static_cast<std::size_t>(sc.t_end * sc.sample_rate) + 64);
   std::vector<double> times;
   std::vector<SensAD> xa(n), y, y_xdot;  // y, y_xdot: kept across rows (their capacity)
@@ -570,7 +583,8 @@ GradientResult ComputeGradient(const Scenario& scenario, const GradientRequest& 
     std::vector<Spec> specs;
     for (const std::string& m : names)
       specs.push_back(Parse(m, model.SignalNames(), model.FinalStateMetrics()));
-    RunSensitivities(model, *sc, &out, specs, request.keep_signal_gradients);
+    RunSensitivities(model, *sc, &out, specs, request.keep_signal_gradients,
+                     request.max_stored_bytes);
   };
   if (sc->kind == "bench") {
     BenchModel model(sc->bench);

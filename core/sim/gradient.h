@@ -36,6 +36,11 @@ struct GradientRequest {
   std::vector<std::string> metrics;  // empty: the model's default list
   // Keep every sample row with the gradient of every signal (what a fit's Jacobian needs).
   bool keep_signal_gradients = false;
+  // Memory the run may hold for its sample rows (values and gradient slots), estimated up
+  // front as rows × 8 bytes × (columns + gradient slots); a scenario that needs more is refused
+  // with an InputError naming t_end_s and sample_rate_Hz (issue 21 §3). `gradient
+  // --max-memory-GB` sets it.
+  double max_stored_bytes = 2.0 * (1 << 30);  // 2 GiB
 };
 
 struct MetricGradient {

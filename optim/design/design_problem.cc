@@ -47,6 +47,9 @@ DesignProblemFile LoadDesignProblemFile(const std::string& path) {
   DesignProblemFile pf;
   LoadYamlFile(path, &pf);
   auto where = [&](const std::string& key) { return path + ": " + key; };
+  if (pf.variables.empty())  // nothing to choose: a "design" would only rerun the paper's
+    throw InputError(where("variables") + ": an empty list; give at least one design variable "
+                     "(e.g. {parameter: alpha_deg, lower: 7, upper: 14})");
   std::set<std::string> seen;
   for (std::size_t i = 0; i < pf.variables.size(); ++i) {
     const DesignVariable& v = pf.variables[i];
