@@ -439,5 +439,41 @@ TEST(FitProblem, StudentQuantile) {
   EXPECT_NEAR(StudentT975(100000), 1.96, 1e-3);
 }
 
+// Issue 21 §6: the Huber scale b must be the one of the problem (a planted bug that built
+// every Huber loss with b = 1 passed all but one test). The robustified residual is
+// r̃ = sign(r) √ρ(r²) with ρ(s) = s for s ≤ b², 2b√s − b² above (Ceres' HuberLoss), checked
+// residual by residual against the squared-loss residuals of the same point, for two scales.
+TEST(Fit, HuberResidualsUseTheProblemsScale) {
+  const std::string d = Dir("huber_scale");
+  Synth s;
+  s.spike_fraction = 0.02;
+  s.spike_size = 20;
+  MakeLog(d, s);
+  Problem p;
+  p.loss = "squared";
+  const PreparedFit sq = PrepareFit(LoadFitProblem(MakeProblem(d, p)));
+  std::vector<double> x;
+  for (const FitVariable& v : sq.vars) x.push_back(v.initial);
+  const ResidualJacobian plain = EvaluateResidualJacobian(sq, x, "central");
+  int beyond_both = 0;
+  for (const double b : {1.5, 3.0}) {
+    PreparedFit hu = sq;
+    hu.problem.loss.kind = "huber";
+    hu.problem.loss.scale = b;
+    const ResidualJacobian robust = EvaluateResidualJacobian(hu, x, "central");
+    ASSERT_EQ(robust.rows, plain.rows);
+    int beyond = 0;
+    for (int i = 0; i < plain.rows; ++i) {
+      const double r = plain.residuals[i], a = std::abs(r);
+      const double rho = a <= b ? r * r : 2 * b * a - b * b;
+      EXPECT_NEAR(robust.residuals[i], std::copysign(std::sqrt(rho), r), 1e-9 * (1 + a))
+          << "b = " << b << ", residual " << i << " = " << r;
+      beyond += a > 3.0 ? 1 : 0;
+    }
+    beyond_both = beyond;
+  }
+  EXPECT_GT(beyond_both, 10) << "residuals beyond both scales (the spikes) must exist to tell them apart";
+}
+
 }  // namespace
 }  // namespace wedgeshift

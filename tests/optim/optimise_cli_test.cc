@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "app/io/atomic_dir.h"
 #include "app/io/yaml_archive.h"
 #include "core/shift/shift_calibration.h"
 #include "tests/app/test_support/chromium.h"
@@ -254,12 +255,76 @@ TEST_F(OptimiseCli, RerunResumesFromTheEvaluationCache) {
   EXPECT_EQ(second["simulations_from_cache"].get<int>(), second["evaluations"].get<int>());
   // A torn last line (killed mid-write) is dropped, the rest kept.
   {
-    std::ofstream o(dir_ / "opt/evaluations.csv", std::ios::app);
+    std::ofstream o(dir_ / "opt.evaluations.csv", std::ios::app);
     o << "3fd0000000000000:3f";
   }
   const CliRun torn = Run(Short(20) + " --out opt");
   EXPECT_EQ(torn.code, 0) << torn.err;
+  EXPECT_NE(torn.out.find("1 cache row in opt.evaluations.csv failed the checksum"), std::string::npos)
+      << torn.out;
   EXPECT_EQ(Json("opt/summary.json")["after"]["variables"], first["after"]["variables"]);
+}
+
+// Issue 21 §1: a cached row that is torn or wrong is detected and recomputed, never trusted:
+// the audit's poisoned cache (a torn objective 2.69783 -> 2.6865, then appended onto) gave a
+// different calibration, "feasible", exit 0 on every later run.
+TEST_F(OptimiseCli, ATornOrAlteredCacheRowIsRecomputedAndTheAnswerIsBitForBitTheSame) {
+  ASSERT_EQ(Run(Short(20) + " --out ref").code, 0);
+  const std::string ref_cal = ReadText(dir_ / "ref/calibration.yaml");
+  const nlohmann::json ref = Json("ref/summary.json");
+  ASSERT_EQ(Run(Short(20) + " --out opt").code, 0);
+  // Damage the cache: shorten the objective of one row (a torn number that still parses),
+  // and cut the last row in two, the way `ulimit -f` left it.
+  std::vector<std::string> lines = cli_text::Lines(ReadText(dir_ / "opt.evaluations.csv"));
+  ASSERT_GT(lines.size(), 8u);
+  std::string& row = lines[4];
+  const std::size_t c1 = row.find(',', row.find(',') + 1), c2 = row.find(',', c1 + 1);
+  ASSERT_GT(c2, c1 + 4) << row;
+  row.erase(c2 - 3, 3);  // 2.69783... -> 2.697...: a different number, as the audit's
+  std::string text;
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) text += lines[i] + "\n";
+  text += lines.back().substr(0, lines.back().size() / 2);
+  cli_text::WriteText(dir_ / "opt.evaluations.csv", text);
+  const CliRun again = Run(Short(20) + " --out opt");
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("2 cache rows in opt.evaluations.csv failed the checksum"), std::string::npos)
+      << again.out;
+  EXPECT_EQ(ReadText(dir_ / "opt/calibration.yaml"), ref_cal);
+  const nlohmann::json s = Json("opt/summary.json");
+  EXPECT_EQ(s["after"], ref["after"]);
+  EXPECT_EQ(s["evaluations"], ref["evaluations"]);
+  EXPECT_EQ(s["simulations_from_cache"].get<int>(), s["evaluations"].get<int>() - 2)
+      << "exactly the two damaged rows were simulated again";
+  // The published copy of the cache is whole again.
+  EXPECT_EQ(ReadText(dir_ / "opt/evaluations.csv"), ReadText(dir_ / "opt.evaluations.csv"));
+}
+
+// Issue 21 §1: optimise locks and stages its folder like simulate/fit/study/design: a second
+// writer is refused before it does any work, and a run of another problem replaces a finished
+// folder as a whole (never its calibration.yaml beside the other run's summary).
+TEST_F(OptimiseCli, ASecondWriterIsRefusedAndAFolderIsReplacedAsAWhole) {
+  ASSERT_EQ(Run(Short(5) + " --out opt").code, 0);
+  {
+    FolderLock held((dir_ / "opt").string(), (dir_ / ".opt.lock").string());  // a running writer
+    const CliRun second = Run(Short(5) + " --out opt");
+    EXPECT_EQ(second.code, 1);
+    EXPECT_NE(second.err.find("opt: another run is writing this folder"), std::string::npos) << second.err;
+    EXPECT_EQ(cli_text::Lines(second.err).size(), 1u) << second.err;
+  }
+  // A killed writer leaves only its staging folder beside the published one; the next run
+  // removes it and publishes a whole folder.
+  fs::create_directories(dir_ / ".opt.tmp-999999");
+  cli_text::WriteText(dir_ / ".opt.tmp-999999/calibration.yaml", "half");
+  ASSERT_EQ(Run(Short(6) + " --out opt").code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / ".opt.tmp-999999"));
+  EXPECT_EQ(Json("opt/summary.json")["evaluations"].get<int>() <= 7, true);
+  // Files a user put into the folder are never deleted: the run is refused instead.
+  cli_text::WriteText(dir_ / "opt/notes.txt", "mine");
+  const CliRun refused = Run(Short(5) + " --out opt");
+  EXPECT_EQ(refused.code, 1);
+  EXPECT_NE(refused.err.find("holds files this tool did not write (notes.txt)"), std::string::npos)
+      << refused.err;
+  EXPECT_EQ(ReadText(dir_ / "opt/notes.txt"), "mine");
 }
 
 TEST_F(OptimiseCli, InfeasibleProblemEndsInfeasibleNamingTheConstraint) {

@@ -77,8 +77,12 @@ TEST_F(AtomicDirTest, NothingIsVisibleBeforeCommitAndAllAfter) {
 }
 
 TEST_F(AtomicDirTest, CommitReplacesThePreviousFolderAsAWhole) {
-  Publish("old");
-  WriteText(root_ / "run/extra_from_old.txt", "x");  // written by that run, too
+  {
+    AtomicDir d((root_ / "run").string());
+    WriteText(d.Path("a.txt"), "old");
+    WriteText(d.Path("extra_from_old.txt"), "x");  // written by that run, too
+    d.Commit();
+  }
   {
     AtomicDir d((root_ / "run").string());
     WriteText(d.Path("a.txt"), "new");
@@ -116,6 +120,43 @@ TEST_F(AtomicDirTest, ASecondWriterIsRefusedWhileTheFirstHoldsTheFolder) {
 TEST_F(AtomicDirTest, TheLockIsFreeOnceTheWriterIsGone) {
   { AtomicDir first((root_ / "run").string()); }
   EXPECT_NO_THROW(AtomicDir((root_ / "run").string()));
+}
+
+// Issue 21 §2: replace only what this tool wrote, and a legacy name only of the right kind.
+TEST_F(AtomicDirTest, AUsersSubFolderNamedLikeAnOutputIsNeverDeleted) {
+  fs::create_directories(root_ / "run/trajectory.csv");  // a folder, not the tool's file
+  WriteText(root_ / "run/trajectory.csv/notes.txt", "mine");
+  ExpectInputError([&] { AtomicDir d((root_ / "run").string(), {"trajectory.csv", "metrics.json"}); },
+                   {"run", "holds files this tool did not write (trajectory.csv)"});
+  EXPECT_EQ(ReadText(root_ / "run/trajectory.csv/notes.txt"), "mine");
+  // A legacy folder entry is declared with a trailing '/', and then a file of that name is foreign.
+  fs::remove_all(root_ / "run");
+  fs::create_directories(root_ / "run");
+  WriteText(root_ / "run/runs", "a file");
+  ExpectInputError([&] { AtomicDir d((root_ / "run").string(), {"runs/"}); }, {"(runs)"});
+}
+
+TEST_F(AtomicDirTest, AFileAddedToAPublishedFolderIsNotDeleted) {
+  Publish("old");
+  WriteText(root_ / "run/notes.txt", "mine");
+  fs::create_directories(root_ / "run/mine");
+  ExpectInputError([&] { AtomicDir d((root_ / "run").string()); },
+                   {"run", "holds files this tool did not write", "notes.txt", "mine"});
+  EXPECT_EQ(ReadText(root_ / "run/notes.txt"), "mine");
+  EXPECT_EQ(ReadText(root_ / "run/a.txt"), "old");
+  // The marker lists what the writer published.
+  const std::string marker = ReadText(root_ / "run" / AtomicDir::kMarker);
+  EXPECT_NE(marker.find("\na.txt\n"), std::string::npos) << marker;
+}
+
+TEST_F(AtomicDirTest, AFolderLockRefusesASecondHolder) {
+  const std::string lock = (root_ / ".batch.lock").string();
+  {
+    FolderLock first((root_ / "batch").string(), lock);
+    ExpectInputError([&] { FolderLock second((root_ / "batch").string(), lock); },
+                     {"batch", "another run is writing this folder", ".batch.lock"});
+  }
+  EXPECT_NO_THROW(FolderLock((root_ / "batch").string(), lock));
 }
 
 TEST_F(AtomicDirTest, FoldersWithForeignFilesAreNotReplaced) {
