@@ -392,7 +392,18 @@ std::vector<PointValue> ShiftProblem::EvaluateMany(const std::vector<std::vector
     cache_[keys[i]] = out[i];
     if (cache_file_) rows.emplace_back(keys[i], out[i]);
   }
-  if (cache_file_ && !rows.empty()) cache_file_->Append(rows);  // throws: a write error is fatal
+  if (cache_file_ && !rows.empty()) {
+    // A write error is fatal. The solvers swallow exceptions from their callbacks (NLopt turns
+    // them into a FAILURE status), so the first message is also kept for the caller to raise
+    // (cache_error()), and nothing more is appended after it.
+    if (!cache_error_.empty()) throw InputError(cache_error_);
+    try {
+      cache_file_->Append(rows);
+    } catch (const InputError& e) {
+      cache_error_ = e.what();
+      throw;
+    }
+  }
   for (std::size_t i = 0; i < xs.size(); ++i)
     if (out[i].g.empty() && !out[i].ok) out[i] = cache_[keys[i]];  // duplicates in the batch
   return out;

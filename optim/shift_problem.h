@@ -79,6 +79,12 @@ class ShiftProblem : public NlpProblem {
   // A write error later is an InputError out of EvaluateMany.
   std::size_t UseCacheFile(const std::string& path, const std::string& seed_path = "");
   std::size_t cache_rows_dropped() const { return cache_file_ ? cache_file_->dropped() : 0; }
+  // The cache's first write error ("" if none): the caller raises it after the solver returns,
+  // whatever the solver made of the exception.
+  std::string cache_error() const {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    return cache_error_;
+  }
 
   // The scenario of operating point `k` with x set, and its full simulation (report, summary).
   Scenario ScenarioAt(const std::vector<double>& x, std::size_t k) const;
@@ -121,9 +127,10 @@ class ShiftProblem : public NlpProblem {
   std::vector<std::string> constraint_names_;
   std::vector<std::vector<std::string>> changed_;  // the free parameters' split paths
   std::vector<std::unique_ptr<Slot>> slots_;
-  std::mutex cache_mutex_;
+  mutable std::mutex cache_mutex_;
   std::map<std::string, PointValue> cache_;
   std::unique_ptr<EvaluationCache> cache_file_;
+  std::string cache_error_;
   std::size_t cache_hits_ = 0;
   std::vector<std::string> gradient_metrics_;  // objective and constraint metrics, once each
   std::atomic<bool> gradients_off_{false};

@@ -58,7 +58,7 @@ void BindOptim(py::module_& m) {
       "Optimises the shift calibration of the problem file PROBLEM (data/optim/*.yaml), as "
       "`wedgeshift optimise`, and writes calibration.yaml, scenario.yaml, calibration.dcm, "
       "history.csv, summary.json, report.html and evaluations.csv to OUT (default "
-      "runs/optim/<name>; a rerun resumes from evaluations.csv unless fresh=True). solver "
+      "runs/optim/<name>; a rerun resumes from OUT.evaluations.csv unless fresh=True). solver "
       "('ipopt' or 'nlopt:ALGORITHM'), max_evaluations, starts and jobs override the file "
       "(0 / '': the file's; jobs 0: every core); gradients 'exact' or 'finite_difference' "
       "overrides solver.gradients. Returns summary.json as a dict (status, "

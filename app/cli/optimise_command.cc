@@ -177,7 +177,14 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
       last = h;
       progress.Update(static_cast<long>(h.evaluations + h.exact_gradients), IterationDetail(h));
     };
-  const OptimResult r = Optimise(&problem, o, report_progress);
+  OptimResult r;
+  try {
+    r = Optimise(&problem, o, report_progress);
+  } catch (...) {
+    if (!problem.cache_error().empty()) throw InputError(problem.cache_error());
+    throw;
+  }
+  if (!problem.cache_error().empty()) throw InputError(problem.cache_error());  // nothing published
   progress.Finish(static_cast<long>(r.evaluations + r.exact_gradients), IterationDetail(last));
 
   // Outputs, from the best feasible point (or the least violation when none).

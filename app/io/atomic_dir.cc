@@ -31,7 +31,8 @@ constexpr const char* kMarkerTitle =
     "written by wedgeshift (all files or none, see app/io/atomic_dir.h)";
 constexpr const char* kMarkerListTitle = "entries:";
 
-// The marker: its title, then (since issue 21) "entries:" and the names this tool wrote.
+// The marker: its title, then (since issue 21) "entries:" and the names this tool wrote, a
+// folder's with a trailing '/' (so a user's folder of a file's name is never taken for it).
 void WriteMarker(const std::string& folder, const std::vector<std::string>& entries) {
   std::string text = std::string(kMarkerTitle) + "\n" + kMarkerListTitle + "\n";
   for (const std::string& e : entries) text += e + "\n";
@@ -137,14 +138,10 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
           const std::string e = it->path().filename().string();
           if (e == kMarker) continue;
           bool known = false;
-          if (listed) {
-            for (const std::string& w : written) known |= (e == w);
-          } else {
-            const bool is_dir = it->is_directory(ec);
-            const bool is_file = it->is_regular_file(ec);
-            for (const std::string& l : legacy_entries)
-              known |= (is_file && e == l) || (is_dir && e + "/" == l);
-          }
+          const bool is_dir = it->is_directory(ec);
+          const bool is_file = it->is_regular_file(ec);
+          for (const std::string& l : listed ? written : legacy_entries)
+            known |= (is_file && e == l) || (is_dir && e + "/" == l);
           if (!known) foreign.push_back(e);
         }
       }
@@ -182,7 +179,8 @@ void AtomicDir::Commit() {
   std::error_code ec;
   std::vector<std::string> entries;
   for (fs::directory_iterator it(staging_, ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().filename() != kMarker) entries.push_back(it->path().filename().string());
+    if (it->path().filename() != kMarker)
+      entries.push_back(it->path().filename().string() + (it->is_directory(ec) ? "/" : ""));
   if (ec) throw InputError(dir_ + ": cannot list the staging folder " + staging_ + ": " + ec.message());
   WriteMarker(staging_, entries);
   if (!fs::exists(target, ec)) {

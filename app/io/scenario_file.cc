@@ -109,19 +109,7 @@ void LoadScenarioChain(const std::string& path, Scenario* out, const Overrides& 
 
 void LoadScenarioFile(const std::string& path, Scenario* out, const Overrides& overrides) {
   std::vector<std::string> chain;
-  try {
-    LoadScenarioChain(path, out, overrides, &chain);
-  } catch (const InputError& e) {
-    // A section the file never needed, asked for by an overridden kind: name the override
-    // (issue 21 §4), not only the key the new kind lacks.
-    const std::string what = e.what();
-    for (auto o = overrides.items.rbegin(); o != overrides.items.rend(); ++o)
-      if (o->path == "kind" && what.find("missing required key") != std::string::npos)
-        throw InputError(what + " (kind: " + o->value + " comes from " +
-                         (o->origin.empty() ? "--set kind=" + o->value : o->origin + ": kind") +
-                         "; that kind needs its own section in the file)");
-    throw;
-  }
+  LoadScenarioChain(path, out, overrides, &chain);
 }
 
 void LoadScenarioString(const std::string& text, const std::string& path, Scenario* out,

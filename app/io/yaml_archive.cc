@@ -433,9 +433,14 @@ bool YamlReader::Take(const char* key, bool required, const std::string& expecte
       return true;
     }
   }
-  if (required && !partial_)
+  if (required && !partial_) {
+    // A section the new kind needs, missing because an override changed the kind: say so.
+    std::string note;
+    for (const PendingOverride* o : session_->applied)
+      if (o->path == "kind") note = " (kind from " + OverrideText(*o) + ")";
     throw InputError(Loc(Source{YAML::Node(), src_.file, "", JoinKey(src_.path, key)}) +
-                     ": missing required key; expected " + expected + DocText(doc));
+                     ": missing required key; expected " + expected + DocText(doc) + note);
+  }
   return false;
 }
 

@@ -66,6 +66,26 @@ TEST(ShiftGradient, UpshiftOneTwoMatchesFiniteDifferences) {
                    "shift.engine_flare_rpm", "output_torque_Nm@0.35"});
 }
 
+// Issue 21 §6: a profile breakpoint's time is a parameter like any other; a planted bug that
+// took the knot-time sensitivity for parameter 0 instead of parameter k passed every test (each
+// had at most one knot time, or it came first). Here two knot times of two profiles, behind a
+// plain parameter, each against its own difference.
+TEST(ShiftGradient, TwoKnotTimesEachMatchTheirOwnFiniteDifference) {
+  const std::vector<std::string> wrt = {kP + "engine.J_e_kgm2",
+                                        kP + "shift.phases.torque.offgoing_force.time_s[1]",
+                                        kP + "shift.phases.inertia.oncoming_force.time_s[1]"};
+  const std::vector<std::string> metrics = {"shift.shift_time_s", "shift.friction_energy.CB26_J",
+                                            "output_torque_Nm@0.35"};
+  const Scenario sc = Load("a_shift_only_1_2");
+  ExpectMatchesFd(sc, wrt, metrics);
+  GradientRequest rq;
+  rq.wrt = wrt;
+  rq.metrics = metrics;
+  const GradientResult g = ComputeGradient(sc, rq);
+  for (const MetricGradient& m : g.metrics)
+    EXPECT_NE(m.gradient[1], m.gradient[2]) << m.name << ": the two knot times are different parameters";
+}
+
 TEST(ShiftGradient, HydraulicUpshiftMatchesFiniteDifferences) {
   // Scenario (c): the pistons' fill and stop events and the pressure profiles.
   ExpectMatchesFd(Load("c_upshift_1_2_hydraulic"),

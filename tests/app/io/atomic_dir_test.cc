@@ -147,6 +147,14 @@ TEST_F(AtomicDirTest, AFileAddedToAPublishedFolderIsNotDeleted) {
   // The marker lists what the writer published.
   const std::string marker = ReadText(root_ / "run" / AtomicDir::kMarker);
   EXPECT_NE(marker.find("\na.txt\n"), std::string::npos) << marker;
+  // ... each of its kind: our file replaced by a user's folder of that name is not ours.
+  fs::remove(root_ / "run/notes.txt");
+  fs::remove_all(root_ / "run/mine");
+  fs::remove(root_ / "run/a.txt");
+  fs::create_directories(root_ / "run/a.txt");
+  WriteText(root_ / "run/a.txt/kept.txt", "mine");
+  ExpectInputError([&] { AtomicDir d((root_ / "run").string()); }, {"(a.txt)"});
+  EXPECT_EQ(ReadText(root_ / "run/a.txt/kept.txt"), "mine");
 }
 
 TEST_F(AtomicDirTest, AFolderLockRefusesASecondHolder) {
