@@ -132,6 +132,11 @@ MappedLog LoadMappedLog(const std::string& log_file, const LogMapping& mapping,
     }
     log.signals.push_back(std::move(s));
   }
+  // One sample is no time series: said here, about the log (every signal would otherwise be a
+  // "dead sensor" and the fit file blamed for having nothing to fit).
+  if (t.rows() < 2)
+    throw InputError(log_file + ": the log has one data row (line " + std::to_string(t.lines[0]) +
+                     "); a log needs at least 2 samples");
   return log;
 }
 
