@@ -16,11 +16,16 @@
 #include "app/io/progress.h"
 #include "app/io/scenario_file.h"
 #include "calib/synth_log.h"
+#include "core/common/error.h"
 #include "core/common/parameter_path.h"
 
 namespace wedgeshift {
 
 int RunFit(const FitArgs& args, std::ostream& out) {
+  // Checked here: a CLI11 check on this subcommand's option runs after its callback, too late.
+  if (args.threads < 0 || args.threads > 1024)
+    throw InputError("--threads: " + std::to_string(args.threads) +
+                     " is out of range [0, 1024] (0 = all cores)");
   FitProblem problem = LoadFitProblem(args.problem);
   if (args.threads > 0) problem.solver.threads = args.threads;
   const std::string dir = args.out_dir.empty() ? "runs/fit_" + problem.name : args.out_dir;
@@ -163,8 +168,7 @@ void AddCalibCommands(CLI::App& app) {
       ->required()->check(CLI::ExistingFile);
   f->add_option("--out", fit->out_dir, "output folder (default runs/fit_<problem name>)");
   f->add_option("--threads", fit->threads, "simulations run in parallel (default: the problem's "
-                                           "solver.threads, 0 = all cores)")
-      ->check(CLI::Range(0, 1024));
+                                           "solver.threads, 0 = all cores)");
   f->add_flag("--quiet", fit->quiet, "no progress lines");
   f->callback([fit]() { Finish([&]() { return RunFit(*fit, std::cout); }); });
 

@@ -72,7 +72,7 @@ TEST(ShiftGradient, UpshiftOneTwoMatchesFiniteDifferences) {
 // plain parameter, each against its own difference.
 TEST(ShiftGradient, TwoKnotTimesEachMatchTheirOwnFiniteDifference) {
   const std::vector<std::string> wrt = {kP + "engine.J_e_kgm2",
-                                        kP + "shift.phases.torque.offgoing_force.time_s[1]",
+                                        kP + "shift.phases.fill.oncoming_force.time_s[1]",
                                         kP + "shift.phases.inertia.oncoming_force.time_s[1]"};
   const std::vector<std::string> metrics = {"shift.shift_time_s", "shift.friction_energy.CB26_J",
                                             "output_torque_Nm@0.35"};

@@ -191,8 +191,9 @@ TEST(StudyResume, EveryPointTheStoreLacksIsRequeuedHolesIncluded) {
     std::stringstream s;
     s << in.rdbuf();
     std::string t = s.str();
-    t.replace(t.find("../scenarios/"), 13, kSource + "/data/scenarios/");
-    t.replace(t.find("points: 1000, seed: 7, maximin_candidates: 5"), 45, "points: 10, seed: 7");
+    const std::string scen = "../scenarios/", sampler = "points: 1000, seed: 7, maximin_candidates: 5";
+    t.replace(t.find(scen), scen.size(), kSource + "/data/scenarios/");
+    t.replace(t.find(sampler), sampler.size(), "points: 10, seed: 7");
     std::ofstream(study) << t;
   }
   StudyOptions opt;

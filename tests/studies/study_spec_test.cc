@@ -130,7 +130,7 @@ TEST(StudySpec, MissingFileIsOneLine) {
     LoadStudyFile("/nonexistent/s.yaml");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/s.yaml: cannot open study file");
+    EXPECT_STREQ(e.what(), "/nonexistent/s.yaml: no such file (expected a study file (YAML))");
   }
 }
 
