@@ -4,7 +4,8 @@
 #
 #   tests/manual/optimise_kill_check.sh build/app/wedgeshift [KILLS=20] [TEARS=5] [WRITERS=20]
 #
-# 1. KILLS runs killed (SIGKILL) at a random moment, each then rerun to the end: the rerun's
+# 1. KILLS runs killed (SIGKILL) at a random moment (uniform in the first 60 % of the reference
+#    run, mostly inside the evaluations), each then rerun to the end: the rerun's
 #    calibration.yaml and summary.json "after" must equal the uninterrupted run's bit for bit.
 #    The cache is kept across rounds (a kill then hits a partly cached run) and cleared every
 #    fourth round.
@@ -19,7 +20,7 @@ kills=${2:-20}
 tears=${3:-5}
 writers=${4:-20}
 work=$(mktemp -d /tmp/wedgeshift_kill_check.XXXXXX)
-args="optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LN_BOBYQA --max-evaluations 40 --jobs 2"
+args="optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LN_COBYLA --max-evaluations 150 --jobs 2"
 
 same() {  # same DIR: DIR's answer is the reference's
   cmp -s "$work/ref/calibration.yaml" "$1/calibration.yaml" || return 1
@@ -38,7 +39,7 @@ echo "reference: $(python3 -c "import json; s=json.load(open('$work/ref/summary.
 ok=0; bad=0
 for i in $(seq 1 "$kills"); do
   [ $((i % 4)) -eq 1 ] && rm -rf "$work/k" "$work/k.evaluations.csv"
-  delay=$(python3 -c "import random; print(round(random.uniform(0.05, $t_ref), 3))")
+  delay=$(python3 -c "import random; print(round(random.uniform(0.05, 0.6 * $t_ref), 3))")
   $cli $args --out "$work/k" >/dev/null 2>&1 &
   pid=$!
   sleep "$delay"
