@@ -7,8 +7,8 @@
 # 1. KILLS runs killed (SIGKILL) at a random moment (uniform in the first 60 % of the reference
 #    run, mostly inside the evaluations), each then rerun to the end: the rerun's
 #    calibration.yaml and summary.json "after" must equal the uninterrupted run's bit for bit.
-#    The cache is kept across rounds (a kill then hits a partly cached run) and cleared every
-#    fourth round.
+#    Every round starts empty; odd rounds are killed twice (the second kill hits a run that
+#    resumed from the first one's cache).
 # 2. TEARS runs under `ulimit -f` of 2..12 KiB (writes fail part-way, as on a full disk), each
 #    then rerun without the limit: the same comparison.
 # 3. WRITERS rounds of two runs started together into one folder: one must be refused
@@ -38,13 +38,16 @@ echo "reference: $(python3 -c "import json; s=json.load(open('$work/ref/summary.
 
 ok=0; bad=0
 for i in $(seq 1 "$kills"); do
-  [ $((i % 4)) -eq 1 ] && rm -rf "$work/k" "$work/k.evaluations.csv"
-  delay=$(python3 -c "import random; print(round(random.uniform(0.05, 0.6 * $t_ref), 3))")
-  $cli $args --out "$work/k" >/dev/null 2>&1 &
-  pid=$!
-  sleep "$delay"
-  kill -9 $pid 2>/dev/null
-  wait $pid 2>/dev/null
+  rm -rf "$work/k" "$work/k.evaluations.csv"
+  # Odd rounds: killed twice (the second kill hits a run resuming from the first one's cache).
+  for kill in 1 $([ $((i % 2)) -eq 1 ] && echo 2); do
+    delay=$(python3 -c "import random; print(round(random.uniform(0.05, 0.6 * $t_ref), 3))")
+    $cli $args --out "$work/k" >/dev/null 2>&1 &
+    pid=$!
+    sleep "$delay"
+    kill -9 $pid 2>/dev/null
+    wait $pid 2>/dev/null
+  done
   rows=$(($(wc -l < "$work/k.evaluations.csv" 2>/dev/null || echo 2) - 2))
   $cli $args --out "$work/k" > "$work/rerun.txt" 2>&1
   if same "$work/k"; then ok=$((ok + 1)); r=same; else bad=$((bad + 1)); r=DIFFERENT; fi
