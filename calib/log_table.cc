@@ -1,5 +1,7 @@
 #include "calib/log_table.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -120,7 +122,9 @@ std::vector<double> LogTable::ParseColumn(std::size_t column) const {
 }
 
 LogTable ReadLogTable(const std::string& path) {
-  CheckInputFile(path, "a CSV log", kMaxLogFileBytes);
+  // A device, FIFO, folder or huge file is refused before the read (a missing file keeps the
+  // open error below).
+  if (::access(path.c_str(), F_OK) == 0) CheckInputFile(path, "a CSV log", kMaxLogFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open log file (" + std::strerror(errno) + ")");
   LogTable t;

@@ -1,5 +1,7 @@
 #include "app/io/csv.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -101,7 +103,9 @@ void CsvTable::CheckStrictlyIncreasing(const std::string& name) const {
 }
 
 CsvTable ReadCsv(const std::string& path) {
-  CheckInputFile(path, "a CSV file", kMaxLogFileBytes);
+  // A device, FIFO, folder or huge file is refused before the read (a missing file keeps the
+  // open error below).
+  if (::access(path.c_str(), F_OK) == 0) CheckInputFile(path, "a CSV file", kMaxLogFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open CSV file (" + std::strerror(errno) + ")");
   CsvTable t;
