@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "io/input_file.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 
@@ -14,8 +15,11 @@ std::string KeyWhere(const std::string& where, const std::string& key) {
 
 YAML::Node LoadYamlDoc(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
+  const std::string text = ReadInputFile(path, "a YAML file");
+  if (text.find('\0') != std::string::npos)
+    throw InputError(path + ": not a text file (it holds a NUL byte); expected YAML text");
   try {
-    return YAML::LoadFile(path);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML (" +
                      e.msg + ")");
@@ -95,6 +99,19 @@ std::string RelativeTo(const std::string& file, const std::string& name) {
   const std::filesystem::path p(name);
   if (p.is_absolute()) return name;
   return (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
+}
+
+}  // namespace wedgeshift
+
+namespace wedgeshift {
+
+void CheckPlainFileName(const std::string& name, const std::string& where) {
+  const bool bad = name.empty() || name == "." || name == ".." ||
+                   name.find_first_of("/\\") != std::string::npos ||
+                   name.find('\0') != std::string::npos;
+  if (bad)
+    throw InputError(where + ": '" + name + "' is not a plain file name; outputs are written " +
+                     "inside --out, so give a name without '/', '\\', '..' or an absolute path");
 }
 
 }  // namespace wedgeshift

@@ -13,6 +13,7 @@
 
 #include "design/design_output.h"
 #include "io/atomic_dir.h"
+#include "io/input_file.h"
 #include "io/progress.h"
 #include "core/common/error.h"
 #include "core/common/parallel_for.h"
@@ -25,12 +26,7 @@
 namespace wedgeshift {
 namespace {
 
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string Bytes(const std::string& path) { return ReadInputFile(path, "a design input file"); }
 
 // The problem's identity for the store: its bytes and those of every file it names.
 std::string ProblemHash(const DesignProblemFile& pf, const std::string& file) {

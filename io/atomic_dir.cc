@@ -27,6 +27,34 @@ bool IsOwnedSibling(const std::string& entry, const std::string& prefix) {
   return true;
 }
 
+constexpr const char* kMarkerTitle =
+    "written by wedgeshift (all files or none, see io/atomic_dir.h)";
+constexpr const char* kMarkerListTitle = "entries:";
+
+// The marker: its title, then (since issue 21) "entries:" and the names this tool wrote, a
+// folder's with a trailing '/' (so a user's folder of a file's name is never taken for it).
+void WriteMarker(const std::string& folder, const std::vector<std::string>& entries) {
+  std::string text = std::string(kMarkerTitle) + "\n" + kMarkerListTitle + "\n";
+  for (const std::string& e : entries) text += e + "\n";
+  const std::string path = folder + "/" + AtomicDir::kMarker;
+  std::ofstream marker(path, std::ios::trunc);
+  marker << text;
+  marker.close();
+  if (!marker) throw InputError(path + ": cannot write");
+}
+
+// False for a marker of an older version (no list: every entry counts as written by us).
+bool ReadMarkerList(const std::string& path, std::vector<std::string>* entries) {
+  std::ifstream in(path);
+  std::string line;
+  bool listed = false;
+  while (std::getline(in, line)) {
+    if (listed) entries->push_back(line);
+    listed = listed || line == kMarkerListTitle;
+  }
+  return listed;
+}
+
 std::vector<fs::path> OwnedSiblings(const fs::path& parent, const std::string& prefix) {
   std::vector<fs::path> out;
   std::error_code ec;
@@ -36,6 +64,37 @@ std::vector<fs::path> OwnedSiblings(const fs::path& parent, const std::string& p
 }
 
 }  // namespace
+
+FolderLock::FolderLock(const std::string& dir, const std::string& lock_path)
+    : lock_path_(lock_path) {
+  fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(dir + ": cannot create the lock file " + lock_path_ + ": " + Errno());
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string pid;
+    {
+      std::ifstream in(lock_path_);
+      std::getline(in, pid);
+    }
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw InputError(dir + ": another run is writing this folder" +
+                       (pid.empty() ? std::string() : " (pid " + pid + ")") + ", lock " +
+                       lock_path_ + "; wait for it to finish or choose another folder");
+    throw InputError(dir + ": cannot lock " + lock_path_ + ": " + std::strerror(err));
+  }
+  if (::ftruncate(fd_, 0) == 0) {
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::write(fd_, pid.data(), pid.size()) < 0) {
+      // the pid is only for the message of a second writer
+    }
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
+}
 
 AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_entries)
     : dir_(dir) {
@@ -53,30 +112,7 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
   if (ec) throw InputError(dir + ": cannot create the parent folder " + parent_ + ": " + ec.message());
 
   // One writer at a time: flock on a sibling lock file (released by the kernel if we die).
-  lock_path_ = (parent / ("." + name + ".lock")).string();
-  lock_fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) throw InputError(dir + ": cannot create the lock file " + lock_path_ + ": " + Errno());
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
-    std::string pid;
-    {
-      std::ifstream in(lock_path_);
-      std::getline(in, pid);
-    }
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    if (err == EWOULDBLOCK)
-      throw InputError(dir + ": another run is writing this folder" +
-                       (pid.empty() ? std::string() : " (pid " + pid + ")") + ", lock " +
-                       lock_path_ + "; wait for it to finish or choose another folder");
-    throw InputError(dir + ": cannot lock " + lock_path_ + ": " + std::strerror(err));
-  }
-  if (::ftruncate(lock_fd_, 0) == 0) {
-    const std::string pid = std::to_string(::getpid()) + "\n";
-    if (::write(lock_fd_, pid.data(), pid.size()) < 0) {
-      // the pid is only for the message of a second writer
-    }
-  }
+  lock_ = std::make_unique<FolderLock>(dir, (parent / ("." + name + ".lock")).string());
 
   try {
     // Leftovers of a writer that was killed: its staging folder, and (fallback Commit only)
@@ -89,13 +125,23 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
     if (fs::exists(p, ec)) {
       if (!fs::is_directory(p, ec))
         throw InputError(dir + ": exists and is not a folder; choose another folder");
-      bool ours = fs::exists(p / kMarker, ec);
+      // Replaced only when every entry is one this tool wrote: listed in the marker (folders
+      // published since issue 21), or, without a marker, one of the legacy entries of the right
+      // kind ("NAME" a regular file, "NAME/" a folder). A user's sub-folder that happens to be
+      // called trajectory.csv is therefore never deleted.
+      std::vector<std::string> written;
+      const bool ours = fs::exists(p / kMarker, ec);
+      const bool listed = ours && ReadMarkerList((p / kMarker).string(), &written);
       std::vector<std::string> foreign;
-      if (!ours) {
+      if (!ours || listed) {
         for (fs::directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec)) {
           const std::string e = it->path().filename().string();
+          if (e == kMarker) continue;
           bool known = false;
-          for (const std::string& l : legacy_entries) known |= (e == l);
+          const bool is_dir = it->is_directory(ec);
+          const bool is_file = it->is_regular_file(ec);
+          for (const std::string& l : listed ? written : legacy_entries)
+            known |= (is_file && e == l) || (is_dir && e + "/" == l);
           if (!known) foreign.push_back(e);
         }
       }
@@ -115,13 +161,9 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
     if (!fs::create_directory(staging_, ec) || ec)
       throw InputError(dir + ": cannot create the staging folder " + staging_ + ": " +
                        (ec ? ec.message() : std::string("exists")));
-    std::ofstream marker(Path(kMarker));
-    marker << "written by wedgeshift (all files or none, see io/atomic_dir.h)\n";
-    if (!marker) throw InputError(Path(kMarker) + ": cannot write");
+    WriteMarker(staging_, {});
   } catch (...) {
     if (!staging_.empty()) fs::remove_all(staging_, ec);
-    ::close(lock_fd_);
-    lock_fd_ = -1;
     throw;
   }
 }
@@ -129,13 +171,18 @@ AtomicDir::AtomicDir(const std::string& dir, std::vector<std::string> legacy_ent
 AtomicDir::~AtomicDir() {
   std::error_code ec;
   if (!committed_ && !staging_.empty()) fs::remove_all(staging_, ec);
-  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
-}
+}  // lock_ released after the staging folder is gone
 
 void AtomicDir::Commit() {
   if (committed_) throw InputError(dir_ + ": already committed");
   const fs::path target = fs::path(parent_) / name_;
   std::error_code ec;
+  std::vector<std::string> entries;
+  for (fs::directory_iterator it(staging_, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().filename() != kMarker)
+      entries.push_back(it->path().filename().string() + (it->is_directory(ec) ? "/" : ""));
+  if (ec) throw InputError(dir_ + ": cannot list the staging folder " + staging_ + ": " + ec.message());
+  WriteMarker(staging_, entries);
   if (!fs::exists(target, ec)) {
     if (std::rename(staging_.c_str(), target.c_str()) != 0)
       throw InputError(dir_ + ": cannot move the finished folder into place: " + Errno());

@@ -17,17 +17,37 @@
 // which the next writer of P/NAME removes. A writer that throws before Commit() removes its
 // staging folder (destructor). Not crash-safe against power loss (nothing is fsync'ed).
 //
-// Safety: an existing P/NAME is replaced only if it is empty, was written by an AtomicDir (it
-// holds the marker file kMarker) or holds nothing but the `legacy_entries` the caller names
-// (folders written before this helper existed); anything else is refused, so `--out .` or
-// `--out ~/notes` never deletes a user's files.
+// Safety: an existing P/NAME is replaced only if it is empty, or holds nothing but what this
+// tool wrote: the entries listed in its marker file kMarker (written on Commit), or, in a
+// folder without a marker (written before this helper existed), the `legacy_entries` the
+// caller names, each of the right kind ("NAME" a regular file, "NAME/" a folder). Anything
+// else is refused, so `--out .`, `--out ~/notes` or a user's sub-folder that happens to be
+// called trajectory.csv is never deleted (issue 21 §2). A marker of an older version (no
+// list) still marks the whole folder as ours.
 //
 // One AtomicDir per folder per process; objects for different folders are independent and
 // may live on different threads.
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace wedgeshift {
+
+// The writers' lock of a folder on its own (flock on `lock_path`, non-blocking, held for the
+// object's life; the file holds the holder's pid for the message of a second writer). Throws
+// InputError naming `dir` when another process holds it. AtomicDir uses one; a folder that is
+// written in place (a batch's top folder around its AtomicDir sub-folders) uses it alone.
+class FolderLock {
+ public:
+  FolderLock(const std::string& dir, const std::string& lock_path);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  std::string lock_path_;
+  int fd_ = -1;
+};
 
 class AtomicDir {
  public:
@@ -53,8 +73,8 @@ class AtomicDir {
   bool committed() const { return committed_; }
 
  private:
-  std::string dir_, parent_, name_, staging_, lock_path_;
-  int lock_fd_ = -1;
+  std::string dir_, parent_, name_, staging_;
+  std::unique_ptr<FolderLock> lock_;
   bool committed_ = false;
 };
 

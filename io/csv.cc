@@ -1,5 +1,7 @@
 #include "io/csv.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <fstream>
 
 #include "io/csv_writer.h"
+#include "io/input_file.h"
 #include "io/text.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -100,6 +103,9 @@ void CsvTable::CheckStrictlyIncreasing(const std::string& name) const {
 }
 
 CsvTable ReadCsv(const std::string& path) {
+  // A device, FIFO, folder or huge file is refused before the read (a missing file keeps the
+  // open error below).
+  if (::access(path.c_str(), F_OK) == 0) CheckInputFile(path, "a CSV file", kMaxLogFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open CSV file (" + std::strerror(errno) + ")");
   CsvTable t;

@@ -14,6 +14,7 @@
 #include <yaml-cpp/depthguard.h>
 
 #include "io/csv.h"
+#include "io/input_file.h"
 
 namespace wedgeshift {
 namespace yaml_internal {
@@ -277,8 +278,10 @@ YAML::Node LoadDocument(const std::string& path, const std::string& context,
                       hint);
   };
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw fail("it is a directory; expected a YAML file");
+  if (std::filesystem::exists(path, ec)) {  // a folder, FIFO, device or huge file: say so
+    const std::string why = InputFileProblem(path, "a YAML file", kMaxConfigFileBytes);
+    if (!why.empty()) throw fail(why);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw fail(std::strerror(errno));
   std::string text;
@@ -432,9 +435,14 @@ bool YamlReader::Take(const char* key, bool required, const std::string& expecte
       return true;
     }
   }
-  if (required && !partial_)
+  if (required && !partial_) {
+    // A section the new kind needs, missing because an override changed the kind: say so.
+    std::string note;
+    for (const PendingOverride* o : session_->applied)
+      if (o->path == "kind") note = " (kind from " + OverrideText(*o) + ")";
     throw InputError(Loc(Source{YAML::Node(), src_.file, "", JoinKey(src_.path, key)}) +
-                     ": missing required key; expected " + expected + DocText(doc));
+                     ": missing required key; expected " + expected + DocText(doc) + note);
+  }
   return false;
 }
 

@@ -10,6 +10,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "io/atomic_dir.h"
+#include "io/input_file.h"
 #include "io/report_charts.h"
 #include "io/yaml_archive.h"
 #include "core/common/error.h"
@@ -21,6 +23,7 @@
 namespace wedgeshift {
 
 bool IsBatchFile(const std::string& path) {
+  CheckInputFile(path, "a problem or batch file (YAML)", kMaxConfigFileBytes);  // not /dev/zero
   try {
     const YAML::Node n = YAML::LoadFile(path);
     return n.IsMap() && n["problems"].IsDefined();
@@ -58,6 +61,14 @@ ShiftOptimisationBatchSummary RunShiftOptimisationBatch(const ShiftOptimisationO
                          std::to_string(j) + "]; each problem needs its own name");
     each.push_back(a);
   }
+  // One batch writer at a time (each problem's folder has its own AtomicDir and lock inside).
+  std::filesystem::path norm = std::filesystem::path(dir).lexically_normal();
+  if (norm.filename().empty()) norm = norm.parent_path();
+  std::error_code ec;
+  std::filesystem::create_directories(norm, ec);
+  if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
+  const FolderLock batch_lock(
+      dir, (norm.parent_path() / ("." + norm.filename().string() + ".lock")).string());
   const std::size_t threads = std::min<std::size_t>(each.size(), ThreadCount(args.jobs));
   std::vector<ShiftOptimisationSummary> results(each.size());
   std::vector<std::string> errors(each.size());
@@ -102,11 +113,7 @@ ShiftOptimisationBatchSummary RunShiftOptimisationBatch(const ShiftOptimisationO
   }
   for (const auto& [name, m] : maps)
     if (m.first.size() >= 2) dcm += CalibrationMapsDcmBlocks(name, m.first, m.second);
-  {
-    std::ofstream o(dir + "/calibration.dcm");
-    if (!o) throw InputError(dir + "/calibration.dcm: cannot write");
-    o << dcm;
-  }
+  WriteFileAtomically(dir + "/calibration.dcm", dcm);
   // One report: the table of problems, each linking its own before/after report.
   bool all_feasible = true;
   std::ostringstream h;
@@ -131,11 +138,7 @@ ShiftOptimisationBatchSummary RunShiftOptimisationBatch(const ShiftOptimisationO
       << "</td><td>" << FormatRounded(r.wall_time_s) << "</td></tr>\n";
   }
   h << "</table>\n</body></html>\n";
-  {
-    std::ofstream o(dir + "/report.html");
-    if (!o) throw InputError(dir + "/report.html: cannot write");
-    o << h.str();
-  }
+  WriteFileAtomically(dir + "/report.html", h.str());
   ShiftOptimisationBatchSummary summary;
   summary.name = b.name;
   summary.dir = dir;

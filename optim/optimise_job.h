@@ -2,7 +2,8 @@
 // The optimiser's job API (Ceres' Solve(Options, Problem, Summary) shape): optimises the shift
 // calibration a problem file describes (optim/problem_file.h) and writes DIR/calibration.yaml,
 // scenario.yaml, calibration.dcm, history.csv, summary.json, report.html and evaluations.csv
-// (the evaluation cache a rerun resumes from). `wedgeshift optimise` and the Python module are
+// (a copy of the evaluation cache DIR.evaluations.csv a rerun resumes from). DIR is written as
+// a whole by one writer at a time (io/atomic_dir.h). `wedgeshift optimise` and the Python module are
 // thin callers of RunShiftOptimisation / RunShiftOptimisationBatch.
 //
 //   ShiftOptimisationOptions o;  o.problem = "data/optim/upshift_1_2_slope_a.yaml";
@@ -10,6 +11,7 @@
 //   ShiftOptimisationSummary s = RunShiftOptimisation(o, TerminalObserver(...));
 //   std::cout << s.BriefReport();
 #include <string>
+#include <vector>
 
 #include "core/shift/shift_calibration.h"
 #include "io/progress.h"
@@ -25,7 +27,7 @@ struct ShiftOptimisationOptions {
   int max_evaluations = 0;     // 0: the problem file's
   int starts = 0;              // 0: the problem file's
   std::string gradients;       // empty: the problem file's solver.gradients
-  bool fresh = false;          // ignore DIR/evaluations.csv
+  bool fresh = false;          // ignore DIR.evaluations.csv and DIR/evaluations.csv
 
   // False with the reason (naming the option) when a value is out of its range; the problem
   // file's own checks run when it is loaded.
@@ -41,6 +43,10 @@ struct ShiftOptimisationSummary {
   // One line: "<name>: feasible, objective a -> b, N evaluations, t s, status -> DIR/".
   std::string BriefReport() const;
 };
+
+// The entries of an optimise folder written before AtomicDir (it may be replaced).
+class ShiftProblem;
+std::vector<std::string> OptimiseFolderFiles(const ShiftProblem& problem);
 
 // One problem: optimises and writes DIR. Throws InputError for a bad problem file or options.
 ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& options,

@@ -1,4 +1,5 @@
 // wedgeshift: simulate dual-wedge clutch actuators and the AT powertrain from config files.
+#include <csignal>
 #include <exception>
 #include <iostream>
 
@@ -17,6 +18,9 @@
 
 int main(int argc, char** argv) {
   using namespace wedgeshift;
+  // A file-size limit (ulimit -f) must fail the write (EFBIG: an error naming the file) instead
+  // of killing the process with SIGXFSZ half-way through a row (issue 21 §1).
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"wedgeshift: dual-wedge clutch actuator and automatic-transmission simulator"};
   app.require_subcommand(1);
   // Parse errors on one line, like every other error of the tool.
@@ -33,6 +37,10 @@ int main(int argc, char** argv) {
                        "override a parameter by its dotted name, e.g. "
                        "--set bench.actuator.alpha_deg=9.5 (repeatable; see `params`)");
   simulate->add_option("--out", sim.out_dir, "run folder (default runs/<scenario name>)");
+  simulate->add_option("--max-output-GB", sim.max_output_GB,
+                       "largest trajectory.csv to write, estimated before the run as "
+                       "(t_end_s x sample_rate_Hz + 1) rows x columns x 12 bytes (default 2)")
+      ->check(CLI::PositiveNumber);
 
   std::string gearbox_file;
   bool gears_json = false;
