@@ -1,4 +1,4 @@
-// The multistart stage (calib/multistart.h): Halton points, start placement, and a cheap problem
+// The multistart stage (calib/multistart.h): start placement (Halton points: core/common/samplers.h), and a cheap problem
 // with two local minima where one start ends in the wrong basin and multistart finds the global.
 #include "calib/multistart.h"
 
@@ -8,18 +8,6 @@
 
 namespace wedgeshift {
 namespace {
-
-TEST(Halton, FirstPointsAreTheRadicalInverses) {
-  // Bases 2 and 3: 1 -> (1/2, 1/3), 2 -> (1/4, 2/3), 3 -> (3/4, 1/9).
-  const std::vector<double> a = HaltonPoint(0, 2), b = HaltonPoint(1, 2), c = HaltonPoint(2, 2);
-  EXPECT_DOUBLE_EQ(a[0], 0.5);
-  EXPECT_DOUBLE_EQ(a[1], 1.0 / 3);
-  EXPECT_DOUBLE_EQ(b[0], 0.25);
-  EXPECT_DOUBLE_EQ(b[1], 2.0 / 3);
-  EXPECT_DOUBLE_EQ(c[0], 0.75);
-  EXPECT_DOUBLE_EQ(c[1], 1.0 / 9);
-  EXPECT_THROW(HaltonPoint(0, 33), std::invalid_argument);
-}
 
 TEST(Multistart, StartZeroIsTheGivenOneAndAllLieInsideTheBounds) {
   const std::vector<double> x0 = {1.0, -3.0, 7.0}, lo = {0.0, -5.0, 6.0}, hi = {2.0, 5.0, 60.0};

@@ -108,6 +108,18 @@ TEST(LatinHypercube, ScaledToABoxKeepsOnePointPerStratumAndIsSeeded) {
   EXPECT_NE(LatinHypercube(1, 10, 8, 1), LatinHypercube(1, 10, 7, 1));
 }
 
+TEST(Halton, FirstPointsAreTheRadicalInverses) {
+  // Bases 2 and 3: 1 -> (1/2, 1/3), 2 -> (1/4, 2/3), 3 -> (3/4, 1/9).
+  const std::vector<double> a = HaltonPoint(0, 2), b = HaltonPoint(1, 2), c = HaltonPoint(2, 2);
+  EXPECT_DOUBLE_EQ(a[0], 0.5);
+  EXPECT_DOUBLE_EQ(a[1], 1.0 / 3);
+  EXPECT_DOUBLE_EQ(b[0], 0.25);
+  EXPECT_DOUBLE_EQ(b[1], 2.0 / 3);
+  EXPECT_DOUBLE_EQ(c[0], 0.75);
+  EXPECT_DOUBLE_EQ(c[1], 1.0 / 9);
+  EXPECT_THROW(HaltonPoint(0, 33), std::invalid_argument);
+}
+
 TEST(Morris, TrajectoryStructure) {
   const int d = 5, p = 4;
   const long r = 12;
