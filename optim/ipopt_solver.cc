@@ -24,7 +24,8 @@ using Ipopt::Number;
 
 class Tnlp : public Ipopt::TNLP {
  public:
-  Tnlp(Tracker* t, std::vector<double> y0) : t_(t), y0_(std::move(y0)) {}
+  Tnlp(Tracker* t, std::vector<double> y0, std::vector<double> lo, std::vector<double> hi)
+      : t_(t), y0_(std::move(y0)), lo_(std::move(lo)), hi_(std::move(hi)) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -38,8 +39,8 @@ class Tnlp : public Ipopt::TNLP {
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
     for (Index i = 0; i < n; ++i) {
-      x_l[i] = t_->ylo()[i];
-      x_u[i] = t_->yhi()[i];
+      x_l[i] = lo_[i];
+      x_u[i] = hi_[i];
     }
     for (Index j = 0; j < m; ++j) {
       g_l[j] = -2e19;  // Ipopt's -infinity (nlp_lower_bound_inf = -1e19)
@@ -113,7 +114,7 @@ class Tnlp : public Ipopt::TNLP {
   }
 
   Tracker* t_;
-  std::vector<double> y0_;
+  std::vector<double> y0_, lo_, hi_;
   std::vector<double> grad_at_, last_, df_, dg_;
   bool grad_ok_ = false;
   std::size_t iterations_ = 0;
@@ -143,7 +144,8 @@ std::string StatusName(Ipopt::ApplicationReturnStatus s) {
 }  // namespace
 
 std::string RunIpopt(Tracker* t, const std::vector<double>& y0, const OptimOptions& o,
-                     std::size_t* iterations, std::string* checker_output) {
+                     std::size_t* iterations, std::string* checker_output,
+                     const std::vector<double>* ylo, const std::vector<double>* yhi) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", o.derivative_test ? 5 : 0);
   app->Options()->SetStringValue("sb", "yes");  // no banner
@@ -189,7 +191,7 @@ std::string RunIpopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
     j->SetAllPrintLevels(Ipopt::J_MOREDETAILED);
     app->Jnlst()->AddJournal(j);
   }
-  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(t, y0);
+  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(t, y0, ylo ? *ylo : t->ylo(), yhi ? *yhi : t->yhi());
   // MUMPS (Ipopt's only linear solver here) keeps Fortran state and is not thread-safe: one
   // Ipopt run at a time per process (a batch of Ipopt problems waits here; each run still
   // evaluates its finite-difference points in parallel). The one deliberate static of optim/.

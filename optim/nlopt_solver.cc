@@ -118,6 +118,11 @@ std::string RunNlopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
     x.set_maxeval(static_cast<int>(o.max_evaluations));
   };
   setup(outer);
+  if (o.initial_step > 0) {
+    std::vector<double> dy(n);
+    for (unsigned i = 0; i < n; ++i) dy[i] = o.initial_step * (t->yhi()[i] - t->ylo()[i]);
+    (wrap ? sub : outer).set_initial_step(dy);
+  }
   if (wrap) {
     setup(sub);
     outer.set_local_optimizer(sub);

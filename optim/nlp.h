@@ -53,6 +53,10 @@ class NlpProblem {
   // Evaluates every point (in parallel where the problem can); results in input order.
   virtual std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) = 0;
   std::size_t num_constraints() const { return constraint_names().size(); }
+  // x projected onto the problem's simple constraints, so a start point (a space-filling
+  // sample, a multi-start point, a user's initial value) is one the solvers accept: the
+  // default clamps to the bounds; the shift problem also restores the knot order.
+  virtual std::vector<double> Repair(const std::vector<double>& x) const;
 
   // Exact gradients: true when GradientMany() can answer (then it is called instead of 2n
   // finite-difference evaluations per gradient). Each point of GradientMany costs the problem

@@ -15,7 +15,8 @@
 //   constraints:                                     # metric <= max and/or metric >= min
 //     - {metric: shift.shift_time_s, max: 0.6}       # the shift completes (smooth form)
 //     - {metric: shift.peak_current_A, max: 10}
-//   solver: {name: ipopt, max_evaluations: 300}     # gradients: exact (default) | finite_difference
+//   solver: {name: auto, max_evaluations: 300}      # optional; auto is the default (global,
+//                                                    # local, Ipopt: optim/auto_solver.cc)
 //
 // Units: `lower`, `upper`, `initial`, `scale` are in the parameter's key units (the suffix of
 // its name: F_n_N -> N, time_s -> s); `reference`, `max`, `min` in the metric's unit (the
@@ -98,23 +99,29 @@ struct MetricConstraint {
 };
 
 struct SolverSection {
-  std::string name = "ipopt";
+  std::string name = "auto";
   int max_evaluations = 400;
+  int samples = 0;
   int max_iterations = 50;
   double tol = 1e-4;
   double constraint_tol = 1e-6;
   double fd_step = 1e-3;
-  int starts = 1;
+  int starts = 0;
   int seed = 1;
   double min_knot_gap = 1e-3;
   std::string gradients = "exact";
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(Text{"name", &name, "ipopt or nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)", false});
+    a->Visit(Text{"name", &name,
+                  "auto (default: space-filling samples, local polish of the best basins, Ipopt "
+                  "where differentiable), ipopt or nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)",
+                  false});
     a->Visit(Count{"max_evaluations", &max_evaluations, 1, 1000000,
-                   "simulations per start, finite-difference points included (a gradient "
-                   "stencil begun under the cap is completed)", false});
+                   "simulations per start (auto: per basin), finite-difference points included "
+                   "(a gradient stencil begun under the cap is completed)", false});
+    a->Visit(Count{"samples", &samples, 0, 1000000,
+                   "auto: points of the space-filling stage (0: 12 per variable)", false});
     a->Visit(Count{"max_iterations", &max_iterations, 0, 100000, "Ipopt iterations", false});
     a->Visit(Quantity{"tol", &tol, kUnit, 1e-12, 1.0,
                       "Ipopt tol; NLopt relative tolerance on f and x", false});
@@ -122,8 +129,9 @@ struct SolverSection {
                       "a point is feasible when every scaled constraint is <= this", false});
     a->Visit(Quantity{"fd_step", &fd_step, kUnit, 1e-8, 0.1,
                       "central-difference step as a fraction of (upper - lower)", false});
-    a->Visit(Count{"starts", &starts, 1, 1000,
-                   "multi-start: the initial point plus starts-1 seeded Latin-hypercube points",
+    a->Visit(Count{"starts", &starts, 0, 1000,
+                   "multi-start: the initial point plus starts-1 seeded Latin-hypercube points "
+                   "(auto: the distinct basins polished); 0: the solver's default (1; auto: 2)",
                    false});
     a->Visit(Count{"seed", &seed, 0, 1000000000, "seed of the multi-start points", false});
     a->Visit(Quantity{"min_knot_gap_s", &min_knot_gap, kUnit, 1e-6, 1.0,

@@ -58,9 +58,10 @@ void ProblemFile::Validate(const std::string& where) const {
         throw InputError(FieldWhere(where, IndexKey("operating_points", i) + ".name") + ": '" +
                          operating_points[i].name + "' is already operating_points[" +
                          std::to_string(j) + "]");
-  if (solver.name != "ipopt" && solver.name.rfind("nlopt:", 0) != 0)
+  if (solver.name != "auto" && solver.name != "ipopt" && solver.name.rfind("nlopt:", 0) != 0)
     throw InputError(FieldWhere(where, "solver.name") + ": '" + solver.name +
-                     "' is not a solver; allowed: ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
+                     "' is not a solver; allowed: auto, ipopt, nlopt:<ALGORITHM> (e.g. "
+                     "nlopt:LN_BOBYQA)");
 }
 
 namespace {
@@ -250,6 +251,36 @@ std::vector<double> ShiftProblem::scale() const {
   std::vector<double> s;
   for (const FreeVariable& v : pf_.variables) s.push_back(v.scale > 0 ? v.scale : v.upper - v.lower);
   return s;
+}
+
+std::vector<double> ShiftProblem::Repair(const std::vector<double>& x) const {
+  // Alternating projections: each violated pair t_a + gap > t_b is moved to the nearest
+  // point of its half-space (both ends by half the shortfall, or the free end by all of it
+  // when the other knot is fixed), then the bounds are applied again; a few sweeps settle the
+  // chains of a profile. What is left (bounds that leave no room) the solvers see as a
+  // violated order constraint.
+  std::vector<double> y = NlpProblem::Repair(x);
+  const double gap = pf_.solver.min_knot_gap;
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    bool moved = false;
+    for (const OrderPair& op : order_) {
+      const double ta = op.a >= 0 ? y[op.a] : op.ta, tb = op.b >= 0 ? y[op.b] : op.tb;
+      const double short_s = ta + gap - tb;
+      if (!(short_s > 1e-12)) continue;
+      moved = true;
+      if (op.a >= 0 && op.b >= 0) {
+        y[op.a] -= 0.5 * short_s;
+        y[op.b] += 0.5 * short_s;
+      } else if (op.a >= 0) {
+        y[op.a] -= short_s;
+      } else if (op.b >= 0) {
+        y[op.b] += short_s;
+      }
+    }
+    y = NlpProblem::Repair(y);
+    if (!moved) break;
+  }
+  return y;
 }
 
 PointValue ShiftProblem::EvaluateIn(Slot* slot, const std::vector<double>& x) const {

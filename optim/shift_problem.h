@@ -63,6 +63,8 @@ class ShiftProblem : public NlpProblem {
   std::vector<double> initial() const override;
   std::vector<double> scale() const override;
   std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override;
+  // Clamped to the bounds, then every knot pair t[k-1] + gap <= t[k] restored (see .cc).
+  std::vector<double> Repair(const std::vector<double>& x) const override;
   bool HasGradients() const override { return !gradients_off_; }
   std::vector<PointGradient> GradientMany(const std::vector<std::vector<double>>& xs) override;
   // Why HasGradients() turned false (empty while it is true).

@@ -40,42 +40,64 @@ void CheckGradientMode(const std::string& mode) {
                      "; allowed: " + JoinList(modes));
 }
 
+void CheckSolverName(const std::string& solver, const std::string& what) {
+  if (solver == "auto" || solver == "ipopt") return;
+  if (solver.rfind("nlopt:", 0) != 0)
+    throw InputError(what + " " + solver +
+                     ": unknown solver; allowed: auto, ipopt, nlopt:<ALGORITHM> (e.g. "
+                     "nlopt:LN_BOBYQA)");
+  optim_internal::CheckNloptAlgorithm(solver.substr(6));
+}
+
 OptimResult Optimise(NlpProblem* problem, const OptimOptions& o, const ProgressFn& progress) {
   using namespace optim_internal;
   CheckGradientMode(o.gradients);
-  const bool ipopt = o.solver == "ipopt";
-  std::string algorithm;
-  if (!ipopt) {
-    if (o.solver.rfind("nlopt:", 0) != 0)
-      throw InputError("--solver " + o.solver +
-                       ": unknown solver; allowed: ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
-    algorithm = o.solver.substr(6);
-    CheckNloptAlgorithm(algorithm);
-  }
+  CheckSolverName(o.solver, "--solver");
+  const bool ipopt = o.solver == "ipopt", automatic = o.solver == "auto";
+  const std::string algorithm = ipopt || automatic ? std::string() : o.solver.substr(6);
   if (problem->num_variables() == 0) throw InputError("the problem has no free variables");
   Tracker t(problem, o, progress);
   OptimResult r;
   r.solver = o.solver;
+  // The initial point as given (the hand calibration; what "before" reports), and the start
+  // the solvers get: repaired onto the bounds and the knot order (NLopt rejects a start
+  // outside its bounds with "invalid argument").
   r.x0 = problem->initial();
-  const std::vector<double> y0 = t.ToY(r.x0);
-  r.value0 = t.Value(y0.data());
-  t.Iterate(y0.data(), 0);
+  const std::vector<double> y_given = t.ToY(r.x0);
+  r.value0 = t.Value(y_given.data());
+  t.Iterate(y_given.data(), 0);
+  const std::vector<double> y0 = t.ToY(problem->Repair(r.x0));
 
-  std::vector<std::vector<double>> starts = {y0};
-  if (o.starts > 1)
-    for (const auto& x : LatinHypercube(o.starts - 1, problem->lower(), problem->upper(), o.seed))
-      starts.push_back(t.ToY(x));
   std::string status;
   std::size_t iterations = 0;
-  for (std::size_t k = 0; k < starts.size(); ++k) {
-    t.set_start(k);
-    t.set_budget(t.spent() + o.max_evaluations);
-    std::size_t it = 0;
-    const std::string s = ipopt ? RunIpopt(&t, starts[k], o, &it, &r.derivative_test_output)
-                                : RunNlopt(&t, starts[k], o, algorithm, &it);
-    iterations += it;
-    status += (status.empty() ? "" : "; ") +
-              (starts.size() > 1 ? "start " + std::to_string(k) + ": " : std::string()) + s;
+  if (automatic) {
+    status = RunAuto(&t, y0, o, &iterations, &r.stages);
+  } else {
+    std::vector<std::vector<double>> starts = {y0};
+    if (o.starts > 1)
+      for (const auto& x : LatinHypercube(o.starts - 1, problem->lower(), problem->upper(), o.seed))
+        starts.push_back(t.ToY(problem->Repair(x)));
+    const std::string method = ipopt ? "ipopt" : "nlopt:" + algorithm;
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      t.set_start(k);
+      t.set_budget(t.spent() + o.max_evaluations);
+      t.BeginStage();
+      std::size_t it = 0;
+      std::string s;
+      // A start that fails (NLopt's invalid argument, a solver exception) is recorded with its
+      // reason and the run goes on: the answer is the best feasible point of all starts.
+      try {
+        s = ipopt ? RunIpopt(&t, starts[k], o, &it, &r.derivative_test_output)
+                  : RunNlopt(&t, starts[k], o, algorithm, &it);
+      } catch (const std::exception& e) {
+        s = std::string("failed: ") + e.what();
+        ++r.failed_starts;
+      }
+      iterations += it;
+      r.stages.push_back(t.EndStage("start", k, method, s));
+      status += (status.empty() ? "" : "; ") +
+                (starts.size() > 1 ? "start " + std::to_string(k) + ": " : std::string()) + s;
+    }
   }
   t.FillResult(&r);
   r.status = status;

@@ -1,7 +1,10 @@
 #pragma once
-// Solvers on the NlpProblem interface (optim/nlp.h): Ipopt with exact gradients where the problem
-// has them (else central finite differences), NLopt by algorithm name (AUGLAG around algorithms without constraint support),
-// multi-start from seeded space-filling points. Every evaluation is recorded; the answer is
+// Solvers on the NlpProblem interface (optim/nlp.h): "auto" (the default, optim/auto_solver.cc: a
+// parallel space-filling stage, local polish from the best distinct basins, Ipopt with exact
+// gradients where the metrics are differentiable at the incumbent), Ipopt with exact gradients
+// where the problem has them (else central finite differences), NLopt by algorithm name (AUGLAG
+// around algorithms without constraint support), multi-start from seeded space-filling points
+// (each start repaired onto the bounds and the knot order first, NlpProblem::Repair). Every evaluation is recorded; the answer is
 // the best feasible point evaluated (least objective among points with max g_j <= tol), so
 // a solver that ends on an infeasible iterate still returns the best feasible one it saw.
 #include <chrono>
@@ -15,13 +18,26 @@
 namespace wedgeshift {
 
 struct OptimOptions {
-  std::string solver = "ipopt";   // "ipopt" | "nlopt:<ALGORITHM>" (e.g. nlopt:LN_BOBYQA)
-  std::size_t max_evaluations = 400;  // simulations (FD points included), per start
+  std::string solver = "auto";    // "auto" | "ipopt" | "nlopt:<ALGORITHM>" (e.g. nlopt:LN_BOBYQA)
+  // Simulations (FD points included) per start; for auto, per basin polished (its local
+  // polish and Ipopt stage), the space-filling stage's `samples` on top.
+  std::size_t max_evaluations = 400;
+  // auto: points of the space-filling stage (0: kAutoSamplesPerVariable per variable).
+  std::size_t samples = 0;
+  // auto: the local method of its polish stage (an NLopt name without "nlopt:"; AUGLAG around
+  // it when it has no constraint support). Empty: LN_BOBYQA (measured, optim/README.md).
+  std::string auto_local;
+  // NLopt derivative-free algorithms' first step, fraction of each range (0: NLopt's default;
+  // auto's polish uses 0.1 when 0).
+  double initial_step = 0.0;
   std::size_t max_iterations = 50;    // Ipopt iterations
   double tol = 1e-4;               // Ipopt tol; NLopt relative tolerance on f and x
   double constraint_tol = 1e-6;    // feasible: every g_j <= constraint_tol
   double fd_step = 1e-3;           // central-difference step, fraction of (upper - lower)
-  std::size_t starts = 1;          // 1: from the initial point only; k: + (k-1) LHS points
+  // ipopt, nlopt: 1: from the initial point only; k: + (k-1) LHS points. auto: the basins
+  // polished (the best k distinct points of the initial point and the samples). 0: the
+  // solver's default (1; auto: kAutoBasins).
+  std::size_t starts = 0;
   unsigned seed = 1;               // LHS seed
   bool derivative_test = false;    // Ipopt's first-order derivative checker
   // Gradients for Ipopt and the LD_ algorithms: "exact" (the problem's GradientMany, where
@@ -46,6 +62,23 @@ struct HistoryRow {
   double best_feasible = 0.0;  // NaN while none
   double wall_time_s = 0.0;
   std::size_t start = 0;       // multi-start index
+};
+
+// One stage of a run (summary.json "stages"): auto's sample / local / ipopt stages, or one
+// start of the ipopt and nlopt solvers. Its own best point (best feasible of the points the
+// stage evaluated, else the least violation), cost and time.
+struct StageResult {
+  std::string name;            // "sample", "local", "ipopt", "start"
+  std::size_t start = 0;       // basin or start index
+  std::string method;          // e.g. "latin_hypercube", "AUGLAG(LN_BOBYQA)", "ipopt (exact)"
+  std::string status;          // the solver's word, "skipped: <why>" or "failed: <why>"
+  bool feasible = false;
+  std::vector<double> x;       // the stage's best point (empty: it evaluated none)
+  PointValue value;
+  std::size_t evaluations = 0;      // plain evaluations of the stage
+  std::size_t exact_gradients = 0;  // sensitivity runs of the stage
+  double wall_time_s = 0.0;
+  double cpu_time_s = 0.0;
 };
 
 struct OptimResult {
@@ -75,6 +108,8 @@ struct OptimResult {
   double wall_time_s = 0.0;
   double cpu_time_s = 0.0;     // process CPU time over the run (all threads)
   std::vector<HistoryRow> history;
+  std::vector<StageResult> stages;
+  std::size_t failed_starts = 0;  // starts that ended in an error (reason in their stage status)
   std::string infeasible_reason;  // when !feasible: the violated constraint or failure reason
   std::string derivative_test_output;  // Ipopt's checker report, when asked
 };
@@ -86,9 +121,17 @@ using ProgressFn = std::function<void(const HistoryRow&)>;
 OptimResult Optimise(NlpProblem* problem, const OptimOptions& options,
                      const ProgressFn& progress = {});
 
+// auto: the space-filling stage's default size (measured, optim/README.md "solver: auto").
+constexpr std::size_t kAutoSamplesPerVariable = 12;
+constexpr std::size_t kAutoBasins = 2;
+
 // `count` seeded Latin-hypercube points in the box [lo, hi] (the multi-start points).
 std::vector<std::vector<double>> LatinHypercube(std::size_t count, const std::vector<double>& lo,
                                                 const std::vector<double>& hi, unsigned seed);
+
+// The accepted solver names ("auto", "ipopt", "nlopt:<ALGORITHM>"); throws InputError naming
+// `what` (e.g. "--solver" or "file: solver.name") and the allowed ones.
+void CheckSolverName(const std::string& solver, const std::string& what);
 
 // The NLopt algorithms accepted after "nlopt:" (for messages and --help).
 std::vector<std::string> NloptAlgorithmNames();

@@ -20,6 +20,14 @@ std::vector<PointGradient> NlpProblem::GradientMany(const std::vector<std::vecto
   return out;
 }
 
+std::vector<double> NlpProblem::Repair(const std::vector<double>& x) const {
+  const std::vector<double> lo = lower(), hi = upper();
+  std::vector<double> y = x;
+  for (std::size_t i = 0; i < y.size() && i < lo.size(); ++i)
+    y[i] = std::isfinite(y[i]) ? std::min(hi[i], std::max(lo[i], y[i])) : 0.5 * (lo[i] + hi[i]);
+  return y;
+}
+
 namespace optim_internal {
 
 Tracker::Tracker(NlpProblem* p, const OptimOptions& o, const ProgressFn& progress)
@@ -56,7 +64,58 @@ void Tracker::Record(const std::vector<double>& x, const PointValue& v) {
   Consider(x, v);
 }
 
+void Tracker::ConsiderForStage(const std::vector<double>& x, const PointValue& v) {
+  // Feasible beats infeasible; among feasible the least f, among infeasible the least violation.
+  const bool fe = feasible(v);
+  bool better = !stage_.have;
+  if (!better) {
+    const bool fs = feasible(stage_.v);
+    if (fe != fs) better = fe;
+    else if (fe) better = v.f < stage_.v.f;
+    else better = v.MaxViolation() < stage_.v.MaxViolation();
+  }
+  if (!better) return;
+  stage_.have = true;
+  stage_.x = x;
+  stage_.v = v;
+}
+
+void Tracker::BeginStage() {
+  stage_ = StageMark{};
+  stage_.evaluations = evaluations_;
+  stage_.exact_gradients = exact_gradients_;
+  stage_.wall_s = elapsed();
+  stage_.cpu = std::clock();
+}
+
+StageResult Tracker::EndStage(const std::string& name, std::size_t start,
+                              const std::string& method, const std::string& status) const {
+  StageResult s;
+  s.name = name;
+  s.start = start;
+  s.method = method;
+  s.status = status;
+  s.evaluations = evaluations_ - stage_.evaluations;
+  s.exact_gradients = exact_gradients_ - stage_.exact_gradients;
+  s.wall_time_s = elapsed() - stage_.wall_s;
+  s.cpu_time_s = static_cast<double>(std::clock() - stage_.cpu) / CLOCKS_PER_SEC;
+  if (stage_.have) {
+    s.x = stage_.x;
+    s.value = stage_.v;
+    s.feasible = feasible(stage_.v);
+  }
+  return s;
+}
+
+bool Tracker::best_feasible(std::vector<double>* x, PointValue* v) const {
+  if (!have_best_) return false;
+  *x = best_x_;
+  *v = best_;
+  return true;
+}
+
 void Tracker::Consider(const std::vector<double>& x, const PointValue& v) {
+  ConsiderForStage(x, v);
   if (feasible(v)) {
     if (!have_best_ || v.f < best_.f) {
       have_best_ = true;
@@ -103,6 +162,20 @@ std::vector<PointValue> Tracker::ValueMany(const std::vector<std::vector<double>
 }
 
 bool Tracker::Gradients(const double* y, std::vector<double>* df, std::vector<double>* dg) {
+  if (exact_only_) {
+    // No differences here: where the metrics are not differentiable (or the sensitivity run
+    // followed another event path) the caller stops and hands over.
+    if (!exact_ || !p_->HasGradients()) {
+      last_gradient_reason_ = "the problem has no exact gradients";
+      return false;
+    }
+    const std::string first = fallback_reason_;  // the run's first reason stays the first
+    fallback_reason_.clear();
+    const int r = ExactGradients(y, df, dg);
+    if (r <= 0) last_gradient_reason_ = r < 0 ? "the point failed" : fallback_reason_;
+    if (!first.empty()) fallback_reason_ = first;
+    return r == 1;
+  }
   if (exact_) {
     const int r = ExactGradients(y, df, dg);
     if (r != 0) return r > 0;

@@ -33,6 +33,9 @@ class Tracker {
   const std::vector<double>& yhi() const { return yhi_; }
   std::vector<double> ToY(const std::vector<double>& x) const;
   std::vector<double> ToX(const double* y) const;
+  std::vector<double> Repair(const std::vector<double>& x) const { return p_->Repair(x); }
+  const std::vector<double>& xlo() const { return lo_; }
+  const std::vector<double>& xhi() const { return hi_; }
 
   // Value at y (cached: the last few points are kept, solvers ask f and g separately).
   const PointValue& Value(const double* y);
@@ -42,6 +45,14 @@ class Tracker {
   // run disagrees with it (another event path) falls back to differences.
   bool Gradients(const double* y, std::vector<double>* df, std::vector<double>* dg);
   bool exact() const { return exact_; }
+  // Exact gradients only (auto's Ipopt stage): a point the problem cannot differentiate, or
+  // whose sensitivity run took another path, makes Gradients() return false (the solver stops
+  // there and hands over) instead of differencing it; the reason in last_gradient_reason().
+  void set_exact_only(bool on) {
+    exact_only_ = on;
+    last_gradient_reason_.clear();
+  }
+  const std::string& last_gradient_reason() const { return last_gradient_reason_; }
   // y was evaluated recently (Value(y) costs nothing).
   bool Known(const double* y) const { return Recent(y) != nullptr; }
   // Many points at once (multi-start, global samples); recorded like the others.
@@ -57,6 +68,13 @@ class Tracker {
   void set_start(std::size_t s) { start_ = s; }
 
   void FillResult(OptimResult* r) const;
+  // Stages (OptimResult::stages): the points evaluated between BeginStage and EndStage, their
+  // best, cost and time.
+  void BeginStage();
+  StageResult EndStage(const std::string& name, std::size_t start, const std::string& method,
+                       const std::string& status) const;
+  // The best feasible point so far (false: none), in x.
+  bool best_feasible(std::vector<double>* x, PointValue* v) const;
   bool feasible(const PointValue& v) const { return v.ok && v.MaxViolation() <= ctol_; }
   const std::vector<HistoryRow>& history() const { return history_; }
   double elapsed() const;
@@ -71,8 +89,21 @@ class Tracker {
   int ExactGradients(const double* y, std::vector<double>* df, std::vector<double>* dg);
   bool FiniteDifferences(const double* y, std::vector<double>* df, std::vector<double>* dg);
 
+  // The stage's best (Consider() keeps it as the run's).
+  void ConsiderForStage(const std::vector<double>& x, const PointValue& v);
+
   NlpProblem* p_;
   OptimOptions o_;
+  bool exact_only_ = false;
+  std::string last_gradient_reason_;
+  struct StageMark {
+    std::size_t evaluations = 0, exact_gradients = 0;
+    double wall_s = 0.0;
+    std::clock_t cpu = 0;
+    bool have = false;
+    std::vector<double> x;
+    PointValue v;
+  } stage_;
   ProgressFn progress_;
   std::size_t n_, m_;
   std::vector<double> scale_, lo_, hi_, ylo_, yhi_;

@@ -96,15 +96,22 @@ std::function<int()> AddOptimiseCommand(CLI::App& app) {
       ->required()->check(CLI::ExistingFile);
   sub->add_option("--out", args->out_dir, "output folder (default runs/optim/<problem name>)");
   sub->add_option("--solver", args->solver,
-                  "ipopt or nlopt:ALGORITHM (LN_BOBYQA, LN_COBYLA, LD_SLSQP, LD_MMA, GN_ISRES, "
-                  "GN_DIRECT_L, ...); default: the problem file's solver.name");
+                  "auto (space-filling samples, local polish of the best basins, Ipopt where "
+                  "differentiable), ipopt or nlopt:ALGORITHM (LN_BOBYQA, LN_COBYLA, LD_SLSQP, "
+                  "LD_MMA, GN_ISRES, GN_DIRECT_L, ...); default: the problem file's solver.name "
+                  "(auto without one)");
   sub->add_option("--jobs", args->jobs, "threads evaluating points in parallel (default: every core)")
       ->check(CLI::Range(1, 1024));
   sub->add_option("--max-evaluations", args->max_evaluations,
                   "simulations per start (default: the problem file's solver.max_evaluations)")
       ->check(CLI::Range(1, 10000000));
-  sub->add_option("--starts", args->starts, "multi-start count (default: solver.starts)")
+  sub->add_option("--starts", args->starts,
+                  "multi-start count; auto: the distinct basins polished (default: solver.starts)")
       ->check(CLI::Range(1, 1000));
+  sub->add_option("--samples", args->samples,
+                  "auto: points of the space-filling stage (default: solver.samples; 0 there: "
+                  "12 per variable)")
+      ->check(CLI::Range(1, 10000000));
   sub->add_option("--gradients", args->gradients,
                   "gradients for ipopt and the LD_ algorithms: exact (sensitivities; differences "
                   "where not differentiable) or finite_difference; default: solver.gradients");
@@ -116,6 +123,8 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   ProblemFile pf = LoadProblemFile(args.problem);
   OptimOptions o;
   o.solver = args.solver.empty() ? pf.solver.name : args.solver;
+  CheckSolverName(o.solver, args.solver.empty() ? args.problem + ": solver.name" : "--solver");
+  o.samples = static_cast<std::size_t>(args.samples > 0 ? args.samples : pf.solver.samples);
   o.max_evaluations = static_cast<std::size_t>(args.max_evaluations > 0 ? args.max_evaluations
                                                                         : pf.solver.max_evaluations);
   o.max_iterations = static_cast<std::size_t>(pf.solver.max_iterations);
@@ -146,7 +155,12 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   ProgressOptions po;
   po.label = "optimise " + pf.name;
   po.unit = "evaluations";
-  po.total = static_cast<long>(o.max_evaluations * o.starts);  // the budget: ETA is an upper bound
+  // The budget: the ETA is an upper bound.
+  const std::size_t starts = o.starts > 0 ? o.starts : o.solver == "auto" ? kAutoBasins : 1;
+  po.total = static_cast<long>(o.max_evaluations * starts +
+                               (o.solver != "auto"   ? 0
+                                : o.samples > 0 ? o.samples
+                                                : kAutoSamplesPerVariable * problem.num_variables()));
   po.tty = StderrIsTerminal();
   po.plain_interval_s = 2.0;
   Progress progress(show_progress ? &std::cerr : nullptr, po);
@@ -202,6 +216,30 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   s["wall_time_s"] = r.wall_time_s;
   s["cpu_time_s"] = r.cpu_time_s;
   s["jobs"] = jobs;
+  // Per stage (auto's sample / local / ipopt, or each start): its best point, cost and time.
+  s["failed_starts"] = r.failed_starts;
+  nlohmann::ordered_json stages = nlohmann::ordered_json::array();
+  const auto vnames = problem.variable_names();
+  for (const StageResult& st : r.stages) {
+    nlohmann::ordered_json e;
+    e["stage"] = st.name;
+    e["start"] = st.start;
+    e["method"] = st.method;
+    e["status"] = st.status;
+    e["evaluations"] = st.evaluations;
+    e["exact_gradients"] = st.exact_gradients;
+    e["wall_time_s"] = st.wall_time_s;
+    e["cpu_time_s"] = st.cpu_time_s;
+    e["feasible"] = st.feasible;
+    if (st.value.ok) e["objective"] = st.value.f;
+    if (!st.x.empty()) {
+      nlohmann::ordered_json bx = nlohmann::ordered_json::object();
+      for (std::size_t i = 0; i < st.x.size(); ++i) bx[vnames[i]] = st.x[i];
+      e["best_point"] = bx;
+    }
+    stages.push_back(e);
+  }
+  s["stages"] = stages;
   s["objective_definition"] = "sum over operating points and terms of weight * metric / reference";
   s["before"] = PointJson(problem, r.x0, r.value0, &before);
   s["after"] = PointJson(problem, x, r.value, &after);

@@ -21,6 +21,7 @@ struct OptimiseArgs {
   int jobs = 0;                // 0: every core
   int max_evaluations = 0;     // 0: the problem file's
   int starts = 0;              // 0: the problem file's
+  int samples = 0;             // auto's space-filling points; 0: the problem file's
   std::string gradients;       // empty: the problem file's solver.gradients
   bool fresh = false;          // ignore DIR/evaluations.csv
 };

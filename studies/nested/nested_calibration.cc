@@ -59,7 +59,7 @@ CalibrationHook MakeNestedCalibration(const StudySpec& spec,
   o.gradients = s.gradients;
   o.starts = static_cast<std::size_t>(s.starts);
   o.seed = static_cast<unsigned>(s.seed);
-  bool known = o.solver == "ipopt";
+  bool known = o.solver == "ipopt" || o.solver == "auto";
   if (o.solver.rfind("nlopt:", 0) == 0)
     for (const std::string& a : NloptAlgorithmNames()) known = known || o.solver == "nlopt:" + a;
   if (!known)
@@ -67,7 +67,7 @@ CalibrationHook MakeNestedCalibration(const StudySpec& spec,
                                                                               ": solver.name"
                                                                         : std::string(".solver")) +
                      ": '" + o.solver +
-                     "' is not a solver; allowed: ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
+                     "' is not a solver; allowed: auto, ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
   // Every base scenario must carry the free variables and produce the metrics.
   for (std::size_t j = 0; j < base_scenarios.size(); ++j) {
     try {

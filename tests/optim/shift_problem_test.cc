@@ -58,6 +58,30 @@ TEST(ShiftProblem, KnotOrderIsAConstraintAndABrokenSetIsRejected) {
   EXPECT_NE(v[2].reason.find("increasing"), std::string::npos) << v[2].reason;
 }
 
+// Issue 22: a start that breaks the knot order (a multi-start or space-filling point) is
+// projected back: the bounds, then every pair t[k-1] + gap <= t[k]; a point in order is kept.
+TEST(ShiftProblem, RepairRestoresTheBoundsAndTheKnotOrder) {
+  ProblemFile pf = Problem();
+  FreeVariable t2;  // inertia time_s = [0, t1, t2]: t1 and t2 free, in one chain
+  t2.parameter = "powertrain.shift.phases.inertia.oncoming_force.time_s[2]";
+  t2.lower = 0.01;
+  t2.upper = 0.9;
+  pf.variables.push_back(t2);
+  ShiftProblem p(pf, kFile, 1);
+  const double gap = pf.solver.min_knot_gap;
+  const std::vector<double> in_order = {0.1, 0.5, 0.6};
+  EXPECT_EQ(p.Repair(in_order), in_order);
+  const std::vector<double> swapped = p.Repair({0.7, 2.0, 0.3});  // t1 > t2, lambda above 1
+  EXPECT_DOUBLE_EQ(swapped[1], 0.999);
+  EXPECT_GE(swapped[2] - swapped[0], gap - 1e-12);
+  EXPECT_NEAR(swapped[0] + swapped[2], 1.0, 1e-12) << "both ends move by half the shortfall";
+  const std::vector<double> at_bound = p.Repair({0.9, 0.5, 0.9});  // t2 cannot move up
+  EXPECT_LE(at_bound[2], 0.9);
+  EXPECT_GE(at_bound[2] - at_bound[0], gap - 1e-9);
+  const PointValue v = p.EvaluateMany({swapped}).front();
+  for (std::size_t j = 1; j < v.g.size(); ++j) EXPECT_LE(v.g[j], 1e-9) << p.constraint_names()[j];
+}
+
 TEST(ShiftProblem, TwoThreadsEqualOne) {
   ShiftProblem one(Problem(), kFile, 1), two(Problem(), kFile, 2);
   std::vector<std::vector<double>> xs;
@@ -96,6 +120,15 @@ TEST(ProblemFiles, EveryShippedProblemLoads) {
     ++n;
   }
   EXPECT_GE(n, 1);
+  // The calibration benchmark (issue 22): at least two problems of >= 12 variables.
+  int rich = 0;
+  for (const auto& e : fs::directory_iterator(kSource / "data/optim/benchmark")) {
+    if (e.path().extension() != ".yaml") continue;
+    ProblemFile pf;
+    EXPECT_NO_THROW(pf = LoadProblemFile(e.path().string())) << e.path();
+    rich += pf.variables.size() >= 12;
+  }
+  EXPECT_GE(rich, 2);
 }
 
 }  // namespace

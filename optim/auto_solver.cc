@@ -1,0 +1,184 @@
+// solver: auto (the default): global, then local, then gradients where they are worth it.
+//
+// The shift metrics are piecewise smooth in the calibration: the event sequence (contact,
+// break-away, phase ends, the lock) changes across the box, so one local method from the hand
+// calibration stops in the basin it starts in (issue 22: BOBYQA 3 % short of a global search
+// on a 12-variable 1->2 problem) and Ipopt's gradient steps cross into other event paths.
+// Hence three stages, every one recorded (OptimResult::stages, summary.json "stages"):
+//
+//  1. sample: `samples` Latin-hypercube points over the box (optim/solver.h LatinHypercube,
+//     repaired onto the knot order), evaluated as one batch by the problem's parallel
+//     EvaluateMany (every slot/thread of the shift problem busy).
+//  2. local, per basin: the best `starts` distinct points of the initial point and the samples
+//     (feasible first by objective, then by violation; distinct: RMS distance in the unit box
+//     >= kDistinct from the ones already chosen), each polished by a derivative-free local
+//     method with the constraints (AUGLAG around BOBYQA by default, OptimOptions::auto_local),
+//     within its share of max_evaluations.
+//  3. ipopt, per basin: only where the metrics are differentiable at that basin's incumbent
+//     (an exact gradient on the same event path as the plain run: Tracker's "another path"
+//     check), Ipopt with exact gradients only, in a trust box of ±kTrust of each range around
+//     the incumbent; at the first point it cannot differentiate it stops (hands over) instead
+//     of walking on with differences. It gets what the local stage left of the basin's budget.
+//
+// A basin's stages depend only on its start and the seed, so `starts` k evaluates every point
+// `starts` 1 does (plus the other basins): never a worse answer. The answer is the best
+// feasible point evaluated in any stage (the Tracker's).
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "core/common/parameter_path.h"
+#include "optim/solver_internal.h"
+
+namespace wedgeshift {
+namespace optim_internal {
+namespace {
+
+// Two candidate starts closer than this (RMS over the variables, in fractions of each range)
+// are one basin.
+constexpr double kDistinct = 0.15;
+// Ipopt's trust box around the incumbent, fraction of each variable's range (either side):
+// small enough that a step stays on the incumbent's event path more often than not.
+constexpr double kTrust = 0.05;
+// Share of a basin's budget the local stage may spend when Ipopt follows (the rest is
+// Ipopt's; a local stage that converges earlier leaves more).
+constexpr double kLocalShare = 0.8;
+
+struct Candidate {
+  std::vector<double> y;
+  PointValue v;
+};
+
+// Feasible before infeasible; feasible by objective, infeasible by violation.
+bool Better(const Tracker& t, const PointValue& a, const PointValue& b) {
+  const bool fa = t.feasible(a), fb = t.feasible(b);
+  if (fa != fb) return fa;
+  if (fa) return a.f < b.f;
+  return a.MaxViolation() < b.MaxViolation();
+}
+
+double UnitDistance(const Tracker& t, const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < t.n(); ++i) {
+    const double r = t.yhi()[i] - t.ylo()[i];
+    const double d = r > 0 ? (a[i] - b[i]) / r : 0.0;
+    s += d * d;
+  }
+  return std::sqrt(s / static_cast<double>(t.n()));
+}
+
+}  // namespace
+
+std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOptions& o,
+                    std::size_t* iterations, std::vector<StageResult>* stages) {
+  const std::size_t n = t->n();
+  const std::size_t basins = o.starts > 0 ? o.starts : kAutoBasins;
+  const std::size_t samples = o.samples > 0 ? o.samples : kAutoSamplesPerVariable * n;
+  std::ostringstream status;
+  *iterations = 0;
+
+  // 1. The space-filling stage: one parallel batch.
+  t->set_start(0);
+  t->BeginStage();
+  std::vector<Candidate> cand;
+  cand.push_back({y0, t->Value(y0.data())});
+  {
+    std::vector<std::vector<double>> ys;
+    for (const auto& x : LatinHypercube(samples, t->xlo(), t->xhi(), o.seed))
+      ys.push_back(t->ToY(t->Repair(x)));
+    t->set_budget(t->spent() + ys.size());
+    const std::vector<PointValue> vs = t->ValueMany(ys);
+    for (std::size_t k = 0; k < ys.size(); ++k) cand.push_back({ys[k], vs[k]});
+  }
+  std::size_t feasible_samples = 0;
+  for (std::size_t k = 1; k < cand.size(); ++k) feasible_samples += t->feasible(cand[k].v);
+  const std::string sample_status = std::to_string(samples) + " points, " +
+                                    std::to_string(feasible_samples) + " feasible";
+  stages->push_back(t->EndStage("sample", 0, "latin_hypercube", sample_status));
+  status << "sample: " << sample_status;
+
+  // The basins: the best distinct candidates (the initial point is candidate 0, so a tie
+  // keeps the user's start).
+  std::vector<std::size_t> order(cand.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return Better(*t, cand[a].v, cand[b].v);
+  });
+  std::vector<std::size_t> chosen;
+  for (std::size_t k : order) {
+    if (chosen.size() >= basins) break;
+    if (!cand[k].v.ok && !chosen.empty()) break;  // failed points are no basin
+    bool distinct = true;
+    for (std::size_t c : chosen) distinct = distinct && UnitDistance(*t, cand[k].y, cand[c].y) >= kDistinct;
+    if (distinct) chosen.push_back(k);
+  }
+
+  const bool ipopt_possible = o.gradients == "exact" && t->exact();
+  const std::string local = o.auto_local.empty() ? "LN_BOBYQA" : o.auto_local;
+  for (std::size_t b = 0; b < chosen.size(); ++b) {
+    const std::vector<double>& ys = cand[chosen[b]].y;
+    t->set_start(b);
+    const std::size_t basin_end = t->spent() + o.max_evaluations;
+    // 2. Local polish with the constraints.
+    t->set_budget(ipopt_possible ? t->spent() + static_cast<std::size_t>(kLocalShare * o.max_evaluations)
+                                 : basin_end);
+    t->BeginStage();
+    std::size_t it = 0;
+    std::string s;
+    OptimOptions lo = o;
+    lo.initial_step = o.initial_step > 0 ? o.initial_step : 0.1;
+    try {
+      s = RunNlopt(t, ys, lo, local, &it);
+    } catch (const std::exception& e) {
+      s = std::string("failed: ") + e.what();
+    }
+    *iterations += it;
+    const StageResult ls = t->EndStage("local", b, "nlopt:" + local, s);
+    stages->push_back(ls);
+    status << "; local " << b << ": " << s;
+
+    // 3. Ipopt with exact gradients, where the metrics are differentiable at the incumbent.
+    t->set_budget(basin_end);
+    t->BeginStage();
+    std::string is;
+    if (!ipopt_possible) {
+      is = o.gradients == "exact" ? "skipped: the problem has no exact gradients"
+                                  : "skipped: gradients: finite_difference";
+    } else if (!ls.feasible || ls.x.empty()) {
+      is = "skipped: no feasible incumbent";
+    } else if (!t->budget_left()) {
+      is = "skipped: no budget left";
+    } else {
+      const std::vector<double> yi = t->ToY(ls.x);
+      std::vector<double> df, dg;
+      t->set_exact_only(true);
+      if (!t->Gradients(yi.data(), &df, &dg)) {
+        is = "skipped: not differentiable at the incumbent (" + t->last_gradient_reason() + ")";
+      } else {
+        std::vector<double> lo_y(n), hi_y(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          const double r = kTrust * (t->yhi()[i] - t->ylo()[i]);
+          lo_y[i] = std::max(t->ylo()[i], yi[i] - r);
+          hi_y[i] = std::min(t->yhi()[i], yi[i] + r);
+        }
+        std::size_t iit = 0;
+        try {
+          is = RunIpopt(t, yi, o, &iit, nullptr, &lo_y, &hi_y);
+          if (!t->last_gradient_reason().empty())
+            is += " (handed over: " + t->last_gradient_reason() + ")";
+        } catch (const std::exception& e) {
+          is = std::string("failed: ") + e.what();
+        }
+        *iterations += iit;
+      }
+      t->set_exact_only(false);
+    }
+    stages->push_back(t->EndStage("ipopt", b, "ipopt (exact gradients)", is));
+    status << "; ipopt " << b << ": " << is;
+  }
+  return status.str();
+}
+
+}  // namespace optim_internal
+}  // namespace wedgeshift
