@@ -12,13 +12,14 @@
 //  2. local, per basin: the best `starts` distinct points of the initial point and the samples
 //     (feasible first by objective, then by violation; distinct: RMS distance in the unit box
 //     >= kDistinct from the ones already chosen), each polished by a derivative-free local
-//     method with the constraints (AUGLAG around BOBYQA by default, OptimOptions::auto_local),
-//     within its share of max_evaluations.
+//     method with the constraints (COBYLA by default, OptimOptions::auto_local; AUGLAG around
+//     one without constraint support, e.g. BOBYQA), within its share of max_evaluations.
 //  3. ipopt, per basin: only where the metrics are differentiable at that basin's incumbent
 //     (an exact gradient on the same event path as the plain run: Tracker's "another path"
 //     check), Ipopt with exact gradients only, in a trust box of ±kTrust of each range around
 //     the incumbent; at the first point it cannot differentiate it stops (hands over) instead
-//     of walking on with differences. It gets what the local stage left of the basin's budget.
+//     of walking on with differences. It gets at most kIpoptShare of the basin's budget and
+//     kIpoptIterations iterations.
 //
 // A basin's stages depend only on its start and the seed, so `starts` k evaluates every point
 // `starts` 1 does (plus the other basins): never a worse answer. The answer is the best
@@ -41,9 +42,12 @@ constexpr double kDistinct = 0.15;
 // Ipopt's trust box around the incumbent, fraction of each variable's range (either side):
 // small enough that a step stays on the incumbent's event path more often than not.
 constexpr double kTrust = 0.05;
-// Share of a basin's budget the local stage may spend when Ipopt follows (the rest is
-// Ipopt's; a local stage that converges earlier leaves more).
+// Share of a basin's budget the local stage may spend when Ipopt follows, and Ipopt's share
+// at most (measured: on the 1->2 problem an uncapped Ipopt stage spent 179 evaluations and 52
+// sensitivity runs, 2.3 s CPU, for 0.03 % of objective; its useful steps come first).
 constexpr double kLocalShare = 0.8;
+constexpr double kIpoptShare = 0.2;
+constexpr std::size_t kIpoptIterations = 15;
 
 struct Candidate {
   std::vector<double> y;
@@ -115,7 +119,7 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
   }
 
   const bool ipopt_possible = o.gradients == "exact" && t->exact();
-  const std::string local = o.auto_local.empty() ? "LN_BOBYQA" : o.auto_local;
+  const std::string local = o.auto_local.empty() ? kAutoLocal : o.auto_local;
   for (std::size_t b = 0; b < chosen.size(); ++b) {
     const std::vector<double>& ys = cand[chosen[b]].y;
     t->set_start(b);
@@ -139,7 +143,8 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
     status << "; local " << b << ": " << s;
 
     // 3. Ipopt with exact gradients, where the metrics are differentiable at the incumbent.
-    t->set_budget(basin_end);
+    t->set_budget(std::min(basin_end,
+                           t->spent() + static_cast<std::size_t>(kIpoptShare * o.max_evaluations)));
     t->BeginStage();
     std::string is;
     if (!ipopt_possible) {
@@ -163,8 +168,10 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
           hi_y[i] = std::min(t->yhi()[i], yi[i] + r);
         }
         std::size_t iit = 0;
+        OptimOptions io = o;
+        io.max_iterations = std::min(o.max_iterations, kIpoptIterations);
         try {
-          is = RunIpopt(t, yi, o, &iit, nullptr, &lo_y, &hi_y);
+          is = RunIpopt(t, yi, io, &iit, nullptr, &lo_y, &hi_y);
           if (!t->last_gradient_reason().empty())
             is += " (handed over: " + t->last_gradient_reason() + ")";
         } catch (const std::exception& e) {

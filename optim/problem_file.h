@@ -102,6 +102,7 @@ struct SolverSection {
   std::string name = "auto";
   int max_evaluations = 400;
   int samples = 0;
+  std::string local;  // auto's local method; empty: the default (optim/auto_solver.cc)
   int max_iterations = 50;
   double tol = 1e-4;
   double constraint_tol = 1e-6;
@@ -122,6 +123,9 @@ struct SolverSection {
                    "(a gradient stencil begun under the cap is completed)", false});
     a->Visit(Count{"samples", &samples, 0, 1000000,
                    "auto: points of the space-filling stage (0: 12 per variable)", false});
+    a->Visit(Text{"local", &local,
+                  "auto: the NLopt algorithm of the local polish (default LN_COBYLA; LN_BOBYQA "
+                  "runs inside AUGLAG)", false});
     a->Visit(Count{"max_iterations", &max_iterations, 0, 100000, "Ipopt iterations", false});
     a->Visit(Quantity{"tol", &tol, kUnit, 1e-12, 1.0,
                       "Ipopt tol; NLopt relative tolerance on f and x", false});

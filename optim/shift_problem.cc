@@ -2,6 +2,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -19,6 +20,7 @@
 #include "core/common/config_check.h"
 #include "core/common/error.h"
 #include "core/sim/gradient.h"
+#include "optim/solver.h"
 
 namespace wedgeshift {
 
@@ -62,6 +64,13 @@ void ProblemFile::Validate(const std::string& where) const {
     throw InputError(FieldWhere(where, "solver.name") + ": '" + solver.name +
                      "' is not a solver; allowed: auto, ipopt, nlopt:<ALGORITHM> (e.g. "
                      "nlopt:LN_BOBYQA)");
+  if (!solver.local.empty()) {
+    const std::vector<std::string> names = NloptAlgorithmNames();
+    if (std::find(names.begin(), names.end(), solver.local) == names.end())
+      throw InputError(FieldWhere(where, "solver.local") + ": '" + solver.local +
+                       "' is not an NLopt algorithm" + DidYouMean(solver.local, names) +
+                       "; allowed: " + JoinList(names));
+  }
 }
 
 namespace {

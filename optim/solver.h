@@ -25,7 +25,7 @@ struct OptimOptions {
   // auto: points of the space-filling stage (0: kAutoSamplesPerVariable per variable).
   std::size_t samples = 0;
   // auto: the local method of its polish stage (an NLopt name without "nlopt:"; AUGLAG around
-  // it when it has no constraint support). Empty: LN_BOBYQA (measured, optim/README.md).
+  // it when it has no constraint support). Empty: kAutoLocal.
   std::string auto_local;
   // NLopt derivative-free algorithms' first step, fraction of each range (0: NLopt's default;
   // auto's polish uses 0.1 when 0).
@@ -124,6 +124,8 @@ OptimResult Optimise(NlpProblem* problem, const OptimOptions& options,
 // auto: the space-filling stage's default size (measured, optim/README.md "solver: auto").
 constexpr std::size_t kAutoSamplesPerVariable = 12;
 constexpr std::size_t kAutoBasins = 2;
+// auto's local method (measured against LN_BOBYQA inside AUGLAG, optim/README.md).
+constexpr const char* kAutoLocal = "LN_COBYLA";
 
 // `count` seeded Latin-hypercube points in the box [lo, hi] (the multi-start points).
 std::vector<std::vector<double>> LatinHypercube(std::size_t count, const std::vector<double>& lo,

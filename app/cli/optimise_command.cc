@@ -125,6 +125,7 @@ OptimiseOutcome OptimiseOne(const OptimiseArgs& args, std::ostream& out, bool sh
   o.solver = args.solver.empty() ? pf.solver.name : args.solver;
   CheckSolverName(o.solver, args.solver.empty() ? args.problem + ": solver.name" : "--solver");
   o.samples = static_cast<std::size_t>(args.samples > 0 ? args.samples : pf.solver.samples);
+  o.auto_local = pf.solver.local;  // checked by LoadProblemFile
   o.max_evaluations = static_cast<std::size_t>(args.max_evaluations > 0 ? args.max_evaluations
                                                                         : pf.solver.max_evaluations);
   o.max_iterations = static_cast<std::size_t>(pf.solver.max_iterations);

@@ -34,7 +34,4 @@ constraints:
   - {metric: shift.engine_flare_rpm, max: 300}   # rpm
   - {metric: shift.tie_up_torque_Nm, max: 100}   # N·m
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}   # N
-solver:
-  name: nlopt:LN_BOBYQA
-  max_evaluations: 60
-  tol: 1e-3
+# No solver section: the default, solver auto (optim/README.md), with its default budget.

@@ -38,8 +38,4 @@ constraints:
   - {metric: shift.engine_flare_rpm, max: 300}       # rpm
   - {metric: shift.tie_up_torque_Nm, max: 100}       # N·m, both clutches carrying torque
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}   # N
-solver:
-  name: nlopt:LN_BOBYQA   # best here (README table); ipopt and others via --solver
-  max_evaluations: 150
-  max_iterations: 30
-  tol: 1e-3
+# No solver section: the default, solver auto (optim/README.md), with its default budget.

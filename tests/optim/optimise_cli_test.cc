@@ -242,6 +242,47 @@ TEST_F(OptimiseCli, ExactGradientsByDefaultWithTheirCostInTheSummary) {
   EXPECT_NE(r.out.find("exact gradients"), std::string::npos) << r.out;
 }
 
+// Issue 22: no --solver and no solver section is auto; summary.json has every stage with its
+// best point, cost and time.
+TEST_F(OptimiseCli, DefaultIsAutoWithEveryStageInTheSummary) {
+  const CliRun r = Run("optimise data/optim/upshift_1_2_slope_a.yaml --samples 12 "
+                       "--max-evaluations 25 --starts 2 --jobs 2 --out auto");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json s = Json("auto/summary.json");
+  EXPECT_EQ(s["solver"], "auto");
+  EXPECT_TRUE(s["feasible"].get<bool>());
+  EXPECT_LT(s["after"]["objective"].get<double>(), s["before"]["objective"].get<double>());
+  const std::vector<std::string> expected = {"sample", "local", "ipopt", "local", "ipopt"};
+  ASSERT_EQ(s["stages"].size(), expected.size()) << s["stages"];
+  int evaluations = 0;
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    const nlohmann::json& st = s["stages"][k];
+    EXPECT_EQ(st["stage"], expected[k]);
+    for (const char* key : {"method", "status", "evaluations", "exact_gradients", "wall_time_s",
+                            "cpu_time_s", "feasible"})
+      EXPECT_TRUE(st.contains(key)) << key << " " << st;
+    if (st["feasible"].get<bool>()) {
+      EXPECT_EQ(st["best_point"].size(), 6u);
+      EXPECT_GE(st["objective"].get<double>(), s["after"]["objective"].get<double>() - 1e-12);
+    }
+    evaluations += st["evaluations"].get<int>();
+  }
+  EXPECT_EQ(s["stages"][0]["evaluations"].get<int>(), 12);
+  EXPECT_EQ(evaluations + 1, s["evaluations"].get<int>());  // + the initial point
+}
+
+// Issue 22: multi-start on the 14-variable benchmark problem never errors (it died with "nlopt
+// invalid argument" at 8 starts) and writes the output folder.
+TEST_F(OptimiseCli, ManyStartsOnARichProblemNeverError) {
+  const CliRun r = Run("optimise data/optim/benchmark/upshift_1_2_full.yaml --solver "
+                       "nlopt:LN_BOBYQA --starts 8 --max-evaluations 6 --jobs 2 --out many");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json s = Json("many/summary.json");
+  EXPECT_EQ(s["stages"].size(), 8u);
+  EXPECT_EQ(s["failed_starts"].get<int>(), 0) << s["status"];
+  EXPECT_TRUE(fs::exists(dir_ / "many/calibration.yaml"));
+}
+
 TEST_F(OptimiseCli, RerunResumesFromTheEvaluationCache) {
   ASSERT_EQ(Run(Short(20) + " --out opt").code, 0);
   const nlohmann::json first = Json("opt/summary.json");
@@ -278,6 +319,8 @@ TEST_F(OptimiseCli, InfeasibleProblemEndsInfeasibleNamingTheConstraint) {
 }
 
 TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
+  const std::string kNoSolver =
+      "# No solver section: the default, solver auto (optim/README.md), with its default budget.";
   const std::string good = ReadText(dir_ / "data/optim/upshift_1_2_slope_a.yaml");
   struct Case {
     std::string from, to;
@@ -296,10 +339,13 @@ TEST_F(OptimiseCli, BadProblemFilesGiveOneLineErrors) {
        {"bad.yaml", "scenario", "no such file"}},
       {"{metric: shift.peak_current_A, max: 4}", "{metric: shift.peak_current_A}",
        {"bad.yaml", "constraints[1]", "max, min or both"}},
-      {"name: nlopt:LN_BOBYQA", "name: snopt", {"bad.yaml", "solver.name", "ipopt, nlopt"}},
-      {"max_evaluations: 150", "max_evaluations: 0", {"bad.yaml", "solver.max_evaluations", "range"}},
-      {"tol: 1e-3", "tol: 1e-3\n  gradients: exactly",
+      // The shipped file has no solver section (issue 22: auto by default); add a bad one.
+      {kNoSolver, "solver: {name: snopt}", {"bad.yaml", "solver.name", "auto, ipopt, nlopt"}},
+      {kNoSolver, "solver: {max_evaluations: 0}", {"bad.yaml", "solver.max_evaluations", "range"}},
+      {kNoSolver, "solver: {gradients: exactly}",
        {"bad.yaml", "solver.gradients", "allowed: exact, finite_difference"}},
+      {kNoSolver, "solver: {local: LN_BOBYQ}",
+       {"bad.yaml", "solver.local", "did you mean LN_BOBYQA"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.to);
