@@ -128,6 +128,9 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   ProblemFile pf = LoadProblemFile(args.problem);
   OptimOptions o;
   o.solver = args.solver.empty() ? pf.solver.name : args.solver;
+  CheckSolverName(o.solver, args.solver.empty() ? args.problem + ": solver.name" : "--solver");
+  o.samples = static_cast<std::size_t>(args.samples > 0 ? args.samples : pf.solver.samples);
+  o.auto_local = pf.solver.local;  // checked by LoadProblemFile
   o.max_evaluations = static_cast<std::size_t>(args.max_evaluations > 0 ? args.max_evaluations
                                                                         : pf.solver.max_evaluations);
   o.max_iterations = static_cast<std::size_t>(pf.solver.max_iterations);
@@ -165,7 +168,11 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
                      " failed the checksum (torn or altered) and will be recomputed\n");
 
   // The budget: the ETA is an upper bound.
-  const long budget = static_cast<long>(o.max_evaluations * o.starts);
+  const std::size_t starts = o.starts > 0 ? o.starts : o.solver == "auto" ? kAutoBasins : 1;
+  const long budget = static_cast<long>(
+      o.max_evaluations * starts + (o.solver != "auto"   ? 0
+                                    : o.samples > 0     ? o.samples
+                                                        : kAutoSamplesPerVariable * problem.num_variables()));
   ProgressFn report_progress;
   HistoryRow last;
   if (observer.progress) {
@@ -230,6 +237,30 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   s["wall_time_s"] = r.wall_time_s;
   s["cpu_time_s"] = r.cpu_time_s;
   s["jobs"] = jobs;
+  // Per stage (auto's sample / local / ipopt, or each start): its best point, cost and time.
+  s["failed_starts"] = r.failed_starts;
+  nlohmann::ordered_json stages = nlohmann::ordered_json::array();
+  const auto vnames = problem.variable_names();
+  for (const StageResult& st : r.stages) {
+    nlohmann::ordered_json e;
+    e["stage"] = st.name;
+    e["start"] = st.start;
+    e["method"] = st.method;
+    e["status"] = st.status;
+    e["evaluations"] = st.evaluations;
+    e["exact_gradients"] = st.exact_gradients;
+    e["wall_time_s"] = st.wall_time_s;
+    e["cpu_time_s"] = st.cpu_time_s;
+    e["feasible"] = st.feasible;
+    if (st.value.ok) e["objective"] = st.value.f;
+    if (!st.x.empty()) {
+      nlohmann::ordered_json bx = nlohmann::ordered_json::object();
+      for (std::size_t i = 0; i < st.x.size(); ++i) bx[vnames[i]] = st.x[i];
+      e["best_point"] = bx;
+    }
+    stages.push_back(e);
+  }
+  s["stages"] = stages;
   s["objective_definition"] = "sum over operating points and terms of weight * metric / reference";
   s["before"] = PointJson(problem, r.x0, r.value0, &before);
   s["after"] = PointJson(problem, x, r.value, &after);

@@ -44,15 +44,22 @@ std::function<int()> AddOptimiseCommand(CLI::App& app) {
       ->required()->check(CLI::ExistingFile);
   sub->add_option("--out", args->out_dir, "output folder (default runs/optim/<problem name>)");
   sub->add_option("--solver", args->solver,
-                  "ipopt or nlopt:ALGORITHM (LN_BOBYQA, LN_COBYLA, LD_SLSQP, LD_MMA, GN_ISRES, "
-                  "GN_DIRECT_L, ...); default: the problem file's solver.name");
+                  "auto (space-filling samples, local polish of the best basins, Ipopt where "
+                  "differentiable), ipopt or nlopt:ALGORITHM (LN_BOBYQA, LN_COBYLA, LD_SLSQP, "
+                  "LD_MMA, GN_ISRES, GN_DIRECT_L, ...); default: the problem file's solver.name "
+                  "(auto without one)");
   sub->add_option("--jobs", args->jobs, "threads evaluating points in parallel (default: every core)")
       ->check(CLI::Range(1, 1024));
   sub->add_option("--max-evaluations", args->max_evaluations,
                   "simulations per start (default: the problem file's solver.max_evaluations)")
       ->check(CLI::Range(1, 10000000));
-  sub->add_option("--starts", args->starts, "multi-start count (default: solver.starts)")
+  sub->add_option("--starts", args->starts,
+                  "multi-start count; auto: the distinct basins polished (default: solver.starts)")
       ->check(CLI::Range(1, 1000));
+  sub->add_option("--samples", args->samples,
+                  "auto: points of the space-filling stage (default: solver.samples; 0 there: "
+                  "12 per variable)")
+      ->check(CLI::Range(1, 10000000));
   sub->add_option("--gradients", args->gradients,
                   "gradients for ipopt and the LD_ algorithms: exact (sensitivities; differences "
                   "where not differentiable) or finite_difference; default: solver.gradients");
