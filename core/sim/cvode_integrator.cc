@@ -12,11 +12,11 @@
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "core/common/error.h"
 #include "core/sim/cvode_support.h"
+#include "core/sim/dense_linear_solver.h"
 #include "core/sim/serial_vector_ops.h"
 
 namespace wedgeshift {
@@ -116,7 +116,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   if (!(t_end > t0)) throw InputError("t_end_s must be greater than the start time");
 
   // Only the breakpoints strictly inside (t0, t_end) matter; the end is a stop of its own.
-  const double eps_t = 1e-12 * std::max(1.0, std::abs(t_end));
+  const double eps_t = cvode_support::StopTolerance(t_end);
   breakpoints.erase(std::remove_if(breakpoints.begin(), breakpoints.end(),
                                    [&](double b) { return b <= t0 + eps_t || b >= t_end - eps_t; }),
                     breakpoints.end());
@@ -167,8 +167,10 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     Check(CVodeQuadSVtolerances(s.mem, options.rtol, s.abstolQ), "CVodeQuadSVtolerances", data);
     Check(CVodeSetQuadErrCon(s.mem, SUNTRUE), "CVodeSetQuadErrCon", data);
   }
-  s.A = SUNDenseMatrix(m, m, s.ctx);
-  s.LS = SUNLinSol_Dense(s.y, s.A, s.ctx);
+  s.A = NewCompiledDenseMatrix(m, m, s.ctx);  // core/sim/dense_linear_solver.h
+  if (!s.A) throw SimulationError("could not allocate the Newton matrix");
+  s.LS = NewCompiledDenseSolver(s.y, s.A, s.ctx);
+  if (!s.LS) throw SimulationError("could not allocate the dense linear solver");
   Check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver", data);
   Check(CVodeSetJacFn(s.mem, JacCallback), "CVodeSetJacFn", data);
   Check(CVodeSetMaxOrd(s.mem, options.max_order), "CVodeSetMaxOrd", data);
@@ -271,6 +273,32 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   emit(t0);
   if (sampling) sample_index = 1;
 
+  // In a model whose time inputs are continuous (OdeSystem::InputsContinuousInTime: piecewise-
+  // linear profiles, whose knots are kinks; pchip would be C¹ and need no stop at all), a
+  // switch (the model's OnRoots or OnBreakpoint at t) that changes neither the state, nor the
+  // right-hand side (within rounding), nor the root functions at t is no discontinuity: a
+  // kink of a piecewise-linear command. The run then goes on with CVODE's step and order
+  // history instead of a CVodeReInit at order 1 (issue 24). At a root CVODE's last step may
+  // reach past t, so the RHS there must be the same function: the unchanged root functions
+  // say no mode switched (every mode switch of the models changes a root function).
+  std::vector<double> x_minus(n), f_minus(n), f_plus(n);
+  std::vector<double> g_minus(std::max(nroots, 1)), g_plus(std::max(nroots, 1));
+  auto jumps = [&](double te, const std::function<void()>& apply) {
+    if (options.restart_at_kinks || !system.InputsContinuousInTime()) {
+      apply();
+      return true;
+    }
+    x_minus.assign(data.full.begin(), data.full.end());
+    system.Rhs(te, y, f_minus.data());
+    if (nroots > 0) system.Roots(te, y, g_minus.data());
+    apply();
+    if (!std::equal(x_minus.begin(), x_minus.end(), data.full.begin())) return true;
+    system.Rhs(te, y, f_plus.data());
+    if (nroots > 0) system.Roots(te, y, g_plus.data());
+    return !cvode_support::ContinuousWithinRounding(f_minus.data(), f_plus.data(), n) ||
+           !std::equal(g_minus.begin(), g_minus.end(), g_plus.begin());
+  };
+
   double t = t0;
   std::size_t next_bp = 0;
   Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
@@ -298,16 +326,27 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     }
     sync();
     last_good.assign(data.full.begin(), data.full.end());
+    // A root within rounding of the stop is at the stop (issue 20 §5): CVODE's root time may
+    // lie a few ulps either side of a breakpoint or t_end at the same instant (0.01 + 0.1
+    // against 0.11); restarting there and then asking for the stop would be a stop behind t
+    // or an empty interval.
+    const bool at_stop = flag == CV_TSTOP_RETURN || t >= stop - eps_t;
+    bool restart_now = false;
     if (flag == CV_ROOT_RETURN) {
       CVodeGetRootInfo(s.mem, dirs.data());
       ++base.events;
-      system.OnRoots(t, y, dirs.data());
-      restart(t);
-      Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", data);
-      continue;
+      restart_now = jumps(t, [&] { system.OnRoots(t, y, dirs.data()); });
+      if (!at_stop) {
+        if (restart_now) {
+          restart(t);
+          Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", data);
+        } else {
+          ++base.continued;
+        }
+        continue;
+      }
     }
-    // CV_SUCCESS at a sample time, or CV_TSTOP_RETURN at the stop time.
-    const bool at_stop = (flag == CV_TSTOP_RETURN) || std::abs(t - stop) <= eps_t;
+    // CV_SUCCESS at a sample time, or the stop time.
     if (sampling && !at_stop) {
       emit(t);
       ++sample_index;
@@ -324,8 +363,12 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     if (next_bp + 1 == breakpoints.size() && last_emitted < t - eps_t) emit(t);
     if (next_bp + 1 == breakpoints.size()) break;
     ++next_bp;
-    system.OnBreakpoint(t, y);
-    restart(t);
+    restart_now = jumps(t, [&] { system.OnBreakpoint(t, y); }) || restart_now;
+    if (restart_now) {
+      restart(t);
+    } else {
+      ++base.continued;
+    }
     Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
   }
   *stats_out = current();

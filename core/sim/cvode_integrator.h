@@ -1,7 +1,8 @@
 #pragma once
 // The one place that talks to CVODES: BDF + Newton + dense direct solver with the system's
-// own (AutoDiff) Jacobian, root finding for the non-smooth points and a stop + re-init at
-// every input breakpoint and every event.
+// own (AutoDiff) Jacobian, root finding for the non-smooth points, a stop at every input
+// breakpoint and a re-init where the state or the right-hand side jumps (an event, a mode
+// switch); a kink of a piecewise-linear input is a stop only.
 #include <functional>
 #include <vector>
 
@@ -19,7 +20,8 @@ struct SolverStats {
   long error_test_failures = 0;
   long convergence_failures = 0;
   long events = 0;       // roots handled (mode switches)
-  long restarts = 0;     // CVodeReInit calls (events + breakpoints)
+  long restarts = 0;     // CVodeReInit calls (events + breakpoints where x or ẋ jumps)
+  long continued = 0;    // events + breakpoints with no jump: a stop, CVODE's history kept
 };
 
 // Called at every sample time with the state there; `after_event` samples are extra rows at an
@@ -28,7 +30,8 @@ using SampleObserver = std::function<void(double t, const double* x)>;
 
 // Integrates from t0 to t_end. x holds x(t0) on entry and x(t_end) on return. Samples at
 // t0, t0 + dt, ... t_end (dt <= 0: only t_end). Breakpoints (any order, outside (t0, t_end)
-// ignored) are stop times with a restart. options.max_steps is the step budget of the whole
+// ignored) are stop times, with a restart if the model's OnBreakpoint makes x or ẋ jump;
+// breakpoints, roots and t_end closer than 1e-12 max(1, |t_end|) are one instant. options.max_steps is the step budget of the whole
 // call (all CVode calls and restarts together).
 //
 // Throws SimulationError with CVODE's flag and the time on failure; a used-up budget says

@@ -3,8 +3,11 @@
 // need around CVODE's C interface: the errors its callbacks and its own handler leave, the
 // guard that keeps exceptions out of C (STYLE.md), the check that turns a failed call into one
 // SimulationError naming the call and the first cause, times in messages, and the counters.
+#include <algorithm>
+#include <cmath>
 #include <exception>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -51,6 +54,26 @@ inline std::string FormatTime(double t) {
   std::ostringstream o;
   o << std::setprecision(6) << t;
   return o.str();
+}
+
+// Times closer than this are one instant (s): breakpoints, stop times, samples and the root
+// times CVODE returns (which may lie a few ulps either side of a breakpoint at the same
+// instant: 0.01 + 0.1 against a t_end_s of 0.11) are coalesced within it (issue 20 §5), and
+// CVODE is never asked to integrate over a shorter interval (its CV_TOO_CLOSE).
+inline double StopTolerance(double t_end) { return 1e-12 * std::max(1.0, std::abs(t_end)); }
+
+// The right-hand side is continuous across a switch at one (t, x) when the values before and
+// after agree within rounding (64 ulps of their size, elementwise): a knot of a piecewise-
+// linear command, a phase whose commands start where the last one ended. Then the run goes on
+// with CVODE's step and order history (a stop, no CVodeReInit at order 1): only a jump of the
+// state or of the right-hand side needs the restart (issue 24).
+inline bool ContinuousWithinRounding(const double* f_minus, const double* f_plus, int n) {
+  constexpr double kUlps = 64.0 * std::numeric_limits<double>::epsilon();
+  for (int i = 0; i < n; ++i) {
+    const double d = std::abs(f_plus[i] - f_minus[i]);
+    if (!(d <= kUlps * (std::abs(f_plus[i]) + std::abs(f_minus[i])))) return false;  // NaN too
+  }
+  return true;
 }
 
 // Adds the counters of the CVODE session since its last (re)initialisation.

@@ -26,6 +26,12 @@ class OdeSystem {
   virtual bool OnRoots(double t, double* x, const int* dirs) = 0;
   // Re-evaluate modes from the state after a restart at a breakpoint (inputs kinked).
   virtual void OnBreakpoint(double /*t*/, const double* /*x*/) {}
+  // True when every input the right-hand side reads as a function of t is continuous in t
+  // (piecewise-linear Profiles: a breakpoint or a kink is a kink, never a step). Only then may
+  // the integrator treat a switch that changes neither x, nor f(t, x), nor the root functions
+  // as a stop without a restart (core/sim/cvode_integrator.h); false (the default): every
+  // breakpoint and every root restarts CVODE.
+  virtual bool InputsContinuousInTime() const { return false; }
 };
 
 }  // namespace wedgeshift

@@ -64,6 +64,7 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   void Roots(double t, const double* x, double* g) override;
   bool OnRoots(double t, double* x, const int* dirs) override;
   void OnBreakpoint(double t, const double* x) override;
+  bool InputsContinuousInTime() const override { return true; }  // piecewise-linear Profiles
 
   // Sensitivities (issue 7): the same Eval, roots, reset maps and signals on SensAD scalars.
   void RhsAD(double t, const SensAD* x, SensAD* xdot) override { Eval<SensAD>(t, x, xdot); }

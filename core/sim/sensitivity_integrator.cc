@@ -4,7 +4,6 @@
 #include <cmath>
 #include <string>
 
-#include <Eigen/Dense>
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -14,6 +13,7 @@
 #include "core/common/error.h"
 #include "core/common/parameter_seed.h"
 #include "core/sim/cvode_support.h"
+#include "core/sim/dense_linear_solver.h"
 #include "core/sim/serial_vector_ops.h"
 
 namespace wedgeshift {
@@ -36,9 +36,11 @@ struct Data : cvode_support::Errors {
   std::vector<char>* read = nullptr;
   double rtol = 0.0;
   std::vector<double> abstol;  // per entry of Y
-  // The Newton matrix I − γJ of the ODE states, LU-factored with partial pivoting.
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  Eigen::MatrixXd Minv;                 // (I − γJ)⁻¹
+  // The Newton matrix I − γJ of the ODE states, LU-factored with partial pivoting (the
+  // compiled kernel of core/sim/dense_linear_solver.h, the plain integrator's).
+  std::vector<double> lu;               // m × m factors, column-major
+  std::vector<sunindextype> pivots;
+  std::vector<double> Minv;             // (I − γJ)⁻¹, column-major
   std::vector<double> work;             // one group
 };
 
@@ -129,15 +131,23 @@ SUNLinearSolver_ID BlockId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 int BlockSetup(SUNLinearSolver S, SUNMatrix A) {
   auto* d = static_cast<Data*>(S->content);
   const int m = d->m;
-  d->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), m, m));
-  const Eigen::MatrixXd& lu = d->lu.matrixLU();
+  const double* a = SUNDenseMatrix_Data(A);
+  d->lu.assign(a, a + static_cast<std::size_t>(m) * m);
+  d->pivots.resize(m);
+  if (DenseLuFactor(d->lu.data(), m, d->pivots.data()) != 0) return 1;  // recoverable: retry
   for (int i = 0; i < m; ++i)
-    if (!(lu(i, i) != 0.0) || !std::isfinite(lu(i, i))) return 1;  // recoverable: CVODE retries
+    if (!std::isfinite(d->lu[static_cast<std::size_t>(i) * m + i])) return 1;
   // The explicit inverse of the m × m block (m ≈ 10: the solve is then one short column-
   // oriented product per group, which vectorises; the Newton iteration tolerates the
-  // inverse's rounding as it does a stale Jacobian).
-  d->Minv = d->lu.inverse();
-  if (!d->Minv.allFinite()) return 1;
+  // inverse's rounding as it does a stale Jacobian), column by column from the factors.
+  d->Minv.assign(static_cast<std::size_t>(m) * m, 0.0);
+  for (int j = 0; j < m; ++j) {
+    double* col = d->Minv.data() + static_cast<std::size_t>(j) * m;
+    col[j] = 1.0;
+    DenseLuSolve(d->lu.data(), m, d->pivots.data(), col);
+    for (int i = 0; i < m; ++i)
+      if (!std::isfinite(col[i])) return 1;
+  }
   d->work.assign(m, 0.0);
   return 0;
 }
@@ -232,7 +242,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     ParameterSeedScope seeds(params, 0, np, read);
     bps = system.BreakpointsAD();
   }
-  const double eps_t = 1e-12 * std::max(1.0, std::abs(t_end));
+  const double eps_t = cvode_support::StopTolerance(t_end);
   bps.erase(std::remove_if(bps.begin(), bps.end(),
                            [&](const SensAD& b) {
                              return b.value() <= t0 + eps_t || b.value() >= t_end - eps_t;
@@ -291,10 +301,11 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   Check(CVodeInit(s.mem, Rhs, t0, s.y), "CVodeInit", d);
   Check(CVodeWFtolerances(s.mem, ErrorWeights), "CVodeWFtolerances", d);
   Check(CVodeSetUserData(s.mem, &d), "CVodeSetUserData", d);
-  s.A = SUNDenseMatrix(m, m, s.ctx);
+  s.A = NewCompiledDenseMatrix(m, m, s.ctx);  // CVLS's copy and I − γJ, compiled
+  if (!s.A) throw SimulationError("could not allocate the Newton matrix");
   s.LS = SUNLinSolNewEmpty(s.ctx);
-  s.LS->content = &d;
   if (!s.LS) throw SimulationError("could not allocate the sensitivity linear solver");
+  s.LS->content = &d;
   s.LS->ops->gettype = BlockType;
   s.LS->ops->getid = BlockId;
   s.LS->ops->setup = BlockSetup;
@@ -384,6 +395,8 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
     if (flag < 0) Check(flag, "at t = " + FormatTime(t) + " s: CVode", d);
     load();
+    // A root within rounding of the stop is at the stop (issue 20 §5; as in Integrate).
+    const bool at_stop = flag == CV_TSTOP_RETURN || t >= stop - eps_t;
     if (flag == CV_ROOT_RETURN) {
       CVodeGetRootInfo(s.mem, dirs.data());
       ++base.solver.events;
@@ -419,10 +432,11 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       apply_jump(t, dtau);
       if (on_event) on_event(t, dirs.data(), dtau, y, S.data());
       restart(t);
-      Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", d);
-      continue;
+      if (!at_stop) {
+        Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", d);
+        continue;
+      }
     }
-    const bool at_stop = (flag == CV_TSTOP_RETURN) || std::abs(t - stop) <= eps_t;
     if (sampling && !at_stop) {
       emit(t);
       ++sample_index;

@@ -94,6 +94,7 @@ void SolverMetrics(const SolverStats& s, std::vector<Metric>* m) {
   m->push_back({"solver.convergence_failures", double(s.convergence_failures)});
   m->push_back({"solver.events", double(s.events)});
   m->push_back({"solver.restarts", double(s.restarts)});
+  m->push_back({"solver.continued", double(s.continued)});  // switches with no restart
 }
 
 // The shift-metric window of a scenario, [t_cmd, t_cap]; inactive: t_cmd = +inf.

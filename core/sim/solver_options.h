@@ -15,6 +15,11 @@ struct SolverOptions {
   // chosen for the states and energies alone (on the 1→2 shift 1.9× fewer steps); the
   // sensitivities are then as accurate as that step sequence happens to make them.
   bool sensitivity_error_control = true;
+  // Where a switch leaves the state, the right-hand side and the root functions continuous (a
+  // kink of a piecewise-linear command, core/sim/cvode_integrator.h): false = a stop only,
+  // CVODE keeps its step and order history; true = a CVodeReInit at order 1 there too (the
+  // behaviour before issue 24: smaller steps after every kink).
+  bool restart_at_kinks = false;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -28,6 +33,10 @@ struct SolverOptions {
     a->Visit(Count{"max_order", &max_order, 1, 5, "highest BDF order", false});
     a->Visit(Flag{"sensitivity_error_control", &sensitivity_error_control,
                   "error test on the parametric sensitivities of `gradient` runs (default true)",
+                  false});
+    a->Visit(Flag{"restart_at_kinks", &restart_at_kinks,
+                  "re-initialise CVODE at order 1 at every kink of a command too, not only where "
+                  "the state or the right-hand side jumps (default false)",
                   false});
   }
 };
