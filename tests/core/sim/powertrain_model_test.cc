@@ -559,7 +559,10 @@ TEST(PowertrainModel, LaunchInFirstGear) {
   EXPECT_GT(res.stats.rhs_evals, 0);
   EXPECT_GT(res.stats.jac_evals, 0);
   EXPECT_GT(res.stats.nonlinear_iters, 0);
-  EXPECT_GE(res.stats.restarts, 1);  // the throttle breakpoint at 0.1 s
+  // The throttle breakpoint at 0.1 s is a kink of a piecewise-linear profile: a stop that
+  // keeps CVODE's history (issue 24), not a restart.
+  EXPECT_EQ(res.stats.restarts + res.stats.continued, 1);
+  EXPECT_EQ(res.stats.continued, 1);
   EXPECT_GT(res.MetricValue("solver.steps"), 0.0);
 }
 
