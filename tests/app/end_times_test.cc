@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "app/io/overrides.h"
-#include "app/io/scenario_file.h"
+#include "io/overrides.h"
+#include "io/scenario_file.h"
 #include "core/sim/gradient.h"
 #include "core/sim/simulate.h"
 
