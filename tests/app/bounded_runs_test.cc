@@ -113,11 +113,12 @@ TEST(BoundedRuns, StepBudgetCoversTheWholeRunAndNamesTheKey) {
 }
 
 TEST(BoundedRuns, AFailedRunReportsItsRealSolverCounters) {
-  const SimulateOutcome r = Simulate(Load("a_upshift_1_2_slope_a", {"solver.max_steps=1500"}));
+  // (a) needs 1441 steps (issue 24): a budget of 1400 stops it after the launch.
+  const SimulateOutcome r = Simulate(Load("a_upshift_1_2_slope_a", {"solver.max_steps=1400"}));
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.result.stats.steps, 1500);
-  EXPECT_EQ(M(r, "solver.steps"), 1500.0);
-  EXPECT_GT(M(r, "solver.rhs_evals"), 1500.0);
+  EXPECT_EQ(r.result.stats.steps, 1400);
+  EXPECT_EQ(M(r, "solver.steps"), 1400.0);
+  EXPECT_GT(M(r, "solver.rhs_evals"), 1400.0);
   EXPECT_GT(M(r, "solver.jac_evals"), 0.0);
   EXPECT_GT(M(r, "solver.restarts"), 0.0);
   // The partial trajectory and the final values are those of the time reached, not t = 0.

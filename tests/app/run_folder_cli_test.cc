@@ -203,17 +203,17 @@ TEST_F(RunFolderCli, AWriteThatFailsPartWayGivesAFolderThatSaysSo) {
 
 TEST_F(RunFolderCli, AFailedRunPublishesItsPartialFolderWithTheRealCounters) {
   std::string out, err;
-  EXPECT_EQ(Run({"simulate", Scenario("a_upshift_1_2_slope_a"), "--set", "solver.max_steps=1500",
+  EXPECT_EQ(Run({"simulate", Scenario("a_upshift_1_2_slope_a"), "--set", "solver.max_steps=1400",
                  "--out", "run"}, &out, &err), 1);
   EXPECT_NE(out.find("FAILED"), std::string::npos) << out;
-  EXPECT_NE(out.find(" 1500 steps"), std::string::npos) << out;
-  EXPECT_NE(err.find("solver.max_steps = 1500"), std::string::npos) << err;
+  EXPECT_NE(out.find(" 1400 steps"), std::string::npos) << out;
+  EXPECT_NE(err.find("solver.max_steps = 1400"), std::string::npos) << err;
   EXPECT_NE(err.find("partial results in run/"), std::string::npos) << err;
   const nlohmann::json m = nlohmann::json::parse(ReadText(dir_ / "run/metrics.json"));
   EXPECT_EQ(m["completed"], false);
   EXPECT_NE(m["error"].get<std::string>().find("solver.max_steps"), std::string::npos);
-  EXPECT_EQ(m["solver"]["steps"], 1500.0);
-  EXPECT_GT(m["solver"]["rhs_evals"].get<double>(), 1500.0);
+  EXPECT_EQ(m["solver"]["steps"], 1400.0);
+  EXPECT_GT(m["solver"]["rhs_evals"].get<double>(), 1400.0);
   // As many rows as the summary line says.
   const std::size_t samples = std::stoul(out.substr(out.find("FAILED, ") + 8));
   EXPECT_GT(samples, 1000u);
