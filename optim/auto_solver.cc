@@ -12,8 +12,10 @@
 //  2. local, per basin: the best `starts` distinct points of the initial point and the samples
 //     (feasible first by objective, then by violation; distinct: RMS distance in the unit box
 //     >= kDistinct from the ones already chosen), each polished by a derivative-free local
-//     method with the constraints (COBYLA by default, OptimOptions::auto_local; AUGLAG around
-//     one without constraint support, e.g. BOBYQA), within its share of max_evaluations.
+//     method with the constraints (kAutoLocal, BOBYQA inside AUGLAG, by default;
+//     OptimOptions::auto_local), with NLopt's own first step (its larger steps hop between
+//     event-path basins: measured better than 0.1 of the range on the 1->2 problems), within
+//     its share of max_evaluations.
 //  3. ipopt, per basin: only where the metrics are differentiable at that basin's incumbent
 //     (an exact gradient on the same event path as the plain run: Tracker's "another path"
 //     check), Ipopt with exact gradients only, in a trust box of ±kTrust of each range around
@@ -131,7 +133,7 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
     std::size_t it = 0;
     std::string s;
     OptimOptions lo = o;
-    lo.initial_step = o.initial_step > 0 ? o.initial_step : 0.1;
+    lo.initial_step = o.initial_step;
     try {
       s = RunNlopt(t, ys, lo, local, &it);
     } catch (const std::exception& e) {

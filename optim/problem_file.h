@@ -124,8 +124,8 @@ struct SolverSection {
     a->Visit(Count{"samples", &samples, 0, 1000000,
                    "auto: points of the space-filling stage (0: 12 per variable)", false});
     a->Visit(Text{"local", &local,
-                  "auto: the NLopt algorithm of the local polish (default LN_COBYLA; LN_BOBYQA "
-                  "runs inside AUGLAG)", false});
+                  "auto: the NLopt algorithm of the local polish (default LN_BOBYQA, inside AUGLAG; "
+                  "e.g. LN_COBYLA)", false});
     a->Visit(Count{"max_iterations", &max_iterations, 0, 100000, "Ipopt iterations", false});
     a->Visit(Quantity{"tol", &tol, kUnit, 1e-12, 1.0,
                       "Ipopt tol; NLopt relative tolerance on f and x", false});

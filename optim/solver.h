@@ -27,8 +27,7 @@ struct OptimOptions {
   // auto: the local method of its polish stage (an NLopt name without "nlopt:"; AUGLAG around
   // it when it has no constraint support). Empty: kAutoLocal.
   std::string auto_local;
-  // NLopt derivative-free algorithms' first step, fraction of each range (0: NLopt's default;
-  // auto's polish uses 0.1 when 0).
+  // NLopt derivative-free algorithms' first step, fraction of each range (0: NLopt's default).
   double initial_step = 0.0;
   std::size_t max_iterations = 50;    // Ipopt iterations
   double tol = 1e-4;               // Ipopt tol; NLopt relative tolerance on f and x
@@ -125,7 +124,7 @@ OptimResult Optimise(NlpProblem* problem, const OptimOptions& options,
 constexpr std::size_t kAutoSamplesPerVariable = 12;
 constexpr std::size_t kAutoBasins = 2;
 // auto's local method (measured against LN_BOBYQA inside AUGLAG, optim/README.md).
-constexpr const char* kAutoLocal = "LN_COBYLA";
+constexpr const char* kAutoLocal = "LN_BOBYQA";
 
 // `count` seeded Latin-hypercube points in the box [lo, hi] (the multi-start points).
 std::vector<std::vector<double>> LatinHypercube(std::size_t count, const std::vector<double>& lo,
