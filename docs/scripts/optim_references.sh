@@ -4,7 +4,8 @@
 # metrics change (the physics issue moves them), then paste the printed CSV into references.csv.
 #
 # usage: docs/scripts/optim_references.sh BUILD_DIR [SCALE]     (from the source tree)
-#   SCALE (default 1) multiplies the long run's budget (the 2 s dyno problems use SCALE/4).
+#   SCALE (default 1) multiplies the long run's budget (the 15 % and 30 % dyno problems get a
+#   quarter of it: about 16 ms CPU per simulation against 6 ms).
 #
 # Per problem, the reference is the best feasible objective of
 #   1. a long global run of the project's own strategy: `optimise --solver auto` with
