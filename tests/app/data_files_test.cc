@@ -62,10 +62,12 @@ TEST(DataFiles, EveryYamlFileIsInAKnownFolder) {
   for (const auto& e : fs::recursive_directory_iterator(kData)) {
     if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;
     ++n;
-    const std::string folder = e.path().parent_path().filename().string();
+    // data/<folder>/x.yaml, or the optimiser's benchmark problems in data/optim/benchmark/
+    // (tests/optim/shift_problem_test.cc loads them).
+    const fs::path rel = fs::relative(e.path().parent_path(), kData);
+    const std::string folder = rel == fs::path("optim/benchmark") ? "optim" : rel.string();
     EXPECT_NE(std::find(known.begin(), known.end(), folder), known.end())
         << e.path() << " is in no folder this test loads";
-    EXPECT_EQ(e.path().parent_path().parent_path(), kData) << e.path();
   }
   EXPECT_GE(n, 13);
 }
