@@ -17,9 +17,12 @@ struct SolverOptions {
   bool sensitivity_error_control = true;
   // Where a switch leaves the state, the right-hand side and the root functions continuous (a
   // kink of a piecewise-linear command, core/sim/cvode_integrator.h): false = a stop only,
-  // CVODE keeps its step and order history; true = a CVodeReInit at order 1 there too (the
-  // behaviour before issue 24: smaller steps after every kink).
-  bool restart_at_kinks = false;
+  // CVODE keeps its step and order history (14 % cheaper per 1→2 shift); true = a CVodeReInit
+  // at order 1 there too. Default true: continuing moves results within the solver tolerance,
+  // but the sensitivity integrator still restarts at every switch, and with the two
+  // disagreeing the shipped dyno fit ended in a wrong basin (s² 9.2 instead of 0.91); sampled
+  // jerk also moved more (issue 24 note).
+  bool restart_at_kinks = true;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -36,7 +39,8 @@ struct SolverOptions {
                   false});
     a->Visit(Flag{"restart_at_kinks", &restart_at_kinks,
                   "re-initialise CVODE at order 1 at every kink of a command too, not only where "
-                  "the state or the right-hand side jumps (default false)",
+                  "the state or the right-hand side jumps (default true; false: 14 % cheaper, "
+                  "results within the solver tolerance)",
                   false});
   }
 };

@@ -156,6 +156,7 @@ TEST(CvodeIntegrator, AKinkAndANoOpRootAreStopsThatKeepTheHistory) {
   SolverOptions opt;
   opt.rtol = 1e-10;
   opt.atol = 1e-12;
+  opt.restart_at_kinks = false;  // the continuation under test (the default restarts)
   KinkedRamp sys;
   std::vector<double> x{0.0};
   const SolverStats st = Integrate(sys, 0.0, 2.0, x, opt, 0.0, {1.0}, nullptr);

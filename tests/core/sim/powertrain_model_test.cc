@@ -559,10 +559,11 @@ TEST(PowertrainModel, LaunchInFirstGear) {
   EXPECT_GT(res.stats.rhs_evals, 0);
   EXPECT_GT(res.stats.jac_evals, 0);
   EXPECT_GT(res.stats.nonlinear_iters, 0);
-  // The throttle breakpoint at 0.1 s is a kink of a piecewise-linear profile: a stop that
-  // keeps CVODE's history (issue 24), not a restart.
+  // The throttle breakpoint at 0.1 s is a kink of a piecewise-linear profile: by default a
+  // restart (solver.restart_at_kinks); with it off, a stop that keeps CVODE's history (issue
+  // 24: CvodeIntegrator.AKinkAndANoOpRootAreStopsThatKeepTheHistory).
   EXPECT_EQ(res.stats.restarts + res.stats.continued, 1);
-  EXPECT_EQ(res.stats.continued, 1);
+  EXPECT_EQ(res.stats.continued, 0);
   EXPECT_GT(res.MetricValue("solver.steps"), 0.0);
 }
 
