@@ -95,9 +95,10 @@ def main():
         # paths written into the outputs agree.
         out = os.path.relpath(os.path.join(a.out, name), ROOT)
         shutil.rmtree(os.path.join(ROOT, out), ignore_errors=True)
-        store = os.path.join(ROOT, out + ".designs.sqlite")  # design's store beside its folder
-        if os.path.exists(store):
-            os.remove(store)
+        # The stores beside the folder: design's designs.sqlite, optimise's evaluation cache.
+        for store in (out + ".designs.sqlite", out + ".evaluations.csv"):
+            if os.path.exists(os.path.join(ROOT, store)):
+                os.remove(os.path.join(ROOT, store))
         cmd = [tool] + [x.format(out=out) for x in argv]
         r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
         if r.returncode not in (0, 2):
