@@ -369,6 +369,15 @@ class Resolver {
 [[noreturn]] void ThrowUnresolved(const std::string& path, const std::string& problem,
                                   const std::vector<std::string>& candidates);
 
+// Walks *config along `path` for the requested targets; `problem` says why a real parameter
+// was not found (ResolveParameter's message).
+template <class S>
+void Walk(S* config, const std::string& path, Targets targets, std::string* problem) {
+  const std::vector<std::string> segs = SplitParameterPath(path);
+  Resolver resolver(&segs, 0, targets, problem);
+  config->Serialize(&resolver);
+}
+
 }  // namespace parameter_path_internal
 
 // All Quantity paths of `config` ("actuator.alpha_deg", "clutches[0].mu"), in Serialize
@@ -400,14 +409,12 @@ std::vector<std::string> ListAllParameters(
 // InputError for an unknown path, naming the nearest valid paths.
 template <class S>
 ParameterRef ResolveParameter(S* config, const std::string& dotted_path) {
-  const std::vector<std::string> segs = SplitParameterPath(dotted_path);
   ParameterRef ref;
   ref.path = dotted_path;
   std::string problem;
   parameter_path_internal::Targets targets;
   targets.real = &ref;
-  parameter_path_internal::Resolver resolver(&segs, 0, targets, &problem);
-  config->Serialize(&resolver);
+  parameter_path_internal::Walk(config, dotted_path, targets, &problem);
   if (ref.value != nullptr) return ref;
   std::vector<std::string> candidates;
   parameter_path_internal::Lister lister("", true, true, &candidates);
@@ -420,13 +427,11 @@ ParameterRef ResolveParameter(S* config, const std::string& dotted_path) {
 // an integer count" when absent.
 template <class S>
 CountRef ResolveCount(S* config, const std::string& path) {
-  const std::vector<std::string> segs = SplitParameterPath(path);
   CountRef ref;
   std::string problem;
   parameter_path_internal::Targets targets;
   targets.count = &ref;
-  parameter_path_internal::Resolver r(&segs, 0, targets, &problem);
-  config->Serialize(&r);
+  parameter_path_internal::Walk(config, path, targets, &problem);
   if (ref.value == nullptr) throw InputError("parameter '" + path + "' is not an integer count");
   return ref;
 }
@@ -436,13 +441,11 @@ CountRef ResolveCount(S* config, const std::string& path) {
 // you mean ...?); profiles: ..." when absent.
 template <class S>
 ProfileRef ResolveProfile(S* config, const std::string& path) {
-  const std::vector<std::string> segs = SplitParameterPath(path);
   ProfileRef ref;
   std::string problem;
   parameter_path_internal::Targets targets;
   targets.profile = &ref;
-  parameter_path_internal::Resolver r(&segs, 0, targets, &problem);
-  config->Serialize(&r);
+  parameter_path_internal::Walk(config, path, targets, &problem);
   if (ref.value) return ref;
   std::vector<std::string> all, unused;
   parameter_path_internal::Lister lister("", false, true, &unused, true);
