@@ -110,6 +110,30 @@ std::string CalibrationMapsDcmBlocks(const std::string& name,
   if (cs.empty()) return "";
   o << "* " << name << ": maps over throttle (" << cs.size() << " operating points)\n\n";
   const ShiftCalibration& c0 = cs[0];
+  // The calibration-wide thresholds over throttle (a kick-down's slip threshold may differ).
+  struct Scalar {
+    const char* key;
+    const char* what;
+    const char* unit;
+    double (*get)(const ShiftCalibration&);
+  };
+  const Scalar scalars[] = {
+      {"time_limit", "on-coming clutch must lock within this time, over throttle", "s",
+       [](const ShiftCalibration& c) { return c.time_limit; }},
+      {"slip_threshold", "on-coming slip that ends the inertia phase, over throttle", "rpm",
+       [](const ShiftCalibration& c) { return ToKeyUnits(c.slip_threshold, kRpm); }},
+      {"lock_slip", "slip below which a clutch sticks, over throttle", "rpm",
+       [](const ShiftCalibration& c) { return ToKeyUnits(c.lock_slip, kRpm); }},
+  };
+  for (const Scalar& sc : scalars) {
+    std::vector<double> v;
+    for (const ShiftCalibration& c : cs) v.push_back(sc.get(c));
+    o << "KENNLINIE " << name << "." << sc.key << " " << cs.size() << "\n   LANGNAME "
+      << Quote(sc.what) << "\n   EINHEIT_X \"%\"\n   EINHEIT_W " << Quote(sc.unit) << "\n";
+    Values(o, "ST/X", throttle);
+    Values(o, "WERT", v);
+    o << "END\n\n";
+  }
   for (std::size_t p = 0; p < c0.phases.size(); ++p) {
     const std::string ph = c0.phases[p].name;
     std::vector<double> d;

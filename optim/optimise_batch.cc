@@ -1,5 +1,6 @@
 #include "optim/optimise_batch.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -8,10 +9,12 @@
 #include <mutex>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include "io/atomic_dir.h"
 #include "io/input_file.h"
+#include "io/output_files.h"
 #include "io/report_charts.h"
 #include "io/yaml_archive.h"
 #include "core/common/error.h"
@@ -32,9 +35,51 @@ bool IsBatchFile(const std::string& path) {
   }
 }
 
+namespace {
+
+// The metrics of the batch report's columns (before and after, first operating point).
+const char* const kRowMetrics[] = {"shift.completed", "shift.shift_time_s", "shift.jerk_rms_m_s3",
+                                   "shift.peak_current_A", "shift.output_torque_dip_Nm"};
+
+// summary.json's before/after metrics of the problem's first operating point.
+nlohmann::ordered_json PointMetrics(const std::string& summary_json, const char* which) {
+  if (summary_json.empty()) return nlohmann::ordered_json::object();
+  const auto s = nlohmann::ordered_json::parse(summary_json, nullptr, false);
+  if (s.is_discarded() || !s.contains(which) || !s[which].contains("operating_points"))
+    return nlohmann::ordered_json::object();
+  for (const auto& [point, v] : s[which]["operating_points"].items())
+    if (v.contains("metrics")) return v["metrics"];
+  return nlohmann::ordered_json::object();
+}
+
+std::string Cell(const nlohmann::ordered_json& m, const char* key) {
+  return m.contains(key) && m[key].is_number() ? FormatRounded(m[key].get<double>()) : "-";
+}
+
+}  // namespace
+
+std::vector<std::string> ShiftOptimisationBatchSummary::Infeasible() const {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    if (i < errors.size() && !errors[i].empty())
+      out.push_back(problems[i].name.empty() ? "problems[" + std::to_string(i) + "]: error: " + errors[i]
+                                             : problems[i].name + ": error: " + errors[i]);
+    else if (!problems[i].result.feasible)
+      out.push_back(problems[i].name + ": " + problems[i].result.infeasible_reason);
+  }
+  return out;
+}
+
 std::string ShiftOptimisationBatchSummary::BriefReport() const {
-  return name + ": " + std::to_string(problems.size()) + " problems, " +
-         FormatRounded(wall_time_s) + " s -> " + dir + "/ (calibration.dcm, report.html)\n";
+  std::string s = name + ": " + std::to_string(problems.size()) + " problems, " +
+                  FormatRounded(wall_time_s) + " s -> " + dir +
+                  "/ (calibration.dcm, report.html, summary.json)\n";
+  const std::vector<std::string> bad = Infeasible();
+  if (bad.empty()) return s + "every problem feasible\n";
+  s += std::to_string(bad.size()) + " of " + std::to_string(problems.size()) +
+       " without a feasible calibration:\n";
+  for (const std::string& b : bad) s += "  " + b + "\n";
+  return s;
 }
 
 ShiftOptimisationBatchSummary RunShiftOptimisationBatch(const ShiftOptimisationOptions& args,
@@ -47,6 +92,17 @@ ShiftOptimisationBatchSummary RunShiftOptimisationBatch(const ShiftOptimisationO
     if (!std::filesystem::is_regular_file(base / b.problems[i].file))
       throw InputError(args.problem + ": " + IndexKey("problems", i) + ".file: no such file '" +
                        (base / b.problems[i].file).string() + "'");
+  std::map<std::string, std::map<double, std::size_t>> group_throttles;  // map -> throttle -> index
+  for (std::size_t i = 0; i < b.problems.size(); ++i) {
+    const BatchEntry& e = b.problems[i];
+    if (e.map.empty()) continue;
+    auto [it, fresh] = group_throttles[e.map].emplace(e.throttle, i);
+    if (!fresh)
+      throw InputError(args.problem + ": " + IndexKey("problems", i) + ".throttle_pct: " +
+                       FormatRounded(e.throttle) + " % is already problems[" +
+                       std::to_string(it->second) + "] of map '" + e.map +
+                       "'; a map needs one problem per throttle");
+  }
   std::vector<ShiftOptimisationOptions> each;
   for (const BatchEntry& e : b.problems) {
     ShiftOptimisationOptions a = args;
@@ -111,41 +167,104 @@ ShiftOptimisationBatchSummary RunShiftOptimisationBatch(const ShiftOptimisationO
       maps[b.problems[i].map].second.push_back(b.problems[i].throttle);
     }
   }
-  for (const auto& [name, m] : maps)
-    if (m.first.size() >= 2) dcm += CalibrationMapsDcmBlocks(name, m.first, m.second);
-  WriteFileAtomically(dir + "/calibration.dcm", dcm);
-  // One report: the table of problems, each linking its own before/after report.
-  bool all_feasible = true;
-  std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"/><title>" << b.name
-    << "</title><style>" << ReportStyle() << "</style></head><body>\n<h1>wedgeshift optimise: " << b.name << "</h1>\n<p>"
-    << each.size() << " problems on " << threads << " threads, " << FormatRounded(wall)
-    << " s wall time.</p>\n<table id=\"batch\"><tr><th>problem</th><th>status</th>"
-    << "<th>objective before</th><th>after</th><th>evaluations</th><th>wall time (s)</th></tr>\n";
-  for (std::size_t i = 0; i < each.size(); ++i) {
-    if (!errors[i].empty()) {
-      all_feasible = false;
-      h << "<tr><td>" << each[i].problem << "</td><td colspan=\"5\">error: " << errors[i]
-        << "</td></tr>\n";
-      continue;
+  for (auto& [name, m] : maps) {
+    // The map's Y axis must increase: the group's calibrations in throttle order.
+    std::vector<std::size_t> order(m.second.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return m.second[a] < m.second[b]; });
+    std::vector<ShiftCalibration> cs;
+    std::vector<double> th;
+    for (std::size_t k : order) {
+      cs.push_back(m.first[k]);
+      th.push_back(m.second[k]);
     }
-    const OptimResult& r = results[i].result;
-    all_feasible = all_feasible && r.feasible;
-    h << "<tr><td><a href=\"" << results[i].name << "/report.html\">" << results[i].name
-      << "</a></td><td>" << (r.feasible ? "feasible" : "no feasible point") << "</td><td>"
-      << (r.value0.ok ? FormatRounded(r.value0.f) : "failed") << "</td><td>"
-      << (r.value.ok ? FormatRounded(r.value.f) : "failed") << "</td><td>" << r.evaluations
-      << "</td><td>" << FormatRounded(r.wall_time_s) << "</td></tr>\n";
+    dcm += CalibrationMapsDcmBlocks(name, cs, th);  // one throttle: a one-row map
   }
-  h << "</table>\n</body></html>\n";
-  WriteFileAtomically(dir + "/report.html", h.str());
+  WriteFileAtomically(dir + "/calibration.dcm", dcm);
+  // One report: the table of problems (a row each: status, why not feasible, objective and
+  // the main metrics before/after, linking its own before/after report), then the summary.
   ShiftOptimisationBatchSummary summary;
   summary.name = b.name;
   summary.dir = dir;
-  summary.problems = std::move(results);
-  summary.errors = std::move(errors);
-  summary.all_feasible = all_feasible;
+  summary.problems = results;
+  summary.errors = errors;
   summary.wall_time_s = wall;
+  for (std::size_t i = 0; i < each.size(); ++i)
+    if (summary.problems[i].name.empty())
+      summary.problems[i].name = std::filesystem::path(each[i].out_dir).filename().string();
+  const std::vector<std::string> infeasible = summary.Infeasible();
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"/><title>" << HtmlEscape(b.name)
+    << "</title><style>" << ReportStyle() << "</style></head><body>\n<h1>wedgeshift optimise: "
+    << HtmlEscape(b.name) << "</h1>\n<p>" << each.size() << " problems on " << threads
+    << " threads, " << FormatRounded(wall) << " s wall time.</p>\n";
+  h << "<h2>Summary</h2>\n<p id=\"summary\">";
+  if (infeasible.empty()) {
+    h << "Every problem has a feasible calibration.</p>\n";
+  } else {
+    h << infeasible.size() << " of " << each.size()
+      << " problems without a feasible calibration (the least-violation point is in the DCM):</p>\n"
+      << "<ul id=\"infeasible\">\n";
+    for (const std::string& w : infeasible) h << "<li>" << HtmlEscape(w) << "</li>\n";
+    h << "</ul>\n";
+  }
+  h << "<table id=\"batch\"><tr><th>problem</th><th>map</th><th>throttle (%)</th><th>status</th>"
+    << "<th>objective before</th><th>after</th>";
+  for (const char* k : kRowMetrics) h << "<th>" << k << " before</th><th>after</th>";
+  h << "<th>evaluations</th><th>wall time (s)</th></tr>\n";
+  nlohmann::ordered_json js;
+  js["name"] = b.name;
+  js["batch_file"] = args.problem;
+  js["threads"] = threads;
+  js["wall_time_s"] = wall;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < each.size(); ++i) {
+    const std::string pname = summary.problems[i].name;
+    nlohmann::ordered_json row;
+    row["name"] = pname;
+    row["problem"] = each[i].problem;
+    row["map"] = b.problems[i].map;
+    row["throttle_pct"] = b.problems[i].throttle;
+    h << "<tr><td>";
+    if (!errors[i].empty()) {
+      h << HtmlEscape(each[i].problem) << "</td><td>" << HtmlEscape(b.problems[i].map) << "</td><td>"
+        << FormatRounded(b.problems[i].throttle) << "</td><td colspan=\""
+        << 5 + 2 * std::size(kRowMetrics) << "\">error: " << HtmlEscape(errors[i]) << "</td></tr>\n";
+      row["status"] = "error";
+      row["error"] = errors[i];
+      rows.push_back(row);
+      continue;
+    }
+    const OptimResult& r = results[i].result;
+    const auto mb = PointMetrics(results[i].summary_json, "before");
+    const auto ma = PointMetrics(results[i].summary_json, "after");
+    h << "<a href=\"" << HtmlEscape(pname) << "/report.html\">" << HtmlEscape(pname) << "</a></td><td>"
+      << HtmlEscape(b.problems[i].map) << "</td><td>" << FormatRounded(b.problems[i].throttle)
+      << "</td><td>"
+      << (r.feasible ? std::string("feasible")
+                     : "no feasible point: " + HtmlEscape(r.infeasible_reason))
+      << "</td><td>" << (r.value0.ok ? FormatRounded(r.value0.f) : "failed") << "</td><td>"
+      << (r.value.ok ? FormatRounded(r.value.f) : "failed") << "</td>";
+    for (const char* k : kRowMetrics) h << "<td>" << Cell(mb, k) << "</td><td>" << Cell(ma, k) << "</td>";
+    h << "<td>" << r.evaluations << "</td><td>" << FormatRounded(r.wall_time_s) << "</td></tr>\n";
+    row["status"] = r.feasible ? "feasible" : "infeasible";
+    if (!r.feasible) row["infeasible_reason"] = r.infeasible_reason;
+    if (r.value0.ok) row["objective_before"] = r.value0.f;
+    if (r.value.ok) row["objective_after"] = r.value.f;
+    row["evaluations"] = r.evaluations;
+    row["wall_time_s"] = r.wall_time_s;
+    row["metrics_before"] = mb;
+    row["metrics_after"] = ma;
+    rows.push_back(row);
+  }
+  h << "</table>\n</body></html>\n";
+  js["all_feasible"] = infeasible.empty();
+  js["infeasible"] = infeasible;
+  js["problems"] = rows;
+  WriteFileAtomically(dir + "/report.html", h.str());
+  WriteFileAtomically(dir + "/summary.json", js.dump(2) + "\n");
+  summary.all_feasible = infeasible.empty();
   return summary;
 }
 

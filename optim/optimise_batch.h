@@ -2,8 +2,11 @@
 // `wedgeshift optimise BATCH.yaml`: several problem files (data/optim/all_shifts.yaml), each
 // with its own calibration, optimised in parallel (one problem per thread, --jobs threads),
 // each into DIR/<problem name>/ as a single problem would be; then DIR/calibration.dcm with
-// every calibration plus, per `map` group, KENNFELD maps over throttle_pct, and DIR/report.html
-// with the table of all problems linking each one's report.
+// every calibration plus, per `map` group, KENNFELD maps over throttle_pct (a group of one
+// throttle too: a one-row map), DIR/report.html with the table of all problems (a row each:
+// status, why not feasible, objective and main metrics before/after, a link to its report) and
+// the summary naming every problem without a feasible calibration and why, and DIR/summary.json
+// with the same.
 //
 //   name: all_shifts
 //   problems:
@@ -52,7 +55,10 @@ struct ShiftOptimisationBatchSummary {
   std::vector<std::string> errors;                 // per problem; empty when it ran
   bool all_feasible = false;
   double wall_time_s = 0.0;
-  // "<name>: N problems, t s -> DIR/ (calibration.dcm, report.html)"
+  // "<name>: why" for every problem that ended without a feasible point or with an error.
+  std::vector<std::string> Infeasible() const;
+  // "<name>: N problems, t s -> DIR/ (...)", then "every problem feasible" or one line per
+  // Infeasible() entry.
   std::string BriefReport() const;
 };
 
