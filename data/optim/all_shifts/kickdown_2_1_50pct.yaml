@@ -24,10 +24,10 @@ variables:
     lower: 0.02
     upper: 0.12
 objective:
-  - {metric: shift.shift_time_s, reference: 0.3853, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 62.31, weight: 1}
-  - {metric: shift.friction_energy.CB1R_J, reference: 134, weight: 0.5}
-  - {metric: shift.friction_energy.CB26_J, reference: 154, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.4431, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 42.11, weight: 1}
+  - {metric: shift.friction_energy.CB1R_J, reference: 406, weight: 0.5}
+  - {metric: shift.friction_energy.CB26_J, reference: 271, weight: 0.5}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware
@@ -35,4 +35,5 @@ constraints:
   - {metric: shift.engine_flare_rpm, max: 300}
   - {metric: shift.tie_up_torque_Nm, max: 100}
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}
+  - {metric: final.CB1R_held, min: 1}   # the new gear holds: no break-away after the lock
 # No solver section: the default, solver auto (optim/README.md), with its default budget.

@@ -24,10 +24,10 @@ variables:
     lower: 0.02
     upper: 0.12
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5647, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 14.38, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 710, weight: 0.5}
-  - {metric: shift.friction_energy.C35R_J, reference: 971, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.5106, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 16.21, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 637, weight: 0.5}
+  - {metric: shift.friction_energy.C35R_J, reference: 727, weight: 0.5}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware
@@ -35,4 +35,5 @@ constraints:
   - {metric: shift.engine_flare_rpm, max: 300}
   - {metric: shift.tie_up_torque_Nm, max: 100}
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}
+  - {metric: final.CB26_held, min: 1}   # the new gear holds: no break-away after the lock
 # No solver section: the default, solver auto (optim/README.md), with its default budget.

@@ -34,4 +34,5 @@ constraints:
   - {metric: shift.engine_flare_rpm, max: 150}
   - {metric: shift.tie_up_torque_Nm, max: 100}
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}
+  - {metric: final.CB26_held, min: 1}   # the new gear holds: no break-away after the lock
 # No solver section: the default, solver auto (optim/README.md), with its default budget.
