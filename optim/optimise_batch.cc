@@ -117,6 +117,15 @@ ShiftOptimisationBatchSummary RunShiftOptimisationBatch(const ShiftOptimisationO
                          std::to_string(j) + "]; each problem needs its own name");
     each.push_back(a);
   }
+  // A map's DCM labels are "<map>.<phase>...", a calibration's "<problem name>.<phase>...":
+  // a map named like a problem would write its labels twice.
+  for (std::size_t i = 0; i < b.problems.size(); ++i)
+    for (std::size_t j = 0; j < each.size(); ++j)
+      if (!b.problems[i].map.empty() &&
+          std::filesystem::path(each[j].out_dir).filename().string() == b.problems[i].map)
+        throw InputError(args.problem + ": " + IndexKey("problems", i) + ".map: '" +
+                         b.problems[i].map + "' is the name of problems[" + std::to_string(j) +
+                         "]; a map needs a name of its own (its DCM labels would repeat the problem's)");
   // One batch writer at a time (each problem's folder has its own AtomicDir and lock inside).
   std::filesystem::path norm = std::filesystem::path(dir).lexically_normal();
   if (norm.filename().empty()) norm = norm.parent_path();

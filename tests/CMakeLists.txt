@@ -87,6 +87,15 @@ target_compile_definitions(optim_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_
                                                WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>")
 add_dependencies(optim_tests wedgeshift)
 gtest_discover_tests(optim_tests DISCOVERY_TIMEOUT 60)
+# Long tests (label `long`, not in the default suite): -DWEDGESHIFT_LONG_TESTS=ON adds them,
+# `ctest -L long` runs them. The whole issue-26 batch on the default budget (~1 min on 2 cores).
+option(WEDGESHIFT_LONG_TESTS "Add the long tests (label long)" OFF)
+if(WEDGESHIFT_LONG_TESTS)
+  add_test(NAME optim.all_shifts_full_batch
+           COMMAND optim_tests --gtest_filter=AllShiftsBatch.FullBatch*)
+  set_tests_properties(optim.all_shifts_full_batch PROPERTIES LABELS long TIMEOUT 900
+                       ENVIRONMENT WEDGESHIFT_LONG_TESTS=1 RUN_SERIAL TRUE)
+endif()
 # design/ (issue 10): the design search on a toy nested problem (known optimum, resume
 # after SIGKILL, the self-locking constraint binding) and `wedgeshift design` on a tiny problem
 # (threads, 2 MPI ranks, SIGKILL inside the sampled batch).

@@ -22,11 +22,11 @@ problems:
   - {file: all_shifts/upshift_5_6_15pct.yaml, map: upshift_5_6, throttle_pct: 15}
   - {file: all_shifts/upshift_5_6_30pct.yaml, map: upshift_5_6, throttle_pct: 30}
   - {file: all_shifts/upshift_5_6_50pct.yaml, map: upshift_5_6, throttle_pct: 50}
-  - {file: all_shifts/downshift_6_5_power_off.yaml, map: downshift_6_5_power_off, throttle_pct: 0}
-  - {file: all_shifts/downshift_5_4_power_off.yaml, map: downshift_5_4_power_off, throttle_pct: 0}
-  - {file: all_shifts/downshift_4_3_power_off.yaml, map: downshift_4_3_power_off, throttle_pct: 0}
-  - {file: all_shifts/downshift_3_2_power_off.yaml, map: downshift_3_2_power_off, throttle_pct: 0}
-  - {file: all_shifts/downshift_2_1_power_off.yaml, map: downshift_2_1_power_off, throttle_pct: 0}
+  - {file: all_shifts/downshift_6_5_power_off.yaml, map: downshift_6_5, throttle_pct: 0}
+  - {file: all_shifts/downshift_5_4_power_off.yaml, map: downshift_5_4, throttle_pct: 0}
+  - {file: all_shifts/downshift_4_3_power_off.yaml, map: downshift_4_3, throttle_pct: 0}
+  - {file: all_shifts/downshift_3_2_power_off.yaml, map: downshift_3_2, throttle_pct: 0}
+  - {file: all_shifts/downshift_2_1_power_off.yaml, map: downshift_2_1, throttle_pct: 0}
   - {file: all_shifts/kickdown_3_2_15pct.yaml, map: kickdown_3_2, throttle_pct: 15}
   - {file: all_shifts/kickdown_3_2_30pct.yaml, map: kickdown_3_2, throttle_pct: 30}
   - {file: all_shifts/kickdown_3_2_50pct.yaml, map: kickdown_3_2, throttle_pct: 50}

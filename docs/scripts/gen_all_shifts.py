@@ -627,7 +627,8 @@ def main():
         for s in g.plan["shifts"]:
             for th in s["throttle_pct"]:
                 cid = g.case_id(s, th)
-                group = (f"downshift_{s['from_gear']}_{s['to_gear']}_power_off" if s["kind"] == "power_off"
+                # The map's DCM labels must differ from every problem's (optimise_batch.cc).
+                group = (f"downshift_{s['from_gear']}_{s['to_gear']}" if s["kind"] == "power_off"
                          else f"{s['kind']}_{s['from_gear']}_{s['to_gear']}")
                 cases.append((cid, group, th))
                 if a.only and a.only not in cid:

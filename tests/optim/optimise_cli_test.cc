@@ -24,6 +24,7 @@
 #include "core/shift/shift_calibration.h"
 #include "tests/app/test_support/chromium.h"
 #include "tests/app/test_support/cli_text.h"
+#include "tests/optim/test_support/dcm_reader.h"
 
 namespace wedgeshift {
 namespace {
@@ -68,43 +69,9 @@ void ExpectConstraintsHold(const nlohmann::json& m) {
   EXPECT_EQ(MetricOf(m, "shift.completed"), 1.0);
 }
 
-// The test's own DCM reader: KENNLINIE name n / ST/X ... / WERT ... / END, FESTWERT name /
-// WERT v / END; "*" comments.
-struct DcmBlock {
-  std::string kind;
-  std::vector<double> x, w;
-  std::string unit_x, unit_w;
-};
-std::map<std::string, DcmBlock> ReadDcm(const std::string& text, std::string* format) {
-  std::map<std::string, DcmBlock> out;
-  std::istringstream in(text);
-  std::string line;
-  DcmBlock* cur = nullptr;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '*') continue;
-    std::istringstream ls(line);
-    std::string tag;
-    ls >> tag;
-    if (tag == "KONSERVIERUNG_FORMAT") {
-      ls >> *format;
-    } else if (tag == "KENNLINIE" || tag == "FESTWERT") {
-      std::string name;
-      ls >> name;
-      cur = &out[name];
-      cur->kind = tag;
-    } else if (tag == "END") {
-      cur = nullptr;
-    } else if (cur && (tag == "ST/X" || tag == "WERT")) {
-      double v;
-      while (ls >> v) (tag == "WERT" ? cur->w : cur->x).push_back(v);
-    } else if (cur && tag == "EINHEIT_X") {
-      ls >> cur->unit_x;
-    } else if (cur && tag == "EINHEIT_W") {
-      ls >> cur->unit_w;
-    }
-  }
-  return out;
-}
+// The tests' own DCM reader (tests/optim/test_support/dcm_reader.h).
+using dcm_reader::DcmBlock;
+using dcm_reader::ReadDcm;
 
 class OptimiseCli : public ::testing::Test {
  protected:
