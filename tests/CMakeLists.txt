@@ -87,6 +87,13 @@ target_compile_definitions(optim_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_
                                                WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>")
 add_dependencies(optim_tests wedgeshift)
 gtest_discover_tests(optim_tests DISCOVERY_TIMEOUT 60)
+# Issue 26: the shift map (docs/scripts/shift_map.py): launch in 1st at 30 %, 1->2 ... 5->6, coast
+# down 6->5 ... 2->1, a chain of runs with the starting calibrations; fails unless all ten
+# shifts lock in time and hold their new gear (~6 s).
+add_test(NAME app.shift_map_completes_all_ten_shifts
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/scripts/shift_map.py
+                 --tool $<TARGET_FILE:wedgeshift> --out ${CMAKE_CURRENT_BINARY_DIR}/shift_map --check)
+set_tests_properties(app.shift_map_completes_all_ten_shifts PROPERTIES TIMEOUT 300)
 # Long tests (label `long`, not in the default suite): -DWEDGESHIFT_LONG_TESTS=ON adds them,
 # `ctest -L long` runs them. The whole issue-26 batch on the default budget (~1 min on 2 cores).
 option(WEDGESHIFT_LONG_TESTS "Add the long tests (label long)" OFF)

@@ -213,7 +213,8 @@ TEST_F(AllShiftsBatch, TwoProblemsOfOneMapAtOneThrottleOrAMapNamedLikeAProblemAr
 
 // The whole batch with the default solver and budget (about a minute on 2 cores): every
 // optimised calibration, re-simulated from its DIR/<problem>/scenario.yaml, locks in time under
-// the current limit; a problem that started feasible ends feasible and no worse. Skipped unless
+// the current limit; a problem that started feasible ends feasible and no worse; the shift map
+// (docs/scripts/shift_map.py) with these calibrations runs all ten shifts. Skipped unless
 // WEDGESHIFT_LONG_TESTS=1: the ctest entry optim.all_shifts_full_batch (label `long`, built with
 // -DWEDGESHIFT_LONG_TESTS=ON) sets it; `ctest -L long` runs it.
 TEST_F(AllShiftsBatch, FullBatchEveryOptimisedShiftCompletesAndNoFeasibleStartGetsWorse) {
@@ -239,6 +240,11 @@ TEST_F(AllShiftsBatch, FullBatchEveryOptimisedShiftCompletesAndNoFeasibleStartGe
     EXPECT_EQ(m["shift"]["completed"].get<double>(), 1.0);
     EXPECT_LE(m["shift"]["peak_current_A"].get<double>(), 4.0 + 1e-9);
   }
+  // The shift map with the optimised calibrations: all ten shifts lock and hold.
+  const std::string map = "python3 " + (kSource / "docs/scripts/shift_map.py").string() + " --tool " +
+                          kCli + " --calibrations " + (dir_ / "batch").string() + " --out " +
+                          (dir_ / "map").string() + " --check > " + (dir_ / "map.log").string() + " 2>&1";
+  EXPECT_EQ(std::system(map.c_str()), 0) << ReadText(dir_ / "map.log");
 }
 
 }  // namespace
