@@ -17,6 +17,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "io/overrides.h"
+#include "io/yaml_archive.h"
+#include "core/actuator/dual_wedge.h"
+#include "core/actuator/hydraulic.h"
 #include "io/scenario_file.h"
 #include "core/powertrain/gearbox.h"
 #include "core/sim/simulate.h"
@@ -96,6 +99,45 @@ TEST(AllShifts, EveryPlannedShiftHasAScenarioAHydraulicBaselineAndAProblem) {
       EXPECT_EQ(e["throttle_pct"].as<double>(), 0.0) << stem;
   }
   EXPECT_EQ(in_batch, ids);
+}
+
+// The layouts: every shifting clutch of the gearbox once, its hardware loading with the strict
+// reader, a wedge's orientation a sign; and each generated scenario uses its layout's values.
+TEST(AllShifts, LayoutsPutOneActuatorOnEveryShiftingClutch) {
+  Scenario any;
+  LoadScenarioFile((kDir / "upshift_1_2_30pct.yaml").string(), &any);
+  std::set<std::string> clutches;
+  for (const auto& c : any.powertrain.gearbox.clutches) clutches.insert(c.name);
+  EXPECT_EQ(clutches.size(), 5u);
+  std::map<std::string, int> orientation;
+  for (const char* f : {"6t40_wedge.yaml", "6t40_hydraulic.yaml"}) {
+    SCOPED_TRACE(f);
+    const fs::path p = kSource / "data/layouts" / f;
+    const YAML::Node y = YAML::LoadFile(p.string());
+    const bool wedge = y["kind"].as<std::string>() == "wedge";
+    std::set<std::string> seen;
+    for (const YAML::Node& a : y["actuators"]) {
+      const std::string c = a["clutch"].as<std::string>();
+      EXPECT_TRUE(seen.insert(c).second) << c << " twice";
+      const std::string hw = (p.parent_path() / a["hardware"].as<std::string>()).string();
+      if (wedge) {
+        DualWedgeParams d;
+        EXPECT_NO_THROW(LoadYamlFile(hw, &d)) << hw;
+        orientation[c] = a["orientation"].as<int>();
+        EXPECT_EQ(std::abs(orientation[c]), 1) << c;
+      } else {
+        HydraulicParams h;
+        EXPECT_NO_THROW(LoadYamlFile(hw, &h)) << hw;
+      }
+    }
+    EXPECT_EQ(seen, clutches);
+  }
+  for (const fs::path& f : YamlFiles(kDir)) {
+    Scenario sc;
+    LoadScenarioFile(f.string(), &sc);
+    for (const auto& w : sc.powertrain.wedge_actuators)
+      EXPECT_EQ(w.orientation, orientation.at(w.clutch)) << f << " " << w.clutch;
+  }
 }
 
 struct Case {
