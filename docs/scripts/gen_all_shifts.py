@@ -534,11 +534,16 @@ class Generator:
                    (P + "inertia.offgoing_force.time_s[1]", 0.01, 0.3),
                    (P + "inertia.offgoing_force.F_n_N[2]", lo_s, hi_s),
                    (P + "torque.oncoming_force.F_n_N[1]", None, None),
-                   (P + "torque.oncoming_force.time_s[1]", 0.02, 0.12)]
+                   (P + "torque.oncoming_force.time_s[1]", 0.02, 0.12),
+                   # Where the on-coming clutch takes over decides a kick-down's dip and flare
+                   # (it made 3->2 at 30 and 50 % feasible): free, unlike the upshift family.
+                   ("powertrain.shift.slip_threshold_rpm", 50, 500)]
         cal = load(os.path.join(ROOT, "data/shifts/all_shifts", cid + ".yaml"))
         ph = {p["name"]: p for p in cal["phases"]}
 
         def start_value(path):
+            if path == "powertrain.shift.slip_threshold_rpm":
+                return cal["slip_threshold_rpm"]
             rest = path[len(P):]
             phase, key = rest.split(".", 1)
             if key == "duration_s":

@@ -23,6 +23,9 @@ variables:
   - parameter: "powertrain.shift.phases.torque.oncoming_force.time_s[1]"
     lower: 0.02
     upper: 0.12
+  - parameter: "powertrain.shift.slip_threshold_rpm"
+    lower: 50
+    upper: 500
 objective:
   - {metric: shift.shift_time_s, reference: 0.5243, weight: 1}
   - {metric: shift.jerk_rms_m_s3, reference: 25.98, weight: 1}
