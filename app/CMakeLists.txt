@@ -33,4 +33,6 @@ file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(wedgeshift ${CLI_SOURCES})
 target_link_libraries(wedgeshift PRIVATE wedgeshift_io wedgeshift_calib CLI11::CLI11)
 target_compile_options(wedgeshift PRIVATE -Wall -Wextra)
+# `wedgeshift paper` finds the source tree's data/ from any working directory (issue 20 §6).
+target_compile_definitions(wedgeshift PRIVATE WEDGESHIFT_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 install(TARGETS wedgeshift RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -66,11 +66,13 @@ int main(int argc, char** argv) {
   report->add_option("--signal", report_signals,
                      "extra trajectory column to plot, e.g. engine_speed_rpm (repeatable)");
 
-  std::string paper_data = "data", paper_out = "runs/paper";
+  std::string paper_data, paper_out = "runs/paper";
   CLI::App* paper = app.add_subcommand("paper", "Run the paper's scenarios (a)-(g), write their run "
                                                 "folders and report.html, and print the paper's "
                                                 "headline numbers beside ours");
-  paper->add_option("--data", paper_data, "data folder holding scenarios/ (default data)")
+  paper->add_option("--data", paper_data,
+                    "data folder holding scenarios/ (default: ./data, else the installed "
+                    "share/wedgeshift/data, else the source tree's data/)")
       ->check(CLI::ExistingDirectory);
   paper->add_option("--out", paper_out, "output folder (default runs/paper)");
 
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
     if (*gears) return RunGears(gearbox_file, gears_json, std::cout);
     if (*statics) return RunStatics(actuator_file, statics_json, std::cout);
     if (*params) return RunParams(params_file, std::cout);
-    if (*paper) return RunPaper(paper_data, paper_out, std::cout);
+    if (*paper) return RunPaper(PaperDataDir(paper_data, argv[0]), paper_out, std::cout);
     if (*report) return RunReport(report_dirs, report_out, std::cout, report_signals);
     if (const int rc = optimise(); rc >= 0) return rc;
     if (const int rc = design(); rc >= 0) return rc;

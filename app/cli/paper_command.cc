@@ -58,6 +58,25 @@ std::string Num(double v) {
 
 }  // namespace
 
+std::string PaperDataDir(const std::string& given, const char* argv0) {
+  namespace fs = std::filesystem;
+  if (!given.empty()) return given;
+  std::vector<std::string> tried = {"data"};
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);  // the binary, wherever it was called
+  if (ec && argv0) exe = fs::weakly_canonical(fs::path(argv0), ec);
+  if (!ec) tried.push_back((exe.parent_path().parent_path() / "share/wedgeshift/data").string());
+#ifdef WEDGESHIFT_SOURCE_DATA_DIR
+  tried.push_back(WEDGESHIFT_SOURCE_DATA_DIR);
+#endif
+  for (const std::string& d : tried)
+    if (fs::is_directory(fs::path(d) / "scenarios", ec)) return d;
+  std::string list;
+  for (const std::string& d : tried) list += (list.empty() ? "" : ", ") + d;
+  throw InputError("wedgeshift paper --data: no data folder with scenarios/ found (tried " + list +
+                   "): pass --data DIR");
+}
+
 int RunPaper(const std::string& data_dir, const std::string& out_dir, std::ostream& out) {
   std::map<std::string, SimResult> runs;
   std::map<std::string, std::string> dir_of;

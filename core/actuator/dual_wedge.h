@@ -11,8 +11,13 @@
 //     J θ̈_wb = n K_t I_m + T_fw − W R_wb tan α F_n + T_loss               (eqs 10, 24, 26)
 //     J = J_wg + n²(J_ws + J_m) + J_wb + (m_wb + [contact] m_cp)(R_wb tan α)²   (eqs 25, 27)
 //     T_fw = μ(ω_plate − θ̇_wb) R_cp F_n   (one interface, eq 23; not N, MODEL.md §2)
-//     T_fw = μ(ω_cr + ω_plate − θ̇_wb) R_cp F_n while the clutch is stuck (creep slip ω_cr,
-//            MODEL.md §3; core/clutch/creep.h)
+//   while the clutch is stuck (held), the block's interface with its stuck plate is a
+//   friction contact with a stick state of its own (MODEL.md §3 revised):
+//     block stuck:   θ̇_wb = 0 held as a constraint, T_fw = W R_wb tan α F_n − n K_t I_m
+//                    (eq 24 with θ̈_wb = 0), valid while |T_fw| ≤ μ_s R_cp F_n;
+//     block sliding: T_fw = μ(ω_w) R_cp F_n at ω_w = −θ̇_wb with the stick_slip law in the
+//                    slide's direction b (b θ̇_wb ≥ 0), which opposes the motion: the
+//                    interface dissipates, T_fw ω_w ≥ 0 at every instant.
 //
 // The model is piecewise smooth. The three non-smooth points are not stepped through: a
 // DualWedgeMode fixes W, contact and the force branch, DualWedgeRoots() gives functions that
@@ -46,7 +51,6 @@
 #include <cmath>
 #include <string>
 
-#include "core/clutch/creep.h"
 #include "core/clutch/friction.h"
 #include "core/common/error.h"
 #include "core/common/field.h"
@@ -153,6 +157,10 @@ struct DualWedgeMode {
   int W = +1;            // slope: +1 Slope A (θ_wb > 0), −1 Slope B (θ_wb < 0), eq 8
   bool contact = false;  // S_wb >= S_wb0 (eq 19)
   bool pushing = true;   // in contact: F_n = k S_cp + c Ṡ_cp > 0 branch (see header comment)
+  // The block's contact with the plate while the clutch is held (header comment); read only
+  // when DualWedgeDynamics is told the clutch is held.
+  bool block_stuck = true;
+  int block_dir = +1;    // b: the direction of θ̇_wb while the block slides
 };
 
 // Mode of a state, for the start of a run. W = sign(θ_wb) (sign(θ̇_wb) at θ_wb = 0, +1 if
@@ -252,8 +260,9 @@ struct DualWedgeSignals {
   T P_motor_mech;         // W, n K_t I_m θ̇_wb
   T P_spring_damping;     // W, c Ṡ_cp² (pushing mode only)
   T P_friction_on_block;  // W, T_fw θ̇_wb
-  T P_interface_loss;     // W, T_fw (ω_plate − θ̇_wb): >= 0 while slipping (eq 23); not
-                          // signed while held (the static share λ/N moves with the block)
+  T P_interface_loss;     // W, T_fw (ω_plate − θ̇_wb) ≥ 0: the wedge interface dissipates
+                          // (eq 23 while slipping; the held hybrid, MODEL.md §3, while held)
+  T T_fw_capacity;        // N·m, μ_s R_cp F_n: the static capacity of the one interface
   T P_worm_loss;          // W, −T_loss θ̇_wb >= 0 (worm efficiency + motor Coulomb)
 };
 
@@ -262,22 +271,13 @@ struct DualWedgeSignals {
 // Balance: P_motor_mech + P_friction_on_block − P_worm_loss
 //            = d/dt(KineticEnergy + SpringEnergy) + P_spring_damping   (open and pushing).
 //
-// held: when the clutch is held (stuck, MODEL.md §6) the plates do not slip, but the wedge
-// interface still slides at ω_plate − θ̇_wb whenever the block moves: T_fw follows the creep
-// form of MODEL.md §3 (HeldInterfaceTorque, core/clutch/creep.h), λ/N per interface at rest
-// and damped by the law's slope at the creep slip. nullptr: the clutch slips and eq 23 applies.
-template <typename T>
-struct HeldInterface {
-  T share;                   // N·m, the reaction per interface in the actuator's frame,
-                             // orientation · λ / N
-  const CreepLimit* creep;   // CreepLimitOf(p.clutch), computed once per model
-};
-
+// held: the clutch is stuck (MODEL.md §3): its plate does not move (ω_plate = 0) and the
+// block's interface with it follows mode.block_stuck / mode.block_dir (header comment).
+// false: the clutch slips and eq 23 applies.
 template <typename T>
 DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeMode& mode,
                                       const T& theta_wb, const T& theta_wb_dot, const T& I_cmd,
-                                      const T& omega_plate,
-                                      const HeldInterface<T>* held = nullptr) {
+                                      const T& omega_plate, bool held = false) {
   using std::sqrt;
   using std::tanh;
   // Parameters through Par<T>: doubles (the fields: unchanged arithmetic) except with
@@ -323,16 +323,10 @@ DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeM
     s.P_spring_damping = 0.0 * theta_wb;
   }
 
-  // Eq 23: friction of the plate on the block through the one interface they share.
   const T omega_w = omega_plate - theta_wb_dot;
-  if (mode.contact && mode.pushing) {
-    s.T_fw = held ? HeldInterfaceTorque(p.clutch, *held->creep, held->share, omega_w, s.F_n)
-                  : WedgeInterfaceTorque(p.clutch, omega_w, s.F_n);
-  } else {
-    s.T_fw = 0.0 * theta_wb;
-  }
-  s.P_friction_on_block = s.T_fw * theta_wb_dot;
-  s.P_interface_loss = s.T_fw * omega_w;
+  s.T_fw_capacity = (Par<T>(p.clutch.mu_s) * Par<T>(p.clutch.R_cp)) * s.F_n;
+  const bool pressed = mode.contact && mode.pushing;
+  const bool block_stuck = held && pressed && mode.block_stuck;
 
   // Optional losses (header comment); exactly zero when off so the paper is reproduced.
   T T_loss = 0.0 * theta_wb;
@@ -348,8 +342,26 @@ DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeM
 
   const P J = ReflectedInertiaT<T>(p, mode.contact);
   const T wedge = (W * lever) * s.F_n;
-  const T net = s.T_motor + s.T_fw - wedge + T_loss;
-  s.theta_wb_ddot = net / J;
+  if (block_stuck) {
+    // Stuck to the held plate: θ̈_wb = 0 is the constraint, T_fw what the balance needs
+    // (eq 24 with θ̈_wb = 0; θ̇_wb = 0, so T_loss = 0 and Ṡ_cp = 0).
+    s.T_fw = wedge - s.T_motor - T_loss;
+    s.theta_wb_ddot = 0.0 * theta_wb;
+  } else {
+    if (held && pressed) {
+      // Sliding on the held plate (ω_plate = 0): the slip law in the slide's direction.
+      const int d_w = -mode.block_dir;  // ω_w = −θ̇_wb slips opposite to the block
+      s.T_fw = SlipFrictionCoefficient(p.clutch, omega_w, d_w) * Par<T>(p.clutch.R_cp) * s.F_n;
+    } else if (pressed) {
+      s.T_fw = WedgeInterfaceTorque(p.clutch, omega_w, s.F_n);  // eq 23
+    } else {
+      s.T_fw = 0.0 * theta_wb;
+    }
+    const T net = s.T_motor + s.T_fw - wedge + T_loss;
+    s.theta_wb_ddot = net / J;
+  }
+  s.P_friction_on_block = s.T_fw * theta_wb_dot;
+  s.P_interface_loss = s.T_fw * omega_w;
   return s;
 }
 

@@ -19,7 +19,7 @@ void HydraulicParams::Validate(const std::string& where) const {
 HydraulicMode InitialHydraulicMode(const HydraulicParams& p, double pressure, double stroke) {
   HydraulicMode m;
   const double piston = p.A_p * pressure;
-  if (stroke >= p.s_fill && piston >= ReturnSpringForce(p, p.s_fill)) {
+  if (stroke > p.s_fill || (stroke == p.s_fill && piston > ReturnSpringForce(p, p.s_fill))) {
     m.phase = HydraulicPhase::kFilled;
   } else if (stroke <= 0.0 && piston <= ReturnSpringForce(p, 0.0)) {
     m.phase = HydraulicPhase::kAtStop;
@@ -40,7 +40,7 @@ void HydraulicRoots(const HydraulicParams& p, const HydraulicMode& mode, double 
       g[kHydraulicRootStop] = stroke;
       break;
     case HydraulicPhase::kFilled:
-      g[kHydraulicRootNetForce] = p.A_p * pressure - ReturnSpringForce(p, p.s_fill);
+      g[kHydraulicRootFillEnd] = stroke - p.s_fill;
       break;
     case HydraulicPhase::kAtStop:
       g[kHydraulicRootNetForce] = p.A_p * pressure - ReturnSpringForce(p, 0.0);
@@ -51,19 +51,19 @@ void HydraulicRoots(const HydraulicParams& p, const HydraulicMode& mode, double 
 HydraulicMode NextHydraulicMode(const HydraulicParams& p, const HydraulicMode& mode, int index,
                                 int direction, double pressure, double* stroke) {
   (void)pressure;
+  (void)p;
   HydraulicMode next = mode;
   switch (mode.phase) {
     case HydraulicPhase::kFilling:
       if (index == kHydraulicRootFillEnd && direction > 0) {
-        next.phase = HydraulicPhase::kFilled;  // plastic: the piston stops on the pack
-        *stroke = p.s_fill;
+        next.phase = HydraulicPhase::kFilled;  // touches the pack: F_n grows from 0
       } else if (index == kHydraulicRootStop && direction < 0) {
         next.phase = HydraulicPhase::kAtStop;
         *stroke = 0.0;
       }
       break;
     case HydraulicPhase::kFilled:
-      if (index == kHydraulicRootNetForce && direction < 0) next.phase = HydraulicPhase::kFilling;
+      if (index == kHydraulicRootFillEnd && direction < 0) next.phase = HydraulicPhase::kFilling;
       break;
     case HydraulicPhase::kAtStop:
       if (index == kHydraulicRootNetForce && direction > 0) next.phase = HydraulicPhase::kFilling;

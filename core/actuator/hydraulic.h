@@ -7,16 +7,23 @@
 // State (p, s): piston pressure and stroke.
 //     ṗ = (clamp(p_cmd, 0, p_max) − p) / τ_p                       first-order lag
 //     F_spring(s) = F_return + k_return s                           return spring
-//   filling  (0 < s < s_fill): ṡ = (A_p p − F_spring(s)) / c_fill, F_n = 0
+//     F_net = A_p p − F_spring(s)                                   piston's net force
+//   filling  (0 < s < s_fill): ṡ = F_net / c_fill, F_n = 0
 //            (flow-limited fill: the orifice acts as a viscous damper on the piston)
-//   filled   (s = s_fill):     ṡ = 0, F_n = A_p p − F_spring(s_fill)   (plates touch)
-//   at stop  (s = 0):          ṡ = 0, F_n = 0 while A_p p < F_spring(0)
-// Inside each mode the equations are smooth (F_n is used unclipped in `filled`; the release
-// root ends the mode where it would turn negative, so F_n = max(0, A_p p − F_spring) holds at
-// the mode level). Switches (roots, kHydraulicRoots):
-//   0 fill end   s − s_fill            (filling; rising → filled, the piston lands on the pack)
-//   1 net force  A_p p − F_spring(s)   (filled: falling → filling, the piston retracts;
-//                                       at stop: rising → filling, the piston starts)
+//   pressing (s ≥ s_fill):      F_n = k_pack (s − s_fill),  ṡ = (F_net − F_n) / c_fill
+//   at stop  (s = 0):           ṡ = 0, F_n = 0 while F_net < 0
+// Contact (issue 20 §3). The piston lands on a compliant plate pack: F_n is proportional to
+// the penetration δ = s − s_fill, so it starts from 0 and is continuous in time (no step at
+// the end of the fill; the earlier rigid stop jumped 0 → c_fill ṡ ≈ 358 N). The contact's
+// damping is the fill orifice itself (c_fill acts on ṡ in both modes), so no separate
+// Hunt–Crossley term is needed: F_n rises to F_net with the time constant c_fill / k_pack
+// (31 ms with the defaults) and settles at F_n = F_net exactly, the steady force of the
+// rigid model. k_pack defaults to the spring pack the dual wedge presses (Table 1's k_wp,
+// wave plate + return spring), so the two actuators see the same clutch.
+// Inside each mode the equations are smooth. Switches (roots, kHydraulicRoots):
+//   0 contact    s − s_fill            (filling: rising → pressing; pressing: falling →
+//                                       filling, F_n has come back to 0 continuously)
+//   1 net force  A_p p − F_spring(0)   (at stop: rising → filling, the piston starts)
 //   2 stop       s                     (filling; falling → at stop)
 // A root that cannot switch in the current mode is held at 1 (never crosses); the caller
 // re-initialises its sign tracking after each mode change.
@@ -38,6 +45,7 @@ struct HydraulicParams {
   double tau_p = 0.03;      // s, pressure lag
   double s_fill = 1.5e-3;   // m, piston stroke that closes the clearance
   double c_fill = 4.0e4;    // N·s/m, flow damping while filling
+  double k_pack = 1.3e6;    // N/m, plate-pack stiffness beyond s_fill (header comment)
   double p_max = 16.0e5;    // Pa, highest pressure the valve delivers
   ClutchParams clutch;      // the clutch it presses (μ law, R_cp, N)
 
@@ -55,6 +63,9 @@ struct HydraulicParams {
                       "piston stroke that fills the clearance (MODEL.md §6)"});
     a->Visit(Quantity{"c_fill_Ns_per_m", &c_fill, kUnit, 1.0, 1e9,
                       "flow damping while filling: ds/dt = (A_p p - F_return)/c_fill"});
+    a->Visit(Quantity{"k_pack_N_per_m", &k_pack, kUnit, 1e3, 1e10,
+                      "plate-pack stiffness once the piston touches: F_n = k_pack (s - s_fill), "
+                      "continuous contact (default 1.3e6 = Table 1 k_wp)", false});
     a->Visit(Quantity{"p_max_bar", &p_max, kBar, 0.1, 200.0,
                       "highest deliverable pressure; the command is clamped to [0, p_max]"});
     a->Visit(Nested<ClutchParams>{"clutch", &clutch,
@@ -70,14 +81,14 @@ inline double ReturnSpringForce(const HydraulicParams& p, double s) {
   return p.F_return + p.k_return * s;
 }
 
-enum class HydraulicPhase { kAtStop, kFilling, kFilled };
+enum class HydraulicPhase { kAtStop, kFilling, kFilled };  // kFilled: pressing the pack
 
 struct HydraulicMode {
   HydraulicPhase phase = HydraulicPhase::kAtStop;
 };
 
-// Mode of a state, for the start of a run: filled at s >= s_fill while A_p p >= F_spring(s_fill);
-// at stop at s <= 0 while A_p p <= F_spring(0); otherwise filling.
+// Mode of a state, for the start of a run: pressing (kFilled) at s > s_fill, or at s = s_fill
+// while F_net > 0; at stop at s <= 0 while A_p p <= F_spring(0); otherwise filling.
 HydraulicMode InitialHydraulicMode(const HydraulicParams& p, double pressure, double stroke);
 
 inline constexpr int kHydraulicRoots = 3;
@@ -88,7 +99,7 @@ void HydraulicRoots(const HydraulicParams& p, const HydraulicMode& mode, double 
                     double stroke, double* g);
 
 // Next mode after root `index` crossed in `direction` (+1 rising, −1 falling). Snaps *stroke
-// onto the stop it reached (s_fill when filled, 0 at the stop) so the state is consistent.
+// onto the stop at 0 when it reaches it; the contact at s_fill needs no snap (F_n = 0 there).
 HydraulicMode NextHydraulicMode(const HydraulicParams& p, const HydraulicMode& mode, int index,
                                 int direction, double pressure, double* stroke);
 
@@ -126,11 +137,12 @@ HydraulicSignals<T> HydraulicDynamics(const HydraulicParams& p, const HydraulicM
       s.F_n = 0.0 * pressure;
       break;
     }
-    case HydraulicPhase::kFilled:
-      s.F_net = piston - (F_return + k_return * Par<T>(p.s_fill)) + 0.0 * stroke;
-      s.s_dot = 0.0 * stroke;
-      s.F_n = s.F_net;  // unclipped inside the mode: the net-force root ends it at 0
+    case HydraulicPhase::kFilled: {
+      s.F_net = piston - (F_return + k_return * stroke);
+      s.F_n = Par<T>(p.k_pack) * (stroke - Par<T>(p.s_fill));  // ≥ 0: the contact root ends it
+      s.s_dot = (s.F_net - s.F_n) / Par<T>(p.c_fill);
       break;
+    }
     case HydraulicPhase::kAtStop:
     default: {
       const T spring = F_return + k_return * stroke;

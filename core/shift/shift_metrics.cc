@@ -5,8 +5,20 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "core/common/parameter_path.h"
 
 namespace wedgeshift {
+
+std::string MetricWindowError(const ShiftTimeline& tl, const ShiftMetricInputs& in, double t_end) {
+  if (!tl.active || !(tl.lock_time >= 0.0)) return "";
+  const double need = tl.lock_time + in.after_lock;
+  if (need <= t_end + 1e-9 * std::max(1.0, t_end)) return "";
+  return "t_end_s = " + FormatNumber(t_end) + " s cuts the shift-metric window: the shift locked at " +
+         FormatNumber(tl.lock_time) + " s and its metrics need " + FormatNumber(in.after_lock) +
+         " s after the lock; raise t_end_s to at least " + FormatNumber(need) + " s";
+}
 
 std::vector<double> Derivative(const std::vector<double>& t, const std::vector<double>& y) {
   const std::size_t n = t.size();

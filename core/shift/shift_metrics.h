@@ -26,6 +26,10 @@ struct ShiftMetricInputs {
   double after_lock = 0.3;  // s of the window kept after the lock (or to the end of the run)
 };
 
+// The metric window [command, lock + after_lock] must fit inside the run (issue 20 §6): ""
+// when it does (or the shift did not lock), else an error naming t_end_s and the end needed.
+std::string MetricWindowError(const ShiftTimeline& tl, const ShiftMetricInputs& in, double t_end);
+
 // "shift.*" metrics: completed, shift_time_s, phases, jerk, output-torque dip and overshoot,
 // friction and electrical energy per clutch over the shift window, peak current, peak F_n
 // and its end-phase rise, engine flare, tie-up torque.

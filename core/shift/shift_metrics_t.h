@@ -92,7 +92,58 @@ T ValueAtT(const std::vector<double>& t, const std::vector<T>& v, const T& time,
   return v.back();
 }
 
-// Peak |v| over t0 <= t <= t1 and whether it stands out from its neighbours in the window.
+// The extremum of a smooth signal between samples (issue 20 §4: peaks located, not sampled):
+// the vertex of the parabola through samples at−1, at, at+1 of s·v (s = +1 for a maximum, −1
+// for a minimum) on a uniform grid, when it lies within one step of `at` and all three are in
+// [t0, t1]; else v[at]. Its error is O(dt³) against O(dt²) for the sample, and it moves
+// smoothly with the samples (its gradient is exact for the interpolant).
+// Only where the signal is smooth there: the second differences at at−1 and at+1 must agree
+// with the one at `at` within half of it (a kink, e.g. at a lock, has a second difference at
+// `at` only; the parabola would overshoot it).
+template <typename T>
+T RefinedExtremumT(const std::vector<double>& t, const std::vector<T>& v, std::size_t at,
+                   double t0, double t1, double s) {
+  if (at < 2 || at + 2 >= t.size() || t[at - 2] < t0 || t[at + 2] > t1) return v[at];
+  for (std::size_t k = at - 1; k <= at + 2; ++k) {
+    const double h = t[k] - t[k - 1], h0 = t[at] - t[at - 1];
+    if (!(h > 0.0) || std::abs(h - h0) > 1e-6 * h0) return v[at];
+  }
+  const T ym = s * v[at - 1], y0 = s * v[at], yp = s * v[at + 1];
+  const T curv = ym - 2.0 * y0 + yp;
+  if (!(ValueOf(curv) < 0.0)) return v[at];
+  const double c0 = ValueOf(curv);
+  const double cm = s * (ValueOf(v[at - 2]) - 2.0 * ValueOf(v[at - 1]) + ValueOf(v[at]));
+  const double cp = s * (ValueOf(v[at]) - 2.0 * ValueOf(v[at + 1]) + ValueOf(v[at + 2]));
+  if (std::abs(cm - c0) > 0.5 * std::abs(c0) || std::abs(cp - c0) > 0.5 * std::abs(c0)) return v[at];
+  const T delta = 0.5 * (ym - yp) / curv;  // vertex offset in steps
+  if (!(std::abs(ValueOf(delta)) <= 1.0)) return v[at];
+  const T top = y0 - 0.25 * (ym - yp) * delta;
+  return s * top;
+}
+
+// A quadrature Q (Q' = r², r sampled with it) at `time` by cubic Hermite interpolation between
+// the samples around it, with the rates r² as the end slopes: exact to O(dt⁴) for smooth r.
+template <typename T>
+T HermiteAtT(const std::vector<double>& t, const std::vector<T>& Q, const std::vector<T>& r,
+             const T& time, const T& zero) {
+  if (t.empty()) return zero;
+  if (ValueOf(time) <= t.front()) return Q.front();
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] >= ValueOf(time)) {
+      const double h = t[i] - t[i - 1];
+      if (!(h > 0)) return Q[i];
+      const T s = (time - t[i - 1]) / h;
+      const T s2 = s * s, s3 = s2 * s;
+      const T h00 = 2.0 * s3 - 3.0 * s2 + 1.0, h10 = s3 - 2.0 * s2 + s;
+      const T h01 = -2.0 * s3 + 3.0 * s2, h11 = s3 - s2;
+      return T(h00 * Q[i - 1] + h10 * h * (r[i - 1] * r[i - 1]) + h01 * Q[i] +
+               h11 * h * (r[i] * r[i]));
+    }
+  return Q.back();
+}
+
+// Peak |v| over t0 <= t <= t1 (refined between samples, RefinedExtremumT) and whether it
+// stands out from its neighbours in the window.
 template <typename T>
 T PeakAbsT(const std::vector<double>& t, const std::vector<T>& v, double t0, double t1,
            const T& zero, bool* smooth) {
@@ -105,6 +156,10 @@ T PeakAbsT(const std::vector<double>& t, const std::vector<T>& v, double t0, dou
       if (ValueOf(p) < ValueOf(a)) at = i;
       p = Bigger(p, a);
     }
+  if (at < t.size() && at > 0 && at + 1 < t.size() &&
+      (ValueOf(v[at - 1]) > 0) == (ValueOf(v[at]) > 0) &&
+      (ValueOf(v[at + 1]) > 0) == (ValueOf(v[at]) > 0))
+    p = Bigger(p, T(abs(RefinedExtremumT(t, v, at, t0, t1, ValueOf(v[at]) >= 0 ? 1.0 : -1.0))));
   if (smooth) {
     *smooth = true;
     if (at < t.size()) {
@@ -162,7 +217,8 @@ double FirstReachT(const std::vector<double>& t, const std::vector<T>& y, double
 // The columns ShiftMetricsT reads (kept next to it: a caller that builds only these columns,
 // e.g. the AutoDiff window of core/sim/gradient.cc, must follow it).
 inline std::vector<std::string> ShiftMetricColumns(const ShiftTimeline& tl) {
-  std::vector<std::string> c = {"time_s", "vehicle_jerk_m_s3", "vehicle_accel_m_s2",
+  std::vector<std::string> c = {"time_s", "vehicle_jerk_m_s3", "vehicle_jerk_sq_integral_m2_s5",
+                                "vehicle_accel_m_s2",
                                 "output_torque_Nm", "input_speed_rpm", "output_speed_rpm"};
   for (const std::string& cl : {tl.oncoming, tl.offgoing})
     for (const char* suffix : {"_friction_work_J", "_electrical_energy_J", "_current_A", "_F_n_N",
@@ -203,8 +259,11 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
     m.push_back({"shift.phase." + tl.phase_names[i] + ".duration_s", T(e - tm.phase_starts[i])});
   }
 
-  // Jerk of the vehicle over the window: the model's own (vehicle_jerk_m_s3, exact at every
-  // sample) when the trajectory has it, else the derivative of the sampled acceleration.
+  // Jerk of the vehicle over the window: the model's own (vehicle_jerk_m_s3, the filtered
+  // jerk of core/shift/jerk_filter.h, a state) when the trajectory has it, else the derivative
+  // of the sampled acceleration. Its RMS is the quadrature ∫ j² dt over the exact window when
+  // the trajectory carries it (vehicle_jerk_sq_integral_m2_s5), read at the window's ends by
+  // cubic Hermite interpolation with the known rate j² (O(dt⁴)), else the samples' trapezoid.
   const std::vector<T> jerk_fd = tr.Has("vehicle_jerk_m_s3")
                                      ? std::vector<T>{}
                                      : DerivativeT(t, tr.Series("vehicle_accel_m_s2"), zero);
@@ -212,7 +271,16 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
   bool smooth = true;
   const T jp = PeakAbsT(t, jerk, t_cmd, t1, zero, &smooth);
   m.push_back({"shift.jerk_peak_m_s3", jp, smooth});
-  m.push_back({"shift.jerk_rms_m_s3", RmsT(t, jerk, t_cmd, t1, zero)});
+  if (tr.Has("vehicle_jerk_sq_integral_m2_s5") && tr.Has("vehicle_jerk_m_s3")) {
+    using std::sqrt;
+    const auto& Q = tr.Series("vehicle_jerk_sq_integral_m2_s5");
+    const auto& j = tr.Series("vehicle_jerk_m_s3");
+    const T q = HermiteAtT(t, Q, j, t1T, zero) - HermiteAtT(t, Q, j, tm.command, zero);
+    const T span = t1T - tm.command;
+    m.push_back({"shift.jerk_rms_m_s3", ValueOf(span) > 0 && ValueOf(q) > 0 ? T(sqrt(q / span)) : zero});
+  } else {
+    m.push_back({"shift.jerk_rms_m_s3", RmsT(t, jerk, t_cmd, t1, zero)});
+  }
 
   // Output torque against its pre-shift level.
   const std::vector<T>& Tv = tr.Series("output_torque_Nm");
@@ -236,6 +304,8 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
         return false;
     return true;
   };
+  if (i_min < t.size()) T_min = Smaller(T_min, RefinedExtremumT(t, Tv, i_min, t_cmd, t1, -1.0));
+  if (i_max < t.size()) T_max = Bigger(T_max, RefinedExtremumT(t, Tv, i_max, t_cmd, t1, +1.0));
   m.push_back({"shift.output_torque_pre_Nm", T_pre});
   m.push_back({"shift.output_torque_dip_Nm", Bigger(zero, T(T_pre - T_min)), stands_out(i_min, true)});
   m.push_back({"shift.output_torque_overshoot_Nm", Bigger(zero, T(T_max - T_pre)),

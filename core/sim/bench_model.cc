@@ -31,8 +31,9 @@ BenchModel::Point<T> BenchModel::EvalImpl(double t, const T* x, T* xdot) const {
   const T omega_plate = static_cast<double>(config_.orientation) * slip;
   const T I_cmd = ProfileAt<T>(config_.current, t) + 0.0 * x[kTheta];
   Point<T> pt{wedge_.Eval(x, I_cmd, omega_plate, xdot), T(), slip};
-  // Driveline-side dissipation of the clutch over all N interfaces (eq 20).
-  pt.T_c = ClutchTorque(config_.actuator.clutch, slip, pt.s.F_n);
+  // Driveline-side dissipation of the clutch over all N interfaces (eq 20). The bench plate
+  // is driven (it never sticks): the slip direction is the sign of the imposed speed.
+  pt.T_c = ClutchTorque(config_.actuator.clutch, slip, pt.s.F_n, ValueOf(slip) >= 0.0 ? 1 : -1);
   xdot[kClutchWork] = pt.T_c * slip;
   return pt;
 }

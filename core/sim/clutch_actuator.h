@@ -94,8 +94,8 @@ class ClutchActuator {
   virtual SensAD Command(const ActuatorCommandContext<SensAD>& c, const SensAD* x,
                          SensAD* controller_dot) const = 0;
   // Writes the derivatives of its dynamic and energy states and returns F_n. held_reaction:
-  // the clutch's reaction λ while it is held (the wedge interface then follows the creep form
-  // of MODEL.md §3), nullptr while it slips.
+  // the clutch's reaction λ while it is held (a dual wedge's interface with the stuck plate
+  // then follows the hybrid of MODEL.md §3), nullptr while it slips.
   virtual double Dynamics(const double* x, const double& command, const double& slip,
                           const double* held_reaction, double* xdot) const = 0;
   virtual AD Dynamics(const AD* x, const AD& command, const AD& slip, const AD* held_reaction,
@@ -109,13 +109,20 @@ class ClutchActuator {
                           const ActuatorPoint<SensAD>& pt) const = 0;
 
   // --- Events ----------------------------------------------------------------------------
+  // Root functions and their crossings take the actuator's command at t (a held dual wedge's
+  // block breaks away where its balance, which the motor current enters, reaches capacity).
   virtual int num_roots() const = 0;
-  virtual void Roots(const double* x, double* g) const = 0;
-  virtual void Roots(const SensAD* x, SensAD* g) const = 0;
+  virtual void Roots(const double* x, const double& command, double* g) const = 0;
+  virtual void Roots(const SensAD* x, const SensAD& command, SensAD* g) const = 0;
   // Applies the crossings of its roots (dirs: num_roots() entries); true if x changed. With
   // SensAD the new states carry R_x s + R_p (the mode follows the values only).
-  virtual bool OnRoots(double t, double* x, const int* dirs, std::vector<ModelEvent>* log) = 0;
-  virtual bool OnRoots(double t, SensAD* x, const int* dirs, std::vector<ModelEvent>* log) = 0;
+  virtual bool OnRoots(double t, double* x, const double& command, const int* dirs,
+                       std::vector<ModelEvent>* log) = 0;
+  virtual bool OnRoots(double t, SensAD* x, const SensAD& command, const int* dirs,
+                       std::vector<ModelEvent>* log) = 0;
+  // The model's stick/slip of its clutch changed (held: stuck from now on), at state x with
+  // the command then. Modes only (values); a dual wedge starts its block's held interface.
+  virtual void OnClutchHeld(bool /*held*/, const double* /*x*/, double /*command*/) {}
   // At the shift command, for an actuator with a role in the shift: c is the context of the
   // first command (phase time 0), slip the clutch's slip then. True if x changed.
   virtual bool OnShiftCommand(const ActuatorCommandContext<double>& c, double* x, double slip) = 0;
@@ -138,8 +145,9 @@ class ClutchActuator {
 //   template <typename T> T DynamicsT(const T* x, const T& command, const T& slip,
 //                                     const T* held_reaction, T* xdot) const;
 //   template <typename T> void AddSignalsT(SignalRow<T>*, const T* x, const ActuatorPoint<T>&) const;
-//   template <typename T> void RootsT(const T* x, T* g) const;
-//   template <typename T> bool OnRootsT(double t, T* x, const int* dirs, std::vector<ModelEvent>*);
+//   template <typename T> void RootsT(const T* x, const T& command, T* g) const;
+//   template <typename T> bool OnRootsT(double t, T* x, const T& command, const int* dirs,
+//                                       std::vector<ModelEvent>*);
 //   template <typename T> bool OnShiftCommandT(const ActuatorCommandContext<T>&, T* x, double slip);
 // declares the overloads with WEDGESHIFT_CLUTCH_ACTUATOR_OVERRIDES inside its class, and
 // defines them in its .cc (where the templates are defined) with
@@ -159,10 +167,12 @@ class ClutchActuator {
       const final;                                                                            \
   void AddSignals(SignalRow<SensAD>* r, const SensAD* x, const ActuatorPoint<SensAD>& pt)     \
       const final;                                                                            \
-  void Roots(const double* x, double* g) const final;                                         \
-  void Roots(const SensAD* x, SensAD* g) const final;                                         \
-  bool OnRoots(double t, double* x, const int* dirs, std::vector<ModelEvent>* log) final;     \
-  bool OnRoots(double t, SensAD* x, const int* dirs, std::vector<ModelEvent>* log) final;     \
+  void Roots(const double* x, const double& u, double* g) const final;                        \
+  void Roots(const SensAD* x, const SensAD& u, SensAD* g) const final;                        \
+  bool OnRoots(double t, double* x, const double& u, const int* dirs,                         \
+               std::vector<ModelEvent>* log) final;                                           \
+  bool OnRoots(double t, SensAD* x, const SensAD& u, const int* dirs,                         \
+               std::vector<ModelEvent>* log) final;                                           \
   bool OnShiftCommand(const ActuatorCommandContext<double>& c, double* x, double slip) final; \
   bool OnShiftCommand(const ActuatorCommandContext<SensAD>& c, SensAD* x, double slip) final;
 
@@ -197,13 +207,19 @@ class ClutchActuator {
       const {                                                                                 \
     AddSignalsT<SensAD>(r, x, pt);                                                            \
   }                                                                                           \
-  void D::Roots(const double* x, double* g) const { RootsT<double>(x, g); }                   \
-  void D::Roots(const SensAD* x, SensAD* g) const { RootsT<SensAD>(x, g); }                   \
-  bool D::OnRoots(double t, double* x, const int* dirs, std::vector<ModelEvent>* log) {       \
-    return OnRootsT<double>(t, x, dirs, log);                                                 \
+  void D::Roots(const double* x, const double& u, double* g) const {                          \
+    RootsT<double>(x, u, g);                                                                  \
   }                                                                                           \
-  bool D::OnRoots(double t, SensAD* x, const int* dirs, std::vector<ModelEvent>* log) {       \
-    return OnRootsT<SensAD>(t, x, dirs, log);                                                 \
+  void D::Roots(const SensAD* x, const SensAD& u, SensAD* g) const {                          \
+    RootsT<SensAD>(x, u, g);                                                                  \
+  }                                                                                           \
+  bool D::OnRoots(double t, double* x, const double& u, const int* dirs,                      \
+                  std::vector<ModelEvent>* log) {                                             \
+    return OnRootsT<double>(t, x, u, dirs, log);                                              \
+  }                                                                                           \
+  bool D::OnRoots(double t, SensAD* x, const SensAD& u, const int* dirs,                      \
+                  std::vector<ModelEvent>* log) {                                             \
+    return OnRootsT<SensAD>(t, x, u, dirs, log);                                              \
   }                                                                                           \
   bool D::OnShiftCommand(const ActuatorCommandContext<double>& c, double* x, double slip) {   \
     return OnShiftCommandT<double>(c, x, slip);                                               \

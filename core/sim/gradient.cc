@@ -159,7 +159,8 @@ struct ShiftSpanT {
 // The shift metrics with their gradients, from the window's rows with their signal gradients
 // and the model's event times with dτ/dp (core/shift/shift_metrics_t.h), all SI.
 std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
-    const PowertrainModel& model, const PowertrainConfig& pc, const std::vector<std::string>& cols,
+    const PowertrainModel& model, const PowertrainConfig& pc, double t_end,
+    const std::vector<std::string>& cols,
     const RowStore& rows, const std::vector<int>& slot, const std::vector<std::size_t>& window,
     const std::vector<const double*>& addr) {
   const int np = static_cast<int>(addr.size());
@@ -211,6 +212,8 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
   in.time_limit = pc.shift.time_limit;
   in.ratio_from = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
   in.ratio_to = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
+  const std::string cut = MetricWindowError(tl, in, t_end);
+  if (!cut.empty()) throw SimulationError(cut);
   shift_metrics_t::Table<SensAD> table{&sub_cols, nullptr, ad(0.0, {}), &series};
   return shift_metrics_t::ShiftMetricsT<SensAD>(table, tl, times, in);
 }
@@ -399,7 +402,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   if constexpr (std::is_same_v<Model, PowertrainModel>) {
     if (span.active) {
       if (!before.empty()) window.insert(window.end(), before.begin(), before.end());
-      shift = ShiftMetricGradients(model, sc.powertrain, cols, rows, slot, window, addr);
+      shift = ShiftMetricGradients(model, sc.powertrain, sc.t_end, cols, rows, slot, window, addr);
     }
   }
   for (const Spec& s : specs) {

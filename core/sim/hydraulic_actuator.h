@@ -44,9 +44,10 @@ class HydraulicActuator final : public ClutchActuator {
   template <typename T>
   void AddSignalsT(SignalRow<T>* row, const T* x, const ActuatorPoint<T>& pt) const;
   template <typename T>
-  void RootsT(const T* x, T* g) const { UnitRoots(unit_, x, g); }
+  void RootsT(const T* x, const T& /*p_cmd*/, T* g) const { UnitRoots(unit_, x, g); }
   template <typename T>
-  bool OnRootsT(double t, T* x, const int* dirs, std::vector<ModelEvent>* log) {
+  bool OnRootsT(double t, T* x, const T& /*p_cmd*/, const int* dirs,
+                std::vector<ModelEvent>* log) {
     return unit_.OnRootsT<T>(t, x, dirs, log);
   }
   // Nothing to set at the command: the piston follows the phase's pressure from then on.

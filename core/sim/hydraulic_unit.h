@@ -44,7 +44,7 @@ struct HydraulicUnit {
         g[kHydraulicRootStop] = stroke;
         break;
       case HydraulicPhase::kFilled:
-        g[kHydraulicRootNetForce] = A_p * pressure - (F_return + Par<T>(p->k_return) * s_fill);
+        g[kHydraulicRootFillEnd] = stroke - s_fill;
         break;
       case HydraulicPhase::kAtStop:
         g[kHydraulicRootNetForce] = A_p * pressure - F_return;
@@ -55,8 +55,9 @@ struct HydraulicUnit {
   bool OnRoots(double t, double* x, const int* dirs, std::vector<ModelEvent>* log) {
     return OnRootsT<double>(t, x, dirs, log);
   }
-  // The reset map on any scalar: the stroke snaps onto the stop it reached (a constant, so
-  // its sensitivity is zero there: R_x = 0 for the stroke).
+  // The reset map on any scalar: the stroke snaps onto the stop at 0 when it reaches it (a
+  // constant, so its sensitivity is zero there: R_x = 0 for the stroke); the contact at
+  // s_fill changes the mode only (F_n = 0 on both sides).
   template <typename T>
   bool OnRootsT(double t, T* x, const int* dirs, std::vector<ModelEvent>* log) {
     bool changed = false;
@@ -68,8 +69,8 @@ struct HydraulicUnit {
       if (s != ValueOf(x[state + 1])) {
         if constexpr (std::is_same_v<T, double>) {
           x[state + 1] = s;
-        } else {  // snapped onto s_fill (a parameter) or onto the stop at 0
-          x[state + 1] = 0.0 * x[state] + (s == p->s_fill ? Par<T>(p->s_fill) : KnownGradient<T>(s, {}));
+        } else {  // snapped onto the stop at 0
+          x[state + 1] = 0.0 * x[state] + KnownGradient<T>(s, {});
         }
         changed = true;
       }

@@ -1,5 +1,7 @@
 #include "core/sim/powertrain_model.h"
 
+#include "core/shift/jerk_filter.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -111,6 +113,8 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config, std::vector<Nam
     at[k].controller = next;
     next += act_[k].unit->num_controller_states();
   }
+  ijerk_ = next;  // a_f, j of the jerk filter (core/shift/jerk_filter.h)
+  next += 2;
   first_energy_ = next;
   for (std::size_t k = 0; k < act_.size(); ++k) {
     at[k].energy = next;
@@ -119,6 +123,7 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config, std::vector<Nam
     act_[k].controller = at[k].controller;
   }
   for (auto& a : act_) a.work = next++;
+  ijerk2_ = next++;  // ∫ j² dt
   n_ = next;
   if (n_ > kMaxStates)
     throw InputError(where + ": " + std::to_string(n_) + " states exceed the model's capacity " +
@@ -279,7 +284,7 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
       held = k;
       continue;
     }
-    T_c[k] = ClutchTorque(a.unit->clutch_params(), slip[k], F_n[k]);  // eq 20, all N interfaces
+    T_c[k] = ClutchTorque(a.unit->clutch_params(), slip[k], F_n[k], a.dir);  // eq 20, all N
     for (int j = 0; j < d_; ++j) Q[j] = Q[j] - S_(a.clutch, j) * T_c[k];
     xdot[a.work] = T_c[k] * slip[k];
   }
@@ -305,8 +310,8 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
     }
     for (int j = 0; j < d_; ++j) Q[j] = Q[j] - S_(a.clutch, j) * T_c[held];
     xdot[a.work] = 0.0 * omega_e;  // no slip, no friction work
-    // The actuator again, now with the reaction it carries (MODEL.md §3: the dual wedge's
-    // interface follows the creep form while held).
+    // The actuator again, now held (MODEL.md §3: a dual wedge's block on the stuck plate is
+    // stuck or sliding by its own mode).
     a.unit->Dynamics(x, cmd[held], slip[held], &T_c[held], xdot);
   }
 
@@ -324,6 +329,12 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
     xdot[iq_ + i] = acc;
   }
 
+  // The shift-quality jerk: a_v through the filter of core/shift/jerk_filter.h (states in the
+  // ODE: the jerk is a state, its square a quadrature).
+  const T a_v = xdot[iv_] * Par<T>(c_.vehicle.R_tr) / Par<T>(c_.vehicle.i_d);
+  JerkFilterRhs(a_v, x[ijerk_], x[ijerk_ + 1], &xdot[ijerk_], &xdot[ijerk_ + 1]);
+  xdot[ijerk2_] = x[ijerk_ + 1] * x[ijerk_ + 1];
+
   if (aux) {
     aux->T_c.assign(T_c, T_c + na);
     aux->F_n.assign(F_n, F_n + na);
@@ -334,9 +345,9 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
     using std::max;
     const VehicleParams& vp = c_.vehicle;
     const auto R_tr = Par<T>(vp.R_tr), i_d = Par<T>(vp.i_d);
-    const T a_v = xdot[iv_] * R_tr / i_d;
-    // Jerk from the state derivative, not from differencing samples (so it does not depend
-    // on sample_rate_Hz): J_v ω̈_v = Ṫ_v − T_L'(ω_v) ω̇_v, Ṫ_v = k_v Δω + c_v Δω̇ (A.29–A.31).
+    // The raw jerk from the state derivative: J_v ω̈_v = Ṫ_v − T_L'(ω_v) ω̇_v,
+    // Ṫ_v = k_v Δω + c_v Δω̇ (A.29–A.31). It steps (and a_v's steps make it a Dirac pulse) at
+    // a lock or break-away: the shift metrics use the filtered jerk instead.
     T omega_out_dot = 0.0 * omega_e;
     for (int j = 0; j < d_; ++j) omega_out_dot = omega_out_dot + r_out_(j) * xdot[iq_ + j];
     const double h = 1e-6 * std::max(1.0, std::abs(ValueOf(omega_v)));
@@ -357,7 +368,10 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
     r.Add("turbine_torque_Nm", tc.T_t);
     r.Add("output_torque_Nm", T_v);
     r.Add("vehicle_accel_m_s2", a_v);
-    r.Add("vehicle_jerk_m_s3", jerk);
+    r.Add("vehicle_jerk_raw_m_s3", jerk);
+    r.Add("vehicle_accel_filtered_m_s2", x[ijerk_]);
+    r.Add("vehicle_jerk_m_s3", x[ijerk_ + 1]);  // filtered, core/shift/jerk_filter.h
+    r.Add("vehicle_jerk_sq_integral_m2_s5", x[ijerk2_]);
     r.Add("shaft_twist_rad", twist);
     r.Add("shift_phase", c(static_cast<double>(seq_.phase() + 1)));
     for (int k = 0; k < S_.rows(); ++k)
@@ -387,6 +401,9 @@ void PowertrainModel::StateScales(double* s) const {
   s[iv_] = 10.0;                                       // rad/s
   for (const auto& a : act_) a.unit->StateScales(s);
   for (const auto& a : act_) s[a.work] = 1000.0;
+  s[ijerk_] = 1.0;        // m/s²
+  s[ijerk_ + 1] = 10.0;   // m/s³
+  s[ijerk2_] = 100.0;     // m²/s⁵
 }
 
 void PowertrainModel::Roots(double t, const double* x, double* g) { RootsT<double>(t, x, g); }
@@ -396,12 +413,20 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
   using std::abs;
   constexpr bool kDouble = std::is_same_v<T, double>;
   int r = 0;
-  for (const auto& a : act_) {
-    a.unit->Roots(x, g + r);
-    r += a.unit->num_roots();
+  {
+    // Each actuator's roots with its command at t (the controller derivatives are scratch).
+    T u_dot[kMaxStates];
+    const T zero0 = 0.0 * x[kOmegaE];
+    for (std::size_t k = 0; k < act_.size(); ++k) {
+      const Actuated& a = act_[k];
+      const T cmd = a.unit->Command(CommandContext<T>(static_cast<int>(k), t, zero0), x, u_dot);
+      a.unit->Roots(x, cmd, g + r);
+      r += a.unit->num_roots();
+    }
   }
   // Stick/slip: a held clutch breaks away when λ² exceeds its capacity², a slipping one
-  // sticks when slip² falls below lock_slip².
+  // sticks when d·slip falls through 0 (stick_slip law) or, with the smooth law, counts as
+  // locked when slip² falls below lock_slip².
   const bool need_aux = HeldCount() > 0 || seq_.end_condition() == "offgoing_torque_zero";
   AuxT<T> local;
   AuxT<T>* aux = &local;
@@ -425,9 +450,11 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
     if (a.held) {
       const T cap = Capacity<T>(static_cast<int>(k), aux->F_n[k]);
       g[root_act_ + k] = cap * cap - aux->T_c[k] * aux->T_c[k];
-    } else {
+    } else if (a.unit->clutch_params().smooth()) {
       const T s = Dot(S_, a.clutch, x + iq_, d_);
       g[root_act_ + k] = s * s - lock * lock;
+    } else {
+      g[root_act_ + k] = double(a.dir) * Dot(S_, a.clutch, x + iq_, d_);
     }
   }
   if (seq_.active()) {
@@ -523,27 +550,57 @@ template <typename T>
 bool PowertrainModel::OnRootsT(double t, T* x, const int* dirs) {
   bool changed = false;
   int r = 0;
-  for (auto& a : act_) {
-    changed |= a.unit->OnRoots(t, x, dirs + r, &events_);
+  T u_dot[kMaxStates];
+  const T zero0 = 0.0 * x[kOmegaE];
+  for (std::size_t k = 0; k < act_.size(); ++k) {
+    Actuated& a = act_[k];
+    const T cmd = a.unit->Command(CommandContext<T>(static_cast<int>(k), t, zero0), x, u_dot);
+    changed |= a.unit->OnRoots(t, x, cmd, dirs + r, &events_);
     r += a.unit->num_roots();
   }
+  // The command of actuator k at t on the values of x (for its held-interface modes).
+  const auto command_value = [&](int k, const double* xv) {
+    double ud[kMaxStates];
+    return act_[k].unit->Command(CommandContext<double>(k, t, 0.0), xv, ud);
+  };
   for (std::size_t k = 0; k < act_.size(); ++k) {
     if (dirs[root_act_ + k] >= 0) continue;  // both switches are falling crossings
     const std::string& name = c_.gearbox.clutches[act_[k].clutch].name;
     if (act_[k].held) {
+      // It slips in the direction of its reaction: then μ(0±) N R_cp F_n = λ (continuous).
+      Aux aux;
+      std::vector<double> xv(n_), xdot(n_);
+      for (int i = 0; i < n_; ++i) xv[i] = ValueOf(x[i]);
+      EvalImpl<double>(t, xv.data(), xdot.data(), &aux, nullptr);
+      act_[k].dir = aux.T_c[k] >= 0.0 ? +1 : -1;
       act_[k].held = false;
+      act_[k].unit->OnClutchHeld(false, xv.data(), command_value(static_cast<int>(k), xv.data()));
       events_.push_back({t, name, "breaks away", 0.0});
       if (static_cast<int>(k) == off_ && release_time_ < 0 && seq_.commanded()) {
         release_time_ = t;
         release_grad_ = event_dtau_;
       }
+    } else if (act_[k].unit->clutch_params().smooth()) {
+      // The paper's law never sticks: the first fall below lock_slip is the lock time.
+      if (static_cast<int>(k) == on_ && lock_time_ < 0 && seq_.commanded()) {
+        events_.push_back({t, name, "slip below lock_slip (smooth law: no stick state)", 0.0});
+        lock_time_ = t;
+        lock_grad_ = event_dtau_;
+      }
     } else if (TryLock<T>(static_cast<int>(k), t, x)) {
       changed = true;
+      std::vector<double> xv(n_);
+      for (int i = 0; i < n_; ++i) xv[i] = ValueOf(x[i]);
+      act_[k].unit->OnClutchHeld(true, xv.data(), command_value(static_cast<int>(k), xv.data()));
       events_.push_back({t, name, "sticks", 0.0});
       if (static_cast<int>(k) == on_ && lock_time_ < 0 && seq_.commanded()) {
         lock_time_ = t;
         lock_grad_ = event_dtau_;
       }
+    } else {
+      // At zero slip without the capacity to hold: the slip reverses, so does its friction.
+      act_[k].dir = -act_[k].dir;
+      events_.push_back({t, name, "slip reverses", 0.0});
     }
   }
   if (seq_.active()) {
@@ -658,6 +715,7 @@ std::vector<double> PowertrainModel::InitialState() {
     int h = -1;
     for (std::size_t k = 0; k < act_.size(); ++k)
       if (act_[k].held) h = static_cast<int>(k);
+    zero_slip0_ = h;
     if (h >= 0) {
       A.row(0) = S_.row(act_[h].clutch);
     } else {
@@ -671,7 +729,26 @@ std::vector<double> PowertrainModel::InitialState() {
     x[iq_] = q(0);
     x[iq_ + 1] = q(1);
   }
+  for (auto& a : act_) {
+    a.dir = Dot(S_, a.clutch, x.data() + iq_, d_) >= 0.0 ? +1 : -1;
+    // The smooth law has no stick state: a clutch listed as held only starts at zero slip.
+    if (a.unit->clutch_params().smooth()) a.held = false;
+  }
   for (auto& a : act_) a.unit->InitialState(x.data());
+  // The jerk filter at rest on the initial acceleration (it does not feed back).
+  {
+    std::vector<double> xdot(n_);
+    EvalImpl<double>(0.0, x.data(), xdot.data(), nullptr, nullptr);
+    x[ijerk_] = xdot[iv_] * c_.vehicle.R_tr / c_.vehicle.i_d;
+    x[ijerk_ + 1] = 0.0;
+  }
+  for (std::size_t k = 0; k < act_.size(); ++k) {
+    // The held ones start their held interface with the first command (just after t0).
+    double ud[kMaxStates];
+    const double cmd = act_[k].unit->Command(
+        CommandContext<double>(static_cast<int>(k), kJustAfter, 0.0), x.data(), ud);
+    act_[k].unit->OnClutchHeld(act_[k].held, x.data(), cmd);
+  }
   events_.clear();
   event_dtau_.clear();
   lock_grad_.clear();
@@ -695,9 +772,7 @@ std::vector<SensAD> PowertrainModel::InitialStateAD() const {
   } else {
     Eigen::Matrix2d A;
     A.row(1) = r_out_;
-    int h = -1;
-    for (std::size_t k = 0; k < act_.size(); ++k)
-      if (act_[k].held) h = static_cast<int>(k);
+    const int h = zero_slip0_;  // as InitialState() chose it
     SensAD b0 = zero;
     if (h >= 0) {
       A.row(0) = S_.row(act_[h].clutch);
@@ -710,6 +785,9 @@ std::vector<SensAD> PowertrainModel::InitialStateAD() const {
     x[iq_ + 1] = Ai(1, 0) * b0 + Ai(1, 1) * x[iv_];
   }
   for (const auto& a : act_) a.unit->InitialStateAD(x.data());
+  std::vector<SensAD> xdot(n_, zero);
+  EvalImpl<SensAD>(0.0, x.data(), xdot.data(), nullptr, nullptr);
+  x[ijerk_] = xdot[iv_] * Par<SensAD>(vp.R_tr) / Par<SensAD>(vp.i_d);
   return x;
 }
 

@@ -5,8 +5,9 @@
 //
 // State: ω_e | q (gearbox free speeds, 1 or 2) | φ = θ_out − θ_v | ω_v | each actuator's
 // dynamic states (dual wedge θ_wb, θ̇_wb; piston p, s) | each actuator's controller states
-// (dual wedge: the position-tracking integral ξ) | quadratures: each actuator's energy
-// integrals (dual wedge: WedgeEnergy), then each actuated clutch's friction work. The
+// (dual wedge: the position-tracking integral ξ) | the jerk filter's a_f, j
+// (core/shift/jerk_filter.h) | quadratures: each actuator's energy integrals (dual wedge:
+// WedgeEnergy), then each actuated clutch's friction work, then ∫ j² dt. The
 // actuators are reached through one interface, core/sim/clutch_actuator.h: no branch per kind.
 //
 //   J_e ω̇_e = T_e(ω_e, α_th) − T_p                                              (A.1)
@@ -14,13 +15,16 @@
 //   φ̇ = ω_out − ω_v,   J_v ω̇_v = T_v − T_L(ω_v),   T_v = k_v φ + c_v (ω_out − ω_v)   (A.29–A.31)
 // The torque maps are the transposes of the speed maps (virtual work, MODEL.md §5).
 //
-// Actuated clutches slip through the friction law (eq 20–21) or are held (stuck): then T_c is
-// the constraint reaction λ = s M⁻¹ Q / (s M⁻¹ sᵀ) that keeps s q̇ = 0, and the wedge interface
-// carries it in the creep form of MODEL.md §3 (λ/N per interface at rest, kinetic friction on a
-// moving block: core/clutch/creep.h). A slipping clutch sticks when |slip| falls below
-// lock_slip with a reaction within its static capacity μ_s N R_cp F_n (the speeds are projected
-// onto zero slip, momentum conserved); a held clutch breaks away when |λ| exceeds it. The
-// hybrid alternative of MODEL.md §3, so a locked gear is exactly locked.
+// Actuated clutches with the stick_slip law (core/clutch/friction.h) slip with μ(0±) = ±μ_s
+// in the phase's direction d, or are held (stuck): then T_c is the constraint reaction
+// λ = s M⁻¹ Q / (s M⁻¹ sᵀ) that keeps s q̇ = 0, and the wedge interface carries it as
+// MODEL.md §3 says. A slipping clutch sticks when its slip reaches zero (root d·slip) with a
+// reaction within its static capacity μ_s N R_cp F_n (the speeds are projected onto zero slip,
+// momentum conserved), else its slip reverses (d flips); a held clutch breaks away when |λ|
+// reaches the capacity, in the direction d = sign λ, so T_c is continuous there. The hybrid
+// model of MODEL.md §3, so a locked gear is exactly locked. With the smooth law (the paper's)
+// a clutch never sticks: the held list fixes its initial zero slip only, and the lock time is
+// where its slip first falls below lock_slip.
 #include <memory>
 #include <string>
 #include <utility>
@@ -104,6 +108,10 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
     int work = 0;      // state index of the friction work ∫ T_c slip dt
     int controller = 0;  // its first controller state
     bool held = false;
+    // Slip direction d = ±1 of the current slip phase (stick_slip law: μ(0±) = ±μ_s with the
+    // sign of the phase; set at the start, at break-away from the reaction's sign, and
+    // flipped when the slip passes zero without sticking).
+    int dir = 1;
     double a = 1.0;    // s M⁻¹ sᵀ
   };
   // Quantities of one evaluation that roots, events and signals need.
@@ -151,8 +159,11 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   ShiftSequencer seq_;
   int on_ = -1, off_ = -1;      // actuated indices of the shift's clutches
   double lock_time_ = -1.0, release_time_ = -1.0;
+  int zero_slip0_ = -1;         // actuated clutch whose zero slip fixed the initial speeds
   int n_ = 0, n_roots_ = 0, root_act_ = 0, root_shift_ = 0;
   int first_energy_ = 0;        // energies and friction work from here on (quadratures)
+  int ijerk_ = 0;               // jerk filter states a_f, j (core/shift/jerk_filter.h)
+  int ijerk2_ = 0;              // quadrature ∫ j² dt
   static constexpr int kOmegaE = 0;
   int iq_ = 1, itwist_ = 0, iv_ = 0;
   std::vector<ModelEvent> events_;

@@ -223,6 +223,9 @@ SimulateOutcome Simulate(const Scenario& sc, const SimulateOptions& opt) {
       in.ratio_from = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
       in.ratio_to = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
       for (Metric& m : ComputeShiftMetrics(window, tl, in)) out.result.metrics.push_back(m);
+      // A window cut by the end of the run would give metrics of part of the shift.
+      const std::string cut = MetricWindowError(tl, in, sc.t_end);
+      if (!cut.empty() && out.ok()) out.error = cut;
     }
     return out;
   }

@@ -26,7 +26,6 @@ WedgeActuator::WedgeActuator(const WedgeActuatorSlot& slot, const std::string& w
   unit_.p = &slot.hardware;
   unit_.current = &slot.current;
   unit_.orientation = slot.orientation;
-  unit_.creep = CreepLimitOf(slot.hardware.clutch);
 }
 
 void WedgeActuator::Place(const ActuatorStates& at) {
@@ -48,6 +47,7 @@ void WedgeActuator::InitialState(double* x) {
   unit_.ResetMode(x, slot_.current(kJustAfter));
   unit_.switch_loss = 0.0;
   W_cmd_ = 1;
+  held_ = false;
 }
 
 void WedgeActuator::InitialStateAD(SensAD* x) const {
@@ -120,23 +120,19 @@ T WedgeActuator::CommandT(const ActuatorCommandContext<T>& c, const T* x, T* xi_
 template <typename T>
 T WedgeActuator::DynamicsT(const T* x, const T& I_cmd, const T& slip, const T* lambda,
                            T* xdot) const {
+  // Held (λ given): the block's interface with the stuck plate is the hybrid of MODEL.md §3,
+  // stuck or sliding by the unit's mode; it does not need λ itself (the plate is at rest).
   const T omega_plate = double(unit_.orientation) * slip;
-  if (!lambda) return unit_.Eval(x, I_cmd, omega_plate, xdot).F_n;
-  // Held: the reaction per interface in the actuator's frame; the wedge interface carries it
-  // through the creep form of MODEL.md §3 (λ/N at rest, damped when the block moves).
-  const T share = Share(*lambda);
-  return unit_.Eval(x, I_cmd, omega_plate, xdot, &share).F_n;
+  return unit_.Eval(x, I_cmd, omega_plate, xdot, lambda != nullptr).F_n;
 }
 
 template <typename T>
 void WedgeActuator::AddSignalsT(SignalRow<T>* row, const T* x, const ActuatorPoint<T>& pt) const {
   // The block's signals from the same dynamics the RHS ran (held: with the reaction's share).
   const T omega_plate = double(unit_.orientation) * pt.slip;
-  const T share = pt.held ? Share(pt.T_c) : T(0.0 * pt.slip);
-  HeldInterface<T> held{share, &unit_.creep};
   const DualWedgeSignals<T> s = DualWedgeDynamics(*unit_.p, unit_.mode, x[unit_.state],
                                                   x[unit_.state + 1], pt.command, omega_plate,
-                                                  pt.held ? &held : nullptr);
+                                                  pt.held);
   const auto c = [](double v) { return T(v); };
   SignalRow<T>& r = *row;
   const std::string& n = unit_.name;
@@ -150,6 +146,8 @@ void WedgeActuator::AddSignalsT(SignalRow<T>* row, const T* x, const ActuatorPoi
   r.Add(n, "_F_n_N", s.F_n);
   r.Add(n, "_clutch_torque_Nm", pt.T_c);
   r.Add(n, "_P_elec_W", s.P_elec);
+  r.Add(n, "_T_fw_Nm", s.T_fw);
+  r.Add(n, "_P_interface_loss_W", s.P_interface_loss);
   r.Add(n, "_electrical_energy_J", x[unit_.energy + kEnergyElectrical]);
   r.Add(n, "_friction_work_J", x[pt.work]);
   r.Add(n, "_held", c(pt.held ? 1.0 : 0.0));
@@ -185,6 +183,11 @@ void WedgeActuator::OnRestart(const ActuatorCommandContext<double>& c, const dou
   if (x[unit_.state] != 0.0 || x[unit_.state + 1] != 0.0) return;
   double xi_dot;
   unit_.ResetMode(x, CommandT<double>(c, x, &xi_dot));
+}
+
+void WedgeActuator::OnClutchHeld(bool held, const double* x, double I_cmd) {
+  held_ = held;
+  if (held) unit_.OnClutchHeld(x, I_cmd);
 }
 
 void WedgeActuator::AppendFinalMetrics(const double* x, int work, std::vector<Metric>* m) const {

@@ -31,7 +31,9 @@ class WedgeActuator final : public ClutchActuator {
   void InitialStateAD(SensAD* x) const override;
   void AppendBreakpoints(std::vector<double>* b) const override;
   void AppendBreakpointsAD(std::vector<SensAD>* b) const override;
-  int num_roots() const override { return kDualWedgeRoots; }
+  // The unit's mode switches, then the block's held-interface root (WedgeUnit::HeldBlockRoot).
+  int num_roots() const override { return kDualWedgeRoots + 1; }
+  void OnClutchHeld(bool held, const double* x, double I_cmd) override;
   void OnRestart(const ActuatorCommandContext<double>& c, const double* x) override;
   void AppendFinalMetrics(const double* x, int work, std::vector<Metric>* m) const override;
   void AppendFinalStateMetrics(int work,
@@ -48,23 +50,24 @@ class WedgeActuator final : public ClutchActuator {
   template <typename T>
   void AddSignalsT(SignalRow<T>* row, const T* x, const ActuatorPoint<T>& pt) const;
   template <typename T>
-  void RootsT(const T* x, T* g) const { UnitRoots(unit_, x, g); }
+  void RootsT(const T* x, const T& I_cmd, T* g) const {
+    UnitRoots(unit_, x, g);
+    g[kDualWedgeRoots] = unit_.HeldBlockRoot<T>(x, I_cmd, held_);
+  }
   template <typename T>
-  bool OnRootsT(double t, T* x, const int* dirs, std::vector<ModelEvent>* log) {
-    return unit_.OnRootsT<T>(t, x, dirs, log);
+  bool OnRootsT(double t, T* x, const T& I_cmd, const int* dirs, std::vector<ModelEvent>* log) {
+    bool changed = unit_.OnRootsT<T>(t, x, dirs, log);
+    if (held_ && dirs[kDualWedgeRoots] < 0)
+      changed |= unit_.OnHeldBlockRoot<T>(t, x, ValueOf(I_cmd), log);
+    return changed;
   }
   template <typename T>
   bool OnShiftCommandT(const ActuatorCommandContext<T>& c, T* x, double slip);
-  // The share of the reaction λ per interface in the actuator's frame, orientation · λ / N.
-  template <typename T>
-  T Share(const T& lambda) const {
-    return (double(unit_.orientation) / unit_.p->clutch.N) * lambda;
-  }
-
   const WedgeActuatorSlot& slot_;
   WedgeUnit unit_;
   int xi_ = 0;      // state index of the tracking integral
   int W_cmd_ = 1;   // slope sign its shift commands use
+  bool held_ = false;  // its clutch is stuck (the model's stick/slip, OnClutchHeld)
 };
 
 }  // namespace wedgeshift

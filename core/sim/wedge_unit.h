@@ -2,6 +2,7 @@
 // One dual-wedge actuator inside a model: where its states sit in the model's state vector,
 // its discrete mode, and the bookkeeping both the bench and the powertrain need (energy
 // integrands, events, impact losses). The physics is core/actuator/dual_wedge.h.
+#include <cmath>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -38,19 +39,17 @@ struct WedgeUnit {
   int orientation = 1;
   int state = 0;                     // index of θ_wb; θ̇_wb at state + 1
   int energy = 0;                    // index of the first WedgeEnergy state
-  CreepLimit creep;                  // of p->clutch, for the held interface (core/clutch/creep.h)
   DualWedgeMode mode;
   double switch_loss = 0.0;          // J, stored energy lost at mode switches (impacts, release)
 
   // I_cmd: the commanded current (from the profile, a shift calibration or a controller).
-  // share_held: while the clutch is stuck, its reaction per interface in the actuator's frame,
-  // orientation · λ / N (the wedge interface then follows the creep form, MODEL.md §3).
+  // held: the clutch is stuck; its plate is at rest and the block's interface with it
+  // follows mode.block_stuck / block_dir (MODEL.md §3, core/actuator/dual_wedge.h).
   template <typename T>
-  DualWedgeSignals<T> Eval(const T* x, const T& I_cmd, const T& omega_plate_actuator, T* xdot,
-                           const T* share_held = nullptr) const {
-    HeldInterface<T> held{share_held ? *share_held : T(0.0), &creep};
+  DualWedgeSignals<T> Eval(const T* x, const T& I_cmd, const T& omega_plate, T* xdot,
+                           bool held = false) const {
     DualWedgeSignals<T> s = DualWedgeDynamics(*p, mode, x[state], x[state + 1], I_cmd,
-                                              omega_plate_actuator, share_held ? &held : nullptr);
+                                              omega_plate, held);
     xdot[state] = x[state + 1];
     xdot[state + 1] = s.theta_wb_ddot;
     xdot[energy + kEnergyElectrical] = s.P_elec;
@@ -59,6 +58,71 @@ struct WedgeUnit {
     xdot[energy + kEnergyDamping] = s.P_spring_damping;
     xdot[energy + kEnergyWormLoss] = s.P_worm_loss;
     return s;
+  }
+
+  // --- The block on the plate of a held clutch (MODEL.md §3): one root, its events --------
+  // Root: stuck, (μ_s R_cp F_n)² − T_fw² (falls when the balance reaches the capacity);
+  // sliding, b θ̇_wb (falls when the block comes to rest). 1 (never crosses) when the clutch
+  // slips or the block does not press the plate.
+  template <typename T>
+  T HeldBlockRoot(const T* x, const T& I_cmd, bool held) const {
+    const T one = 0.0 * x[state] + 1.0;
+    if (!held || !(mode.contact && mode.pushing)) return one;
+    if (!mode.block_stuck) return double(mode.block_dir) * x[state + 1];
+    const DualWedgeSignals<T> s = DualWedgeDynamics(*p, mode, x[state], x[state + 1], I_cmd,
+                                                    T(0.0 * x[state]), true);
+    return s.T_fw_capacity * s.T_fw_capacity - s.T_fw * s.T_fw;
+  }
+  // T_fw the block's balance needs at rest (θ̇_wb = 0) and the capacity μ_s R_cp F_n there.
+  void RestBalance(const double* x, double I_cmd, double* T_fw, double* capacity) const {
+    DualWedgeMode m = mode;
+    m.block_stuck = true;
+    const DualWedgeSignals<double> s =
+        DualWedgeDynamics(*p, m, x[state], 0.0, I_cmd, 0.0, true);
+    *T_fw = s.T_fw;
+    *capacity = s.T_fw_capacity;
+  }
+  // The block's mode when its clutch becomes held (at the start or at a lock): stuck if at
+  // rest within the capacity, else sliding the way it moves (or, at rest, the way the
+  // unbalanced torque −T_fw drives it).
+  void OnClutchHeld(const double* x, double I_cmd) {
+    double T_fw = 0.0, cap = 0.0;
+    RestBalance(x, I_cmd, &T_fw, &cap);
+    const double rate = x[state + 1];
+    if (rate == 0.0 && std::abs(T_fw) <= cap) {
+      mode.block_stuck = true;
+    } else {
+      mode.block_stuck = false;
+      mode.block_dir = rate != 0.0 ? (rate > 0.0 ? +1 : -1) : (T_fw > 0.0 ? -1 : +1);
+    }
+  }
+  // The held-block root crossed (falling). Stuck → it breaks away in the direction −T_fw
+  // drives it, with |T_fw| = μ_s R_cp F_n on both sides (μ(0±) = ±μ_s). Sliding → it has come
+  // to rest: it sticks (θ̇_wb⁺ = 0, its sensitivity 0: the constraint holds for every p) if
+  // the balance is within the capacity, else it slides back. True if x changed.
+  template <typename T>
+  bool OnHeldBlockRoot(double t, T* x, double I_cmd, std::vector<ModelEvent>* log) {
+    std::vector<double> xv(static_cast<std::size_t>(state) + 2);
+    xv[state] = ValueOf(x[state]);
+    xv[state + 1] = ValueOf(x[state + 1]);
+    double T_fw = 0.0, cap = 0.0;
+    RestBalance(xv.data(), I_cmd, &T_fw, &cap);
+    const double S = WedgeLever(*p) * mode.W * xv[state];
+    if (mode.block_stuck) {
+      mode.block_stuck = false;
+      mode.block_dir = T_fw > 0.0 ? -1 : +1;
+      if (log) log->push_back({t, name, "block slides on the held plate", S});
+      return false;
+    }
+    if (std::abs(T_fw) <= cap) {
+      mode.block_stuck = true;
+      x[state + 1] = 0.0 * x[state + 1];
+      if (log) log->push_back({t, name, "block sticks to the held plate", S});
+      return true;
+    }
+    mode.block_dir = -mode.block_dir;
+    if (log) log->push_back({t, name, "block reverses on the held plate", S});
+    return false;
   }
 
   void Roots(const double* x, double* g) const {

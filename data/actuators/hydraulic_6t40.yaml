@@ -8,6 +8,7 @@ k_return_N_per_m: 0       # option, off: constant preload, F_n = A_p p − F_ret
 tau_p_s: 0.03             # chosen: solenoid valve + line, 20–50 ms typical
 s_fill_m: 1.5e-3          # chosen: pack clearance ≈ 0.19 mm × 8 interfaces
 c_fill_Ns_per_m: 4.0e+4   # chosen: fill ≈ 0.09 s after a 3 bar step
+k_pack_N_per_m: 1.3e+6    # plate pack beyond the fill: Table 1's k_wp (the pack the wedge presses); F_n = k_pack (s - s_fill), continuous contact (issue 20 §3)
 p_max_bar: 16             # chosen: line-pressure limit
 clutch:                   # the clutch it presses (same as data/clutch/table1_friction.yaml)
   mu_s: 0.14              # Table 1

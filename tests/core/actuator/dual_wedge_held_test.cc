@@ -1,9 +1,10 @@
-// The dual wedge of a stuck (held) clutch: its interface with the first plate in the creep
-// form of MODEL.md §3 (core/clutch/creep.h). At rest it carries the share λ/N; a moving block
-// meets the kinetic friction μ(ω_cr − θ̇_wb) R_cp F_n, which damps the ~10 Hz spring-pack mode
-// that the fixed share left ringing (issue 11 §1). Checked here without the powertrain: the
-// torque law against an independent creep solve, AD against central differences, the block's
-// energy balance, and a step of the reaction that must settle.
+// The dual wedge of a stuck (held) clutch: its block's interface with the stuck plate is a
+// friction contact with a stick state of its own (MODEL.md §3 revised, issue 20 §1). Stuck:
+// θ̇_wb = 0 is a constraint and T_fw = W R_wb tan α F_n − n K_t I_m (eq 24 at rest), valid
+// within μ_s R_cp F_n. Sliding: the slip law at ω_w = −θ̇_wb, opposing the motion. Checked
+// without the powertrain: the two torque laws, the continuity at break-away, the event logic
+// of WedgeUnit, AD against central differences, and an event-driven run whose interface never
+// gives energy to the block.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,223 +14,250 @@
 
 #include "core/actuator/dual_wedge.h"
 #include "core/common/autodiff.h"
+#include "core/sim/wedge_unit.h"
 #include "tests/core/test_support/rk4.h"
 
 namespace wedgeshift {
 namespace {
 
-DualWedgeMode Pushing(int W) {
+DualWedgeMode Held(int W, bool stuck, int b = +1) {
   DualWedgeMode m;
   m.W = W;
   m.contact = true;
   m.pushing = true;
+  m.block_stuck = stuck;
+  m.block_dir = b;
   return m;
 }
 
-// ω_cr with N μ(ω_cr) R_cp F_n = N · share, by bisection of eq 21 on its rising branch
-// (independent of the Newton in core/clutch/creep.cc).
-double CreepSlipByBisection(const ClutchParams& c, double share, double F_n) {
-  const double m = std::abs(share) / (c.R_cp * F_n);
-  double lo = 0.0, hi = 0.25;  // the rising branch of Table 1's law ends at 0.2516 rad/s
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (FrictionCoefficient(c, mid) < m ? lo : hi) = mid;
-  }
-  return std::copysign(0.5 * (lo + hi), share);
+// θ_wb on slope W where the spring pack pushes back F (N).
+double AngleFor(const DualWedgeParams& p, int W, double F) {
+  return W * (p.S_wb0 + F / p.k_wp) / WedgeLever(p);
 }
 
-// CB1R holding 1st in scenario (a): Slope B, −2.5 A, the reaction drags the block onto the
-// slope it works (share < 0 on W = −1 reinforces), F_n ≈ 1.6 kN, share ≈ 0.107 μ R_cp F_n.
-struct HeldCase {
-  int W = -1;
-  double I = -2.5;
-  double share = -18.4;  // N·m per interface, orientation · λ / N
-};
-
-// θ_wb where the block rests (θ̇ = 0, θ̈ = 0) on `share`: n K_t I + share = W lever k S_cp.
-double RestAngle(const DualWedgeParams& p, const HeldCase& h) {
-  const double F = (p.n * p.K_t * h.I + h.share) / (h.W * WedgeLever(p));
-  return h.W * (p.S_wb0 + F / p.k_wp) / WedgeLever(p);
-}
-
-TEST(HeldWedge, AtRestTheInterfaceCarriesTheShare) {
+TEST(HeldWedge, StuckBlockCarriesItsOwnBalance) {
   const DualWedgeParams p;
   for (int W : {+1, -1}) {
-    HeldCase h;
-    h.W = W;
-    h.I = W * 2.5;
-    h.share = W * 18.4;  // reinforcing on either slope
-    const double th = RestAngle(p, h);
-    const CreepLimit creep = CreepLimitOf(p.clutch);
-    const HeldInterface<double> held{h.share, &creep};
-    const DualWedgeSignals<double> s =
-        DualWedgeDynamics(p, Pushing(W), th, 0.0, h.I, 0.0, &held);
-    EXPECT_NEAR(s.T_fw, h.share, 1e-12);
-    EXPECT_NEAR(s.F_n, 1625.0, 5.0);
-    EXPECT_NEAR(s.theta_wb_ddot, 0.0, 1e-9) << "W=" << W;
-  }
-}
-
-TEST(HeldWedge, MovingBlockMeetsKineticFrictionAtTheCreepSlip) {
-  const DualWedgeParams p;
-  const CreepLimit creep = CreepLimitOf(p.clutch);
-  const double lever = WedgeLever(p);
-  for (int W : {+1, -1}) {
-    for (double rate : {0.05, -0.05, 0.3, -0.3}) {
-      HeldCase h;
-      h.W = W;
-      h.I = W * 2.5;
-      h.share = W * 18.4;
-      const double th = RestAngle(p, h), thd = W * rate;
-      const HeldInterface<double> held{h.share, &creep};
+    for (double I : {-2.5, 0.0, 1.0, 3.0}) {
+      const double th = AngleFor(p, W, 1625.0);
       const DualWedgeSignals<double> s =
-          DualWedgeDynamics(p, Pushing(W), th, thd, h.I, 0.0, &held);
-      const double F = p.k_wp * (lever * std::abs(th) - p.S_wb0) + p.c_wp * lever * W * thd;
-      const double w_cr = CreepSlipByBisection(p.clutch, h.share, F);
-      const double T_fw = FrictionCoefficient(p.clutch, w_cr - thd) * p.clutch.R_cp * F;
-      EXPECT_NEAR(s.F_n, F, 1e-9);
-      EXPECT_NEAR(s.T_fw, T_fw, 1e-9 * std::abs(T_fw)) << "W=" << W << " rate=" << rate;
-      EXPECT_NEAR(s.theta_wb_ddot,
-                  (p.n * p.K_t * h.I + T_fw - W * lever * F) / ReflectedInertia(p, true),
-                  1e-9 * std::abs(s.theta_wb_ddot) + 1e-9);
-      // The interface opposes the block's motion beyond the static share.
-      EXPECT_LT((s.T_fw - h.share) * thd, 0.0);
+          DualWedgeDynamics(p, Held(W, true), th, 0.0, I, 0.0, true);
+      EXPECT_NEAR(s.F_n, 1625.0, 1e-9);
+      EXPECT_NEAR(s.T_fw, W * WedgeLever(p) * s.F_n - p.n * p.K_t * I, 1e-12);
+      EXPECT_EQ(s.theta_wb_ddot, 0.0);
+      EXPECT_EQ(s.P_interface_loss, 0.0);  // no motion at the interface
+      EXPECT_NEAR(s.T_fw_capacity, p.clutch.mu_s * p.clutch.R_cp * 1625.0, 1e-12);
     }
   }
 }
 
-// AD of the held dynamics (inputs θ_wb, θ̇_wb, I, ω_plate, share) against central
-// differences, below the knee of the creep law and above it (core/clutch/creep.h).
+TEST(HeldWedge, SlidingBlockMeetsTheSlipLawAndDissipates) {
+  const DualWedgeParams p;
+  const ClutchParams& c = p.clutch;
+  for (int W : {+1, -1}) {
+    for (double rate : {1e-4, 0.05, 0.3, 2.0}) {
+      for (int b : {+1, -1}) {
+        const double thd = b * rate;
+        const double th = AngleFor(p, W, 2000.0);
+        const DualWedgeSignals<double> s =
+            DualWedgeDynamics(p, Held(W, false, b), th, thd, 2.0 * W, 0.0, true);
+        const double mu = c.mu_k * (1.0 + (c.mu_s / c.mu_k - 1.0) * std::exp(-c.varsigma * rate));
+        EXPECT_NEAR(s.T_fw, -b * mu * c.R_cp * s.F_n, 1e-12 * s.F_n);
+        EXPECT_GT(s.P_interface_loss, 0.0);
+        EXPECT_NEAR(s.P_interface_loss, -s.T_fw * thd, 1e-12 * std::abs(s.T_fw));
+      }
+    }
+  }
+}
+
+// Break-away is torque-continuous: where the stuck balance reaches +capacity, the block slides
+// with b = −sign(T_fw) and the slip law gives the same T_fw at θ̇_wb = 0⁺ (μ(0±) = ±μ_s).
+TEST(HeldWedge, BreakAwayIsTorqueContinuous) {
+  const DualWedgeParams p;
+  for (int W : {+1, -1}) {
+    for (int side : {+1, -1}) {
+      // 400 N: both edges of the capacity within the 4 A current limit.
+      const double th = AngleFor(p, W, 400.0);
+      const double F = 400.0, cap = p.clutch.mu_s * p.clutch.R_cp * F;
+      // n K_t I = W lever F − T_fw with T_fw = side · cap.
+      const double I = (W * WedgeLever(p) * F - side * cap) / (p.n * p.K_t);
+      const DualWedgeSignals<double> stuck = DualWedgeDynamics(p, Held(W, true), th, 0.0, I, 0.0, true);
+      EXPECT_NEAR(stuck.T_fw, side * cap, 1e-9);
+      const int b = stuck.T_fw > 0 ? -1 : +1;
+      const DualWedgeSignals<double> slide =
+          DualWedgeDynamics(p, Held(W, false, b), th, 0.0, I, 0.0, true);
+      EXPECT_NEAR(slide.T_fw, stuck.T_fw, 1e-9 * cap);
+      EXPECT_NEAR(slide.theta_wb_ddot, 0.0, 1e-9);  // the balance carries on
+    }
+  }
+}
+
+// WedgeUnit's held-block modes and events: where the root is, how it crosses, what follows.
+TEST(HeldWedge, UnitStartsSticksBreaksAwayAndReverses) {
+  const DualWedgeParams p;
+  WedgeUnit u;
+  u.name = "CB1R";
+  u.p = &p;
+  u.state = 0;
+  u.mode = Held(-1, true);
+  const double F = 1625.0, cap = p.clutch.mu_s * p.clutch.R_cp * F;
+  double x[2] = {AngleFor(p, -1, F), 0.0};
+  // −2.5 A on Slope B: T_fw = −lever F + 10.25 = −18.4 N·m, inside ±22.4 N·m.
+  u.OnClutchHeld(x, -2.5);
+  EXPECT_TRUE(u.mode.block_stuck);
+  const double g = u.HeldBlockRoot<double>(x, -2.5, true);
+  const double T_fw = -WedgeLever(p) * F + p.n * p.K_t * 2.5;
+  EXPECT_NEAR(g, cap * cap - T_fw * T_fw, 1e-9);
+  EXPECT_GT(g, 0.0);
+  EXPECT_EQ(u.HeldBlockRoot<double>(x, -2.5, false), 1.0);  // clutch slipping: no root
+  // The current that brings the balance to −capacity: the root is zero there, and the block
+  // breaks away towards +θ (−T_fw > 0 drives it), Slope B's retreat.
+  const double I_edge = (-WedgeLever(p) * F + cap) / (p.n * p.K_t);
+  EXPECT_NEAR(u.HeldBlockRoot<double>(x, I_edge, true), 0.0, 1e-9 * cap * cap);
+  std::vector<ModelEvent> log;
+  EXPECT_FALSE(u.OnHeldBlockRoot<double>(0.1, x, I_edge, &log));
+  EXPECT_FALSE(u.mode.block_stuck);
+  EXPECT_EQ(u.mode.block_dir, +1);
+  // Sliding, the root is b θ̇_wb; at rest again within capacity it sticks and θ̇ is zeroed.
+  x[1] = 0.02;
+  EXPECT_DOUBLE_EQ(u.HeldBlockRoot<double>(x, I_edge, true), 0.02);
+  x[1] = -1e-15;
+  EXPECT_TRUE(u.OnHeldBlockRoot<double>(0.2, x, -2.5, &log));
+  EXPECT_TRUE(u.mode.block_stuck);
+  EXPECT_EQ(x[1], 0.0);
+  // At rest beyond capacity it slides back instead.
+  u.mode = Held(-1, false, +1);
+  const double I_far = (-WedgeLever(p) * F + 1.5 * cap) / (p.n * p.K_t);
+  EXPECT_FALSE(u.OnHeldBlockRoot<double>(0.3, x, I_far, &log));
+  EXPECT_FALSE(u.mode.block_stuck);
+  EXPECT_EQ(u.mode.block_dir, -1);
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_EQ(log[0].what, "block slides on the held plate");
+  EXPECT_EQ(log[1].what, "block sticks to the held plate");
+  EXPECT_EQ(log[2].what, "block reverses on the held plate");
+  // Held while moving: it slides the way it moves.
+  x[1] = -0.1;
+  u.OnClutchHeld(x, -2.5);
+  EXPECT_FALSE(u.mode.block_stuck);
+  EXPECT_EQ(u.mode.block_dir, -1);
+}
+
+// AD of the held dynamics (inputs θ_wb, θ̇_wb, I) against central differences, stuck and
+// sliding either way.
 TEST(HeldWedge, AutoDiffMatchesCentralDifferences) {
   const DualWedgeParams p;
-  const CreepLimit creep = CreepLimitOf(p.clutch);
   for (int W : {+1, -1}) {
-    for (double share : {W * 18.4, W * 21.0, W * 26.0, -W * 5.0}) {
-      for (double thd : {0.0, 0.2, -0.1}) {
-        HeldCase h;
-        h.W = W;
-        h.I = W * 2.5;
-        h.share = W * 18.4;
-        const std::vector<double> x = {RestAngle(p, h), thd, h.I, 1e-4, share};
-        auto eval = [&](const auto& v) {
-          using T = std::decay_t<decltype(v[0])>;
-          const HeldInterface<T> held{v[4], &creep};
-          const DualWedgeSignals<T> s = DualWedgeDynamics(p, Pushing(W), v[0], v[1], v[2], v[3],
-                                                          &held);
-          return std::vector<T>{s.theta_wb_ddot, s.T_fw, s.P_friction_on_block,
-                                s.P_interface_loss};
-        };
-        std::vector<AD> xa;
-        for (int i = 0; i < 5; ++i) xa.push_back(AD(x[i], 5, i));
-        const std::vector<AD> ya = eval(xa);
-        const std::vector<double> y = eval(x);
-        for (int i = 0; i < 5; ++i) {
-          const double hx = 1e-6 * std::max(1e-2, std::abs(x[i]));
-          std::vector<double> xp = x, xm = x;
-          xp[i] += hx;
-          xm[i] -= hx;
-          const std::vector<double> yp = eval(xp), ym = eval(xm);
-          for (std::size_t k = 0; k < ya.size(); ++k) {
-            EXPECT_EQ(ya[k].value(), y[k]);
-            const double fd = (yp[k] - ym[k]) / (2.0 * hx);
-            EXPECT_NEAR(ya[k].derivatives()(i), fd,
-                        1e-6 * std::max(1.0, std::abs(fd)) + 1e-13 * std::abs(yp[k]) / hx)
-                << "W=" << W << " share=" << share << " thd=" << thd << ": d(out " << k
-                << ")/d(in " << i << ")";
-          }
+    for (int mode = 0; mode < 3; ++mode) {
+      const bool stuck = mode == 0;
+      const int b = mode == 2 ? -1 : +1;
+      const double thd = stuck ? 0.0 : b * 0.15;
+      const std::vector<double> x = {AngleFor(p, W, 1900.0), thd, W * 2.5};
+      auto eval = [&](const auto& v) {
+        using T = std::decay_t<decltype(v[0])>;
+        const DualWedgeSignals<T> s =
+            DualWedgeDynamics(p, Held(W, stuck, b), v[0], v[1], v[2], T(0.0 * v[0]), true);
+        return std::vector<T>{s.theta_wb_ddot, s.T_fw, s.P_friction_on_block, s.P_interface_loss,
+                              s.F_n};
+      };
+      std::vector<AD> xa;
+      for (int i = 0; i < 3; ++i) xa.push_back(AD(x[i], 3, i));
+      const std::vector<AD> ya = eval(xa);
+      const std::vector<double> y = eval(x);
+      for (int i = 0; i < 3; ++i) {
+        if (stuck && i == 1) continue;  // θ̇_wb ≡ 0 while stuck: not a direction of the mode
+        const double hx = 1e-6 * std::max(1e-2, std::abs(x[i]));
+        std::vector<double> xp = x, xm = x;
+        xp[i] += hx;
+        xm[i] -= hx;
+        const std::vector<double> yp = eval(xp), ym = eval(xm);
+        for (std::size_t k = 0; k < ya.size(); ++k) {
+          EXPECT_EQ(ya[k].value(), y[k]);
+          const double fd = (yp[k] - ym[k]) / (2.0 * hx);
+          EXPECT_NEAR(ya[k].derivatives()(i), fd,
+                      1e-6 * std::max(1.0, std::abs(fd)) + 1e-13 * std::abs(yp[k]) / hx)
+              << "W=" << W << " mode=" << mode << ": d(out " << k << ")/d(in " << i << ")";
         }
       }
     }
   }
 }
 
-// Fixed-step RK4 of the held block, y = (θ, θ̇, ∫P_motor, ∫T_fw θ̇, ∫c Ṡ², ∫P_worm), with the
-// share a function of time.
-struct HeldRun {
-  std::vector<double> t, rate;
-  double theta_end = 0, rate_end = 0;
-  double work_in = 0, stored = 0, dissipated = 0, friction_work = 0;
-};
-
-template <class Share>
-HeldRun RunHeld(const DualWedgeParams& p, int W, double I, double th0, const Share& share,
-                double t_end, double h) {
-  const CreepLimit creep = CreepLimitOf(p.clutch);
-  double t = 0.0;
-  auto f = [&](const double* y, double* dy) {
-    const HeldInterface<double> held{share(t), &creep};
-    const DualWedgeSignals<double> s = DualWedgeDynamics(p, Pushing(W), y[0], y[1], I, 0.0, &held);
-    dy[0] = y[1];
-    dy[1] = s.theta_wb_ddot;
-    dy[2] = s.P_motor_mech;
-    dy[3] = s.P_friction_on_block;
-    dy[4] = s.P_spring_damping;
-    dy[5] = s.P_worm_loss;
+// Event-driven RK4 of a held block (CB1R holding 1st, Slope B): the holding current is ramped
+// towards release and back. The block sticks, breaks away when its balance reaches the
+// capacity, slides and sticks again. At every step the interface's dissipation is ≥ 0 and
+// the block's energy balance closes: motor work + interface work = Δ(kinetic + spring) +
+// damping loss.
+TEST(HeldWedge, EventDrivenRunNeverGainsEnergyAtTheInterface) {
+  const DualWedgeParams p;
+  WedgeUnit u;
+  u.name = "CB1R";
+  u.p = &p;
+  u.state = 0;
+  u.mode = Held(-1, true);
+  const double th0 = AngleFor(p, -1, 1625.0);
+  // −2.5 A → −1.0 A over 0.2 s (the balance passes −capacity near −1.15 A: the spring pack
+  // back-drives the block, which slides back until friction and the weaker pack hold it,
+  // F_n ≈ 0.8–1.4 kN, still pressing), held to 0.3 s, then back to −2.5 A.
+  auto I_of = [](double t) {
+    return t < 0.2 ? -2.5 + 7.5 * t : t < 0.3 ? -1.0 : std::max(-2.5, -1.0 - 15.0 * (t - 0.3));
   };
-  double y[6] = {th0, 0, 0, 0, 0, 0}, next[6];
-  HeldRun r;
-  const int steps = static_cast<int>(std::lround(t_end / h));
-  for (int n = 0; n < steps; ++n) {
-    t = (n + 0.5) * h;  // the share is constant within a step (steps straddle no jump)
-    test_support::Rk4Step<6>(f, y, h, next);
-    std::copy(next, next + 6, y);
-    r.t.push_back((n + 1) * h);
-    r.rate.push_back(y[1]);
+  double y[6] = {th0, 0.0, 0, 0, 0, 0};  // θ, θ̇, ∫P_motor, ∫T_fw θ̇, ∫c Ṡ², ∫P_loss
+  u.OnClutchHeld(y, I_of(0.0));
+  ASSERT_TRUE(u.mode.block_stuck);
+  double t = 0.0;
+  const double h = 1e-5;
+  auto step = [&](const double* z0, double dt, double* out) {
+    const double I = I_of(t + 0.5 * dt);
+    auto f = [&](const double* z, double* dz) {
+      const DualWedgeSignals<double> s = DualWedgeDynamics(p, u.mode, z[0], z[1], I, 0.0, true);
+      dz[0] = u.mode.block_stuck ? 0.0 : z[1];
+      dz[1] = s.theta_wb_ddot;
+      dz[2] = s.P_motor_mech;
+      dz[3] = s.P_friction_on_block;
+      dz[4] = s.P_spring_damping;
+      dz[5] = s.P_interface_loss;
+    };
+    test_support::Rk4Step<6>(f, z0, dt, out);
+  };
+  std::vector<std::string> events;
+  double min_loss = 0.0;
+  while (t < 0.5) {
+    double y1[6];
+    const double g0 = u.HeldBlockRoot<double>(y, I_of(t), true);
+    step(y, h, y1);
+    const double g1 = u.HeldBlockRoot<double>(y1, I_of(t + h), true);
+    double dt = h;
+    bool hit = g0 > 0.0 && g1 <= 0.0;
+    if (hit) {
+      double lo = 0.0, hi = h;
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        double ym[6];
+        step(y, mid, ym);
+        (u.HeldBlockRoot<double>(ym, I_of(t + mid), true) > 0.0 ? lo : hi) = mid;
+      }
+      dt = hi;
+      step(y, dt, y1);
+    }
+    const DualWedgeSignals<double> s = DualWedgeDynamics(p, u.mode, y1[0], y1[1], I_of(t + dt), 0.0, true);
+    ASSERT_GT(s.F_n, 0.0) << "t " << t;  // stays pressing (the force root is not handled here)
+    min_loss = std::min(min_loss, s.P_interface_loss);
+    t += dt;
+    std::copy(y1, y1 + 6, y);
+    if (hit) {
+      std::vector<ModelEvent> log;
+      u.OnHeldBlockRoot<double>(t, y, I_of(t), &log);
+      for (const auto& e : log) events.push_back(e.what);
+    }
   }
-  r.theta_end = y[0];
-  r.rate_end = y[1];
-  r.work_in = y[2] + y[3] - y[5];
-  r.stored = KineticEnergy(p, Pushing(W), y[1]) + SpringEnergy(p, y[0]) - SpringEnergy(p, th0);
-  r.dissipated = y[4];
-  r.friction_work = y[3];
-  return r;
-}
-
-double PeakRate(const HeldRun& r, double t0, double t1) {
-  double m = 0.0;
-  for (std::size_t i = 0; i < r.t.size(); ++i)
-    if (r.t[i] >= t0 && r.t[i] <= t1) m = std::max(m, std::abs(r.rate[i]));
-  return m;
-}
-
-// A step of the reaction (CB1R's share 14 → 18.4 N·m at t = 0) from rest: the interface's
-// damping μ'(ω_cr) R_cp F_n ≈ 65 N·m·s/rad is ~5× critical for the spring pack (k_wp lever²
-// ≈ 404 N·m/rad, J ≈ 0.104 kg·m²), so the block creeps to its new rest angle without ringing
-// (time constant ≈ 65/404 s), below the 0.05 rad/s of issue 11 from 0.1 s on. With the fixed
-// share λ/N the only damping was c_wp (ζ ≈ 0.002): it rang at ~10 Hz for seconds.
-TEST(HeldWedge, AStepOfReactionSettles) {
-  const DualWedgeParams p;
-  HeldCase before, after;
-  before.share = -14.0;
-  const double th0 = RestAngle(p, before), th1 = RestAngle(p, after);
-  const HeldRun r = RunHeld(p, after.W, after.I, th0, [&](double) { return after.share; },
-                            1.5, 5e-5);
-  EXPECT_GT(PeakRate(r, 0.0, 0.05), 0.05);  // the step does excite the block
-  EXPECT_LT(PeakRate(r, 0.1, 1.5), 0.05);   // settled 0.1 s later (issue 11's bound)
-  // No ringing: after the first 0.05 s the block moves one way only, towards th1.
-  for (std::size_t i = 0; i < r.t.size(); ++i)
-    if (r.t[i] > 0.05) EXPECT_GE(r.rate[i] * (th1 - th0), 0.0) << "t " << r.t[i];
-  EXPECT_LT(PeakRate(r, 0.75, 1.5), 0.02 * PeakRate(r, 0.0, 0.75));
-  EXPECT_NEAR(r.theta_end, th1, 1e-3 * std::abs(th1 - th0));
-}
-
-// The block's energy balance with the held interface, and what the interface does: beyond the
-// static share's work (share · Δθ) it only takes energy out of the moving block.
-TEST(HeldWedge, EnergyBalanceAndTheInterfaceDissipates) {
-  const DualWedgeParams p;
-  HeldCase h;
-  for (double share0 : {-14.0, -22.0}) {
-    const double th0 = RestAngle(p, HeldCase{h.W, h.I, share0});
-    const HeldRun r = RunHeld(p, h.W, h.I, th0, [&](double) { return h.share; }, 0.2, 2e-5);
-    EXPECT_GT(std::abs(r.work_in), 1e-3);
-    EXPECT_NEAR(r.work_in, r.stored + r.dissipated,
-                1e-8 * (std::abs(r.work_in) + std::abs(r.stored)));
-    const double static_work = h.share * (r.theta_end - th0);
-    const double interface_loss = static_work - r.friction_work;
-    EXPECT_GT(interface_loss, 0.0) << share0;
-    // The interface, not c_wp, takes out most of the energy the step released.
-    EXPECT_GT(interface_loss, 10.0 * r.dissipated) << share0;
-  }
+  ASSERT_GE(events.size(), 2u);
+  EXPECT_EQ(events[0], "block slides on the held plate");
+  EXPECT_EQ(events.back(), "block sticks to the held plate");
+  EXPECT_GE(min_loss, -1e-12);  // round-off where the bisection lands a hair past rest
+  EXPECT_GT(y[5], 0.0);                          // it did slide and dissipate
+  EXPECT_NEAR(y[5], -y[3], 1e-12 + 1e-9 * y[5]);  // plate at rest: loss = −∫T_fw θ̇
+  const double stored = KineticEnergy(p, u.mode, y[1]) + SpringEnergy(p, y[0]) - SpringEnergy(p, th0);
+  EXPECT_NEAR(y[2] + y[3], stored + y[4], 1e-6 * std::abs(y[2]) + 1e-9);
 }
 
 }  // namespace

@@ -230,7 +230,7 @@ TEST(DualWedgeDynamics, PushingModeMatchesEquation10) {
     const DualWedgeSignals<double> s = DualWedgeDynamics(p, Mode(W, true, true), th, thd, I, wp);
     const double S_cp = lever * std::abs(th) - p.S_wb0;
     const double F = p.k_wp * S_cp + p.c_wp * lever * std::abs(thd);
-    const double Tfw = FrictionCoefficient(p.clutch, wp - thd) * p.clutch.R_cp * F;
+    const double Tfw = SmoothFrictionCoefficient(p.clutch, wp - thd) * p.clutch.R_cp * F;
     EXPECT_NEAR(s.F_n, F, 1e-9);
     EXPECT_NEAR(s.T_fw, Tfw, 1e-9);
     EXPECT_NEAR(s.S_cp, S_cp, 1e-15);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -21,27 +22,52 @@ HydraulicMode Phase(HydraulicPhase ph) {
   return m;
 }
 
+// The stroke where the pressing piston is at rest: F_n = k_pack δ = F_net(s_fill + δ).
+double SteadyStroke(const HydraulicParams& p, double pressure) {
+  return p.s_fill + (p.A_p * pressure - p.F_return - p.k_return * p.s_fill) / (p.k_pack + p.k_return);
+}
+
 TEST(Hydraulic, DefaultsGiveAbout5000NAt10Bar) {
   const HydraulicParams p;
-  const HydraulicSignals<double> s =
-      HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), 10e5, p.s_fill, 10e5);
+  const HydraulicSignals<double> s = HydraulicDynamics(
+      p, Phase(HydraulicPhase::kFilled), 10e5, SteadyStroke(p, 10e5), 10e5);
   EXPECT_NEAR(s.F_n, 5000.0, 0.02 * 5000.0);
 }
 
 TEST(Hydraulic, SteadyForceIsPistonForceMinusReturnSpring) {
+  // At rest on the pack the contact force is the rigid model's A_p p − F_spring.
   HydraulicParams p;
   for (double bar : {1.0, 4.0, 10.0, 15.0}) {
-    const double pr = bar * kBar;
+    const double pr = bar * kBar, st = SteadyStroke(p, pr);
     const HydraulicSignals<double> s =
-        HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), pr, p.s_fill, pr);
+        HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), pr, st, pr);
     EXPECT_EQ(s.p_dot, 0.0);  // steady: pressure at its command
-    EXPECT_EQ(s.s_dot, 0.0);
-    EXPECT_NEAR(s.F_n, p.A_p * pr - p.F_return, 1e-9);
+    EXPECT_NEAR(s.s_dot, 0.0, 1e-15);
+    EXPECT_NEAR(s.F_n, p.A_p * pr - p.F_return, 1e-6);
   }
-  p.k_return = 1e5;  // optional rate: the spring is further compressed at s_fill
+  p.k_return = 1e5;  // optional rate: the spring is further compressed beyond s_fill
+  const double st = SteadyStroke(p, 5e5);
   const HydraulicSignals<double> s =
-      HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), 5e5, p.s_fill, 5e5);
-  EXPECT_NEAR(s.F_n, p.A_p * 5e5 - p.F_return - 1e5 * p.s_fill, 1e-9);
+      HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), 5e5, st, 5e5);
+  EXPECT_NEAR(s.F_n, p.A_p * 5e5 - p.F_return - 1e5 * st, 1e-6);
+}
+
+TEST(Hydraulic, ContactForceStartsFromZeroAtTheFillEnd) {
+  // Issue 20 §3: at s = s_fill the pressing mode gives F_n = 0 and the same ṡ as filling, so
+  // the switch changes neither the force nor the piston's speed; F_n = k_pack δ beyond.
+  const HydraulicParams p;
+  for (double pr : {2e5, 6e5, 12e5}) {
+    const HydraulicSignals<double> fill =
+        HydraulicDynamics(p, Phase(HydraulicPhase::kFilling), pr, p.s_fill, pr);
+    const HydraulicSignals<double> press =
+        HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), pr, p.s_fill, pr);
+    EXPECT_EQ(press.F_n, 0.0);
+    EXPECT_EQ(fill.F_n, 0.0);
+    EXPECT_DOUBLE_EQ(press.s_dot, fill.s_dot);
+    const HydraulicSignals<double> in =
+        HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), pr, p.s_fill + 1e-4, pr);
+    EXPECT_NEAR(in.F_n, p.k_pack * 1e-4, 1e-9);
+  }
 }
 
 TEST(Hydraulic, PressureLagHasTimeConstantTauP) {
@@ -69,9 +95,9 @@ TEST(Hydraulic, PressureLagHasTimeConstantTauP) {
 TEST(Hydraulic, CommandIsClampedToZeroAndPmax) {
   const HydraulicParams p;
   HydraulicSignals<double> s = HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), 1e5,
-                                                 p.s_fill, 50e5);
+                                                 p.s_fill + 1e-4, 50e5);
   EXPECT_EQ(s.p_cmd, p.p_max);
-  s = HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), 1e5, p.s_fill, -2e5);
+  s = HydraulicDynamics(p, Phase(HydraulicPhase::kFilled), 1e5, p.s_fill + 1e-4, -2e5);
   EXPECT_EQ(s.p_cmd, 0.0);
   EXPECT_NEAR(s.p_dot, -1e5 / p.tau_p, 1e-6);
 }
@@ -99,6 +125,7 @@ TEST(Hydraulic, InitialModes) {
   EXPECT_EQ(InitialHydraulicMode(p, 0.0, 0.5e-3).phase, HydraulicPhase::kFilling);
   EXPECT_EQ(InitialHydraulicMode(p, 5e5, p.s_fill).phase, HydraulicPhase::kFilled);
   EXPECT_EQ(InitialHydraulicMode(p, 0.5e5, p.s_fill).phase, HydraulicPhase::kFilling);
+  EXPECT_EQ(InitialHydraulicMode(p, 0.0, p.s_fill + 1e-4).phase, HydraulicPhase::kFilled);
 }
 
 TEST(Hydraulic, RootsPerMode) {
@@ -110,14 +137,11 @@ TEST(Hydraulic, RootsPerMode) {
   EXPECT_EQ(g[kHydraulicRootStop], 1e-3);
   HydraulicRoots(p, Phase(HydraulicPhase::kFilling), 2e5, p.s_fill, g);
   EXPECT_EQ(g[kHydraulicRootFillEnd], 0.0);
-  HydraulicRoots(p, Phase(HydraulicPhase::kFilled), 2e5, p.s_fill, g);
-  EXPECT_EQ(g[kHydraulicRootFillEnd], 1.0);
-  EXPECT_NEAR(g[kHydraulicRootNetForce], p.A_p * 2e5 - p.F_return, 1e-9);
+  // Pressing: the contact root is the penetration, zero where F_n = k_pack δ is.
+  HydraulicRoots(p, Phase(HydraulicPhase::kFilled), 2e5, p.s_fill + 1e-4, g);
+  EXPECT_NEAR(g[kHydraulicRootFillEnd], 1e-4, 1e-18);
+  EXPECT_EQ(g[kHydraulicRootNetForce], 1.0);
   EXPECT_EQ(g[kHydraulicRootStop], 1.0);
-  // The release root is zero where the clutch force is.
-  const double p_release = p.F_return / p.A_p;
-  HydraulicRoots(p, Phase(HydraulicPhase::kFilled), p_release, p.s_fill, g);
-  EXPECT_NEAR(g[kHydraulicRootNetForce], 0.0, 1e-9);
   HydraulicRoots(p, Phase(HydraulicPhase::kAtStop), 0.0, 0.0, g);
   EXPECT_EQ(g[kHydraulicRootNetForce], -p.F_return);
   EXPECT_EQ(g[kHydraulicRootFillEnd], 1.0);
@@ -130,10 +154,9 @@ TEST(Hydraulic, TransitionsAndStrokeSnapping) {
   HydraulicMode m = NextHydraulicMode(p, Phase(HydraulicPhase::kFilling), kHydraulicRootFillEnd,
                                       +1, 3e5, &st);
   EXPECT_EQ(m.phase, HydraulicPhase::kFilled);
-  EXPECT_EQ(st, p.s_fill);
-  m = NextHydraulicMode(p, m, kHydraulicRootNetForce, -1, p.F_return / p.A_p, &st);
+  EXPECT_EQ(st, p.s_fill * (1.0 + 1e-10));  // no snap: F_n = k_pack δ is continuous
+  m = NextHydraulicMode(p, m, kHydraulicRootFillEnd, -1, p.F_return / p.A_p, &st);
   EXPECT_EQ(m.phase, HydraulicPhase::kFilling);
-  EXPECT_EQ(st, p.s_fill);
   st = -1e-12;
   m = NextHydraulicMode(p, m, kHydraulicRootStop, -1, 0.0, &st);
   EXPECT_EQ(m.phase, HydraulicPhase::kAtStop);
@@ -148,8 +171,9 @@ TEST(Hydraulic, TransitionsAndStrokeSnapping) {
 }
 
 // Event-driven RK4 (bisection on the step): a 3 bar step from rest starts the piston when
-// A_p p = F_return, fills the clearance and lands at s_fill at the fill-end root; dropping
-// the command to 0 releases at A_p p = F_return and the piston returns to its stop.
+// A_p p = F_return, fills the clearance and touches the pack at s_fill at the contact root;
+// dropping the command to 0 lets the pack push the piston back (the contact root falls when
+// F_n has come back to 0) and the piston returns to its stop. No switch steps F_n.
 TEST(Hydraulic, FillCompletesAtSfillWithTheRootAndReleases) {
   const HydraulicParams p;
   double pc = 3e5;
@@ -167,8 +191,10 @@ TEST(Hydraulic, FillCompletesAtSfillWithTheRootAndReleases) {
   std::vector<Event> events;
   double y[2] = {0.0, 0.0}, t = 0.0;
   const double h = 1e-4;
+  double max_dF = 0.0;
   while (t < 0.6) {
     if (t >= 0.3) pc = 0.0;
+    const HydraulicMode m_before = m;
     const double h_now = (t < 0.3 && t + h > 0.3) ? 0.3 - t : h;
     double g0[kHydraulicRoots], g1[kHydraulicRoots], y1[2];
     HydraulicRoots(p, m, y[0], y[1], g0);
@@ -193,10 +219,15 @@ TEST(Hydraulic, FillCompletesAtSfillWithTheRootAndReleases) {
       m = NextHydraulicMode(p, m, hit, dir, y1[0], &y1[1]);
       events.push_back({t + dt, hit, m.phase, y1[0], y1[1]});
     }
+    // F_n across a switch, at the same state in the old and the new mode (issue 20 §3).
+    const double F0 = HydraulicDynamics(p, m_before, y1[0], y1[1], pc).F_n;
+    const double F1 = HydraulicDynamics(p, m, y1[0], y1[1], pc).F_n;
+    max_dF = std::max(max_dF, std::abs(F1 - F0));
     t += dt;
     y[0] = y1[0];
     y[1] = y1[1];
   }
+  EXPECT_LT(max_dF, 1.0) << "largest F_n step at a mode switch";
   ASSERT_EQ(events.size(), 4u);
   // 1: the piston starts when the pressure beats the preload, at t = −τ ln(1 − p*/p_cmd).
   const double p_start = p.F_return / p.A_p;
@@ -204,15 +235,17 @@ TEST(Hydraulic, FillCompletesAtSfillWithTheRootAndReleases) {
   EXPECT_EQ(events[0].after, HydraulicPhase::kFilling);
   EXPECT_NEAR(events[0].p, p_start, 1e-6 * p_start);
   EXPECT_NEAR(events[0].t, -p.tau_p * std::log(1.0 - p_start / 3e5), 1e-9);
-  // 2: fill completes exactly at s_fill.
+  // 2: the piston touches the pack at s_fill.
   EXPECT_EQ(events[1].index, kHydraulicRootFillEnd);
   EXPECT_EQ(events[1].after, HydraulicPhase::kFilled);
-  EXPECT_EQ(events[1].s, p.s_fill);
+  EXPECT_NEAR(events[1].s, p.s_fill, 1e-12);
   EXPECT_LT(events[1].t, 0.3);
-  // 3: release when A_p p falls to F_return.
-  EXPECT_EQ(events[2].index, kHydraulicRootNetForce);
+  // 3: it leaves the pack when the penetration is back to 0, after the pressure has fallen
+  // below the preload's (F_net < 0: the pack and the spring push it back).
+  EXPECT_EQ(events[2].index, kHydraulicRootFillEnd);
   EXPECT_EQ(events[2].after, HydraulicPhase::kFilling);
-  EXPECT_NEAR(events[2].p, p_start, 1e-6 * p_start);
+  EXPECT_NEAR(events[2].s, p.s_fill, 1e-12);
+  EXPECT_LT(events[2].p, p_start);
   // 4: back on the stop.
   EXPECT_EQ(events[3].index, kHydraulicRootStop);
   EXPECT_EQ(events[3].after, HydraulicPhase::kAtStop);

@@ -22,6 +22,10 @@ struct KeyCollector {
     EXPECT_GE(v, q.min) << q.key;
     EXPECT_LE(v, q.max) << q.key;
   }
+  void Visit(const Choice& c) {
+    keys.push_back(c.key);
+    EXPECT_NE(std::find(c.allowed.begin(), c.allowed.end(), *c.value), c.allowed.end()) << c.key;
+  }
   void Visit(const Count& c) {
     keys.push_back(c.key);
     EXPECT_GE(*c.value, c.min) << c.key;
@@ -43,17 +47,20 @@ TEST(ClutchFriction, SerializeListsEveryKeyWithDefaultsInRange) {
   KeyCollector c;
   p.Serialize(&c);
   const std::vector<std::string> expected = {"mu_s",   "mu_k",         "varsigma_s_per_rad",
-                                             "xi_s_per_m", "R_cp_m", "N_interfaces"};
+                                             "xi_s_per_m", "R_cp_m", "N_interfaces",
+                                             "friction_law"};
   EXPECT_EQ(c.keys, expected);
   EXPECT_EQ(p.N, 8);
+  EXPECT_EQ(p.friction_law, "stick_slip");
+  EXPECT_FALSE(p.smooth());
 }
 
 TEST(ClutchFriction, ZeroAtZeroSlipAndKineticAtLargeSlip) {
   const ClutchParams p;
-  EXPECT_EQ(FrictionCoefficient(p, 0.0), 0.0);
+  EXPECT_EQ(SmoothFrictionCoefficient(p, 0.0), 0.0);
   // e^(−6·20) and 1 − tanh(210) are far below 1e-15.
-  EXPECT_NEAR(FrictionCoefficient(p, 20.0), p.mu_k, 1e-15);
-  EXPECT_NEAR(FrictionCoefficient(p, -20.0), -p.mu_k, 1e-15);
+  EXPECT_NEAR(SmoothFrictionCoefficient(p, 20.0), p.mu_k, 1e-15);
+  EXPECT_NEAR(SmoothFrictionCoefficient(p, -20.0), -p.mu_k, 1e-15);
 }
 
 TEST(ClutchFriction, EnvelopeTendsToStaticCoefficient) {
@@ -61,17 +68,17 @@ TEST(ClutchFriction, EnvelopeTendsToStaticCoefficient) {
   const ClutchParams p;
   const double w = 1e-7;
   // First-order deviation: (μ_s − μ_k) ς ω = 1.2e-8.
-  EXPECT_NEAR(FrictionCoefficient(p, w) / std::tanh(p.xi * p.R_cp * w), p.mu_s, 2e-8);
+  EXPECT_NEAR(SmoothFrictionCoefficient(p, w) / std::tanh(p.xi * p.R_cp * w), p.mu_s, 2e-8);
   // Initial slope dμ/dω(0) = μ_s ξ R_cp.
   const AD x(0.0, 1, 0);
-  EXPECT_NEAR(FrictionCoefficient(p, x).derivatives()(0), p.mu_s * p.xi * p.R_cp, 1e-12);
+  EXPECT_NEAR(SmoothFrictionCoefficient(p, x).derivatives()(0), p.mu_s * p.xi * p.R_cp, 1e-12);
 }
 
 TEST(ClutchFriction, AnalyticValue) {
   // ω = 0.3: 0.12 (1 + (0.14/0.12 − 1) e^(−1.8)) tanh(100·0.3·0.105).
   const ClutchParams p;
   const double expected = 0.12 * (1.0 + (1.0 / 6.0) * std::exp(-1.8)) * std::tanh(3.15);
-  EXPECT_NEAR(FrictionCoefficient(p, 0.3), expected, 1e-15);
+  EXPECT_NEAR(SmoothFrictionCoefficient(p, 0.3), expected, 1e-15);
   EXPECT_NEAR(expected, 0.122854, 1e-6);
 }
 
@@ -81,7 +88,7 @@ TEST(ClutchFriction, PeakLiesBetweenKineticAndStatic) {
   double peak = 0.0, at = 0.0;
   for (int i = 1; i <= 20000; ++i) {
     const double w = 1e-4 * i;
-    const double mu = FrictionCoefficient(p, w);
+    const double mu = SmoothFrictionCoefficient(p, w);
     if (mu > peak) { peak = mu; at = w; }
   }
   EXPECT_GT(peak, p.mu_k);
@@ -93,7 +100,7 @@ TEST(ClutchFriction, PeakLiesBetweenKineticAndStatic) {
   sharp.xi = 1e4;
   double sharp_peak = 0.0;
   for (int i = 1; i <= 20000; ++i)
-    sharp_peak = std::max(sharp_peak, FrictionCoefficient(sharp, 1e-5 * i));
+    sharp_peak = std::max(sharp_peak, SmoothFrictionCoefficient(sharp, 1e-5 * i));
   EXPECT_GT(sharp_peak, 0.138);
   EXPECT_LE(sharp_peak, p.mu_s);
 }
@@ -101,7 +108,7 @@ TEST(ClutchFriction, PeakLiesBetweenKineticAndStatic) {
 TEST(ClutchFriction, OddInSlip) {
   const ClutchParams p;
   for (double w : {1e-6, 0.01, 0.1, 0.3, 1.0, 5.0, 100.0})
-    EXPECT_DOUBLE_EQ(FrictionCoefficient(p, -w), -FrictionCoefficient(p, w)) << w;
+    EXPECT_DOUBLE_EQ(SmoothFrictionCoefficient(p, -w), -SmoothFrictionCoefficient(p, w)) << w;
 }
 
 TEST(ClutchFriction, AutoDiffMatchesCentralDifferences) {
@@ -109,8 +116,8 @@ TEST(ClutchFriction, AutoDiffMatchesCentralDifferences) {
   const double h = 1e-6;
   for (double w : {-3.0, -0.4, -0.05, -1e-3, 1e-3, 0.02, 0.1, 0.3, 0.7, 2.0}) {
     const AD x(w, 1, 0);
-    const double ad = FrictionCoefficient(p, x).derivatives()(0);
-    const double fd = (FrictionCoefficient(p, w + h) - FrictionCoefficient(p, w - h)) / (2 * h);
+    const double ad = SmoothFrictionCoefficient(p, x).derivatives()(0);
+    const double fd = (SmoothFrictionCoefficient(p, w + h) - SmoothFrictionCoefficient(p, w - h)) / (2 * h);
     EXPECT_NEAR(ad, fd, 1e-6 * (1.0 + std::abs(fd))) << w;
   }
 }
@@ -120,40 +127,77 @@ TEST(ClutchFriction, DerivativeContinuousThroughZero) {
   const ClutchParams p;
   const AD left(-1e-9, 1, 0), right(1e-9, 1, 0);
   const double slope0 = p.mu_s * p.xi * p.R_cp;
-  EXPECT_NEAR(FrictionCoefficient(p, left).derivatives()(0), slope0, 1e-7);
-  EXPECT_NEAR(FrictionCoefficient(p, right).derivatives()(0), slope0, 1e-7);
+  EXPECT_NEAR(SmoothFrictionCoefficient(p, left).derivatives()(0), slope0, 1e-7);
+  EXPECT_NEAR(SmoothFrictionCoefficient(p, right).derivatives()(0), slope0, 1e-7);
 }
 
+ClutchParams SmoothLaw() {
+  ClutchParams p;
+  p.friction_law = "smooth";
+  return p;
+}
+int Dir(double w) { return w >= 0.0 ? 1 : -1; }
+
 TEST(ClutchFriction, ClutchTorqueUsesAllInterfaces) {
-  // eq 20 at large slip: μ_k N R_cp F_n = 0.12·8·0.105·3300 = 332.64 N·m.
-  const ClutchParams p;
-  EXPECT_NEAR(ClutchTorque(p, 20.0, 3300.0), 332.64, 1e-9);
-  EXPECT_NEAR(ClutchTorque(p, -20.0, 3300.0), -332.64, 1e-9);
-  EXPECT_EQ(ClutchTorque(p, 0.0, 3300.0), 0.0);
-  EXPECT_EQ(ClutchTorque(p, 5.0, 0.0), 0.0);
+  // eq 20 at large slip: μ_k N R_cp F_n = 0.12·8·0.105·3300 = 332.64 N·m, either law.
+  for (const ClutchParams& p : {ClutchParams{}, SmoothLaw()}) {
+    EXPECT_NEAR(ClutchTorque(p, 20.0, 3300.0, 1), 332.64, 1e-9);
+    EXPECT_NEAR(ClutchTorque(p, -20.0, 3300.0, -1), -332.64, 1e-9);
+    EXPECT_EQ(ClutchTorque(p, 5.0, 0.0, 1), 0.0);
+  }
+  const ClutchParams p = SmoothLaw();
+  EXPECT_EQ(ClutchTorque(p, 0.0, 3300.0, 1), 0.0);  // the smooth law's hole at zero slip
   for (double w : {-1.0, 0.05, 0.3}) {
-    const double mu = FrictionCoefficient(p, w);
-    EXPECT_NEAR(ClutchTorque(p, w, 1500.0), mu * 8 * 0.105 * 1500.0, 1e-12) << w;
+    const double mu = SmoothFrictionCoefficient(p, w);
+    EXPECT_NEAR(ClutchTorque(p, w, 1500.0, Dir(w)), mu * 8 * 0.105 * 1500.0, 1e-12) << w;
+  }
+}
+
+TEST(ClutchFriction, SlipLawStartsAtTheStaticCoefficient) {
+  // stick_slip law (MODEL.md §3 revised): μ(0±) = ±μ_s, so the torque at break-away equals the
+  // static capacity μ_s N R_cp F_n; analytic value and the fall to μ_k.
+  const ClutchParams p;
+  EXPECT_DOUBLE_EQ(SlipFrictionCoefficient(p, 0.0, +1), p.mu_s);
+  EXPECT_DOUBLE_EQ(SlipFrictionCoefficient(p, 0.0, -1), -p.mu_s);
+  EXPECT_DOUBLE_EQ(ClutchTorque(p, 0.0, 3300.0, -1), -p.mu_s * 8 * 0.105 * 3300.0);
+  const double expected = 0.12 * (1.0 + (1.0 / 6.0) * std::exp(-1.8));
+  EXPECT_NEAR(SlipFrictionCoefficient(p, 0.3, 1), expected, 1e-15);
+  EXPECT_NEAR(SlipFrictionCoefficient(p, -0.3, -1), -expected, 1e-15);
+  EXPECT_NEAR(SlipFrictionCoefficient(p, 20.0, 1), p.mu_k, 1e-15);
+  // Monotone from μ_s down to μ_k: no value above the static one (no second step).
+  double prev = p.mu_s;
+  for (int i = 1; i <= 1000; ++i) {
+    const double mu = SlipFrictionCoefficient(p, 0.01 * i, 1);
+    EXPECT_LE(mu, prev);
+    EXPECT_GE(mu, p.mu_k);
+    prev = mu;
+  }
+  // Its AD slope against central differences (inside a slip phase, and at its start).
+  for (double w : {0.0, 1e-3, 0.2, 2.0}) {
+    const AD x(w, 1, 0);
+    const double h = 1e-6;
+    const double fd = (SlipFrictionCoefficient(p, w + h, 1) - SlipFrictionCoefficient(p, w - h, 1)) / (2 * h);
+    EXPECT_NEAR(SlipFrictionCoefficient(p, x, 1).derivatives()(0), fd, 1e-8) << w;
   }
 }
 
 TEST(ClutchFriction, WedgeInterfaceIsOneInterface) {
-  const ClutchParams p;
+  const ClutchParams p = SmoothLaw();
   for (double w : {-2.0, -0.1, 0.2, 10.0}) {
-    EXPECT_NEAR(WedgeInterfaceTorque(p, w, 2000.0), ClutchTorque(p, w, 2000.0) / p.N, 1e-12);
+    EXPECT_NEAR(WedgeInterfaceTorque(p, w, 2000.0), ClutchTorque(p, w, 2000.0, Dir(w)) / p.N, 1e-12);
     EXPECT_NEAR(WedgeInterfaceTorque(p, w, 2000.0),
-                FrictionCoefficient(p, w) * 0.105 * 2000.0, 1e-12);
+                SmoothFrictionCoefficient(p, w) * 0.105 * 2000.0, 1e-12);
   }
 }
 
 TEST(ClutchFriction, TorqueGradientBySlipAndForce) {
-  const ClutchParams p;
+  const ClutchParams p = SmoothLaw();
   const double w = 0.25, F = 2500.0, h = 1e-6, hF = 1e-3;
   const AD x(w, 2, 0), f(F, 2, 1);
-  const AD T = ClutchTorque(p, x, f);
-  const double d_w = (ClutchTorque(p, w + h, F) - ClutchTorque(p, w - h, F)) / (2 * h);
-  const double d_F = (ClutchTorque(p, w, F + hF) - ClutchTorque(p, w, F - hF)) / (2 * hF);
-  EXPECT_NEAR(T.value(), ClutchTorque(p, w, F), 1e-12);
+  const AD T = ClutchTorque(p, x, f, 1);
+  const double d_w = (ClutchTorque(p, w + h, F, 1) - ClutchTorque(p, w - h, F, 1)) / (2 * h);
+  const double d_F = (ClutchTorque(p, w, F + hF, 1) - ClutchTorque(p, w, F - hF, 1)) / (2 * hF);
+  EXPECT_NEAR(T.value(), ClutchTorque(p, w, F, 1), 1e-12);
   EXPECT_NEAR(T.derivatives()(0), d_w, 1e-5 * std::abs(d_w));
   EXPECT_NEAR(T.derivatives()(1), d_F, 1e-8);
   const AD Tw = WedgeInterfaceTorque(p, x, f);

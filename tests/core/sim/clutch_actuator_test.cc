@@ -71,11 +71,12 @@ class FirstOrderForceActuator final : public ClutchActuator {
     r->Add(clutch_, "_held", T(pt.held ? 1.0 : 0.0));
   }
   template <typename T>
-  void RootsT(const T* x, T* g) const {
+  void RootsT(const T* x, const T& /*command*/, T* g) const {
     g[0] = x[state_] - half();
   }
   template <typename T>
-  bool OnRootsT(double t, T* x, const int* dirs, std::vector<ModelEvent>* log) {
+  bool OnRootsT(double t, T* x, const T& /*command*/, const int* dirs,
+                std::vector<ModelEvent>* log) {
     if (dirs[0] != 0 && log) log->push_back({t, clutch_, "half force", ValueOf(x[state_])});
     return false;
   }
@@ -156,7 +157,7 @@ TEST(ClutchActuatorInterface, NewKindRunsInThePowertrainAgainstItsClosedForm) {
     const ClutchParams& cl = b.unit->clutch_params();
     if (row[iH] == 0.0) {
       // Slipping: the model turns the actuator's F_n into the clutch torque of eq 20.
-      const double T_c = ClutchTorque(cl, row[iS] * kRpm, row[iF]);
+      const double T_c = ClutchTorque(cl, row[iS] * kRpm, row[iF], row[iS] >= 0.0 ? 1 : -1);
       EXPECT_NEAR(row[iT], T_c, 1e-9 * std::abs(T_c) + 1e-9) << "t = " << t;
       ++slipping;
     } else {

@@ -78,7 +78,8 @@ PowertrainConfig ShiftConfig() {
   h.clutch = "CB1R";
   h.pressure = Profile::Constant(10e5);
   h.p0 = 8e5;
-  h.s0 = h.hardware.s_fill;  // filled: F_n = A_p p − F_return
+  // Pressing at rest on the pack: F_n = k_pack (s − s_fill) = A_p p − F_return.
+  h.s0 = h.hardware.s_fill + (h.hardware.A_p * h.p0 - h.hardware.F_return) / h.hardware.k_pack;
   c.hydraulic_actuators.push_back(h);
   c.engine_speed0 = 260.0;
   c.vehicle_speed0 = 20.0 / 3.6;
@@ -259,10 +260,9 @@ TEST(PowertrainModel, PowerBalanceWithAHeldClutch) {
 }
 
 // A held dual wedge: C1234 locked and CB26 stuck under its wedge (2nd gear), CB1R slipping
-// under the filled piston. The block moves (θ̇_wb ≠ 0), so the interface it shares with the
-// first plate slides although the clutch is stuck (MODEL.md §3). `clearance` sets F_n: 2× the
-// clearance gives ≈ 2.6 kN (the share λ/N inside the exact creep form, m ≈ 0.075), 1.5× ≈
-// 1.3 kN and 1.02× ≈ 50 N put the share beyond the knee of core/clutch/creep.h.
+// under the filled piston. With θ̇_wb ≠ 0 the block slides on the stuck plate (MODEL.md §3:
+// the slip law at ω_w = −θ̇_wb, opposing the motion); at rest within capacity it sticks.
+// `clearance` sets F_n (2× the clearance ≈ 2.6 kN, 1.5× ≈ 1.3 kN, 1.02× ≈ 50 N).
 PowertrainConfig HeldWedgeConfig(double clearance = 2.0, double rate = 0.2) {
   PowertrainConfig c = ShiftConfig();
   WedgeActuatorSlot& w = c.wedge_actuators[0];
@@ -272,9 +272,9 @@ PowertrainConfig HeldWedgeConfig(double clearance = 2.0, double rate = 0.2) {
   return c;
 }
 
-// The wedge's own balance while its clutch is held, with T_fw computed here from the model's
-// reaction signal λ (not from the model's T_fw): the creep slip ω_cr solves N μ(ω_cr) R_cp F_n
-// = orientation · λ by bisection, T_fw = μ(ω_cr + ω_plate − θ̇_wb) R_cp F_n, and
+// The wedge's own balance while its clutch is held and the block slides, with T_fw computed
+// here from the slip law (not read from the model): T_fw = −b μ_k [1 + (μ_s/μ_k − 1)
+// e^(−ς|θ̇_wb|)] R_cp F_n, b = sign θ̇_wb, and
 //   J θ̈_wb θ̇_wb + W R_wb tan α F_n θ̇_wb = (n K_t I_m + T_fw) θ̇_wb,
 // i.e. d/dt(kinetic + spring energy) + c_wp Ṡ_cp² = motor power + the interface's power.
 TEST(PowertrainModel, PowerBalanceOfAHeldWedge) {
@@ -297,19 +297,13 @@ TEST(PowertrainModel, PowerBalanceOfAHeldWedge) {
     const double lambda = Signal(model, row, "CB26_clutch_torque_Nm");
     const double F = Signal(model, row, "CB26_F_n_N");
     const double I = Signal(model, row, "CB26_current_A");
-    const double slip = Signal(model, row, "CB26_slip_rpm") * kRpm;
     const double thd = x[th + 1];
-    const double share = w.orientation * lambda / cl.N;
-    const double m = share / (cl.R_cp * F);
     EXPECT_GT(std::abs(lambda), 10.0);
-    ASSERT_LT(std::abs(m), 0.11) << "inside the exact creep form (below the knee)";
-    double lo = 0.0, hi = 0.25;
-    for (int i = 0; i < 200; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (FrictionCoefficient(cl, mid) < std::abs(m) ? lo : hi) = mid;
-    }
-    const double w_cr = std::copysign(0.5 * (lo + hi), m);
-    const double T_fw = FrictionCoefficient(cl, w_cr + w.orientation * slip - thd) * cl.R_cp * F;
+    const double b = thd > 0 ? 1.0 : -1.0;
+    const double T_fw = -b * cl.mu_k *
+                        (1.0 + (cl.mu_s / cl.mu_k - 1.0) * std::exp(-cl.varsigma * std::abs(thd))) *
+                        cl.R_cp * F;
+    EXPECT_NEAR(Signal(model, row, "CB26_T_fw_Nm"), T_fw, 1e-9 * std::abs(T_fw));
 
     std::vector<double> xdot(model.size());
     model.Rhs(0.3, x.data(), xdot.data());
@@ -318,8 +312,9 @@ TEST(PowertrainModel, PowerBalanceOfAHeldWedge) {
     const double supplied = (p.n * p.K_t * I + T_fw) * thd;
     EXPECT_NEAR(stored_rate, supplied, 1e-9 * (std::abs(supplied) + std::abs(lever * F * thd)))
         << "rate " << rate;
-    // The interface takes energy out of the moving block beyond the static share.
-    EXPECT_LT((T_fw - share) * thd, 0.0);
+    // The interface dissipates: T_fw ω_w > 0 with ω_w = −θ̇_wb (the plate is at rest).
+    EXPECT_GT(-T_fw * thd, 0.0);
+    EXPECT_NEAR(Signal(model, row, "CB26_P_interface_loss_W"), -T_fw * thd, 1e-9 * std::abs(T_fw));
     // The quadrature of the block's friction work integrates the same T_fw θ̇_wb: find the
     // electrical-energy state (its signal reads it) and step to the friction work.
     int e = -1;
@@ -336,12 +331,11 @@ TEST(PowertrainModel, PowerBalanceOfAHeldWedge) {
   }
 }
 
-// Issue 11 §1 in the powertrain: 2nd gear held by the CB26 wedge alone (no piston), a
-// throttle step at 0.3 s steps the reaction λ the wedge interface carries. The block must
-// settle (the fixed share λ/N left the ~10 Hz mode undamped), balanced by the motor, the share
-// and the spring pack: W R_wb tan α F_n = n K_t I + orientation λ / N up to the interface's
-// damping and the block's inertia.
-TEST(PowertrainModel, HeldWedgeSettlesAfterAStepOfReaction) {
+// 2nd gear held by the CB26 wedge alone (no piston), a throttle step at 0.3 s steps the
+// reaction λ. The block is stuck to the stuck plate (MODEL.md §3): θ̇_wb = 0 is a constraint,
+// T_fw = W R_wb tan α F_n − n K_t I_m (eq 24 at rest) within μ_s R_cp F_n, and λ does not
+// enter the block's balance, so the block does not move, F_n does not creep and nothing rings.
+TEST(PowertrainModel, HeldWedgeBlockStaysStuckThroughAStepOfReaction) {
   Scenario sc;
   sc.name = "held_wedge_step";
   sc.kind = "powertrain";
@@ -354,10 +348,10 @@ TEST(PowertrainModel, HeldWedgeSettlesAfterAStepOfReaction) {
   WedgeActuatorSlot w;
   w.clutch = "CB26";
   w.orientation = -1;
-  w.current = Profile::Constant(3.0);  // Slope A: the 2nd-gear reaction reinforces it
+  w.current = Profile::Constant(3.0);  // Slope A
   sc.powertrain.wedge_actuators.push_back(w);
   sc.powertrain.held = {"CB26"};
-  // Start near rest on the reaction of the first 0.3 s (λ ≈ −100 N·m: share ≈ 12.5 N·m).
+  // At rest with a balance of 12.5 N·m at the interface (capacity ≈ 20.7 N·m at 1.4 kN).
   const DualWedgeParams& p = w.hardware;
   sc.powertrain.wedge_actuators[0].theta_wb0 =
       (p.S_wb0 + (p.n * p.K_t * 3.0 + 12.5) / WedgeLever(p) / p.k_wp) / WedgeLever(p);
@@ -368,29 +362,22 @@ TEST(PowertrainModel, HeldWedgeSettlesAfterAStepOfReaction) {
   const auto held = tr.Series("CB26_held");
   const auto rate = tr.Series("CB26_theta_wb_dot_rad_s");
   const auto F = tr.Series("CB26_F_n_N");
+  const auto T_fw = tr.Series("CB26_T_fw_Nm");
   const auto lambda = tr.Series("CB26_clutch_torque_Nm");
   const auto I = tr.Series("CB26_current_A");
-  double excited = 0.0, late = 0.0, lambda_before = 0.0, lambda_after = 0.0;
-  const double J = ReflectedInertia(p, true), lever = WedgeLever(p);
-  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
+  double lambda_before = 0.0, lambda_after = 0.0;
+  const double lever = WedgeLever(p);
+  for (std::size_t i = 0; i < t.size(); ++i) {
     ASSERT_EQ(held[i], 1.0) << "t " << t[i];
-    if (t[i] >= 0.3 && t[i] <= 0.4) excited = std::max(excited, std::abs(rate[i]));
-    if (t[i] >= 0.5) late = std::max(late, std::abs(rate[i]));
+    EXPECT_EQ(rate[i], 0.0) << "t " << t[i];
+    EXPECT_EQ(F[i], F[0]) << "t " << t[i];
+    EXPECT_NEAR(T_fw[i], lever * F[i] - p.n * p.K_t * I[i], 1e-9) << "t " << t[i];
+    EXPECT_NEAR(T_fw[i], 12.5, 1e-6) << "t " << t[i];
+    EXPECT_LE(std::abs(T_fw[i]), p.clutch.mu_s * p.clutch.R_cp * F[i]);
     if (std::abs(t[i] - 0.29) < 1e-9) lambda_before = lambda[i];
     lambda_after = lambda[i];
-    // The block's balance with the interface carrying the share at rest, up to its damping
-    // (|∂T_fw/∂θ̇_wb| ≤ μ_s ξ R_cp² F_n) and inertia: flipping the share's sign moves it by
-    // 2|share| ≈ 25 N·m.
-    const double share = w.orientation * lambda[i] / p.clutch.N;
-    const double accel = (rate[i + 1] - rate[i - 1]) / (t[i + 1] - t[i - 1]);
-    const double damping = p.clutch.mu_s * p.clutch.xi * p.clutch.R_cp * p.clutch.R_cp * F[i];
-    EXPECT_NEAR(lever * F[i], p.n * p.K_t * I[i] + share,
-                damping * std::abs(rate[i]) + 2.0 * J * std::abs(accel) + 0.5)
-        << "t " << t[i];
   }
   EXPECT_GT(std::abs(lambda_after - lambda_before), 10.0);  // the step of reaction
-  EXPECT_GT(excited, 0.01);                                 // excites the block
-  EXPECT_LT(late, 0.05);                                    // which has settled
 }
 
 TEST(PowertrainModel, GearRatioSeenByTheModel) {
@@ -420,12 +407,13 @@ TEST(PowertrainModel, GearRatioSeenByTheModel) {
 std::vector<double> FiniteDifferenceJacobian(OdeSystem& sys, double t, std::vector<double> x) {
   const int N = sys.size();
   const int n = N - sys.num_quadratures();
-  std::vector<double> J(n * n), fp(N), fm(N);
+  std::vector<double> J(n * n), fp(N), fm(N), scale(N);
+  sys.StateScales(scale.data());
   for (int j = 0; j < N; ++j) {
     const double x0 = x[j];
-    // 1e-7 relative: the knee of the held wedge's creep share (core/clutch/creep.h) curves on
-    // a scale of 0.04 μ_peak, where 1e-6 left an O(h²) truncation of ~1e-5 relative.
-    const double h = 1e-7 * std::max(1e-2, std::abs(x0));
+    // 1e-7 relative (the stiff locked-ish clutch curves on short scales), at least 1e-9 of
+    // the state's scale (the jerk filter's rate starts at 0 inside a row of ω_c² a_v ≈ 1e4).
+    const double h = 1e-7 * std::max({1e-2, std::abs(x0), 1e-2 * scale[j]});
     x[j] = x0 + h;
     sys.Rhs(t, x.data(), fp.data());
     x[j] = x0 - h;
@@ -496,12 +484,12 @@ TEST(PowertrainModel, AutoDiffJacobianMatchesFiniteDifferencesWithAHeldClutch) {
   ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldConfig(), "dof 2, CB1R held");
 }
 
-// The held wedge's Jacobian, with its creep slip's implicit derivative (core/clutch/creep.h):
-// a moving block inside the exact creep form, one at rest, and two beyond the knee.
+// The held wedge's Jacobian (MODEL.md §3 hybrid): a block sliding on the stuck plate either
+// way, one stuck to it at rest, and a light one.
 TEST(PowertrainModel, AutoDiffJacobianMatchesFiniteDifferencesWithAHeldWedge) {
   ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(2.0, 0.2), "CB26 wedge held");
   ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(2.0, 0.0), "held, at rest");
-  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(1.5, -0.1), "held, past knee");
+  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(1.5, -0.1), "held, sliding back");
   ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(1.02, 0.0), "held, light");
 }
 
