@@ -91,14 +91,17 @@ T SmoothFrictionCoefficient(const ClutchParams& p, const T& omega) {
 
 // The slip law with stick states (header comment): μ = d μ_k [1 + (μ_s/μ_k − 1) e^(−ς d ω)]
 // for a contact slipping in direction d = ±1 (d ω ≥ 0 in its slip phase; the event d ω = 0
-// ends the phase). Written with d ω rather than |ω| so it is analytic inside the phase, also
+// ends the phase; past it, μ = d μ_s). Written with d ω rather than |ω| so it is analytic inside the phase, also
 // a hair past the zero crossing where the integrator locates the event.
 template <typename T>
 T SlipFrictionCoefficient(const ClutchParams& p, const T& omega, int d) {
   using std::exp;
   const ParScalar<T> mu_k = Par<T>(p.mu_k);
   const double dd = d >= 0 ? 1.0 : -1.0;
-  const T decay = exp(-Par<T>(p.varsigma) * (dd * omega));
+  // Beyond the phase's end (d ω < 0, where the integrator has not yet located the event) μ
+  // stays at ±μ_s: continuous, and no overflow of the exponential for a wrong-sided ω.
+  const T forward = ValueOf(omega) * dd >= 0.0 ? T(dd * omega) : T(0.0 * omega);
+  const T decay = exp(-Par<T>(p.varsigma) * forward);
   const T stribeck = 1.0 + (Par<T>(p.mu_s) / mu_k - 1.0) * decay;
   const T mu = (dd * mu_k) * stribeck;
   return mu;

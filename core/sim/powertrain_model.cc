@@ -675,6 +675,12 @@ bool PowertrainModel::ReducedInertiaInverse(SensAD Mi[2][2]) const {
 }
 
 void PowertrainModel::OnRestart(double t, const double* x) {
+  // A slip phase's direction follows its slip at every restart (a safety net: a zero slip
+  // that CVODE could not report as a crossing, e.g. one exactly zero at a restart).
+  for (auto& a : act_) {
+    const double s = Dot(S_, a.clutch, x + iq_, d_);
+    if (!a.held && s * a.dir < 0.0) a.dir = s > 0.0 ? +1 : -1;
+  }
   // Each actuator sees the command that is about to act, just after t (a dual wedge resting
   // on the neutral takes the slope it drives, WedgeUnit::ResetMode).
   for (std::size_t k = 0; k < act_.size(); ++k)
@@ -741,6 +747,11 @@ std::vector<double> PowertrainModel::InitialState() {
     EvalImpl<double>(0.0, x.data(), xdot.data(), nullptr, nullptr);
     x[ijerk_] = xdot[iv_] * c_.vehicle.R_tr / c_.vehicle.i_d;
     x[ijerk_ + 1] = 0.0;
+    // A slipping clutch that starts at exactly zero slip slips the way its slip accelerates
+    // (its root d·slip is zero at t0, where CVODE does not report a crossing).
+    for (auto& a : act_)
+      if (!a.held && Dot(S_, a.clutch, x.data() + iq_, d_) == 0.0)
+        a.dir = Dot(S_, a.clutch, xdot.data() + iq_, d_) >= 0.0 ? +1 : -1;
   }
   for (std::size_t k = 0; k < act_.size(); ++k) {
     // The held ones start their held interface with the first command (just after t0).

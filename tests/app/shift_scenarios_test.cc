@@ -184,8 +184,9 @@ TEST(ShiftScenarios, CalibrationCurrentLimitHolds) {
 }
 
 TEST(ShiftScenarios, ModelJerkIsTheDerivativeOfTheAcceleration) {
-  // vehicle_jerk_m_s3 comes from the state derivative; it must match the central difference
-  // of the sampled acceleration (1 kHz). The tolerance scales with the signal: 0.5 % of the
+  // vehicle_jerk_raw_m_s3 comes from the state derivative; it must match the central
+  // difference of the sampled acceleration (1 kHz); vehicle_jerk_m_s3, the filtered jerk
+  // (core/shift/jerk_filter.h), that of the filtered acceleration. The tolerance scales with the signal: 0.5 % of the
   // difference plus 0.2 % of the window's RMS jerk. (The road-load term of the jerk is ≈ 3 %
   // of it here: the absolute floor of 0.05 m/s³ used before, ≈ 25 % of the jerk, let a
   // flipped sign of that term pass.) The window starts after the converter's speed ratio
@@ -198,7 +199,9 @@ TEST(ShiftScenarios, ModelJerkIsTheDerivativeOfTheAcceleration) {
   const SimulateOutcome r = RunScenario("gear1_throttle_steps", tight);
   const auto t = r.result.trajectory.Series("time_s");
   const auto a = r.result.trajectory.Series("vehicle_accel_m_s2");
-  const auto j = r.result.trajectory.Series("vehicle_jerk_m_s3");
+  const auto j = r.result.trajectory.Series("vehicle_jerk_raw_m_s3");
+  const auto af = r.result.trajectory.Series("vehicle_accel_filtered_m_s2");
+  const auto jf = r.result.trajectory.Series("vehicle_jerk_m_s3");
   const double t0 = 0.77, t1 = 1.1;
   double sum = 0.0;
   int n = 0;
@@ -212,6 +215,8 @@ TEST(ShiftScenarios, ModelJerkIsTheDerivativeOfTheAcceleration) {
     if (t[i] < t0 || t[i] > t1) continue;
     const double fd = (a[i + 1] - a[i - 1]) / (t[i + 1] - t[i - 1]);
     EXPECT_NEAR(j[i], fd, 5e-3 * std::abs(fd) + 2e-3 * rms) << "t = " << t[i];
+    const double fdf = (af[i + 1] - af[i - 1]) / (t[i + 1] - t[i - 1]);
+    EXPECT_NEAR(jf[i], fdf, 5e-3 * std::abs(fdf) + 2e-3 * rms) << "filtered, t = " << t[i];
     ++checked;
   }
   EXPECT_GT(checked, 300);

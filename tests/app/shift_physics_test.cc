@@ -1,0 +1,102 @@
+// Issue 20 on the shipped scenarios: the held wedge interface is passive, break-away is
+// torque-continuous, and the shift metrics do not depend on the output rate.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "app/io/overrides.h"
+#include "app/io/scenario_file.h"
+#include "core/sim/simulate.h"
+
+namespace wedgeshift {
+namespace {
+
+const std::string kScenarios = std::string(WEDGESHIFT_SOURCE_DIR) + "/data/scenarios/";
+
+SimulateOutcome RunScenario(const std::string& stem, const Overrides& o = {}) {
+  Scenario sc;
+  LoadScenarioFile(kScenarios + stem + ".yaml", &sc, o);
+  SimulateOutcome r = Simulate(sc);
+  EXPECT_TRUE(r.ok()) << stem << ": " << r.error;
+  return r;
+}
+
+bool Has(const Trajectory& tr, const std::string& c) {
+  return std::find(tr.columns.begin(), tr.columns.end(), c) != tr.columns.end();
+}
+
+// MODEL.md §3: the interface between a held clutch's wedge block and its stuck plate
+// dissipates, T_fw ω_w ≥ 0, at every instant; per sample of 1 ms at least −1e-9 W·s.
+TEST(ShiftPhysics, HeldWedgeInterfaceNeverCreatesEnergy) {
+  for (const std::string stem :
+       {"a_upshift_1_2_slope_a", "d_downshift_2_1_slope_a", "e_upshift_5_6_slope_b"}) {
+    const SimulateOutcome r = RunScenario(stem);
+    const Trajectory& tr = r.result.trajectory;
+    const auto t = tr.Series("time_s");
+    int held_samples = 0;
+    for (const std::string cl : {"CB26", "CB1R", "C35R", "C456"}) {
+      if (!Has(tr, cl + "_P_interface_loss_W")) continue;
+      const auto held = tr.Series(cl + "_held");
+      const auto P = tr.Series(cl + "_P_interface_loss_W");
+      for (std::size_t i = 1; i < t.size(); ++i) {
+        if (held[i] != 1.0) continue;
+        ++held_samples;
+        EXPECT_GE(P[i] * (t[i] - t[i - 1]), -1e-9) << stem << " " << cl << " t " << t[i];
+      }
+    }
+    EXPECT_GT(held_samples, 100) << stem;
+  }
+}
+
+// Issue 20 §2: with stick states the slip law starts at μ_s, so the clutch torque of (a)
+// changes by less than 2 % within 1 ms after each break-away (the smooth law's tanh dropped
+// it from −40.75 to −3.2 N·m). At 20 kHz, so 1 ms holds 20 samples.
+TEST(ShiftPhysics, BreakAwayIsTorqueContinuous) {
+  Overrides fast;
+  fast.Set("sample_rate_Hz", 20000.0);
+  const SimulateOutcome r = RunScenario("a_upshift_1_2_slope_a", fast);
+  const Trajectory& tr = r.result.trajectory;
+  const auto t = tr.Series("time_s");
+  int checked = 0;
+  for (const ModelEvent& e : r.result.events) {
+    if (e.what != "breaks away") continue;
+    const auto T = tr.Series(e.actuator + "_clutch_torque_Nm");
+    std::size_t i0 = 0;
+    while (i0 + 1 < t.size() && t[i0 + 1] <= e.time_s) ++i0;  // the last sample before
+    const double ref = T[i0];
+    ASSERT_GT(std::abs(ref), 1.0) << e.actuator << " at " << e.time_s;
+    for (std::size_t i = i0; i < t.size() && t[i] <= e.time_s + 1e-3; ++i)
+      EXPECT_LT(std::abs(T[i] - ref), 0.02 * std::abs(ref))
+          << e.actuator << " breaks away at " << e.time_s << ", t " << t[i];
+    ++checked;
+  }
+  EXPECT_GE(checked, 1);
+}
+
+// Issue 20 §4: every shift metric of (a), (c), (d), (e) agrees at 1 kHz and 20 kHz output to
+// 0.5 % (a metric near zero: to 0.5 % of the larger of its two values or 1e-6 absolute).
+TEST(ShiftPhysics, ShiftMetricsDoNotDependOnTheOutputRate) {
+  for (const std::string stem : {"a_upshift_1_2_slope_a", "c_upshift_1_2_hydraulic",
+                                 "d_downshift_2_1_slope_a", "e_upshift_5_6_slope_b"}) {
+    Overrides slow, fast;
+    slow.Set("sample_rate_Hz", 1000.0);
+    fast.Set("sample_rate_Hz", 20000.0);
+    const SimulateOutcome a = RunScenario(stem, slow);
+    const SimulateOutcome b = RunScenario(stem, fast);
+    int compared = 0;
+    for (const Metric& m : a.result.metrics) {
+      if (m.key.rfind("shift.", 0) != 0) continue;
+      const double vb = b.result.MetricValue(m.key);
+      EXPECT_NEAR(m.value, vb, 5e-3 * std::max(std::abs(m.value), std::abs(vb)) + 1e-6)
+          << stem << " " << m.key;
+      ++compared;
+    }
+    EXPECT_GT(compared, 20) << stem;
+  }
+}
+
+}  // namespace
+}  // namespace wedgeshift
