@@ -349,9 +349,11 @@ DualWedgeSignals<T> DualWedgeDynamics(const DualWedgeParams& p, const DualWedgeM
     s.theta_wb_ddot = 0.0 * theta_wb;
   } else {
     if (held && pressed) {
-      // Sliding on the held plate (ω_plate = 0): the slip law in the slide's direction.
+      // Sliding on the held plate: the slip law at ω_w = −θ̇_wb (the plate is at rest; its
+      // speed is not read, so the slip held at zero does not enter) in the slide's direction.
       const int d_w = -mode.block_dir;  // ω_w = −θ̇_wb slips opposite to the block
-      s.T_fw = SlipFrictionCoefficient(p.clutch, omega_w, d_w) * Par<T>(p.clutch.R_cp) * s.F_n;
+      const T w_held = -theta_wb_dot;
+      s.T_fw = SlipFrictionCoefficient(p.clutch, w_held, d_w) * Par<T>(p.clutch.R_cp) * s.F_n;
     } else if (pressed) {
       s.T_fw = WedgeInterfaceTorque(p.clutch, omega_w, s.F_n);  // eq 23
     } else {

@@ -15,9 +15,9 @@ std::string MetricWindowError(const ShiftTimeline& tl, const ShiftMetricInputs& 
   if (!tl.active || !(tl.lock_time >= 0.0)) return "";
   const double need = tl.lock_time + in.after_lock;
   if (need <= t_end + 1e-9 * std::max(1.0, t_end)) return "";
-  return "t_end_s = " + FormatNumber(t_end) + " s cuts the shift-metric window: the shift locked at " +
-         FormatNumber(tl.lock_time) + " s and its metrics need " + FormatNumber(in.after_lock) +
-         " s after the lock; raise t_end_s to at least " + FormatNumber(need) + " s";
+  return "t_end_s = " + FormatRounded(t_end) + " s cuts the shift-metric window: the shift locked at " +
+         FormatRounded(tl.lock_time) + " s and its metrics need " + FormatRounded(in.after_lock) +
+         " s after the lock; raise t_end_s to at least " + FormatRounded(need) + " s";
 }
 
 std::vector<double> Derivative(const std::vector<double>& t, const std::vector<double>& y) {

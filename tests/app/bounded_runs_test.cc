@@ -72,7 +72,7 @@ TEST(BoundedRuns, RowsKeptStreamedOrDroppedGiveTheSameMetrics) {
   const Scenario sc = Load("a_shift_only_1_2");
   const SimulateOutcome kept = Simulate(sc);
   ASSERT_TRUE(kept.ok()) << kept.error;
-  ASSERT_EQ(kept.result.trajectory.rows.size(), 751u);
+  ASSERT_EQ(kept.result.trajectory.rows.size(), 1201u);  // t_end_s 1.2 (issue 20 §6)
   EXPECT_EQ(M(kept, "shift.completed"), 1.0);
 
   CollectingSink sink;
@@ -202,10 +202,10 @@ TEST(BoundedRuns, TheLastPhaseOfZeroLengthEndsTheShift) {
 }
 
 TEST(BoundedRuns, ACommandOutsideTheRunIsAnError) {
-  ExpectInputError([] { Simulate(Load("a_shift_only_1_2", {"powertrain.shift.command_time_s=1"})); },
-                   {"powertrain.shift.command_time_s = 1 s", "t_end_s = 0.75 s"});
+  ExpectInputError([] { Simulate(Load("a_shift_only_1_2", {"powertrain.shift.command_time_s=1.5"})); },
+                   {"powertrain.shift.command_time_s = 1.5 s", "t_end_s = 1.2 s"});
   ExpectInputError([] { Simulate(Load("a_shift_only_1_2",
-                                      {"powertrain.shift.command_time_s=0.75"})); },
+                                      {"powertrain.shift.command_time_s=1.2"})); },
                    {"powertrain.shift.command_time_s", "t_end_s"});
   ExpectInputError([] { Simulate(Load("a_shift_only_1_2", {"powertrain.shift.command_time_s=0"})); },
                    {"powertrain.shift.command_time_s = 0 s", "> 0 s"});

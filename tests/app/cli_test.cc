@@ -94,7 +94,7 @@ TEST_F(Cli, EachSubcommandHelpMentionsItsArguments) {
 bool HasUnitSuffix(const std::string& c) {
   static const std::vector<std::string> suffixes = {
       "_s",   "_pct", "_rpm", "_kmh", "_Nm", "_m_s2", "_rad", "_rad_s", "_A",   "_m_s3",
-      "_m",   "_m_s", "_N",   "_W",   "_J",  "_bar"};
+      "_m",   "_m_s", "_N",   "_W",   "_J",  "_bar", "_m2_s5"};
   for (const std::string& s : suffixes)
     if (c.size() > s.size() && c.compare(c.size() - s.size(), s.size(), s) == 0) return true;
   return false;

@@ -152,13 +152,13 @@ TEST_F(RunFolderCli, WritersStartedTogetherNeverTearTheFolder) {
     const nlohmann::json m = nlohmann::json::parse(ReadText(dir_ / "run/metrics.json"));
     const bool is_a = m["scenario"] == "a_shift_only_1_2";
     ExpectCompleteFolder(dir_ / "run", is_a ? "a_shift_only_1_2" : "gear1_throttle_steps",
-                         is_a ? 751 : 2001);
+                         is_a ? 1201 : 2001);
   }
 }
 
 TEST_F(RunFolderCli, AWriterKilledMidWriteLeavesThePreviousFolder) {
   ASSERT_EQ(Run({"simulate", Scenario("a_shift_only_1_2"), "--out", "run"}), 0);
-  ExpectCompleteFolder(dir_ / "run", "a_shift_only_1_2", 751);
+  ExpectCompleteFolder(dir_ / "run", "a_shift_only_1_2", 1201);
   const std::string before = ReadText(dir_ / "run/trajectory.csv");
 
   // 1000 s of the fixed gear (~190 MB of CSV); killed once 2 MB are written.
@@ -169,7 +169,7 @@ TEST_F(RunFolderCli, AWriterKilledMidWriteLeavesThePreviousFolder) {
   ::kill(long_run.pid, SIGKILL);
   EXPECT_EQ(Wait(long_run), -1);
 
-  ExpectCompleteFolder(dir_ / "run", "a_shift_only_1_2", 751);
+  ExpectCompleteFolder(dir_ / "run", "a_shift_only_1_2", 1201);
   EXPECT_EQ(ReadText(dir_ / "run/trajectory.csv"), before);
   // The killed writer's staging folder says what it is.
   const nlohmann::json partial = nlohmann::json::parse(ReadText(staging / "metrics.json"));
@@ -223,7 +223,7 @@ TEST_F(RunFolderCli, AFailedRunPublishesItsPartialFolderWithTheRealCounters) {
 TEST_F(RunFolderCli, InputsThatUsedToStallAreRefusedOnOneLine) {
   const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
       {{"powertrain.shift.command_time_s=5"},
-       {"a_shift_only_1_2.yaml", "powertrain.shift.command_time_s = 5 s", "t_end_s = 0.75 s"}},
+       {"a_shift_only_1_2.yaml", "powertrain.shift.command_time_s = 5 s", "t_end_s = 1.2 s"}},
       {{"powertrain.throttle={time_s: [-.inf, 1], throttle_pct: [10, 20]}"},
        {"a_shift_only_1_2.yaml", "powertrain.throttle.time_s[0]", "out of range"}},
       {{"powertrain.throttle={time_s: [0, .inf], throttle_pct: [10, 20]}"},

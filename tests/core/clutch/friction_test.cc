@@ -173,12 +173,18 @@ TEST(ClutchFriction, SlipLawStartsAtTheStaticCoefficient) {
     prev = mu;
   }
   // Its AD slope against central differences (inside a slip phase, and at its start).
-  for (double w : {0.0, 1e-3, 0.2, 2.0}) {
+  for (double w : {1e-3, 0.2, 2.0}) {
     const AD x(w, 1, 0);
     const double h = 1e-6;
     const double fd = (SlipFrictionCoefficient(p, w + h, 1) - SlipFrictionCoefficient(p, w - h, 1)) / (2 * h);
     EXPECT_NEAR(SlipFrictionCoefficient(p, x, 1).derivatives()(0), fd, 1e-8) << w;
   }
+  // At the phase's start the derivative is the forward one, −ς (μ_s − μ_k); behind it (d ω < 0,
+  // an event not yet located) μ stays at μ_s.
+  const double h = 1e-7;
+  const double fwd = (SlipFrictionCoefficient(p, h, 1) - SlipFrictionCoefficient(p, 0.0, 1)) / h;
+  EXPECT_NEAR(SlipFrictionCoefficient(p, AD(0.0, 1, 0), 1).derivatives()(0), fwd, 1e-6);
+  EXPECT_DOUBLE_EQ(SlipFrictionCoefficient(p, -0.5, 1), p.mu_s);
 }
 
 TEST(ClutchFriction, WedgeInterfaceIsOneInterface) {

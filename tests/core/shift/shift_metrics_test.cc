@@ -169,3 +169,27 @@ TEST(ShiftMetrics, DerivativeAndHelpers) {
 
 }  // namespace
 }  // namespace wedgeshift
+
+namespace wedgeshift {
+namespace {
+
+// Issue 20 §6: a run that ends inside the metric window is refused, naming t_end_s and the
+// end it needs; one that holds the window (or never locked) passes.
+TEST(ShiftMetrics, WindowMustFitInTheRun) {
+  ShiftTimeline tl;
+  tl.active = true;
+  tl.command_time = 0.01;
+  tl.lock_time = 0.586;
+  ShiftMetricInputs in;
+  in.after_lock = 0.3;
+  EXPECT_EQ(MetricWindowError(tl, in, 0.9), "");
+  EXPECT_EQ(MetricWindowError(tl, in, 0.886), "");
+  const std::string e = MetricWindowError(tl, in, 0.75);
+  EXPECT_NE(e.find("t_end_s = 0.75 s"), std::string::npos) << e;
+  EXPECT_NE(e.find("at least 0.886 s"), std::string::npos) << e;
+  tl.lock_time = -1.0;  // no lock: the shift failed, its window is the run
+  EXPECT_EQ(MetricWindowError(tl, in, 0.75), "");
+}
+
+}  // namespace
+}  // namespace wedgeshift

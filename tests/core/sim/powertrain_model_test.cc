@@ -485,12 +485,14 @@ TEST(PowertrainModel, AutoDiffJacobianMatchesFiniteDifferencesWithAHeldClutch) {
 }
 
 // The held wedge's Jacobian (MODEL.md §3 hybrid): a block sliding on the stuck plate either
-// way, one stuck to it at rest, and a light one.
+// way, one stuck to it at rest (1.6× the clearance at 1.5 A: balance 21 N·m within 23 N·m),
+// and a light one sliding slowly. (At θ̇_wb = 0 exactly a slide starts: the slip law's
+// one-sided derivative there is the phase's, which a central difference cannot check.)
 TEST(PowertrainModel, AutoDiffJacobianMatchesFiniteDifferencesWithAHeldWedge) {
   ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(2.0, 0.2), "CB26 wedge held");
-  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(2.0, 0.0), "held, at rest");
+  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(1.6, 0.0), "held, stuck");
   ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(1.5, -0.1), "held, sliding back");
-  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(1.02, 0.0), "held, light");
+  ExpectJacobianMatchesFiniteDifferencesWoundUp(HeldWedgeConfig(1.02, 1e-3), "held, light");
 }
 
 TEST(BenchModel, AutoDiffJacobianMatchesFiniteDifferences) {
