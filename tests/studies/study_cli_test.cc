@@ -281,10 +281,14 @@ TEST_F(StudyCli, SaltelliStudyWritesSobolIndicesAndIntegerLevels) {
   const std::vector<std::string> rows = Results(dir_ / "g");
   ASSERT_EQ(rows.size(), 5u);
   EXPECT_EQ(rows[0], "point,N_interfaces,K_t_Nm_per_A,a_shift_only_1_2.shift.shift_time_s,status,reason");
-  // Four plates cannot carry the torque in the time limit; eight can, faster with more K_t.
-  EXPECT_EQ(rows[1], "0,4,0.02,,infeasible,a_shift_only_1_2: the shift did not complete in its time limit");
-  EXPECT_EQ(rows[3].substr(0, 14), "2,8,0.02,0.433");  // held wedge damped (issue 11 §1)
-  EXPECT_EQ(rows[4].substr(0, 14), "3,8,0.03,0.415");
+  // Four plates at low K_t lock only at 0.91 s, after the scenario's 1.2 s less the metric
+  // window's 0.3 s: the point is refused, naming t_end_s (issue 20 §6); eight plates shift,
+  // faster with more K_t (issue 20's stick/slip law: 0.433 → 0.432 s, 0.415 → 0.414 s).
+  EXPECT_EQ(rows[1].substr(0, 9), "0,4,0.02,");
+  EXPECT_NE(rows[1].find(",failed,"), std::string::npos) << rows[1];
+  EXPECT_NE(rows[1].find("t_end_s = 1.2 s cuts the shift-metric window"), std::string::npos) << rows[1];
+  EXPECT_EQ(rows[3].substr(0, 14), "2,8,0.02,0.432");
+  EXPECT_EQ(rows[4].substr(0, 14), "3,8,0.03,0.414");
   EXPECT_NE(rows[4].find(",ok,"), std::string::npos);
 }
 
