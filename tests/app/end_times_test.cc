@@ -95,20 +95,27 @@ std::string Describe(const Case& c) {
 TEST(EndTimes, AThousandRandomEndTimesAndPhaseDurationsAllComplete) {
   const Scenario base = Load();
   std::mt19937 rng(20);
-  int failures = 0;
+  int failures = 0, completed = 0, window_refused = 0;
   for (int i = 0; i < 1000; ++i) {
     const Case c = RandomCase(rng, base);
     Scenario sc = base;
     Apply(c, &sc);
     const SimulateOutcome r = Simulate(sc);
-    if (!r.ok() && ++failures <= 5) ADD_FAILURE() << Describe(c) << ": " << r.error;
+    // An end before lock + 0.3 s is refused by the metric-window check (issue 20 §6), naming
+    // t_end_s: a stated refusal, not an integrator failure on a breakpoint.
+    const bool refused = !r.ok() && r.error.find("cuts the shift-metric window") != std::string::npos &&
+                         r.error.find("t_end_s") != std::string::npos;
+    window_refused += refused;
+    if (!r.ok() && !refused && ++failures <= 5) ADD_FAILURE() << Describe(c) << ": " << r.error;
     if (r.ok()) {
+      ++completed;
       // It ran to the end: the last row is at t_end.
       ASSERT_FALSE(r.result.trajectory.rows.empty());
       EXPECT_NEAR(r.result.trajectory.rows.back()[0], c.t_end, 1e-9) << Describe(c);
     }
   }
   EXPECT_EQ(failures, 0);
+  EXPECT_GT(completed, 500) << window_refused << " refused by the metric window";
 }
 
 TEST(EndTimes, SensitivityRunsEndingOnABreakpointComplete) {

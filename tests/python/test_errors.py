@@ -30,7 +30,7 @@ def test_bad_override_same_message_as_cli(assignment, tmp_path):
 
 
 def test_inconsistent_scenario_same_message_as_cli(tmp_path):
-    sets = ["powertrain.shift.command_time_s=0.8"]  # after t_end_s
+    sets = ["powertrain.shift.command_time_s=1.3"]  # after t_end_s (1.2 s)
     expected = cli_error("simulate", SHIFT, "--set", sets[0], "--out", str(tmp_path / "r"))
     with pytest.raises(ws.InputError) as e:
         ws.simulate(SHIFT, set=sets)

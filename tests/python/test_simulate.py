@@ -16,7 +16,7 @@ def test_trajectory_is_numpy_by_column():
     t = r.trajectory["time_s"]
     assert isinstance(t, np.ndarray) and t.dtype == np.float64
     assert all(len(v) == len(t) for v in r.trajectory.values())
-    assert t[0] == 0.0 and t[-1] == pytest.approx(0.75)
+    assert t[0] == 0.0 and t[-1] == pytest.approx(1.2)  # a_shift_only_1_2 t_end_s
     assert np.all(np.diff(t) >= 0)  # event rows repeat a time
     assert r.stats["steps"] > 0 and r.events
     assert set(r.events[0]) == {"time_s", "actuator", "what", "value"}
