@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <type_traits>
@@ -676,10 +677,16 @@ bool PowertrainModel::ReducedInertiaInverse(SensAD Mi[2][2]) const {
 
 void PowertrainModel::OnRestart(double t, const double* x) {
   // A slip phase's direction follows its slip at every restart (a safety net: a zero slip
-  // that CVODE could not report as a crossing, e.g. one exactly zero at a restart).
+  // that CVODE could not report as a crossing). Only a slip beyond the rounding of s = S q
+  // counts: just after a break-away the slip is zero up to that rounding (≈ 1e-13 rad/s at
+  // 400 rad/s), and following its sign flipped d at random — the friction then pushed the
+  // wrong way, and the plain and sensitivity runs took different event paths (issue 20).
   for (auto& a : act_) {
     const double s = Dot(S_, a.clutch, x + iq_, d_);
-    if (!a.held && s * a.dir < 0.0) a.dir = s > 0.0 ? +1 : -1;
+    double scale = 0.0;
+    for (int j = 0; j < d_; ++j) scale += std::abs(S_(a.clutch, j) * x[iq_ + j]);
+    const double rounding = 1e3 * std::numeric_limits<double>::epsilon() * scale;
+    if (!a.held && s * a.dir < -rounding) a.dir = s > 0.0 ? +1 : -1;
   }
   // Each actuator sees the command that is about to act, just after t (a dual wedge resting
   // on the neutral takes the slope it drives, WedgeUnit::ResetMode).
