@@ -954,12 +954,10 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
     ex->s2 = st.s2;
     return o;
   };
-  std::vector<char> best_held = held;  // of the lowest cost so far (for the polish)
-  double best_cost = std::numeric_limits<double>::infinity();
   const LocalSolve solve = [&](const std::vector<double>& s0_in, int iterations, int index) {
     current_start = index;
     StartExtra ex;
-    ex.held = index >= 0 ? held : best_held;
+    ex.held = index >= 0 ? held : extras[-1 - index].held;  // a polish goes on from its start
     std::vector<double> s0 = s0_in;
     for (std::size_t v = 0; v < n; ++v)
       if (held[v]) s0[v] = z0[v];
@@ -998,10 +996,6 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
         }
       }
     }
-    if (o.usable && o.cost_final < best_cost) {
-      best_cost = o.cost_final;
-      best_held = ex.held;
-    }
     extras[index] = ex;
     return o;
   };
@@ -1035,7 +1029,7 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
   }
   res.stages = extras[ms.best].stages;
   {
-    const std::vector<char>& hb = ms.polished ? extras[-1].held : extras[ms.best].held;
+    const std::vector<char>& hb = extras[ms.polish_index].held;
     for (std::size_t v = 0; v < n; ++v)
       if (hb[v] && !held[v])
         res.warnings.push_back("no fitted signal depends on " + fit.vars[v].label + " in these "
@@ -1047,7 +1041,7 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
     res.held = Labels(fit, held);
   }
   const int successful_steps =
-      (ms.polished ? extras[-1].successful_steps : 0) + extras[ms.best].successful_steps;
+      (ms.polished ? extras[ms.polish_index].successful_steps : 0) + extras[ms.best].successful_steps;
   res.cost_initial = ms.starts[0].outcome.usable ? ms.starts[0].outcome.cost_initial : initial_cost;
   res.cost_final = best.cost_final;
   res.iterations = best.iterations;

@@ -39,13 +39,34 @@ MultistartResult RunMultistart(const std::vector<std::vector<double>>& points,
   }
   if (res.best < 0) throw std::runtime_error("no start point could be used");
   res.final_outcome = res.starts[res.best].outcome;
-  if (screen_iterations < max_iterations && !res.final_outcome.converged) {
-    LocalOutcome polish = solve(res.final_outcome.x, max_iterations, -1);
-    if (polish.usable) {
-      polish.cost_initial = res.final_outcome.cost_initial;
-      polish.iterations += res.final_outcome.iterations;
-      res.final_outcome = polish;
-      res.polished = true;
+  res.polish_index = res.best;
+  if (screen_iterations >= max_iterations) return res;
+  // Polish the screen's best and, when it is another start, the given initial values: the
+  // cost after a capped screening run ranks starts that are still descending, and the user's
+  // own start, polished, is often the deeper basin (the dyno fit: start 0 at 12 iterations
+  // cost 35886 against start 4's 28260, polished 1055 against 27988). A multistart fit is
+  // then never worse than the single fit from the initial values. Polish k has index −1 − k.
+  std::vector<int> candidates = {res.best};
+  if (res.best != 0 && res.starts[0].outcome.usable) candidates.push_back(0);
+  const int screened_best = res.best;
+  for (int k : candidates) {
+    const LocalOutcome& screened = res.starts[k].outcome;
+    LocalOutcome polished = screened;
+    bool ran = false;
+    if (!screened.converged) {
+      LocalOutcome o = solve(screened.x, max_iterations, -1 - k);
+      if (o.usable) {
+        o.cost_initial = screened.cost_initial;
+        o.iterations += screened.iterations;
+        polished = o;
+        ran = true;
+      }
+    }
+    if (k == screened_best || polished.cost_final < res.final_outcome.cost_final) {
+      res.best = k;
+      res.final_outcome = polished;
+      res.polished = ran;
+      res.polish_index = ran ? -1 - k : k;
     }
   }
   return res;

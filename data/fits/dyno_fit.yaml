@@ -7,9 +7,12 @@
 # throttle and shift calibration (the log does not cover the launch, so the throttle is not
 # driven from it: a profile held at the log's first value before 7.9 s would change the launch).
 # Initial values: the scenario's own nominal values (what a user starts from, 7-25 % off the
-# truth, μ_k below it). From there the local solver alone ends in a local minimum (s² 46, μ_s at
-# its bound), so the fit has a multistart global stage: the nominal start plus 7 Halton points
-# in the bounds, 12 iterations each, the lowest cost polished to convergence (see README).
+# truth, μ_k below it). With the stick/slip physics the local solver alone reaches the truth from
+# there (s² 0.910; with the old smooth-law log it ended at s² 46), and the fit keeps a multistart
+# global stage for a user's worse start: the nominal start plus 7 Halton points
+# in the bounds, 12 iterations each; the lowest screened cost and the nominal start are both
+# polished to convergence and the lower wins (screened after 12 iterations the nominal start
+# ranks 5th of 8, cost 35886, yet it polishes to the truth: s² 0.909; see README).
 # Run: wedgeshift fit data/fits/dyno_fit.yaml --out runs/dyno_fit
 name: dyno_fit
 scenario: ../scenarios/g_dyno_1_2_15pct.yaml

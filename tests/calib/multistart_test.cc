@@ -79,6 +79,47 @@ TEST(Multistart, ScreeningThenPolishOfTheBest) {
   EXPECT_DOUBLE_EQ(ms.final_outcome.cost_initial, ms.starts[ms.best].outcome.cost_initial);
 }
 
+// A capped screening ranks starts that are still descending: here start 1 looks better after
+// the screen (cost 5 against 10) but start 0, the user's own, polishes deeper (1 against 4).
+// Both are polished (index −1 − k) and the lower wins: never worse than a single fit.
+TEST(Multistart, TheInitialValuesArePolishedTooAndWinWhenDeeper) {
+  std::vector<int> polishes;
+  auto scripted = [&](const std::vector<double>& s, int it, int k) {
+    LocalOutcome o;
+    o.x = s;
+    o.cost_initial = 20;
+    o.iterations = it;
+    if (k >= 0) {
+      o.cost_final = k == 0 ? 10 : k == 1 ? 5 : 50;
+    } else {
+      polishes.push_back(k);
+      o.cost_final = k == -1 ? 1 : k == -2 ? 4 : 60;
+      o.converged = true;
+    }
+    return o;
+  };
+  const std::vector<double> x0 = {0.0}, lo = {-1.0}, hi = {1.0};
+  const MultistartResult ms = RunMultistart(MultistartPoints(x0, lo, hi, 3), 5, 50, scripted);
+  ASSERT_EQ(polishes.size(), 2u);
+  EXPECT_EQ(polishes[0], -2);  // the screen's best first
+  EXPECT_EQ(polishes[1], -1);  // then the initial values
+  EXPECT_EQ(ms.best, 0);
+  EXPECT_EQ(ms.polish_index, -1);
+  EXPECT_TRUE(ms.polished);
+  EXPECT_DOUBLE_EQ(ms.final_outcome.cost_final, 1.0);
+  EXPECT_EQ(ms.final_outcome.iterations, 55);
+  // The other way round the screen's best stays: start 0 polished to 6 loses against 4.
+  auto worse0 = [&](const std::vector<double>& s, int it, int k) {
+    LocalOutcome o = scripted(s, it, k);
+    if (k == -1) o.cost_final = 6;
+    return o;
+  };
+  const MultistartResult ms2 = RunMultistart(MultistartPoints(x0, lo, hi, 3), 5, 50, worse0);
+  EXPECT_EQ(ms2.best, 1);
+  EXPECT_EQ(ms2.polish_index, -2);
+  EXPECT_DOUBLE_EQ(ms2.final_outcome.cost_final, 4.0);
+}
+
 TEST(Multistart, UnusableStartsAreSkippedAndNoneUsableThrows) {
   const std::vector<double> x0 = {-1.5, 0.0}, lo = {-2.0, -2.0}, hi = {2.0, 2.0};
   auto fails_right = [](const std::vector<double>& s, int it, int k) {
