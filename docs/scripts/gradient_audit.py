@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""Issue 20 §4's gradient audit: exact gradients of every shift metric against central
+differences at random points of an optimiser problem's box.
+
+    docs/scripts/gradient_audit.py --tool build/app/wedgeshift data/optim/upshift_1_2_slope_a.yaml \
+        [--points 20] [--seed 1] [--csv runs/gradient_audit.csv]
+
+For each of POINTS uniform random points of the problem's variable box (seeded), one
+`wedgeshift gradient` run of the problem's scenario with the point's values `--set`, every
+numeric shift metric of the scenario, every variable, at solver.rtol 1e-10 / atol 1e-12, with
+central differences at relative steps 1e-4 and 1e-6 (`--fd-steps`). Each (metric, variable)
+entry is classed as
+  agree        exact within 1e-4 (relative) of the difference at either step, or both
+               negligible (|∂m/∂p| × the variable's range below 1e-8 of the metric's scale);
+  flagged      the gradient command reports the metric not differentiable there;
+  fd_unstable  the two differences disagree with each other by more than 1e-3 (an event moves
+               across the step, a kink: the difference is not a derivative there);
+  disagree     anything else: a wrong exact gradient, or a metric that should be flagged.
+Prints the counts and every `disagree` entry; writes every entry to --csv. Exit 0.
+"""
+import argparse
+import csv
+import json
+import os
+import random
+import subprocess
+import sys
+
+import yaml
+
+SKIP = {"shift.completed", "shift.command_time_s", "shift.window_end_s", "shift.oncoming_slope_W"}
+
+
+def leaves(prefix, node):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from leaves(f"{prefix}.{k}", v)
+    elif isinstance(node, (int, float)) and not isinstance(node, bool):
+        yield prefix
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("problem")
+    ap.add_argument("--tool", required=True)
+    ap.add_argument("--points", type=int, default=20)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--csv", default="")
+    a = ap.parse_args()
+    with open(a.problem) as f:
+        prob = yaml.safe_load(f)
+    scenario = os.path.join(os.path.dirname(a.problem), prob["scenario"])
+    vars_ = [(v["parameter"], float(v["lower"]), float(v["upper"])) for v in prob["variables"]]
+    tight = ["--set", "solver.rtol=1e-10", "--set", "solver.atol=1e-12"]
+    rng = random.Random(a.seed)
+    counts = {"agree": 0, "flagged": 0, "fd_unstable": 0, "disagree": 0}
+    rows, bad, skipped = [], [], 0
+    metrics = None
+    for k in range(a.points):
+        x = [lo + rng.random() * (hi - lo) for _, lo, hi in vars_]
+        sets = []
+        for (name, _, _), v in zip(vars_, x):
+            sets += ["--set", f"{name}={v!r}"]
+        if metrics is None:
+            out = "/tmp/gradient_audit_probe"
+            subprocess.run([a.tool, "simulate", scenario, "--out", out] + tight + sets,
+                           check=True, capture_output=True, text=True)
+            with open(os.path.join(out, "metrics.json")) as f:
+                m = json.load(f)
+            metrics = [p for p in leaves("shift", m.get("shift", {})) if p not in SKIP]
+        cmd = [a.tool, "gradient", scenario, "--wrt", ",".join(n for n, _, _ in vars_),
+               "--metrics", ",".join(metrics), "--fd-steps", "1e-4,1e-6", "--json"] + tight + sets
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            print(f"point {k}: gradient failed ({r.stderr.strip().splitlines()[-1:]}); skipped")
+            skipped += 1
+            continue
+        g = json.loads(r.stdout)
+        for m in g["metrics"]:
+            scale = max(abs(m.get("value", 0.0)), 1e-6)
+            for name, lo, hi in vars_:
+                if not m.get("differentiable", False):
+                    cls, ex, f4, f6 = "flagged", None, None, None
+                else:
+                    ex = m["gradient"][name]
+                    fds = {round(-__import__("math").log10(d["relative_step"])): d["gradient"][name]
+                           for d in m.get("finite_differences", [])}
+                    f4, f6 = fds.get(4), fds.get(6)
+                    neg = lambda v: abs(v) * (hi - lo) <= 1e-8 * scale
+                    def close(u, v, tol):
+                        return abs(u - v) <= tol * max(abs(u), abs(v)) or (neg(u) and neg(v))
+                    if close(ex, f4, 1e-4) or close(ex, f6, 1e-4):
+                        cls = "agree"
+                    elif not close(f4, f6, 1e-3):
+                        cls = "fd_unstable"
+                    else:
+                        cls = "disagree"
+                        bad.append((k, m["name"], name, ex, f4, f6))
+                counts[cls] += 1
+                rows.append([k, m["name"], name, cls, ex, f4, f6, m.get("note", "")])
+    total = sum(counts.values())
+    print(f"{a.problem}: {a.points - skipped} points x {len(metrics or [])} metrics x "
+          f"{len(vars_)} variables = {total} entries")
+    for c, n in counts.items():
+        print(f"  {c:12s} {n:6d}  {100.0 * n / max(total, 1):6.2f} %")
+    for k, mn, vn, ex, f4, f6 in bad:
+        print(f"  disagree: point {k} {mn} d/d {vn}: exact {ex:.6g}, FD 1e-4 {f4:.6g}, FD 1e-6 {f6:.6g}")
+    if a.csv:
+        os.makedirs(os.path.dirname(a.csv) or ".", exist_ok=True)
+        with open(a.csv, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["point", "metric", "variable", "class", "exact", "fd_1e-4", "fd_1e-6", "note"])
+            w.writerows(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
