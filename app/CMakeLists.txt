@@ -8,4 +8,6 @@ target_link_libraries(wedgeshift PRIVATE wedgeshift_io wedgeshift_calib CLI11::C
                       wedgeshift_studies_mpi wedgeshift_studies_nested wedgeshift_optim
                       wedgeshift_design_mpi)
 target_compile_options(wedgeshift PRIVATE -Wall -Wextra)
+# `wedgeshift paper` finds the source tree's data/ from any working directory (issue 20 §6).
+target_compile_definitions(wedgeshift PRIVATE WEDGESHIFT_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 install(TARGETS wedgeshift RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
