@@ -6,7 +6,7 @@
 starts:
   - {name: upshift_1_2_15pct, locks: true, holds: true, over_limits: []}
   - {name: upshift_1_2_30pct, locks: true, holds: true, over_limits: []}
-  - {name: upshift_1_2_50pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
+  - {name: upshift_1_2_50pct, locks: true, holds: true, over_limits: []}
   - {name: upshift_2_3_15pct, locks: true, holds: true, over_limits: []}
   - {name: upshift_2_3_30pct, locks: true, holds: true, over_limits: []}
   - {name: upshift_2_3_50pct, locks: true, holds: true, over_limits: []}
@@ -28,5 +28,5 @@ starts:
   - {name: kickdown_3_2_30pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
   - {name: kickdown_3_2_50pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
   - {name: kickdown_2_1_15pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
-  - {name: kickdown_2_1_30pct, locks: true, holds: false, over_limits: [output_torque_dip_Nm]}
-  - {name: kickdown_2_1_50pct, locks: true, holds: false, over_limits: [output_torque_dip_Nm, engine_flare_rpm]}
+  - {name: kickdown_2_1_30pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
+  - {name: kickdown_2_1_50pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}

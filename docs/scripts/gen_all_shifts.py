@@ -99,10 +99,18 @@ class Tool:
             out[w[0]] = g
         return out
 
-    def simulate(self, scenario_path, out_dir):
-        self.run("simulate", scenario_path, "--out", out_dir)
+    def simulate(self, scenario_path, out_dir, allow_cut=False):
+        """The run's metrics.json. With allow_cut, a run refused only because its shift-metric
+        window does not fit in t_end_s (a shift longer than the family's limit: issue 20 §6)
+        returns its partial metrics with window_cut = 1 instead of stopping the script."""
+        args = ["simulate", scenario_path, "--out", out_dir]
+        p = subprocess.run([self.exe, *args], cwd=ROOT, capture_output=True, text=True)
+        cut = p.returncode != 0 and "cuts the shift-metric window" in p.stderr
+        if p.returncode != 0 and not (allow_cut and cut):
+            sys.exit(f"gen_all_shifts: {' '.join(args)}: {p.stderr.strip()}")
         with open(os.path.join(out_dir, "metrics.json")) as f:
             metrics = json.load(f)
+        metrics["window_cut"] = 1.0 if cut else 0.0
         return metrics
 
 
@@ -461,11 +469,12 @@ class Generator:
                 f.write(cal)
             run = os.path.join(tmp, "run_" + cid)
             shutil.rmtree(run, ignore_errors=True)
-            m = flat_metrics(self.tool.simulate(os.path.relpath(scen_path, ROOT), run))
+            m = flat_metrics(self.tool.simulate(os.path.relpath(scen_path, ROOT), run, allow_cut=True))
             # Done: locked in time and still locked at the end (a lock that breaks away again
-            # under the new gear's reaction is no shift).
+            # under the new gear's reaction is no shift); a run whose metric window was cut
+            # shifted too slowly.
             done = (m.get("shift.completed", 0) > 0.5 and m.get("shift.shift_time_s", 9) <= L["shift_time_s"]
-                    and m.get(f"final.{on}_held", 0) > 0.5)
+                    and m.get(f"final.{on}_held", 0) > 0.5 and m.get("window_cut", 0) == 0)
             viol = sum(max(0.0, m.get("shift." + k, 0.0) / L[k] - 1.0) for k in L) if done else math.inf
             tried.append((fac, m, done, viol, cal, info))
             if self.verbose:
@@ -493,6 +502,12 @@ class Generator:
         if feasible:
             m = feasible[0][1]
         else:  # rerun the chosen one so that the written files and the metrics agree
+            if m.get("window_cut", 0) > 0:
+                # Its shift is longer than the limit: the scenario runs long enough for the
+                # metric window (lock + 0.3 s) of this calibration, so it reports its metrics.
+                t_end = m["shift.shift_time_s"] + self.plan["command_time_s"] + 0.35
+                with open(scen_path, "w") as f:
+                    f.write(scenario_text(False))
             run = os.path.join(tmp, "run_" + cid)
             shutil.rmtree(run, ignore_errors=True)
             m = flat_metrics(self.tool.simulate(os.path.relpath(scen_path, ROOT), run))

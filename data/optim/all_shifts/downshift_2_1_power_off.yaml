@@ -21,8 +21,8 @@ variables:
     lower: 187
     upper: 841
 objective:
-  - {metric: shift.shift_time_s, reference: 0.959, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 5.393, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.9595, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 3.326, weight: 1}
   - {metric: shift.friction_energy.CB1R_J, reference: 798, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1.2}   # the shift completes in time

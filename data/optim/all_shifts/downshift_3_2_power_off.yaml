@@ -22,8 +22,8 @@ variables:
     upper: 306
 objective:
   - {metric: shift.shift_time_s, reference: 1.057, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 4.755, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 1141, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 2.435, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 1140, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1.2}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

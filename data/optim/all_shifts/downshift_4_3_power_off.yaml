@@ -21,9 +21,9 @@ variables:
     lower: 68
     upper: 306
 objective:
-  - {metric: shift.shift_time_s, reference: 0.9514, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 4.502, weight: 1}
-  - {metric: shift.friction_energy.C35R_J, reference: 831, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.9516, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 2.112, weight: 1}
+  - {metric: shift.friction_energy.C35R_J, reference: 832, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1.2}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

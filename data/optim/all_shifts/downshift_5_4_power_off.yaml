@@ -22,7 +22,7 @@ variables:
     upper: 306
 objective:
   - {metric: shift.shift_time_s, reference: 1.051, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 3.462, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 1.442, weight: 1}
   - {metric: shift.friction_energy.C1234_J, reference: 1166, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1.2}   # the shift completes in time

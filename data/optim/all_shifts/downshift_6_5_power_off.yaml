@@ -22,8 +22,8 @@ variables:
     upper: 306
 objective:
   - {metric: shift.shift_time_s, reference: 0.9695, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 3.92, weight: 1}
-  - {metric: shift.friction_energy.C35R_J, reference: 948, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 1.218, weight: 1}
+  - {metric: shift.friction_energy.C35R_J, reference: 947, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1.2}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

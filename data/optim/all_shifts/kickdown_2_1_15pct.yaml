@@ -27,10 +27,10 @@ variables:
     lower: 50
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.7752, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 9.496, weight: 1}
-  - {metric: shift.friction_energy.CB1R_J, reference: 168, weight: 0.5}
-  - {metric: shift.friction_energy.CB26_J, reference: 38.35, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.7914, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 7.884, weight: 1}
+  - {metric: shift.friction_energy.CB1R_J, reference: 170, weight: 0.5}
+  - {metric: shift.friction_energy.CB26_J, reference: 68.8, weight: 0.5}
 constraints:
   - {metric: shift.shift_time_s, max: 1}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

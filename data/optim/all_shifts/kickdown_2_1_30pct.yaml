@@ -27,10 +27,10 @@ variables:
     lower: 50
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5243, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 25.98, weight: 1}
-  - {metric: shift.friction_energy.CB1R_J, reference: 138, weight: 0.5}
-  - {metric: shift.friction_energy.CB26_J, reference: 137, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.4975, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 18.56, weight: 1}
+  - {metric: shift.friction_energy.CB1R_J, reference: 86.87, weight: 0.5}
+  - {metric: shift.friction_energy.CB26_J, reference: 123, weight: 0.5}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

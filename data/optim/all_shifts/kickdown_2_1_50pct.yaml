@@ -27,10 +27,10 @@ variables:
     lower: 50
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.4431, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 42.11, weight: 1}
-  - {metric: shift.friction_energy.CB1R_J, reference: 406, weight: 0.5}
-  - {metric: shift.friction_energy.CB26_J, reference: 271, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.3915, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 38.39, weight: 1}
+  - {metric: shift.friction_energy.CB1R_J, reference: 131, weight: 0.5}
+  - {metric: shift.friction_energy.CB26_J, reference: 195, weight: 0.5}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

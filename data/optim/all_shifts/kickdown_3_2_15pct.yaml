@@ -27,10 +27,10 @@ variables:
     lower: 50
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.6895, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 6.134, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 434, weight: 0.5}
-  - {metric: shift.friction_energy.C35R_J, reference: 64.14, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.7103, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 3.818, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 452, weight: 0.5}
+  - {metric: shift.friction_energy.C35R_J, reference: 105, weight: 0.5}
 constraints:
   - {metric: shift.shift_time_s, max: 1}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

@@ -27,10 +27,10 @@ variables:
     lower: 50
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.4973, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 18.24, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 328, weight: 0.5}
-  - {metric: shift.friction_energy.C35R_J, reference: 191, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.5193, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 7.075, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 364, weight: 0.5}
+  - {metric: shift.friction_energy.C35R_J, reference: 199, weight: 0.5}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

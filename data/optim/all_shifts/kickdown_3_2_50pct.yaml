@@ -27,10 +27,10 @@ variables:
     lower: 50
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5106, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 16.21, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 637, weight: 0.5}
-  - {metric: shift.friction_energy.C35R_J, reference: 727, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.4988, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 7.633, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 639, weight: 0.5}
+  - {metric: shift.friction_energy.C35R_J, reference: 541, weight: 0.5}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

@@ -24,9 +24,9 @@ variables:
     lower: 131
     upper: 589
 objective:
-  - {metric: shift.shift_time_s, reference: 0.6588, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 17.19, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 1111, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.6744, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 3.984, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 1129, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

@@ -24,9 +24,9 @@ variables:
     lower: 379
     upper: 1705
 objective:
-  - {metric: shift.shift_time_s, reference: 0.4385, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 19.79, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 2075, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.4535, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 14.63, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 2128, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

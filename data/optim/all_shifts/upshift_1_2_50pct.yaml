@@ -24,9 +24,9 @@ variables:
     lower: 392
     upper: 1762
 objective:
-  - {metric: shift.shift_time_s, reference: 0.582, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 16.26, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 5021, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.5867, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 11.23, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 5004, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

@@ -24,9 +24,9 @@ variables:
     lower: 72.8
     upper: 328
 objective:
-  - {metric: shift.shift_time_s, reference: 0.8072, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 3.455, weight: 1}
-  - {metric: shift.friction_energy.C35R_J, reference: 1343, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.8099, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 1.751, weight: 1}
+  - {metric: shift.friction_energy.C35R_J, reference: 1345, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

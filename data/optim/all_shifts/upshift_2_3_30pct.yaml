@@ -24,9 +24,9 @@ variables:
     lower: 177
     upper: 797
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5743, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 9.656, weight: 1}
-  - {metric: shift.friction_energy.C35R_J, reference: 2647, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.5811, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 5.859, weight: 1}
+  - {metric: shift.friction_energy.C35R_J, reference: 2657, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

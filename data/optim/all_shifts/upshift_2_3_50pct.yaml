@@ -24,9 +24,9 @@ variables:
     lower: 274
     upper: 1231
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5555, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 14.5, weight: 1}
-  - {metric: shift.friction_energy.C35R_J, reference: 4968, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.563, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 8.348, weight: 1}
+  - {metric: shift.friction_energy.C35R_J, reference: 5008, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

@@ -24,8 +24,8 @@ variables:
     lower: 150
     upper: 677
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5928, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 6.029, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.5932, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 1.967, weight: 1}
   - {metric: shift.friction_energy.C456_J, reference: 624, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1}   # the shift completes in time

@@ -24,9 +24,9 @@ variables:
     lower: 322
     upper: 1449
 objective:
-  - {metric: shift.shift_time_s, reference: 0.495, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 11.72, weight: 1}
-  - {metric: shift.friction_energy.C456_J, reference: 1393, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.4975, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 4.559, weight: 1}
+  - {metric: shift.friction_energy.C456_J, reference: 1388, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

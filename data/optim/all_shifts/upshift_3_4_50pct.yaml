@@ -24,9 +24,9 @@ variables:
     lower: 507
     upper: 2282
 objective:
-  - {metric: shift.shift_time_s, reference: 0.4741, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 11.27, weight: 1}
-  - {metric: shift.friction_energy.C456_J, reference: 2582, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.4768, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 6.676, weight: 1}
+  - {metric: shift.friction_energy.C456_J, reference: 2580, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

@@ -24,8 +24,8 @@ variables:
     lower: 72.8
     upper: 328
 objective:
-  - {metric: shift.shift_time_s, reference: 0.7276, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 3.223, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.7285, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 1, weight: 1}
   - {metric: shift.friction_energy.C35R_J, reference: 1040, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1}   # the shift completes in time

@@ -24,9 +24,9 @@ variables:
     lower: 171
     upper: 769
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5419, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 9.705, weight: 1}
-  - {metric: shift.friction_energy.C35R_J, reference: 2093, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.5434, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 3.205, weight: 1}
+  - {metric: shift.friction_energy.C35R_J, reference: 2091, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

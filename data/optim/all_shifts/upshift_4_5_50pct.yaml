@@ -24,9 +24,9 @@ variables:
     lower: 268
     upper: 1208
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5211, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 8.035, weight: 1}
-  - {metric: shift.friction_energy.C35R_J, reference: 4013, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.5205, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 4.894, weight: 1}
+  - {metric: shift.friction_energy.C35R_J, reference: 4010, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

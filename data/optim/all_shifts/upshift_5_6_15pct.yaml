@@ -24,8 +24,8 @@ variables:
     lower: 72.8
     upper: 328
 objective:
-  - {metric: shift.shift_time_s, reference: 0.4757, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 4.673, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.4759, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 1.131, weight: 1}
   - {metric: shift.friction_energy.CB26_J, reference: 571, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 1}   # the shift completes in time

@@ -24,9 +24,9 @@ variables:
     lower: 123
     upper: 554
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5167, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 6.328, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 1583, weight: 1}
+  - {metric: shift.shift_time_s, reference: 0.5173, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 2.279, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 1578, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

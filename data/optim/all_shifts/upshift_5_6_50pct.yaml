@@ -25,8 +25,8 @@ variables:
     upper: 873
 objective:
   - {metric: shift.shift_time_s, reference: 0.4868, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 9.698, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 2864, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 3.539, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 2860, weight: 1}
 constraints:
   - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware

@@ -2,7 +2,7 @@
 # 2->1 power-off at 0 % throttle: on-coming CB1R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (1423 rpm input, 14.7 km/h):
 # engine 1361.6 rpm, input 1409.1 rpm, 14.536 km/h, turbine torque -12.75 N·m, output torque -34.95 N·m;
-# CB26 held on Slope B at -1 A, F_n 279 N against a reaction of 6.54 N·m.
+# CB26 held on Slope B at -1 A, F_n 233 N against a reaction of 6.54 N·m.
 name: downshift_2_1_power_off
 kind: powertrain
 t_end_s: 1.57
@@ -24,8 +24,7 @@ powertrain:
       orientation: -1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -1
-      theta_wb0_rad: -0.125611
-      theta_wb_dot0_rad_s: 0.000183544
+      theta_wb0_rad: -0.123569
   throttle: 0
   engine_speed0_rpm: 1361.645
   vehicle_speed0_kmh: 14.53637

@@ -2,7 +2,7 @@
 # 3->2 power-off at 0 % throttle: on-coming CB26, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (1418 rpm input, 22.7 km/h):
 # engine 1363.7 rpm, input 1414.7 rpm, 22.639 km/h, turbine torque -13.70 N·m, output torque -25.07 N·m;
-# C35R held on Slope B at -1 A, F_n 266 N against a reaction of -4.70 N·m.
+# C35R held on Slope B at -1 A, F_n 233 N against a reaction of -4.70 N·m.
 name: downshift_3_2_power_off
 kind: powertrain
 t_end_s: 1.57
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -1
-      theta_wb0_rad: -0.125029
-      theta_wb_dot0_rad_s: 6.55002e-05
+      theta_wb0_rad: -0.123569
   throttle: 0
   engine_speed0_rpm: 1363.673
   vehicle_speed0_kmh: 22.63892

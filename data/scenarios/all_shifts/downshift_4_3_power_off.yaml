@@ -2,7 +2,7 @@
 # 4->3 power-off at 0 % throttle: on-coming C35R, off-going C456, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 4 from the shift point (1665 rpm input, 35.2 km/h):
 # engine 1612.1 rpm, input 1663.0 rpm, 35.178 km/h, turbine torque -16.22 N·m, output torque -22.74 N·m;
-# C456 held on Slope B at -1 A, F_n 310 N against a reaction of -10.86 N·m.
+# C456 held on Slope B at -1 A, F_n 233 N against a reaction of -10.86 N·m.
 name: downshift_4_3_power_off
 kind: powertrain
 t_end_s: 1.57
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -1
-      theta_wb0_rad: -0.126938
-      theta_wb_dot0_rad_s: 8.8662e-05
+      theta_wb0_rad: -0.123569
   throttle: 0
   engine_speed0_rpm: 1612.113
   vehicle_speed0_kmh: 35.17849

@@ -2,7 +2,7 @@
 # 5->4 power-off at 0 % throttle: on-coming C1234, off-going C35R, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 5 from the shift point (1521 rpm input, 46.5 km/h):
 # engine 1468.3 rpm, input 1520.9 rpm, 46.520 km/h, turbine torque -15.22 N·m, output torque -14.83 N·m;
-# C35R held on Slope A at 1 A, F_n 269 N against a reaction of 5.11 N·m.
+# C35R held on Slope A at 1 A, F_n 233 N against a reaction of 5.11 N·m.
 name: downshift_5_4_power_off
 kind: powertrain
 t_end_s: 1.57
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1
-      theta_wb0_rad: 0.125152
-      theta_wb_dot0_rad_s: -2.68933e-05
+      theta_wb0_rad: 0.123569
   throttle: 0
   engine_speed0_rpm: 1468.315
   vehicle_speed0_kmh: 46.52012

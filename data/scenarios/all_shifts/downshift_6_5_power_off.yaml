@@ -2,7 +2,7 @@
 # 6->5 power-off at 0 % throttle: on-coming C35R, off-going CB26, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 6 from the shift point (1641 rpm input, 67.3 km/h):
 # engine 1588.5 rpm, input 1640.9 rpm, 67.280 km/h, turbine torque -16.43 N·m, output torque -11.94 N·m;
-# CB26 held on Slope A at 1 A, F_n 262 N against a reaction of -4.13 N·m.
+# CB26 held on Slope A at 1 A, F_n 233 N against a reaction of -4.13 N·m.
 name: downshift_6_5_power_off
 kind: powertrain
 t_end_s: 1.57
@@ -24,8 +24,7 @@ powertrain:
       orientation: -1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1
-      theta_wb0_rad: 0.124848
-      theta_wb_dot0_rad_s: -1.44442e-05
+      theta_wb0_rad: 0.123569
   throttle: 0
   engine_speed0_rpm: 1588.514
   vehicle_speed0_kmh: 67.27967

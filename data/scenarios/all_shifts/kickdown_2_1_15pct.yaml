@@ -2,7 +2,7 @@
 # 2->1 kickdown at 15 % throttle: on-coming CB1R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (1700 rpm input, 17.5 km/h):
 # engine 1772.2 rpm, input 1708.0 rpm, 17.620 km/h, turbine torque 21.59 N·m, output torque 61.93 N·m;
-# CB26 held on Slope A at 1 A, F_n 314 N against a reaction of -11.55 N·m.
+# CB26 held on Slope A at 1 A, F_n 399 N against a reaction of -11.55 N·m.
 name: kickdown_2_1_15pct
 kind: powertrain
 t_end_s: 1.37
@@ -24,8 +24,7 @@ powertrain:
       orientation: -1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1
-      theta_wb0_rad: 0.127145
-      theta_wb_dot0_rad_s: -4.11962e-05
+      theta_wb0_rad: 0.130812
   throttle: 15
   engine_speed0_rpm: 1772.246
   vehicle_speed0_kmh: 17.61997

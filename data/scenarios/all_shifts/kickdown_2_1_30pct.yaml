@@ -2,7 +2,7 @@
 # 2->1 kickdown at 30 % throttle: on-coming CB1R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (1900 rpm input, 19.6 km/h):
 # engine 2062.5 rpm, input 1918.1 rpm, 19.787 km/h, turbine torque 50.17 N·m, output torque 142.55 N·m;
-# CB26 held on Slope A at 1.58 A, F_n 559 N against a reaction of -26.60 N·m.
+# CB26 held on Slope A at 1.58 A, F_n 803 N against a reaction of -26.60 N·m.
 name: kickdown_2_1_30pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,9 +24,8 @@ powertrain:
       orientation: -1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1.58136
-      theta_wb0_rad: 0.137817
-      theta_wb_dot0_rad_s: -0.000764205
+      theta_wb0_rad: 0.148467
   throttle: 30
-  engine_speed0_rpm: 2062.499
-  vehicle_speed0_kmh: 19.78738
-  output_torque0_Nm: 142.5527
+  engine_speed0_rpm: 2062.466
+  vehicle_speed0_kmh: 19.78701
+  output_torque0_Nm: 142.5523

@@ -2,7 +2,7 @@
 # 3->2 kickdown at 15 % throttle: on-coming CB26, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (1700 rpm input, 27.2 km/h):
 # engine 1769.2 rpm, input 1701.6 rpm, 27.230 km/h, turbine torque 22.55 N·m, output torque 42.60 N·m;
-# C35R held on Slope A at 1 A, F_n 289 N against a reaction of 7.94 N·m.
+# C35R held on Slope A at 1 A, F_n 233 N against a reaction of 7.94 N·m.
 name: kickdown_3_2_15pct
 kind: powertrain
 t_end_s: 1.37
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1
-      theta_wb0_rad: 0.126024
-      theta_wb_dot0_rad_s: -2.71021e-06
+      theta_wb0_rad: 0.123569
   throttle: 15
   engine_speed0_rpm: 1769.188
   vehicle_speed0_kmh: 27.23034

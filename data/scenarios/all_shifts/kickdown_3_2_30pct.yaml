@@ -2,7 +2,7 @@
 # 3->2 kickdown at 30 % throttle: on-coming CB26, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (1900 rpm input, 30.4 km/h):
 # engine 2056.0 rpm, input 1903.8 rpm, 30.465 km/h, turbine torque 52.57 N·m, output torque 98.67 N·m;
-# C35R held on Slope A at 1.08 A, F_n 382 N against a reaction of 18.41 N·m.
+# C35R held on Slope A at 1.08 A, F_n 252 N against a reaction of 18.41 N·m.
 name: kickdown_3_2_30pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1.08411
-      theta_wb0_rad: 0.130108
-      theta_wb_dot0_rad_s: 5.91409e-05
+      theta_wb0_rad: 0.124423
   throttle: 30
   engine_speed0_rpm: 2055.973
   vehicle_speed0_kmh: 30.46488

@@ -2,7 +2,7 @@
 # 3->2 kickdown at 50 % throttle: on-coming CB26, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (2100 rpm input, 33.6 km/h):
 # engine 2323.2 rpm, input 2105.9 rpm, 33.699 km/h, turbine torque 85.06 N·m, output torque 159.34 N·m;
-# C35R held on Slope A at 1.76 A, F_n 617 N against a reaction of 29.73 N·m.
+# C35R held on Slope A at 1.76 A, F_n 409 N against a reaction of 29.73 N·m.
 name: kickdown_3_2_50pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1.75702
-      theta_wb0_rad: 0.140362
-      theta_wb_dot0_rad_s: 0.000456056
+      theta_wb0_rad: 0.131249
   throttle: 50
   engine_speed0_rpm: 2323.243
   vehicle_speed0_kmh: 33.69948

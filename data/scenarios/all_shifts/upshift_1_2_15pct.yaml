@@ -2,7 +2,7 @@
 # 1->2 upshift at 15 % throttle: on-coming CB26, off-going CB1R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 1 from the shift point (2300 rpm input, 15.3 km/h):
 # engine 2383.0 rpm, input 2341.5 rpm, 15.624 km/h, turbine torque 18.93 N·m, output torque 79.91 N·m;
-# CB1R held on Slope B at -2.21 A, F_n 869 N against a reaction of -37.95 N·m.
+# CB1R held on Slope B at -2.21 A, F_n 2125 N against a reaction of -37.95 N·m.
 name: upshift_1_2_15pct
 kind: powertrain
 t_end_s: 1.37
@@ -24,9 +24,8 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -2.20658
-      theta_wb0_rad: -0.151351
-      theta_wb_dot0_rad_s: 0.0155034
+      theta_wb0_rad: -0.206118
   throttle: 15
-  engine_speed0_rpm: 2383.024
-  vehicle_speed0_kmh: 15.62428
+  engine_speed0_rpm: 2383.019
+  vehicle_speed0_kmh: 15.62425
   output_torque0_Nm: 79.9071

@@ -2,7 +2,7 @@
 # 2->3 upshift at 15 % throttle: on-coming C35R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (2300 rpm input, 23.7 km/h):
 # engine 2355.3 rpm, input 2309.1 rpm, 23.821 km/h, turbine torque 20.86 N·m, output torque 59.89 N·m;
-# CB26 held on Slope A at 1 A, F_n 312 N against a reaction of -11.17 N·m.
+# CB26 held on Slope A at 1 A, F_n 572 N against a reaction of -11.17 N·m.
 name: upshift_2_3_15pct
 kind: powertrain
 t_end_s: 1.37
@@ -24,9 +24,8 @@ powertrain:
       orientation: -1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1
-      theta_wb0_rad: 0.127038
-      theta_wb_dot0_rad_s: -0.000150456
+      theta_wb0_rad: 0.138357
   throttle: 15
-  engine_speed0_rpm: 2355.297
-  vehicle_speed0_kmh: 23.82107
+  engine_speed0_rpm: 2355.295
+  vehicle_speed0_kmh: 23.82106
   output_torque0_Nm: 59.8933

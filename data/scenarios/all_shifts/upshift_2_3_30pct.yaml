@@ -2,7 +2,7 @@
 # 2->3 upshift at 30 % throttle: on-coming C35R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (3000 rpm input, 30.9 km/h):
 # engine 3112.4 rpm, input 3022.4 rpm, 31.180 km/h, turbine torque 53.75 N·m, output torque 152.72 N·m;
-# CB26 held on Slope A at 1.68 A, F_n 607 N against a reaction of -28.50 N·m.
+# CB26 held on Slope A at 1.68 A, F_n 1196 N against a reaction of -28.50 N·m.
 name: upshift_2_3_30pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,9 +24,8 @@ powertrain:
       orientation: -1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1.68368
-      theta_wb0_rad: 0.139925
-      theta_wb_dot0_rad_s: -0.00345075
+      theta_wb0_rad: 0.165602
   throttle: 30
-  engine_speed0_rpm: 3112.381
-  vehicle_speed0_kmh: 31.17989
-  output_torque0_Nm: 152.7155
+  engine_speed0_rpm: 3112.384
+  vehicle_speed0_kmh: 31.17993
+  output_torque0_Nm: 152.7156

@@ -2,7 +2,7 @@
 # 2->3 upshift at 50 % throttle: on-coming C35R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (3800 rpm input, 39.2 km/h):
 # engine 3961.7 rpm, input 3844.6 rpm, 39.662 km/h, turbine torque 89.03 N·m, output torque 252.30 N·m;
-# CB26 held on Slope A at 2.72 A, F_n 1081 N against a reaction of -47.09 N·m.
+# CB26 held on Slope A at 2.72 A, F_n 1967 N against a reaction of -47.09 N·m.
 name: upshift_2_3_50pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,9 +24,8 @@ powertrain:
       orientation: -1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 2.72017
-      theta_wb0_rad: 0.160602
-      theta_wb_dot0_rad_s: -0.0164932
+      theta_wb0_rad: 0.199215
   throttle: 50
-  engine_speed0_rpm: 3961.718
-  vehicle_speed0_kmh: 39.66154
+  engine_speed0_rpm: 3961.722
+  vehicle_speed0_kmh: 39.66157
   output_torque0_Nm: 252.2993

@@ -2,7 +2,7 @@
 # 3->4 upshift at 15 % throttle: on-coming C456, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (2300 rpm input, 36.8 km/h):
 # engine 2350.3 rpm, input 2301.9 rpm, 36.837 km/h, turbine torque 21.81 N·m, output torque 41.27 N·m;
-# C35R held on Slope A at 1 A, F_n 287 N against a reaction of 7.69 N·m.
+# C35R held on Slope A at 1 A, F_n 296 N against a reaction of 7.69 N·m.
 name: upshift_3_4_15pct
 kind: powertrain
 t_end_s: 1.37
@@ -24,9 +24,8 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1
-      theta_wb0_rad: 0.125948
-      theta_wb_dot0_rad_s: -1.52423e-05
+      theta_wb0_rad: 0.126339
   throttle: 15
-  engine_speed0_rpm: 2350.287
-  vehicle_speed0_kmh: 36.83662
+  engine_speed0_rpm: 2350.286
+  vehicle_speed0_kmh: 36.83661
   output_torque0_Nm: 41.2664

@@ -2,7 +2,7 @@
 # 3->4 upshift at 30 % throttle: on-coming C456, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (3000 rpm input, 48.0 km/h):
 # engine 3100.0 rpm, input 3005.0 rpm, 48.087 km/h, turbine torque 56.46 N·m, output torque 106.01 N·m;
-# C35R held on Slope A at 1.16 A, F_n 411 N against a reaction of 19.77 N·m.
+# C35R held on Slope A at 1.16 A, F_n 653 N against a reaction of 19.77 N·m.
 name: upshift_3_4_30pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,9 +24,8 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1.16255
-      theta_wb0_rad: 0.131357
-      theta_wb_dot0_rad_s: -0.000202332
+      theta_wb0_rad: 0.141907
   throttle: 30
-  engine_speed0_rpm: 3100.019
-  vehicle_speed0_kmh: 48.08717
+  engine_speed0_rpm: 3100.020
+  vehicle_speed0_kmh: 48.08718
   output_torque0_Nm: 106.0076

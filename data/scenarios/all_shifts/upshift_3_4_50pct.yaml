@@ -2,7 +2,7 @@
 # 3->4 upshift at 50 % throttle: on-coming C456, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (3800 rpm input, 60.8 km/h):
 # engine 3934.0 rpm, input 3809.6 rpm, 60.963 km/h, turbine torque 93.68 N·m, output torque 175.57 N·m;
-# C35R held on Slope A at 1.91 A, F_n 689 N against a reaction of 32.76 N·m.
+# C35R held on Slope A at 1.91 A, F_n 1058 N against a reaction of 32.76 N·m.
 name: upshift_3_4_50pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: 1.91482
-      theta_wb0_rad: 0.143498
-      theta_wb_dot0_rad_s: -0.00259289
+      theta_wb0_rad: 0.159567
   throttle: 50
   engine_speed0_rpm: 3934.030
   vehicle_speed0_kmh: 60.96315

@@ -2,7 +2,7 @@
 # 4->5 upshift at 15 % throttle: on-coming C35R, off-going C1234, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 4 from the shift point (2300 rpm input, 48.7 km/h):
 # engine 2349.3 rpm, input 2300.3 rpm, 48.659 km/h, turbine torque 22.11 N·m, output torque 31.88 N·m;
-# C1234 held on Slope B at -1 A, F_n 302 N against a reaction of -9.84 N·m.
+# C1234 held on Slope B at -1 A, F_n 381 N against a reaction of -9.84 N·m.
 name: upshift_4_5_15pct
 kind: powertrain
 t_end_s: 1.37
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -1
-      theta_wb0_rad: -0.126616
-      theta_wb_dot0_rad_s: 3.12558e-05
+      theta_wb0_rad: -0.130067
   throttle: 15
   engine_speed0_rpm: 2349.304
   vehicle_speed0_kmh: 48.65898

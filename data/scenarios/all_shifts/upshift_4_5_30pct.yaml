@@ -2,7 +2,7 @@
 # 4->5 upshift at 30 % throttle: on-coming C35R, off-going C1234, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 4 from the shift point (3000 rpm input, 63.5 km/h):
 # engine 3098.1 rpm, input 3001.4 rpm, 63.491 km/h, turbine torque 57.37 N·m, output torque 82.14 N·m;
-# C1234 held on Slope B at -1.49 A, F_n 529 N against a reaction of -25.41 N·m.
+# C1234 held on Slope B at -1.49 A, F_n 744 N against a reaction of -25.41 N·m.
 name: upshift_4_5_30pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,9 +24,8 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -1.49039
-      theta_wb0_rad: -0.136492
-      theta_wb_dot0_rad_s: 0.000591195
+      theta_wb0_rad: -0.145897
   throttle: 30
-  engine_speed0_rpm: 3098.111
-  vehicle_speed0_kmh: 63.49051
+  engine_speed0_rpm: 3098.112
+  vehicle_speed0_kmh: 63.49052
   output_torque0_Nm: 82.1407

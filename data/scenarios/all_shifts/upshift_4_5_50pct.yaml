@@ -2,7 +2,7 @@
 # 4->5 upshift at 50 % throttle: on-coming C35R, off-going C1234, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 4 from the shift point (3800 rpm input, 80.4 km/h):
 # engine 4026.4 rpm, input 3902.9 rpm, 82.561 km/h, turbine torque 95.29 N·m, output torque 136.22 N·m;
-# C1234 held on Slope B at -2.5 A, F_n 885 N against a reaction of -42.15 N·m.
+# C1234 held on Slope B at -2.5 A, F_n 960 N against a reaction of -42.15 N·m.
 name: upshift_4_5_50pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -2.5
-      theta_wb0_rad: -0.152047
-      theta_wb_dot0_rad_s: 0.000871429
+      theta_wb0_rad: -0.155291
   throttle: 50
   engine_speed0_rpm: 4026.409
   vehicle_speed0_kmh: 82.56062

@@ -2,7 +2,7 @@
 # 5->6 upshift at 15 % throttle: on-coming CB26, off-going C35R, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 5 from the shift point (2300 rpm input, 70.4 km/h):
 # engine 2349.4 rpm, input 2299.9 rpm, 70.350 km/h, turbine torque 22.33 N·m, output torque 22.41 N·m;
-# C35R held on Slope B at -1 A, F_n 287 N against a reaction of -7.62 N·m.
+# C35R held on Slope B at -1 A, F_n 233 N against a reaction of -7.62 N·m.
 name: upshift_5_6_15pct
 kind: powertrain
 t_end_s: 1.37
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -1
-      theta_wb0_rad: -0.125926
-      theta_wb_dot0_rad_s: 2.41267e-06
+      theta_wb0_rad: -0.123569
   throttle: 15
   engine_speed0_rpm: 2349.410
   vehicle_speed0_kmh: 70.34953

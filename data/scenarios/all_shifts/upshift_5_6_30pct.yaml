@@ -2,7 +2,7 @@
 # 5->6 upshift at 30 % throttle: on-coming CB26, off-going C35R, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 5 from the shift point (3000 rpm input, 91.8 km/h):
 # engine 3098.2 rpm, input 3000.3 rpm, 91.772 km/h, turbine torque 58.05 N·m, output torque 57.87 N·m;
-# C35R held on Slope B at -1.16 A, F_n 409 N against a reaction of -19.73 N·m.
+# C35R held on Slope B at -1.16 A, F_n 523 N against a reaction of -19.73 N·m.
 name: upshift_5_6_30pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -1.15536
-      theta_wb0_rad: -0.131258
-      theta_wb_dot0_rad_s: 8.79755e-05
+      theta_wb0_rad: -0.136232
   throttle: 30
   engine_speed0_rpm: 3098.163
   vehicle_speed0_kmh: 91.77164

@@ -2,7 +2,7 @@
 # 5->6 upshift at 50 % throttle: on-coming CB26, off-going C35R, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 5 from the shift point (3800 rpm input, 116.2 km/h):
 # engine 3929.2 rpm, input 3800.7 rpm, 116.255 km/h, turbine torque 96.44 N·m, output torque 96.00 N·m;
-# C35R held on Slope B at -1.92 A, F_n 682 N against a reaction of -32.76 N·m.
+# C35R held on Slope B at -1.92 A, F_n 816 N against a reaction of -32.76 N·m.
 name: upshift_5_6_50pct
 kind: powertrain
 t_end_s: 0.97
@@ -24,8 +24,7 @@ powertrain:
       orientation: 1
       hardware: ../../actuators/dual_wedge_consistent.yaml
       current: -1.91714
-      theta_wb0_rad: -0.14316
-      theta_wb_dot0_rad_s: 0.000793486
+      theta_wb0_rad: -0.149032
   throttle: 50
   engine_speed0_rpm: 3929.172
   vehicle_speed0_kmh: 116.25531

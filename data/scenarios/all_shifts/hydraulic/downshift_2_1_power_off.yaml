@@ -2,7 +2,7 @@
 # 2->1 power-off at 0 % throttle: on-coming CB1R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (1423 rpm input, 14.7 km/h):
 # engine 1361.6 rpm, input 1409.1 rpm, 14.536 km/h, turbine torque -12.75 N·m, output torque -34.95 N·m;
-# CB26 held by its piston at the pressure of the same F_n, F_n 279 N against a reaction of 6.54 N·m.
+# CB26 held by its piston at the pressure of the same F_n, F_n 233 N against a reaction of 6.54 N·m.
 name: downshift_2_1_power_off_hydraulic
 kind: powertrain
 t_end_s: 1.57
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: CB26
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.417
-      p0_bar: 1.41696
+      pressure: 1.332
+      p0_bar: 1.33184
       s0_m: 0.0015
   throttle: 0
   engine_speed0_rpm: 1361.645

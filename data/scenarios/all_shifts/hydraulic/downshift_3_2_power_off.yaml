@@ -2,7 +2,7 @@
 # 3->2 power-off at 0 % throttle: on-coming CB26, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (1418 rpm input, 22.7 km/h):
 # engine 1363.7 rpm, input 1414.7 rpm, 22.639 km/h, turbine torque -13.70 N·m, output torque -25.07 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 266 N against a reaction of -4.70 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 233 N against a reaction of -4.70 N·m.
 name: downshift_3_2_power_off_hydraulic
 kind: powertrain
 t_end_s: 1.57
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.393
-      p0_bar: 1.39269
+      pressure: 1.332
+      p0_bar: 1.33184
       s0_m: 0.0015
   throttle: 0
   engine_speed0_rpm: 1363.673

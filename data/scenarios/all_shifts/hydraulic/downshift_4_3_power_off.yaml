@@ -2,7 +2,7 @@
 # 4->3 power-off at 0 % throttle: on-coming C35R, off-going C456, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 4 from the shift point (1665 rpm input, 35.2 km/h):
 # engine 1612.1 rpm, input 1663.0 rpm, 35.178 km/h, turbine torque -16.22 N·m, output torque -22.74 N·m;
-# C456 held by its piston at the pressure of the same F_n, F_n 310 N against a reaction of -10.86 N·m.
+# C456 held by its piston at the pressure of the same F_n, F_n 233 N against a reaction of -10.86 N·m.
 name: downshift_4_3_power_off_hydraulic
 kind: powertrain
 t_end_s: 1.57
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C456
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.472
-      p0_bar: 1.47223
+      pressure: 1.332
+      p0_bar: 1.33184
       s0_m: 0.0015
   throttle: 0
   engine_speed0_rpm: 1612.113

@@ -2,7 +2,7 @@
 # 5->4 power-off at 0 % throttle: on-coming C1234, off-going C35R, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 5 from the shift point (1521 rpm input, 46.5 km/h):
 # engine 1468.3 rpm, input 1520.9 rpm, 46.520 km/h, turbine torque -15.22 N·m, output torque -14.83 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 269 N against a reaction of 5.11 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 233 N against a reaction of 5.11 N·m.
 name: downshift_5_4_power_off_hydraulic
 kind: powertrain
 t_end_s: 1.57
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.398
-      p0_bar: 1.39781
+      pressure: 1.332
+      p0_bar: 1.33184
       s0_m: 0.0015
   throttle: 0
   engine_speed0_rpm: 1468.315

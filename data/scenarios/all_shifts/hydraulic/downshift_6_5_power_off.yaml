@@ -2,7 +2,7 @@
 # 6->5 power-off at 0 % throttle: on-coming C35R, off-going CB26, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 6 from the shift point (1641 rpm input, 67.3 km/h):
 # engine 1588.5 rpm, input 1640.9 rpm, 67.280 km/h, turbine torque -16.43 N·m, output torque -11.94 N·m;
-# CB26 held by its piston at the pressure of the same F_n, F_n 262 N against a reaction of -4.13 N·m.
+# CB26 held by its piston at the pressure of the same F_n, F_n 233 N against a reaction of -4.13 N·m.
 name: downshift_6_5_power_off_hydraulic
 kind: powertrain
 t_end_s: 1.57
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: CB26
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.385
-      p0_bar: 1.38516
+      pressure: 1.332
+      p0_bar: 1.33184
       s0_m: 0.0015
   throttle: 0
   engine_speed0_rpm: 1588.514

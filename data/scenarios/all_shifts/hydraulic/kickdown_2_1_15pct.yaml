@@ -2,7 +2,7 @@
 # 2->1 kickdown at 15 % throttle: on-coming CB1R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (1700 rpm input, 17.5 km/h):
 # engine 1772.2 rpm, input 1708.0 rpm, 17.620 km/h, turbine torque 21.59 N·m, output torque 61.93 N·m;
-# CB26 held by its piston at the pressure of the same F_n, F_n 314 N against a reaction of -11.55 N·m.
+# CB26 held by its piston at the pressure of the same F_n, F_n 399 N against a reaction of -11.55 N·m.
 name: kickdown_2_1_15pct_hydraulic
 kind: powertrain
 t_end_s: 1.37
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: CB26
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.481
-      p0_bar: 1.48086
+      pressure: 1.634
+      p0_bar: 1.63369
       s0_m: 0.0015
   throttle: 15
   engine_speed0_rpm: 1772.246

@@ -2,7 +2,7 @@
 # 2->1 kickdown at 30 % throttle: on-coming CB1R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (1900 rpm input, 19.6 km/h):
 # engine 2062.5 rpm, input 1918.1 rpm, 19.787 km/h, turbine torque 50.17 N·m, output torque 142.55 N·m;
-# CB26 held by its piston at the pressure of the same F_n, F_n 559 N against a reaction of -26.60 N·m.
+# CB26 held by its piston at the pressure of the same F_n, F_n 803 N against a reaction of -26.60 N·m.
 name: kickdown_2_1_30pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,10 +21,10 @@ powertrain:
       pressure: 0
     - clutch: CB26
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.926
-      p0_bar: 1.92567
+      pressure: 2.37
+      p0_bar: 2.36951
       s0_m: 0.0015
   throttle: 30
-  engine_speed0_rpm: 2062.499
-  vehicle_speed0_kmh: 19.78738
-  output_torque0_Nm: 142.5527
+  engine_speed0_rpm: 2062.466
+  vehicle_speed0_kmh: 19.78701
+  output_torque0_Nm: 142.5523

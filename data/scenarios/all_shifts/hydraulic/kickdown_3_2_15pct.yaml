@@ -2,7 +2,7 @@
 # 3->2 kickdown at 15 % throttle: on-coming CB26, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (1700 rpm input, 27.2 km/h):
 # engine 1769.2 rpm, input 1701.6 rpm, 27.230 km/h, turbine torque 22.55 N·m, output torque 42.60 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 289 N against a reaction of 7.94 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 233 N against a reaction of 7.94 N·m.
 name: kickdown_3_2_15pct_hydraulic
 kind: powertrain
 t_end_s: 1.37
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.434
-      p0_bar: 1.43417
+      pressure: 1.332
+      p0_bar: 1.33184
       s0_m: 0.0015
   throttle: 15
   engine_speed0_rpm: 1769.188

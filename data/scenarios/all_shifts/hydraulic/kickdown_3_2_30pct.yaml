@@ -2,7 +2,7 @@
 # 3->2 kickdown at 30 % throttle: on-coming CB26, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (1900 rpm input, 30.4 km/h):
 # engine 2056.0 rpm, input 1903.8 rpm, 30.465 km/h, turbine torque 52.57 N·m, output torque 98.67 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 382 N against a reaction of 18.41 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 252 N against a reaction of 18.41 N·m.
 name: kickdown_3_2_30pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.604
-      p0_bar: 1.60437
+      pressure: 1.367
+      p0_bar: 1.36743
       s0_m: 0.0015
   throttle: 30
   engine_speed0_rpm: 2055.973

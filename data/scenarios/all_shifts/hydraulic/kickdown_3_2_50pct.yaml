@@ -2,7 +2,7 @@
 # 3->2 kickdown at 50 % throttle: on-coming CB26, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (2100 rpm input, 33.6 km/h):
 # engine 2323.2 rpm, input 2105.9 rpm, 33.699 km/h, turbine torque 85.06 N·m, output torque 159.34 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 617 N against a reaction of 29.73 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 409 N against a reaction of 29.73 N·m.
 name: kickdown_3_2_50pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 2.032
-      p0_bar: 2.03172
+      pressure: 1.652
+      p0_bar: 1.65192
       s0_m: 0.0015
   throttle: 50
   engine_speed0_rpm: 2323.243

@@ -2,7 +2,7 @@
 # 1->2 upshift at 30 % throttle: on-coming CB26, off-going CB1R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 1 from the shift point (3000 rpm input, 20.0 km/h):
 # engine 3180.2 rpm, input 3100.7 rpm, 20.690 km/h, turbine torque 48.66 N·m, output torque 202.09 N·m;
-# CB1R held by its piston at the pressure of the same F_n, F_n 1374 N against a reaction of -96.05 N·m.
+# CB1R held by its piston at the pressure of the same F_n, F_n 4296 N against a reaction of -96.05 N·m.
 name: upshift_1_2_30pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,10 +21,10 @@ powertrain:
       pressure: 0
     - clutch: CB1R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 3.407
-      p0_bar: 3.40656
+      pressure: 8.721
+      p0_bar: 8.72089
       s0_m: 0.0015
   throttle: 30
-  engine_speed0_rpm: 3180.218
-  vehicle_speed0_kmh: 20.69009
-  output_torque0_Nm: 202.0853
+  engine_speed0_rpm: 3180.228
+  vehicle_speed0_kmh: 20.69015
+  output_torque0_Nm: 202.0854

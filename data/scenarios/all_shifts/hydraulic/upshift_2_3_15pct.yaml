@@ -2,7 +2,7 @@
 # 2->3 upshift at 15 % throttle: on-coming C35R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (2300 rpm input, 23.7 km/h):
 # engine 2355.3 rpm, input 2309.1 rpm, 23.821 km/h, turbine torque 20.86 N·m, output torque 59.89 N·m;
-# CB26 held by its piston at the pressure of the same F_n, F_n 312 N against a reaction of -11.17 N·m.
+# CB26 held by its piston at the pressure of the same F_n, F_n 572 N against a reaction of -11.17 N·m.
 name: upshift_2_3_15pct_hydraulic
 kind: powertrain
 t_end_s: 1.37
@@ -21,10 +21,10 @@ powertrain:
       pressure: 0
     - clutch: CB26
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.476
-      p0_bar: 1.47641
+      pressure: 1.948
+      p0_bar: 1.94818
       s0_m: 0.0015
   throttle: 15
-  engine_speed0_rpm: 2355.297
-  vehicle_speed0_kmh: 23.82107
+  engine_speed0_rpm: 2355.295
+  vehicle_speed0_kmh: 23.82106
   output_torque0_Nm: 59.8933

@@ -2,7 +2,7 @@
 # 2->3 upshift at 30 % throttle: on-coming C35R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (3000 rpm input, 30.9 km/h):
 # engine 3112.4 rpm, input 3022.4 rpm, 31.180 km/h, turbine torque 53.75 N·m, output torque 152.72 N·m;
-# CB26 held by its piston at the pressure of the same F_n, F_n 607 N against a reaction of -28.50 N·m.
+# CB26 held by its piston at the pressure of the same F_n, F_n 1196 N against a reaction of -28.50 N·m.
 name: upshift_2_3_30pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,10 +21,10 @@ powertrain:
       pressure: 0
     - clutch: CB26
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 2.013
-      p0_bar: 2.01348
+      pressure: 3.084
+      p0_bar: 3.08367
       s0_m: 0.0015
   throttle: 30
-  engine_speed0_rpm: 3112.381
-  vehicle_speed0_kmh: 31.17989
-  output_torque0_Nm: 152.7155
+  engine_speed0_rpm: 3112.384
+  vehicle_speed0_kmh: 31.17993
+  output_torque0_Nm: 152.7156

@@ -2,7 +2,7 @@
 # 2->3 upshift at 50 % throttle: on-coming C35R, off-going CB26, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 2 from the shift point (3800 rpm input, 39.2 km/h):
 # engine 3961.7 rpm, input 3844.6 rpm, 39.662 km/h, turbine torque 89.03 N·m, output torque 252.30 N·m;
-# CB26 held by its piston at the pressure of the same F_n, F_n 1081 N against a reaction of -47.09 N·m.
+# CB26 held by its piston at the pressure of the same F_n, F_n 1967 N against a reaction of -47.09 N·m.
 name: upshift_2_3_50pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,10 +21,10 @@ powertrain:
       pressure: 0
     - clutch: CB26
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 2.875
-      p0_bar: 2.87522
+      pressure: 4.485
+      p0_bar: 4.48456
       s0_m: 0.0015
   throttle: 50
-  engine_speed0_rpm: 3961.718
-  vehicle_speed0_kmh: 39.66154
+  engine_speed0_rpm: 3961.722
+  vehicle_speed0_kmh: 39.66157
   output_torque0_Nm: 252.2993

@@ -2,7 +2,7 @@
 # 3->4 upshift at 15 % throttle: on-coming C456, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (2300 rpm input, 36.8 km/h):
 # engine 2350.3 rpm, input 2301.9 rpm, 36.837 km/h, turbine torque 21.81 N·m, output torque 41.27 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 287 N against a reaction of 7.69 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 296 N against a reaction of 7.69 N·m.
 name: upshift_3_4_15pct_hydraulic
 kind: powertrain
 t_end_s: 1.37
@@ -21,10 +21,10 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.431
-      p0_bar: 1.43099
+      pressure: 1.447
+      p0_bar: 1.44727
       s0_m: 0.0015
   throttle: 15
-  engine_speed0_rpm: 2350.287
-  vehicle_speed0_kmh: 36.83662
+  engine_speed0_rpm: 2350.286
+  vehicle_speed0_kmh: 36.83661
   output_torque0_Nm: 41.2664

@@ -2,7 +2,7 @@
 # 3->4 upshift at 30 % throttle: on-coming C456, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (3000 rpm input, 48.0 km/h):
 # engine 3100.0 rpm, input 3005.0 rpm, 48.087 km/h, turbine torque 56.46 N·m, output torque 106.01 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 411 N against a reaction of 19.77 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 653 N against a reaction of 19.77 N·m.
 name: upshift_3_4_30pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,10 +21,10 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.656
-      p0_bar: 1.65644
+      pressure: 2.096
+      p0_bar: 2.09613
       s0_m: 0.0015
   throttle: 30
-  engine_speed0_rpm: 3100.019
-  vehicle_speed0_kmh: 48.08717
+  engine_speed0_rpm: 3100.020
+  vehicle_speed0_kmh: 48.08718
   output_torque0_Nm: 106.0076

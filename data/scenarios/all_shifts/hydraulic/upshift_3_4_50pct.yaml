@@ -2,7 +2,7 @@
 # 3->4 upshift at 50 % throttle: on-coming C456, off-going C35R, C1234 locked throughout.
 # Start: the last row of a 0.8 s settle run in 3 from the shift point (3800 rpm input, 60.8 km/h):
 # engine 3934.0 rpm, input 3809.6 rpm, 60.963 km/h, turbine torque 93.68 N·m, output torque 175.57 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 689 N against a reaction of 32.76 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 1058 N against a reaction of 32.76 N·m.
 name: upshift_3_4_50pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 2.162
-      p0_bar: 2.16242
+      pressure: 2.832
+      p0_bar: 2.83215
       s0_m: 0.0015
   throttle: 50
   engine_speed0_rpm: 3934.030

@@ -2,7 +2,7 @@
 # 4->5 upshift at 15 % throttle: on-coming C35R, off-going C1234, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 4 from the shift point (2300 rpm input, 48.7 km/h):
 # engine 2349.3 rpm, input 2300.3 rpm, 48.659 km/h, turbine torque 22.11 N·m, output torque 31.88 N·m;
-# C1234 held by its piston at the pressure of the same F_n, F_n 302 N against a reaction of -9.84 N·m.
+# C1234 held by its piston at the pressure of the same F_n, F_n 381 N against a reaction of -9.84 N·m.
 name: upshift_4_5_15pct_hydraulic
 kind: powertrain
 t_end_s: 1.37
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C1234
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.459
-      p0_bar: 1.45883
+      pressure: 1.603
+      p0_bar: 1.60268
       s0_m: 0.0015
   throttle: 15
   engine_speed0_rpm: 2349.304

@@ -2,7 +2,7 @@
 # 4->5 upshift at 30 % throttle: on-coming C35R, off-going C1234, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 4 from the shift point (3000 rpm input, 63.5 km/h):
 # engine 3098.1 rpm, input 3001.4 rpm, 63.491 km/h, turbine torque 57.37 N·m, output torque 82.14 N·m;
-# C1234 held by its piston at the pressure of the same F_n, F_n 529 N against a reaction of -25.41 N·m.
+# C1234 held by its piston at the pressure of the same F_n, F_n 744 N against a reaction of -25.41 N·m.
 name: upshift_4_5_30pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,10 +21,10 @@ powertrain:
       pressure: 0
     - clutch: C1234
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.87
-      p0_bar: 1.87042
+      pressure: 2.262
+      p0_bar: 2.26243
       s0_m: 0.0015
   throttle: 30
-  engine_speed0_rpm: 3098.111
-  vehicle_speed0_kmh: 63.49051
+  engine_speed0_rpm: 3098.112
+  vehicle_speed0_kmh: 63.49052
   output_torque0_Nm: 82.1407

@@ -2,7 +2,7 @@
 # 4->5 upshift at 50 % throttle: on-coming C35R, off-going C1234, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 4 from the shift point (3800 rpm input, 80.4 km/h):
 # engine 4026.4 rpm, input 3902.9 rpm, 82.561 km/h, turbine torque 95.29 N·m, output torque 136.22 N·m;
-# C1234 held by its piston at the pressure of the same F_n, F_n 885 N against a reaction of -42.15 N·m.
+# C1234 held by its piston at the pressure of the same F_n, F_n 960 N against a reaction of -42.15 N·m.
 name: upshift_4_5_50pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C1234
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 2.519
-      p0_bar: 2.51873
+      pressure: 2.654
+      p0_bar: 2.65393
       s0_m: 0.0015
   throttle: 50
   engine_speed0_rpm: 4026.409

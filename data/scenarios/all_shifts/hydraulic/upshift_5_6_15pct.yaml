@@ -2,7 +2,7 @@
 # 5->6 upshift at 15 % throttle: on-coming CB26, off-going C35R, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 5 from the shift point (2300 rpm input, 70.4 km/h):
 # engine 2349.4 rpm, input 2299.9 rpm, 70.350 km/h, turbine torque 22.33 N·m, output torque 22.41 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 287 N against a reaction of -7.62 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 233 N against a reaction of -7.62 N·m.
 name: upshift_5_6_15pct_hydraulic
 kind: powertrain
 t_end_s: 1.37
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.43
-      p0_bar: 1.43006
+      pressure: 1.332
+      p0_bar: 1.33184
       s0_m: 0.0015
   throttle: 15
   engine_speed0_rpm: 2349.410

@@ -2,7 +2,7 @@
 # 5->6 upshift at 30 % throttle: on-coming CB26, off-going C35R, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 5 from the shift point (3000 rpm input, 91.8 km/h):
 # engine 3098.2 rpm, input 3000.3 rpm, 91.772 km/h, turbine torque 58.05 N·m, output torque 57.87 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 409 N against a reaction of -19.73 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 523 N against a reaction of -19.73 N·m.
 name: upshift_5_6_30pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 1.652
-      p0_bar: 1.6523
+      pressure: 1.86
+      p0_bar: 1.85961
       s0_m: 0.0015
   throttle: 30
   engine_speed0_rpm: 3098.163

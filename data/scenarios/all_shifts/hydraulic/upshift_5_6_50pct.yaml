@@ -2,7 +2,7 @@
 # 5->6 upshift at 50 % throttle: on-coming CB26, off-going C35R, C456 locked throughout.
 # Start: the last row of a 0.8 s settle run in 5 from the shift point (3800 rpm input, 116.2 km/h):
 # engine 3929.2 rpm, input 3800.7 rpm, 116.255 km/h, turbine torque 96.44 N·m, output torque 96.00 N·m;
-# C35R held by its piston at the pressure of the same F_n, F_n 682 N against a reaction of -32.76 N·m.
+# C35R held by its piston at the pressure of the same F_n, F_n 816 N against a reaction of -32.76 N·m.
 name: upshift_5_6_50pct_hydraulic
 kind: powertrain
 t_end_s: 0.97
@@ -21,8 +21,8 @@ powertrain:
       pressure: 0
     - clutch: C35R
       hardware: ../../../actuators/hydraulic_6t40.yaml
-      pressure: 2.148
-      p0_bar: 2.14834
+      pressure: 2.393
+      p0_bar: 2.39307
       s0_m: 0.0015
   throttle: 50
   engine_speed0_rpm: 3929.172
