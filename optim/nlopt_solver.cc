@@ -132,16 +132,33 @@ std::string RunNlopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
   std::vector<double> y = y0;
   double f = 0.0;
   std::string status;
-  try {
-    status = ResultName(opt.optimize(y, f));
-  } catch (const nlopt::forced_stop&) {
-    status = "MAXEVAL_REACHED (evaluation budget)";
-  } catch (const nlopt::roundoff_limited&) {
-    status = "ROUNDOFF_LIMITED";  // COBYLA after reaching the optimum (TOOLCHAIN.md)
-  } catch (const std::invalid_argument& e) {
-    throw InputError("nlopt:" + algorithm + ": " + e.what());
-  } catch (const std::runtime_error& e) {
-    status = std::string("FAILURE (") + e.what() + ")";
+  // NLopt 2.7.1's AUGLAG(BOBYQA) can stop with "invalid argument" in mid-run, from a start
+  // inside the bounds (seen on the generated 2->1 kick-down problems after ~100 evaluations:
+  // the subsidiary BOBYQA restarted next to a bound with its default step). Then go on once
+  // from where it stopped with an explicit step of 5 % of each range; a start NLopt refuses
+  // outright (no evaluation yet) is the caller's error.
+  for (int attempt = 0;; ++attempt) {
+    try {
+      status = ResultName(opt.optimize(y, f));
+    } catch (const nlopt::forced_stop&) {
+      status = "MAXEVAL_REACHED (evaluation budget)";
+    } catch (const nlopt::roundoff_limited&) {
+      status = "ROUNDOFF_LIMITED";  // COBYLA after reaching the optimum (TOOLCHAIN.md)
+    } catch (const std::invalid_argument& e) {
+      if (ctx.calls == 0 || attempt > 0) throw InputError("nlopt:" + algorithm + ": " + e.what());
+      std::vector<double> dy(n);
+      for (unsigned i = 0; i < n; ++i) {
+        y[i] = std::min(t->yhi()[i], std::max(t->ylo()[i], y[i]));
+        dy[i] = 0.05 * (t->yhi()[i] - t->ylo()[i]);
+      }
+      (wrap ? sub : outer).set_initial_step(dy);
+      if (wrap) outer.set_local_optimizer(sub);
+      continue;
+    } catch (const std::runtime_error& e) {
+      status = std::string("FAILURE (") + e.what() + ")";
+    }
+    if (attempt > 0) status += " (restarted once after NLopt's invalid argument)";
+    break;
   }
   *iterations = ctx.calls;
   return (wrap ? "AUGLAG(" + algorithm + "): " : "") + status;
