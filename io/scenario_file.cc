@@ -7,6 +7,7 @@
 
 #include "io/yaml_archive.h"
 #include "core/common/error.h"
+#include "core/driveline/driveline_model.h"
 #include "core/sim/bench_model.h"
 #include "core/sim/powertrain_model.h"
 
@@ -22,6 +23,9 @@ void CheckAssembly(const Scenario& sc, const LoadProvenance& prov) {
   try {
     if (sc.kind == "bench") {
       BenchModel model(sc.bench);
+      (void)model.InitialState();
+    } else if (sc.kind == "driveline") {
+      DrivelineModel model(sc.driveline);
       (void)model.InitialState();
     } else {
       PowertrainModel model(sc.powertrain);

@@ -11,6 +11,7 @@
 #include "core/common/field.h"
 #include "core/common/parameter_path.h"
 #include "core/common/profile.h"
+#include "core/driveline/driveline_spec.h"
 #include "core/powertrain/engine.h"
 #include "core/powertrain/gearbox.h"
 #include "core/powertrain/torque_converter.h"
@@ -147,19 +148,21 @@ struct PowertrainConfig {
 
 struct Scenario {
   std::string name;
-  std::string kind = "powertrain";  // "bench" | "powertrain"
+  std::string kind = "powertrain";  // "bench" | "powertrain" | "driveline"
   double t_end = 2.0;               // s
   double sample_rate = 1000.0;      // Hz, trajectory.csv rows
   SolverOptions solver;
   BenchConfig bench;
   PowertrainConfig powertrain;
+  DrivelineConfig driveline;
 
   // Only the section that `kind` selects is read; the other one must be absent (anything in
   // it is reported as unknown keys rather than silently ignored).
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(Text{"name", &name, "scenario name (used in reports)"});
-    a->Visit(Choice{"kind", &kind, {"bench", "powertrain"}, "which model to assemble"});
+    a->Visit(Choice{"kind", &kind, {"bench", "powertrain", "driveline"},
+                        "which model to assemble"});
     a->Visit(Quantity{"t_end_s", &t_end, kUnit, 1e-4, 1e4, "simulated time"});
     a->Visit(Quantity{"sample_rate_Hz", &sample_rate, kUnit, 1.0, 1e6,
                       "rows per second in trajectory.csv", false});
@@ -173,6 +176,12 @@ struct Scenario {
       a->Visit(Nested<PowertrainConfig>{"powertrain", &powertrain, "powertrain model"});
     else
       a->Visit(Nested<NoKeys>{"powertrain", &unused_, "only with kind: powertrain", false});
+    if (kind == "driveline" || all)
+      a->Visit(Nested<DrivelineConfig>{"driveline", &driveline,
+                                       "generic driveline: members, shafts, gears, clutches, "
+                                       "torques (docs/driveline.md)"});
+    else
+      a->Visit(Nested<NoKeys>{"driveline", &unused_, "only with kind: driveline", false});
   }
 
  private:

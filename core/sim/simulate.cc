@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/driveline/driveline_model.h"
 #include "core/sim/bench_model.h"
 #include "core/sim/cvode_integrator.h"
 #include "core/sim/powertrain_model.h"
@@ -227,7 +228,11 @@ SimulateOutcome Simulate(const Scenario& sc, const SimulateOptions& opt) {
     }
     return out;
   }
-  throw InputError("kind: '" + sc.kind + "' is not a model; allowed: bench, powertrain");
+  if (sc.kind == "driveline") {
+    DrivelineModel model(sc.driveline);
+    return Run(model, sc, opt, span, nullptr);
+  }
+  throw InputError("kind: '" + sc.kind + "' is not a model; allowed: bench, powertrain, driveline");
 }
 
 }  // namespace wedgeshift

@@ -1,0 +1,353 @@
+#include "core/driveline/driveline_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/common/autodiff.h"
+#include "core/common/error.h"
+
+namespace wedgeshift {
+namespace {
+
+// Relative margin on the static capacity: a reaction within cap · (1 + kCapTol) holds (the
+// reaction at a located break-away root is the capacity to round-off).
+constexpr double kCapTol = 1e-9;
+
+const char* ModeWord(int mode) {
+  switch (mode) {
+    case DrivelineModel::kBackward: return "backward";
+    case DrivelineModel::kStuck: return "stuck";
+    case DrivelineModel::kForward: return "forward";
+    default: return "free";
+  }
+}
+
+}  // namespace
+
+DrivelineModel::DrivelineModel(const DrivelineConfig& config, const std::string& where)
+    : config_(config) {
+  config.Validate(where);
+  n_ = static_cast<int>(config.members.size());
+  nc_ = static_cast<int>(config.clutches.size());
+  if (nc_ > 63)
+    throw InputError(where + ".clutches: " + std::to_string(nc_) +
+                     " clutches; allowed: at most 63");
+  for (const DrivelineClutch& c : config.clutches)
+    clutch_ref_.push_back({config.MemberIndex(c.a, where), config.MemberIndex(c.b, where)});
+  for (const DrivelineShaft& s : config.shafts)
+    shaft_ref_.push_back({config.MemberIndex(s.a, where), config.MemberIndex(s.b, where)});
+  for (const DrivelineTorque& tq : config.torques)
+    torque_member_.push_back(config.MemberIndex(tq.member, where));
+  mode_.assign(nc_, kFree);
+}
+
+std::uint64_t DrivelineModel::StuckMask() const {
+  std::uint64_t m = 0;
+  for (int k = 0; k < nc_; ++k)
+    if (mode_[k] == kStuck) m |= std::uint64_t(1) << k;
+  return m;
+}
+
+const DrivelineKinematics& DrivelineModel::KinFor(std::uint64_t mask) const {
+  auto it = kin_.find(mask);
+  if (it != kin_.end()) return it->second;
+  std::vector<bool> stuck(nc_);
+  for (int k = 0; k < nc_; ++k) stuck[k] = (mask >> k) & 1;
+  return kin_.emplace(mask, DrivelineKinematics::Build(config_, stuck)).first->second;
+}
+
+const DrivelineKinematics& DrivelineModel::Kin() const { return KinFor(StuckMask()); }
+
+double DrivelineModel::Capacity(int k, double t) const {
+  const DrivelineClutch& c = config_.clutches[k];
+  return c.friction.StaticMu() * c.cgeo * Fn(k, t);
+}
+
+double DrivelineModel::Slip(int k, const double* x) const {
+  const double* w = x + n_;
+  return w[clutch_ref_[k].a] - (clutch_ref_[k].b >= 0 ? w[clutch_ref_[k].b] : 0.0);
+}
+
+template <typename T>
+void DrivelineModel::Torques(double t, const T* x, T* tau, T* clutch_T) const {
+  const T* phi = x;
+  const T* w = x + n_;
+  for (int i = 0; i < n_; ++i) tau[i] = T(0.0) + 0.0 * w[i];
+  for (std::size_t j = 0; j < torque_member_.size(); ++j)
+    tau[torque_member_[j]] += config_.torques[j].torque(t);
+  for (std::size_t j = 0; j < shaft_ref_.size(); ++j) {
+    const DrivelineShaft& s = config_.shafts[j];
+    const MemberRef r = shaft_ref_[j];
+    const T dphi = r.b >= 0 ? T(phi[r.a] - phi[r.b]) : T(phi[r.a]);
+    const T dw = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
+    const T Ts = s.c * (dphi - s.phi_rel0) + s.d * dw;
+    tau[r.a] -= Ts;
+    if (r.b >= 0) tau[r.b] += Ts;
+  }
+  for (int k = 0; k < nc_; ++k) {
+    clutch_T[k] = T(0.0);
+    const int md = mode_[k];
+    if (md != kForward && md != kBackward) continue;
+    const DrivelineClutch& c = config_.clutches[k];
+    const MemberRef r = clutch_ref_[k];
+    const T slip = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
+    const double dir = md;
+    // MSL's table_signs: μ read at dir · slip (≥ 0 in the mode, a few ulps below at a root).
+    const T Tc = dir * c.friction.Mu(T(dir * slip)) * (c.cgeo * Fn(k, t));
+    clutch_T[k] = Tc;
+    tau[r.a] -= Tc;
+    if (r.b >= 0) tau[r.b] += Tc;
+  }
+}
+
+template <typename T>
+void DrivelineModel::Eval(double t, const T* x, T* xdot) const {
+  T tau[kMaxDrivelineMembers];
+  std::vector<T> clutch_T(nc_);
+  Torques<T>(t, x, tau, clutch_T.data());
+  const Eigen::MatrixXd& P = Kin().acceleration_map();
+  const T* w = x + n_;
+  for (int i = 0; i < n_; ++i) {
+    xdot[kPhi + i] = w[i];
+    T acc = T(0.0) + 0.0 * w[i];
+    for (int j = 0; j < n_; ++j)
+      if (P(i, j) != 0.0) acc += P(i, j) * tau[j];
+    xdot[n_ + i] = acc;
+  }
+  for (int k = 0; k < nc_; ++k) {
+    const MemberRef r = clutch_ref_[k];
+    const T slip = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
+    xdot[2 * n_ + k] = clutch_T[k] * slip;
+  }
+  T ext = T(0.0);
+  for (std::size_t j = 0; j < torque_member_.size(); ++j)
+    ext += config_.torques[j].torque(t) * w[torque_member_[j]];
+  xdot[2 * n_ + nc_] = ext;
+  T damp = T(0.0);
+  for (std::size_t j = 0; j < shaft_ref_.size(); ++j) {
+    const MemberRef r = shaft_ref_[j];
+    const T dw = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
+    damp += config_.shafts[j].d * dw * dw;
+  }
+  xdot[2 * n_ + nc_ + 1] = damp;
+}
+
+template void DrivelineModel::Eval<double>(double, const double*, double*) const;
+template void DrivelineModel::Eval<AD>(double, const AD*, AD*) const;
+
+void DrivelineModel::StateScales(double* scale) const {
+  for (int i = 0; i < size(); ++i) scale[i] = 1.0;
+}
+
+std::vector<double> DrivelineModel::ClutchTorques(double t, const double* x) const {
+  double tau[kMaxDrivelineMembers];
+  std::vector<double> T(nc_);
+  Torques<double>(t, x, tau, T.data());
+  const DrivelineKinematics& kin = Kin();
+  if (!kin.stuck_clutches().empty()) {
+    const Eigen::VectorXd r = kin.reaction_map() * Eigen::Map<const Eigen::VectorXd>(tau, n_);
+    for (std::size_t i = 0; i < kin.stuck_clutches().size(); ++i)
+      T[kin.stuck_clutches()[i]] = r(static_cast<int>(i));
+  }
+  return T;
+}
+
+void DrivelineModel::Roots(double t, const double* x, double* g) {
+  const std::vector<double> T = ClutchTorques(t, x);
+  for (int k = 0; k < nc_; ++k) {
+    const int md = mode_[k];
+    g[4 * k + 0] = (md == kForward || md == kBackward) ? Slip(k, x) : 1.0;
+    const double cap = Capacity(k, t);
+    g[4 * k + 1] = md == kStuck ? cap - T[k] : 1.0;
+    g[4 * k + 2] = md == kStuck ? cap + T[k] : 1.0;
+    g[4 * k + 3] = Fn(k, t);
+  }
+}
+
+bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
+                             const std::vector<bool>& slip_zero,
+                             const std::vector<bool>& break_away) {
+  const double te = t + kJustAfter;  // the inputs about to act (a step at t included)
+  const std::vector<int> old = mode_;
+  double wmax = 1.0;
+  for (int i = 0; i < n_; ++i) wmax = std::max(wmax, std::abs(x[n_ + i]));
+  const double zero_tol = 1e-10 * wmax;
+  std::vector<bool> candidate(nc_, false), forced(nc_, false);
+  for (int k = 0; k < nc_; ++k) {
+    if (!(Fn(k, te) > 0.0)) {
+      mode_[k] = kFree;
+      continue;
+    }
+    const double s = Slip(k, x);
+    if (old[k] == kFree) {
+      if (std::abs(s) > zero_tol) mode_[k] = s > 0 ? kForward : kBackward;
+      else candidate[k] = true;
+    } else if (old[k] == kStuck) {
+      candidate[k] = true;
+      forced[k] = break_away[k];
+    } else if (slip_zero[k]) {
+      candidate[k] = true;
+    }
+  }
+  // Project the speeds on every candidate's zero slip (all are at zero to the root's
+  // accuracy), keeping momentum; the few ulps of relative kinetic energy go to lock_loss_.
+  std::vector<double> xp(x, x + size());
+  std::uint64_t cmask = 0;
+  for (int k = 0; k < nc_; ++k)
+    if (candidate[k]) cmask |= std::uint64_t(1) << k;
+  bool changed = false;
+  if (x_out && cmask != 0) {
+    const double ke0 = KineticEnergy(x);
+    const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(x + n_, n_);
+    const Eigen::VectorXd wp = KinFor(cmask).projection() * w;
+    for (int i = 0; i < n_; ++i) xp[n_ + i] = wp(i);
+    lock_loss_ += ke0 - KineticEnergy(xp.data());
+    changed = true;
+  }
+  // Release the worst over-loaded candidate until the rest hold.
+  for (int k = 0; k < nc_; ++k)
+    if (candidate[k]) mode_[k] = kStuck;
+  while (true) {
+    const std::vector<double> T = ClutchTorques(te, xp.data());
+    int worst = -1;
+    double worst_ratio = 1.0 + kCapTol;
+    for (int k = 0; k < nc_; ++k) {
+      if (mode_[k] != kStuck) continue;
+      const double cap = Capacity(k, te);
+      const double ratio = forced[k] ? std::numeric_limits<double>::infinity()
+                                     : std::abs(T[k]) / std::max(cap, 1e-300);
+      if (ratio > worst_ratio && std::abs(T[k]) > 0.0) {
+        worst_ratio = ratio;
+        worst = k;
+      }
+    }
+    if (worst < 0) break;
+    mode_[worst] = T[worst] > 0 ? kForward : kBackward;
+    forced[worst] = false;
+  }
+  if (x_out && changed) std::copy(xp.begin(), xp.end(), x_out);
+  const std::vector<double> T = ClutchTorques(te, xp.data());
+  for (int k = 0; k < nc_; ++k) {
+    if (mode_[k] == old[k]) continue;
+    std::string what;
+    if (mode_[k] == kFree) what = "free";
+    else if (old[k] == kFree) what = std::string("engage ") + ModeWord(mode_[k]);
+    else if (mode_[k] == kStuck) what = "lock";
+    else if (old[k] == kStuck) what = std::string("break-away ") + ModeWord(mode_[k]);
+    else what = std::string("reverse ") + ModeWord(mode_[k]);
+    events_.push_back({t, config_.clutches[k].name, what, T[k]});
+  }
+  return changed;
+}
+
+bool DrivelineModel::OnRoots(double t, double* x, const int* dirs) {
+  std::vector<bool> slip_zero(nc_, false), brk(nc_, false);
+  for (int k = 0; k < nc_; ++k) {
+    slip_zero[k] = dirs[4 * k] != 0;
+    brk[k] = dirs[4 * k + 1] != 0 || dirs[4 * k + 2] != 0;
+  }
+  return Resolve(t, x, x, slip_zero, brk);
+}
+
+void DrivelineModel::OnBreakpoint(double t, const double* x) {
+  Resolve(t, x, nullptr, std::vector<bool>(nc_, false), std::vector<bool>(nc_, false));
+}
+
+std::vector<double> DrivelineModel::InitialState() {
+  std::vector<double> x(size(), 0.0);
+  for (int i = 0; i < n_; ++i) {
+    x[kPhi + i] = config_.members[i].phi0;
+    x[n_ + i] = config_.members[i].w0;
+  }
+  mode_.assign(nc_, kFree);
+  events_.clear();
+  lock_loss_ = 0.0;
+  const std::vector<bool> none(nc_, false);
+  Resolve(0.0, x.data(), x.data(), none, none);
+  // The initial modes are the start, not events.
+  events_.clear();
+  lock_loss_ = 0.0;
+  x0_ = x;
+  return x;
+}
+
+std::vector<double> DrivelineModel::Breakpoints() const {
+  std::vector<double> bp;
+  for (const DrivelineClutch& c : config_.clutches)
+    for (double t : c.fn.Breakpoints()) bp.push_back(t);
+  for (const DrivelineTorque& tq : config_.torques)
+    for (double t : tq.torque.Breakpoints()) bp.push_back(t);
+  std::sort(bp.begin(), bp.end());
+  bp.erase(std::unique(bp.begin(), bp.end()), bp.end());
+  return bp;
+}
+
+std::vector<std::string> DrivelineModel::SignalNames() const {
+  std::vector<std::string> names{"time_s"};
+  for (const DrivelineMember& m : config_.members) names.push_back(m.name + "_w_rad_s");
+  for (const DrivelineClutch& c : config_.clutches) {
+    names.push_back(c.name + "_mode");
+    names.push_back(c.name + "_slip_rad_s");
+    names.push_back(c.name + "_torque_Nm");
+    names.push_back(c.name + "_fn_N");
+  }
+  return names;
+}
+
+std::vector<double> DrivelineModel::Signals(double t, const double* x) const {
+  std::vector<double> row{t};
+  row.reserve(1 + n_ + 4 * nc_);
+  for (int i = 0; i < n_; ++i) row.push_back(x[n_ + i]);
+  const std::vector<double> T = ClutchTorques(t, x);
+  for (int k = 0; k < nc_; ++k) {
+    row.push_back(mode_[k]);
+    row.push_back(Slip(k, x));
+    row.push_back(T[k]);
+    row.push_back(std::max(0.0, Fn(k, t)));
+  }
+  return row;
+}
+
+double DrivelineModel::KineticEnergy(const double* x) const {
+  double e = 0.0;
+  for (int i = 0; i < n_; ++i) e += 0.5 * config_.members[i].J * x[n_ + i] * x[n_ + i];
+  return e;
+}
+
+double DrivelineModel::SpringEnergy(const double* x) const {
+  double e = 0.0;
+  for (std::size_t j = 0; j < shaft_ref_.size(); ++j) {
+    const MemberRef r = shaft_ref_[j];
+    const double dphi =
+        (r.b >= 0 ? x[r.a] - x[r.b] : x[r.a]) - config_.shafts[j].phi_rel0;
+    e += 0.5 * config_.shafts[j].c * dphi * dphi;
+  }
+  return e;
+}
+
+std::vector<Metric> DrivelineModel::FinalMetrics(const double* x) const {
+  std::vector<Metric> m;
+  double friction = 0.0;
+  for (int k = 0; k < nc_; ++k) {
+    m.push_back({"clutch." + config_.clutches[k].name + ".friction_work_J",
+                 x[friction_work_index(k)]});
+    friction += x[friction_work_index(k)];
+  }
+  const double d_ke = KineticEnergy(x) - (x0_.empty() ? 0.0 : KineticEnergy(x0_.data()));
+  const double d_pe = SpringEnergy(x) - (x0_.empty() ? 0.0 : SpringEnergy(x0_.data()));
+  const double work = x[external_work_index()];
+  const double damp = x[damping_loss_index()];
+  m.push_back({"driveline.external_work_J", work});
+  m.push_back({"driveline.kinetic_energy_change_J", d_ke});
+  m.push_back({"driveline.spring_energy_change_J", d_pe});
+  m.push_back({"driveline.friction_work_J", friction});
+  m.push_back({"driveline.damping_loss_J", damp});
+  m.push_back({"driveline.lock_loss_J", lock_loss_});
+  m.push_back({"driveline.energy_balance_residual_J",
+               work - d_ke - d_pe - friction - damp - lock_loss_});
+  m.push_back({"driveline.events", static_cast<double>(events_.size())});
+  return m;
+}
+
+}  // namespace wedgeshift

@@ -1,0 +1,115 @@
+#pragma once
+// The generic driveline as an ODE with modes (issue 25), for the one CVODE adapter
+// (core/sim/cvode_integrator.h).
+//
+// State: every member's angle φ and speed ω (all n of them, whatever the DOF), then the
+// quadratures: each clutch's friction work, the work of the external torques, the shafts'
+// damping loss. Within a mode the speeds stay on the constraints of the stuck set because
+// ω̇ = P τ lies in null(A) (core/driveline/driveline_kinematics.h); at every mode switch they
+// are projected back on them (ω ← P M ω: momentum kept, the few ulps of slip a located lock
+// leaves are removed, their kinetic energy counted in lock_loss_J).
+//
+// Clutch modes as MSL's PartialFriction numbers them: −1 backward slip, 0 stuck, +1 forward
+// slip, 2 free (F_n ≤ 0). Slip = ω_a − ω_b. Events (CVODE roots, four per clutch):
+//   slipping: slip crosses 0            → try to lock;
+//   stuck:    T − cap or T + cap crosses 0 (cap = static μ · cgeo · F_n) → break away;
+//   any:      F_n crosses 0             → free / engaged;
+// plus a stop at every breakpoint of the inputs (table knots, steps, a sine's start).
+// At an event (and at t = 0) the modes are resolved together: every clutch that is stuck, or
+// whose slip has just reached 0, or that engages at zero slip, is a lock candidate; the
+// reactions of the whole candidate set are computed (least norm, DrivelineKinematics) and
+// while some candidate's |T| exceeds its capacity the one with the largest |T| / cap (one
+// whose break-away root fired comes first) is released into the slip direction sign(T), and
+// the rest re-solved. Several locks and break-aways may so happen at the same instant. A
+// released clutch starts to slip at μ(0) cgeo F_n (MSL: tau0; below the capacity peak · tau0).
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/driveline/driveline_kinematics.h"
+#include "core/driveline/driveline_spec.h"
+#include "core/sim/autodiff_system.h"
+#include "core/sim/model_event.h"
+#include "core/sim/sim_result.h"
+
+namespace wedgeshift {
+
+class DrivelineModel : public AutoDiffOdeSystem<DrivelineModel> {
+ public:
+  static constexpr int kBackward = -1, kStuck = 0, kForward = 1, kFree = 2;
+
+  // Validates the config (throws InputError naming `where`'s keys).
+  explicit DrivelineModel(const DrivelineConfig& config, const std::string& where = "driveline");
+  DrivelineModel(const DrivelineModel&) = delete;  // points into `config`
+  DrivelineModel& operator=(const DrivelineModel&) = delete;
+
+  int size() const override { return 2 * n_ + nc_ + 2; }
+  int num_quadratures() const override { return nc_ + 2; }
+  template <typename T>
+  void Eval(double t, const T* x, T* xdot) const;
+
+  void StateScales(double* scale) const override;
+  int num_roots() const override { return 4 * nc_; }
+  void Roots(double t, const double* x, double* g) override;
+  bool OnRoots(double t, double* x, const int* dirs) override;
+  // At a breakpoint the state may not change (OdeSystem): modes are resolved without the
+  // projection (a clutch that engages there at exactly zero slip locks as it is).
+  void OnBreakpoint(double t, const double* x) override;
+
+  // x(0) with the initial modes resolved (the speeds projected on the initial stuck set).
+  std::vector<double> InitialState();
+  std::vector<double> Breakpoints() const;
+  std::vector<std::string> SignalNames() const;
+  std::vector<double> Signals(double t, const double* x) const;
+  // Energies and the balance: work of the external torques = ΔKE + Δ(spring energy) +
+  // friction work + damping loss + lock loss.
+  std::vector<Metric> FinalMetrics(const double* x) const;
+  const std::vector<ModelEvent>& events() const { return events_; }
+
+  // For tests and signals.
+  const std::vector<int>& modes() const { return mode_; }
+  int dof() const { return Kin().dof(); }
+  // Friction-sign torque of every clutch at (t, x) in the current modes: the reaction while
+  // stuck, the friction torque while slipping, 0 while free (N·m).
+  std::vector<double> ClutchTorques(double t, const double* x) const;
+  double KineticEnergy(const double* x) const;
+  double SpringEnergy(const double* x) const;
+  double LockLoss() const { return lock_loss_; }
+
+  static constexpr int kPhi = 0;
+  int omega_index() const { return n_; }
+  int friction_work_index(int k) const { return 2 * n_ + k; }
+  int external_work_index() const { return 2 * n_ + nc_; }
+  int damping_loss_index() const { return 2 * n_ + nc_ + 1; }
+
+ private:
+  struct MemberRef {
+    int a, b;  // b = −1: ground
+  };
+  const DrivelineKinematics& Kin() const;
+  const DrivelineKinematics& KinFor(std::uint64_t mask) const;
+  std::uint64_t StuckMask() const;
+  // τ of every member (n) in the current modes; T of every clutch (nc; 0 when stuck or free).
+  template <typename T>
+  void Torques(double t, const T* x, T* tau, T* clutch_T) const;
+  double Fn(int k, double t) const { return config_.clutches[k].fn(t); }
+  double Capacity(int k, double t) const;
+  double Slip(int k, const double* x) const;
+  // Mode resolution at an event (see the header comment); projects the speeds when
+  // x_out is not null. Returns true if x_out was changed.
+  bool Resolve(double t, const double* x, double* x_out, const std::vector<bool>& slip_zero,
+               const std::vector<bool>& break_away);
+
+  const DrivelineConfig& config_;
+  int n_ = 0, nc_ = 0;
+  std::vector<MemberRef> clutch_ref_, shaft_ref_;
+  std::vector<int> torque_member_;
+  std::vector<int> mode_;
+  mutable std::map<std::uint64_t, DrivelineKinematics> kin_;
+  std::vector<ModelEvent> events_;
+  double lock_loss_ = 0.0;
+  std::vector<double> x0_;
+};
+
+}  // namespace wedgeshift

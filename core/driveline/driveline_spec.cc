@@ -1,0 +1,172 @@
+#include "core/driveline/driveline_spec.h"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+#include "core/common/error.h"
+#include "core/common/interp.h"
+#include "core/common/parameter_path.h"
+#include "core/driveline/driveline_kinematics.h"
+
+namespace wedgeshift {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+
+std::string Indexed(const std::string& where, const char* list, std::size_t i,
+                    const char* key) {
+  return FieldWhere(where, std::string(list) + "[" + std::to_string(i) + "]." + key);
+}
+
+}  // namespace
+
+void FrictionLawSpec::Validate(const std::string& where) const {
+  if (law == "table") {
+    if (table_w.size() != table_mu.size())
+      throw InputError(FieldWhere(where, "mu") + ": " + std::to_string(table_mu.size()) +
+                       " values for " + std::to_string(table_w.size()) +
+                       " w_rad_s points; allowed: one μ per point");
+    if (table_w.size() > 1) ValidateTable1D(table_w, table_mu, FieldWhere(where, "w_rad_s"));
+    if (table_w[0] != 0.0)
+      throw InputError(FieldWhere(where, "w_rad_s") + ": starts at " + Num(table_w[0]) +
+                       " rad/s; allowed: the first point at 0 (μ(0) sets the static capacity)");
+  }
+  if (law == "hybrid" && mu_s < mu_k)
+    throw InputError(FieldWhere(where, "mu_s") + ": " + Num(mu_s) + " is below mu_k = " +
+                     Num(mu_k) + "; allowed: mu_s >= mu_k (MODEL.md §3)");
+}
+
+double FrictionLawSpec::Mu0() const { return Mu<double>(0.0); }
+
+int DrivelineConfig::MemberIndex(const std::string& name, const std::string& where) const {
+  if (name == kGroundMember) return -1;
+  for (std::size_t i = 0; i < members.size(); ++i)
+    if (members[i].name == name) return static_cast<int>(i);
+  std::string names;
+  for (const DrivelineMember& m : members) names += (names.empty() ? "" : ", ") + m.name;
+  throw InputError(where + ": unknown member '" + name + "'; allowed: " + names + ", " +
+                   kGroundMember);
+}
+
+void DrivelineConfig::Validate(const std::string& where) const {
+  if (members.empty())
+    throw InputError(FieldWhere(where, "members") + ": empty; allowed: at least one member");
+  if (static_cast<int>(members.size()) > kMaxDrivelineMembers)
+    throw InputError(FieldWhere(where, "members") + ": " + std::to_string(members.size()) +
+                     " members; allowed: at most " + std::to_string(kMaxDrivelineMembers) +
+                     " (the Jacobian's capacity, core/common/autodiff.h)");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const std::string& n = members[i].name;
+    if (n.empty() || n == kGroundMember || !names.insert(n).second)
+      throw InputError(Indexed(where, "members", i, "name") + ": '" + n +
+                       "' is empty, 'ground' or used twice; allowed: a unique name");
+  }
+  auto member = [&](const std::string& name, const std::string& key, bool ground_ok) {
+    const int m = MemberIndex(name, key);
+    if (m < 0 && !ground_ok)
+      throw InputError(key + ": 'ground' is not allowed here; allowed: a member");
+    return m;
+  };
+  std::set<std::string> element_names;
+  auto unique = [&](const std::string& n, const std::string& key) {
+    if (n.empty() || !element_names.insert(n).second)
+      throw InputError(key + ": '" + n + "' is empty or used twice among shafts, gears, "
+                                         "planetary sets and clutches; allowed: a unique name");
+  };
+  for (std::size_t i = 0; i < shafts.size(); ++i) {
+    const DrivelineShaft& s = shafts[i];
+    unique(s.name, Indexed(where, "shafts", i, "name"));
+    const int a = member(s.a, Indexed(where, "shafts", i, "a"), false);
+    const int b = member(s.b, Indexed(where, "shafts", i, "b"), true);
+    if (a == b)
+      throw InputError(Indexed(where, "shafts", i, "b") + ": the same member as a; allowed: "
+                                                          "another member or ground");
+  }
+  for (std::size_t i = 0; i < gears.size(); ++i) {
+    const DrivelineGear& g = gears[i];
+    unique(g.name, Indexed(where, "gears", i, "name"));
+    const int a = member(g.a, Indexed(where, "gears", i, "a"), false);
+    const int b = member(g.b, Indexed(where, "gears", i, "b"), false);
+    if (a == b)
+      throw InputError(Indexed(where, "gears", i, "b") + ": the same member as a; allowed: "
+                                                         "another member");
+    if (g.ratio == 0.0)
+      throw InputError(Indexed(where, "gears", i, "ratio") + ": 0; allowed: a non-zero ratio");
+  }
+  for (std::size_t i = 0; i < planetary_sets.size(); ++i) {
+    const PlanetarySet& p = planetary_sets[i];
+    unique(p.name, Indexed(where, "planetary_sets", i, "name"));
+    const int s = member(p.sun, Indexed(where, "planetary_sets", i, "sun"), false);
+    const int r = member(p.ring, Indexed(where, "planetary_sets", i, "ring"), false);
+    const int c = member(p.carrier, Indexed(where, "planetary_sets", i, "carrier"), false);
+    if (s == r || s == c || r == c)
+      throw InputError(FieldWhere(where, "planetary_sets[" + std::to_string(i) + "]") +
+                       ": sun, ring and carrier must be three different members");
+  }
+  for (std::size_t i = 0; i < clutches.size(); ++i) {
+    const DrivelineClutch& c = clutches[i];
+    unique(c.name, Indexed(where, "clutches", i, "name"));
+    const int a = member(c.a, Indexed(where, "clutches", i, "a"), false);
+    const int b = member(c.b, Indexed(where, "clutches", i, "b"), true);
+    if (a == b)
+      throw InputError(Indexed(where, "clutches", i, "b") + ": the same member as a; allowed: "
+                                                            "another member or ground");
+    c.friction.Validate(Indexed(where, "clutches", i, "friction"));
+    if (c.friction.Mu0() < 0.0)
+      throw InputError(Indexed(where, "clutches", i, "friction") +
+                       ": μ(0) < 0; allowed: μ(0) >= 0");
+  }
+  for (std::size_t i = 0; i < torques.size(); ++i)
+    member(torques[i].member, Indexed(where, "torques", i, "member"), false);
+
+  // Every motion the gears leave must have inertia: then every stuck subset has too.
+  const Eigen::MatrixXd A = GearRows(*this);
+  const int n = static_cast<int>(members.size());
+  Eigen::MatrixXd G = Eigen::MatrixXd::Identity(n, n);
+  if (A.rows() > 0) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+    svd.setThreshold(1e-10);
+    G = svd.matrixV().rightCols(n - svd.rank());
+  }
+  Eigen::VectorXd J(n), w0(n);
+  for (int i = 0; i < n; ++i) {
+    J(i) = members[i].J;
+    w0(i) = members[i].w0;
+  }
+  if (G.cols() == 0)
+    throw InputError(FieldWhere(where, "gears") + ": the gears and planetary sets lock every "
+                                                  "member (0 degrees of freedom); allowed: "
+                                                  "constraints that leave a motion");
+  const Eigen::MatrixXd Mr = G.transpose() * J.asDiagonal() * G;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Mr);
+  if (eig.eigenvalues().minCoeff() <= 1e-12 * std::max(1.0, J.maxCoeff()))
+    throw InputError(FieldWhere(where, "members") +
+                     ": a motion the gears allow has no inertia (members with J_kgm2 = 0 that "
+                     "no constraint ties to a member with inertia); allowed: J_kgm2 > 0 on "
+                     "every free member");
+  if (A.rows() > 0) {
+    const Eigen::VectorXd r = A * w0;
+    for (int i = 0; i < r.size(); ++i)
+      if (std::abs(r(i)) > 1e-9 * std::max(1.0, w0.cwiseAbs().maxCoeff())) {
+        const int ng = static_cast<int>(gears.size());
+        const std::string key =
+            i < ng ? Indexed(where, "gears", i, "ratio")
+                   : FieldWhere(where, "planetary_sets[" + std::to_string(i - ng) + "]");
+        throw InputError(key + ": the members' initial speeds w0_rad_s break this constraint "
+                               "(residual " + Num(r(i)) +
+                         " rad/s); allowed: initial speeds that satisfy every gear and "
+                         "planetary set");
+      }
+  }
+}
+
+}  // namespace wedgeshift
