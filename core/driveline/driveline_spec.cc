@@ -29,14 +29,33 @@ std::string Indexed(const std::string& where, const char* list, std::size_t i,
 }  // namespace
 
 void FrictionLawSpec::Validate(const std::string& where) const {
+  // A field of another law must keep its default (for C++ callers; in a file such a key is
+  // already an error of the reader, see Serialize).
+  const FrictionLawSpec d;
+  auto only = [&](bool set, const char* key, const char* laws) {
+    if (set)
+      throw InputError(FieldWhere(where, key) + ": only with law: " + laws +
+                       "; this clutch has law: " + law);
+  };
+  if (law != "coulomb") only(mu != d.mu, "mu", "coulomb");
+  if (law != "hybrid") {
+    only(mu_s != d.mu_s, "mu_s", "hybrid");
+    only(mu_k != d.mu_k, "mu_k", "hybrid");
+    only(varsigma != d.varsigma, "varsigma_s_per_rad", "hybrid");
+  }
+  if (law != "table") {
+    only(table_w != d.table_w, "table_w_rad_s", "table");
+    only(table_mu != d.table_mu, "table_mu", "table");
+  }
+  if (law == "hybrid") only(peak != d.peak, "peak", "coulomb or table");
   if (law == "table") {
     if (table_w.size() != table_mu.size())
-      throw InputError(FieldWhere(where, "mu") + ": " + std::to_string(table_mu.size()) +
+      throw InputError(FieldWhere(where, "table_mu") + ": " + std::to_string(table_mu.size()) +
                        " values for " + std::to_string(table_w.size()) +
-                       " w_rad_s points; allowed: one μ per point");
-    if (table_w.size() > 1) ValidateTable1D(table_w, table_mu, FieldWhere(where, "w_rad_s"));
+                       " table_w_rad_s points; allowed: one μ per point");
+    if (table_w.size() > 1) ValidateTable1D(table_w, table_mu, FieldWhere(where, "table_w_rad_s"));
     if (table_w[0] != 0.0)
-      throw InputError(FieldWhere(where, "w_rad_s") + ": starts at " + Num(table_w[0]) +
+      throw InputError(FieldWhere(where, "table_w_rad_s") + ": starts at " + Num(table_w[0]) +
                        " rad/s; allowed: the first point at 0 (μ(0) sets the static capacity)");
   }
   if (law == "hybrid" && mu_s < mu_k)
@@ -121,12 +140,15 @@ void DrivelineConfig::Validate(const std::string& where) const {
       throw InputError(Indexed(where, "clutches", i, "b") + ": the same member as a; allowed: "
                                                             "another member or ground");
     c.friction.Validate(Indexed(where, "clutches", i, "friction"));
+    c.fn.Validate(Indexed(where, "clutches", i, "fn"));
     if (c.friction.Mu0() < 0.0)
       throw InputError(Indexed(where, "clutches", i, "friction") +
                        ": μ(0) < 0; allowed: μ(0) >= 0");
   }
-  for (std::size_t i = 0; i < torques.size(); ++i)
+  for (std::size_t i = 0; i < torques.size(); ++i) {
     member(torques[i].member, Indexed(where, "torques", i, "member"), false);
+    torques[i].torque.Validate(Indexed(where, "torques", i, "torque"));
+  }
 
   // Every motion the gears leave must have inertia: then every stuck subset has too.
   const Eigen::MatrixXd A = GearRows(*this);

@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "core/common/error.h"
 #include "core/common/field.h"
+#include "core/common/parameter_path.h"
 #include "core/common/profile.h"
 #include "core/powertrain/gearbox.h"
 
@@ -57,25 +59,64 @@ struct TimeSignal {
     a->Visit(Choice{"kind", &kind, {"table", "sine", "step"},
                     "table (piecewise linear in time), sine or step (as MSL's Blocks.Sources)"});
     constexpr bool all = ListsAllKeys<Archive>::value;
+    // A key of another kind is an error naming it (read as a NoKeys section, as Scenario
+    // does for the sections of other kinds), not silently ignored.
+    auto other = [&](const char* key, const char* doc) {
+      if (!all) a->Visit(Nested<NoKeys>{key, &unused_, doc, false});
+    };
     if (kind == "table" || all)
       a->Visit(ProfileField{"table", &table, Units::table, 1.0, Units::min, Units::max,
                             "kind table: the values over time, piecewise linear"});
+    else
+      other("table", "only with kind: table");
     if (kind != "table" || all) {
       a->Visit(Quantity{Units::offset, &offset, kUnit, Units::min, Units::max,
                         "kind sine or step: the value before the start (step) or the sine's "
                         "mean (sine)", false});
       a->Visit(Quantity{"start_time_s", &start, kUnit, -kProfileTimeMax, kProfileTimeMax,
                         "kind sine or step: when the sine starts or the step happens", false});
+    } else {
+      other(Units::offset, "only with kind: sine or step");
+      other("start_time_s", "only with kind: sine or step");
     }
     if (kind == "sine" || all) {
       a->Visit(Quantity{Units::amplitude, &amplitude, kUnit, Units::min, Units::max,
                         "kind sine: amplitude"});
       a->Visit(Quantity{"f_Hz", &f, kUnit, 0.0, 1e6, "kind sine: frequency"});
       a->Visit(Quantity{"phase_rad", &phase, kUnit, -100.0, 100.0, "kind sine: phase", false});
+    } else {
+      other(Units::amplitude, "only with kind: sine");
+      other("f_Hz", "only with kind: sine");
+      other("phase_rad", "only with kind: sine");
     }
     if (kind == "step" || all)
       a->Visit(Quantity{Units::height, &height, kUnit, Units::min, Units::max,
                         "kind step: the jump at start_time_s"});
+    else
+      other(Units::height, "only with kind: step");
+  }
+
+  // A field of another kind must keep its default (for C++ callers; in a file such a key is
+  // already an error of the reader, see Serialize).
+  void Validate(const std::string& where) const {
+    const TimeSignal d;
+    auto only = [&](bool set, const char* key, const char* kinds) {
+      if (set)
+        throw InputError(FieldWhere(where, key) + ": only with kind: " + kinds +
+                         "; this signal has kind: " + kind);
+    };
+    if (kind != "table") only(table.time != d.table.time || table.value != d.table.value,
+                              "table", "table");
+    if (kind == "table") {
+      only(offset != d.offset, Units::offset, "sine or step");
+      only(start != d.start, "start_time_s", "sine or step");
+    }
+    if (kind != "sine") {
+      only(amplitude != d.amplitude, Units::amplitude, "sine");
+      only(f != d.f, "f_Hz", "sine");
+      only(phase != d.phase, "phase_rad", "sine");
+    }
+    if (kind != "step") only(height != d.height, Units::height, "step");
   }
 
   double operator()(double t) const {
@@ -94,6 +135,9 @@ struct TimeSignal {
     s.table = Profile::Constant(v);
     return s;
   }
+
+ private:
+  NoKeys unused_;
 };
 
 using TorqueSignal = TimeSignal<TorqueUnits>;
@@ -170,25 +214,40 @@ struct FrictionLawSpec {
                     "coulomb (constant μ), hybrid (MODEL.md §3 slip law) or table (μ over "
                     "|slip|, as MSL's mu_pos)"});
     constexpr bool all = ListsAllKeys<Archive>::value;
+    // A key of another law is an error naming it (see TimeSignal::Serialize).
+    auto other = [&](const char* key, const char* doc) {
+      if (!all) a->Visit(Nested<NoKeys>{key, &unused_, doc, false});
+    };
     if (law == "coulomb" || all)
       a->Visit(Quantity{"mu", &mu, kUnit, 0.0, 10.0, "law coulomb: sliding friction coefficient"});
+    else
+      other("mu", "only with law: coulomb");
     if (law == "hybrid" || all) {
       a->Visit(Quantity{"mu_s", &mu_s, kUnit, 0.0, 10.0,
                         "law hybrid: static (peak) coefficient μ_s = μ(0)"});
       a->Visit(Quantity{"mu_k", &mu_k, kUnit, 1e-6, 10.0, "law hybrid: kinetic coefficient μ_k"});
       a->Visit(Quantity{"varsigma_s_per_rad", &varsigma, kUnit, 0.0, 1000.0,
                         "law hybrid: Stribeck decay ς"});
+    } else {
+      other("mu_s", "only with law: hybrid");
+      other("mu_k", "only with law: hybrid");
+      other("varsigma_s_per_rad", "only with law: hybrid");
     }
     if (law == "table" || all) {
-      a->Visit(Series{"w_rad_s", &table_w, kUnit, 0.0, 1e6,
-                      "law table: |slip| axis, strictly increasing from 0"});
-      a->Visit(Series{"mu", &table_mu, kUnit, 0.0, 10.0,
-                      "law table: friction coefficient at each w_rad_s"});
+      a->Visit(Series{"table_w_rad_s", &table_w, kUnit, 0.0, 1e6,
+                      "law table: |slip| axis, strictly increasing from 0 (MSL's mu_pos[:, 1])"});
+      a->Visit(Series{"table_mu", &table_mu, kUnit, 0.0, 10.0,
+                      "law table: friction coefficient at each table_w_rad_s (mu_pos[:, 2])"});
+    } else {
+      other("table_w_rad_s", "only with law: table");
+      other("table_mu", "only with law: table");
     }
     if (law != "hybrid" || all)
       a->Visit(Quantity{"peak", &peak, kUnit, 1.0, 100.0,
                         "law coulomb or table: static capacity = peak · μ(0) (MSL's peak)",
                         false});
+    else
+      other("peak", "only with law: coulomb or table (hybrid: the capacity is mu_s)");
   }
   void Validate(const std::string& where) const;
 
@@ -199,6 +258,9 @@ struct FrictionLawSpec {
   double Mu0() const;
   // The static capacity factor: peak · μ(0) (hybrid: μ_s).
   double StaticMu() const { return law == "hybrid" ? mu_s : peak * Mu0(); }
+
+ private:
+  NoKeys unused_;
 };
 
 struct DrivelineClutch {

@@ -32,17 +32,17 @@ driveline:
       a: J2
       b: J1
       fn: {kind: sine, amplitude_N: 20, f_Hz: 0.2, phase_rad: 1.5707963267948966}
-      friction: {law: table, w_rad_s: [0], mu: [0.5], peak: 1.1}
+      friction: {law: table, table_w_rad_s: [0], table_mu: [0.5], peak: 1.1}
     - name: clutch2
       a: J3
       b: J2
       fn: {kind: step, height_N: 20, start_time_s: 0.4}
-      friction: {law: table, w_rad_s: [0], mu: [0.5], peak: 1.1}
+      friction: {law: table, table_w_rad_s: [0], table_mu: [0.5], peak: 1.1}
     - name: clutch3
       a: J4
       b: J3
       fn: {kind: step, height_N: 20, start_time_s: 0.9}
-      friction: {law: table, w_rad_s: [0], mu: [0.5], peak: 1.1}
+      friction: {law: table, table_w_rad_s: [0], table_mu: [0.5], peak: 1.1}
   torques:
     - member: J1
       torque: {kind: sine, amplitude_Nm: 10, f_Hz: 5}

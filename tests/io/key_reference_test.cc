@@ -127,7 +127,7 @@ TEST(KeyReference, ScenarioReferenceCoversEveryParameterOfTheShippedScenarios) {
   for (const KeyRow& r : ListKeys<Scenario>()) keys.push_back(r.key);
   const std::regex index(R"(\[[0-9]+\])");
   for (const char* file : {"a_upshift_1_2_slope_a.yaml", "c_upshift_1_2_hydraulic.yaml",
-                           "f_bench_slope_a.yaml"}) {
+                           "f_bench_slope_a.yaml", "coupled_clutches.yaml"}) {
     Scenario sc;
     LoadScenarioFile(std::string(WEDGESHIFT_SOURCE_DIR) + "/data/scenarios/" + file, &sc);
     for (const std::string& path : ListParameters(&sc, false)) {
