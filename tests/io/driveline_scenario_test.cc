@@ -53,6 +53,38 @@ TEST(DrivelineScenario, CoupledClutchesFileHoldsMslParameters) {
   EXPECT_NEAR(out.result.MetricValue("driveline.energy_balance_residual_J"), 0.0, 1e-5);
 }
 
+// The docs' sketch of a two-speed EV gearbox (tests/data/driveline/two_speed_sketch.yaml):
+// gears, a planetary set, a shaft and a brake from YAML. 1st: ω_motor = (1 + K) ω_carrier;
+// the shift hands over from B1 to C2 (C2 engages slipping, B1 breaks away and goes free,
+// C2 locks); 2nd: 1 : 1. The energy balance closes.
+TEST(DrivelineScenario, TwoSpeedSketchShiftsFromFirstToSecond) {
+  Scenario sc;
+  LoadScenarioFile(std::string(WEDGESHIFT_SOURCE_DIR) + "/tests/data/driveline/two_speed_sketch.yaml",
+                   &sc);
+  const SimulateOutcome out = Simulate(sc);
+  ASSERT_TRUE(out.ok()) << out.error;
+  const Trajectory& tr = out.result.trajectory;
+  auto at = [&](const char* col, double t) {
+    for (const auto& r : tr.rows)
+      if (std::abs(r[0] - t) < 1e-9) return r[tr.Column(col)];
+    return std::nan("");
+  };
+  EXPECT_NEAR(at("motor_w_rad_s", 0.1), 3.0 * at("carrier_w_rad_s", 0.1), 1e-8);
+  EXPECT_NEAR(at("ring_w_rad_s", 0.1), 0.0, 1e-9);
+  EXPECT_NEAR(at("motor_w_rad_s", 0.6), at("carrier_w_rad_s", 0.6), 1e-8);
+  EXPECT_NEAR(at("ring_w_rad_s", 0.6), at("carrier_w_rad_s", 0.6), 1e-8);
+  const std::vector<ModelEvent>& ev = out.result.events;
+  ASSERT_EQ(ev.size(), 4u);
+  EXPECT_EQ(ev[0].actuator + " " + ev[0].what, "C2 engage forward");
+  EXPECT_EQ(ev[1].actuator + " " + ev[1].what.substr(0, 10), "B1 break-away");
+  EXPECT_EQ(ev[2].actuator + " " + ev[2].what, "B1 free");
+  EXPECT_EQ(ev[3].actuator + " " + ev[3].what, "C2 lock");
+  EXPECT_NEAR(ev[2].time_s, 0.3, 1e-9);  // where B1's force ramp reaches 0
+  const double work = out.result.MetricValue("driveline.external_work_J");
+  EXPECT_NEAR(out.result.MetricValue("driveline.energy_balance_residual_J"), 0.0,
+              1e-7 * (std::abs(work) + out.result.MetricValue("driveline.friction_work_J")));
+}
+
 std::string LoadError(const std::string& text) {
   Scenario sc;
   try {
