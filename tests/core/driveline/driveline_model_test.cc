@@ -256,6 +256,26 @@ TEST(DrivelineModel, SimultaneousResolutionReleasesTheWorstFirst) {
   EXPECT_NEAR(T[1], 1.5, 1e-12);
 }
 
+// Two identical two-inertia systems side by side (the analytic case above twice): both slip
+// roots fire at the same CVODE root, and both clutches lock at that one instant.
+TEST(DrivelineModel, TwoLocksAtOneRoot) {
+  DrivelineConfig d;
+  d.members = {{"A", 1.0, 10.0, 0.0}, {"B", 2.0, 0.0, 0.0}, {"C", 1.0, 10.0, 0.0},
+               {"D", 2.0, 0.0, 0.0}};
+  d.clutches = {Clutch("ab", "A", "B", 20.0, 0.5, 1.1), Clutch("cd", "C", "D", 20.0, 0.5, 1.1)};
+  d.torques = {{"A", TorqueSignal::Constant(3.0)}, {"C", TorqueSignal::Constant(3.0)}};
+  const SimulateOutcome out = Simulate(DrivelineScenario(d, 1.0));
+  ASSERT_TRUE(out.ok()) << out.error;
+  ASSERT_EQ(out.result.events.size(), 2u);
+  EXPECT_EQ(out.result.events[0].what, "lock");
+  EXPECT_EQ(out.result.events[1].what, "lock");
+  EXPECT_EQ(out.result.events[0].time_s, out.result.events[1].time_s);
+  EXPECT_NEAR(out.result.events[0].time_s, 10.0 / 12.0, 1e-9);
+  EXPECT_EQ(out.result.stats.events, 1);  // one root return for both
+  EXPECT_EQ(At(out.result, "ab_mode", 0.9), DrivelineModel::kStuck);
+  EXPECT_EQ(At(out.result, "cd_mode", 0.9), DrivelineModel::kStuck);
+}
+
 TEST(DrivelineSpec, ErrorsNameTheKey) {
   DrivelineConfig d;
   d.members = {{"J1", 1.0, 0.0, 0.0}, {"J2", 1.0, 0.0, 0.0}};
