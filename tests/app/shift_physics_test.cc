@@ -92,6 +92,40 @@ TEST(ShiftPhysics, BreakAwayIsTorqueContinuous) {
   EXPECT_GE(checked, 1);
 }
 
+// A break-away starts the slip with zero slip rate (μ(0±) = ±μ_s: torque-continuous), so the
+// slip right after it is zero up to rounding. The restart's direction safety net once followed
+// that rounding's sign: it flipped the slip direction at random, the friction pushed the wrong
+// way and a spurious "slip reverses" or "sticks" of the same clutch followed at the same
+// instant (and the plain and sensitivity runs took different event paths: 19 vs 21 events).
+// No break-away of the shipped shifts is followed within 1 ms by another switch of its clutch,
+// at the default and at tight tolerances.
+TEST(ShiftPhysics, BreakAwayIsNotFollowedByASpuriousSwitch) {
+  for (const std::string stem : {"a_shift_only_1_2", "a_upshift_1_2_slope_a", "d_downshift_2_1_slope_a",
+                                 "e_upshift_5_6_slope_b"}) {
+    for (const bool tight : {false, true}) {
+      Overrides o;
+      if (tight) {
+        o.Set("solver.rtol", 1e-10);
+        o.Set("solver.atol", 1e-12);
+      }
+      const SimulateOutcome r = RunScenario(stem, o);
+      const std::vector<ModelEvent>& ev = r.result.events;
+      int breakaways = 0;
+      for (std::size_t i = 0; i < ev.size(); ++i) {
+        if (ev[i].what != "breaks away") continue;
+        ++breakaways;
+        for (std::size_t j = i + 1; j < ev.size() && ev[j].time_s <= ev[i].time_s + 1e-3; ++j)
+          EXPECT_FALSE(ev[j].actuator == ev[i].actuator &&
+                       (ev[j].what == "slip reverses" || ev[j].what == "sticks"))
+              << stem << (tight ? " (rtol 1e-10)" : "") << ": " << ev[i].actuator
+              << " breaks away at " << ev[i].time_s << " s, then " << ev[j].what << " at "
+              << ev[j].time_s << " s";
+      }
+      EXPECT_GE(breakaways, 1) << stem;
+    }
+  }
+}
+
 // Issue 20 §4: the shift metrics of (a), (c), (d), (e) agree at 1 kHz and 20 kHz output to
 // 0.5 % (a metric near zero: to 0.5 % of the larger of its two values or 1e-6 absolute).
 // NOT YET for the extremes that sit on an event (issue 20 §4 unfinished, listed here so the
