@@ -146,6 +146,16 @@ std::string StatusName(Ipopt::ApplicationReturnStatus s) {
 std::string RunIpopt(Tracker* t, const std::vector<double>& y0, const OptimOptions& o,
                      std::size_t* iterations, std::string* checker_output,
                      const std::vector<double>* ylo, const std::vector<double>* yhi) {
+  // MUMPS (Ipopt's only linear solver here) keeps Fortran state and a global table of its
+  // instances and is not thread-safe: one Ipopt application per process at a time, from its
+  // creation to its destruction (the lock outlives `app`, declared after it). A lock around
+  // OptimizeTNLP alone left the MUMPS instance's termination (in ~IpoptApplication) to race
+  // with another thread's initialisation: the all-shifts batch aborted with "Instance Error 1
+  // in DMUMPS_F77 ... MPI_ABORT called" on an idle machine. A batch of Ipopt problems waits
+  // here; each run still evaluates its finite-difference points in parallel. The one
+  // deliberate static of optim/.
+  static std::mutex ipopt_mutex;
+  std::lock_guard<std::mutex> lock(ipopt_mutex);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", o.derivative_test ? 5 : 0);
   app->Options()->SetStringValue("sb", "yes");  // no banner
@@ -192,11 +202,6 @@ std::string RunIpopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
     app->Jnlst()->AddJournal(j);
   }
   Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(t, y0, ylo ? *ylo : t->ylo(), yhi ? *yhi : t->yhi());
-  // MUMPS (Ipopt's only linear solver here) keeps Fortran state and is not thread-safe: one
-  // Ipopt run at a time per process (a batch of Ipopt problems waits here; each run still
-  // evaluates its finite-difference points in parallel). The one deliberate static of optim/.
-  static std::mutex ipopt_mutex;
-  std::lock_guard<std::mutex> lock(ipopt_mutex);
   const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp));
   *iterations = nlp->iterations();
   if (checker_output) *checker_output = checker.str();
