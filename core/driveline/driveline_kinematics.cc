@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include "core/common/error.h"
+#include "core/common/null_space.h"
 
 namespace wedgeshift {
 namespace {
@@ -12,18 +13,6 @@ constexpr double kRankTol = 1e-10;
 
 int Index(const DrivelineConfig& c, const std::string& name) {
   return c.MemberIndex(name, "driveline");
-}
-
-// Orthonormal basis of null(A) (n × (n − rank)); rank in *rank.
-Eigen::MatrixXd NullSpace(const Eigen::MatrixXd& A, int n, int* rank) {
-  if (A.rows() == 0) {
-    *rank = 0;
-    return Eigen::MatrixXd::Identity(n, n);
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-  svd.setThreshold(kRankTol);
-  *rank = static_cast<int>(svd.rank());
-  return svd.matrixV().rightCols(n - *rank);
 }
 
 // Moore–Penrose pseudo-inverse by complete orthogonal decomposition (least-norm solutions).

@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "core/common/interp.h"
+#include "core/common/null_space.h"
 #include "core/common/parameter_path.h"
 #include "core/driveline/driveline_kinematics.h"
 
@@ -153,12 +154,7 @@ void DrivelineConfig::Validate(const std::string& where) const {
   // Every motion the gears leave must have inertia: then every stuck subset has too.
   const Eigen::MatrixXd A = GearRows(*this);
   const int n = static_cast<int>(members.size());
-  Eigen::MatrixXd G = Eigen::MatrixXd::Identity(n, n);
-  if (A.rows() > 0) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-    svd.setThreshold(1e-10);
-    G = svd.matrixV().rightCols(n - svd.rank());
-  }
+  const Eigen::MatrixXd G = NullSpace(A, n);
   Eigen::VectorXd J(n), w0(n);
   for (int i = 0; i < n; ++i) {
     J(i) = members[i].J;

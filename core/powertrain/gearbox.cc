@@ -1,5 +1,6 @@
 #include "core/powertrain/gearbox.h"
 
+#include "core/common/null_space.h"
 #include "core/common/parameter_path.h"
 
 #include <algorithm>
@@ -122,18 +123,6 @@ Eigen::MatrixXd ConstraintMatrix(const GearboxSpec& spec, const std::vector<int>
     ++r;
   }
   return A;
-}
-
-// Orthonormal basis of the null space of A (n × dof).
-Eigen::MatrixXd NullSpace(const Eigen::MatrixXd& A, int n) {
-  if (A.rows() == 0) return Eigen::MatrixXd::Identity(n, n);
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-  const Eigen::VectorXd& sv = svd.singularValues();
-  const double tol = kRankTol * std::max(1.0, sv.size() > 0 ? sv(0) : 0.0);
-  int rank = 0;
-  for (int i = 0; i < sv.size(); ++i)
-    if (sv(i) > tol) ++rank;
-  return svd.matrixV().rightCols(n - rank);
 }
 
 void Snap(Eigen::MatrixXd* M) {
