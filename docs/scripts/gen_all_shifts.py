@@ -74,15 +74,18 @@ class Tool:
     def __init__(self, exe):
         self.exe = exe
 
-    def run(self, *args):
+    def run(self, *args, tolerate=lambda stderr: False):
+        """The tool's stdout and whether it failed; a failure stops the script unless
+        tolerate(stderr) accepts it."""
         p = subprocess.run([self.exe, *args], cwd=ROOT, capture_output=True, text=True)
-        if p.returncode != 0:
+        failed = p.returncode != 0
+        if failed and not tolerate(p.stderr):
             sys.exit(f"gen_all_shifts: {' '.join(args)}: {p.stderr.strip()}")
-        return p.stdout
+        return p.stdout, failed
 
     def gears(self, gearbox):
         """{gear: {'ratio': r, 'slip': {clutch: per input speed}, 'torque': {clutch: per T_in}}}"""
-        lines = self.run("gears", gearbox).splitlines()
+        lines = self.run("gears", gearbox)[0].splitlines()
         head = next(l for l in lines if l.startswith("gear "))
         clutches = head.split(":")[1].split("locked")[0].split()
         out = {}
@@ -103,11 +106,8 @@ class Tool:
         """The run's metrics.json. With allow_cut, a run refused only because its shift-metric
         window does not fit in t_end_s (a shift longer than the family's limit: issue 20 §6)
         returns its partial metrics with window_cut = 1 instead of stopping the script."""
-        args = ["simulate", scenario_path, "--out", out_dir]
-        p = subprocess.run([self.exe, *args], cwd=ROOT, capture_output=True, text=True)
-        cut = p.returncode != 0 and "cuts the shift-metric window" in p.stderr
-        if p.returncode != 0 and not (allow_cut and cut):
-            sys.exit(f"gen_all_shifts: {' '.join(args)}: {p.stderr.strip()}")
+        _, cut = self.run("simulate", scenario_path, "--out", out_dir,
+                          tolerate=lambda err: allow_cut and "cuts the shift-metric window" in err)
         with open(os.path.join(out_dir, "metrics.json")) as f:
             metrics = json.load(f)
         metrics["window_cut"] = 1.0 if cut else 0.0

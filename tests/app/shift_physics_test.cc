@@ -11,21 +11,13 @@
 #include "io/overrides.h"
 #include "io/scenario_file.h"
 #include "core/sim/simulate.h"
+#include "tests/app/test_support/shipped_scenario.h"
 
 namespace wedgeshift {
 namespace {
 
-const std::string kScenarios = std::string(WEDGESHIFT_SOURCE_DIR) + "/data/scenarios/";
-
-SimulateOutcome RunScenario(const std::string& stem, const Overrides& o = {}) {
-  Scenario sc;
-  LoadScenarioFile(kScenarios + stem + ".yaml", &sc, o);
-  SimulateOutcome r = Simulate(sc);
-  EXPECT_TRUE(r.ok()) << stem << ": " << r.error;
-  return r;
-}
-
-double M(const SimulateOutcome& r, const std::string& key) { return r.result.MetricValue(key); }
+using shipped_scenario::M;
+using shipped_scenario::RunScenario;
 
 bool Has(const Trajectory& tr, const std::string& c) {
   return std::find(tr.columns.begin(), tr.columns.end(), c) != tr.columns.end();
