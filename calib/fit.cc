@@ -20,6 +20,7 @@
 #include "calib/exact_jacobian.h"
 #include "core/common/parallel_for.h"
 #include "calib/multistart.h"
+#include "core/common/eigen.h"
 #include "core/common/parameter_path.h"
 
 namespace wedgeshift {
@@ -499,7 +500,6 @@ std::vector<FitLogJacobian> JacobianSources(const PreparedFit& fit, const std::s
   }
   return out;
 }
-
 
 // Weighted JᵀJ (no loss) of the scaled solver variables at the cache's current point, whose
 // Jacobians must be filled (SimulationCache::EnsureJacobians).

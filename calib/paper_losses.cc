@@ -1,4 +1,5 @@
 #include "calib/paper_losses.h"
+#include "core/common/eigen.h"
 
 #include <cmath>
 #include <thread>

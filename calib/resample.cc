@@ -1,4 +1,5 @@
 #include "calib/resample.h"
+#include "core/common/eigen.h"
 
 #include <algorithm>
 #include <cmath>

@@ -42,7 +42,7 @@ if(WEDGESHIFT_SANITIZE)
   # while its inlined destructor called handmade_aligned_free -> "bad-free" under ASan. Eigen
   # allocates through malloc in every translation unit once this is set; ASan's malloc returns
   # 16-byte-aligned blocks on x86-64, and the ASan build keeps Eigen's assertions on, which
-  # check that for every allocation (Memory.h, aligned_malloc). calib/ceres_eigen_abi.cc checks
+  # check that for every allocation (Memory.h, aligned_malloc). core/common/eigen.h checks
   # the configuration at compile time.
   if(WEDGESHIFT_SANITIZE MATCHES "address")
     add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)

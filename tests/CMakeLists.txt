@@ -65,7 +65,10 @@ endif()
 file(GLOB_RECURSE STUDIES_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*_test.cc)
 add_executable(studies_tests ${STUDIES_TESTS})
 target_link_libraries(studies_tests PRIVATE wedgeshift_studies_nested GTest::gtest_main)
-if(WEDGESHIFT_HAVE_MPI)
+# The tests' MPI runs (mpiexec -np 2) need MPI, and a build without sanitizers: OpenMPI is not
+# built with them, its own allocations and threads give LeakSanitizer and TSan reports. With
+# no mpiexec the tests skip their MPI part and run the rest (threads, resume, outputs).
+if(WEDGESHIFT_HAVE_MPI AND NOT WEDGESHIFT_SANITIZE)
   set(STUDIES_MPIEXEC "${MPIEXEC_EXECUTABLE}")
 else()
   set(STUDIES_MPIEXEC "")
@@ -114,13 +117,35 @@ target_compile_definitions(design_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT
                                                 WEDGESHIFT_MPIEXEC="${STUDIES_MPIEXEC}")
 add_dependencies(design_tests wedgeshift)
 gtest_discover_tests(design_tests DISCOVERY_TIMEOUT 60)
-# The tests that run simulations on several threads at once, alone, for the ThreadSanitizer
-# run of .ci/sanitize (which builds only this target: TSan rebuilds the libraries, and the
-# rest of the suite does not need it). Add a file here when it gains such a test.
+# The tests of every multi-threaded path, alone, for the ThreadSanitizer run of .ci/sanitize
+# (which builds only this target and the tool: TSan rebuilds the libraries, and the rest of the
+# suite does not need it). .ci/sanitize's TSAN_TESTS picks the tests that use threads:
+#   core/app   ShiftScenarios.ConcurrentRunsShareNothing (simulations on 8 threads)
+#   optim      ShiftProblem.TwoThreadsEqualOne (the optimiser's parallel points and stencils),
+#              AllShiftsBatch.OneDcm... (`optimise` batch, --jobs 2, through the TSan tool)
+#   calib      ExactJacobian.* and Fit.Multistart... (fit residuals and Jacobians, 2 threads)
+#   studies    StudyCli.JobsOneAndTwo... (`study --jobs 2`, through the TSan tool)
+#   design     ToyDesign.SampledBatchOnThreads... (in process) and DesignBatchCli.Threads...
+#              (`design --jobs 2`, through the TSan tool)
+# MPI is left out (WEDGESHIFT_MPIEXEC empty: those tests skip their MPI part): OpenMPI is not
+# built with TSan and its own threads give false reports. Add a file here when a new threaded
+# path gains a test.
 if(WEDGESHIFT_SANITIZE STREQUAL "thread")
-  add_executable(concurrency_tests ${CMAKE_CURRENT_SOURCE_DIR}/app/shift_scenarios_test.cc)
-  target_link_libraries(concurrency_tests PRIVATE wedgeshift_io GTest::gtest_main)
-  target_compile_definitions(concurrency_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_executable(concurrency_tests
+    ${CMAKE_CURRENT_SOURCE_DIR}/app/shift_scenarios_test.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/optim/shift_problem_test.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/optim/all_shifts_batch_test.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/calib/exact_jacobian_test.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/calib/fit_test.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/studies/study_cli_test.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/design/toy_design_test.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/design/design_batch_cli_test.cc)
+  target_link_libraries(concurrency_tests PRIVATE wedgeshift_design wedgeshift_calib
+                                                  wedgeshift_studies_nested GTest::gtest_main)
+  target_compile_definitions(concurrency_tests PRIVATE WEDGESHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                       WEDGESHIFT_CLI="$<TARGET_FILE:wedgeshift>"
+                                                       WEDGESHIFT_MPIEXEC="")
+  add_dependencies(concurrency_tests wedgeshift)
   gtest_discover_tests(concurrency_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "tsan:")
 endif()
 

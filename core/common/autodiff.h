@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "core/common/eigen.h"
+
 namespace wedgeshift {
 
 inline constexpr int kMaxStates = 40;

@@ -1,3 +1,4 @@
+#include "core/common/eigen.h"
 #include "core/common/null_space.h"
 
 #include <algorithm>

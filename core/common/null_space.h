@@ -4,6 +4,8 @@
 // from it.
 #include <Eigen/Dense>
 
+#include "core/common/eigen.h"
+
 namespace wedgeshift {
 
 // Orthonormal basis of null(A) for A with n columns (n × (n − rank)); the identity when A has

@@ -1,3 +1,4 @@
+#include "core/common/eigen.h"
 #include "core/driveline/driveline_kinematics.h"
 
 #include <Eigen/Dense>

@@ -17,8 +17,7 @@
 // stuck set is never an error.
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "core/common/eigen.h"
 #include "core/driveline/driveline_spec.h"
 
 namespace wedgeshift {

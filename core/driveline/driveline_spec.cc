@@ -1,3 +1,4 @@
+#include "core/common/eigen.h"
 #include "core/driveline/driveline_spec.h"
 
 #include <cmath>

@@ -8,8 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "core/common/eigen.h"
 #include "core/common/error.h"
 #include "core/common/field.h"
 

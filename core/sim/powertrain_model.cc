@@ -13,6 +13,7 @@
 
 #include "core/clutch/friction.h"
 #include "core/common/autodiff.h"
+#include "core/common/eigen.h"
 #include "core/common/error.h"
 #include "core/powertrain/engine.h"
 #include "core/powertrain/torque_converter.h"

@@ -30,8 +30,7 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "core/common/eigen.h"
 #include "core/powertrain/gearbox.h"
 #include "core/shift/shift_sequencer.h"
 #include "core/shift/shift_timeline.h"

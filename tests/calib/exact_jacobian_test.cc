@@ -14,6 +14,7 @@
 #include "calib/fit.h"
 #include "calib/fit_model.h"
 #include "calib/fit_problem.h"
+#include "core/common/eigen.h"
 
 namespace wedgeshift {
 namespace {

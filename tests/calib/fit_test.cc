@@ -18,6 +18,7 @@
 #include "core/common/error.h"
 #include "io/report_charts.h"
 #include "tests/app/test_support/chromium.h"
+#include "tests/app/test_support/sanitized_build.h"
 
 namespace wedgeshift {
 namespace {
@@ -163,6 +164,7 @@ TEST(Fit, MultistartRecordsEveryStartAndKeepsTheBest) {
 }
 
 TEST(Fit, IntervalCoverageOverTwentyNoiseSeeds) {
+  WEDGESHIFT_RATE_TEST_RELEASE_ONLY("Fit.RecoversTheTruthInsideItsIntervals");
   int k_in = 0, s_in = 0;
   const int seeds = 20;
   for (int seed = 1; seed <= seeds; ++seed) {

@@ -24,6 +24,7 @@
 #include "calib/resample.h"
 #include "core/common/error.h"
 #include "core/sim/simulate.h"
+#include "tests/app/test_support/sanitized_build.h"
 
 namespace wedgeshift {
 namespace {
@@ -195,6 +196,7 @@ TenStarts RunTenStarts(bool consistent) {
 }
 
 TEST(RoughStart, TenSeededRandomStartsThirtyToFiftyPercentOff) {
+  WEDGESHIFT_RATE_TEST_RELEASE_ONLY("RoughStart.ShippedProblemHoldsMuSAndFindsTheTruth");
   const TenStarts t = RunTenStarts(false);
   EXPECT_GE(t.good, 9);
   EXPECT_EQ(t.held, 10);
@@ -206,6 +208,7 @@ TEST(RoughStart, TenSeededRandomStartsThirtyToFiftyPercentOff) {
 // the block fast enough for the slip to pass zero, so μ_s is seen at the start and never
 // vanishes (not held). `multistart: 4` solves it (CONVERGED, μ_s held, 7.5 s wall).
 TEST(RoughStart, TenSeededRandomStartsWithAConsistentMuSGuess) {
+  WEDGESHIFT_RATE_TEST_RELEASE_ONLY("RoughStart.MultistartStartsRunTheContinuationToo");
   const TenStarts t = RunTenStarts(true);
   EXPECT_GE(t.good, 9);
   EXPECT_GE(t.held, 9);

@@ -81,7 +81,7 @@ TEST_F(DesignBatchCli, ThreadsAndMpiRanksGiveTheSameDesigns) {
   EXPECT_GE(s["designs_evaluated_this_run"].get<int>(), 7) << s.dump();
   ASSERT_EQ(RunCli("design " + Quote(kProblem) + " --out " + Quote(Dir("j2")) + " --jobs 2", &log), 0) << log;
   ExpectSameOutputs(Dir("j1"), Dir("j2"));
-  if (kMpiexec.empty()) GTEST_SKIP() << "built without MPI";
+  if (kMpiexec.empty()) GTEST_SKIP() << "no mpiexec for this build (built without MPI, or a sanitizer build)";
   ASSERT_EQ(RunCli("design " + Quote(kProblem) + " --out " + Quote(Dir("mpi")), &log,
                    "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + Quote(kMpiexec) +
                        " --oversubscribe -np 2 "),

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The order check (.ci/layering) must fail on a planted upward include and a planted upward
-link, and pass on the same copy without them: a check that cannot fail is no check."""
+link, and pass on the same copy without them: a check that cannot fail is no check. Also a
+planted Eigen or Ceres include without core/common/eigen.h, in a library and in a test."""
 import os
 import shutil
 import subprocess
@@ -9,7 +10,7 @@ import tempfile
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 CHECK = os.path.join(ROOT, ".ci", "layering")
-FOLDERS = ["core", "io", "optim", "calib", "studies", "design", "app", "python"]
+FOLDERS = ["core", "io", "optim", "calib", "studies", "design", "app", "python", "tests"]
 
 
 def run(root):
@@ -42,6 +43,17 @@ def main():
             f.write("\ntarget_link_libraries(wedgeshift_io PRIVATE wedgeshift_studies)\n")
         code, out = run(tmp)
         assert code == 1 and "wedgeshift_io (io/) links wedgeshift_studies" in out, out
+        shutil.copy(os.path.join(ROOT, "io", "CMakeLists.txt"), os.path.join(tmp, "io", "CMakeLists.txt"))
+        # Eigen (or Ceres) without the configuration guard, in a library and in a test.
+        for rel in (os.path.join("studies", "planted.cc"), os.path.join("tests", "planted_test.cc")):
+            with open(os.path.join(tmp, rel), "w") as f:
+                f.write("#include <ceres/ceres.h>\n" if rel.startswith("tests") else
+                        "#include <Eigen/Dense>\n")
+            code, out = run(tmp)
+            assert code == 1 and rel in out and "core/common/eigen.h" in out, out
+            os.remove(os.path.join(tmp, rel))
+        code, out = run(tmp)
+        assert code == 0, "the restored copy should pass:\n" + out
     print("layering: the check fails on planted upward includes and links")
 
 

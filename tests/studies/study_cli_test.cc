@@ -124,7 +124,7 @@ TEST_F(StudyCli, JobsOneAndTwoGiveBitIdenticalResults) {
 }
 
 TEST_F(StudyCli, TwoMpiRanksGiveTheSameResultsAsOneJob) {
-  if (kMpiexec.empty()) GTEST_SKIP() << "built without MPI";
+  if (kMpiexec.empty()) GTEST_SKIP() << "no mpiexec for this build (built without MPI, or a sanitizer build)";
   WriteText(dir_ / "s.yaml", StudyText(24));
   const CliRun a = Run("study s.yaml --out j1 --jobs 1");
   ASSERT_EQ(a.code, 0) << a.err;

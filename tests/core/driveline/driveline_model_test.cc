@@ -1,6 +1,7 @@
 // The generic driveline (issue 25): analytic lock and break-away times, the energy balance,
 // the null-space DOF of stuck sets (an over-constrained one included) with its least-norm
 // reactions, and the errors a user can meet.
+#include "core/common/eigen.h"
 #include "core/driveline/driveline_model.h"
 
 #include <cmath>

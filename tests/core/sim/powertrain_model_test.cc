@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
 
 #include "core/clutch/friction.h"
+#include "core/common/eigen.h"
 #include "core/common/error.h"
 #include "core/powertrain/torque_converter.h"
 #include "core/powertrain/vehicle.h"
