@@ -28,9 +28,11 @@
 // feasible point evaluated in any stage (the Tracker's).
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 
+#include "core/common/parallel_for.h"
 #include "core/common/samplers.h"
 #include "core/common/parameter_path.h"
 #include "optim/solver_internal.h"
@@ -73,6 +75,79 @@ double UnitDistance(const Tracker& t, const std::vector<double>& a, const std::v
     s += d * d;
   }
   return std::sqrt(s / static_cast<double>(t.n()));
+}
+
+struct BasinOutcome {
+  std::vector<StageResult> stages;  // local, ipopt
+  std::size_t iterations = 0;
+};
+
+// Stages 2 and 3 of one basin from ys, on the basin's own tracker `t` (budget from 0).
+BasinOutcome PolishBasin(Tracker* t, const std::vector<double>& ys, std::size_t b,
+                         const OptimOptions& o) {
+  BasinOutcome out;
+  const std::size_t n = t->n();
+  const bool ipopt_possible = o.gradients == "exact" && t->exact();
+  const std::string local = o.auto_local.empty() ? kAutoLocal : o.auto_local;
+  t->set_start(b);
+  const std::size_t basin_end = t->spent() + o.max_evaluations;
+  // 2. Local polish with the constraints.
+  t->set_budget(ipopt_possible
+                    ? t->spent() + static_cast<std::size_t>(kLocalShare * o.max_evaluations)
+                    : basin_end);
+  t->BeginStage();
+  std::size_t it = 0;
+  std::string s;
+  try {
+    s = RunNlopt(t, ys, o, local, &it);
+  } catch (const std::exception& e) {
+    s = std::string("failed: ") + e.what();
+  }
+  out.iterations += it;
+  const StageResult ls = t->EndStage("local", b, "nlopt:" + local, s);
+  out.stages.push_back(ls);
+
+  // 3. Ipopt with exact gradients, where the metrics are differentiable at the incumbent.
+  t->set_budget(std::min(basin_end,
+                         t->spent() + static_cast<std::size_t>(kIpoptShare * o.max_evaluations)));
+  t->BeginStage();
+  std::string is;
+  if (!ipopt_possible) {
+    is = o.gradients == "exact" ? "skipped: the problem has no exact gradients"
+                                : "skipped: gradients: finite_difference";
+  } else if (!ls.feasible || ls.x.empty()) {
+    is = "skipped: no feasible incumbent";
+  } else if (!t->budget_left()) {
+    is = "skipped: no budget left";
+  } else {
+    const std::vector<double> yi = t->ToY(ls.x);
+    std::vector<double> df, dg;
+    t->set_exact_only(true);
+    if (!t->Gradients(yi.data(), &df, &dg)) {
+      is = "skipped: not differentiable at the incumbent (" + t->last_gradient_reason() + ")";
+    } else {
+      std::vector<double> lo_y(n), hi_y(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double r = kTrust * (t->yhi()[i] - t->ylo()[i]);
+        lo_y[i] = std::max(t->ylo()[i], yi[i] - r);
+        hi_y[i] = std::min(t->yhi()[i], yi[i] + r);
+      }
+      std::size_t iit = 0;
+      OptimOptions io = o;
+      io.max_iterations = std::min(o.max_iterations, kIpoptIterations);
+      try {
+        is = RunIpopt(t, yi, io, &iit, nullptr, &lo_y, &hi_y);
+        if (!t->last_gradient_reason().empty())
+          is += " (handed over: " + t->last_gradient_reason() + ")";
+      } catch (const std::exception& e) {
+        is = std::string("failed: ") + e.what();
+      }
+      out.iterations += iit;
+    }
+    t->set_exact_only(false);
+  }
+  out.stages.push_back(t->EndStage("ipopt", b, "ipopt (exact gradients)", is));
+  return out;
 }
 
 }  // namespace
@@ -123,71 +198,55 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
     if (distinct) chosen.push_back(k);
   }
 
-  const bool ipopt_possible = o.gradients == "exact" && t->exact();
-  const std::string local = o.auto_local.empty() ? kAutoLocal : o.auto_local;
-  for (std::size_t b = 0; b < chosen.size(); ++b) {
-    const std::vector<double>& ys = cand[chosen[b]].y;
-    t->set_start(b);
-    const std::size_t basin_end = t->spent() + o.max_evaluations;
-    // 2. Local polish with the constraints.
-    t->set_budget(ipopt_possible ? t->spent() + static_cast<std::size_t>(kLocalShare * o.max_evaluations)
-                                 : basin_end);
-    t->BeginStage();
-    std::size_t it = 0;
-    std::string s;
-    OptimOptions lo = o;
-    lo.initial_step = o.initial_step;
-    try {
-      s = RunNlopt(t, ys, lo, local, &it);
-    } catch (const std::exception& e) {
-      s = std::string("failed: ") + e.what();
-    }
-    *iterations += it;
-    const StageResult ls = t->EndStage("local", b, "nlopt:" + local, s);
-    stages->push_back(ls);
-    status << "; local " << b << ": " << s;
-
-    // 3. Ipopt with exact gradients, where the metrics are differentiable at the incumbent.
-    t->set_budget(std::min(basin_end,
-                           t->spent() + static_cast<std::size_t>(kIpoptShare * o.max_evaluations)));
-    t->BeginStage();
-    std::string is;
-    if (!ipopt_possible) {
-      is = o.gradients == "exact" ? "skipped: the problem has no exact gradients"
-                                  : "skipped: gradients: finite_difference";
-    } else if (!ls.feasible || ls.x.empty()) {
-      is = "skipped: no feasible incumbent";
-    } else if (!t->budget_left()) {
-      is = "skipped: no budget left";
-    } else {
-      const std::vector<double> yi = t->ToY(ls.x);
-      std::vector<double> df, dg;
-      t->set_exact_only(true);
-      if (!t->Gradients(yi.data(), &df, &dg)) {
-        is = "skipped: not differentiable at the incumbent (" + t->last_gradient_reason() + ")";
-      } else {
-        std::vector<double> lo_y(n), hi_y(n);
-        for (std::size_t i = 0; i < n; ++i) {
-          const double r = kTrust * (t->yhi()[i] - t->ylo()[i]);
-          lo_y[i] = std::max(t->ylo()[i], yi[i] - r);
-          hi_y[i] = std::min(t->yhi()[i], yi[i] + r);
+  // 2 and 3 per basin, the basins in parallel: each on its own forked Tracker (its budget,
+  // stages and history; the problem's slots leased per call), as many at once as the problem
+  // takes callers (ShiftProblem: its `jobs` slots), absorbed in basin order. A basin's path
+  // depends only on its start and the values, so the result, the counts and history.csv are
+  // the sequential run's for any thread count.
+  const std::size_t nb = chosen.size();
+  std::vector<Tracker> bt;
+  bt.reserve(nb);
+  struct Live {
+    std::mutex m;
+    std::vector<HistoryRow> last;
+  } live;
+  live.last.resize(nb);
+  const std::size_t base_e = t->evaluations(), base_g = t->exact_gradient_count(),
+                    base_fb = t->fd_fallback_count();
+  for (std::size_t b = 0; b < nb; ++b) {
+    ProgressFn forward;
+    if (t->progress())
+      forward = [t, &live, b, base_e, base_g, base_fb](const HistoryRow& h) {
+        // The progress line counts every basin's evaluations so far.
+        std::lock_guard<std::mutex> lock(live.m);
+        live.last[b] = h;
+        HistoryRow r = h;
+        r.evaluations = base_e;
+        r.exact_gradients = base_g;
+        r.fd_fallbacks = base_fb;
+        for (const HistoryRow& l : live.last) {
+          r.evaluations += l.evaluations;
+          r.exact_gradients += l.exact_gradients;
+          r.fd_fallbacks += l.fd_fallbacks;
+          if (!(r.best_feasible <= l.best_feasible) && !std::isnan(l.best_feasible))
+            r.best_feasible = l.best_feasible;
         }
-        std::size_t iit = 0;
-        OptimOptions io = o;
-        io.max_iterations = std::min(o.max_iterations, kIpoptIterations);
-        try {
-          is = RunIpopt(t, yi, io, &iit, nullptr, &lo_y, &hi_y);
-          if (!t->last_gradient_reason().empty())
-            is += " (handed over: " + t->last_gradient_reason() + ")";
-        } catch (const std::exception& e) {
-          is = std::string("failed: ") + e.what();
-        }
-        *iterations += iit;
-      }
-      t->set_exact_only(false);
+        t->progress()(r);
+      };
+    bt.push_back(t->Fork(forward));
+  }
+  std::vector<BasinOutcome> out(nb);
+  const std::size_t lanes = std::max<std::size_t>(1, std::min(nb, t->concurrency()));
+  ParallelFor(nb, lanes, [&](std::size_t b, std::size_t) {
+    out[b] = PolishBasin(&bt[b], cand[chosen[b]].y, b, o);
+  });
+  for (std::size_t b = 0; b < nb; ++b) {
+    t->Absorb(bt[b]);
+    *iterations += out[b].iterations;
+    for (const StageResult& st : out[b].stages) {
+      stages->push_back(st);
+      status << "; " << st.name << " " << b << ": " << st.status;
     }
-    stages->push_back(t->EndStage("ipopt", b, "ipopt (exact gradients)", is));
-    status << "; ipopt " << b << ": " << is;
   }
   return status.str();
 }

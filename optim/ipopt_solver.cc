@@ -22,10 +22,27 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
+// The Ipopt lock (RunIpopt) released while one of our callbacks runs: Ipopt is then not in
+// MUMPS on this thread (it waits for the callback), so another thread's Ipopt may run its
+// linear algebra meanwhile, while every call into Ipopt and MUMPS stays serialised. Without
+// this two of auto's basins (or two problems of a batch) waited for each other's whole Ipopt
+// stage, simulations included.
+class Unlocked {
+ public:
+  explicit Unlocked(std::unique_lock<std::mutex>* lock) : lock_(lock) { lock_->unlock(); }
+  ~Unlocked() { lock_->lock(); }
+  Unlocked(const Unlocked&) = delete;
+  Unlocked& operator=(const Unlocked&) = delete;
+
+ private:
+  std::unique_lock<std::mutex>* lock_;
+};
+
 class Tnlp : public Ipopt::TNLP {
  public:
-  Tnlp(Tracker* t, std::vector<double> y0, std::vector<double> lo, std::vector<double> hi)
-      : t_(t), y0_(std::move(y0)), lo_(std::move(lo)), hi_(std::move(hi)) {}
+  Tnlp(Tracker* t, std::vector<double> y0, std::vector<double> lo, std::vector<double> hi,
+       std::unique_lock<std::mutex>* lock)
+      : t_(t), y0_(std::move(y0)), lo_(std::move(lo)), hi_(std::move(hi)), lock_(lock) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -55,6 +72,7 @@ class Tnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& obj) override {
+    const Unlocked unlocked(lock_);
     if (!t_->budget_left()) return false;
     const PointValue& v = t_->Value(x);
     if (!v.ok) return false;  // Ipopt cuts the step back
@@ -62,11 +80,13 @@ class Tnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    const Unlocked unlocked(lock_);
     if (!Grad(x)) return false;
     for (Index i = 0; i < n; ++i) grad[i] = df_[i];
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    const Unlocked unlocked(lock_);
     // The budget holds here too: Ipopt's restoration phase evaluates only g (it had run past
     // max_evaluations, e.g. 136 evaluations for a cap of 80 on a toy problem).
     if (!t_->budget_left() && !t_->Known(x)) return false;
@@ -86,6 +106,7 @@ class Tnlp : public Ipopt::TNLP {
         }
       return true;
     }
+    const Unlocked unlocked(lock_);
     if (!Grad(x)) return false;
     for (Index k = 0; k < n * m; ++k) values[k] = dg_[k];
     return true;
@@ -93,6 +114,7 @@ class Tnlp : public Ipopt::TNLP {
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
                              Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    const Unlocked unlocked(lock_);  // Iterate() reports progress
     iterations_ = static_cast<std::size_t>(iter);
     if (!last_.empty()) t_->Iterate(last_.data(), iterations_);
     return t_->budget_left();  // false: stop (budget spent)
@@ -118,6 +140,7 @@ class Tnlp : public Ipopt::TNLP {
   std::vector<double> grad_at_, last_, df_, dg_;
   bool grad_ok_ = false;
   std::size_t iterations_ = 0;
+  std::unique_lock<std::mutex>* lock_;
 };
 
 std::string StatusName(Ipopt::ApplicationReturnStatus s) {
@@ -151,11 +174,11 @@ std::string RunIpopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
   // creation to its destruction (the lock outlives `app`, declared after it). A lock around
   // OptimizeTNLP alone left the MUMPS instance's termination (in ~IpoptApplication) to race
   // with another thread's initialisation: the all-shifts batch aborted with "Instance Error 1
-  // in DMUMPS_F77 ... MPI_ABORT called" on an idle machine. A batch of Ipopt problems waits
-  // here; each run still evaluates its finite-difference points in parallel. The one
-  // deliberate static of optim/.
+  // in DMUMPS_F77 ... MPI_ABORT called" on an idle machine. The callbacks release it while
+  // they evaluate (Unlocked), so concurrent Ipopt runs (a batch's problems, auto's basins)
+  // wait for each other only while Ipopt itself computes. The one deliberate static of optim/.
   static std::mutex ipopt_mutex;
-  std::lock_guard<std::mutex> lock(ipopt_mutex);
+  std::unique_lock<std::mutex> lock(ipopt_mutex);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", o.derivative_test ? 5 : 0);
   app->Options()->SetStringValue("sb", "yes");  // no banner
@@ -201,7 +224,7 @@ std::string RunIpopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
     j->SetAllPrintLevels(Ipopt::J_MOREDETAILED);
     app->Jnlst()->AddJournal(j);
   }
-  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(t, y0, ylo ? *ylo : t->ylo(), yhi ? *yhi : t->yhi());
+  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(t, y0, ylo ? *ylo : t->ylo(), yhi ? *yhi : t->yhi(), &lock);
   const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp));
   *iterations = nlp->iterations();
   if (checker_output) *checker_output = checker.str();

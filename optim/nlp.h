@@ -53,6 +53,10 @@ class NlpProblem {
   // Evaluates every point (in parallel where the problem can); results in input order.
   virtual std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) = 0;
   std::size_t num_constraints() const { return constraint_names().size(); }
+  // How many threads may call EvaluateMany / GradientMany at once (each then gets a share of
+  // the problem's workers): auto polishes that many basins in parallel. 1: calls must not
+  // overlap (the default; a problem with shared unguarded state).
+  virtual std::size_t concurrency() const { return 1; }
   // x projected onto the problem's simple constraints, so a start point (a space-filling
   // sample, a multi-start point, a user's initial value) is one the solvers accept: the
   // default clamps to the bounds; the shift problem also restores the knot order.

@@ -238,6 +238,7 @@ void ShiftProblem::Init(std::size_t jobs) {
     }
     slots_.push_back(std::move(s));
   }
+  slot_busy_.assign(slots_.size(), false);
 }
 
 ShiftProblem::~ShiftProblem() = default;
@@ -375,11 +376,42 @@ PointValue ShiftProblem::EvaluateIn(Slot* slot, const std::vector<double>& x) co
 
 void ShiftProblem::ForEachOnSlots(std::size_t count,
                                   const std::function<void(Slot*, std::size_t)>& f) const {
-  // Items 0..count-1 on one worker per slot (each slot owns its scenario copies), the calling
-  // thread being the first.
-  ParallelFor(count, slots_.size(), [&](std::size_t w, std::size_t worker) {
-    f(slots_[worker].get(), w);
-  });
+  // Items 0..count-1 on one worker per leased slot (each slot owns its scenario copies), the
+  // calling thread being the first. Several callers at once (auto's basins polished in
+  // parallel, concurrency()) each lease the slots free when they come, at least one (waiting
+  // for it), at most one per item: a slot is never used by two threads at once. Which slot
+  // runs a point does not change its value (every free variable is set before each run).
+  if (count == 0) return;
+  std::vector<std::size_t> leased;
+  {
+    std::unique_lock<std::mutex> lock(slots_mutex_);
+    slots_free_cv_.wait(lock, [&] {
+      for (bool busy : slot_busy_)
+        if (!busy) return true;
+      return false;
+    });
+    for (std::size_t s = 0; s < slots_.size() && leased.size() < count; ++s)
+      if (!slot_busy_[s]) {
+        slot_busy_[s] = true;
+        leased.push_back(s);
+      }
+  }
+  const auto release = [&] {
+    {
+      std::lock_guard<std::mutex> lock(slots_mutex_);
+      for (std::size_t s : leased) slot_busy_[s] = false;
+    }
+    slots_free_cv_.notify_all();
+  };
+  try {
+    ParallelFor(count, leased.size(), [&](std::size_t w, std::size_t worker) {
+      f(slots_[leased[worker]].get(), w);
+    });
+  } catch (...) {
+    release();
+    throw;
+  }
+  release();
 }
 
 std::string ShiftProblem::CacheKey(const std::vector<double>& x) const {

@@ -19,6 +19,7 @@
 // gradients off for the problem (HasGradients() false from then on, the reason kept). Gradient
 // runs are not written to the evaluation cache (a resumed run recomputes them, deterministic).
 #include <atomic>
+#include <condition_variable>
 #include <cstddef>
 #include <functional>
 #include <map>
@@ -66,6 +67,8 @@ class ShiftProblem : public NlpProblem {
   std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override;
   // Clamped to the bounds, then every knot pair t[k-1] + gap <= t[k] restored (see .cc).
   std::vector<double> Repair(const std::vector<double>& x) const override;
+  // One caller per slot (`jobs`) at once: each leases its own scenario copies.
+  std::size_t concurrency() const override { return slots_.size(); }
   bool HasGradients() const override { return !gradients_off_; }
   std::vector<PointGradient> GradientMany(const std::vector<std::vector<double>>& xs) override;
   // Why HasGradients() turned false (empty while it is true).
@@ -129,6 +132,10 @@ class ShiftProblem : public NlpProblem {
   std::vector<std::string> constraint_names_;
   std::vector<std::vector<std::string>> changed_;  // the free parameters' split paths
   std::vector<std::unique_ptr<Slot>> slots_;
+  // Which slots a running ForEachOnSlots holds (concurrent callers lease disjoint slots).
+  mutable std::mutex slots_mutex_;
+  mutable std::condition_variable slots_free_cv_;
+  mutable std::vector<bool> slot_busy_;
   mutable std::mutex cache_mutex_;
   std::map<std::string, PointValue> cache_;
   std::unique_ptr<EvaluationCache> cache_file_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <time.h>
 
 #include "core/common/parameter_path.h"
 
@@ -85,7 +86,53 @@ void Tracker::BeginStage() {
   stage_.evaluations = evaluations_;
   stage_.exact_gradients = exact_gradients_;
   stage_.wall_s = elapsed();
-  stage_.cpu = std::clock();
+  stage_.cpu_s = StageCpuNow();
+}
+
+double Tracker::StageCpuNow() const {
+  if (!thread_cpu_) return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+Tracker Tracker::Fork(const ProgressFn& progress) const {
+  Tracker b(*this);
+  b.progress_ = progress;
+  b.thread_cpu_ = true;
+  b.evaluations_ = b.exact_gradients_ = b.exact_ok_ = b.fd_gradients_ = b.fd_fallbacks_ = 0;
+  b.fallback_reason_.clear();
+  b.recent_.clear();
+  b.history_.clear();
+  b.stage_ = StageMark{};
+  b.exact_only_ = false;
+  b.last_gradient_reason_.clear();
+  // The run's best so far (a basin's own best is its stage's): its history's best-feasible
+  // column then reads as the sequential run's would.
+  b.have_least_ = false;
+  b.least_x_.clear();
+  return b;
+}
+
+void Tracker::Absorb(const Tracker& b) {
+  for (HistoryRow r : b.history_) {
+    r.evaluations += evaluations_;
+    r.exact_gradients += exact_gradients_;
+    r.fd_fallbacks += fd_fallbacks_;
+    if (have_best_ && !(r.best_feasible <= best_.f)) r.best_feasible = best_.f;
+    history_.push_back(r);
+  }
+  evaluations_ += b.evaluations_;
+  exact_gradients_ += b.exact_gradients_;
+  exact_ok_ += b.exact_ok_;
+  fd_gradients_ += b.fd_gradients_;
+  fd_fallbacks_ += b.fd_fallbacks_;
+  if (fallback_reason_.empty()) fallback_reason_ = b.fallback_reason_;
+  exact_ = exact_ && b.exact_;  // the problem refused gradients in that basin
+  const StageMark keep = stage_;  // Consider() also feeds this tracker's stage: not here
+  if (b.have_best_) Consider(b.best_x_, b.best_);
+  if (b.have_least_) Consider(b.least_x_, b.least_);
+  stage_ = keep;
 }
 
 StageResult Tracker::EndStage(const std::string& name, std::size_t start,
@@ -98,7 +145,7 @@ StageResult Tracker::EndStage(const std::string& name, std::size_t start,
   s.evaluations = evaluations_ - stage_.evaluations;
   s.exact_gradients = exact_gradients_ - stage_.exact_gradients;
   s.wall_time_s = elapsed() - stage_.wall_s;
-  s.cpu_time_s = static_cast<double>(std::clock() - stage_.cpu) / CLOCKS_PER_SEC;
+  s.cpu_time_s = StageCpuNow() - stage_.cpu_s;
   if (stage_.have) {
     s.x = stage_.x;
     s.value = stage_.v;

@@ -60,6 +60,11 @@ class Tracker {
 
   bool budget_left() const { return evaluations_ + exact_gradients_ < budget_; }
   std::size_t evaluations() const { return evaluations_; }
+  std::size_t exact_gradient_count() const { return exact_gradients_; }
+  std::size_t fd_fallback_count() const { return fd_fallbacks_; }
+  const ProgressFn& progress() const { return progress_; }
+  // NlpProblem::concurrency(): callers the problem takes at once.
+  std::size_t concurrency() const { return p_->concurrency(); }
   // What the budget counts (see above).
   std::size_t spent() const { return evaluations_ + exact_gradients_; }
   void set_budget(std::size_t b) { budget_ = b; }
@@ -67,6 +72,17 @@ class Tracker {
   void Iterate(const double* y, std::size_t iteration);
   void set_start(std::size_t s) { start_ = s; }
 
+  // auto's basins polished in parallel: a tracker for one basin, on the same problem and
+  // clock, with its own counts, budget (spent() starts at 0), recent points, stage and
+  // history, knowing the run's best feasible point so far; its stage CPU times are its
+  // thread's (CLOCK_THREAD_CPUTIME_ID: the basins' threads overlap). `progress` receives its
+  // history rows (counts its own).
+  Tracker Fork(const ProgressFn& progress) const;
+  // A forked tracker's counts, history and best points taken into this one, as if its
+  // evaluations had been made here after this one's: history rows renumbered onto this
+  // tracker's running counts and best. Absorbing the basins in basin order gives the
+  // sequential run's result and history whatever the thread count.
+  void Absorb(const Tracker& basin);
   void FillResult(OptimResult* r) const;
   // Stages (OptimResult::stages): the points evaluated between BeginStage and EndStage, their
   // best, cost and time.
@@ -99,7 +115,7 @@ class Tracker {
   struct StageMark {
     std::size_t evaluations = 0, exact_gradients = 0;
     double wall_s = 0.0;
-    std::clock_t cpu = 0;
+    double cpu_s = 0.0;
     bool have = false;
     std::vector<double> x;
     PointValue v;
@@ -127,6 +143,8 @@ class Tracker {
   std::vector<HistoryRow> history_;
   std::chrono::steady_clock::time_point t0_;
   std::clock_t cpu0_;
+  bool thread_cpu_ = false;  // stage CPU: this thread's (a forked tracker), else the process's
+  double StageCpuNow() const;
 };
 
 }  // namespace optim_internal
