@@ -4,30 +4,39 @@
 // break-away, phase ends, the lock) changes across the box, so one local method from the hand
 // calibration stops in the basin it starts in (issue 22: BOBYQA 3 % short of a global search
 // on a 12-variable 1->2 problem) and Ipopt's gradient steps cross into other event paths.
-// Hence three stages, every one recorded (OptimResult::stages, summary.json "stages"):
+// Hence these stages, every one recorded (OptimResult::stages, summary.json "stages"):
 //
 //  1. sample: `samples` Latin-hypercube points over the box (core/common/samplers.h LatinHypercube,
 //     repaired onto the knot order), evaluated as one batch by the problem's parallel
 //     EvaluateMany (every slot/thread of the shift problem busy).
-//  2. local, per basin: the best `starts` distinct points of the initial point and the samples
-//     (feasible first by objective, then by violation; distinct: RMS distance in the unit box
-//     >= kDistinct from the ones already chosen), each polished by a derivative-free local
-//     method with the constraints (kAutoLocal, BOBYQA inside AUGLAG, by default;
-//     OptimOptions::auto_local), with NLopt's own first step (its larger steps hop between
-//     event-path basins: measured better than 0.1 of the range on the 1->2 problems), within
-//     its share of max_evaluations.
-//  3. ipopt, per basin: only where the metrics are differentiable at that basin's incumbent
+//  2. local, per basin (round 1): the best `starts` (default kAutoBasins) distinct points of
+//     the initial point and the samples (feasible first by objective, then by violation;
+//     distinct: RMS distance in the unit box >= kDistinct from the ones already chosen), each
+//     polished once by a derivative-free local method with the constraints (kAutoLocal, BOBYQA
+//     inside AUGLAG, by default; OptimOptions::auto_local), with NLopt's own first step (its
+//     larger steps hop between event-path basins: measured better than 0.1 of the range on the
+//     1->2 problems). Which sample polishes best is not which sample is best (session 8: on
+//     upshift_1_2_15pct the third basin's 2.3959 against the first's 2.4642), hence the race.
+//  3. restart, the finalists only (round 2: basin 0 and the best others by their local round,
+//     kAutoFinalists in all): the local method restarted from its own answer while a restart
+//     gains more than kRestartGain of the objective, within the basin's local share
+//     (kLocalShare) of max_evaluations.
+//  4. ipopt, the finalists: only where the metrics are differentiable at that basin's incumbent
 //     (an exact gradient on the same event path as the plain run: Tracker's "another path"
 //     check), Ipopt with exact gradients only, in a trust box of ±kTrust of each range around
 //     the incumbent; at the first point it cannot differentiate it stops (hands over) instead
 //     of walking on with differences. It gets at most kIpoptShare of the basin's budget and
 //     kIpoptIterations iterations.
 //
-// A basin's stages depend only on its start and the seed, so `starts` k evaluates every point
-// `starts` 1 does (plus the other basins): never a worse answer. The answer is the best
-// feasible point evaluated in any stage (the Tracker's).
+// Rounds 1 and 2 each run their basins in parallel, as many at once as the problem takes
+// callers (NlpProblem::concurrency: the shift problem's `jobs`), each basin on its own forked
+// Tracker, absorbed in basin order: the answer, the counts and history.csv do not depend on the
+// thread count. A basin's stages depend only on its start and the seed, and basin 0 is always a
+// finalist, so `starts` k evaluates every point `starts` 1 does: never a worse answer. The
+// answer is the best feasible point evaluated in any stage (the Tracker's).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <numeric>
 #include <sstream>
@@ -53,6 +62,12 @@ constexpr double kTrust = 0.05;
 constexpr double kLocalShare = 0.8;
 constexpr double kIpoptShare = 0.2;
 constexpr std::size_t kIpoptIterations = 15;
+// The local polish is restarted from its own answer while the last run gained more than this
+// fraction of the objective (each restart costs the method's 2n + 1 initial points).
+constexpr double kRestartGain = 1e-3;
+// Of the basins' local round, this many go on to the restarts and Ipopt (basin 0 and the best
+// others by their local answer).
+constexpr std::size_t kAutoFinalists = 2;
 
 struct Candidate {
   std::vector<double> y;
@@ -78,49 +93,100 @@ double UnitDistance(const Tracker& t, const std::vector<double>& a, const std::v
 }
 
 struct BasinOutcome {
-  std::vector<StageResult> stages;  // local, ipopt
+  std::vector<StageResult> stages;  // local, then (finalists) restart and ipopt
   std::size_t iterations = 0;
+  std::size_t local_end = 0, basin_end = 0;  // the basin tracker's budget marks
 };
 
-// Stages 2 and 3 of one basin from ys, on the basin's own tracker `t` (budget from 0).
-BasinOutcome PolishBasin(Tracker* t, const std::vector<double>& ys, std::size_t b,
-                         const OptimOptions& o) {
-  BasinOutcome out;
-  const std::size_t n = t->n();
-  const bool ipopt_possible = o.gradients == "exact" && t->exact();
-  const std::string local = o.auto_local.empty() ? kAutoLocal : o.auto_local;
+std::string LocalMethod(const OptimOptions& o) { return o.auto_local.empty() ? kAutoLocal : o.auto_local; }
+bool IpoptPossible(const Tracker& t, const OptimOptions& o) { return o.gradients == "exact" && t.exact(); }
+
+// One run of the local method from ys (stage "local"), on the basin's own tracker `t` (its
+// budget counted from 0): the first round, for every basin.
+void LocalRound(Tracker* t, const std::vector<double>& ys, std::size_t b, const OptimOptions& o,
+                BasinOutcome* out) {
   t->set_start(b);
-  const std::size_t basin_end = t->spent() + o.max_evaluations;
-  // 2. Local polish with the constraints.
-  t->set_budget(ipopt_possible
-                    ? t->spent() + static_cast<std::size_t>(kLocalShare * o.max_evaluations)
-                    : basin_end);
+  out->basin_end = t->spent() + o.max_evaluations;
+  out->local_end = IpoptPossible(*t, o)
+                       ? t->spent() + static_cast<std::size_t>(kLocalShare * o.max_evaluations)
+                       : out->basin_end;
+  t->set_budget(out->local_end);
   t->BeginStage();
   std::size_t it = 0;
   std::string s;
   try {
-    s = RunNlopt(t, ys, o, local, &it);
+    s = RunNlopt(t, ys, o, LocalMethod(o), &it);
   } catch (const std::exception& e) {
     s = std::string("failed: ") + e.what();
   }
-  out.iterations += it;
-  const StageResult ls = t->EndStage("local", b, "nlopt:" + local, s);
-  out.stages.push_back(ls);
+  out->iterations += it;
+  out->stages.push_back(t->EndStage("local", b, "nlopt:" + LocalMethod(o), s));
+}
+
+// The finalists' second round: the local method restarted from its own answer (stage
+// "restart"), then Ipopt with exact gradients where the metrics are differentiable at the
+// basin's incumbent (stage "ipopt").
+void Refine(Tracker* t, std::size_t b, const OptimOptions& o, BasinOutcome* out) {
+  const std::size_t n = t->n();
+  const StageResult first = out->stages.front();
+  // Restart from the polish's own answer while the last run gained more than kRestartGain: a
+  // trust-region method on a piecewise-smooth objective shrinks its region at an event-path
+  // edge and stops short; a fresh first step often goes on (measured: upshift_1_2_slope_a
+  // 2.3696 -> 2.3561 in 32 evaluations from the former default's answer).
+  t->set_budget(out->local_end);
+  t->BeginStage();
+  std::string rs;
+  std::size_t restarts = 0;
+  StageResult best = first;
+  if (!first.feasible || first.x.empty()) {
+    rs = "skipped: no feasible point to restart from";
+  } else if (first.status.rfind("failed", 0) == 0) {
+    rs = "skipped: the local run failed";
+  } else {
+    double previous = first.value.f;
+    std::vector<double> y = t->ToY(first.x);
+    for (;;) {
+      if (!t->budget_left()) {
+        rs += (rs.empty() ? "" : "; ") + std::string("no budget left");
+        break;
+      }
+      std::size_t it = 0;
+      std::string si;
+      try {
+        si = RunNlopt(t, y, o, LocalMethod(o), &it);
+      } catch (const std::exception& e) {
+        si = std::string("failed: ") + e.what();
+      }
+      out->iterations += it;
+      ++restarts;
+      rs = std::to_string(restarts) + (restarts == 1 ? " restart" : " restarts") + " (last: " + si + ")";
+      std::vector<double> x;
+      PointValue v;
+      if (si.rfind("failed", 0) == 0 || !t->stage_best(&x, &v) || !t->feasible(v) ||
+          !(previous - v.f > kRestartGain * std::max(1.0, std::abs(v.f))))
+        break;
+      previous = v.f;
+      y = t->ToY(x);
+    }
+  }
+  const StageResult restart = t->EndStage("restart", b, "nlopt:" + LocalMethod(o), rs);
+  out->stages.push_back(restart);
+  if (restart.feasible && !restart.x.empty() && restart.value.f < best.value.f) best = restart;
 
   // 3. Ipopt with exact gradients, where the metrics are differentiable at the incumbent.
-  t->set_budget(std::min(basin_end,
+  t->set_budget(std::min(out->basin_end,
                          t->spent() + static_cast<std::size_t>(kIpoptShare * o.max_evaluations)));
   t->BeginStage();
   std::string is;
-  if (!ipopt_possible) {
+  if (!IpoptPossible(*t, o)) {
     is = o.gradients == "exact" ? "skipped: the problem has no exact gradients"
                                 : "skipped: gradients: finite_difference";
-  } else if (!ls.feasible || ls.x.empty()) {
+  } else if (!best.feasible || best.x.empty()) {
     is = "skipped: no feasible incumbent";
   } else if (!t->budget_left()) {
     is = "skipped: no budget left";
   } else {
-    const std::vector<double> yi = t->ToY(ls.x);
+    const std::vector<double> yi = t->ToY(best.x);
     std::vector<double> df, dg;
     t->set_exact_only(true);
     if (!t->Gradients(yi.data(), &df, &dg)) {
@@ -142,12 +208,11 @@ BasinOutcome PolishBasin(Tracker* t, const std::vector<double>& ys, std::size_t 
       } catch (const std::exception& e) {
         is = std::string("failed: ") + e.what();
       }
-      out.iterations += iit;
+      out->iterations += iit;
     }
     t->set_exact_only(false);
   }
-  out.stages.push_back(t->EndStage("ipopt", b, "ipopt (exact gradients)", is));
-  return out;
+  out->stages.push_back(t->EndStage("ipopt", b, "ipopt (exact gradients)", is));
 }
 
 }  // namespace
@@ -238,8 +303,26 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
   std::vector<BasinOutcome> out(nb);
   const std::size_t lanes = std::max<std::size_t>(1, std::min(nb, t->concurrency()));
   ParallelFor(nb, lanes, [&](std::size_t b, std::size_t) {
-    out[b] = PolishBasin(&bt[b], cand[chosen[b]].y, b, o);
+    LocalRound(&bt[b], cand[chosen[b]].y, b, o, &out[b]);
   });
+  // The finalists: basin 0 (so `starts` k refines every point `starts` 1 does) and the best
+  // others by their local round, kAutoFinalists in all.
+  std::vector<std::size_t> finalists = {0}, rest;
+  for (std::size_t b = 1; b < nb; ++b) rest.push_back(b);
+  const auto round_value = [&](std::size_t b) {
+    const StageResult& l = out[b].stages.front();
+    PointValue v = l.value;
+    if (l.x.empty()) v.ok = false;
+    return v;
+  };
+  std::stable_sort(rest.begin(), rest.end(), [&](std::size_t a, std::size_t b) {
+    return Better(*t, round_value(a), round_value(b));
+  });
+  for (std::size_t k = 0; k < rest.size() && finalists.size() < kAutoFinalists; ++k)
+    finalists.push_back(rest[k]);
+  std::sort(finalists.begin(), finalists.end());
+  ParallelFor(finalists.size(), std::min(lanes, finalists.size()),
+              [&](std::size_t k, std::size_t) { Refine(&bt[finalists[k]], finalists[k], o, &out[finalists[k]]); });
   for (std::size_t b = 0; b < nb; ++b) {
     t->Absorb(bt[b]);
     *iterations += out[b].iterations;

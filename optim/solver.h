@@ -122,7 +122,7 @@ OptimResult Optimise(NlpProblem* problem, const OptimOptions& options,
 
 // auto: the space-filling stage's default size (measured, optim/README.md "solver: auto").
 constexpr std::size_t kAutoSamplesPerVariable = 12;
-constexpr std::size_t kAutoBasins = 2;
+constexpr std::size_t kAutoBasins = 4;
 // auto's local method (measured against LN_BOBYQA inside AUGLAG, optim/README.md).
 constexpr const char* kAutoLocal = "LN_BOBYQA";
 

@@ -89,6 +89,13 @@ class Tracker {
   void BeginStage();
   StageResult EndStage(const std::string& name, std::size_t start, const std::string& method,
                        const std::string& status) const;
+  // The current stage's best point so far (false: it evaluated none), in x.
+  bool stage_best(std::vector<double>* x, PointValue* v) const {
+    if (!stage_.have) return false;
+    *x = stage_.x;
+    *v = stage_.v;
+    return true;
+  }
   // The best feasible point so far (false: none), in x.
   bool best_feasible(std::vector<double>* x, PointValue* v) const;
   bool feasible(const PointValue& v) const { return v.ok && v.MaxViolation() <= ctol_; }
