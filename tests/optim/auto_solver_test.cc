@@ -71,15 +71,17 @@ TEST(AutoSolver, ReachesTheConstrainedOptimumAndRecordsEveryStage) {
   EXPECT_EQ(r.stages[0].name, "sample");
   EXPECT_EQ(r.stages[0].evaluations, kAutoSamplesPerVariable * 2);
   EXPECT_EQ(r.stages[1].name, "local");
-  EXPECT_EQ(r.stages[2].name, "ipopt");
-  EXPECT_EQ(r.stages[2].status.find("skipped"), std::string::npos) << r.stages[2].status;
-  EXPECT_GT(r.stages[2].exact_gradients, 0u);
+  EXPECT_EQ(r.stages[2].name, "restart");  // basin 0 is a finalist
+  ASSERT_GE(r.stages.size(), 4u);
+  EXPECT_EQ(r.stages[3].name, "ipopt");
+  EXPECT_EQ(r.stages[3].status.find("skipped"), std::string::npos) << r.stages[3].status;
+  EXPECT_GT(r.stages[3].exact_gradients, 0u);
   // The stages account for every evaluation but the initial point's.
   std::size_t evaluations = 0;
   for (const StageResult& s : r.stages) {
     evaluations += s.evaluations;
     EXPECT_GE(s.wall_time_s, 0.0);
-    EXPECT_FALSE(s.x.empty()) << s.name << " " << s.status;
+    if (s.evaluations > 0) EXPECT_FALSE(s.x.empty()) << s.name << " " << s.status;
     if (s.feasible) EXPECT_GE(s.value.f, r.value.f - 1e-12) << "the answer is the best of all stages";
   }
   EXPECT_EQ(evaluations + 1, r.evaluations);

@@ -1,0 +1,216 @@
+// solver: auto with its basins polished in parallel (optim/auto_solver.cc): the same answer,
+// counts, stages and history for any number of concurrent callers the problem takes (the
+// sequential run's), never more callers at once than the problem allows, the global basin of
+// a four-well problem found from the worst start, and the shift problem on one thread and on
+// two giving the same calibration.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "optim/nlp.h"
+#include "optim/shift_problem.h"
+#include "optim/solver.h"
+
+namespace wedgeshift {
+namespace {
+
+// f = Σ_i (x_i² − 1)² + c_i x_i on [−2, 2]², c = (0.3, 0.2): a well near ±1 in each variable,
+// four basins; the global one near (−1.04, −1.02), the worst near (+0.96, +0.97). One
+// constraint x_0 − x_1 <= 1.5 (it cuts into the (+1, −1) basin, inactive at the optimum), so
+// the local method runs inside AUGLAG. EvaluateMany and GradientMany are pure functions of x
+// (safe from several threads); the count of callers at once is recorded.
+class FourWells : public NlpProblem {
+ public:
+  explicit FourWells(std::size_t concurrency, bool gradients = true)
+      : concurrency_(concurrency), gradients_(gradients) {}
+  std::size_t num_variables() const override { return 2; }
+  std::vector<std::string> variable_names() const override { return {"x0", "x1"}; }
+  std::vector<std::string> constraint_names() const override { return {"x0 - x1 <= 1.5"}; }
+  std::vector<double> lower() const override { return {-2.0, -2.0}; }
+  std::vector<double> upper() const override { return {2.0, 2.0}; }
+  std::vector<double> initial() const override { return {1.2, 1.2}; }
+  std::vector<double> scale() const override { return {1.0, 1.0}; }
+  std::size_t concurrency() const override { return concurrency_; }
+  std::vector<PointValue> EvaluateMany(const std::vector<std::vector<double>>& xs) override {
+    const Caller c(this);
+    std::vector<PointValue> out;
+    for (const auto& x : xs) out.push_back(Value(x));
+    return out;
+  }
+  bool HasGradients() const override { return gradients_; }
+  std::vector<PointGradient> GradientMany(const std::vector<std::vector<double>>& xs) override {
+    const Caller c(this);
+    std::vector<PointGradient> out;
+    for (const auto& x : xs) {
+      PointGradient g;
+      g.value = Value(x);
+      g.exact = true;
+      g.df = {4 * x[0] * (x[0] * x[0] - 1) + kC[0], 4 * x[1] * (x[1] * x[1] - 1) + kC[1]};
+      g.dg = {1.0, -1.0};
+      out.push_back(g);
+    }
+    return out;
+  }
+  // The global minimum: per variable, Newton on 4x(x² − 1) + c = 0 from −1.
+  static double Minimum() {
+    double f = 0.0;
+    for (double c : kC) {
+      double x = -1.0;
+      for (int k = 0; k < 50; ++k) x -= (4 * x * (x * x - 1) + c) / (12 * x * x - 4);
+      f += (x * x - 1) * (x * x - 1) + c * x;
+    }
+    return f;
+  }
+  std::size_t max_callers() const { return max_callers_; }
+
+ private:
+  static constexpr double kC[2] = {0.3, 0.2};
+  struct Caller {
+    explicit Caller(FourWells* p) : p_(p) {
+      const std::size_t now = ++p_->callers_;
+      std::size_t seen = p_->max_callers_.load();
+      while (now > seen && !p_->max_callers_.compare_exchange_weak(seen, now)) {
+      }
+    }
+    ~Caller() { --p_->callers_; }
+    FourWells* p_;
+  };
+  static PointValue Value(const std::vector<double>& x) {
+    PointValue v;
+    v.ok = true;
+    v.f = 0.0;
+    for (int i = 0; i < 2; ++i) v.f += (x[i] * x[i] - 1) * (x[i] * x[i] - 1) + kC[i] * x[i];
+    v.g = {x[0] - x[1] - 1.5};
+    return v;
+  }
+  std::size_t concurrency_;
+  bool gradients_;
+  std::atomic<std::size_t> callers_{0}, max_callers_{0};
+};
+
+OptimOptions Auto(std::size_t starts) {
+  OptimOptions o;  // the default solver
+  o.starts = starts;
+  o.max_evaluations = 150;
+  o.tol = 1e-8;
+  return o;
+}
+
+bool SameNumber(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+TEST(AutoParallel, TheSameRunForAnyNumberOfConcurrentCallers) {
+  for (bool gradients : {true, false})
+    for (std::size_t starts : {0u, 1u, 4u, 6u}) {
+      FourWells seq(1, gradients);
+      const OptimResult a = Optimise(&seq, Auto(starts));
+      EXPECT_EQ(seq.max_callers(), 1u) << "concurrency 1: calls never overlap";
+      for (std::size_t lanes : {2u, 3u, 8u}) {
+        FourWells par(lanes, gradients);
+        const OptimResult b = Optimise(&par, Auto(starts));
+        EXPECT_LE(par.max_callers(), lanes);
+        const std::string at = "starts " + std::to_string(starts) + ", " +
+                               std::to_string(lanes) + " callers, gradients " +
+                               std::to_string(gradients);
+        ASSERT_TRUE(a.feasible && b.feasible) << at;
+        EXPECT_EQ(a.x, b.x) << at;
+        EXPECT_EQ(a.value.f, b.value.f) << at;
+        EXPECT_EQ(a.evaluations, b.evaluations) << at;
+        EXPECT_EQ(a.exact_gradients, b.exact_gradients) << at;
+        EXPECT_EQ(a.iterations, b.iterations) << at;
+        EXPECT_EQ(a.status, b.status) << at;
+        ASSERT_EQ(a.stages.size(), b.stages.size()) << at;
+        for (std::size_t k = 0; k < a.stages.size(); ++k) {
+          EXPECT_EQ(a.stages[k].name, b.stages[k].name) << at;
+          EXPECT_EQ(a.stages[k].start, b.stages[k].start) << at;
+          EXPECT_EQ(a.stages[k].evaluations, b.stages[k].evaluations) << at << " stage " << k;
+          EXPECT_EQ(a.stages[k].exact_gradients, b.stages[k].exact_gradients) << at;
+          EXPECT_EQ(a.stages[k].x, b.stages[k].x) << at << " stage " << k;
+        }
+        // history.csv: the sequential run's rows (the golden check compares them).
+        ASSERT_EQ(a.history.size(), b.history.size()) << at;
+        for (std::size_t k = 0; k < a.history.size(); ++k) {
+          EXPECT_EQ(a.history[k].evaluations, b.history[k].evaluations) << at << " row " << k;
+          EXPECT_EQ(a.history[k].exact_gradients, b.history[k].exact_gradients) << at;
+          EXPECT_EQ(a.history[k].start, b.history[k].start) << at;
+          EXPECT_TRUE(SameNumber(a.history[k].objective, b.history[k].objective)) << at;
+          EXPECT_TRUE(SameNumber(a.history[k].best_feasible, b.history[k].best_feasible)) << at;
+        }
+        // The history's running counts only grow, and end at the run's.
+        for (std::size_t k = 1; k < b.history.size(); ++k)
+          EXPECT_GE(b.history[k].evaluations, b.history[k - 1].evaluations) << at << " row " << k;
+        if (!b.history.empty()) EXPECT_LE(b.history.back().evaluations, b.evaluations);
+      }
+    }
+}
+
+TEST(AutoParallel, FindsTheGlobalWellFromTheWorstStart) {
+  FourWells local_p(1);
+  OptimOptions lo = Auto(1);
+  lo.solver = "nlopt:LN_BOBYQA";
+  const OptimResult local = Optimise(&local_p, lo);
+  ASSERT_TRUE(local.feasible);
+  EXPECT_GT(local.value.f, FourWells::Minimum() + 0.5)
+      << "a local method from (1.2, 1.2) must stay in its well, else the test shows nothing";
+  FourWells p(2);
+  const OptimResult r = Optimise(&p, Auto(0));
+  ASSERT_TRUE(r.feasible) << r.status;
+  EXPECT_NEAR(r.value.f, FourWells::Minimum(), 1e-6) << r.status;
+  EXPECT_LT(r.x[0], 0.0);
+  EXPECT_LT(r.x[1], 0.0);
+  // The stages: the sample, a local round per basin, restart and ipopt for the finalists.
+  std::size_t locals = 0, restarts = 0, ipopts = 0;
+  for (const StageResult& s : r.stages) {
+    locals += s.name == "local";
+    restarts += s.name == "restart";
+    ipopts += s.name == "ipopt";
+  }
+  EXPECT_EQ(locals, kAutoBasins);
+  EXPECT_EQ(restarts, 2u);
+  EXPECT_EQ(ipopts, 2u);
+}
+
+TEST(AutoParallel, MoreBasinsNeverWorse) {
+  FourWells p1(2);
+  const OptimResult one = Optimise(&p1, Auto(1));
+  ASSERT_TRUE(one.feasible);
+  for (std::size_t k : {2u, 3u, 8u, 32u}) {
+    FourWells p(2);
+    const OptimResult r = Optimise(&p, Auto(k));
+    ASSERT_TRUE(r.feasible) << k;
+    EXPECT_LE(r.value.f, one.value.f) << "starts " << k;
+    EXPECT_EQ(r.failed_starts, 0u);
+  }
+}
+
+// The shift problem on two threads (two basins at once, each on its own leased slot) gives
+// the one-thread run: same calibration, objective, counts.
+TEST(AutoParallel, ShiftProblemTwoThreadsEqualOne) {
+  namespace fs = std::filesystem;
+  const std::string file =
+      (fs::path(WEDGESHIFT_SOURCE_DIR) / "data/optim/upshift_1_2_slope_a.yaml").string();
+  const ProblemFile pf = LoadProblemFile(file);
+  OptimOptions o;
+  o.samples = 12;
+  o.starts = 2;
+  o.max_evaluations = 40;
+  ShiftProblem one(pf, file, 1), two(pf, file, 2);
+  ASSERT_EQ(one.concurrency(), 1u);
+  ASSERT_EQ(two.concurrency(), 2u);
+  const OptimResult a = Optimise(&one, o), b = Optimise(&two, o);
+  ASSERT_TRUE(a.feasible) << a.status;
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.value.f, b.value.f);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.exact_gradients, b.exact_gradients);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_LT(a.value.f, a.value0.f) << "auto improves on the hand calibration";
+}
+
+}  // namespace
+}  // namespace wedgeshift
