@@ -147,7 +147,7 @@ void Refine(Tracker* t, std::size_t b, const OptimOptions& o, BasinOutcome* out)
     std::vector<double> y = t->ToY(first.x);
     for (;;) {
       if (!t->budget_left()) {
-        rs += (rs.empty() ? "" : "; ") + std::string("no budget left");
+        rs = restarts == 0 ? "skipped: no budget left" : rs + "; no budget left";
         break;
       }
       std::size_t it = 0;

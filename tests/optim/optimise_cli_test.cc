@@ -220,7 +220,9 @@ TEST_F(OptimiseCli, DefaultIsAutoWithEveryStageInTheSummary) {
   EXPECT_EQ(s["solver"], "auto");
   EXPECT_TRUE(s["feasible"].get<bool>());
   EXPECT_LT(s["after"]["objective"].get<double>(), s["before"]["objective"].get<double>());
-  const std::vector<std::string> expected = {"sample", "local", "ipopt", "local", "ipopt"};
+  // Two basins, both finalists: each a local round, its restarts and Ipopt.
+  const std::vector<std::string> expected = {"sample", "local",   "restart", "ipopt",
+                                             "local",  "restart", "ipopt"};
   ASSERT_EQ(s["stages"].size(), expected.size()) << s["stages"];
   int evaluations = 0;
   for (std::size_t k = 0; k < expected.size(); ++k) {
