@@ -34,8 +34,9 @@ struct OptimOptions {
   double constraint_tol = 1e-6;    // feasible: every g_j <= constraint_tol
   double fd_step = 1e-3;           // central-difference step, fraction of (upper - lower)
   // ipopt, nlopt: 1: from the initial point only; k: + (k-1) LHS points. auto: the basins
-  // polished (the best k distinct points of the initial point and the samples). 0: the
-  // solver's default (1; auto: kAutoBasins).
+  // raced (the best k distinct points of the initial point and the samples, one local run
+  // each; kAutoFinalists of them restarted and given to Ipopt). 0: the solver's default (1;
+  // auto: kAutoBasins).
   std::size_t starts = 0;
   unsigned seed = 1;               // LHS seed
   bool derivative_test = false;    // Ipopt's first-order derivative checker
@@ -120,7 +121,8 @@ using ProgressFn = std::function<void(const HistoryRow&)>;
 OptimResult Optimise(NlpProblem* problem, const OptimOptions& options,
                      const ProgressFn& progress = {});
 
-// auto: the space-filling stage's default size (measured, optim/README.md "solver: auto").
+// auto: the space-filling stage's default size and the basins raced (measured, optim/README.md
+// "solver: auto"); of them kAutoFinalists (optim/auto_solver.cc) go on to the restarts and Ipopt.
 constexpr std::size_t kAutoSamplesPerVariable = 12;
 constexpr std::size_t kAutoBasins = 4;
 // auto's local method (measured against LN_BOBYQA inside AUGLAG, optim/README.md).
