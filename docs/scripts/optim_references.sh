@@ -9,12 +9,18 @@
 #
 # Per problem, the reference is the best feasible objective of
 #   1. a long global run of the project's own strategy: `optimise --solver auto` with
-#      SAMPLES = 100 per variable space-filling points and 8 basins of 1500 evaluations each
-#      (about 100 n + 12000 simulations), and
+#      SAMPLES = 100 per variable space-filling points and 8 basins raced, the 2 finalists
+#      restarted and polished by Ipopt within 1500 evaluations each (at most about
+#      100 n + 8 x 1500 simulations; session 8 took 720-2350), and
 #   2. SciPy's differential evolution through `wedgeshift simulate --set` on the same problem
 #      file (/work/shared/tools/peer_problem.py, popsize 8, 3000 evaluations, 2 workers), whose
 #      objective is also written as de_3000_objective (the issue's "no worse than a
 #      3000-evaluation differential evolution"). Needs /usr/bin/python3 with python3-scipy.
+#      The peer takes no operating_points: for upshift_1_2_30pct (one point, throttle 30)
+#      session 8 passed the point's `set` as one more --set (a local copy of the peer); the
+#      DE column of that row is nan here otherwise.
+#   and, by hand: the default run itself where it is better (upshift_1_2_30pct in session 8:
+#   its Ipopt stage beat both long runs; references.csv says which run each row comes from).
 # Wall time on the shared 2-core machine: minutes per 1->2/5->6 problem, more for the 15 %
 # and 30 % dyno problems (0.1 s per simulation).
 set -eu
