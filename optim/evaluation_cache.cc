@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -109,6 +110,18 @@ EvaluationCache::EvaluationCache(const std::string& path, const std::string& fin
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0)
     throw InputError(path + ": cannot open the evaluation cache: " + std::strerror(errno));
+}
+
+void EvaluationCache::Publish(const std::string& dst) const {
+  std::vector<std::string> lines;
+  if (!ReadLines(path_, &lines) || lines.size() < 2)
+    throw InputError(path_ + ": cannot read the evaluation cache to publish it as " + dst);
+  std::vector<std::string> rows(lines.begin() + 2, lines.end());
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());  // one point, two basins
+  std::string text = lines[0] + "\n" + lines[1] + "\n";
+  for (const std::string& r : rows) text += r + "\n";
+  WriteFileAtomically(dst, text);
 }
 
 EvaluationCache::~EvaluationCache() {

@@ -46,6 +46,12 @@ class EvaluationCache {
   // last line may be torn; the next open drops it).
   void Append(const std::vector<std::pair<std::string, PointValue>>& rows);
 
+  // Writes the file's published copy to `dst`: the header, then the rows sorted (by x_bits)
+  // and each once. The file itself is in evaluation order, which auto's basins polished in
+  // parallel interleave; the copy is the same for any thread count. InputError naming the
+  // file when it cannot be read or `dst` written.
+  void Publish(const std::string& dst) const;
+
   // One row as written (with its checksum and newline), and its inverse: false when the line
   // is not a whole, verified row of `num_constraints` constraints.
   static std::string FormatRow(const std::string& key, const PointValue& v);

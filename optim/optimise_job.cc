@@ -269,10 +269,9 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   WriteTextFile(outdir.Path("summary.json"), oc.summary_json);
   WriteOptimiseReport(outdir.staging(), problem, before, after, r);
 
-  // The cache's published copy, then the whole folder in one step.
-  std::filesystem::copy_file(cache, outdir.Path("evaluations.csv"), ec);
-  if (ec) throw InputError(outdir.Path("evaluations.csv") + ": cannot copy the evaluation cache " +
-                           cache + ": " + ec.message());
+  // The cache's published copy (its rows sorted: the same file for any thread count, though
+  // auto's parallel basins append in an interleaved order), then the whole folder in one step.
+  problem.PublishCache(outdir.Path("evaluations.csv"));
   outdir.Commit();
 
   oc.name = pf.name;

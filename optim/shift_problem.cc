@@ -615,6 +615,12 @@ std::size_t ShiftProblem::UseCacheFile(const std::string& path, const std::strin
   return cache_file_->loaded().size();
 }
 
+void ShiftProblem::PublishCache(const std::string& dst) const {
+  std::lock_guard<std::mutex> lock(cache_mutex_);  // no append meanwhile
+  if (!cache_file_) throw InputError(dst + ": the problem has no evaluation cache to publish");
+  cache_file_->Publish(dst);
+}
+
 void ShiftProblem::CheckMetricNames() {
   // Run the initial point (not counted: it is cached for the solver).
   Slot* slot = slots_[0].get();

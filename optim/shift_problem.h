@@ -84,6 +84,9 @@ class ShiftProblem : public NlpProblem {
   // A write error later is an InputError out of EvaluateMany.
   std::size_t UseCacheFile(const std::string& path, const std::string& seed_path = "");
   std::size_t cache_rows_dropped() const { return cache_file_ ? cache_file_->dropped() : 0; }
+  // The cache file's published copy (EvaluationCache::Publish: rows sorted, the same for any
+  // thread count); InputError without a cache file.
+  void PublishCache(const std::string& dst) const;
   // The cache's first write error ("" if none): the caller raises it after the solver returns,
   // whatever the solver made of the exception.
   std::string cache_error() const {

@@ -77,6 +77,34 @@ TEST_F(EvaluationCacheTest, RowsReadBackBitForBit) {
   EXPECT_EQ(rb.reason, b.reason);
 }
 
+// Issue 22: auto's parallel basins append in an interleaved order; the published copy is the
+// same for either order (rows sorted, a point two basins both simulated once) and reads back.
+TEST_F(EvaluationCacheTest, ThePublishedCopyDoesNotDependOnTheAppendOrder) {
+  const std::vector<std::pair<std::string, PointValue>> a = {{"k2", Value(2.5, {0.5})},
+                                                             {"k1", Value(1.5, {-0.5})}};
+  const std::vector<std::pair<std::string, PointValue>> b = {{"k3", Value(3.5, {0.25})},
+                                                             {"k2", Value(2.5, {0.5})}};
+  std::string copies[2];
+  for (int order = 0; order < 2; ++order) {
+    const std::string path = (dir_ / ("c" + std::to_string(order) + ".csv")).string();
+    {
+      EvaluationCache c(path, "fp1", 1);
+      c.Append(order == 0 ? a : b);
+      c.Append(order == 0 ? b : a);
+      c.Publish((dir_ / "copy.csv").string());
+    }
+    copies[order] = ReadText(dir_ / "copy.csv");
+  }
+  EXPECT_EQ(copies[0], copies[1]);
+  EXPECT_EQ(copies[0], EvaluationCache::Header("fp1", 1) +
+                           EvaluationCache::FormatRow("k1", Value(1.5, {-0.5})) +
+                           EvaluationCache::FormatRow("k2", Value(2.5, {0.5})) +
+                           EvaluationCache::FormatRow("k3", Value(3.5, {0.25})));
+  EvaluationCache back((dir_ / "back.csv").string(), "fp1", 1, (dir_ / "copy.csv").string());
+  EXPECT_EQ(back.loaded().size(), 3u);
+  EXPECT_EQ(back.dropped(), 0u);
+}
+
 TEST_F(EvaluationCacheTest, ATornRowIsDetectedAtEveryByte) {
   const std::string row = EvaluationCache::FormatRow("3fd0000000000000:4072c00000000000",
                                                      Value(2.69783, {-0.25, 0.125}));

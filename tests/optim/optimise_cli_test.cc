@@ -5,6 +5,7 @@
 // calibration.yaml; --jobs 1 and --jobs 2 give the same result; a rerun resumes from the
 // evaluation cache; an infeasible problem ends infeasible naming the violated constraint; bad
 // problem files give one-line errors naming the file and the key.
+#include <algorithm>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -305,8 +306,14 @@ TEST_F(OptimiseCli, ATornOrAlteredCacheRowIsRecomputedAndTheAnswerIsBitForBitThe
   EXPECT_EQ(s["evaluations"], ref["evaluations"]);
   EXPECT_EQ(s["simulations_from_cache"].get<int>(), s["evaluations"].get<int>() - 2)
       << "exactly the two damaged rows were simulated again";
-  // The published copy of the cache is whole again.
-  EXPECT_EQ(ReadText(dir_ / "opt/evaluations.csv"), ReadText(dir_ / "opt.evaluations.csv"));
+  // The published copy of the cache is whole again: the cache's rows, sorted (issue 22: the
+  // same file for any thread count; the cache itself is in evaluation order).
+  std::vector<std::string> published = cli_text::Lines(ReadText(dir_ / "opt/evaluations.csv"));
+  std::vector<std::string> cached = cli_text::Lines(ReadText(dir_ / "opt.evaluations.csv"));
+  ASSERT_GT(cached.size(), 2u);
+  EXPECT_TRUE(std::is_sorted(published.begin() + 2, published.end()));
+  std::sort(cached.begin() + 2, cached.end());
+  EXPECT_EQ(published, cached);
 }
 
 // Issue 21 §1: optimise locks and stages its folder like simulate/fit/study/design: a second
