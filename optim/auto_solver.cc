@@ -68,6 +68,8 @@ constexpr double kRestartGain = 1e-3;
 // Of the basins' local round, this many go on to the restarts and Ipopt (basin 0 and the best
 // others by their local answer).
 constexpr std::size_t kAutoFinalists = 2;
+// The local round's share of a basin's local budget; the finalists' restarts have the rest.
+constexpr double kRaceShare = 0.5;
 
 struct Candidate {
   std::vector<double> y;
@@ -110,7 +112,11 @@ void LocalRound(Tracker* t, const std::vector<double>& ys, std::size_t b, const 
   out->local_end = IpoptPossible(*t, o)
                        ? t->spent() + static_cast<std::size_t>(kLocalShare * o.max_evaluations)
                        : out->basin_end;
-  t->set_budget(out->local_end);
+  // The race's run gets at most kRaceShare of the local share (it stops on its tolerance well
+  // before on every feasible benchmark problem: <= 116 of 160 evaluations; an infeasible
+  // problem's basins spent all of it, 4 x 320 on the all-shifts batch's kick-downs).
+  t->set_budget(t->spent() +
+                static_cast<std::size_t>(kRaceShare * static_cast<double>(out->local_end - t->spent())));
   t->BeginStage();
   std::size_t it = 0;
   std::string s;
