@@ -269,7 +269,7 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
     if (distinct) chosen.push_back(k);
   }
 
-  // 2 and 3 per basin, the basins in parallel: each on its own forked Tracker (its budget,
+  // Rounds 1 and 2, the basins in parallel: each on its own forked Tracker (its budget,
   // stages and history; the problem's slots leased per call), as many at once as the problem
   // takes callers (ShiftProblem: its `jobs` slots), absorbed in basin order. A basin's path
   // depends only on its start and the values, so the result, the counts and history.csv are
@@ -282,6 +282,7 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
     std::vector<HistoryRow> last;
   } live;
   live.last.resize(nb);
+  for (HistoryRow& l : live.last) l.best_feasible = std::nan("");  // none reported yet
   const std::size_t base_e = t->evaluations(), base_g = t->exact_gradient_count(),
                     base_fb = t->fd_fallback_count();
   for (std::size_t b = 0; b < nb; ++b) {

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -27,8 +28,9 @@ namespace {
 // (safe from several threads); the count of callers at once is recorded.
 class FourWells : public NlpProblem {
  public:
-  explicit FourWells(std::size_t concurrency, bool gradients = true)
-      : concurrency_(concurrency), gradients_(gradients) {}
+  // offset: added to f (a problem whose objective is positive everywhere).
+  explicit FourWells(std::size_t concurrency, bool gradients = true, double offset = 0.0)
+      : concurrency_(concurrency), gradients_(gradients), offset_(offset) {}
   std::size_t num_variables() const override { return 2; }
   std::vector<std::string> variable_names() const override { return {"x0", "x1"}; }
   std::vector<std::string> constraint_names() const override { return {"x0 - x1 <= 1.5"}; }
@@ -81,16 +83,17 @@ class FourWells : public NlpProblem {
     ~Caller() { --p_->callers_; }
     FourWells* p_;
   };
-  static PointValue Value(const std::vector<double>& x) {
+  PointValue Value(const std::vector<double>& x) const {
     PointValue v;
     v.ok = true;
-    v.f = 0.0;
+    v.f = offset_;
     for (int i = 0; i < 2; ++i) v.f += (x[i] * x[i] - 1) * (x[i] * x[i] - 1) + kC[i] * x[i];
     v.g = {x[0] - x[1] - 1.5};
     return v;
   }
   std::size_t concurrency_;
   bool gradients_;
+  double offset_;
   std::atomic<std::size_t> callers_{0}, max_callers_{0};
 };
 
@@ -185,6 +188,34 @@ TEST(AutoParallel, MoreBasinsNeverWorse) {
     ASSERT_TRUE(r.feasible) << k;
     EXPECT_LE(r.value.f, one.value.f) << "starts " << k;
     EXPECT_EQ(r.failed_starts, 0u);
+  }
+}
+
+// The progress line (the optimise command's) during the parallel rounds: the running counts
+// of every basin together, never past the run's, and the best feasible objective so far,
+// never below the answer and never rising.
+TEST(AutoParallel, TheProgressLineCountsEveryBasin) {
+  for (std::size_t lanes : {1u, 2u}) {
+    FourWells p(lanes, true, 2.0);  // f > 1.4 everywhere: a spurious 0 would show
+    std::mutex m;
+    std::vector<HistoryRow> rows;
+    const OptimResult r = Optimise(&p, Auto(4), [&](const HistoryRow& h) {
+      std::lock_guard<std::mutex> lock(m);
+      rows.push_back(h);
+    });
+    ASSERT_TRUE(r.feasible);
+    ASSERT_FALSE(rows.empty());
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t spent = 0;
+    for (const HistoryRow& h : rows) {
+      EXPECT_LE(h.evaluations + h.exact_gradients, r.evaluations + r.exact_gradients);
+      EXPECT_GE(h.evaluations + h.exact_gradients, spent) << "the counts only grow";
+      spent = h.evaluations + h.exact_gradients;
+      if (std::isnan(h.best_feasible)) continue;
+      EXPECT_GE(h.best_feasible, r.value.f - 1e-12) << lanes << " lanes";
+      EXPECT_LE(h.best_feasible, best) << lanes << " lanes";
+      best = h.best_feasible;
+    }
   }
 }
 
