@@ -178,10 +178,13 @@ bool WedgeActuator::OnShiftCommandT(const ActuatorCommandContext<T>& c, T* x, do
 }
 
 void WedgeActuator::OnRestart(const ActuatorCommandContext<double>& c, const double* x) {
-  // A wedge resting exactly on the neutral starts on the slope its command is about to drive
-  // (WedgeUnit::ResetMode): c is the command's context just after the restart.
-  if (x[unit_.state] != 0.0 || x[unit_.state + 1] != 0.0) return;
+  // c is the command's context just after the restart. On a held clutch a stuck block that
+  // the command's step pushes beyond its static capacity breaks away now (WedgeUnit::
+  // OnRestartHeld). A wedge resting exactly on the neutral starts on the slope its command is
+  // about to drive (WedgeUnit::ResetMode).
   double xi_dot;
+  if (held_) unit_.OnRestartHeld(x, CommandT<double>(c, x, &xi_dot));
+  if (x[unit_.state] != 0.0 || x[unit_.state + 1] != 0.0) return;
   unit_.ResetMode(x, CommandT<double>(c, x, &xi_dot));
 }
 

@@ -96,6 +96,21 @@ struct WedgeUnit {
       mode.block_dir = rate != 0.0 ? (rate > 0.0 ? +1 : -1) : (T_fw > 0.0 ? -1 : +1);
     }
   }
+  // A restart (a step of the command: a phase change, a breakpoint) on a held clutch. The
+  // root is a crossing and cannot see a jump: a stuck block whose balance the new command puts
+  // beyond μ_s R_cp F_n would stay stuck beyond its capacity (seen: an off-going CB26 held at
+  // 739 N by 3.85 A whose tracker stepped to −4 A at the torque→inertia change, T_fw 29.3 N·m
+  // against 10.9 N·m, stayed stuck and its gear never released). It breaks away at once, the
+  // way −T_fw drives it, as at a lock (OnClutchHeld). True if the mode changed.
+  bool OnRestartHeld(const double* x, double I_cmd) {
+    if (!mode.block_stuck || !(mode.contact && mode.pushing)) return false;
+    double T_fw = 0.0, cap = 0.0;
+    RestBalance(x, I_cmd, &T_fw, &cap);
+    if (std::abs(T_fw) <= cap) return false;
+    mode.block_stuck = false;
+    mode.block_dir = T_fw > 0.0 ? -1 : +1;
+    return true;
+  }
   // The held-block root crossed (falling). Stuck → it breaks away in the direction −T_fw
   // drives it, with |T_fw| = μ_s R_cp F_n on both sides (μ(0±) = ±μ_s). Sliding → it has come
   // to rest: it sticks (θ̇_wb⁺ = 0, its sensitivity 0: the constraint holds for every p) if

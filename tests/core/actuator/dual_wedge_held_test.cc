@@ -142,6 +142,37 @@ TEST(HeldWedge, UnitStartsSticksBreaksAwayAndReverses) {
   EXPECT_EQ(u.mode.block_dir, -1);
 }
 
+// A step of the command (a restart: a phase change of the shift) that puts a stuck block's
+// balance beyond μ_s R_cp F_n: the root, a crossing, cannot see it, so OnRestartHeld breaks the
+// block away there, the way −T_fw drives it; within the capacity, or sliding, nothing changes.
+TEST(HeldWedge, RestartBeyondCapacityBreaksAway) {
+  const DualWedgeParams p;
+  for (int W : {+1, -1}) {
+    WedgeUnit u;
+    u.name = "CB26";
+    u.p = &p;
+    u.state = 0;
+    u.mode = Held(W, true);
+    const double F = 739.0, cap = p.clutch.mu_s * p.clutch.R_cp * F;
+    double x[2] = {AngleFor(p, W, F), 0.0};
+    const double I_in = W * (WedgeLever(p) * F + 0.25 * cap) / (p.n * p.K_t);  // T_fw = −cap/4
+    u.OnClutchHeld(x, I_in);
+    ASSERT_TRUE(u.mode.block_stuck);
+    EXPECT_FALSE(u.OnRestartHeld(x, I_in));
+    EXPECT_TRUE(u.mode.block_stuck);
+    // The release command: −4 A, T_fw = W lever F + 4 n K_t, beyond the capacity.
+    const double I_out = -W * 4.0;
+    const double T_fw = W * WedgeLever(p) * F - p.n * p.K_t * I_out;
+    ASSERT_GT(std::abs(T_fw), cap);
+    EXPECT_LT(u.HeldBlockRoot<double>(x, I_out, true), 0.0);  // already past the root
+    EXPECT_TRUE(u.OnRestartHeld(x, I_out));
+    EXPECT_FALSE(u.mode.block_stuck);
+    EXPECT_EQ(u.mode.block_dir, T_fw > 0 ? -1 : +1);  // back towards the neutral
+    EXPECT_EQ(u.mode.block_dir, -W);
+    EXPECT_FALSE(u.OnRestartHeld(x, I_out));  // sliding: its own root (b θ̇_wb) decides
+  }
+}
+
 // AD of the held dynamics (inputs θ_wb, θ̇_wb, I) against central differences, stuck and
 // sliding either way.
 TEST(HeldWedge, AutoDiffMatchesCentralDifferences) {
