@@ -94,6 +94,15 @@ add_test(NAME app.shift_map_completes_all_ten_shifts
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/scripts/shift_map.py
                  --tool $<TARGET_FILE:wedgeshift> --out ${CMAKE_CURRENT_BINARY_DIR}/shift_map --check)
 set_tests_properties(app.shift_map_completes_all_ten_shifts PROPERTIES TIMEOUT 300)
+# The same map with optimised calibrations: shift_map.py --optimise first optimises the map's
+# ten problems (default solver and budget, ~15 s CPU) and runs the chain with them, each tuned
+# at its own settled start and run from the state the previous shift leaves (it failed before
+# a stuck block on a held plate could break away at a command step: the 2->3's off-going CB26).
+add_test(NAME app.shift_map_optimised_completes_all_ten_shifts
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/scripts/shift_map.py
+                 --tool $<TARGET_FILE:wedgeshift> --out ${CMAKE_CURRENT_BINARY_DIR}/shift_map_optimised
+                 --optimise --check)
+set_tests_properties(app.shift_map_optimised_completes_all_ten_shifts PROPERTIES TIMEOUT 600)
 # Long tests (label `long`, not in the default suite): -DWEDGESHIFT_LONG_TESTS=ON adds them,
 # `ctest -L long` runs them. The whole issue-26 batch on the default budget (~1 min on 2 cores).
 option(WEDGESHIFT_LONG_TESTS "Add the long tests (label long)" OFF)

@@ -41,3 +41,16 @@ limits:
   part:      {shift_time_s: 0.6, output_torque_dip_Nm: 150, engine_flare_rpm: 300}   # 30, 50 %
   power_off: {shift_time_s: 1.2, output_torque_dip_Nm: 300, engine_flare_rpm: 300}
   common:    {peak_current_A: 4, tie_up_torque_Nm: 100, oncoming_peak_F_n_N: 4000}
+# Kick-downs (power-on downshifts): the power-on family's limits of their throttle, except two
+# derived per operating point from the model (gen_all_shifts.py limits(), README.md "Kick-down
+# limits"). No engine-torque intervention: the engine alone raises its own and the input's
+# speed, so the inertia phase lasts at least t_I,min = (J_e + J_t) dw_in / T_e, the output
+# torque at zero all that time.
+# - dip <= the pre-shift output torque: the output may sag to zero but not reverse (a reversal
+#   crosses the driveline lash, and means the on-coming clutch pulls the input up with the
+#   car's energy).
+# - shift time <= max(family, fill_s + t_I,min / engine_share + catch_s): engine_share is the
+#   share of the engine's torque the inertia phase takes on average (chosen 0.5: the output
+#   keeps on average half its torque); fill_s, catch_s the generated calibration's fill phase
+#   and the on-coming catch after sync.
+kickdown_limits: {engine_share: 0.5, fill_s: 0.08, catch_s: 0.05}

@@ -24,9 +24,9 @@ starts:
   - {name: downshift_4_3_power_off, locks: true, holds: true, over_limits: []}
   - {name: downshift_3_2_power_off, locks: true, holds: true, over_limits: []}
   - {name: downshift_2_1_power_off, locks: true, holds: true, over_limits: []}
-  - {name: kickdown_3_2_15pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
-  - {name: kickdown_3_2_30pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
-  - {name: kickdown_3_2_50pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
+  - {name: kickdown_3_2_15pct, locks: true, holds: true, over_limits: []}
+  - {name: kickdown_3_2_30pct, locks: true, holds: true, over_limits: []}
+  - {name: kickdown_3_2_50pct, locks: true, holds: true, over_limits: []}
   - {name: kickdown_2_1_15pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
-  - {name: kickdown_2_1_30pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
-  - {name: kickdown_2_1_50pct, locks: true, holds: true, over_limits: [output_torque_dip_Nm]}
+  - {name: kickdown_2_1_30pct, locks: true, holds: true, over_limits: []}
+  - {name: kickdown_2_1_50pct, locks: true, holds: true, over_limits: []}

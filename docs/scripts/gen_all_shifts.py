@@ -46,13 +46,13 @@ import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
 import yaml
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+import wedgeshift_cli
+from wedgeshift_cli import ROOT
 PHASES_UP = ["fill", "torque", "inertia", "end"]
 PHASES_DOWN = ["fill", "inertia", "torque", "end"]
 RELEASE_N = -1300.0  # desired F_n that parks a released block halfway back (upshift_1_2_50pct.yaml)
@@ -70,18 +70,9 @@ def fmt(x, nd=4):
     return f"{float(f'{x:.{nd}g}'):g}"
 
 
-class Tool:
+class Tool(wedgeshift_cli.Tool):
     def __init__(self, exe):
-        self.exe = exe
-
-    def run(self, *args, tolerate=lambda stderr: False):
-        """The tool's stdout and whether it failed; a failure stops the script unless
-        tolerate(stderr) accepts it."""
-        p = subprocess.run([self.exe, *args], cwd=ROOT, capture_output=True, text=True)
-        failed = p.returncode != 0
-        if failed and not tolerate(p.stderr):
-            sys.exit(f"gen_all_shifts: {' '.join(args)}: {p.stderr.strip()}")
-        return p.stdout, failed
+        super().__init__(exe, "gen_all_shifts")
 
     def gears(self, gearbox):
         """{gear: {'ratio': r, 'slip': {clutch: per input speed}, 'torque': {clutch: per T_in}}}"""
@@ -107,7 +98,7 @@ class Tool:
         window does not fit in t_end_s (a shift longer than the family's limit: issue 20 §6)
         returns its partial metrics with window_cut = 1 instead of stopping the script."""
         _, cut = self.run("simulate", scenario_path, "--out", out_dir,
-                          tolerate=lambda err: allow_cut and "cuts the shift-metric window" in err)
+                          tolerate=lambda code, err: allow_cut and "cuts the shift-metric window" in err)
         with open(os.path.join(out_dir, "metrics.json")) as f:
             metrics = json.load(f)
         metrics["window_cut"] = 1.0 if cut else 0.0
@@ -158,6 +149,7 @@ class Generator:
         veh = load(self.pt["vehicle"])
         self.kmh_per_out_rpm = 2 * math.pi / 60 * veh["R_tr_m"] / veh["i_d"] * 3.6
         self.J_t = load(self.pt["converter"])["J_t_kgm2"]
+        self.J_e = load(self.pt["engine"])["J_e_kgm2"]
         self.report = []
         self.verbose = False
 
@@ -282,7 +274,7 @@ class Generator:
                      f"the old gear in the settle run")
         return row, W * I, W
 
-    def calibration(self, s, th, kind, off, on, row, factor, cid):
+    def calibration(self, s, th, kind, off, on, row, factor, cid, L):
         g_old, g_new = self.gear[s["from_gear"]], self.gear[s["to_gear"]]
         kon, koff = self.wedge_consts(on), self.wedge_consts(off)
         T_t = row["turbine_torque_Nm"]
@@ -294,9 +286,32 @@ class Generator:
         k_on = abs(g_new["torque"][on])
         k_off = abs(g_old["torque"][off])
         F_carry = k_on * abs(T_t) / kon["Nm_per_N_k"]
+        # The on-coming slope: the one the new gear's reaction drags the block onto (as the held
+        # off-going block's, settle()). The §4.1 rule (the slip at the command) gives the same
+        # slope for every upshift and power-off downshift; a kick-down's on-coming clutch slips
+        # the other way before sync (it would raise the input with the car's energy) and takes
+        # its reaction after the input flares through sync, so the rule's slope is self-weakening
+        # under the new gear's reaction: once locked, the block is stuck and the motor cannot
+        # raise F_n above n K_t I_max / (R_wb tan a + mu_s R_cp) (~510 N, MODEL.md §3), far below
+        # the ~920-1500 N the 2->1 needs to hold 1st power-on, and a break-away never recovers
+        # (the 2->1 at 30/50 % of session 7). On the reaction's slope the catch is
+        # self-reinforcing: the clutch grabs as the input passes sync and F_n grows until it
+        # holds. `wrong_slope` (shift.md) is the switch that selects the slope the rule rejects.
+        orient_on = self.wedge[on]["orientation"]
+        W_rule = 1 if orient_on * g_old["slip"][on] >= 0 else -1
+        lam_sign = -math.copysign(1.0, g_new["torque"][on]) * (1.0 if th > 0 else -1.0)
+        W_reaction = 1 if orient_on * lam_sign >= 0 else -1
+        if (W_rule != W_reaction) != (kind == "kickdown"):
+            sys.exit(f"gen_all_shifts: {cid}: the §4.1 slope and the reaction's slope of {on} "
+                     f"{'differ' if W_rule != W_reaction else 'agree'}, not expected for a {kind}")
+        t_lim = L["shift_time_s"]
         lines = [f"name: {cid}", f"kind: {'upshift' if kind == 'upshift' else 'downshift'}",
                  f'from_gear: "{s["from_gear"]}"', f'to_gear: "{s["to_gear"]}"',
-                 f"command_time_s: {self.plan['command_time_s']}", "time_limit_s: 1.5"]
+                 f"command_time_s: {self.plan['command_time_s']}",
+                 f"time_limit_s: {fmt(max(1.5, t_lim + 0.3))}"]
+        if W_rule != W_reaction:
+            lines.append("wrong_slope: true   # the reaction's slope, not the command slip's (§4.1): "
+                         "see gen_all_shifts.py calibration()")
         prof = lambda ts, fs: "{time_s: [" + ", ".join(fmt(x) for x in ts) + "], F_n_N: [" + \
             ", ".join(fmt(x) for x in fs) + "]}"
         phases = []
@@ -340,22 +355,26 @@ class Generator:
             # (a larger factor: more capacity kept, a slower inertia phase).
             factor, threshold = factor
             F_hold_off = k_off * abs(T_t) / koff["Nm_per_N_k"]
-            F_s = factor * k_off * max(abs(T_t) - self.J_t * dw / 0.3, 0.15 * abs(T_t)) / koff["Nm_per_N_k"]
+            # The inertia phase in the time the limit leaves (fill, catch): the engine and the
+            # input take (J_e + J_t) dw / t_I of the turbine torque, the rest the off-going carries.
+            t_I = t_lim - 0.08 - 0.05
+            F_s = factor * k_off * max(abs(T_t) - (self.J_e + self.J_t) * dw / t_I, 0.15 * abs(T_t)) / koff["Nm_per_N_k"]
             # factor = (off-going slip level, on-coming slip threshold in rpm): near sync the
             # on-coming clutch must stop the input's acceleration, not only carry the torque.
             F_t = max(1.5 * F_carry, 150.0)
             F_e = max(2.5 * F_carry, F_t)
             lines += [f"slip_threshold_rpm: {threshold:g}", "lock_slip_rpm: 2"]
-            # The on-coming clutch waits at its kiss level (100 N, as the upshift's). Tried: at
-            # its contact point with no force (0 N) the dips were larger (143 against 110 N·m
-            # at 3->2 15 %): with little engine torque the inertia phase then ends on its
-            # maximum length far from sync and the torque phase's ramp does the rest.
+            # The on-coming clutch waits at its contact point with no force: on the reaction's
+            # slope it grabs by itself as the input flares through sync (self-reinforcing), and
+            # any force before sync drags the input up with the car's energy (at the 100 N
+            # kiss level of the upshift, ~30 N·m of output torque in the 3->2 at 30 %: dip 152
+            # against 122 N·m at 0 N, and 132 against 96 N·m with the 50 rpm threshold).
             phases = [
                 ("fill", 0.08, None, prof([0, 0.06, 0.08], [-200, 0, 100]),
                  prof([0, 0.08], [F_off0, max(1.05 * F_hold_off, F_s)])),
-                ("inertia", 0.60, "oncoming_slip_below", "100",
-                 prof([0, 0.05, 0.6], [max(1.05 * F_hold_off, F_s), F_s, F_s])),
-                ("torque", 0.15, None, prof([0, 0.04, 0.15], [100, F_t, F_t]),
+                ("inertia", t_lim - 0.08, "oncoming_slip_below", "0",
+                 prof([0, 0.05, t_lim - 0.08], [max(1.05 * F_hold_off, F_s), F_s, F_s])),
+                ("torque", 0.15, None, prof([0, 0.04, 0.15], [0, F_t, F_t]),
                  prof([0, 0.04], [F_s, RELEASE_N])),
                 ("end", 0.25, None, prof([0, 0.12, 0.25], [F_t, F_e, F_e]), fmt(RELEASE_N)),
             ]
@@ -402,10 +421,35 @@ class Generator:
         return "{time_s: [" + ", ".join(fmt(x) for x in d["time_s"]) + "], pressure_bar: [" + \
             ", ".join(fmt(p(F)) for F in d["F_n_N"]) + "]}"
 
-    def limits(self, kind, th):
+    def limits(self, kind, th, s=None, row=None):
+        """The problem's constraint limits: the plan's family (1->2 at 15 % or 30/50 %, 2->1
+        power-off). Kick-downs take the power-on family's, with two limits derived from the
+        model at their operating point (plan `kickdown_limits`, README "kick-down limits"):
+        - the output torque may sag to zero but not reverse: dip <= the pre-shift output torque
+          (a reversal crosses the driveline lash, and means the on-coming clutch raises the
+          input with the car's energy: a power-off downshift the driver did not ask for);
+        - the shift time is what the engine can deliver: t_I,min = (J_e + J_t) dw_in / T_e is
+          the inertia phase with the engine's whole torque raising its own and the input's
+          speed by dw_in (MODEL.md §4: J_e dw_e/dt = T_e - T_p, J_t dw_t/dt = T_t - T_in; near
+          coupling T_p ~ T_t, so with the output at zero all of T_e goes into (J_e + J_t)); the
+          limit is the family's or, where that is shorter, fill + t_I,min / share + catch, the
+          inertia phase taking on average `engine_share` of the engine's torque."""
         L = dict(self.plan["limits"]["common"])
         fam = "power_off" if kind == "power_off" else ("light" if th <= 15 else "part")
         L.update(self.plan["limits"][fam])
+        if kind == "kickdown":
+            k = self.plan["kickdown_limits"]
+            r_old, r_new = self.gear[s["from_gear"]]["ratio"], self.gear[s["to_gear"]]["ratio"]
+            dw = row["input_speed_rpm"] * math.pi / 30 * (r_new / r_old - 1.0)
+            T_e = row["engine_torque_Nm"]
+            t_I_min = (self.J_e + self.J_t) * dw / T_e
+            t_derived = k["fill_s"] + t_I_min / k["engine_share"] + k["catch_s"]
+            L["output_torque_dip_Nm"] = row["output_torque_Nm"]
+            L["shift_time_s"] = max(L["shift_time_s"], t_derived)
+            L["_derivation"] = (f"dw_in {dw:.1f} rad/s, T_e {T_e:.1f} N·m, t_I,min = (J_e + J_t) dw_in / T_e "
+                                f"= {t_I_min:.3f} s, fill {k['fill_s']:g} + t_I,min / {k['engine_share']:g} "
+                                f"+ catch {k['catch_s']:g} = {t_derived:.3f} s; pre-shift output torque "
+                                f"{row['output_torque_Nm']:.1f} N·m")
         return L
 
     def run_case(self, s, th, tmp):
@@ -413,7 +457,8 @@ class Generator:
         kind = s["kind"]
         common, off, on = self.clutches(s["from_gear"], s["to_gear"])
         row, I_hold, W_hold = self.settle(s, th, common, off, on, tmp)
-        L = self.limits(kind, th)
+        L = self.limits(kind, th, s, row)
+        derivation = L.pop("_derivation", None)
         scen_dir = os.path.join(ROOT, "data/scenarios/all_shifts")
         shift_dir = os.path.join(ROOT, "data/shifts/all_shifts")
         optim_dir = os.path.join(ROOT, "data/optim/all_shifts")
@@ -461,10 +506,10 @@ class Generator:
         # (in list order) that completes within the family's time limit and meets every
         # constraint, else the completing one with the least summed relative violation.
         factors = ([1.0, 1.5, 2.2, 3.2, 4.5] if kind != "kickdown"
-                   else [(f, thr) for thr in (150, 300) for f in (0.2, 0.35, 0.5, 0.65, 0.8, 1.0)])
+                   else [(f, thr) for thr in (20, 50) for f in (0.2, 0.35, 0.5, 0.65, 0.8, 1.0)])
         tried = []
         for fac in factors:
-            cal, info = self.calibration(s, th, kind, off, on, row, fac, cid)
+            cal, info = self.calibration(s, th, kind, off, on, row, fac, cid, L)
             with open(os.path.join(shift_dir, cid + ".yaml"), "w") as f:
                 f.write(cal)
             run = os.path.join(tmp, "run_" + cid)
@@ -514,7 +559,7 @@ class Generator:
         ok = ok and viol == 0.0
         chosen = (fac, m, ok)
         fac, m, ok = chosen
-        self.write_problem(cid, kind, th, on, off, m, L, info)
+        self.write_problem(cid, kind, th, on, off, m, L, info, derivation)
         holds = (m.get("shift.completed", 0) > 0.5 and m.get(f"final.{on}_held", 0) > 0.5)
         self.report.append((cid, fac, ok, m, on, off, holds,
                             [k for k in L if m.get("shift." + k, 0.0) > L[k]]))
@@ -525,7 +570,7 @@ class Generator:
               f"Fpk {m.get('shift.oncoming_peak_F_n_N', float('nan')):.0f}", flush=True)
         return cid
 
-    def write_problem(self, cid, kind, th, on, off, m, L, info):
+    def write_problem(self, cid, kind, th, on, off, m, L, info, derivation=None):
         P = "powertrain.shift.phases."
         if kind == "upshift":
             var = [(P + "torque.duration_s", 0.05, 0.3),
@@ -550,9 +595,13 @@ class Generator:
                    (P + "inertia.offgoing_force.F_n_N[2]", lo_s, hi_s),
                    (P + "torque.oncoming_force.F_n_N[1]", None, None),
                    (P + "torque.oncoming_force.time_s[1]", 0.02, 0.12),
+                   # The off-going release at the handover: released before the on-coming
+                   # clutch has caught, the output torque falls through zero (the 2->1 at 15 %
+                   # reversed by 1 N·m with the release fixed at 0.04 s).
+                   (P + "torque.offgoing_force.time_s[1]", 0.02, 0.12),
                    # Where the on-coming clutch takes over decides a kick-down's dip and flare
                    # (it made 3->2 at 30 and 50 % feasible): free, unlike the upshift family.
-                   ("powertrain.shift.slip_threshold_rpm", 50, 500)]
+                   ("powertrain.shift.slip_threshold_rpm", 10, 500)]
         cal = load(os.path.join(ROOT, "data/shifts/all_shifts", cid + ".yaml"))
         ph = {p["name"]: p for p in cal["phases"]}
 
@@ -576,6 +625,9 @@ class Generator:
                  "# each objective term is weight * metric / reference, the references being the starting",
                  "# calibration's metrics (the start scores 1 per term); bounds 0.4-1.8 x the start values.",
                  f"name: {cid}", f"scenario: ../../scenarios/all_shifts/{cid}.yaml", "variables:"]
+        if derivation:
+            lines[4:4] = ["# Kick-down limits (all_shifts_plan.yaml kickdown_limits, gen_all_shifts.py limits()):",
+                          "# shift time and output-torque dip derived from this operating point: " + derivation + "."]
         for path, lo, hi in var:
             v0 = start_value(path)
             if lo is None:

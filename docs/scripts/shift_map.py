@@ -35,19 +35,11 @@ import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 
 import yaml
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-
-
-def run(tool, *args):
-    p = subprocess.run([tool, *args], cwd=ROOT, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"shift_map: {' '.join(args)}: {p.stderr.strip()}")
-    return p.stdout
+from wedgeshift_cli import ROOT, Tool
 
 
 def read_rows(run_dir):
@@ -64,15 +56,43 @@ def metrics(run_dir):
 
 class ShiftMap:
     def __init__(a, args):
-        a.tool = os.path.abspath(args.tool)
+        a.tool = Tool(os.path.abspath(args.tool), "shift_map")
         a.out = os.path.abspath(args.out)
         a.cal_dir = os.path.abspath(args.calibrations) if args.calibrations else None
+        if args.optimise:
+            a.cal_dir = a.optimise_map_problems(args.max_evaluations, args.throttle_pct)
         a.max_cruise = args.max_cruise_s
         a.plan = yaml.safe_load(open(os.path.join(ROOT, "data/layouts/all_shifts_plan.yaml")))
         a.throttle = args.throttle_pct
         a.segments = []  # (name, run_dir, kind, id or None, t0)
         a.t = 0.0
         a.state = None   # previous segment's last row as {column: value}
+
+    def map_ids(self, throttle):
+        """The problems of the map's ten shifts, in the order the map runs them."""
+        gears = ["1", "2", "3", "4", "5", "6"]
+        return ([f"upshift_{gears[k]}_{gears[k + 1]}_{throttle:g}pct" for k in range(5)] +
+                [f"downshift_{gears[k]}_{gears[k - 1]}_power_off" for k in range(5, 0, -1)])
+
+    def optimise_map_problems(self, budget, throttle):
+        """Optimise the map's ten problems (data/optim/all_shifts/, the default solver and
+        budget, or at most `budget` simulations each) into OUT/optimised/ and return that
+        folder: the map
+        then runs optimised calibrations, each tuned at its own settled start, from the states
+        the chain hands it. Exit code 2 (a problem without a feasible point) is the map's to
+        judge: it runs what the optimiser returned."""
+        d = os.path.join(self.out, "optimised")
+        os.makedirs(self.out, exist_ok=True)
+        batch = os.path.join(self.out, "optimise_map.yaml")
+        with open(batch, "w") as f:
+            f.write("# Written by docs/scripts/shift_map.py --optimise: the shift map's ten problems.\n"
+                    "name: shift_map_problems\nproblems:\n" +
+                    "".join(f"  - {{file: {os.path.join(ROOT, 'data/optim/all_shifts', cid + '.yaml')}}}\n"
+                            for cid in self.map_ids(throttle)))
+        self.tool.run("optimise", batch, "--out", d, "--fresh",
+                      *(["--max-evaluations", str(budget)] if budget else []),
+                      tolerate=lambda code, err: code == 2)
+        return d
 
     def scenario(self, cid):
         path = os.path.join(ROOT, "data/scenarios/all_shifts", cid + ".yaml")
@@ -124,7 +144,7 @@ class ShiftMap:
 
     def simulate(self, path, d):
         shutil.rmtree(d, ignore_errors=True)
-        run(self.tool, "simulate", path, "--out", d)
+        self.tool.run("simulate", path, "--out", d)
         head, rows = read_rows(d)
         return head, rows
 
@@ -163,7 +183,7 @@ class ShiftMap:
         return self.plan["power_off_new_gear_input_rpm"] * g[frm] / g[to]
 
     def go(self):
-        out = run(self.tool, "gears", "data/gearbox/6t40.yaml").splitlines()
+        out = self.tool.run("gears", "data/gearbox/6t40.yaml")[0].splitlines()
         head = next(i for i, l in enumerate(out) if l.startswith("gear "))
         self.ratios = {l.split()[0]: float(l.split()[1]) for l in out[head + 1:] if len(l.split()) > 2}
         th = self.throttle
@@ -243,7 +263,7 @@ class ShiftMap:
         with open(os.path.join(self.out, "summary.json"), "w") as f:
             json.dump(summary, f, indent=2)
         shifts = [d for name, d, kind, cid, t0 in self.segments if kind == "shift"]
-        run(self.tool, "report", *shifts, "--out", os.path.join(self.out, "report.html"))
+        self.tool.run("report", *shifts, "--out", os.path.join(self.out, "report.html"))
         for e in summary["segments"]:
             if e["kind"] == "shift":
                 print(f"{e['start_s']:8.2f} s  {e['name']:28s} {'locks' if e['completed'] else 'DOES NOT LOCK'} "
@@ -261,6 +281,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--tool", default=os.path.join(ROOT, "build/app/wedgeshift"))
     ap.add_argument("--calibrations", default="", help="batch output folder (DIR/<ID>/calibration.yaml)")
+    ap.add_argument("--optimise", action="store_true",
+                    help="first optimise the map's ten problems (default solver and budget) into "
+                         "OUT/optimised/ and run the map with those calibrations")
+    ap.add_argument("--max-evaluations", type=int, default=0,
+                    help="with --optimise: at most this many simulations per problem (default: each "
+                         "problem's own budget)")
     ap.add_argument("--out", default=os.path.join(ROOT, "runs/shift_map"))
     ap.add_argument("--throttle-pct", type=float, default=30, help="15, 30 or 50 (the plan's throttles)")
     ap.add_argument("--max-cruise-s", type=float, default=30.0, help="longest cruise between two shifts")

@@ -2,6 +2,8 @@
 # kickdown_2_1_15pct: the 1->2 problem family (upshift_1_2_slope_a.yaml, downshift_2_1_power_off.yaml):
 # each objective term is weight * metric / reference, the references being the starting
 # calibration's metrics (the start scores 1 per term); bounds 0.4-1.8 x the start values.
+# Kick-down limits (all_shifts_plan.yaml kickdown_limits, gen_all_shifts.py limits()):
+# shift time and output-torque dip derived from this operating point: dw_in 97.7 rad/s, T_e 23.0 N·m, t_I,min = (J_e + J_t) dw_in / T_e = 0.837 s, fill 0.08 + t_I,min / 0.5 + catch 0.05 = 1.803 s; pre-shift output torque 61.9 N·m.
 name: kickdown_2_1_15pct
 scenario: ../../scenarios/all_shifts/kickdown_2_1_15pct.yaml
 variables:
@@ -23,18 +25,21 @@ variables:
   - parameter: "powertrain.shift.phases.torque.oncoming_force.time_s[1]"
     lower: 0.02
     upper: 0.12
+  - parameter: "powertrain.shift.phases.torque.offgoing_force.time_s[1]"
+    lower: 0.02
+    upper: 0.12
   - parameter: "powertrain.shift.slip_threshold_rpm"
-    lower: 50
+    lower: 10
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.7914, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 7.884, weight: 1}
-  - {metric: shift.friction_energy.CB1R_J, reference: 170, weight: 0.5}
-  - {metric: shift.friction_energy.CB26_J, reference: 68.8, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 1.393, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 2.516, weight: 1}
+  - {metric: shift.friction_energy.CB1R_J, reference: 10, weight: 0.5}
+  - {metric: shift.friction_energy.CB26_J, reference: 379, weight: 0.5}
 constraints:
-  - {metric: shift.shift_time_s, max: 1}   # the shift completes in time
+  - {metric: shift.shift_time_s, max: 1.803}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware
-  - {metric: shift.output_torque_dip_Nm, max: 50}
+  - {metric: shift.output_torque_dip_Nm, max: 61.93}
   - {metric: shift.engine_flare_rpm, max: 150}
   - {metric: shift.tie_up_torque_Nm, max: 100}
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}

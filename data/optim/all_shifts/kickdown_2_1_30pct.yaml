@@ -2,6 +2,8 @@
 # kickdown_2_1_30pct: the 1->2 problem family (upshift_1_2_slope_a.yaml, downshift_2_1_power_off.yaml):
 # each objective term is weight * metric / reference, the references being the starting
 # calibration's metrics (the start scores 1 per term); bounds 0.4-1.8 x the start values.
+# Kick-down limits (all_shifts_plan.yaml kickdown_limits, gen_all_shifts.py limits()):
+# shift time and output-torque dip derived from this operating point: dw_in 109.7 rad/s, T_e 54.2 N·m, t_I,min = (J_e + J_t) dw_in / T_e = 0.398 s, fill 0.08 + t_I,min / 0.5 + catch 0.05 = 0.927 s; pre-shift output torque 142.6 N·m.
 name: kickdown_2_1_30pct
 scenario: ../../scenarios/all_shifts/kickdown_2_1_30pct.yaml
 variables:
@@ -23,18 +25,21 @@ variables:
   - parameter: "powertrain.shift.phases.torque.oncoming_force.time_s[1]"
     lower: 0.02
     upper: 0.12
+  - parameter: "powertrain.shift.phases.torque.offgoing_force.time_s[1]"
+    lower: 0.02
+    upper: 0.12
   - parameter: "powertrain.shift.slip_threshold_rpm"
-    lower: 50
+    lower: 10
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.4975, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 18.56, weight: 1}
-  - {metric: shift.friction_energy.CB1R_J, reference: 86.87, weight: 0.5}
-  - {metric: shift.friction_energy.CB26_J, reference: 123, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.6679, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 8.14, weight: 1}
+  - {metric: shift.friction_energy.CB1R_J, reference: 10, weight: 0.5}
+  - {metric: shift.friction_energy.CB26_J, reference: 378, weight: 0.5}
 constraints:
-  - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
+  - {metric: shift.shift_time_s, max: 0.9265}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware
-  - {metric: shift.output_torque_dip_Nm, max: 150}
+  - {metric: shift.output_torque_dip_Nm, max: 143}
   - {metric: shift.engine_flare_rpm, max: 300}
   - {metric: shift.tie_up_torque_Nm, max: 100}
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}

@@ -2,6 +2,8 @@
 # kickdown_3_2_30pct: the 1->2 problem family (upshift_1_2_slope_a.yaml, downshift_2_1_power_off.yaml):
 # each objective term is weight * metric / reference, the references being the starting
 # calibration's metrics (the start scores 1 per term); bounds 0.4-1.8 x the start values.
+# Kick-down limits (all_shifts_plan.yaml kickdown_limits, gen_all_shifts.py limits()):
+# shift time and output-torque dip derived from this operating point: dw_in 110.0 rad/s, T_e 54.2 N·m, t_I,min = (J_e + J_t) dw_in / T_e = 0.399 s, fill 0.08 + t_I,min / 0.5 + catch 0.05 = 0.929 s; pre-shift output torque 98.7 N·m.
 name: kickdown_3_2_30pct
 scenario: ../../scenarios/all_shifts/kickdown_3_2_30pct.yaml
 variables:
@@ -23,18 +25,21 @@ variables:
   - parameter: "powertrain.shift.phases.torque.oncoming_force.time_s[1]"
     lower: 0.02
     upper: 0.12
+  - parameter: "powertrain.shift.phases.torque.offgoing_force.time_s[1]"
+    lower: 0.02
+    upper: 0.12
   - parameter: "powertrain.shift.slip_threshold_rpm"
-    lower: 50
+    lower: 10
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.5193, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 7.075, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 364, weight: 0.5}
-  - {metric: shift.friction_energy.C35R_J, reference: 199, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.7181, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 6.847, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 11.12, weight: 0.5}
+  - {metric: shift.friction_energy.C35R_J, reference: 209, weight: 0.5}
 constraints:
-  - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
+  - {metric: shift.shift_time_s, max: 0.929}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware
-  - {metric: shift.output_torque_dip_Nm, max: 150}
+  - {metric: shift.output_torque_dip_Nm, max: 98.67}
   - {metric: shift.engine_flare_rpm, max: 300}
   - {metric: shift.tie_up_torque_Nm, max: 100}
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}

@@ -2,6 +2,8 @@
 # kickdown_3_2_50pct: the 1->2 problem family (upshift_1_2_slope_a.yaml, downshift_2_1_power_off.yaml):
 # each objective term is weight * metric / reference, the references being the starting
 # calibration's metrics (the start scores 1 per term); bounds 0.4-1.8 x the start values.
+# Kick-down limits (all_shifts_plan.yaml kickdown_limits, gen_all_shifts.py limits()):
+# shift time and output-torque dip derived from this operating point: dw_in 121.6 rad/s, T_e 88.0 N·m, t_I,min = (J_e + J_t) dw_in / T_e = 0.272 s, fill 0.08 + t_I,min / 0.5 + catch 0.05 = 0.675 s; pre-shift output torque 159.3 N·m.
 name: kickdown_3_2_50pct
 scenario: ../../scenarios/all_shifts/kickdown_3_2_50pct.yaml
 variables:
@@ -23,18 +25,21 @@ variables:
   - parameter: "powertrain.shift.phases.torque.oncoming_force.time_s[1]"
     lower: 0.02
     upper: 0.12
+  - parameter: "powertrain.shift.phases.torque.offgoing_force.time_s[1]"
+    lower: 0.02
+    upper: 0.12
   - parameter: "powertrain.shift.slip_threshold_rpm"
-    lower: 50
+    lower: 10
     upper: 500
 objective:
-  - {metric: shift.shift_time_s, reference: 0.4988, weight: 1}
-  - {metric: shift.jerk_rms_m_s3, reference: 7.633, weight: 1}
-  - {metric: shift.friction_energy.CB26_J, reference: 639, weight: 0.5}
-  - {metric: shift.friction_energy.C35R_J, reference: 541, weight: 0.5}
+  - {metric: shift.shift_time_s, reference: 0.5974, weight: 1}
+  - {metric: shift.jerk_rms_m_s3, reference: 11.88, weight: 1}
+  - {metric: shift.friction_energy.CB26_J, reference: 37.45, weight: 0.5}
+  - {metric: shift.friction_energy.C35R_J, reference: 354, weight: 0.5}
 constraints:
-  - {metric: shift.shift_time_s, max: 0.6}   # the shift completes in time
+  - {metric: shift.shift_time_s, max: 0.6746}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware
-  - {metric: shift.output_torque_dip_Nm, max: 150}
+  - {metric: shift.output_torque_dip_Nm, max: 159}
   - {metric: shift.engine_flare_rpm, max: 300}
   - {metric: shift.tie_up_torque_Nm, max: 100}
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}

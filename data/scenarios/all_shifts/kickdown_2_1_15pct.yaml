@@ -5,7 +5,7 @@
 # CB26 held on Slope A at 1 A, F_n 399 N against a reaction of -11.55 N·m.
 name: kickdown_2_1_15pct
 kind: powertrain
-t_end_s: 1.37
+t_end_s: 2.173
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../engine/gasoline_2p4l.yaml

@@ -5,7 +5,7 @@
 # CB26 held on Slope A at 1.58 A, F_n 803 N against a reaction of -26.60 N·m.
 name: kickdown_2_1_30pct
 kind: powertrain
-t_end_s: 0.97
+t_end_s: 1.297
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../engine/gasoline_2p4l.yaml

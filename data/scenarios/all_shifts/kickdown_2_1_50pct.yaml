@@ -5,7 +5,7 @@
 # CB26 held on Slope A at 2.51 A, F_n 1325 N against a reaction of -42.82 N·m.
 name: kickdown_2_1_50pct
 kind: powertrain
-t_end_s: 0.97
+t_end_s: 1.039
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../engine/gasoline_2p4l.yaml

@@ -5,7 +5,7 @@
 # C35R held on Slope A at 1 A, F_n 233 N against a reaction of 7.94 N·m.
 name: kickdown_3_2_15pct
 kind: powertrain
-t_end_s: 1.37
+t_end_s: 2.184
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../engine/gasoline_2p4l.yaml

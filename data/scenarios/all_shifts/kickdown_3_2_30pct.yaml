@@ -5,7 +5,7 @@
 # C35R held on Slope A at 1.08 A, F_n 252 N against a reaction of 18.41 N·m.
 name: kickdown_3_2_30pct
 kind: powertrain
-t_end_s: 0.97
+t_end_s: 1.299
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../engine/gasoline_2p4l.yaml

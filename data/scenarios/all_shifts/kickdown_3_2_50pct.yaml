@@ -5,7 +5,7 @@
 # C35R held on Slope A at 1.76 A, F_n 409 N against a reaction of 29.73 N·m.
 name: kickdown_3_2_50pct
 kind: powertrain
-t_end_s: 0.97
+t_end_s: 1.045
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../engine/gasoline_2p4l.yaml

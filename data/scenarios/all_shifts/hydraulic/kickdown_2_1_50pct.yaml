@@ -5,7 +5,7 @@
 # CB26 held by its piston at the pressure of the same F_n, F_n 1325 N against a reaction of -42.82 N·m.
 name: kickdown_2_1_50pct_hydraulic
 kind: powertrain
-t_end_s: 0.97
+t_end_s: 1.039
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../../engine/gasoline_2p4l.yaml

@@ -5,7 +5,7 @@
 # C35R held by its piston at the pressure of the same F_n, F_n 233 N against a reaction of 7.94 N·m.
 name: kickdown_3_2_15pct_hydraulic
 kind: powertrain
-t_end_s: 1.37
+t_end_s: 2.184
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../../engine/gasoline_2p4l.yaml

@@ -5,7 +5,7 @@
 # C35R held by its piston at the pressure of the same F_n, F_n 252 N against a reaction of 18.41 N·m.
 name: kickdown_3_2_30pct_hydraulic
 kind: powertrain
-t_end_s: 0.97
+t_end_s: 1.299
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../../engine/gasoline_2p4l.yaml

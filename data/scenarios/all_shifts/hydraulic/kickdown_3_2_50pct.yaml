@@ -5,7 +5,7 @@
 # C35R held by its piston at the pressure of the same F_n, F_n 409 N against a reaction of 29.73 N·m.
 name: kickdown_3_2_50pct_hydraulic
 kind: powertrain
-t_end_s: 0.97
+t_end_s: 1.045
 sample_rate_Hz: 1000
 powertrain:
   engine: ../../../engine/gasoline_2p4l.yaml
