@@ -414,7 +414,9 @@ class Generator:
 
     @staticmethod
     def pressure_profile(force_text, hyd):
-        p = lambda F: max(0.0, (F + hyd["F_return_N"]) / hyd["A_p_m2"] / 1e5) if F > 0 else 0.0
+        # F_n = 0 is a filled piston at its kiss point (the kick-downs' on-coming wait): the
+        # return spring's pressure; below 0 the wedge retracts, the piston drains.
+        p = lambda F: max(0.0, (F + hyd["F_return_N"]) / hyd["A_p_m2"] / 1e5) if F >= 0 else 0.0
         if not force_text.startswith("{"):
             return fmt(p(float(force_text)))
         d = yaml.safe_load(force_text)

@@ -201,14 +201,24 @@ TEST(AllShifts, EveryShiftCompletesUnderTheCurrentLimitIntoTheTargetGear) {
     double i_max = INFINITY;
     for (const auto& w : sc.powertrain.wedge_actuators) i_max = std::min(i_max, w.hardware.I_max);
     EXPECT_LE(M(r, "shift.peak_current_A"), i_max + 1e-9);
-    // The §4.1 slope: the sign of the on-coming clutch's slip in its frame at the command.
+    // The on-coming slope is the one the new gear's reaction drags the block onto
+    // (gen_all_shifts.py calibration()): the §4.1 rule's (the sign of the on-coming slip in its
+    // frame at the command) for every upshift and power-off downshift; the other one, through
+    // wrong_slope, for the kick-downs, whose on-coming clutch slips against its later reaction
+    // before sync. Checked against the run: the held clutch's final torque in its frame.
     const double slip0 = At(r, on + "_slip_rpm", cal.command_time);
     const int orientation = sc.powertrain.wedge_actuators[0].orientation;
-    EXPECT_EQ(M(r, "shift.oncoming_slope_W"), orientation * slip0 >= 0 ? 1.0 : -1.0);
+    const double W_rule = orientation * slip0 >= 0 ? 1.0 : -1.0;
+    const bool kickdown = c.file.stem().string().rfind("kickdown_", 0) == 0;
+    EXPECT_EQ(cal.wrong_slope, kickdown);
+    EXPECT_EQ(M(r, "shift.oncoming_slope_W"), kickdown ? -W_rule : W_rule);
+    if (held)
+      EXPECT_EQ(M(r, "shift.oncoming_slope_W"),
+                orientation * M(r, "final." + on + "_clutch_torque_Nm") >= 0 ? 1.0 : -1.0);
   }
-  // Every upshift and power-off downshift holds its new gear (20 of the 26 operating points);
-  // the kick-downs that do not are named in the manifest and by the batch.
-  EXPECT_GE(wedge_holds, 20);
+  // Every start holds its new gear (the 2->1 kick-downs at 30/50 % broke away on the §4.1
+  // slope: data/layouts/README.md).
+  EXPECT_EQ(wedge_holds, static_cast<int>(starts.size()));
 }
 
 // The start is settled: without the shift (kind none), over 0.3 s the off-going clutch stays

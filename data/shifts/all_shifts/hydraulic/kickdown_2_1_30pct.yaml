@@ -21,11 +21,11 @@ phases:
   - name: inertia
     duration_s: 0.8465
     end_when: oncoming_slip_below
-    oncoming_pressure: 0
+    oncoming_pressure: 0.9091
     offgoing_pressure: {time_s: [0, 0.05, 0.8465], pressure_bar: [1.433, 1.024, 1.024]}
   - name: torque
     duration_s: 0.15
-    oncoming_pressure: {time_s: [0, 0.04, 0.15], pressure_bar: [0, 3.855, 3.855]}
+    oncoming_pressure: {time_s: [0, 0.04, 0.15], pressure_bar: [0.9091, 3.855, 3.855]}
     offgoing_pressure: {time_s: [0, 0.04], pressure_bar: [1.024, 0]}
   - name: end
     duration_s: 0.25

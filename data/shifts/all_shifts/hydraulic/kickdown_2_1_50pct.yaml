@@ -21,11 +21,11 @@ phases:
   - name: inertia
     duration_s: 0.5889
     end_when: oncoming_slip_below
-    oncoming_pressure: 0
+    oncoming_pressure: 0.9091
     offgoing_pressure: {time_s: [0, 0.05, 0.5889], pressure_bar: [1.755, 0.9826, 0.9826]}
   - name: torque
     duration_s: 0.15
-    oncoming_pressure: {time_s: [0, 0.04, 0.15], pressure_bar: [0, 5.662, 5.662]}
+    oncoming_pressure: {time_s: [0, 0.04, 0.15], pressure_bar: [0.9091, 5.662, 5.662]}
     offgoing_pressure: {time_s: [0, 0.04], pressure_bar: [0.9826, 0]}
   - name: end
     duration_s: 0.25

@@ -21,11 +21,11 @@ phases:
   - name: inertia
     duration_s: 0.849
     end_when: oncoming_slip_below
-    oncoming_pressure: 0
+    oncoming_pressure: 0.9091
     offgoing_pressure: {time_s: [0, 0.05, 0.849], pressure_bar: [1.262, 0.9417, 0.9417]}
   - name: torque
     duration_s: 0.15
-    oncoming_pressure: {time_s: [0, 0.04, 0.15], pressure_bar: [0, 1.693, 1.693]}
+    oncoming_pressure: {time_s: [0, 0.04, 0.15], pressure_bar: [0.9091, 1.693, 1.693]}
     offgoing_pressure: {time_s: [0, 0.04], pressure_bar: [0.9417, 0]}
   - name: end
     duration_s: 0.25

@@ -21,11 +21,11 @@ phases:
   - name: inertia
     duration_s: 0.5946
     end_when: oncoming_slip_below
-    oncoming_pressure: 0
+    oncoming_pressure: 0.9091
     offgoing_pressure: {time_s: [0, 0.05, 0.5946], pressure_bar: [1.482, 0.9617, 0.9617]}
   - name: torque
     duration_s: 0.15
-    oncoming_pressure: {time_s: [0, 0.04, 0.15], pressure_bar: [0, 2.176, 2.176]}
+    oncoming_pressure: {time_s: [0, 0.04, 0.15], pressure_bar: [0.9091, 2.176, 2.176]}
     offgoing_pressure: {time_s: [0, 0.04], pressure_bar: [0.9617, 0]}
   - name: end
     duration_s: 0.25
