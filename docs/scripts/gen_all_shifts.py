@@ -446,7 +446,8 @@ class Generator:
             T_e = row["engine_torque_Nm"]
             t_I_min = (self.J_e + self.J_t) * dw / T_e
             t_derived = k["fill_s"] + t_I_min / k["engine_share"] + k["catch_s"]
-            L["output_torque_dip_Nm"] = row["output_torque_Nm"]
+            # Rounded down to 0.1 N·m (the problem file's digits): never a reversal allowed.
+            L["output_torque_dip_Nm"] = math.floor(10.0 * row["output_torque_Nm"]) / 10.0
             L["shift_time_s"] = max(L["shift_time_s"], t_derived)
             L["_derivation"] = (f"dw_in {dw:.1f} rad/s, T_e {T_e:.1f} N·m, t_I,min = (J_e + J_t) dw_in / T_e "
                                 f"= {t_I_min:.3f} s, fill {k['fill_s']:g} + t_I,min / {k['engine_share']:g} "
@@ -647,7 +648,7 @@ class Generator:
         lines += ["constraints:",
                   f"  - {{metric: shift.shift_time_s, max: {fmt(L['shift_time_s'])}}}   # the shift completes in time",
                   f"  - {{metric: shift.peak_current_A, max: {fmt(L['peak_current_A'])}}}   # A, I_max of the hardware",
-                  f"  - {{metric: shift.output_torque_dip_Nm, max: {fmt(L['output_torque_dip_Nm'])}}}",
+                  f"  - {{metric: shift.output_torque_dip_Nm, max: {L['output_torque_dip_Nm']:g}}}",
                   f"  - {{metric: shift.engine_flare_rpm, max: {fmt(L['engine_flare_rpm'])}}}",
                   f"  - {{metric: shift.tie_up_torque_Nm, max: {fmt(L['tie_up_torque_Nm'])}}}",
                   f"  - {{metric: shift.oncoming_peak_F_n_N, max: {fmt(L['oncoming_peak_F_n_N'])}}}",

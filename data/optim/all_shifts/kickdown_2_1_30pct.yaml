@@ -39,7 +39,7 @@ objective:
 constraints:
   - {metric: shift.shift_time_s, max: 0.9265}   # the shift completes in time
   - {metric: shift.peak_current_A, max: 4}   # A, I_max of the hardware
-  - {metric: shift.output_torque_dip_Nm, max: 143}
+  - {metric: shift.output_torque_dip_Nm, max: 142.5}
   - {metric: shift.engine_flare_rpm, max: 300}
   - {metric: shift.tie_up_torque_Nm, max: 100}
   - {metric: shift.oncoming_peak_F_n_N, max: 4000}
