@@ -8,8 +8,11 @@
 // Current signs are written for Slope A (positive pushes the block onto the slope that the
 // rule of paper §4.1 picks); the sequencer multiplies them by the slope in use, W = sign of the
 // on-coming slip in the actuator's frame at the shift command (and, for the off-going
-// actuator, the slope it already works). `wrong_slope` flips the on-coming slope on purpose
-// (paper Fig. 11 (2.x): self-weakening).
+// actuator, the slope it already works). `wrong_slope` flips the on-coming slope on purpose:
+// paper Fig. 11 (2.x), an upshift on its self-weakening slope; or a kick-down, whose on-coming
+// clutch slips against its later reaction before sync and takes the reaction after the input
+// flares through it, so the slope that holds the new gear is the other one (data/layouts/
+// README.md "Kick-downs").
 #include <string>
 #include <vector>
 
@@ -108,7 +111,8 @@ struct ShiftCalibration {
                       "motor current limit of the shift's actuators (0: each actuator's "
                       "I_max_A; never above it)", false});
     a->Visit(Flag{"wrong_slope", &wrong_slope,
-                  "use the slope the §4.1 rule rejects (shows self-weakening)", false});
+                  "use the slope the §4.1 rule rejects: self-weakening for an upshift "
+                  "(paper Fig. 11 (2.x)); a kick-down's new-gear reaction slope", false});
     a->Visit(Nested<TrackingGains>{"tracking", &tracking, "position-tracking gains", false});
     a->Visit(NestedList<ShiftPhase>{"phases", &phases, "the phases, in the order of `kind`"});
   }

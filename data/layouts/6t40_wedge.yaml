@@ -11,6 +11,11 @@
 #   in 1st (Slope A for 1->2) and +1.000 ω_in in 5th (Slope B for 5->6).
 # - C35R +1: as scenario (e) (same convention as CB1R).
 # - C1234 and C456 +1 (not in the paper; rotating clutch C456 like C35R).
+# The dual wedge is symmetric about its neutral, so flipping an orientation flips the slope
+# letters, not the physics (the 2->1 kick-down's CB1R that did not hold 1st was the slope rule,
+# not its orientation: README.md "Kick-downs"). The on-coming block engages on the slope its new
+# gear's reaction drags it onto: the §4.1 rule's for every upshift and power-off downshift, the
+# other one (`wrong_slope`) for the kick-downs.
 name: 6t40_wedge
 kind: wedge
 actuators:

@@ -213,7 +213,7 @@ TEST_F(AllShiftsBatch, TwoProblemsOfOneMapAtOneThrottleOrAMapNamedLikeAProblemAr
 
 // The whole batch with the default solver and budget (about a minute on 2 cores): every
 // optimised calibration, re-simulated from its DIR/<problem>/scenario.yaml, locks in time under
-// the current limit; a problem that started feasible ends feasible and no worse; the shift map
+// the current limit; every problem ends feasible and no worse than its start; the shift map
 // (docs/scripts/shift_map.py) with these calibrations runs all ten shifts. Skipped unless
 // WEDGESHIFT_LONG_TESTS=1: the ctest entry optim.all_shifts_full_batch (label `long`, built with
 // -DWEDGESHIFT_LONG_TESTS=ON) sets it; `ctest -L long` runs it.
@@ -224,16 +224,15 @@ TEST_F(AllShiftsBatch, FullBatchEveryOptimisedShiftCompletesAndNoFeasibleStartGe
   ASSERT_TRUE(r.code == 0 || r.code == 2) << r.out << r.err;
   ExpectBatchFolder(dir_, "batch", r.out);
   const nlohmann::json sum = Json("batch/summary.json");
+  // Since session 8 every problem is feasible (the kick-downs on their reaction's slope with the
+  // derived limit family, data/layouts/README.md) and none ends worse than its start.
+  EXPECT_TRUE(sum["all_feasible"].get<bool>());
   for (const auto& row : sum["problems"]) {
     const std::string name = row["name"].get<std::string>();
     SCOPED_TRACE(name);
     const nlohmann::json own = Json(fs::path("batch") / name / "summary.json");
-    bool start_feasible = true;
-    for (const auto& c : own["before"]["constraints"]) start_feasible = start_feasible && c["satisfied"].get<bool>();
-    if (start_feasible) {
-      EXPECT_TRUE(own["feasible"].get<bool>());
-      EXPECT_LE(own["after"]["objective"].get<double>(), own["before"]["objective"].get<double>());
-    }
+    EXPECT_TRUE(own["feasible"].get<bool>());
+    EXPECT_LE(own["after"]["objective"].get<double>(), own["before"]["objective"].get<double>());
     const CliRun s = Run("simulate batch/" + name + "/scenario.yaml --out again_" + name);
     ASSERT_EQ(s.code, 0) << s.err;
     const nlohmann::json m = Json("again_" + name + "/metrics.json");
