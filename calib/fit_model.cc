@@ -11,22 +11,12 @@
 #include "core/common/config_check.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
-#include "core/sim/bench_model.h"
-#include "core/sim/powertrain_model.h"
+#include "core/sim/model_factory.h"
 #include "core/sim/simulate.h"
 
 namespace wedgeshift {
 
 namespace {
-
-std::vector<std::string> ModelSignalNames(const Scenario& sc) {
-  if (sc.kind == "bench") {
-    BenchModel m(sc.bench);
-    return m.SignalNames();
-  }
-  PowertrainModel m(sc.powertrain);
-  return m.SignalNames();
-}
 
 std::string Key(const FitProblem& p, const std::string& list, std::size_t i,
                 const std::string& key) {
@@ -63,7 +53,7 @@ PreparedFit PrepareFit(const FitProblem& problem) {
                        "): " + e.what());
     }
     Scenario& sc = L.scenario;
-    const std::vector<std::string> signals = ModelSignalNames(sc);
+    const std::vector<std::string> signals = MakeModel(sc)->SignalNames();
     for (std::size_t s = 0; s < p.fit.size(); ++s) {
       bool known = false;
       for (const std::string& n : signals) known = known || n == p.fit[s].signal;

@@ -7,9 +7,7 @@
 
 #include "io/yaml_archive.h"
 #include "core/common/error.h"
-#include "core/driveline/driveline_model.h"
-#include "core/sim/bench_model.h"
-#include "core/sim/powertrain_model.h"
+#include "core/sim/model_factory.h"
 
 namespace wedgeshift {
 
@@ -21,16 +19,7 @@ namespace {
 // user from the middle of a run with only a key path.
 void CheckAssembly(const Scenario& sc, const LoadProvenance& prov) {
   try {
-    if (sc.kind == "bench") {
-      BenchModel model(sc.bench);
-      (void)model.InitialState();
-    } else if (sc.kind == "driveline") {
-      DrivelineModel model(sc.driveline);
-      (void)model.InitialState();
-    } else {
-      PowertrainModel model(sc.powertrain);
-      (void)model.InitialState();
-    }
+    (void)MakeModel(sc)->InitialState();
   } catch (const InputError& e) {
     throw InputError(prov.Locate(e.what()));
   }

@@ -30,12 +30,13 @@
 #include "core/driveline/driveline_kinematics.h"
 #include "core/driveline/driveline_spec.h"
 #include "core/sim/autodiff_system.h"
+#include "core/sim/model.h"
 #include "core/sim/model_event.h"
 #include "core/sim/sim_result.h"
 
 namespace wedgeshift {
 
-class DrivelineModel : public AutoDiffOdeSystem<DrivelineModel> {
+class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Model {
  public:
   static constexpr int kBackward = -1, kStuck = 0, kForward = 1, kFree = 2;
 
@@ -57,15 +58,19 @@ class DrivelineModel : public AutoDiffOdeSystem<DrivelineModel> {
   // projection (a clutch that engages there at exactly zero slip locks as it is).
   void OnBreakpoint(double t, const double* x) override;
 
-  // x(0) with the initial modes resolved (the speeds projected on the initial stuck set).
-  std::vector<double> InitialState();
-  std::vector<double> Breakpoints() const;
-  std::vector<std::string> SignalNames() const;
-  std::vector<double> Signals(double t, const double* x) const;
+  // InitialState: x(0) with the initial modes resolved (the speeds projected on the initial
+  // stuck set).
+  // Model (core/sim/model.h); no parametric sensitivities.
+  OdeSystem& ode() override { return *this; }
+  std::vector<double> InitialState() override;
+  std::vector<double> Breakpoints() const override;
+  std::vector<std::string> SignalNames() const override;
+  std::vector<double> Signals(double t, const double* x) const override;
+  using Model::Signals;
   // Energies and the balance: work of the external torques = ΔKE + Δ(spring energy) +
   // friction work + damping loss + lock loss.
-  std::vector<Metric> FinalMetrics(const double* x) const;
-  const std::vector<ModelEvent>& events() const { return events_; }
+  std::vector<Metric> FinalMetrics(const double* x) const override;
+  const std::vector<ModelEvent>& events() const override { return events_; }
 
   // For tests and signals.
   const std::vector<int>& modes() const { return mode_; }

@@ -100,12 +100,6 @@ std::vector<std::string> BenchModel::SignalNames() const {
   return names;
 }
 
-std::vector<double> BenchModel::Signals(double t, const double* x) const {
-  std::vector<double> values, xdot;
-  SignalsT<double>(t, x, &values, &xdot);
-  return values;
-}
-
 template <typename T>
 void BenchModel::SignalsT(double t, const T* x, std::vector<T>* values,
                           std::vector<T>* xdot) const {
@@ -180,6 +174,11 @@ std::vector<std::pair<std::string, int>> BenchModel::FinalStateMetrics() const {
           {"actuator.worm_loss_J", kEnergy + kEnergyWormLoss},
           {"clutch.friction_work_J", kClutchWork},
           {"final.theta_wb_rad", kTheta}};
+}
+
+std::vector<std::string> BenchModel::DefaultGradientMetrics() const {
+  return {"final.F_n_N", "event.contact.time_s", "max.F_n_N", "actuator.electrical_energy_J",
+          "clutch.friction_work_J", "events.count"};
 }
 
 }  // namespace wedgeshift

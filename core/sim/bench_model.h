@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/sim/autodiff_system.h"
+#include "core/sim/model.h"
 #include "core/sim/sensitivity_system.h"
 #include "core/sim/signal_row.h"
 #include "core/sim/scenario.h"
@@ -15,7 +16,7 @@
 
 namespace wedgeshift {
 
-class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
+class BenchModel final : public SensitivityModel<BenchModel> {
  public:
   explicit BenchModel(const BenchConfig& config);
   BenchModel(const BenchModel&) = delete;  // points into `config` and into itself
@@ -47,16 +48,16 @@ class BenchModel : public AutoDiffOdeSystem<BenchModel, SensitivitySystem> {
   template <typename T>
   void SignalsT(double t, const T* x, std::vector<T>* values, std::vector<T>* xdot) const;
 
-  std::vector<double> InitialState();
-  std::vector<double> Breakpoints() const;
-  std::vector<std::string> SignalNames() const;
-  std::vector<double> Signals(double t, const double* x) const;
+  // Model (core/sim/model.h); ode(), sensitivity_system() and Signals() from SensitivityModel.
+  std::vector<double> InitialState() override;
+  std::vector<double> Breakpoints() const override;
+  std::vector<std::string> SignalNames() const override;
   // Totals at the end of a run (energies, impact loss) for metrics.json.
-  std::vector<Metric> FinalMetrics(const double* x) const;
-  // The final metrics that are one state each (energies, work, θ_wb): key and state index,
-  // so their gradients are rows of the sensitivity matrix.
-  std::vector<std::pair<std::string, int>> FinalStateMetrics() const;
-  const std::vector<ModelEvent>& events() const { return events_; }
+  std::vector<Metric> FinalMetrics(const double* x) const override;
+  // The final metrics that are one state each (energies, work, θ_wb).
+  std::vector<std::pair<std::string, int>> FinalStateMetrics() const override;
+  const std::vector<ModelEvent>& events() const override { return events_; }
+  std::vector<std::string> DefaultGradientMetrics() const override;
 
   static constexpr int kTheta = 0;
   static constexpr int kEnergy = 2;

@@ -10,10 +10,8 @@
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 #include "core/common/parameter_seed.h"
-#include "core/powertrain/gearbox.h"
 #include "core/shift/shift_metrics_t.h"
-#include "core/sim/bench_model.h"
-#include "core/sim/powertrain_model.h"
+#include "core/sim/model_factory.h"
 #include "core/sim/simulate.h"
 
 namespace wedgeshift {
@@ -150,30 +148,16 @@ struct RowStore {
   const double* G(std::size_t r) const { return grads.data() + r * gwidth; }
 };
 
-// Rows the shift metrics read (as simulate.cc's ShiftWindow): the last two samples before the
-// command, then every sample up to command + time_limit + after_lock.
-struct ShiftSpanT {
-  bool active = false;
-  double t_cmd = 0.0, t_cap = 0.0;
-};
-
-// The shift metrics with their gradients, from the window's rows with their signal gradients
-// and the model's event times with dτ/dp (core/shift/shift_metrics_t.h), all SI.
-std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
-    const PowertrainModel& model, const PowertrainConfig& pc, double t_end,
-    const std::vector<std::string>& cols,
-    const RowStore& rows, const std::vector<int>& slot, const std::vector<std::size_t>& window,
+// The window metrics with their gradients (core/sim/model.h), from the window's rows with
+// their signal gradients, all SI.
+std::vector<shift_metrics_t::MetricT<SensAD>> WindowMetricGradients(
+    const Model& model, double t_end, const std::vector<std::string>& cols, const RowStore& rows,
+    const std::vector<int>& slot, const std::vector<std::size_t>& window,
     const std::vector<const double*>& addr) {
   const int np = static_cast<int>(addr.size());
-  const auto ad = [&](double v, const std::vector<double>& g) {
-    SensDerivVector d = SensDerivVector::Zero(np);
-    for (int k = 0; k < np && k < static_cast<int>(g.size()); ++k) d(k) = g[k];
-    return SensAD(v, d);
-  };
-  // Only the columns the shift metrics read (a third of the signals), built without
+  // Only the columns the window metrics read (a third of the signals), built without
   // temporaries: this runs over every row of the window.
-  const ShiftTimeline tl = model.timeline();
-  const std::vector<std::string> keep = shift_metrics_t::ShiftMetricColumns(tl);
+  const std::vector<std::string> keep = model.WindowMetricColumns();
   std::vector<std::string> sub_cols;
   std::vector<std::size_t> sub_index;
   for (std::size_t c = 0; c < cols.size(); ++c)
@@ -198,30 +182,12 @@ std::vector<shift_metrics_t::MetricT<SensAD>> ShiftMetricGradients(
         for (int k = 0; k < np; ++k) col.back().derivatives()(k) = rows.G(r)[slot[c] * np + k];
     }
   }
-  shift_metrics_t::Times<SensAD> times;
-  std::vector<double> d_cmd(np, 0.0);
-  for (int k = 0; k < np; ++k) d_cmd[k] = addr[k] == &pc.shift.command_time ? 1.0 : 0.0;
-  times.command = ad(tl.command_time, d_cmd);
-  times.lock = ad(tl.lock_time, model.lock_time_gradient());
-  times.release = ad(tl.release_time, model.release_time_gradient());
-  for (std::size_t i = 0; i < tl.phase_starts.size(); ++i)
-    times.phase_starts.push_back(ad(tl.phase_starts[i], i < model.phase_start_gradients().size()
-                                                            ? model.phase_start_gradients()[i]
-                                                            : std::vector<double>{}));
-  ShiftMetricInputs in;
-  in.kind = pc.shift.kind;
-  in.time_limit = pc.shift.time_limit;
-  in.ratio_from = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
-  in.ratio_to = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
-  const std::string cut = MetricWindowError(tl, in, t_end);
-  if (!cut.empty()) throw SimulationError(cut);
-  shift_metrics_t::Table<SensAD> table{&sub_cols, nullptr, ad(0.0, {}), &series};
-  return shift_metrics_t::ShiftMetricsT<SensAD>(table, tl, times, in);
+  return model.WindowMetricsAD(sub_cols, series, addr, t_end);
 }
 
-template <class Model>
-void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
-                      const std::vector<Spec>& specs, bool keep_rows, double max_stored_bytes) {
+void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& sc,
+                      GradientResult* out, const std::vector<Spec>& specs, bool keep_rows,
+                      double max_stored_bytes) {
   const std::vector<ParameterRef>& refs = out->parameters;
   const int np = static_cast<int>(refs.size());
   std::vector<const double*> addr;
@@ -232,7 +198,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   }
   const std::vector<std::string> cols = model.SignalNames();
   out->trajectory.columns = cols;
-  const int n = model.size();
+  const int n = system.size();
   // Signal gradients cost one AD evaluation per row: only at the rows a metric can use (a
   // requested sample time, the end, a new running peak), or every row when kept.
   std::vector<double> at_times;
@@ -254,19 +220,14 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   };
   for (const Spec& s : specs)
     if (s.column >= 0) keep_column(static_cast<std::size_t>(s.column));
-  ShiftSpanT span;
+  // The window metrics' rows (the powertrain's shift), when a shift. metric is asked for.
+  MetricWindow span;
   for (const Spec& s : specs)
-    if (s.kind == Spec::kShift && sc.kind == "powertrain" && sc.powertrain.shift.active()) {
-      span.active = true;
-      span.t_cmd = sc.powertrain.shift.command_time;
-      span.t_cap = span.t_cmd + sc.powertrain.shift.time_limit + ShiftMetricInputs{}.after_lock;
-    }
-  if constexpr (std::is_same_v<Model, PowertrainModel>) {
-    if (span.active) {
-      const std::vector<std::string> keep = shift_metrics_t::ShiftMetricColumns(model.timeline());
-      for (std::size_t c = 0; c < cols.size(); ++c)
-        if (std::find(keep.begin(), keep.end(), cols[c]) != keep.end()) keep_column(c);
-    }
+    if (s.kind == Spec::kShift) span = model.metric_window();
+  if (span.active) {
+    const std::vector<std::string> keep = model.WindowMetricColumns();
+    for (std::size_t c = 0; c < cols.size(); ++c)
+      if (std::find(keep.begin(), keep.end(), cols[c]) != keep.end()) keep_column(c);
   }
   if (keep_rows) {
     for (std::size_t c = 0; c < cols.size(); ++c) slot[c] = static_cast<int>(c);
@@ -282,7 +243,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
     bool need = keep_rows || (need_final && t >= sc.t_end - eps_end);
     // Shift metrics read every window row and the last two rows before the command (taken
     // from the last few sample intervals before it; rows further back are dropped).
-    if (span.active && t <= span.t_cap && t >= span.t_cmd - 5.0 / sc.sample_rate) need = true;
+    if (span.active && t <= span.t_cap && t >= span.t_begin - 5.0 / sc.sample_rate) need = true;
     for (double ta : at_times) need = need || std::abs(t - ta) <= half_dt;
     return need;
   };
@@ -336,7 +297,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
       for (int k = 0; k < np; ++k) dv(k) = S[k * n + i];
     }
     ParameterSeedScope seeds(addr, 0, np);
-    model.template SignalsT<SensAD>(t, xa.data(), &y, &y_xdot);
+    model.Signals(t, xa.data(), &y, &y_xdot);
     check_width(y.size());
     double* g = rows.G(r);
     std::fill(g, g + rows.gwidth, 0.0);
@@ -357,7 +318,7 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   std::vector<double> S;
   const auto start = std::chrono::steady_clock::now();
   out->stats = IntegrateSensitivities(
-      model, addr, scale, 0.0, sc.t_end, x, S, sc.solver, 1.0 / sc.sample_rate,
+      system, addr, scale, 0.0, sc.t_end, x, S, sc.solver, 1.0 / sc.sample_rate,
       [&](double t, const double* xs, const std::function<const double*()>& Ss) {
         times.push_back(t);
         rows.AddRow();
@@ -367,13 +328,13 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
           row_gradient(t, xs, Ss(), r, true);
           row_is_new_peak(rows.V(r), first);
         } else {
-          model.template SignalsT<double>(t, xs, &v_plain, &v_xdot);
+          model.Signals(t, xs, &v_plain, &v_xdot);
           check_width(v_plain.size());
           std::copy(v_plain.begin(), v_plain.end(), rows.V(r));
           if (row_is_new_peak(rows.V(r), first)) row_gradient(t, xs, Ss(), r, false);
         }
         if (span.active) {
-          if (t < span.t_cmd) {
+          if (t < span.t_begin) {
             before.push_back(r);
             if (before.size() > 2) before.erase(before.begin());  // not in the window after all
           } else if (t <= span.t_cap) {
@@ -412,11 +373,9 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
   };
   const std::size_t last = rows.rows() - 1;
   std::vector<shift_metrics_t::MetricT<SensAD>> shift;
-  if constexpr (std::is_same_v<Model, PowertrainModel>) {
-    if (span.active) {
-      if (!before.empty()) window.insert(window.end(), before.begin(), before.end());
-      shift = ShiftMetricGradients(model, sc.powertrain, sc.t_end, cols, rows, slot, window, addr);
-    }
+  if (span.active) {
+    if (!before.empty()) window.insert(window.end(), before.begin(), before.end());
+    shift = WindowMetricGradients(model, sc.t_end, cols, rows, slot, window, addr);
   }
   for (const Spec& s : specs) {
     MetricGradient m;
@@ -551,24 +510,15 @@ void RunSensitivities(Model& model, const Scenario& sc, GradientResult* out,
 }  // namespace
 
 std::vector<std::string> DefaultGradientMetrics(const Scenario& sc) {
-  if (sc.kind == "bench")
-    return {"final.F_n_N", "event.contact.time_s", "max.F_n_N", "actuator.electrical_energy_J",
-            "clutch.friction_work_J", "events.count"};
-  if (sc.kind == "powertrain" && sc.powertrain.shift.active()) {
-    // The on-coming clutch's name is the model's; the metrics every shipped problem uses.
-    PowertrainModel model(sc.powertrain);
-    const std::string on = model.timeline().oncoming;
-    return {"shift.shift_time_s",       "shift.jerk_rms_m_s3",       "shift.friction_energy." + on + "_J",
-            "shift.engine_flare_rpm",   "shift.output_torque_dip_Nm", "shift.peak_current_A",
-            "final.vehicle_speed_kmh"};
-  }
-  return {"final.vehicle_speed_kmh", "final.output_torque_Nm", "final.engine_speed_rpm"};
+  return MakeModel(sc)->DefaultGradientMetrics();
 }
 
 GradientResult ComputeGradient(const Scenario& scenario, const GradientRequest& request) {
   if (request.wrt.empty()) throw InputError("--wrt: give at least one parameter");
-  if (scenario.kind != "bench" && scenario.kind != "powertrain")
-    throw InputError("gradient: kind '" + scenario.kind + "' is not a model; allowed: bench, powertrain");
+  const std::vector<std::string> kinds = ModelKinds(/*with_sensitivities=*/true);
+  if (std::find(kinds.begin(), kinds.end(), scenario.kind) == kinds.end())
+    throw InputError("gradient: kind '" + scenario.kind + "' is not a model; allowed: " +
+                     JoinList(kinds));
   auto sc = std::make_unique<Scenario>(scenario);  // the model and the refs point into it
   GradientResult out;
   for (const std::string& p : request.wrt) {
@@ -580,22 +530,14 @@ GradientResult ComputeGradient(const Scenario& scenario, const GradientRequest& 
     for (std::size_t j = 0; j < i; ++j)
       if (out.parameters[i].value == out.parameters[j].value)
         throw InputError("--wrt: " + request.wrt[i] + " is the same parameter as " + request.wrt[j]);
+  const std::unique_ptr<Model> model = MakeModel(*sc);
   const std::vector<std::string> names =
-      request.metrics.empty() ? DefaultGradientMetrics(*sc) : request.metrics;
-  const auto run = [&](auto& model) {
-    std::vector<Spec> specs;
-    for (const std::string& m : names)
-      specs.push_back(Parse(m, model.SignalNames(), model.FinalStateMetrics()));
-    RunSensitivities(model, *sc, &out, specs, request.keep_signal_gradients,
-                     request.max_stored_bytes);
-  };
-  if (sc->kind == "bench") {
-    BenchModel model(sc->bench);
-    run(model);
-  } else {
-    PowertrainModel model(sc->powertrain);
-    run(model);
-  }
+      request.metrics.empty() ? model->DefaultGradientMetrics() : request.metrics;
+  std::vector<Spec> specs;
+  for (const std::string& m : names)
+    specs.push_back(Parse(m, model->SignalNames(), model->FinalStateMetrics()));
+  RunSensitivities(*model, *model->sensitivity_system(), *sc, &out, specs,
+                   request.keep_signal_gradients, request.max_stored_bytes);
   // The refs point into *sc, which dies here: keep path, units and ranges only.
   for (ParameterRef& r : out.parameters) {
     r.value = nullptr;

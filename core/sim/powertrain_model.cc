@@ -832,12 +832,6 @@ std::vector<std::string> PowertrainModel::SignalNames() const {
   return names;
 }
 
-std::vector<double> PowertrainModel::Signals(double t, const double* x) const {
-  std::vector<double> values, xdot;
-  SignalsT<double>(t, x, &values, &xdot);
-  return values;
-}
-
 template <typename T>
 void PowertrainModel::SignalsT(double t, const T* x, std::vector<T>* values,
                                std::vector<T>* xdot) const {

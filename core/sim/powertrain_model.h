@@ -36,6 +36,7 @@
 #include "core/shift/shift_sequencer.h"
 #include "core/shift/shift_timeline.h"
 #include "core/sim/autodiff_system.h"
+#include "core/sim/model.h"
 #include "core/sim/clutch_actuators.h"
 #include "core/sim/scenario.h"
 #include "core/sim/sensitivity_system.h"
@@ -44,7 +45,7 @@
 
 namespace wedgeshift {
 
-class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySystem> {
+class PowertrainModel final : public SensitivityModel<PowertrainModel> {
  public:
   // Throws InputError for an inconsistent config (unknown clutch, actuator on a rigidly
   // locked clutch, two actuators on one clutch, an over/under-constrained locked set, a shift
@@ -82,21 +83,32 @@ class PowertrainModel : public AutoDiffOdeSystem<PowertrainModel, SensitivitySys
   // rows, on SensAD 272 bytes a scalar) keeps both buffers' capacity.
   template <typename T>
   void SignalsT(double t, const T* x, std::vector<T>* values, std::vector<T>* xdot) const;
-  // The final metrics that are one state each (friction work, electrical energy per clutch):
-  // key and state index, so their gradients are rows of the sensitivity matrix.
-  std::vector<std::pair<std::string, int>> FinalStateMetrics() const;
+  // The final metrics that are one state each (friction work, electrical energy per clutch).
+  std::vector<std::pair<std::string, int>> FinalStateMetrics() const override;
   // d/dp of the timeline's times (one entry per seeded parameter, empty when the run had no
   // sensitivities or the event did not happen): lock, release, and each phase start.
   const std::vector<double>& lock_time_gradient() const { return lock_grad_; }
   const std::vector<double>& release_time_gradient() const { return release_grad_; }
   const std::vector<std::vector<double>>& phase_start_gradients() const { return start_grad_; }
 
-  std::vector<double> InitialState();
-  std::vector<double> Breakpoints() const;
-  std::vector<std::string> SignalNames() const;
-  std::vector<double> Signals(double t, const double* x) const;
-  std::vector<Metric> FinalMetrics(const double* x) const;
-  const std::vector<ModelEvent>& events() const { return events_; }
+  // Model (core/sim/model.h); ode(), sensitivity_system() and Signals() from SensitivityModel.
+  // The shift command must fall within (0, t_end).
+  void CheckRun(double t_end) const override;
+  std::vector<double> InitialState() override;
+  std::vector<double> Breakpoints() const override;
+  std::vector<std::string> SignalNames() const override;
+  std::vector<Metric> FinalMetrics(const double* x) const override;
+  const std::vector<ModelEvent>& events() const override { return events_; }
+  // The shift metrics (core/shift/shift_metrics.h) of a config with a shift, from the rows
+  // of command .. command + time_limit + after_lock (core/sim/powertrain_shift_metrics.cc).
+  MetricWindow metric_window() const override;
+  void AppendWindowMetrics(const Trajectory& window, double t_end, std::vector<Metric>* metrics,
+                           std::string* error) const override;
+  std::vector<std::string> WindowMetricColumns() const override;
+  std::vector<shift_metrics_t::MetricT<SensAD>> WindowMetricsAD(
+      const std::vector<std::string>& columns, const std::vector<std::vector<SensAD>>& series,
+      const std::vector<const double*>& params, double t_end) const override;
+  std::vector<std::string> DefaultGradientMetrics() const override;
   const GearboxKinematics& kinematics() const { return kin_; }
   ShiftTimeline timeline() const;
 

@@ -4,26 +4,17 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
-#include <iomanip>
 #include <limits>
+#include <memory>
 #include <new>
-#include <sstream>
 
 #include "core/common/error.h"
-#include "core/driveline/driveline_model.h"
-#include "core/sim/bench_model.h"
+#include "core/common/parameter_path.h"
 #include "core/sim/cvode_integrator.h"
-#include "core/sim/powertrain_model.h"
-#include "core/shift/shift_metrics.h"
+#include "core/sim/model_factory.h"
 
 namespace wedgeshift {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream o;
-  o << std::setprecision(6) << v;
-  return o.str();
-}
 
 // Bytes of one stored row: the doubles plus the vector and the heap block that hold them.
 double RowBytes(std::size_t columns) { return 8.0 * static_cast<double>(columns) + 40.0; }
@@ -98,65 +89,33 @@ void SolverMetrics(const SolverStats& s, std::vector<Metric>* m) {
   m->push_back({"solver.continued", double(s.continued)});  // switches with no restart
 }
 
-// The shift-metric window of a scenario, [t_cmd, t_cap]; inactive: t_cmd = +inf.
-struct WindowSpan {
-  double t_cmd = std::numeric_limits<double>::infinity();
-  double t_cap = -std::numeric_limits<double>::infinity();
-};
-
-WindowSpan ShiftSpan(const Scenario& sc) {
-  WindowSpan w;
-  if (sc.kind != "powertrain" || !sc.powertrain.shift.active()) return w;
-  w.t_cmd = sc.powertrain.shift.command_time;
-  w.t_cap = w.t_cmd + sc.powertrain.shift.time_limit + ShiftMetricInputs{}.after_lock;
-  return w;
-}
-
 // Up front: rows the run will hold against options.max_stored_bytes.
 void CheckMemory(const Scenario& sc, const SimulateOptions& opt, std::size_t columns,
-                 const WindowSpan& w) {
+                 const MetricWindow& w) {
   const double rows_all = sc.t_end * sc.sample_rate + 1.0;
   double rows = opt.keep_rows ? rows_all : 0.0;
-  const double span = std::min(sc.t_end, w.t_cap) - w.t_cmd;
+  const double span = std::min(sc.t_end, w.t_cap) - w.t_begin;
   const double rows_window = span > 0 ? span * sc.sample_rate + 3.0 : 0.0;
   rows += std::min(rows_window, rows_all);
   const double bytes = rows * RowBytes(columns);
   if (bytes <= static_cast<double>(opt.max_stored_bytes)) return;
-  const std::string limit = Num(static_cast<double>(opt.max_stored_bytes) / (1 << 30)) + " GiB";
+  const std::string limit = FormatRounded(static_cast<double>(opt.max_stored_bytes) / (1 << 30)) + " GiB";
   if (opt.keep_rows)
-    throw InputError("t_end_s = " + Num(sc.t_end) + " s at sample_rate_Hz = " +
-                     Num(sc.sample_rate) + " is " + Num(rows_all) + " rows of " +
-                     std::to_string(columns) + " columns, about " + Num(bytes / (1 << 30)) +
+    throw InputError("t_end_s = " + FormatRounded(sc.t_end) + " s at sample_rate_Hz = " +
+                     FormatRounded(sc.sample_rate) + " is " + FormatRounded(rows_all) + " rows of " +
+                     std::to_string(columns) + " columns, about " + FormatRounded(bytes / (1 << 30)) +
                      " GiB, more than the " + limit +
                      " a run may keep in memory; lower sample_rate_Hz or t_end_s, or stream the "
                      "rows (SimulateOptions::keep_rows = false; `simulate` streams)");
-  throw InputError("the shift window (powertrain.shift.time_limit_s = " +
-                   Num(sc.powertrain.shift.time_limit) + " s + " +
-                   Num(ShiftMetricInputs{}.after_lock) + " s) at sample_rate_Hz = " +
-                   Num(sc.sample_rate) + " is " + Num(rows_window) + " rows, about " +
-                   Num(bytes / (1 << 30)) + " GiB, more than the " + limit +
-                   " a run may keep in memory; lower sample_rate_Hz or time_limit_s");
+  throw InputError(w.what + " at sample_rate_Hz = " + FormatRounded(sc.sample_rate) + " is " +
+                   FormatRounded(rows_window) + " rows, about " + FormatRounded(bytes / (1 << 30)) +
+                   " GiB, more than the " + limit +
+                   " a run may keep in memory; lower sample_rate_Hz or " + w.key_to_lower);
 }
 
-// Scenario-level cross checks that no single section can make.
-void CheckScenario(const Scenario& sc) {
-  if (sc.kind == "powertrain" && sc.powertrain.shift.active()) {
-    const double t_cmd = sc.powertrain.shift.command_time;
-    if (!(t_cmd > 0.0))
-      throw InputError("powertrain.shift.command_time_s = " + Num(t_cmd) +
-                       " s: the command must come after the start (> 0 s; the slope rule of "
-                       "paper §4.1 reads the slip at the command)");
-    if (!(t_cmd < sc.t_end))
-      throw InputError("powertrain.shift.command_time_s = " + Num(t_cmd) +
-                       " s is not before t_end_s = " + Num(sc.t_end) +
-                       " s: the shift would never be commanded; lower command_time_s or raise "
-                       "t_end_s");
-  }
-}
-
-template <class Model>
-SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt,
-                    const WindowSpan& span, Trajectory* window) {
+// One run of any model (core/sim/model.h): integrate, sample, and the metrics.
+SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt) {
+  const MetricWindow span = model.metric_window();
   SimulateOutcome out;
   SimResult& r = out.result;
   r.scenario = sc.name;
@@ -165,14 +124,14 @@ SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt
   CheckMemory(sc, opt, columns.size(), span);
   std::vector<double> x = model.InitialState();
   SignalExtremes extremes;
-  ShiftWindow shift_rows(span.t_cmd, span.t_cap);
+  ShiftWindow shift_rows(span.t_begin, span.t_cap);
   if (opt.keep_rows) r.trajectory.rows.reserve(static_cast<std::size_t>(
       std::min(sc.t_end * sc.sample_rate + 2.0, 1e6)));
   double t_last = 0.0;
   const auto start = std::chrono::steady_clock::now();
   try {
     if (opt.sink) opt.sink->Begin(columns);
-    Integrate(model, 0.0, sc.t_end, x, sc.solver, 1.0 / sc.sample_rate, model.Breakpoints(),
+    Integrate(model.ode(), 0.0, sc.t_end, x, sc.solver, 1.0 / sc.sample_rate, model.Breakpoints(),
               [&](double t, const double* y) {
                 std::vector<double> row = model.Signals(t, y);
                 t_last = t;
@@ -184,7 +143,7 @@ SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt
               },
               &r.stats);
   } catch (const std::bad_alloc&) {
-    out.error = "out of memory at t = " + Num(t_last) + " s (" +
+    out.error = "out of memory at t = " + FormatRounded(t_last) + " s (" +
                 std::to_string(r.trajectory.rows.size()) +
                 " rows kept); lower sample_rate_Hz or t_end_s";
   } catch (const std::exception& e) {
@@ -197,7 +156,9 @@ SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt
   r.metrics.push_back({"wall_time_s", r.wall_time_s});
   extremes.Metrics(columns, &r.metrics);
   SolverMetrics(r.stats, &r.metrics);
-  if (window) *window = shift_rows.Take(columns);
+  std::string cut;
+  model.AppendWindowMetrics(shift_rows.Take(columns), sc.t_end, &r.metrics, &cut);
+  if (!cut.empty() && out.ok()) out.error = cut;
   return out;
 }
 
@@ -206,36 +167,9 @@ SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt
 SimulateOutcome Simulate(const Scenario& sc) { return Simulate(sc, SimulateOptions{}); }
 
 SimulateOutcome Simulate(const Scenario& sc, const SimulateOptions& opt) {
-  CheckScenario(sc);
-  const WindowSpan span = ShiftSpan(sc);
-  if (sc.kind == "bench") {
-    BenchModel model(sc.bench);
-    return Run(model, sc, opt, span, nullptr);
-  }
-  if (sc.kind == "powertrain") {
-    PowertrainModel model(sc.powertrain);
-    Trajectory window;
-    SimulateOutcome out = Run(model, sc, opt, span, &window);
-    const ShiftTimeline tl = model.timeline();
-    if (tl.active) {
-      const PowertrainConfig& pc = sc.powertrain;
-      ShiftMetricInputs in;
-      in.kind = pc.shift.kind;
-      in.time_limit = pc.shift.time_limit;
-      in.ratio_from = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
-      in.ratio_to = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
-      for (Metric& m : ComputeShiftMetrics(window, tl, in)) out.result.metrics.push_back(m);
-      // A window cut by the end of the run would give metrics of part of the shift.
-      const std::string cut = MetricWindowError(tl, in, sc.t_end);
-      if (!cut.empty() && out.ok()) out.error = cut;
-    }
-    return out;
-  }
-  if (sc.kind == "driveline") {
-    DrivelineModel model(sc.driveline);
-    return Run(model, sc, opt, span, nullptr);
-  }
-  throw InputError("kind: '" + sc.kind + "' is not a model; allowed: bench, powertrain, driveline");
+  const std::unique_ptr<Model> model = MakeModel(sc);
+  model->CheckRun(sc.t_end);
+  return Run(*model, sc, opt);
 }
 
 }  // namespace wedgeshift
