@@ -57,7 +57,7 @@ class SimulationCache : public ceres::EvaluationCallback {
     x_ = x;
     have_point_ = true;
     have_jacobian_ = false;
-    // Outside the bounds: no run, the point is invalid (see the solver setup in RunFit).
+    // Outside the bounds: no run, the point is invalid (see the solver setup in SolveFit).
     bool inside = true;
     for (std::size_t v = 0; v < x.size(); ++v)
       inside = inside && x[v] >= fit_.vars[v].lower && x[v] <= fit_.vars[v].upper;
@@ -729,6 +729,197 @@ class LocalFit {
   ceres::Solver::Options so_;
   std::vector<char> used_;
 };
+// The parameters of the result at the solution x_end (key units): values, σ (the fitted
+// signals' noise and the drives' share: Ct = s² C + D, Cd = D), 95 % intervals, bounds;
+// without σ for the blind variables (held, or unseen at the end). And the correlations.
+void ParameterResults(const PreparedFit& fit, const std::vector<double>& x_end,
+                      const std::vector<char>& held, const std::vector<char>& blind,
+                      const Eigen::MatrixXd& Ct, const Eigen::MatrixXd& Cd, double t975,
+                      FitResult* out) {
+  FitResult& res = *out;
+  const FitProblem& p = fit.problem;
+  const std::size_t n = fit.vars.size();
+  for (std::size_t v = 0; v < n; ++v) {
+    const FitVariable& var = fit.vars[v];
+    const FitParameterSpec& spec = p.parameters[var.param];
+    FitParameterResult r;
+    r.label = var.label;
+    r.name = spec.name;
+    r.log = var.log >= 0 ? fit.logs[var.log].name : "";
+    r.unit = spec.is_offset() ? UnitOfKey(spec.offset_signal()) : UnitOfKey(spec.name);
+    // μ_s is a coefficient, not a time: its "_s" is the paper's "static".
+    const std::string last = spec.name.substr(spec.name.find_last_of('.') + 1);
+    if (last == "mu_s") r.unit = "";
+    r.initial = var.initial;
+    r.value = x_end[v];
+    r.held = held[v] != 0;
+    r.lower = var.lower;
+    r.upper = var.upper;
+    const double tol = 1e-3 * (var.upper - var.lower);
+    r.at_bound = r.value <= var.lower + tol || r.value >= var.upper - tol;
+    r.sigma = var.scale * std::sqrt(std::max(0.0, Ct(int(v), int(v))));
+    r.sigma_drive = var.scale * std::sqrt(std::max(0.0, Cd(int(v), int(v))));
+    r.lo95 = r.value - t975 * r.sigma;
+    r.hi95 = r.value + t975 * r.sigma;
+    if (blind[v]) {
+      r.sigma = r.sigma_drive = r.lo95 = r.hi95 = std::numeric_limits<double>::quiet_NaN();
+      r.identifiable = false;
+      r.at_bound = false;  // held where it started, or not determined: no bound question
+    }
+    res.parameters.push_back(r);
+  }
+  res.correlation.assign(n, std::vector<double>(n, std::numeric_limits<double>::quiet_NaN()));
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      const double d = std::sqrt(Ct(int(a), int(a)) * Ct(int(b), int(b)));
+      if (d > 0 && std::isfinite(d) && !blind[a] && !blind[b])
+        res.correlation[a][b] = Ct(int(a), int(b)) / d;
+    }
+
+}
+
+// The singular values of the scaled, weighted Jacobian (no loss) and the identifiability
+// warnings: its null directions, strong correlations of C alone (Cz), parameters at a bound.
+void Identifiability(const PreparedFit& fit, const Eigen::MatrixXd& JtJ, const Eigen::MatrixXd& Cz,
+                     const std::vector<char>& blind, FitResult* out) {
+  FitResult& res = *out;
+  const FitProblem& p = fit.problem;
+  const std::size_t n = fit.vars.size();
+  // Singular values and null directions of the scaled, weighted Jacobian (no loss), over the
+  // variables the data sees: a held column is zero and would only name a spurious partner.
+  std::vector<int> seen;
+  for (std::size_t v = 0; v < n; ++v)
+    if (!blind[v]) seen.push_back(int(v));
+  const int ns = int(seen.size());
+  Eigen::MatrixXd JtJs(ns, ns);
+  for (int a = 0; a < ns; ++a)
+    for (int b = 0; b < ns; ++b) JtJs(a, b) = JtJ(seen[a], seen[b]);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(JtJs);
+  const Eigen::VectorXd lam = eig.eigenvalues().cwiseMax(0.0);
+  for (int i = ns - 1; i >= 0; --i) res.singular_values.push_back(std::sqrt(lam[i]));
+  const double smax = res.singular_values.empty() ? 0.0 : res.singular_values.front();
+  // Identifiability: null directions of J, then strong correlations.
+  for (int i = 0; i < ns; ++i) {
+    const double s = std::sqrt(lam[i]);
+    if (smax > 0 && s > 1e-6 * smax) continue;
+    const Eigen::VectorXd dir = eig.eigenvectors().col(i);
+    int a = 0;
+    for (int k = 1; k < ns; ++k)
+      if (std::abs(dir[k]) > std::abs(dir[a])) a = k;
+    int b = a == 0 ? (ns > 1 ? 1 : 0) : 0;
+    for (int k = 0; k < ns; ++k)
+      if (k != a && std::abs(dir[k]) > std::abs(dir[b])) b = k;
+    a = seen[a];
+    b = seen[b];
+    res.parameters[a].identifiable = false;
+    if (b != a) res.parameters[b].identifiable = false;
+    res.warnings.push_back(
+        "unidentifiable: " + res.parameters[a].label +
+        (b != a ? " with partner " + res.parameters[b].label : std::string()) +
+        ": the logs do not change along this combination (singular value " +
+        Fmt(smax > 0 ? s / smax : 0.0) + " of the largest); fix one of them or add a log "
+        "that separates them");
+  }
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b) {
+      if (blind[a] || blind[b]) continue;  // only among the variables the data sees
+      // What the fitted logs can tell apart: the correlation of C alone. The drives' share
+      // can correlate parameters too (one noisy speed moves several), but that is not a
+      // question of identifiability, and res.correlation reports it.
+      const double dn = std::sqrt(Cz(int(a), int(a)) * Cz(int(b), int(b)));
+      const double r = dn > 0 && std::isfinite(dn) ? Cz(int(a), int(b)) / dn
+                                                   : std::numeric_limits<double>::quiet_NaN();
+      if (!(std::abs(r) > p.correlation_warning)) continue;
+      res.parameters[a].identifiable = false;
+      res.parameters[b].identifiable = false;
+      res.warnings.push_back("unidentifiable: " + res.parameters[a].label + " with partner " +
+                             res.parameters[b].label + ": correlation " + Fmt(r) +
+                             " (|r| > " + Fmt(p.correlation_warning) +
+                             "); the logs hardly tell them apart");
+    }
+  for (const FitParameterResult& r : res.parameters)
+    if (r.at_bound)
+      res.warnings.push_back(r.label + " = " + Fmt(r.value) + " is at its bound [" +
+                             Fmt(r.lower) + ", " + Fmt(r.upper) + "]: its interval is not "
+                             "meaningful; widen the bound if it is physical");
+
+}
+
+// The blocks of the result: traces (measured, initial, fitted) and residual statistics, with
+// a warning where the residuals are not white.
+void BlockResults(const PreparedFit& fit, const std::vector<Series2>& initial_pred,
+                  const SimulationCache& cache, FitResult* out) {
+  FitResult& res = *out;
+  const FitProblem& p = fit.problem;
+  for (const FitBlock& b : fit.blocks) {
+    FitBlockResult br;
+    br.log = fit.logs[b.log].name;
+    br.signal = p.fit[b.signal].signal;
+    br.sigma = p.fit[b.signal].sigma;
+    const double off = b.offset_var >= 0 ? res.parameters[b.offset_var].value : 0.0;
+    const double off0 = b.offset_var >= 0 ? fit.vars[b.offset_var].initial : 0.0;
+    double ss = 0;
+    std::vector<double> e;
+    for (std::size_t i = 0; i < b.rows.size(); ++i) {
+      br.time.push_back(b.time[i]);
+      br.measured.push_back(b.measured[i]);
+      br.initial.push_back(initial_pred[b.log][b.signal][b.rows[i]] + off0);
+      br.fitted.push_back(cache.pred(b.log)[b.signal][b.rows[i]] + off);
+      e.push_back(br.measured.back() - br.fitted.back());
+      ss += e.back() * e.back();
+    }
+    br.rms = std::sqrt(ss / double(e.size()));
+    br.rho1 = Lag1(e, b.rows);
+    if (br.rho1 > 0.5)
+      res.warnings.push_back(br.log + ": " + br.signal + ": lag-1 residual autocorrelation " +
+                             Fmt(br.rho1) + ": the residuals are not white noise (a model "
+                             "error or unmodelled dynamics); the intervals are optimistic");
+    res.blocks.push_back(std::move(br));
+  }
+}
+
+// The verdict (calib/fit.h): a Ceres CONVERGENCE is not yet a trustworthy fit.
+void SetVerdict(const LocalOutcome& best, int successful_steps, int max_it, double basin_s2,
+                FitResult* out) {
+  FitResult& res = *out;
+  double rho_mean = 0.0;
+  for (const FitBlockResult& b : res.blocks) rho_mean += b.rho1;
+  rho_mean /= std::max<std::size_t>(1, res.blocks.size());
+  std::vector<std::string> bound;
+  for (const FitParameterResult& r : res.parameters)
+    if (r.at_bound) bound.push_back(r.label);
+  const std::string s2 = Fmt(res.residual_variance);
+  if (best.status == "FAILURE" || !best.usable) {
+    res.status = "FAILURE";
+    res.status_message = "the solver failed: " + best.message;
+  } else if (successful_steps == 0 && max_it > 0) {
+    res.status = "NO_STEP_ACCEPTED";
+    res.status_message = "no step accepted: every value is where it started (cost " +
+                         Fmt(res.cost_final) + "); the start may be where the model fails to "
+                         "run nearby, or the problem's σ are far off";
+  } else if (best.status == "NO_CONVERGENCE") {
+    res.status = "NO_CONVERGENCE";
+    res.status_message = "not converged after " + std::to_string(res.iterations) +
+                         " iterations (solver.max_iterations)";
+  } else if (!(res.residual_variance <= basin_s2) && rho_mean > 0.5) {
+    res.status = "WRONG_BASIN";
+    res.status_message = "converged with s² = " + s2 + " >> 1 and autocorrelated residuals "
+                         "(mean lag-1 " + Fmt(rho_mean) + "): probably a wrong basin; try "
+                         "solver.continuation: on, solver.multistart, or a closer start";
+  } else if (!(res.residual_variance <= basin_s2)) {
+    res.status = "S2_HIGH";
+    res.status_message = "converged with s² = " + s2 + " > " + Fmt(basin_s2) +
+                         " but white residuals: the problem's σ are too small (intervals scaled "
+                         "by s)";
+  } else if (!bound.empty()) {
+    res.status = "AT_BOUND";
+    res.status_message = "converged with a parameter at its bound: " + JoinList(bound);
+  } else {
+    res.status = "CONVERGED";
+    res.status_message = "converged, s² = " + s2;
+  }
+}
+
 }  // namespace
 
 ResidualJacobian EvaluateResidualJacobian(const PreparedFit& fit, const std::vector<double>& x,
@@ -782,7 +973,7 @@ double StudentT975(int dof) {
          (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
 }
 
-FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress) {
+FitResult SolveFit(const PreparedFit& fit_in, const FitProgressCallback& progress) {
   const auto t_start = Clock::now();
   const FitProblem& p = fit_in.problem;
   const std::size_t n = fit_in.vars.size();
@@ -1124,133 +1315,15 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
   }
   const Eigen::MatrixXd Ct = res.residual_variance * Cz + Cd;
 
-  // Singular values and null directions of the scaled, weighted Jacobian (no loss), over the
-  // variables the data sees: a held column is zero and would only name a spurious partner.
-  std::vector<int> seen;
-  for (std::size_t v = 0; v < n; ++v)
-    if (!blind[v]) seen.push_back(int(v));
-  const int ns = int(seen.size());
-  Eigen::MatrixXd JtJs(ns, ns);
-  for (int a = 0; a < ns; ++a)
-    for (int b = 0; b < ns; ++b) JtJs(a, b) = JtJ(seen[a], seen[b]);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(JtJs);
-  const Eigen::VectorXd lam = eig.eigenvalues().cwiseMax(0.0);
-  for (int i = ns - 1; i >= 0; --i) res.singular_values.push_back(std::sqrt(lam[i]));
-  const double smax = res.singular_values.empty() ? 0.0 : res.singular_values.front();
   const std::vector<double> x_end = [&]() {
     std::vector<double> x(n);
     for (std::size_t v = 0; v < n; ++v) x[v] = z[v] * fit.vars[v].scale;
     return TiedValues(full.fit(), x);
   }();
 
-  for (std::size_t v = 0; v < n; ++v) {
-    const FitVariable& var = fit.vars[v];
-    const FitParameterSpec& spec = p.parameters[var.param];
-    FitParameterResult r;
-    r.label = var.label;
-    r.name = spec.name;
-    r.log = var.log >= 0 ? fit.logs[var.log].name : "";
-    r.unit = spec.is_offset() ? UnitOfKey(spec.offset_signal()) : UnitOfKey(spec.name);
-    // μ_s is a coefficient, not a time: its "_s" is the paper's "static".
-    const std::string last = spec.name.substr(spec.name.find_last_of('.') + 1);
-    if (last == "mu_s") r.unit = "";
-    r.initial = var.initial;
-    r.value = x_end[v];
-    r.held = held[v] != 0;
-    r.lower = var.lower;
-    r.upper = var.upper;
-    const double tol = 1e-3 * (var.upper - var.lower);
-    r.at_bound = r.value <= var.lower + tol || r.value >= var.upper - tol;
-    r.sigma = var.scale * std::sqrt(std::max(0.0, Ct(int(v), int(v))));
-    r.sigma_drive = var.scale * std::sqrt(std::max(0.0, Cd(int(v), int(v))));
-    r.lo95 = r.value - t975 * r.sigma;
-    r.hi95 = r.value + t975 * r.sigma;
-    if (blind[v]) {
-      r.sigma = r.sigma_drive = r.lo95 = r.hi95 = std::numeric_limits<double>::quiet_NaN();
-      r.identifiable = false;
-      r.at_bound = false;  // held where it started, or not determined: no bound question
-    }
-    res.parameters.push_back(r);
-  }
-  res.correlation.assign(n, std::vector<double>(n, std::numeric_limits<double>::quiet_NaN()));
-  for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = 0; b < n; ++b) {
-      const double d = std::sqrt(Ct(int(a), int(a)) * Ct(int(b), int(b)));
-      if (d > 0 && std::isfinite(d) && !blind[a] && !blind[b])
-        res.correlation[a][b] = Ct(int(a), int(b)) / d;
-    }
-
-  // Identifiability: null directions of J, then strong correlations.
-  for (int i = 0; i < ns; ++i) {
-    const double s = std::sqrt(lam[i]);
-    if (smax > 0 && s > 1e-6 * smax) continue;
-    const Eigen::VectorXd dir = eig.eigenvectors().col(i);
-    int a = 0;
-    for (int k = 1; k < ns; ++k)
-      if (std::abs(dir[k]) > std::abs(dir[a])) a = k;
-    int b = a == 0 ? (ns > 1 ? 1 : 0) : 0;
-    for (int k = 0; k < ns; ++k)
-      if (k != a && std::abs(dir[k]) > std::abs(dir[b])) b = k;
-    a = seen[a];
-    b = seen[b];
-    res.parameters[a].identifiable = false;
-    if (b != a) res.parameters[b].identifiable = false;
-    res.warnings.push_back(
-        "unidentifiable: " + res.parameters[a].label +
-        (b != a ? " with partner " + res.parameters[b].label : std::string()) +
-        ": the logs do not change along this combination (singular value " +
-        Fmt(smax > 0 ? s / smax : 0.0) + " of the largest); fix one of them or add a log "
-        "that separates them");
-  }
-  for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = a + 1; b < n; ++b) {
-      if (blind[a] || blind[b]) continue;  // only among the variables the data sees
-      // What the fitted logs can tell apart: the correlation of C alone. The drives' share
-      // can correlate parameters too (one noisy speed moves several), but that is not a
-      // question of identifiability, and res.correlation reports it.
-      const double dn = std::sqrt(Cz(int(a), int(a)) * Cz(int(b), int(b)));
-      const double r = dn > 0 && std::isfinite(dn) ? Cz(int(a), int(b)) / dn
-                                                   : std::numeric_limits<double>::quiet_NaN();
-      if (!(std::abs(r) > p.correlation_warning)) continue;
-      res.parameters[a].identifiable = false;
-      res.parameters[b].identifiable = false;
-      res.warnings.push_back("unidentifiable: " + res.parameters[a].label + " with partner " +
-                             res.parameters[b].label + ": correlation " + Fmt(r) +
-                             " (|r| > " + Fmt(p.correlation_warning) +
-                             "); the logs hardly tell them apart");
-    }
-  for (const FitParameterResult& r : res.parameters)
-    if (r.at_bound)
-      res.warnings.push_back(r.label + " = " + Fmt(r.value) + " is at its bound [" +
-                             Fmt(r.lower) + ", " + Fmt(r.upper) + "]: its interval is not "
-                             "meaningful; widen the bound if it is physical");
-
-  // Blocks: traces and residual statistics.
-  for (const FitBlock& b : fit.blocks) {
-    FitBlockResult br;
-    br.log = fit.logs[b.log].name;
-    br.signal = p.fit[b.signal].signal;
-    br.sigma = p.fit[b.signal].sigma;
-    const double off = b.offset_var >= 0 ? res.parameters[b.offset_var].value : 0.0;
-    const double off0 = b.offset_var >= 0 ? fit.vars[b.offset_var].initial : 0.0;
-    double ss = 0;
-    std::vector<double> e;
-    for (std::size_t i = 0; i < b.rows.size(); ++i) {
-      br.time.push_back(b.time[i]);
-      br.measured.push_back(b.measured[i]);
-      br.initial.push_back(initial_pred[b.log][b.signal][b.rows[i]] + off0);
-      br.fitted.push_back(cache.pred(b.log)[b.signal][b.rows[i]] + off);
-      e.push_back(br.measured.back() - br.fitted.back());
-      ss += e.back() * e.back();
-    }
-    br.rms = std::sqrt(ss / double(e.size()));
-    br.rho1 = Lag1(e, b.rows);
-    if (br.rho1 > 0.5)
-      res.warnings.push_back(br.log + ": " + br.signal + ": lag-1 residual autocorrelation " +
-                             Fmt(br.rho1) + ": the residuals are not white noise (a model "
-                             "error or unmodelled dynamics); the intervals are optimistic");
-    res.blocks.push_back(std::move(br));
-  }
+  ParameterResults(fit, x_end, held, blind, Ct, Cd, t975, &res);
+  Identifiability(fit, JtJ, Cz, blind, &res);
+  BlockResults(fit, initial_pred, cache, &res);
   res.simulations = sims() + drive_simulations + check_sims;
   res.jacobian_evaluations = cache.jacobian_evaluations();
   res.sensitivity_runs = cache.sensitivity_runs() + check_sens;
@@ -1263,43 +1336,7 @@ FitResult RunFit(const PreparedFit& fit_in, const FitProgressCallback& progress)
     res.warnings.push_back(std::to_string(cache.sensitivity_failures()) +
                            " sensitivity run(s) failed; those Jacobians fell back to central "
                            "differences (" + cache.error() + ")");
-  // The verdict (calib/fit.h): a Ceres CONVERGENCE is not yet a trustworthy fit.
-  double rho_mean = 0.0;
-  for (const FitBlockResult& b : res.blocks) rho_mean += b.rho1;
-  rho_mean /= std::max<std::size_t>(1, res.blocks.size());
-  std::vector<std::string> bound;
-  for (const FitParameterResult& r : res.parameters)
-    if (r.at_bound) bound.push_back(r.label);
-  const std::string s2 = Fmt(res.residual_variance);
-  if (best.status == "FAILURE" || !best.usable) {
-    res.status = "FAILURE";
-    res.status_message = "the solver failed: " + best.message;
-  } else if (successful_steps == 0 && max_it > 0) {
-    res.status = "NO_STEP_ACCEPTED";
-    res.status_message = "no step accepted: every value is where it started (cost " +
-                         Fmt(res.cost_final) + "); the start may be where the model fails to "
-                         "run nearby, or the problem's σ are far off";
-  } else if (best.status == "NO_CONVERGENCE") {
-    res.status = "NO_CONVERGENCE";
-    res.status_message = "not converged after " + std::to_string(res.iterations) +
-                         " iterations (solver.max_iterations)";
-  } else if (!(res.residual_variance <= p.solver.basin_s2) && rho_mean > 0.5) {
-    res.status = "WRONG_BASIN";
-    res.status_message = "converged with s² = " + s2 + " >> 1 and autocorrelated residuals "
-                         "(mean lag-1 " + Fmt(rho_mean) + "): probably a wrong basin; try "
-                         "solver.continuation: on, solver.multistart, or a closer start";
-  } else if (!(res.residual_variance <= p.solver.basin_s2)) {
-    res.status = "S2_HIGH";
-    res.status_message = "converged with s² = " + s2 + " > " + Fmt(p.solver.basin_s2) +
-                         " but white residuals: the problem's σ are too small (intervals scaled "
-                         "by s)";
-  } else if (!bound.empty()) {
-    res.status = "AT_BOUND";
-    res.status_message = "converged with a parameter at its bound: " + JoinList(bound);
-  } else {
-    res.status = "CONVERGED";
-    res.status_message = "converged, s² = " + s2;
-  }
+  SetVerdict(best, successful_steps, max_it, p.solver.basin_s2, &res);
   res.trustworthy = res.status == "CONVERGED";
   res.wall_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return res;

@@ -158,13 +158,15 @@ struct FitResult {
 
 using FitProgressCallback = std::function<void(const FitProgress&)>;
 
-// Throws SimulationError when the model cannot be run at the initial values.
-FitResult RunFit(const PreparedFit& fit, const FitProgressCallback& progress = nullptr);
+// The fit of a prepared problem (the solver stage of RunFit, calib/fit_job.h, which most
+// callers want: it also prepares the problem and writes the outputs). Throws SimulationError
+// when the model cannot be run at the initial values.
+FitResult SolveFit(const PreparedFit& fit, const FitProgressCallback& progress = nullptr);
 
 // The fit's weighted, robustified residuals (as Ceres sees them) at x (key units, all
 // variables) and their Jacobian with respect to the solver variables z = x / scale, dense
 // row-major, from Jacobian source `jacobian` ("exact" where the sensitivities cover the log,
-// or "central"), through the same cost functions and cache RunFit uses. For checks and tests;
+// or "central"), through the same cost functions and cache SolveFit uses. For checks and tests;
 // `check_support` false skips the support check's second stage (the zero-column test, see
 // calib/exact_jacobian.h), to look at the raw sensitivities where they fail it.
 struct ResidualJacobian {

@@ -23,144 +23,141 @@ std::string Key(const FitProblem& p, const std::string& list, std::size_t i,
   return p.file + ": " + list + "[" + std::to_string(i) + "]." + key;
 }
 
-}  // namespace
-
-std::size_t PreparedFit::residual_count() const {
-  std::size_t n = 0;
-  for (const FitBlock& b : blocks) n += b.rows.size();
-  return n;
+// Log i's scenario (the base with its set:, run length and sample rate of the problem) and its
+// mapped log, checked against the model's signals and the log's window.
+PreparedLog LoadLog(const FitProblem& p, std::size_t i, const std::vector<std::string>& wanted,
+                    std::vector<std::string>* warnings) {
+  const FitLogSpec& spec = p.logs[i];
+  PreparedLog L;
+  L.name = spec.name;
+  Overrides ov;
+  for (const auto& kv : spec.set) ov.Set(kv.first, kv.second);
+  try {
+    LoadScenarioFile(p.scenario, &L.scenario, ov);
+  } catch (const InputError& e) {
+    throw InputError(p.file + ": logs[" + std::to_string(i) + "] (scenario " + p.scenario_ref +
+                     "): " + e.what());
+  }
+  Scenario& sc = L.scenario;
+  const std::vector<std::string> signals = MakeModel(sc)->SignalNames();
+  for (std::size_t s = 0; s < p.fit.size(); ++s) {
+    bool known = false;
+    for (const std::string& n : signals) known = known || n == p.fit[s].signal;
+    if (!known)
+      throw InputError(Key(p, "fit", s, "signal") + ": the " + sc.kind + " model has no signal '" +
+                       p.fit[s].signal + "'" + DidYouMean(p.fit[s].signal, signals) +
+                       "; signals: " + JoinList(signals));
+  }
+  const LogMapping mapping = LoadLogMapping(spec.mapping);
+  L.log = LoadMappedLog(spec.file, mapping, wanted);
+  for (const std::string& w : L.log.warnings) warnings->push_back(w);
+  const double t_last = L.log.time.back() - spec.t0;
+  const double t1 = spec.window1 > 0 ? spec.window1 : t_last;
+  if (t1 > t_last + 1e-9)
+    throw InputError(Key(p, "logs", i, "window_s") + ": ends at " + FormatNumber(t1) +
+                     " s but " + spec.file + " ends at " + FormatRounded(t_last) + " s");
+  if (L.log.time.front() - spec.t0 > spec.window0 + 1e-9)
+    throw InputError(Key(p, "logs", i, "window_s") + ": starts at " +
+                     FormatNumber(spec.window0) + " s but " + spec.file + " starts at " +
+                     FormatRounded(L.log.time.front() - spec.t0) + " s (model time)");
+  sc.t_end = t1;
+  sc.sample_rate = p.sample_rate;
+  if (p.rtol > 0) sc.solver.rtol = p.rtol;
+  L.n_samples = int(std::floor(t1 * p.sample_rate + 1e-9)) + 1;
+  return L;
 }
 
-PreparedFit PrepareFit(const FitProblem& problem) {
-  PreparedFit fit;
-  fit.problem = problem;
-  const FitProblem& p = fit.problem;
-  std::vector<std::string> wanted;
-  for (const FitDriveSpec& d : p.drive) wanted.push_back(d.signal);
-  for (const FitSignalSpec& s : p.fit) wanted.push_back(s.signal);
-
-  for (std::size_t i = 0; i < p.logs.size(); ++i) {
-    const FitLogSpec& spec = p.logs[i];
-    PreparedLog L;
-    L.name = spec.name;
-
-    Overrides ov;
-    for (const auto& kv : spec.set) ov.Set(kv.first, kv.second);
-    try {
-      LoadScenarioFile(p.scenario, &L.scenario, ov);
-    } catch (const InputError& e) {
-      throw InputError(p.file + ": logs[" + std::to_string(i) + "] (scenario " + p.scenario_ref +
-                       "): " + e.what());
-    }
-    Scenario& sc = L.scenario;
-    const std::vector<std::string> signals = MakeModel(sc)->SignalNames();
-    for (std::size_t s = 0; s < p.fit.size(); ++s) {
-      bool known = false;
-      for (const std::string& n : signals) known = known || n == p.fit[s].signal;
-      if (!known)
-        throw InputError(Key(p, "fit", s, "signal") + ": the " + sc.kind + " model has no signal '" +
-                         p.fit[s].signal + "'" + DidYouMean(p.fit[s].signal, signals) +
-                         "; signals: " + JoinList(signals));
-    }
-    const LogMapping mapping = LoadLogMapping(spec.mapping);
-    L.log = LoadMappedLog(spec.file, mapping, wanted);
-    for (const std::string& w : L.log.warnings) fit.warnings.push_back(w);
-    const double t_last = L.log.time.back() - spec.t0;
-    const double t1 = spec.window1 > 0 ? spec.window1 : t_last;
-    if (t1 > t_last + 1e-9)
-      throw InputError(Key(p, "logs", i, "window_s") + ": ends at " + FormatNumber(t1) +
-                       " s but " + spec.file + " ends at " + FormatRounded(t_last) + " s");
-    if (L.log.time.front() - spec.t0 > spec.window0 + 1e-9)
-      throw InputError(Key(p, "logs", i, "window_s") + ": starts at " +
-                       FormatNumber(spec.window0) + " s but " + spec.file + " starts at " +
-                       FormatRounded(L.log.time.front() - spec.t0) + " s (model time)");
-    sc.t_end = t1;
-    sc.sample_rate = p.sample_rate;
-    if (p.rtol > 0) sc.solver.rtol = p.rtol;
-    L.n_samples = int(std::floor(t1 * p.sample_rate + 1e-9)) + 1;
-
-    std::vector<double> tm(L.log.time.size());
-    for (std::size_t r = 0; r < tm.size(); ++r) tm[r] = L.log.time[r] - spec.t0;
-
-    for (std::size_t d = 0; d < p.drive.size(); ++d) {
-      const FitDriveSpec& ds = p.drive[d];
-      ProfileRef ref;
-      try {
-        ref = ResolveProfile(&sc, ds.profile);
-      } catch (const InputError& e) {
-        throw InputError(Key(p, "drive", d, "profile") + ": " + e.what());
-      }
-      if (UnitOfKey(ds.signal) != UnitOfKey(ref.value_key))
-        throw InputError(Key(p, "drive", d, "signal") + ": '" + ds.signal + "' is in " +
-                         UnitOfKey(ds.signal) + " but profile " + ds.profile + " takes " +
-                         ref.value_key + " (" + UnitOfKey(ref.value_key) +
-                         "); map a signal in that unit");
-      const LogSignal& s = L.log.Signal(ds.signal);
-      if (s.missing == s.value.size())
-        throw InputError(spec.file + ": column '" + s.column + "' (" + ds.signal +
-                         ", drives " + ds.profile + "): every cell is missing; a driving "
-                         "signal needs data");
-      const std::vector<double> v = MedianFilter(s.value, ds.median_samples);
-      double tol_used = 0.0;
-      const std::vector<std::size_t> keep = DriveKnots(tm, v, ds.tolerance, ds.max_knots, &tol_used);
-      if (ds.max_knots > 0 && tol_used > ds.tolerance && ds.tolerance >= 0.0 && keep.size() > 2)
-        fit.warnings.push_back(spec.file + ": " + ds.signal + " (drives " + ds.profile + "): " +
-                               "tolerance " + FormatRounded(ds.tolerance) + " gives more than " +
-                               std::to_string(ds.max_knots) + " knots (drive max_knots); used " +
-                               FormatRounded(tol_used) + " (" + std::to_string(keep.size()) +
-                               " knots); `tolerance: auto` takes it from the signal's scatter");
-      std::vector<double> kt;
-      for (std::size_t k : keep) kt.push_back(tm[k]);
-      // DP keeps noisy samples as knots; refit the knot values to all samples.
-      const std::vector<double> kv = FitPolylineValues(tm, v, kt);
-      Profile prof;
-      for (std::size_t k = 0; k < kt.size(); ++k) {
-        prof.time.push_back(kt[k]);
-        prof.value.push_back(kv[k] * ref.to_si);
-      }
-      DriveProfileFit df;
-      df.drive = int(d);
-      df.knot_value = prof.value;
-      df.covariance = PolylineValueCovariance(tm, s.value, kt, kv);
-      const double k2 = ref.to_si * ref.to_si * (ds.median_samples > 1 ? 1.5707963267948966 : 1.0);
-      for (double& c : df.covariance) c *= k2;
-      L.drives.push_back(std::move(df));
-      if (prof.time.size() == 1) prof = Profile::Constant(prof.value[0]);
-      *ref.value = prof;
-      L.drive_knots.push_back(int(prof.time.size()));
-    }
-
-    std::vector<double> tq(L.n_samples);
-    for (int k = 0; k < L.n_samples; ++k) tq[k] = k / p.sample_rate + spec.t0;
-    for (std::size_t s = 0; s < p.fit.size(); ++s) {
-      const LogSignal& ls = L.log.Signal(p.fit[s].signal);
-      if (ls.dead) {
-        fit.warnings.push_back(ls.dead_note + "; left out of the fit");
-        continue;
-      }
-      FitBlock b;
-      b.log = int(i);
-      b.signal = int(s);
-      b.weight = p.fit[s].weight;
-      const std::vector<double> m = ResampleLinear(L.log.time, ls.value, tq);
-      for (int k = 0; k < L.n_samples; ++k) {
-        const double t = k / p.sample_rate;
-        if (t + 1e-12 < spec.window0 || std::isnan(m[k])) continue;
-        b.rows.push_back(k);
-        b.time.push_back(t);
-        b.measured.push_back(m[k]);
-      }
-      if (b.rows.empty()) {
-        fit.warnings.push_back(spec.file + ": " + p.fit[s].signal +
-                               ": no samples inside the window; left out of the fit");
-        continue;
-      }
-      fit.blocks.push_back(std::move(b));
-    }
-    fit.logs.push_back(std::move(L));
+// Drive d of a log: its samples' profile (median filter, Douglas–Peucker knots, least-squares
+// knot values) set into the log's scenario, and the knot values' covariance.
+void FitDriveProfile(const FitProblem& p, std::size_t d, const FitLogSpec& spec,
+                     const std::vector<double>& tm, PreparedLog* log,
+                     std::vector<std::string>* warnings) {
+  PreparedLog& L = *log;
+  Scenario& sc = L.scenario;
+  const FitDriveSpec& ds = p.drive[d];
+  ProfileRef ref;
+  try {
+    ref = ResolveProfile(&sc, ds.profile);
+  } catch (const InputError& e) {
+    throw InputError(Key(p, "drive", d, "profile") + ": " + e.what());
   }
+  if (UnitOfKey(ds.signal) != UnitOfKey(ref.value_key))
+    throw InputError(Key(p, "drive", d, "signal") + ": '" + ds.signal + "' is in " +
+                     UnitOfKey(ds.signal) + " but profile " + ds.profile + " takes " +
+                     ref.value_key + " (" + UnitOfKey(ref.value_key) +
+                     "); map a signal in that unit");
+  const LogSignal& s = L.log.Signal(ds.signal);
+  if (s.missing == s.value.size())
+    throw InputError(spec.file + ": column '" + s.column + "' (" + ds.signal +
+                     ", drives " + ds.profile + "): every cell is missing; a driving "
+                     "signal needs data");
+  const std::vector<double> v = MedianFilter(s.value, ds.median_samples);
+  double tol_used = 0.0;
+  const std::vector<std::size_t> keep = DriveKnots(tm, v, ds.tolerance, ds.max_knots, &tol_used);
+  if (ds.max_knots > 0 && tol_used > ds.tolerance && ds.tolerance >= 0.0 && keep.size() > 2)
+    warnings->push_back(spec.file + ": " + ds.signal + " (drives " + ds.profile + "): " +
+                        "tolerance " + FormatRounded(ds.tolerance) + " gives more than " +
+                        std::to_string(ds.max_knots) + " knots (drive max_knots); used " +
+                        FormatRounded(tol_used) + " (" + std::to_string(keep.size()) +
+                        " knots); `tolerance: auto` takes it from the signal's scatter");
+  std::vector<double> kt;
+  for (std::size_t k : keep) kt.push_back(tm[k]);
+  // DP keeps noisy samples as knots; refit the knot values to all samples.
+  const std::vector<double> kv = FitPolylineValues(tm, v, kt);
+  Profile prof;
+  for (std::size_t k = 0; k < kt.size(); ++k) {
+    prof.time.push_back(kt[k]);
+    prof.value.push_back(kv[k] * ref.to_si);
+  }
+  DriveProfileFit df;
+  df.drive = int(d);
+  df.knot_value = prof.value;
+  df.covariance = PolylineValueCovariance(tm, s.value, kt, kv);
+  const double k2 = ref.to_si * ref.to_si * (ds.median_samples > 1 ? 1.5707963267948966 : 1.0);
+  for (double& c : df.covariance) c *= k2;
+  L.drives.push_back(std::move(df));
+  if (prof.time.size() == 1) prof = Profile::Constant(prof.value[0]);
+  *ref.value = prof;
+  L.drive_knots.push_back(int(prof.time.size()));
+}
 
-  // Variables: one per shared parameter, one per log for per-log ones.
+// Log i's residual blocks: each fitted signal resampled onto the model's sample times inside
+// the window; a dead signal or one without samples there is left out with a warning.
+void AddLogBlocks(const FitProblem& p, std::size_t i, const PreparedLog& L, PreparedFit* fit) {
+  const FitLogSpec& spec = p.logs[i];
+  std::vector<double> tq(L.n_samples);
+  for (int k = 0; k < L.n_samples; ++k) tq[k] = k / p.sample_rate + spec.t0;
+  for (std::size_t s = 0; s < p.fit.size(); ++s) {
+    const LogSignal& ls = L.log.Signal(p.fit[s].signal);
+    if (ls.dead) {
+      fit->warnings.push_back(ls.dead_note + "; left out of the fit");
+      continue;
+    }
+    FitBlock b;
+    b.log = int(i);
+    b.signal = int(s);
+    b.weight = p.fit[s].weight;
+    const std::vector<double> m = ResampleLinear(L.log.time, ls.value, tq);
+    for (int k = 0; k < L.n_samples; ++k) {
+      const double t = k / p.sample_rate;
+      if (t + 1e-12 < spec.window0 || std::isnan(m[k])) continue;
+      b.rows.push_back(k);
+      b.time.push_back(t);
+      b.measured.push_back(m[k]);
+    }
+    if (b.rows.empty()) {
+      fit->warnings.push_back(spec.file + ": " + p.fit[s].signal +
+                              ": no samples inside the window; left out of the fit");
+      continue;
+    }
+    fit->blocks.push_back(std::move(b));
+  }
+}
+
+// One variable per shared parameter, one per log for per-log ones; each log's model variables.
+void AddVariables(PreparedFit* out) {
+  PreparedFit& fit = *out;
+  const FitProblem& p = fit.problem;
   for (std::size_t j = 0; j < p.parameters.size(); ++j) {
     const FitParameterSpec& f = p.parameters[j];
     if (!f.is_offset()) {
@@ -195,9 +192,12 @@ PreparedFit PrepareFit(const FitProblem& problem) {
       if (p.parameters[var.param].is_offset()) continue;
       if (var.log == -1 || var.log == int(i)) fit.logs[i].model_vars.push_back(int(v));
     }
-  if (fit.blocks.empty())
-    throw InputError(p.file + ": fit: no log has data for any fitted signal");
-  // The model's order rules between fitted variables of one scope (both shared, or one log's).
+}
+
+// The model's order rules between fitted variables of one scope (both shared, or one log's).
+void AddOrderRules(PreparedFit* out) {
+  PreparedFit& fit = *out;
+  const FitProblem& p = fit.problem;
   // Only μ_k ≤ μ_s of one clutch orders two parameters (core/clutch/friction.cc); the other
   // cross-field rules (T_c_m < K_t I_max, core/actuator/dual_wedge.cc) are products, left to
   // CheckConfig as invalid points.
@@ -214,7 +214,12 @@ PreparedFit PrepareFit(const FitProblem& problem) {
         if (na.substr(da + 1) == o.first && nb.substr(db + 1) == o.second)
           fit.order_rules.push_back({int(a), int(b)});
     }
-  fit.held.assign(fit.vars.size(), 0);
+}
+
+// Each block's sensor offset variable (offset.<signal>, shared or of its log).
+void AssignOffsets(PreparedFit* out) {
+  PreparedFit& fit = *out;
+  const FitProblem& p = fit.problem;
   for (FitBlock& b : fit.blocks)
     for (std::size_t v = 0; v < fit.vars.size(); ++v) {
       const FitVariable& var = fit.vars[v];
@@ -223,6 +228,38 @@ PreparedFit PrepareFit(const FitProblem& problem) {
           (var.log == -1 || var.log == b.log))
         b.offset_var = int(v);
     }
+}
+
+}  // namespace
+
+std::size_t PreparedFit::residual_count() const {
+  std::size_t n = 0;
+  for (const FitBlock& b : blocks) n += b.rows.size();
+  return n;
+}
+
+PreparedFit PrepareFit(const FitProblem& problem) {
+  PreparedFit fit;
+  fit.problem = problem;
+  const FitProblem& p = fit.problem;
+  std::vector<std::string> wanted;
+  for (const FitDriveSpec& d : p.drive) wanted.push_back(d.signal);
+  for (const FitSignalSpec& s : p.fit) wanted.push_back(s.signal);
+  for (std::size_t i = 0; i < p.logs.size(); ++i) {
+    PreparedLog L = LoadLog(p, i, wanted, &fit.warnings);
+    std::vector<double> tm(L.log.time.size());
+    for (std::size_t r = 0; r < tm.size(); ++r) tm[r] = L.log.time[r] - p.logs[i].t0;
+    for (std::size_t d = 0; d < p.drive.size(); ++d)
+      FitDriveProfile(p, d, p.logs[i], tm, &L, &fit.warnings);
+    AddLogBlocks(p, i, L, &fit);
+    fit.logs.push_back(std::move(L));
+  }
+  AddVariables(&fit);
+  if (fit.blocks.empty())
+    throw InputError(p.file + ": fit: no log has data for any fitted signal");
+  AddOrderRules(&fit);
+  fit.held.assign(fit.vars.size(), 0);
+  AssignOffsets(&fit);
   return fit;
 }
 

@@ -76,7 +76,7 @@ struct PreparedFit {
   std::vector<FitBlock> blocks;
   std::vector<FitVariable> vars;
   std::vector<FitOrderRule> order_rules;
-  std::vector<char> held;             // per variable: held at its value (set by RunFit)
+  std::vector<char> held;             // per variable: held at its value (set by SolveFit)
   std::vector<std::string> warnings;  // gaps, dead sensors, one line each
   std::size_t residual_count() const;
 };
@@ -86,7 +86,7 @@ std::vector<double> TiedValues(const PreparedFit& fit, const std::vector<double>
 
 // The fit on the first `fraction` (0, 1] of each log's window [window0, end]: each log's run
 // ends there (shorter runs), its residual blocks keep the rows up to it; blocks left without
-// rows are dropped. The continuation stages of RunFit (calib/fit.h).
+// rows are dropped. The continuation stages of SolveFit (calib/fit.h).
 PreparedFit WindowedFit(const PreparedFit& fit, double fraction);
 
 // Throws InputError naming the problem file and key (or the log file, column and row).

@@ -39,22 +39,9 @@ std::string Item(const std::string& where, const std::string& key, std::size_t i
   return KeyWhere(where, key + "[" + std::to_string(i) + "]");
 }
 
-}  // namespace
-
-FitProblem LoadFitProblem(const std::string& path) {
-  const YAML::Node doc = LoadYamlDoc(path);
-  if (!doc.IsMap()) throw InputError(path + ": expected a map (a fit problem)");
-  CheckKeys(doc, path, {"name", "scenario", "sample_rate_Hz", "rtol", "logs", "drive", "fit",
-                        "parameters", "loss", "solver", "correlation_warning"});
-  FitProblem p;
-  p.file = path;
-  p.name = ReadTextOr(doc, "name", path, std::filesystem::path(path).stem().string());
-  p.scenario_ref = ReadText(doc, "scenario", path);
-  p.scenario = ExistingFile(doc, "scenario", path, path);
-  p.sample_rate = ReadNumberOr(doc, "sample_rate_Hz", path, 1.0, 1e5, p.sample_rate);
-  p.rtol = ReadNumberOr(doc, "rtol", path, 1e-12, 1e-2, 0.0);
-  p.correlation_warning = ReadNumberOr(doc, "correlation_warning", path, 0.5, 1.0, 0.95);
-
+// logs: one entry per log file (its mapping, name, time origin, window, set:).
+void ReadLogs(const YAML::Node& doc, const std::string& path, FitProblem* out) {
+  FitProblem& p = *out;
   const YAML::Node logs = List(doc, "logs", path, true);
   for (std::size_t i = 0; i < logs.size(); ++i) {
     const std::string w = Item(path, "logs", i);
@@ -95,7 +82,11 @@ FitProblem LoadFitProblem(const std::string& path) {
     }
     p.logs.push_back(l);
   }
+}
 
+// drive: the logged signals fed into the model as profiles.
+void ReadDrives(const YAML::Node& doc, const std::string& path, FitProblem* out) {
+  FitProblem& p = *out;
   const YAML::Node drive = List(doc, "drive", path, false);
   for (std::size_t i = 0; i < drive.size(); ++i) {
     const std::string w = Item(path, "drive", i);
@@ -115,7 +106,11 @@ FitProblem LoadFitProblem(const std::string& path) {
       throw InputError(KeyWhere(w, "median_samples") + ": must be odd (1, 3, 5, ...)");
     p.drive.push_back(d);
   }
+}
 
+// fit: the logged signals compared with the model's, each with its σ or weight.
+void ReadFitSignals(const YAML::Node& doc, const std::string& path, FitProblem* out) {
+  FitProblem& p = *out;
   const YAML::Node fit = List(doc, "fit", path, true);
   for (std::size_t i = 0; i < fit.size(); ++i) {
     const std::string w = Item(path, "fit", i);
@@ -141,7 +136,11 @@ FitProblem LoadFitProblem(const std::string& path) {
                          "' also drives the model (drive:); a signal cannot do both");
     p.fit.push_back(s);
   }
+}
 
+// parameters: the free parameters (bounds, initial value, scale, per_log, offsets).
+void ReadParameters(const YAML::Node& doc, const std::string& path, FitProblem* out) {
+  FitProblem& p = *out;
   const YAML::Node params = List(doc, "parameters", path, true);
   for (std::size_t i = 0; i < params.size(); ++i) {
     const std::string w = Item(path, "parameters", i);
@@ -182,7 +181,11 @@ FitProblem LoadFitProblem(const std::string& path) {
       f.scale = f.initial != 0.0 ? std::abs(f.initial) : 0.1 * (f.upper - f.lower);
     p.parameters.push_back(f);
   }
+}
 
+// loss: the robust loss and its scale in σ.
+void ReadLoss(const YAML::Node& doc, const std::string& path, FitProblem* out) {
+  FitProblem& p = *out;
   if (doc["loss"]) {
     const YAML::Node& n = doc["loss"];
     const std::string w = KeyWhere(path, "loss");
@@ -195,6 +198,11 @@ FitProblem LoadFitProblem(const std::string& path) {
                        "' is not a loss; allowed: squared, huber, cauchy, soft_l1");
     p.loss.scale = ReadNumberOr(n, "scale", w, 1e-6, 1e6, p.loss.scale);
   }
+}
+
+// solver: Ceres' budget and tolerances, threads, multistart, Jacobians, continuation.
+void ReadSolver(const YAML::Node& doc, const std::string& path, FitProblem* out) {
+  FitProblem& p = *out;
   if (doc["solver"]) {
     const YAML::Node& n = doc["solver"];
     const std::string w = KeyWhere(path, "solver");
@@ -245,6 +253,29 @@ FitProblem LoadFitProblem(const std::string& path) {
     }
     s.basin_s2 = ReadNumberOr(n, "basin_s2", w, 1.0, 1e6, s.basin_s2);
   }
+}
+
+}  // namespace
+
+FitProblem LoadFitProblem(const std::string& path) {
+  const YAML::Node doc = LoadYamlDoc(path);
+  if (!doc.IsMap()) throw InputError(path + ": expected a map (a fit problem)");
+  CheckKeys(doc, path, {"name", "scenario", "sample_rate_Hz", "rtol", "logs", "drive", "fit",
+                        "parameters", "loss", "solver", "correlation_warning"});
+  FitProblem p;
+  p.file = path;
+  p.name = ReadTextOr(doc, "name", path, std::filesystem::path(path).stem().string());
+  p.scenario_ref = ReadText(doc, "scenario", path);
+  p.scenario = ExistingFile(doc, "scenario", path, path);
+  p.sample_rate = ReadNumberOr(doc, "sample_rate_Hz", path, 1.0, 1e5, p.sample_rate);
+  p.rtol = ReadNumberOr(doc, "rtol", path, 1e-12, 1e-2, 0.0);
+  p.correlation_warning = ReadNumberOr(doc, "correlation_warning", path, 0.5, 1.0, 0.95);
+  ReadLogs(doc, path, &p);
+  ReadDrives(doc, path, &p);
+  ReadFitSignals(doc, path, &p);
+  ReadParameters(doc, path, &p);
+  ReadLoss(doc, path, &p);
+  ReadSolver(doc, path, &p);
   return p;
 }
 

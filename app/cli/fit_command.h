@@ -20,7 +20,8 @@ struct FitArgs {
   int threads = 0;           // 0: the problem's solver.threads
   bool quiet = false;
 };
-int RunFit(const FitArgs& args, std::ostream& out);
+// Flags -> RunFit (calib/fit_job.h) -> its report on `out`; the exit code.
+int RunFitCommand(const FitArgs& args, std::ostream& out);
 // The paper's bench numbers (calib/paper_losses.h), two parameter sets.
 int RunFitPaperLosses(const std::string& data_dir, std::ostream& out);
 int RunSynthLog(const std::string& spec, const std::string& out_dir, std::ostream& out);

@@ -68,7 +68,7 @@ void BM_FitBench8Params10kSamples(benchmark::State& state) {
   const PreparedFit fit =
       PrepareFit(LoadFitProblem(Setup(k == 0 ? "central" : "exact", k == 0 ? 1e-9 : std::pow(10.0, -k))));
   FitResult r;
-  for (auto _ : state) r = RunFit(fit);
+  for (auto _ : state) r = SolveFit(fit);
   state.counters["iterations"] = r.iterations;
   state.counters["simulations"] = double(r.simulations);
   state.counters["sensitivity_runs"] = double(r.sensitivity_runs);
@@ -92,7 +92,7 @@ void BM_FitRoughStart(benchmark::State& state) {
   p.solver.continuation = state.range(0) ? "auto" : "off";
   const PreparedFit fit = PrepareFit(p);
   FitResult r;
-  for (auto _ : state) r = RunFit(fit);
+  for (auto _ : state) r = SolveFit(fit);
   state.counters["iterations"] = r.iterations;
   state.counters["stages"] = double(r.stages.size());
   state.counters["simulations"] = double(r.simulations);

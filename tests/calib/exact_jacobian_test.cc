@@ -136,13 +136,13 @@ TEST(ExactJacobian, ShippedBenchFitReachesTheCentralSolutionAndItsCovarianceIsTh
   FitProblem pc = p;
   pc.solver.jacobian = "central";
   const PreparedFit fe = PrepareFit(p);
-  const FitResult re = RunFit(fe);
+  const FitResult re = SolveFit(fe);
   ASSERT_TRUE(re.converged) << re.message;
   ASSERT_TRUE(re.covariance_ok);
   EXPECT_LT(re.residual_variance, 1.2);
   PreparedFit fc = PrepareFit(pc);
   for (std::size_t v = 0; v < fc.vars.size(); ++v) fc.vars[v].initial = re.parameters[v].value;
-  const FitResult rc = RunFit(fc);
+  const FitResult rc = SolveFit(fc);
   ASSERT_TRUE(rc.converged) << rc.message;
   EXPECT_GT(re.sensitivity_runs, 0);
   EXPECT_EQ(rc.sensitivity_runs, 0);

@@ -93,7 +93,7 @@ std::string MakeProblem(const std::string& dir, const Problem& p) {
   return dir + "/problem.yaml";
 }
 
-FitResult Fit(const std::string& problem) { return RunFit(PrepareFit(LoadFitProblem(problem))); }
+FitResult Fit(const std::string& problem) { return SolveFit(PrepareFit(LoadFitProblem(problem))); }
 
 const FitParameterResult& Param(const FitResult& r, const std::string& name) {
   for (const FitParameterResult& p : r.parameters)
@@ -126,7 +126,7 @@ TEST(Fit, RecoversTheTruthInsideItsIntervals) {
   EXPECT_DOUBLE_EQ(r.correlation[0][0], 1.0);
 }
 
-// The multistart stage through RunFit: every start recorded (start 0 the given values, the rest
+// The multistart stage through SolveFit: every start recorded (start 0 the given values, the rest
 // inside the bounds), the lowest cost wins and is polished, summary.json lists every run.
 TEST(Fit, MultistartRecordsEveryStartAndKeepsTheBest) {
   const std::string d = Dir("multistart");
@@ -141,7 +141,7 @@ TEST(Fit, MultistartRecordsEveryStartAndKeepsTheBest) {
                "solver: {threads: 2, progress: false, multistart: 3, screen_iterations: 3}");
   Write(d + "/problem_ms.yaml", text);
   const PreparedFit fit = PrepareFit(LoadFitProblem(d + "/problem_ms.yaml"));
-  const FitResult r = RunFit(fit);
+  const FitResult r = SolveFit(fit);
   ASSERT_EQ(r.starts.size(), 3u);
   EXPECT_DOUBLE_EQ(r.starts[0].start[0], 1.25e6);
   EXPECT_DOUBLE_EQ(r.starts[0].start[1], 0.00205);
@@ -304,7 +304,7 @@ TEST(Fit, LogWithAGapAndASensorOffsetFits) {
   ASSERT_EQ(fit.warnings.size(), 1u);
   EXPECT_NE(fit.warnings[0].find("(F_n_N): 50 missing cells masked"), std::string::npos)
       << fit.warnings[0];
-  const FitResult r = RunFit(fit);
+  const FitResult r = SolveFit(fit);
   EXPECT_TRUE(r.converged);
   EXPECT_TRUE(Inside(Param(r, "offset.F_n_N"), 40.0)) << Param(r, "offset.F_n_N").value;
   EXPECT_TRUE(Inside(Param(r, "bench.actuator.k_wp_N_per_m"), 1.2e6));
@@ -319,7 +319,7 @@ TEST(Fit, OutputsOpenAndFittedYamlIsADerivedScenario) {
   const std::string d = Dir("outputs");
   MakeLog(d, Synth{});
   const PreparedFit fit = PrepareFit(LoadFitProblem(MakeProblem(d, Problem{})));
-  const FitResult r = RunFit(fit);
+  const FitResult r = SolveFit(fit);
   WriteFitOutputs(fit, r, d + "/out");
   for (const char* f : {"fitted.yaml", "summary.json", "residuals.csv", "report.html"})
     EXPECT_TRUE(std::filesystem::exists(d + "/out/" + f)) << f;

@@ -72,7 +72,7 @@ std::string Verdict(const FitResult& r) {
 
 TEST(RoughStart, ShippedProblemHoldsMuSAndFindsTheTruth) {
   const PreparedFit fit = PrepareFit(LoadFitProblem(kProblem));
-  const FitResult r = RunFit(fit);
+  const FitResult r = SolveFit(fit);
   EXPECT_EQ(Verdict(r), "");
   EXPECT_TRUE(r.trustworthy);
   ASSERT_EQ(r.held.size(), 1u);
@@ -121,7 +121,7 @@ TEST(RoughStart, SingleSolveWithoutContinuationSaysWrongBasin) {
   p.parameters[0].initial = 0.09;
   ASSERT_EQ(p.parameters[0].name, kMuS);
   ASSERT_EQ(p.parameters[1].name, kMuK);
-  const FitResult r = RunFit(PrepareFit(p));
+  const FitResult r = SolveFit(PrepareFit(p));
   bool repaired = false;
   for (const std::string& w : r.warnings)
     repaired = repaired || w.find("initial " + kMuS + " = 0.09 is below " + kMuK +
@@ -179,7 +179,7 @@ TenStarts RunTenStarts(bool consistent) {
       v.initial = truth * f;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const FitResult r = RunFit(fit);
+    const FitResult r = SolveFit(fit);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::string why = Verdict(r);
     good += why.empty() ? 1 : 0;
@@ -222,7 +222,7 @@ TEST(RoughStart, MultistartStartsRunTheContinuationToo) {
       {"bench.actuator.K_t_Nm_per_A", 0.036066}, {"offset.F_n_N", 16.17}};
   for (FitParameterSpec& s : p.parameters) s.initial = start.at(s.name);
   p.solver.multistart = 4;
-  const FitResult r = RunFit(PrepareFit(p));
+  const FitResult r = SolveFit(PrepareFit(p));
   EXPECT_EQ(Verdict(r), "");
   ASSERT_EQ(r.starts.size(), 4u);
   EXPECT_NE(r.best_start, 0);
@@ -245,7 +245,7 @@ TEST(RoughStart, SigmaTooSmallIsS2High) {
   PreparedFit fit = PrepareFit(p);
   for (FitVariable& v : fit.vars)
     if (fit.problem.parameters[v.param].per_log) v.initial = kTruth.at(v.label);
-  const FitResult r = RunFit(fit);
+  const FitResult r = SolveFit(fit);
   EXPECT_EQ(r.status, "S2_HIGH") << r.status_message;
   EXPECT_FALSE(r.trustworthy);
   EXPECT_NEAR(r.residual_variance, 9.0 * 0.92, 1.5);
