@@ -729,6 +729,46 @@ class LocalFit {
   ceres::Solver::Options so_;
   std::vector<char> used_;
 };
+// The warnings for the variables held because no fitted signal depends on them at the start
+// (and, for one tied to a free one by an order rule, where it follows).
+void HeldWarnings(const PreparedFit& fit, const std::vector<char>& held, FitResult* out) {
+  FitResult& res = *out;
+  const FitProblem& p = fit.problem;
+  const std::size_t n = fit.vars.size();
+  res.held = Labels(fit, held);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!held[v]) continue;
+    std::string tie;
+    for (const FitOrderRule& r : fit.order_rules) {
+      if (int(v) == r.upper && !held[r.lower])
+        tie = " (raised to " + fit.vars[r.lower].label + " where the model's rule " +
+              fit.vars[v].label + " >= " + fit.vars[r.lower].label + " needs it)";
+      if (int(v) == r.lower && !held[r.upper])
+        tie = " (lowered to " + fit.vars[r.upper].label + " where the model's rule " +
+              fit.vars[r.upper].label + " >= " + fit.vars[v].label + " needs it)";
+    }
+    res.warnings.push_back("no fitted signal depends on " + fit.vars[v].label + " in these logs "
+                           "(its Jacobian column is below " + Fmt(p.solver.unseen_fraction) +
+                           " of the largest at the initial values): held at its initial value" +
+                           tie);
+  }
+}
+
+// One continuation stage of a start as the result reports it.
+FitStageResult StageRecord(const LocalFit& lf, int stage, double fraction, const LocalOutcome& o,
+                           const ResidualStats& st, const std::vector<char>& h) {
+  FitStageResult r;
+  r.stage = stage;
+  r.window_fraction = fraction;
+  r.cost_initial = o.cost_initial;
+  r.cost_final = o.cost_final;
+  r.residual_variance = st.s2;
+  r.iterations = o.iterations;
+  r.status = o.status;
+  r.held = Labels(lf.fit(), h);
+  return r;
+}
+
 // The parameters of the result at the solution x_end (key units): values, σ (the fitted
 // signals' noise and the drives' share: Ct = s² C + D, Cd = D), 95 % intervals, bounds;
 // without σ for the blind variables (held, or unseen at the end). And the correlations.
@@ -1051,23 +1091,7 @@ FitResult SolveFit(const PreparedFit& fit_in, const FitProgressCallback& progres
     problem.Evaluate(ceres::Problem::EvaluateOptions(), &c, nullptr, nullptr, nullptr);
     return c;
   }();
-  res.held = Labels(fit, held);
-  for (std::size_t v = 0; v < n; ++v) {
-    if (!held[v]) continue;
-    std::string tie;
-    for (const FitOrderRule& r : fit.order_rules) {
-      if (int(v) == r.upper && !held[r.lower])
-        tie = " (raised to " + fit.vars[r.lower].label + " where the model's rule " +
-              fit.vars[v].label + " >= " + fit.vars[r.lower].label + " needs it)";
-      if (int(v) == r.lower && !held[r.upper])
-        tie = " (lowered to " + fit.vars[r.upper].label + " where the model's rule " +
-              fit.vars[r.upper].label + " >= " + fit.vars[v].label + " needs it)";
-    }
-    res.warnings.push_back("no fitted signal depends on " + fit.vars[v].label + " in these logs "
-                           "(its Jacobian column is below " + Fmt(p.solver.unseen_fraction) +
-                           " of the largest at the initial values): held at its initial value" +
-                           tie);
-  }
+  HeldWarnings(fit, held, &res);
   if (std::count(held.begin(), held.end(), 0) == 0)
     throw SimulationError(p.file + ": no fitted signal depends on any fitted parameter in these "
                           "logs");
@@ -1091,19 +1115,6 @@ FitResult SolveFit(const PreparedFit& fit_in, const FitProgressCallback& progres
     std::vector<char> held;   // this start's held set (the initial one plus what vanished)
   };
   std::map<int, StartExtra> extras;
-  auto stage_record = [&](const LocalFit& lf, int stage, double fraction, const LocalOutcome& o,
-                          const ResidualStats& st, const std::vector<char>& h) {
-    FitStageResult r;
-    r.stage = stage;
-    r.window_fraction = fraction;
-    r.cost_initial = o.cost_initial;
-    r.cost_final = o.cost_final;
-    r.residual_variance = st.s2;
-    r.iterations = o.iterations;
-    r.status = o.status;
-    r.held = Labels(lf.fit(), h);
-    return r;
-  };
   // Whether a parameter is seen depends on where the model is: far from the truth the block
   // may run fast enough in free travel for the slip to pass zero, and μ_s shows. After each
   // stage the whole window is checked again at its end; what no signal depends on there is
@@ -1134,14 +1145,14 @@ FitResult SolveFit(const PreparedFit& fit_in, const FitProgressCallback& progres
       if (std::count(h.begin(), h.end(), 0) == 0) continue;
       ResidualStats st;
       const LocalOutcome o = sf.Solve(zs, iterations, h, nullptr, &st);
-      ex->stages.push_back(stage_record(sf, int(i), f, o, st, h));
+      ex->stages.push_back(StageRecord(sf, int(i), f, o, st, h));
       if (o.usable) zs = o.x;
       hold_vanished(&zs, &ex->held);
     }
     current_stage = int(stage_fits.size());
     ResidualStats st;
     LocalOutcome o = full.Solve(zs, iterations, ex->held, &ex->successful_steps, &st);
-    ex->stages.push_back(stage_record(full, int(stage_fits.size()), 1.0, o, st, ex->held));
+    ex->stages.push_back(StageRecord(full, int(stage_fits.size()), 1.0, o, st, ex->held));
     ex->s2 = st.s2;
     return o;
   };
