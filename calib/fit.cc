@@ -729,6 +729,67 @@ class LocalFit {
   ceres::Solver::Options so_;
   std::vector<char> used_;
 };
+// What SolveFit keeps of each start besides its outcome (calib/multistart.h).
+struct StartExtra {
+  bool continued = false;
+  double s2 = 0.0;
+  int successful_steps = 0;
+  std::vector<FitStageResult> stages;
+  std::vector<char> held;   // this start's held set (the initial one plus what vanished)
+};
+
+// Every start of the multistart stage as the result reports it (key units), and how many
+// reached the best cost within 1 %.
+void StartResults(const PreparedFit& fit, const MultistartResult& ms,
+                  std::map<int, StartExtra>& extras, FitResult* out) {
+  FitResult& res = *out;
+  const std::size_t n = fit.vars.size();
+  res.starts_at_best = 0;
+  for (const StartRecord& sr : ms.starts) {
+    FitStartResult fr;
+    fr.index = sr.index;
+    for (std::size_t v = 0; v < n; ++v) {
+      fr.start.push_back(sr.start[v] * fit.vars[v].scale);
+      fr.end.push_back(sr.outcome.x[v] * fit.vars[v].scale);
+    }
+    fr.cost_initial = sr.outcome.cost_initial;
+    fr.cost_final = sr.outcome.cost_final;
+    fr.iterations = sr.outcome.iterations;
+    fr.status = sr.outcome.status;
+    const StartExtra& ex = extras[sr.index];
+    fr.residual_variance = ex.s2;
+    fr.continued = ex.continued;
+    fr.stages = ex.stages;
+    if (sr.outcome.usable &&
+        sr.outcome.cost_final <= ms.starts[ms.best].outcome.cost_final * 1.01 + 1e-12)
+      ++res.starts_at_best;
+    res.starts.push_back(std::move(fr));
+  }
+}
+
+// The covariance of the solver variables z at the solution (ceres::Covariance with DENSE_SVD:
+// the pseudo-inverse where the logs do not see a direction), before the s² scaling; NaN, and
+// a warning, when it cannot be computed.
+std::vector<double> SolutionCovariance(ceres::Problem* problem, std::vector<double>* z_in,
+                                       FitResult* out) {
+  FitResult& res = *out;
+  std::vector<double>& z = *z_in;
+  const std::size_t n = z.size();
+  std::vector<double> C(n * n, std::numeric_limits<double>::quiet_NaN());
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;  // pseudo-inverse: drop directions the logs do not see
+  co.min_reciprocal_condition_number = 1e-14;
+  co.num_threads = 1;
+  ceres::Covariance cov(co);
+  std::vector<const double*> blocks;
+  for (std::size_t v = 0; v < n; ++v) blocks.push_back(&z[v]);
+  res.covariance_ok = cov.Compute(blocks, problem) && cov.GetCovarianceMatrix(blocks, C.data());
+  if (!res.covariance_ok)
+    res.warnings.push_back("the covariance could not be computed (ceres::Covariance failed)");
+  return C;
+}
+
 // The warnings for the variables held because no fitted signal depends on them at the start
 // (and, for one tied to a free one by an order rule, where it follows).
 void HeldWarnings(const PreparedFit& fit, const std::vector<char>& held, FitResult* out) {
@@ -1107,13 +1168,6 @@ FitResult SolveFit(const PreparedFit& fit_in, const FitProgressCallback& progres
     zlo[v] = fit.vars[v].lower / fit.vars[v].scale;
     zhi[v] = fit.vars[v].upper / fit.vars[v].scale;
   }
-  struct StartExtra {
-    bool continued = false;
-    double s2 = 0.0;
-    int successful_steps = 0;
-    std::vector<FitStageResult> stages;
-    std::vector<char> held;   // this start's held set (the initial one plus what vanished)
-  };
   std::map<int, StartExtra> extras;
   // Whether a parameter is seen depends on where the model is: far from the truth the block
   // may run fast enough in free travel for the slip to pass zero, and μ_s shows. After each
@@ -1208,27 +1262,7 @@ FitResult SolveFit(const PreparedFit& fit_in, const FitProgressCallback& progres
   current_start = ms.best;
   res.best_start = ms.best;
   res.polished = ms.polished;
-  res.starts_at_best = 0;
-  for (const StartRecord& sr : ms.starts) {
-    FitStartResult fr;
-    fr.index = sr.index;
-    for (std::size_t v = 0; v < n; ++v) {
-      fr.start.push_back(sr.start[v] * fit.vars[v].scale);
-      fr.end.push_back(sr.outcome.x[v] * fit.vars[v].scale);
-    }
-    fr.cost_initial = sr.outcome.cost_initial;
-    fr.cost_final = sr.outcome.cost_final;
-    fr.iterations = sr.outcome.iterations;
-    fr.status = sr.outcome.status;
-    const StartExtra& ex = extras[sr.index];
-    fr.residual_variance = ex.s2;
-    fr.continued = ex.continued;
-    fr.stages = ex.stages;
-    if (sr.outcome.usable &&
-        sr.outcome.cost_final <= ms.starts[ms.best].outcome.cost_final * 1.01 + 1e-12)
-      ++res.starts_at_best;
-    res.starts.push_back(std::move(fr));
-  }
+  StartResults(fit, ms, extras, &res);
   res.stages = extras[ms.best].stages;
   {
     const std::vector<char>& hb = extras[ms.polish_index].held;
@@ -1271,20 +1305,7 @@ FitResult SolveFit(const PreparedFit& fit_in, const FitProgressCallback& progres
   full.Evaluate(z, nullptr);
 
   // Covariance at the solution (the cache is re-filled there, with Jacobians).
-  std::vector<double> C(n * n, std::numeric_limits<double>::quiet_NaN());
-  {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;  // pseudo-inverse: drop directions the logs do not see
-    co.min_reciprocal_condition_number = 1e-14;
-    co.num_threads = 1;
-    ceres::Covariance cov(co);
-    std::vector<const double*> blocks;
-    for (std::size_t v = 0; v < n; ++v) blocks.push_back(&z[v]);
-    res.covariance_ok = cov.Compute(blocks, &problem) && cov.GetCovarianceMatrix(blocks, C.data());
-    if (!res.covariance_ok)
-      res.warnings.push_back("the covariance could not be computed (ceres::Covariance failed)");
-  }
+  const std::vector<double> C = SolutionCovariance(&problem, &z, &res);
   cache.PrepareForEvaluation(true, true);  // the exact solution point, with Jacobians
   cache.EnsureJacobians();
 
