@@ -131,6 +131,7 @@ gtest_discover_tests(design_tests DISCOVERY_TIMEOUT 60)
 # suite does not need it). .ci/sanitize's TSAN_TESTS picks the tests that use threads:
 #   core/app   ShiftScenarios.ConcurrentRunsShareNothing (simulations on 8 threads)
 #   optim      ShiftProblem.TwoThreadsEqualOne (the optimiser's parallel points and stencils),
+#              AutoParallel.* (auto's basins polished in parallel: slot leasing, forked trackers),
 #              AllShiftsBatch.OneDcm... (`optimise` batch, --jobs 2, through the TSan tool)
 #   calib      ExactJacobian.* and Fit.Multistart... (fit residuals and Jacobians, 2 threads)
 #   studies    StudyCli.JobsOneAndTwo... (`study --jobs 2`, through the TSan tool)
@@ -143,6 +144,7 @@ if(WEDGESHIFT_SANITIZE STREQUAL "thread")
   add_executable(concurrency_tests
     ${CMAKE_CURRENT_SOURCE_DIR}/app/shift_scenarios_test.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/optim/shift_problem_test.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/optim/auto_parallel_test.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/optim/all_shifts_batch_test.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/calib/exact_jacobian_test.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/calib/fit_test.cc
