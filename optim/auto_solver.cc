@@ -103,6 +103,21 @@ struct BasinOutcome {
 std::string LocalMethod(const OptimOptions& o) { return o.auto_local.empty() ? kAutoLocal : o.auto_local; }
 bool IpoptPossible(const Tracker& t, const OptimOptions& o) { return o.gradients == "exact" && t.exact(); }
 
+// One run of the local method from ys on tracker t, its iterations added to out: its NLopt
+// status, or "failed: <why>" (the caller tells a failed run by that prefix).
+std::string RunLocalMethod(Tracker* t, const std::vector<double>& ys, const OptimOptions& o,
+                           BasinOutcome* out) {
+  std::size_t it = 0;
+  std::string s;
+  try {
+    s = RunNlopt(t, ys, o, LocalMethod(o), &it);
+  } catch (const std::exception& e) {
+    s = std::string("failed: ") + e.what();
+  }
+  out->iterations += it;
+  return s;
+}
+
 // One run of the local method from ys (stage "local"), on the basin's own tracker `t` (its
 // budget counted from 0): the first round, for every basin.
 void LocalRound(Tracker* t, const std::vector<double>& ys, std::size_t b, const OptimOptions& o,
@@ -118,14 +133,7 @@ void LocalRound(Tracker* t, const std::vector<double>& ys, std::size_t b, const 
   t->set_budget(t->spent() +
                 static_cast<std::size_t>(kRaceShare * static_cast<double>(out->local_end - t->spent())));
   t->BeginStage();
-  std::size_t it = 0;
-  std::string s;
-  try {
-    s = RunNlopt(t, ys, o, LocalMethod(o), &it);
-  } catch (const std::exception& e) {
-    s = std::string("failed: ") + e.what();
-  }
-  out->iterations += it;
+  const std::string s = RunLocalMethod(t, ys, o, out);
   out->stages.push_back(t->EndStage("local", b, "nlopt:" + LocalMethod(o), s));
 }
 
@@ -156,14 +164,7 @@ void Refine(Tracker* t, std::size_t b, const OptimOptions& o, BasinOutcome* out)
         rs = restarts == 0 ? "skipped: no budget left" : rs + "; no budget left";
         break;
       }
-      std::size_t it = 0;
-      std::string si;
-      try {
-        si = RunNlopt(t, y, o, LocalMethod(o), &it);
-      } catch (const std::exception& e) {
-        si = std::string("failed: ") + e.what();
-      }
-      out->iterations += it;
+      const std::string si = RunLocalMethod(t, y, o, out);
       ++restarts;
       rs = std::to_string(restarts) + (restarts == 1 ? " restart" : " restarts") + " (last: " + si + ")";
       std::vector<double> x;

@@ -182,10 +182,12 @@ void WedgeActuator::OnRestart(const ActuatorCommandContext<double>& c, const dou
   // the command's step pushes beyond its static capacity breaks away now (WedgeUnit::
   // OnRestartHeld). A wedge resting exactly on the neutral starts on the slope its command is
   // about to drive (WedgeUnit::ResetMode).
+  const bool neutral = x[unit_.state] == 0.0 && x[unit_.state + 1] == 0.0;
+  if (!held_ && !neutral) return;
   double xi_dot;
-  if (held_) unit_.OnRestartHeld(x, CommandT<double>(c, x, &xi_dot));
-  if (x[unit_.state] != 0.0 || x[unit_.state + 1] != 0.0) return;
-  unit_.ResetMode(x, CommandT<double>(c, x, &xi_dot));
+  const double I_cmd = CommandT<double>(c, x, &xi_dot);  // depends on c and x, not the mode
+  if (held_) unit_.OnRestartHeld(x, I_cmd);
+  if (neutral) unit_.ResetMode(x, I_cmd);
 }
 
 void WedgeActuator::OnClutchHeld(bool held, const double* x, double I_cmd) {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <string>
@@ -191,24 +192,25 @@ TEST_F(AllShiftsBatch, OneDcmWithAMapPerQuantityPerShiftAReportRowPerShiftAndThe
 }
 
 TEST_F(AllShiftsBatch, TwoProblemsOfOneMapAtOneThrottleOrAMapNamedLikeAProblemAreErrors) {
-  cli_text::WriteText(dir_ / "data/optim/dup.yaml",
-                      "name: dup\nproblems:\n"
-                      "  - {file: all_shifts/upshift_2_3_30pct.yaml, map: up23, throttle_pct: 30}\n"
-                      "  - {file: all_shifts/upshift_2_3_50pct.yaml, map: up23, throttle_pct: 30}\n");
-  const CliRun r = Run("optimise data/optim/dup.yaml --out dup");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  for (const char* part : {"data/optim/dup.yaml", "problems[1].throttle_pct", "already problems[0]"})
-    EXPECT_NE(r.err.find(part), std::string::npos) << r.err << "\nmissing: " << part;
+  // The batch file `name`.yaml with `problems`: one line on stderr naming each of `parts`.
+  const auto expect_error = [&](const std::string& name, const std::string& problems,
+                                std::initializer_list<const char*> parts) {
+    cli_text::WriteText(dir_ / ("data/optim/" + name + ".yaml"),
+                        "name: " + name + "\nproblems:\n" + problems);
+    const CliRun r = Run("optimise data/optim/" + name + ".yaml --out " + name);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    for (const char* part : parts)
+      EXPECT_NE(r.err.find(part), std::string::npos) << r.err << "\nmissing: " << part;
+  };
+  expect_error("dup",
+               "  - {file: all_shifts/upshift_2_3_30pct.yaml, map: up23, throttle_pct: 30}\n"
+               "  - {file: all_shifts/upshift_2_3_50pct.yaml, map: up23, throttle_pct: 30}\n",
+               {"data/optim/dup.yaml", "problems[1].throttle_pct", "already problems[0]"});
   // A map named like a problem would write its DCM labels twice.
-  cli_text::WriteText(dir_ / "data/optim/same.yaml",
-                      "name: same\nproblems:\n"
-                      "  - {file: all_shifts/downshift_6_5_power_off.yaml, map: downshift_6_5_power_off}\n");
-  const CliRun s = Run("optimise data/optim/same.yaml --out same");
-  EXPECT_EQ(s.code, 1);
-  EXPECT_EQ(std::count(s.err.begin(), s.err.end(), '\n'), 1) << s.err;
-  for (const char* part : {"data/optim/same.yaml", "problems[0].map", "name of problems[0]"})
-    EXPECT_NE(s.err.find(part), std::string::npos) << s.err << "\nmissing: " << part;
+  expect_error("same",
+               "  - {file: all_shifts/downshift_6_5_power_off.yaml, map: downshift_6_5_power_off}\n",
+               {"data/optim/same.yaml", "problems[0].map", "name of problems[0]"});
 }
 
 // The whole batch with the default solver and budget (about a minute on 2 cores): every
