@@ -17,7 +17,8 @@ std::string ExistingFile(const YAML::Node& n, const std::string& key, const std:
                          const std::string& problem_file) {
   const std::string name = ReadText(n, key, where);
   const std::string path = RelativeTo(problem_file, name);
-  if (!std::filesystem::exists(path))
+  std::error_code ec;  // the non-throwing query: a name the OS refuses is "no such file" too
+  if (!std::filesystem::exists(path, ec))
     throw InputError(KeyWhere(where, key) + ": no such file '" + path + "' (names are relative "
                      "to " + problem_file + ")");
   return path;

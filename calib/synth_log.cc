@@ -57,7 +57,7 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
   CheckKeys(doc, f, {"scenario", "truth", "seed", "sample_rate_Hz", "jitter_s", "spike_fraction",
                      "spike_size", "spike_sign", "separator", "mapping", "time", "columns", "logs"});
   const std::string scenario = RelativeTo(f, ReadText(doc, "scenario", f));
-  if (!std::filesystem::exists(scenario))
+  if (std::error_code ec; !std::filesystem::exists(scenario, ec))
     throw InputError(f + ": scenario: no such file '" + scenario + "'");
   const int seed = ReadIntOr(doc, "seed", f, 0, 2000000000, 1);
   const double rate = ReadNumberOr(doc, "sample_rate_Hz", f, 1.0, 1e5, 1000.0);

@@ -14,7 +14,6 @@ std::string KeyWhere(const std::string& where, const std::string& key) {
 }
 
 YAML::Node LoadYamlDoc(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
   const std::string text = ReadInputFile(path, "a YAML file");
   if (text.find('\0') != std::string::npos)
     throw InputError(path + ": not a text file (it holds a NUL byte); expected YAML text");

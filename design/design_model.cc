@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "io/input_file.h"
 #include "io/scenario_file.h"
 #include "core/actuator/wedge_statics.h"
 #include "core/common/error.h"
@@ -129,8 +130,10 @@ ActuatorDesignModel::ActuatorDesignModel(const DesignProblemFile& problem, const
     auto s = std::make_unique<Shift>();
     s->spec = ds;
     s->problem_file = Relative(file_, ds.problem);
-    if (!std::filesystem::is_regular_file(s->problem_file))
-      throw InputError(key + ".problem: no such file '" + s->problem_file + "'");
+    if (const std::string why =
+            InputFileProblem(s->problem_file, "an optimiser problem file", kMaxConfigFileBytes);
+        !why.empty())
+      throw InputError(key + ".problem: '" + s->problem_file + "': " + why);
     try {
       s->pf = LoadProblemFile(s->problem_file);
     } catch (const InputError& e) {

@@ -174,11 +174,13 @@ Profile ReadProfile(const Source& s, const ProfileField& f) {
   if (s.node["value_column"].IsDefined())
     value_col = ReadText(child("value_column"), "a column name", f.doc);
   const std::string csv_path = ResolveRelative(s.dir, csv_name);
-  if (!std::filesystem::is_regular_file(csv_path))
-    throw InputError(Loc(child("csv")) + ": cannot open CSV file '" + csv_path + "'" +
-                     (std::filesystem::is_directory(csv_path) ? " (it is a directory)" : "") +
-                     " (relative to " + (s.dir.empty() ? std::string("the working directory")
-                                                         : s.dir) + ")");
+  // InputFileProblem uses stat(): a name the OS refuses (too long, bad bytes) is an error
+  // about that name, where std::filesystem's throwing queries would escape as filesystem_error.
+  const std::string why = InputFileProblem(csv_path, "a CSV file", kMaxLogFileBytes);
+  if (!why.empty())
+    throw InputError(Loc(child("csv")) + ": cannot open CSV file '" + csv_path + "' (" + why +
+                     "; relative to " + (s.dir.empty() ? std::string("the working directory")
+                                                        : s.dir) + ")");
   const CsvTable table = ReadCsv(csv_path);
   const std::size_t tj = table.ColumnIndex(time_col), vj = table.ColumnIndex(value_col);
   if (table.rows.empty())

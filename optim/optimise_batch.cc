@@ -89,9 +89,11 @@ ShiftOptimisationBatchSummary RunShiftOptimisationBatch(const ShiftOptimisationO
   const std::filesystem::path base = std::filesystem::path(args.problem).parent_path();
   const std::string dir = args.out_dir.empty() ? "runs/optim/" + b.name : args.out_dir;
   for (std::size_t i = 0; i < b.problems.size(); ++i)
-    if (!std::filesystem::is_regular_file(base / b.problems[i].file))
-      throw InputError(args.problem + ": " + IndexKey("problems", i) + ".file: no such file '" +
-                       (base / b.problems[i].file).string() + "'");
+    if (const std::string why = InputFileProblem((base / b.problems[i].file).string(),
+                                                 "an optimiser problem file", kMaxConfigFileBytes);
+        !why.empty())
+      throw InputError(args.problem + ": " + IndexKey("problems", i) + ".file: '" +
+                       (base / b.problems[i].file).string() + "': " + why);
   std::map<std::string, std::map<double, std::size_t>> group_throttles;  // map -> throttle -> index
   for (std::size_t i = 0; i < b.problems.size(); ++i) {
     const BatchEntry& e = b.problems[i];

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "io/input_file.h"
 #include "io/overrides.h"
 #include "io/scenario_file.h"
 #include "io/yaml_archive.h"
@@ -116,8 +117,9 @@ ProblemFile LoadProblemFile(const std::string& path) {
   ProblemFile pf;
   LoadYamlFile(path, &pf);
   const std::string base = BaseScenarioPath(pf, path);
-  if (!std::filesystem::is_regular_file(base))
-    throw InputError(path + ": scenario: no such file '" + base + "' (relative to " + path + ")");
+  if (const std::string why = InputFileProblem(base, "a scenario file", kMaxConfigFileBytes);
+      !why.empty())
+    throw InputError(path + ": scenario: '" + base + "': " + why + " (relative to " + path + ")");
   Scenario sc;
   const std::vector<OperatingPoint> pts = PointsOf(pf);
   for (std::size_t k = 0; k < pts.size(); ++k) {

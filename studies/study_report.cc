@@ -503,7 +503,7 @@ std::vector<std::string> WriteStudyAnalysis(const StudySpec& spec, const StudyDe
 
 std::vector<std::string> RebuildStudyReport(const std::string& dir) {
   const std::string db = (std::filesystem::path(dir) / "results.sqlite").string();
-  if (!std::filesystem::exists(db))
+  if (std::error_code ec; !std::filesystem::exists(db, ec))
     throw InputError(db + ": no results store here (run `wedgeshift study STUDY.yaml --out " + dir + "` first)");
   const PreparedStudy::Lock lock = LockStudyFolder(dir);  // one writer of the exports
   StudyStore store(db);

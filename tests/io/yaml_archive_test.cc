@@ -356,6 +356,11 @@ TEST(YamlReaderErrors, ProfileErrors) {
              "current_A, I2_A");
   EXPECT_HAS(LoadError(Edit(line, "current: {csv: profiles/nothing.csv}")),
              "bench.yaml: current.csv: cannot open CSV file '" + kData + "profiles/nothing.csv'");
+  // A name the OS refuses (longer than NAME_MAX) is an input error naming the key, not a
+  // std::filesystem_error escaping the loader (the profile fuzzer's finding of stop 29).
+  EXPECT_HAS(LoadError(Edit(line, "current: {csv: " + std::string(300, 'R') + ".csv}")),
+             "current.csv: cannot open CSV file '");
+  EXPECT_HAS(LoadError(Edit(line, "current: {csv: profiles}")), "it is a directory");
   EXPECT_HAS(LoadError(Edit(line, "current: {csv: profiles/bad_cell.csv}")),
              "profiles/bad_cell.csv: line 3: column current_A: 'abc' is not a finite number");
 }
