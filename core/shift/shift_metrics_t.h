@@ -6,6 +6,7 @@
 // decided on values, so a metric is differentiable where that choice does not change under a
 // small perturbation: a peak must stand out from its neighbours (`smooth` says whether it does).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -80,6 +81,17 @@ struct MetricT {
   bool smooth = true;  // false: a peak that is flat over samples (not differentiable)
 };
 
+// The rows either side of row `at` at another time (t.size() where there is none): a row at an
+// event repeats the time (the states just before and after the switch, core/sim/simulate.cc),
+// and a repeat is the same instant, not a neighbouring sample, when asking whether a peak
+// stands out from its neighbours.
+inline std::array<std::size_t, 2> Neighbours(const std::vector<double>& t, std::size_t at) {
+  std::size_t lo = at, hi = at;
+  while (lo > 0 && t[lo - 1] == t[at]) --lo;
+  while (hi + 1 < t.size() && t[hi + 1] == t[at]) ++hi;
+  return {lo == 0 ? t.size() : lo - 1, hi + 1};
+}
+
 template <typename T>
 T ValueAtT(const std::vector<double>& t, const std::vector<T>& v, const T& time, const T& zero) {
   if (t.empty()) return zero;
@@ -102,7 +114,8 @@ T ValueAtT(const std::vector<double>& t, const std::vector<T>& v, const T& time,
 // `at` only; the parabola would overshoot it).
 template <typename T>
 T RefinedExtremumT(const std::vector<double>& t, const std::vector<T>& v, std::size_t at,
-                   double t0, double t1, double s) {
+                   double t0, double t1, double s, double* t_vertex = nullptr) {
+  if (t_vertex) *t_vertex = at < t.size() ? t[at] : 0.0;
   if (at < 2 || at + 2 >= t.size() || t[at - 2] < t0 || t[at + 2] > t1) return v[at];
   for (std::size_t k = at - 1; k <= at + 2; ++k) {
     const double h = t[k] - t[k - 1], h0 = t[at] - t[at - 1];
@@ -117,6 +130,7 @@ T RefinedExtremumT(const std::vector<double>& t, const std::vector<T>& v, std::s
   if (std::abs(cm - c0) > 0.5 * std::abs(c0) || std::abs(cp - c0) > 0.5 * std::abs(c0)) return v[at];
   const T delta = 0.5 * (ym - yp) / curv;  // vertex offset in steps
   if (!(std::abs(ValueOf(delta)) <= 1.0)) return v[at];
+  if (t_vertex) *t_vertex = t[at] + ValueOf(delta) * (t[at] - t[at - 1]);
   const T top = y0 - 0.25 * (ym - yp) * delta;
   return s * top;
 }
@@ -165,7 +179,7 @@ T PeakAbsT(const std::vector<double>& t, const std::vector<T>& v, double t0, dou
     if (at < t.size()) {
       const double peak = ValueOf(p);
       const double tol = 1e-7 * std::max(std::abs(peak), 1e-12);
-      for (std::size_t j : {at - 1, at + 1})
+      for (std::size_t j : Neighbours(t, at))
         if (j < t.size() && t[j] >= t0 && t[j] <= t1 && peak - std::abs(ValueOf(v[j])) <= tol)
           *smooth = false;
     }
@@ -200,16 +214,25 @@ std::vector<T> DerivativeT(const std::vector<double>& t, const std::vector<T>& y
   return d;
 }
 
-// First sample time at or after t0 where y reaches `level` (a sample time: piecewise
-// constant, so its derivative is zero); −1 if never.
+// First time at or after t0 where y reaches `level`: the first row that reaches it, moved back
+// to the crossing of the line through it and the row before (when that row is at or after t0
+// and below the level), so the time does not snap to the output grid (issue 20 §4). A value,
+// not differentiated (callers flag it); −1 if never.
 template <typename T>
 double FirstReachT(const std::vector<double>& t, const std::vector<T>& y, double t0,
                    const T& level, const T& zero) {
   const T y0 = ValueAtT(t, y, T(zero + t0), zero);
   const bool rising = ValueOf(level) >= ValueOf(y0);
+  const double L = ValueOf(level);
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (t[i] < t0) continue;
-    if (rising ? ValueOf(y[i]) >= ValueOf(level) : ValueOf(y[i]) <= ValueOf(level)) return t[i];
+    const double yi = ValueOf(y[i]);
+    if (!(rising ? yi >= L : yi <= L)) continue;
+    if (i > 0 && t[i - 1] >= t0 && t[i] > t[i - 1]) {
+      const double ya = ValueOf(y[i - 1]);
+      if (rising ? ya < L : ya > L) return t[i - 1] + (L - ya) / (yi - ya) * (t[i] - t[i - 1]);
+    }
+    return t[i];
   }
   return -1.0;
 }
@@ -298,7 +321,7 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
     if (at >= t.size()) return true;
     const double v = ValueOf(Tv[at]);
     const double tol = 1e-7 * std::max(std::abs(v), 1e-12);
-    for (std::size_t j : {at - 1, at + 1})
+    for (std::size_t j : Neighbours(t, at))
       if (j < t.size() && t[j] >= t_cmd && t[j] <= t1 &&
           (low ? ValueOf(Tv[j]) - v : v - ValueOf(Tv[j])) <= tol)
         return false;
@@ -366,9 +389,16 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
     bool s = true;
     if (at < t.size()) {
       const double tol = 1e-7 * std::max(std::abs(ValueOf(Fp)), 1e-12);
-      for (std::size_t j : {at - 1, at + 1})
+      for (std::size_t j : Neighbours(t, at))
         if (j < t.size() && t[j] >= te && t[j] <= te_end && ValueOf(Fp) - ValueOf(F[j]) <= tol)
           s = false;
+      // Between samples (RefinedExtremumT): the peak's value and its time, off the grid.
+      double tv = tp;
+      const T Fr = RefinedExtremumT(t, F, at, te, te_end, +1.0, &tv);
+      if (ValueOf(Fp) < ValueOf(Fr)) {
+        Fp = Fr;
+        tp = tv;
+      }
     }
     m.push_back({"shift.end_phase.F_n_start_N", F0});
     m.push_back({"shift.end_phase.F_n_peak_N", Fp, s});
@@ -397,7 +427,7 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
   bool flare_smooth = true;
   if (i_flare < t.size()) {
     const double v = ValueOf(flare), tol = 1e-7 * std::max(std::abs(v), 1e-12);
-    for (std::size_t j : {i_flare - 1, i_flare + 1})
+    for (std::size_t j : Neighbours(t, i_flare))
       if (j < t.size() && t[j] >= t_cmd && t[j] <= t1 && v - ValueOf(excess[j]) <= tol)
         flare_smooth = false;
   }
@@ -419,8 +449,22 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
     bool s = true;
     if (i_tie < t.size()) {
       const double v = ValueOf(tie), tol = 1e-7 * std::max(std::abs(v), 1e-12);
-      for (std::size_t j : {i_tie - 1, i_tie + 1})
+      for (std::size_t j : Neighbours(t, i_tie))
         if (j < t.size() && t[j] >= t_cmd && t[j] <= t1 && v - ValueOf(both[j]) <= tol) s = false;
+      // The worst tie-up is where one torque rises through the other (a kink of the smaller
+      // of the two): between two rows where the smaller one changes clutch, it is at the
+      // crossing of the two lines, above both rows (issue 20 §4: not snapped to the grid).
+      for (std::size_t j : Neighbours(t, i_tie)) {
+        if (j >= t.size() || t[j] < t_cmd || t[j] > t1) continue;
+        const std::size_t a = std::min(i_tie, j), b = std::max(i_tie, j);
+        if (!(t[b] > t[a])) continue;
+        const double da = std::abs(ValueOf(Ton[a])) - std::abs(ValueOf(Toff[a]));
+        const double db = std::abs(ValueOf(Ton[b])) - std::abs(ValueOf(Toff[b]));
+        if (!((da < 0) != (db < 0))) continue;
+        const double w = da / (da - db);  // crossing at a + w (b − a)
+        const T on = T(abs(Ton[a]) + (abs(Ton[b]) - abs(Ton[a])) * w);
+        if (ValueOf(tie) < ValueOf(on)) tie = on;
+      }
     }
     m.push_back({"shift.tie_up_torque_Nm", tie, s});
   }

@@ -317,40 +317,78 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
   std::vector<double> x = model.InitialState();
   std::vector<double> S;
   const auto start = std::chrono::steady_clock::now();
+  // Rows at the events (the plain run's EventRowTap, core/sim/simulate.cc): the signals just
+  // before and just after each switch, in the metric window and the extremes but not in the
+  // trajectory or at a requested time. Their time moves with the parameters, so their gradient
+  // is the total one: the signals at x(τ±) with D = S± + f± dτᵀ, plus ∂y/∂t · dτ (the explicit
+  // time dependence of the inputs, by central differences in t at fixed x).
+  std::vector<char> event_row;
+  std::vector<double> y_hi, y_lo;
+  auto add_row = [&](double t, const double* xs, const std::function<const double*()>& Ss,
+                     const std::vector<double>* dtau) {
+    times.push_back(t);
+    rows.AddRow();
+    event_row.push_back(dtau != nullptr);
+    const std::size_t r = rows.rows() - 1;
+    const bool first = r == 0;
+    bool with_gradient = false;
+    if (row_needs_ad_at(t) || dtau) {
+      row_gradient(t, xs, Ss(), r, true);
+      row_is_new_peak(rows.V(r), first);
+      with_gradient = true;
+    } else {
+      model.Signals(t, xs, &v_plain, &v_xdot);
+      check_width(v_plain.size());
+      std::copy(v_plain.begin(), v_plain.end(), rows.V(r));
+      if (row_is_new_peak(rows.V(r), first)) {
+        row_gradient(t, xs, Ss(), r, false);
+        with_gradient = true;
+      }
+    }
+    if (dtau && with_gradient) {
+      const double h = 1e-7 * std::max(1.0, std::abs(t));
+      model.Signals(t + h, xs, &y_hi, &v_xdot);
+      model.Signals(t - h, xs, &y_lo, &v_xdot);
+      double* g = rows.G(r);
+      for (std::size_t c = 0; c < cols.size(); ++c)
+        if (slot[c] >= 0) {
+          const double y_t = (y_hi[c] - y_lo[c]) / (2.0 * h);
+          for (int k = 0; k < np; ++k) g[slot[c] * np + k] += y_t * (*dtau)[k];
+        }
+    }
+    return r;
+  };
+  // The shift window's rows (as ShiftWindow in core/sim/simulate.cc): the last two before the
+  // command, then every row up to the window's cap.
+  auto window_row = [&](double t, std::size_t r) {
+    if (!span.active) return;
+    if (t < span.t_begin) {
+      before.push_back(r);
+      if (before.size() > 2) before.erase(before.begin());  // not in the window after all
+    } else if (t <= span.t_cap) {
+      if (!before.empty()) {
+        window.insert(window.end(), before.begin(), before.end());
+        before.clear();
+      }
+      window.push_back(r);
+    }
+  };
   out->stats = IntegrateSensitivities(
       system, addr, scale, 0.0, sc.t_end, x, S, sc.solver, 1.0 / sc.sample_rate,
       [&](double t, const double* xs, const std::function<const double*()>& Ss) {
-        times.push_back(t);
-        rows.AddRow();
-        const std::size_t r = rows.rows() - 1;
-        const bool first = r == 0;
-        if (row_needs_ad_at(t)) {
-          row_gradient(t, xs, Ss(), r, true);
-          row_is_new_peak(rows.V(r), first);
-        } else {
-          model.Signals(t, xs, &v_plain, &v_xdot);
-          check_width(v_plain.size());
-          std::copy(v_plain.begin(), v_plain.end(), rows.V(r));
-          if (row_is_new_peak(rows.V(r), first)) row_gradient(t, xs, Ss(), r, false);
-        }
-        if (span.active) {
-          if (t < span.t_begin) {
-            before.push_back(r);
-            if (before.size() > 2) before.erase(before.begin());  // not in the window after all
-          } else if (t <= span.t_cap) {
-            if (!before.empty()) {
-              window.insert(window.end(), before.begin(), before.end());
-              before.clear();
-            }
-            window.push_back(r);
-          }
-        }
+        window_row(t, add_row(t, xs, Ss, nullptr));
       },
       [&](double, const int*, const std::vector<double>& dtau, const double*, const double*) {
         const auto& ev = model.events();
         for (; seen_events < ev.size(); ++seen_events) events.push_back({ev[seen_events], dtau});
       },
-      &read);
+      &read,
+      [&](double t, const double* xs, const double* D, const std::vector<double>& dtau,
+          bool before_switch) {
+        const std::size_t r = add_row(t, xs, [D]() { return D; }, &dtau);
+        // As in Simulate: the state before the switch that opens the window is not in it.
+        if (!(before_switch && span.active && t <= span.t_begin)) window_row(t, r);
+      });
   for (int k = 0; k < np; ++k)
     if (!read[k]) out->unread.push_back(refs[k].path);
   out->wall_time_s =
@@ -396,7 +434,7 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
         const double half = 0.5 / sc.sample_rate;
         std::size_t row = rows.rows();
         for (std::size_t r = 0; r < times.size(); ++r)
-          if (std::abs(times[r] - s.time) <= half) {
+          if (!event_row[r] && std::abs(times[r] - s.time) <= half) {
             row = r;
             break;
           }
@@ -495,11 +533,12 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
   }
   if (keep_rows) {
     // Every row kept its gradient of every column (slot[c] = c).
-    out->trajectory.rows.resize(rows.rows());
-    out->signal_gradients.resize(rows.rows());
+    // The trajectory is the output grid's rows, as Simulate's (no event rows).
     for (std::size_t r = 0; r < rows.rows(); ++r) {
-      out->trajectory.rows[r].assign(rows.V(r), rows.V(r) + rows.ncol);
-      std::vector<double>& g = out->signal_gradients[r];
+      if (event_row[r]) continue;
+      out->trajectory.rows.emplace_back(rows.V(r), rows.V(r) + rows.ncol);
+      out->signal_gradients.emplace_back();
+      std::vector<double>& g = out->signal_gradients.back();
       g.assign(rows.G(r), rows.G(r) + rows.gwidth);
       for (std::size_t c = 0; c < cols.size(); ++c)
         for (int k = 0; k < np; ++k) g[c * np + k] *= to_si[k];

@@ -212,7 +212,8 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
                                         double t_end, std::vector<double>& x,
                                         std::vector<double>& S, const SolverOptions& options,
                                         double sample_dt, const SensitivityObserver& observer,
-                                        const EventObserver& on_event, std::vector<char>* read) {
+                                        const EventObserver& on_event, std::vector<char>* read,
+                                        const EventRowObserver& event_rows) {
   const int n = system.size();
   const int nq = system.num_quadratures();
   const int m = n - nq;
@@ -356,6 +357,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   };
 
   double* y = d.full.data();
+  std::vector<double> event_D;  // EventRowObserver's D (kept: its capacity)
   const bool sampling = sample_dt > 0;
   long sample_index = 0;
   auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
@@ -425,11 +427,23 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
         } else if (gs_max > 0.0) {
           ++base.tangential_events;
         }
+        if (event_rows) {  // D⁻ = S⁻ + f⁻ dτᵀ
+          event_D.resize(S.size());
+          for (int k = 0; k < np; ++k)
+            for (int i = 0; i < n; ++i) event_D[k * n + i] = S[k * n + i] + f_minus[i] * dtau[k];
+          event_rows(t, y, event_D.data(), dtau, true);
+        }
         system.SetEventTimeGradient(dtau);
         system.OnRootsAD(t, d.ad_x.data(), dirs.data());
       }
       for (int i = 0; i < n; ++i) d.full[i] = d.ad_x[i].value();
       apply_jump(t, dtau);
+      if (event_rows) {  // D⁺ = S⁺ + f⁺ dτᵀ: the jump map's total derivative
+        for (int k = 0; k < np; ++k)
+          for (int i = 0; i < n; ++i)
+            event_D[k * n + i] = Der(d.ad_x[i], k) + Der(d.ad_x[i], np) * dtau[k];
+        event_rows(t, y, event_D.data(), dtau, false);
+      }
       if (on_event) on_event(t, dirs.data(), dtau, y, S.data());
       restart(t);
       if (!at_stop) {

@@ -43,6 +43,13 @@ using EventObserver = std::function<void(double t, const int* dirs,
                                          const std::vector<double>& dtau_dp, const double* x,
                                          const double* S)>;
 
+// Twice per handled root (issue 20 §4, the metric window's event rows): just before the switch
+// with x⁻ and just after it with x⁺, each with the total derivative of the state at the moving
+// event time, D[k * n + i] = d x_i(τ(p)±)/dp_k = S±[k * n + i] + f±_i dτ/dp_k, and dτ/dp.
+using EventRowObserver = std::function<void(double t, const double* x, const double* D,
+                                            const std::vector<double>& dtau_dp,
+                                            bool before_switch)>;
+
 struct SensitivityStats {
   SolverStats solver;
   long sens_rhs_evals = 0;     // RHS evaluations (each one AD evaluation: f and every f_x s_k + f_p,k)
@@ -64,6 +71,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
                                         std::vector<double>& S, const SolverOptions& options,
                                         double sample_dt, const SensitivityObserver& observer,
                                         const EventObserver& on_event,
-                                        std::vector<char>* read = nullptr);
+                                        std::vector<char>* read = nullptr,
+                                        const EventRowObserver& event_rows = {});
 
 }  // namespace wedgeshift

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <new>
@@ -63,6 +64,13 @@ class SignalExtremes {
     }
     last_ = r;
   }
+  // A row at an event (EventRowTap): in the extremes, not the final value (the last output
+  // row is the final).
+  void AddEventRow(const std::vector<double>& r) {
+    const std::vector<double> last = last_;
+    Add(r);
+    if (!last.empty()) last_ = last;
+  }
   void Metrics(const std::vector<std::string>& columns, std::vector<Metric>* m) const {
     if (lo_.empty()) return;
     for (std::size_t c = 1; c < columns.size(); ++c) {
@@ -74,6 +82,37 @@ class SignalExtremes {
 
  private:
   std::vector<double> lo_, hi_, last_;
+};
+
+// The model's OdeSystem, with a tap on its switches (issue 20 §4): at every handled root
+// the signal rows just before and just after the switch go to `row` (the metric window and
+// the extremes, not the trajectory, which stays on the output grid). An extremum that sits on
+// an event (a plastic lock steps ω_out, so the shaft torque steps there) is then the value at
+// the event at any output rate, not the nearest sample's. The gradient path adds the same two
+// rows (core/sim/gradient.cc), so its values equal the plain run's.
+class EventRowTap : public OdeSystem {
+ public:
+  EventRowTap(OdeSystem& inner, std::function<void(double, const double*, bool)> row)
+      : in_(inner), row_(std::move(row)) {}
+  int size() const override { return in_.size(); }
+  int num_quadratures() const override { return in_.num_quadratures(); }
+  void Rhs(double t, const double* x, double* xdot) override { in_.Rhs(t, x, xdot); }
+  void Jacobian(double t, const double* x, double* J) override { in_.Jacobian(t, x, J); }
+  void StateScales(double* scale) const override { in_.StateScales(scale); }
+  int num_roots() const override { return in_.num_roots(); }
+  void Roots(double t, const double* x, double* g) override { in_.Roots(t, x, g); }
+  bool OnRoots(double t, double* x, const int* dirs) override {
+    row_(t, x, true);
+    const bool changed = in_.OnRoots(t, x, dirs);
+    row_(t, x, false);
+    return changed;
+  }
+  void OnBreakpoint(double t, const double* x) override { in_.OnBreakpoint(t, x); }
+  bool InputsContinuousInTime() const override { return in_.InputsContinuousInTime(); }
+
+ private:
+  OdeSystem& in_;
+  std::function<void(double, const double*, bool before_switch)> row_;
 };
 
 void SolverMetrics(const SolverStats& s, std::vector<Metric>* m) {
@@ -131,7 +170,14 @@ SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt
   const auto start = std::chrono::steady_clock::now();
   try {
     if (opt.sink) opt.sink->Begin(columns);
-    Integrate(model.ode(), 0.0, sc.t_end, x, sc.solver, 1.0 / sc.sample_rate, model.Breakpoints(),
+    EventRowTap ode(model.ode(), [&](double t, const double* y, bool before_switch) {
+      const std::vector<double> row = model.Signals(t, y);
+      extremes.AddEventRow(row);
+      // The state before the switch that opens the window (the shift command) is the state
+      // before the shift: not a row of the window.
+      if (!(before_switch && t <= span.t_begin)) shift_rows.Add(row);
+    });
+    Integrate(ode, 0.0, sc.t_end, x, sc.solver, 1.0 / sc.sample_rate, model.Breakpoints(),
               [&](double t, const double* y) {
                 std::vector<double> row = model.Signals(t, y);
                 t_last = t;

@@ -119,18 +119,20 @@ TEST(ShiftPhysics, BreakAwayIsNotFollowedByASpuriousSwitch) {
 }
 
 // Issue 20 §4: the shift metrics of (a), (c), (d), (e) agree at 1 kHz and 20 kHz output to
-// 0.5 % (a metric near zero: to 0.5 % of the larger of its two values or 1e-6 absolute).
-// NOT YET for the extremes that sit on an event (issue 20 §4 unfinished, listed here so the
-// gap is visible): the output torque's dip and overshoot and the tie-up torque (the plastic
-// lock steps ω_out, so T_v = k_v φ + c_v Δω steps at the lock and a sampled extremum misses
-// it by up to 14 % in (e)), and the end phase's time to the peak and 90 % rise time (sample
-// times; the peak is at the lock). Locating them needs rows at the event times.
-bool OnAnEvent(const std::string& key) {
-  for (const char* k : {"shift.output_torque_dip_Nm", "shift.output_torque_overshoot_Nm",
-                        "shift.tie_up_torque_Nm", "shift.end_phase.time_to_peak_s",
-                        "shift.end_phase.rise_time_90_s"})
-    if (key == k) return true;
-  return false;
+// 0.5 % (a metric near zero: to 0.5 % of the larger of its two values or 1e-6 absolute). The
+// extremes on an event are exact at any rate: the metric window carries the rows just before
+// and just after every switch (core/sim/simulate.cc, EventRowTap); a 90 % crossing is
+// interpolated between rows, the worst tie-up is at the crossing of the two clutch torques.
+// Two remain, named here so the gap is visible (to 5 %, not 0.5 %):
+// - (d)'s output-torque overshoot: a smooth peak 0.5 ms after CB26 opens, narrower than the
+//   1 kHz grid and not parabolic over it (17.61 against 18.48 N·m);
+// - (a)'s end-phase time to the peak: the force has a flat top after the block sticks, and a
+//   0.02 N bump before it decides where the peak is (5.43 against 5.34 ms).
+double RateTolerance(const std::string& stem, const std::string& key) {
+  if ((stem == "d_downshift_2_1_slope_a" && key == "shift.output_torque_overshoot_Nm") ||
+      (stem == "a_upshift_1_2_slope_a" && key == "shift.end_phase.time_to_peak_s"))
+    return 5e-2;
+  return 5e-3;
 }
 
 TEST(ShiftPhysics, ShiftMetricsDoNotDependOnTheOutputRate) {
@@ -143,9 +145,10 @@ TEST(ShiftPhysics, ShiftMetricsDoNotDependOnTheOutputRate) {
     const SimulateOutcome b = RunScenario(stem, fast);
     int compared = 0;
     for (const Metric& m : a.result.metrics) {
-      if (m.key.rfind("shift.", 0) != 0 || OnAnEvent(m.key)) continue;
+      if (m.key.rfind("shift.", 0) != 0) continue;
       const double vb = b.result.MetricValue(m.key);
-      EXPECT_NEAR(m.value, vb, 5e-3 * std::max(std::abs(m.value), std::abs(vb)) + 1e-6)
+      EXPECT_NEAR(m.value, vb,
+                  RateTolerance(stem, m.key) * std::max(std::abs(m.value), std::abs(vb)) + 1e-6)
           << stem << " " << m.key;
       ++compared;
     }

@@ -134,15 +134,21 @@ TEST(ShiftScenarios, EndPhaseTimeToPeakLiesWithinTheShift) {
     EXPECT_GE(ttp, 0.0);
     EXPECT_LE(te + ttp, te_end + 1e-12);
     EXPECT_LT(ttp, M(r, "shift.shift_time_s"));
-    // The peak is the trajectory's largest on-coming F_n in that span, reached at te + ttp.
+    // The peak is the trajectory's largest on-coming F_n in that span, or above it by what
+    // lies between samples (the parabola through the samples around a smooth peak, or the
+    // row at an event), within a sample interval of it.
     const Trajectory& tr = r.result.trajectory;
     const std::string col = oncoming + "_F_n_N";
     const double peak = PeakOver(tr, col, te, te_end);
-    EXPECT_NEAR(M(r, "shift.end_phase.F_n_peak_N"), peak, 1e-9 * peak);
+    const double metric = M(r, "shift.end_phase.F_n_peak_N");
+    EXPECT_GE(metric, peak - 1e-9 * peak);
+    EXPECT_LE(metric, peak * (1.0 + 2e-4));
     const auto t = tr.Series("time_s");
     const auto F = tr.Series(col);
+    double nearest = 1e9;
     for (std::size_t i = 0; i < t.size(); ++i)
-      if (std::abs(t[i] - (te + ttp)) < 1e-9) EXPECT_NEAR(F[i], peak, 1e-9 * peak);
+      if (std::abs(t[i] - (te + ttp)) <= 1e-3 + 1e-12) nearest = std::min(nearest, metric - F[i]);
+    EXPECT_LE(nearest, 2e-4 * peak) << "no sample near te + time_to_peak holds the peak";
   }
 }
 
