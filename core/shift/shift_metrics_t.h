@@ -98,6 +98,10 @@ T ValueAtT(const std::vector<double>& t, const std::vector<T>& v, const T& time,
   if (ValueOf(time) <= t.front()) return v.front();
   for (std::size_t i = 1; i < t.size(); ++i)
     if (t[i] >= ValueOf(time)) {
+      // At an event (the two rows of the switch at one time, core/sim/simulate.cc) the row is
+      // the value there: its derivative already moves with the event time. A lone sample at
+      // that time is interpolated (its time is fixed: the slope carries the time's motion).
+      if (t[i] == ValueOf(time) && i + 1 < t.size() && t[i + 1] == t[i]) return v[i];
       const double dt = t[i] - t[i - 1];
       return dt > 0 ? T(v[i - 1] + (v[i] - v[i - 1]) * (time - t[i - 1]) / dt) : v[i];
     }
@@ -458,10 +462,9 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
         if (j >= t.size() || t[j] < t_cmd || t[j] > t1) continue;
         const std::size_t a = std::min(i_tie, j), b = std::max(i_tie, j);
         if (!(t[b] > t[a])) continue;
-        const double da = std::abs(ValueOf(Ton[a])) - std::abs(ValueOf(Toff[a]));
-        const double db = std::abs(ValueOf(Ton[b])) - std::abs(ValueOf(Toff[b]));
-        if (!((da < 0) != (db < 0))) continue;
-        const double w = da / (da - db);  // crossing at a + w (b − a)
+        const T da = T(abs(Ton[a]) - abs(Toff[a])), db = T(abs(Ton[b]) - abs(Toff[b]));
+        if (!((ValueOf(da) < 0) != (ValueOf(db) < 0))) continue;
+        const T w = da / (da - db);  // crossing at a + w (b − a); it moves with the torques
         const T on = T(abs(Ton[a]) + (abs(Ton[b]) - abs(Ton[a])) * w);
         if (ValueOf(tie) < ValueOf(on)) tie = on;
       }

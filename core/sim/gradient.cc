@@ -107,11 +107,14 @@ Spec Parse(const std::string& m, const std::vector<std::string>& cols,
 
 // The sampled peak is differentiable where its sample stands out from its neighbours (a peak
 // flat over samples, e.g. a force plateau, moves between samples under any perturbation).
-bool PeakIsUnique(const std::vector<double>& v, std::size_t i, bool max) {
+// Rows at the same time (the two rows of an event) are one instant, not neighbours
+// (shift_metrics_t::Neighbours).
+bool PeakIsUnique(const std::vector<double>& t, const std::vector<double>& v, std::size_t i,
+                  bool max) {
   const double peak = v[i];
   const double tol = 1e-7 * std::max(std::abs(peak), 1e-12);
-  for (std::size_t j : {i - 1, i + 1}) {
-    if (j >= v.size()) continue;  // i - 1 wraps to a huge index at i = 0
+  for (std::size_t j : shift_metrics_t::Neighbours(t, i)) {
+    if (j >= v.size()) continue;  // none on that side
     const double gap = max ? peak - v[j] : v[j] - peak;
     if (gap <= tol) return false;
   }
@@ -288,8 +291,9 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
                             " columns, the names " + std::to_string(rows.ncol));
   };
   // The signal row on SensAD: its gradients into row r (and its values, when asked).
-  auto row_gradient = [&](double t, const double* x, const double* S, std::size_t r,
-                          bool values_too) {
+  // The signal row on SensAD at (t, x) with state derivatives S: gradients into g (gwidth
+  // entries), values into v when given.
+  auto signal_gradient = [&](double t, const double* x, const double* S, double* g, double* v) {
     for (int i = 0; i < n; ++i) {  // in place: no temporary SensAD per state
       xa[i].value() = x[i];
       SensDerivVector& dv = xa[i].derivatives();
@@ -299,17 +303,18 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
     ParameterSeedScope seeds(addr, 0, np);
     model.Signals(t, xa.data(), &y, &y_xdot);
     check_width(y.size());
-    double* g = rows.G(r);
     std::fill(g, g + rows.gwidth, 0.0);
     for (std::size_t c = 0; c < y.size(); ++c)
       if (slot[c] >= 0)
         for (int k = 0; k < np && k < y[c].derivatives().size(); ++k)
           g[slot[c] * np + k] = y[c].derivatives()(k);
-    rows.has_grad[r] = 1;
-    if (values_too) {
-      double* v = rows.V(r);
+    if (v)
       for (std::size_t c = 0; c < y.size(); ++c) v[c] = y[c].value();
-    }
+  };
+  auto row_gradient = [&](double t, const double* x, const double* S, std::size_t r,
+                          bool values_too) {
+    signal_gradient(t, x, S, rows.G(r), values_too ? rows.V(r) : nullptr);
+    rows.has_grad[r] = 1;
   };
   std::vector<EventRecord> events;
   std::size_t seen_events = 0;
@@ -318,46 +323,60 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
   std::vector<double> S;
   const auto start = std::chrono::steady_clock::now();
   // Rows at the events (the plain run's EventRowTap, core/sim/simulate.cc): the signals just
-  // before and just after each switch, in the metric window and the extremes but not in the
-  // trajectory or at a requested time. Their time moves with the parameters, so their gradient
-  // is the total one: the signals at x(τ±) with D = S± + f± dτᵀ, plus ∂y/∂t · dτ (the explicit
-  // time dependence of the inputs, by central differences in t at fixed x).
+  // before and just after each switch where the model records an event, in the metric window
+  // and the extremes but not in the trajectory or at a requested time. Their time moves with
+  // the parameters, so their gradient is the total one: the signals at x(τ±) with
+  // D = S± + f± dτᵀ, plus ∂y/∂t · dτ (the explicit time dependence of the inputs, by a
+  // one-sided difference in t at fixed x, on the side of the switch the row belongs to: an
+  // input may have a corner exactly there, a phase's profile ending with its phase).
   std::vector<char> event_row;
   std::vector<double> y_hi, y_lo;
-  auto add_row = [&](double t, const double* xs, const std::function<const double*()>& Ss,
-                     const std::vector<double>* dtau) {
+  auto event_gradient = [&](double t, const double* xs, const double* D,
+                            const std::vector<double>& dtau, bool before_switch, double* g,
+                            double* v) {
+    signal_gradient(t, xs, D, g, v);
+    const double h = 1e-7 * std::max(1.0, std::abs(t));
+    const double t_hi = before_switch ? t : t + h, t_lo = before_switch ? t - h : t;
+    model.Signals(t_hi, xs, &y_hi, &v_xdot);
+    model.Signals(t_lo, xs, &y_lo, &v_xdot);
+    for (std::size_t c = 0; c < cols.size(); ++c)
+      if (slot[c] >= 0) {
+        const double y_t = (y_hi[c] - y_lo[c]) / (t_hi - t_lo);
+        for (int k = 0; k < np; ++k) g[slot[c] * np + k] += y_t * dtau[k];
+      }
+  };
+  auto add_row = [&](double t, const double* xs, const std::function<const double*()>& Ss) {
     times.push_back(t);
     rows.AddRow();
-    event_row.push_back(dtau != nullptr);
+    event_row.push_back(0);
     const std::size_t r = rows.rows() - 1;
     const bool first = r == 0;
-    bool with_gradient = false;
-    if (row_needs_ad_at(t) || dtau) {
+    if (row_needs_ad_at(t)) {
       row_gradient(t, xs, Ss(), r, true);
       row_is_new_peak(rows.V(r), first);
-      with_gradient = true;
     } else {
       model.Signals(t, xs, &v_plain, &v_xdot);
       check_width(v_plain.size());
       std::copy(v_plain.begin(), v_plain.end(), rows.V(r));
-      if (row_is_new_peak(rows.V(r), first)) {
-        row_gradient(t, xs, Ss(), r, false);
-        with_gradient = true;
-      }
-    }
-    if (dtau && with_gradient) {
-      const double h = 1e-7 * std::max(1.0, std::abs(t));
-      model.Signals(t + h, xs, &y_hi, &v_xdot);
-      model.Signals(t - h, xs, &y_lo, &v_xdot);
-      double* g = rows.G(r);
-      for (std::size_t c = 0; c < cols.size(); ++c)
-        if (slot[c] >= 0) {
-          const double y_t = (y_hi[c] - y_lo[c]) / (2.0 * h);
-          for (int k = 0; k < np; ++k) g[slot[c] * np + k] += y_t * (*dtau)[k];
-        }
+      if (row_is_new_peak(rows.V(r), first)) row_gradient(t, xs, Ss(), r, false);
     }
     return r;
   };
+  auto add_event_row = [&](double t, const double* v, const double* g) {
+    times.push_back(t);
+    rows.AddRow();
+    event_row.push_back(1);
+    const std::size_t r = rows.rows() - 1;
+    std::copy(v, v + rows.ncol, rows.V(r));
+    std::copy(g, g + rows.gwidth, rows.G(r));
+    rows.has_grad[r] = 1;
+    row_is_new_peak(rows.V(r), r == 0);
+    return r;
+  };
+  // The row before a switch waits until the switch shows whether the model records an event.
+  std::size_t events_before_switch = 0;
+  std::vector<double> pending_v(rows.ncol), pending_g(rows.gwidth), post_v(rows.ncol),
+      post_g(rows.gwidth);
   // The shift window's rows (as ShiftWindow in core/sim/simulate.cc): the last two before the
   // command, then every row up to the window's cap.
   auto window_row = [&](double t, std::size_t r) {
@@ -376,7 +395,7 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
   out->stats = IntegrateSensitivities(
       system, addr, scale, 0.0, sc.t_end, x, S, sc.solver, 1.0 / sc.sample_rate,
       [&](double t, const double* xs, const std::function<const double*()>& Ss) {
-        window_row(t, add_row(t, xs, Ss, nullptr));
+        window_row(t, add_row(t, xs, Ss));
       },
       [&](double, const int*, const std::vector<double>& dtau, const double*, const double*) {
         const auto& ev = model.events();
@@ -385,9 +404,17 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
       &read,
       [&](double t, const double* xs, const double* D, const std::vector<double>& dtau,
           bool before_switch) {
-        const std::size_t r = add_row(t, xs, [D]() { return D; }, &dtau);
+        if (before_switch) {
+          events_before_switch = model.events().size();
+          event_gradient(t, xs, D, dtau, true, pending_g.data(), pending_v.data());
+          return;
+        }
+        if (model.events().size() <= events_before_switch) return;  // an internal stop
+        event_gradient(t, xs, D, dtau, false, post_g.data(), post_v.data());
         // As in Simulate: the state before the switch that opens the window is not in it.
-        if (!(before_switch && span.active && t <= span.t_begin)) window_row(t, r);
+        const std::size_t r = add_event_row(t, pending_v.data(), pending_g.data());
+        if (!(span.active && t <= span.t_begin)) window_row(t, r);
+        window_row(t, add_event_row(t, post_v.data(), post_g.data()));
       });
   for (int k = 0; k < np; ++k)
     if (!read[k]) out->unread.push_back(refs[k].path);
@@ -454,7 +481,7 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
         for (std::size_t r = 1; r < v.size(); ++r)
           if (mx ? v[r] > v[best] : v[r] < v[best]) best = r;
         m.value = v[best];
-        if (PeakIsUnique(v, best, mx)) {
+        if (PeakIsUnique(times, v, best, mx)) {
           m.gradient = column_grad(best, s.column);
         } else {
           m.differentiable = false;

@@ -84,16 +84,18 @@ class SignalExtremes {
   std::vector<double> lo_, hi_, last_;
 };
 
-// The model's OdeSystem, with a tap on its switches (issue 20 §4): at every handled root
-// the signal rows just before and just after the switch go to `row` (the metric window and
-// the extremes, not the trajectory, which stays on the output grid). An extremum that sits on
-// an event (a plastic lock steps ω_out, so the shaft torque steps there) is then the value at
-// the event at any output rate, not the nearest sample's. The gradient path adds the same two
-// rows (core/sim/gradient.cc), so its values equal the plain run's.
+// The model's OdeSystem, with a tap on its switches (issue 20 §4): at every root where the
+// model records an event (a lock, a break-away, a phase start, ...; a root that switches
+// nothing a user sees is an internal stop), the signal rows just before and just after the
+// switch go to the metric window and the extremes, not to the trajectory, which stays on the
+// output grid. An extremum on an event (a plastic lock steps ω_out, so the shaft torque steps
+// there) is then the value at the event at any output rate, not the nearest sample's. The
+// gradient path adds the same two rows (core/sim/gradient.cc), so its values equal the plain
+// run's.
 class EventRowTap : public OdeSystem {
  public:
-  EventRowTap(OdeSystem& inner, std::function<void(double, const double*, bool)> row)
-      : in_(inner), row_(std::move(row)) {}
+  using RowFn = std::function<void(double t, const std::vector<double>& row, bool before_switch)>;
+  EventRowTap(Model& model, RowFn add) : model_(model), in_(model.ode()), add_(std::move(add)) {}
   int size() const override { return in_.size(); }
   int num_quadratures() const override { return in_.num_quadratures(); }
   void Rhs(double t, const double* x, double* xdot) override { in_.Rhs(t, x, xdot); }
@@ -102,17 +104,22 @@ class EventRowTap : public OdeSystem {
   int num_roots() const override { return in_.num_roots(); }
   void Roots(double t, const double* x, double* g) override { in_.Roots(t, x, g); }
   bool OnRoots(double t, double* x, const int* dirs) override {
-    row_(t, x, true);
+    const std::size_t events = model_.events().size();
+    const std::vector<double> before = model_.Signals(t, x);  // in the mode before the switch
     const bool changed = in_.OnRoots(t, x, dirs);
-    row_(t, x, false);
+    if (model_.events().size() > events) {
+      add_(t, before, true);
+      add_(t, model_.Signals(t, x), false);
+    }
     return changed;
   }
   void OnBreakpoint(double t, const double* x) override { in_.OnBreakpoint(t, x); }
   bool InputsContinuousInTime() const override { return in_.InputsContinuousInTime(); }
 
  private:
+  Model& model_;
   OdeSystem& in_;
-  std::function<void(double, const double*, bool before_switch)> row_;
+  RowFn add_;
 };
 
 void SolverMetrics(const SolverStats& s, std::vector<Metric>* m) {
@@ -170,8 +177,7 @@ SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt
   const auto start = std::chrono::steady_clock::now();
   try {
     if (opt.sink) opt.sink->Begin(columns);
-    EventRowTap ode(model.ode(), [&](double t, const double* y, bool before_switch) {
-      const std::vector<double> row = model.Signals(t, y);
+    EventRowTap ode(model, [&](double t, const std::vector<double>& row, bool before_switch) {
       extremes.AddEventRow(row);
       // The state before the switch that opens the window (the shift command) is the state
       // before the shift: not a row of the window.

@@ -179,7 +179,17 @@ TEST(ShiftProblemGradient, Upshift1to2AgreesWithCentralDifferences) {
     pts.push_back(a);
     pts.push_back(b);
   }
-  const std::vector<PointValue> vs = p.EvaluateMany(pts);
+  // The differences at rtol 1e-9: at the problem's own tolerance they carry the integrator's
+  // noise, and a metric located between samples (the worst tie-up at the crossing of the two
+  // clutch torques) amplifies it to ~2 % at this step; the exact rows keep the problem's.
+  ProblemFile tight_file = LoadProblemFile(file);
+  if (tight_file.operating_points.empty()) tight_file.operating_points.push_back({"base", {}});
+  for (OperatingPoint& op : tight_file.operating_points) {
+    op.set.push_back("solver.rtol=1e-9");
+    op.set.push_back("solver.atol=1e-11");
+  }
+  ShiftProblem tight(tight_file, file, 2);
+  const std::vector<PointValue> vs = tight.EvaluateMany(pts);
   for (std::size_t r = 0; r <= m; ++r) {
     std::vector<double> fd(n), ex(n);
     double big = 0;
