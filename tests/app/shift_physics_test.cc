@@ -10,6 +10,8 @@
 
 #include "io/overrides.h"
 #include "io/scenario_file.h"
+#include "core/common/eigen.h"
+#include "core/sim/powertrain_model.h"
 #include "core/sim/simulate.h"
 #include "tests/app/test_support/shipped_scenario.h"
 
@@ -153,6 +155,79 @@ TEST(ShiftPhysics, ShiftMetricsDoNotDependOnTheOutputRate) {
       ++compared;
     }
     EXPECT_GT(compared, 20) << stem;
+  }
+}
+
+// Issue 20: the energy balance of the gearbox over whole runs, at 20 kHz output. Power in
+// from the turbine, out through the shaft, friction work of every actuated clutch (their
+// quadratures) and the kinetic energy ½ qᵀ M q of the gearbox coordinates
+// (M = Gᵀ J G + J_t r_inᵀ r_in + J_out r_outᵀ r_out, from the members' inertias, independently
+// of the model's own matrix): ∫ T_t ω_in dt − ∫ T_v ω_out dt − Σ W_c = Δ(½ qᵀ M q), to 1e-6
+// of the engine's work ∫ |T_e ω_e| dt (the issue asks 1e-5; measured 1e-8 to 1e-7, the
+// trapezoid's and the integrator's error). Locks (the speeds projected onto zero slip), holds
+// (the reactions) and break-aways must neither create nor destroy energy beyond that.
+TEST(ShiftPhysics, GearboxEnergyBalanceClosesOverWholeShifts) {
+  constexpr double kRpm = M_PI / 30.0;
+  for (const std::string stem : {"a_upshift_1_2_slope_a", "d_downshift_2_1_slope_a",
+                                 "e_upshift_5_6_slope_b", "c_upshift_1_2_hydraulic"}) {
+    SCOPED_TRACE(stem);
+    Overrides o;
+    o.Set("sample_rate_Hz", 20000.0);
+    Scenario sc;
+    LoadScenarioFile(shipped_scenario::kScenarios + stem + ".yaml", &sc, o);
+    const SimulateOutcome r = Simulate(sc);
+    ASSERT_TRUE(r.ok()) << r.error;
+    const PowertrainModel model(sc.powertrain);
+    const GearboxKinematics& k = model.kinematics();
+    const Eigen::MatrixXd& G = k.member_speed_map();
+    const Eigen::RowVectorXd r_in = k.input_row(), r_out = k.output_row();
+    const int d = k.dof();
+    Eigen::MatrixXd Mq = sc.powertrain.converter.J_t * r_in.transpose() * r_in +
+                         sc.powertrain.J_out * r_out.transpose() * r_out;
+    for (int m = 0; m < G.rows(); ++m)
+      Mq += sc.powertrain.gearbox.members[m].J * G.row(m).transpose() * G.row(m);
+    // q from the two speeds the trajectory has (d = 2: [r_in; r_out] is invertible in a
+    // shift; d = 1: ω_in = r_in q).
+    const Trajectory& tr = r.result.trajectory;
+    const auto t = tr.Series("time_s"), w_in = tr.Series("input_speed_rpm"),
+               w_out = tr.Series("output_speed_rpm"), T_t = tr.Series("turbine_torque_Nm"),
+               T_v = tr.Series("output_torque_Nm"), T_e = tr.Series("engine_torque_Nm"),
+               w_e = tr.Series("engine_speed_rpm");
+    auto kinetic = [&](std::size_t i) {
+      Eigen::VectorXd q(d);
+      if (d == 1) {
+        q(0) = w_in[i] * kRpm / r_in(0);
+      } else {
+        // [r_in; r_out] q = (ω_in, ω_out), by Cramer's rule.
+        const double det = r_in(0) * r_out(1) - r_in(1) * r_out(0);
+        const double a = w_in[i] * kRpm, b = w_out[i] * kRpm;
+        q(0) = (a * r_out(1) - r_in(1) * b) / det;
+        q(1) = (r_in(0) * b - r_out(0) * a) / det;
+      }
+      return 0.5 * q.dot(Mq * q);
+    };
+    double E_in = 0, E_out = 0, E_engine = 0;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      const double h = t[i] - t[i - 1];
+      E_in += 0.5 * h * (T_t[i] * w_in[i] + T_t[i - 1] * w_in[i - 1]) * kRpm;
+      E_out += 0.5 * h * (T_v[i] * w_out[i] + T_v[i - 1] * w_out[i - 1]) * kRpm;
+      E_engine += 0.5 * h * (std::abs(T_e[i] * w_e[i]) + std::abs(T_e[i - 1] * w_e[i - 1])) * kRpm;
+    }
+    double W = 0;
+    int clutches = 0;
+    for (const std::string& c : tr.columns)
+      if (c.size() > 16 && c.compare(c.size() - 16, 16, "_friction_work_J") == 0) {
+        const auto w = tr.Series(c);
+        W += w.back() - w.front();
+        ++clutches;
+      }
+    EXPECT_GE(clutches, 2);
+    const double dK = kinetic(t.size() - 1) - kinetic(0);
+    const double residual = E_in - E_out - W - dK;
+    EXPECT_GT(E_engine, 1e3);
+    EXPECT_LE(std::abs(residual), 1e-6 * E_engine)
+        << "in " << E_in << " J, out " << E_out << " J, friction " << W << " J, ΔKE " << dK
+        << " J, engine " << E_engine << " J";
   }
 }
 
