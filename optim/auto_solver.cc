@@ -16,9 +16,13 @@
 //     inside AUGLAG, by default; OptimOptions::auto_local), with NLopt's own first step (its
 //     larger steps hop between event-path basins: measured better than 0.1 of the range on the
 //     1->2 problems). Which sample polishes best is not which sample is best (session 8: on
-//     upshift_1_2_15pct the third basin's 2.3959 against the first's 2.4642), hence the race.
+//     upshift_1_2_15pct the third basin's 2.3959 against the first's 2.4642; session 9: on the
+//     held-out all_shifts/upshift_3_4_30pct and downshift_4_3_power_off the 7th, 2.6 % and
+//     3.5 % below the first four), hence the race over kAutoBasins (8) starts. A local run
+//     costs 20-80 evaluations where the start is feasible, so 8 cost about 4 x 12 n samples.
 //  3. restart, the finalists only (round 2: basin 0 and the best others by their local round,
-//     kAutoFinalists in all): the local method restarted from its own answer while a restart
+//     kAutoFinalists (3) in all: the round-1 order is not the final one either, session 9's
+//     upshift_1_2_15pct is won by the second best of round 1 and upshift_1_2_30pct by the third): the local method restarted from its own answer while a restart
 //     gains more than kRestartGain of the objective, within the basin's local share
 //     (kLocalShare) of max_evaluations.
 //  4. ipopt, the finalists: only where the metrics are differentiable at that basin's incumbent
@@ -65,9 +69,6 @@ constexpr std::size_t kIpoptIterations = 15;
 // The local polish is restarted from its own answer while the last run gained more than this
 // fraction of the objective (each restart costs the method's 2n + 1 initial points).
 constexpr double kRestartGain = 1e-3;
-// Of the basins' local round, this many go on to the restarts and Ipopt (basin 0 and the best
-// others by their local answer).
-constexpr std::size_t kAutoFinalists = 2;
 // The local round's share of a basin's local budget; the finalists' restarts have the rest.
 constexpr double kRaceShare = 0.5;
 

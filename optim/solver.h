@@ -121,10 +121,14 @@ using ProgressFn = std::function<void(const HistoryRow&)>;
 OptimResult Optimise(NlpProblem* problem, const OptimOptions& options,
                      const ProgressFn& progress = {});
 
-// auto: the space-filling stage's default size and the basins raced (measured, optim/README.md
-// "solver: auto"); of them kAutoFinalists (optim/auto_solver.cc) go on to the restarts and Ipopt.
+// auto: the space-filling stage's default size, the basins raced and, of them, the finalists
+// that go on to the restarts and Ipopt (basin 0 and the best others by their local round;
+// measured on the benchmark and confirmed on a held-out set of the all-shifts problems,
+// optim/README.md "solver: auto": 4 basins and 2 finalists missed the best basin by 2.6 % and
+// 3.5 % on two held-out problems, whose winning starts ranked 7th of the samples).
 constexpr std::size_t kAutoSamplesPerVariable = 12;
-constexpr std::size_t kAutoBasins = 4;
+constexpr std::size_t kAutoBasins = 8;
+constexpr std::size_t kAutoFinalists = 3;
 // auto's local method (measured against LN_BOBYQA inside AUGLAG, optim/README.md).
 constexpr const char* kAutoLocal = "LN_BOBYQA";
 

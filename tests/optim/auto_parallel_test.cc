@@ -174,8 +174,30 @@ TEST(AutoParallel, FindsTheGlobalWellFromTheWorstStart) {
     ipopts += s.name == "ipopt";
   }
   EXPECT_EQ(locals, kAutoBasins);
-  EXPECT_EQ(restarts, 2u);
-  EXPECT_EQ(ipopts, 2u);
+  EXPECT_EQ(restarts, kAutoFinalists);
+  EXPECT_EQ(ipopts, kAutoFinalists);
+}
+
+// The finalists (restart and ipopt stages) are basin 0 and the best others by their local
+// round's answer (feasible first), kAutoFinalists in all.
+TEST(AutoParallel, TheFinalistsAreBasinZeroAndTheBestOfTheLocalRound) {
+  FourWells p(2, true, 2.0);
+  const OptimResult r = Optimise(&p, Auto(0));
+  ASSERT_TRUE(r.feasible) << r.status;
+  std::vector<std::pair<double, std::size_t>> round;  // (local answer, basin), basins >= 1
+  std::vector<std::size_t> finalists;
+  for (const StageResult& s : r.stages) {
+    if (s.name == "local" && s.start > 0)
+      round.push_back({s.feasible ? s.value.f : std::numeric_limits<double>::infinity(), s.start});
+    if (s.name == "restart") finalists.push_back(s.start);
+  }
+  ASSERT_GE(round.size() + 1, kAutoFinalists) << "the test needs more basins than finalists";
+  std::stable_sort(round.begin(), round.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::size_t> expected = {0};
+  for (std::size_t k = 0; k + 1 < kAutoFinalists; ++k) expected.push_back(round[k].second);
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(finalists, expected);
 }
 
 TEST(AutoParallel, MoreBasinsNeverWorse) {
