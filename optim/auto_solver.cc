@@ -70,7 +70,14 @@ constexpr std::size_t kIpoptIterations = 15;
 // fraction of the objective (each restart costs the method's 2n + 1 initial points).
 constexpr double kRestartGain = 1e-3;
 // The local round's share of a basin's local budget; the finalists' restarts have the rest.
+// The basins after the first kRaceFull (the worse samples) stop their local round at
+// kRaceShareLate instead: a losing basin stopped early. Measured (session 9): only runs that
+// crawl from an infeasible start reach 80 evaluations (the all-shifts kick-downs: 320 fewer
+// evaluations each, the same answers); of the feasible benchmark and held-out problems one
+// run was cut (upshift_1_2_50pct's basin 5 at 97: 2.50311 -> 2.50318).
 constexpr double kRaceShare = 0.5;
+constexpr double kRaceShareLate = 0.25;
+constexpr std::size_t kRaceFull = 4;
 
 struct Candidate {
   std::vector<double> y;
@@ -130,9 +137,11 @@ void LocalRound(Tracker* t, const std::vector<double>& ys, std::size_t b, const 
                        : out->basin_end;
   // The race's run gets at most kRaceShare of the local share (it stops on its tolerance well
   // before on every feasible benchmark problem: <= 116 of 160 evaluations; an infeasible
-  // problem's basins spent all of it, 4 x 320 on the all-shifts batch's kick-downs).
+  // problem's basins spent all of it, 4 x 320 on the all-shifts batch's kick-downs), the
+  // basins after the first kRaceFull kRaceShareLate.
+  const double share = b < kRaceFull ? kRaceShare : kRaceShareLate;
   t->set_budget(t->spent() +
-                static_cast<std::size_t>(kRaceShare * static_cast<double>(out->local_end - t->spent())));
+                static_cast<std::size_t>(share * static_cast<double>(out->local_end - t->spent())));
   t->BeginStage();
   const std::string s = RunLocalMethod(t, ys, o, out);
   out->stages.push_back(t->EndStage("local", b, "nlopt:" + LocalMethod(o), s));

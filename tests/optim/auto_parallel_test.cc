@@ -200,6 +200,29 @@ TEST(AutoParallel, TheFinalistsAreBasinZeroAndTheBestOfTheLocalRound) {
   EXPECT_EQ(finalists, expected);
 }
 
+// The race's local round stops at half of a basin's local share for the first four basins and
+// at a quarter for the later ones (the worse samples): with 20 evaluations per basin (Ipopt
+// possible: a local share of 16) the first four may spend 8 each, the others 4.
+TEST(AutoParallel, TheLaterBasinsStopTheirLocalRoundEarlier) {
+  FourWells p(2);
+  OptimOptions o = Auto(8);
+  o.max_evaluations = 20;
+  const OptimResult r = Optimise(&p, o);
+  std::size_t later = 0, first_max = 0;
+  for (const StageResult& s : r.stages) {
+    if (s.name != "local") continue;
+    if (s.start < 4) {
+      EXPECT_LE(s.evaluations, 8u) << "basin " << s.start;
+      first_max = std::max(first_max, s.evaluations);
+    } else {
+      EXPECT_LE(s.evaluations, 4u) << "basin " << s.start;
+      ++later;
+    }
+  }
+  EXPECT_GT(first_max, 4u) << "the first basins' runs must reach past the later cap, else the test shows nothing";
+  EXPECT_GT(later, 0u) << "the test needs more than four basins";
+}
+
 TEST(AutoParallel, MoreBasinsNeverWorse) {
   FourWells p1(2);
   const OptimResult one = Optimise(&p1, Auto(1));
