@@ -9,7 +9,7 @@
 #
 # Per problem, the reference is the best feasible objective of
 #   1. a long global run of the project's own strategy: `optimise --solver auto` with
-#      SAMPLES = 100 per variable space-filling points and 8 basins raced, the 2 finalists
+#      SAMPLES = 100 per variable space-filling points and 8 basins raced, the finalists (3 since session 9)
 #      restarted and polished by Ipopt within 1500 evaluations each (at most about
 #      100 n + 8 x 1500 simulations; session 8 took 720-2350), and
 #   2. SciPy's differential evolution through `wedgeshift simulate --set` on the same problem
