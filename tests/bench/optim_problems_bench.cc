@@ -10,6 +10,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -27,9 +28,11 @@ struct Reference {
   double de_3000 = 0.0;    // SciPy differential evolution, 3000 evaluations (0: not measured)
 };
 
-// references.csv: problem,reference_objective,de_3000_objective,... (further columns say how).
-std::vector<Reference> References() {
-  std::ifstream in(kSource + "/data/optim/benchmark/references.csv");
+// references.csv (the benchmark) and heldout_references.csv (all-shifts problems the defaults
+// were not tuned on, issue 22 session 9): problem,reference_objective,de_3000_objective,...
+// (further columns say how; de_3000 nan: not measured).
+std::vector<Reference> References(const std::string& csv) {
+  std::ifstream in(kSource + "/data/optim/benchmark/" + csv);
   std::vector<Reference> out;
   std::string line;
   std::getline(in, line);  // header
@@ -71,14 +74,16 @@ void BM_OptimiseBenchmark(benchmark::State& state, const Reference& ref) {
 }
 
 const bool kRegistered = [] {
-  for (const Reference& r : References()) {
-    std::string name = r.file.substr(r.file.rfind('/') + 1);
-    name = name.substr(0, name.rfind('.'));
-    benchmark::RegisterBenchmark(("BM_OptimiseBenchmark/" + name).c_str(), BM_OptimiseBenchmark, r)
-        ->Unit(benchmark::kSecond)
-        ->Iterations(1)
-        ->UseRealTime();
-  }
+  for (const auto& [csv, prefix] : {std::pair<std::string, std::string>{"references.csv", "BM_OptimiseBenchmark/"},
+                                     {"heldout_references.csv", "BM_OptimiseHeldOut/"}})
+    for (const Reference& r : References(csv)) {
+      std::string name = r.file.substr(r.file.rfind('/') + 1);
+      name = name.substr(0, name.rfind('.'));
+      benchmark::RegisterBenchmark((prefix + name).c_str(), BM_OptimiseBenchmark, r)
+          ->Unit(benchmark::kSecond)
+          ->Iterations(1)
+          ->UseRealTime();
+    }
   return true;
 }();
 
