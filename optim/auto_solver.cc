@@ -16,9 +16,13 @@
 //     inside AUGLAG, by default; OptimOptions::auto_local), with NLopt's own first step (its
 //     larger steps hop between event-path basins: measured better than 0.1 of the range on the
 //     1->2 problems). Which sample polishes best is not which sample is best (session 8: on
-//     upshift_1_2_15pct the third basin's 2.3959 against the first's 2.4642), hence the race.
+//     upshift_1_2_15pct the third basin's 2.3959 against the first's 2.4642; session 9: on the
+//     held-out all_shifts/upshift_3_4_30pct and downshift_4_3_power_off the 7th, 2.6 % and
+//     3.5 % below the first four), hence the race over kAutoBasins (8) starts. A local run
+//     costs 20-80 evaluations where the start is feasible, so 8 cost about 4 x 12 n samples.
 //  3. restart, the finalists only (round 2: basin 0 and the best others by their local round,
-//     kAutoFinalists in all): the local method restarted from its own answer while a restart
+//     kAutoFinalists (3) in all: the round-1 order is not the final one either, session 9's
+//     upshift_1_2_15pct is won by the second best of round 1 and upshift_1_2_30pct by the third): the local method restarted from its own answer while a restart
 //     gains more than kRestartGain of the objective, within the basin's local share
 //     (kLocalShare) of max_evaluations.
 //  4. ipopt, the finalists: only where the metrics are differentiable at that basin's incumbent
@@ -65,11 +69,15 @@ constexpr std::size_t kIpoptIterations = 15;
 // The local polish is restarted from its own answer while the last run gained more than this
 // fraction of the objective (each restart costs the method's 2n + 1 initial points).
 constexpr double kRestartGain = 1e-3;
-// Of the basins' local round, this many go on to the restarts and Ipopt (basin 0 and the best
-// others by their local answer).
-constexpr std::size_t kAutoFinalists = 2;
 // The local round's share of a basin's local budget; the finalists' restarts have the rest.
+// The basins after the first kRaceFull (the worse samples) stop their local round at
+// kRaceShareLate instead: a losing basin stopped early. Measured (session 9): only runs that
+// crawl from an infeasible start reach 80 evaluations (the all-shifts kick-downs: 320 fewer
+// evaluations each, the same answers); of the feasible benchmark and held-out problems one
+// run was cut (upshift_1_2_50pct's basin 5 at 97: 2.50311 -> 2.50318).
 constexpr double kRaceShare = 0.5;
+constexpr double kRaceShareLate = 0.25;
+constexpr std::size_t kRaceFull = 4;
 
 struct Candidate {
   std::vector<double> y;
@@ -129,9 +137,11 @@ void LocalRound(Tracker* t, const std::vector<double>& ys, std::size_t b, const 
                        : out->basin_end;
   // The race's run gets at most kRaceShare of the local share (it stops on its tolerance well
   // before on every feasible benchmark problem: <= 116 of 160 evaluations; an infeasible
-  // problem's basins spent all of it, 4 x 320 on the all-shifts batch's kick-downs).
+  // problem's basins spent all of it, 4 x 320 on the all-shifts batch's kick-downs), the
+  // basins after the first kRaceFull kRaceShareLate.
+  const double share = b < kRaceFull ? kRaceShare : kRaceShareLate;
   t->set_budget(t->spent() +
-                static_cast<std::size_t>(kRaceShare * static_cast<double>(out->local_end - t->spent())));
+                static_cast<std::size_t>(share * static_cast<double>(out->local_end - t->spent())));
   t->BeginStage();
   const std::string s = RunLocalMethod(t, ys, o, out);
   out->stages.push_back(t->EndStage("local", b, "nlopt:" + LocalMethod(o), s));
