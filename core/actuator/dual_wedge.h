@@ -49,7 +49,10 @@
 // ratio of currents up and down a constant load is (2 − η)/η (η ≈ 0.91 gives the paper's
 // 20 %, §4). The Coulomb term gives a current hysteresis of ±T_c_m / K_t.
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
+#include <type_traits>
 
 #include "core/clutch/friction.h"
 #include "core/common/error.h"
@@ -134,10 +137,30 @@ struct DualWedgeParams {
 // R_wb tan α: axial travel of the block per radian of θ_wb (eq 9), m/rad. The T versions
 // read the parameters through Par<T> (core/common/parameter_seed.h): with T = AD they carry
 // the derivatives with respect to the seeded parameters.
+// tan α of a plain parameter value, once per value (issue 24: a constant of the parameter set
+// that the right-hand side needs three times an evaluation): a one-entry memo per thread, keyed
+// on the bits of α, so a new α (an optimiser's step) is simply a miss and the value is
+// std::tan's, bit for bit.
+inline double TanOfWedgeAngle(double alpha) {
+  thread_local std::uint64_t key = 0;  // the bits of +0.0, whose tangent is +0.0
+  thread_local double value = 0.0;
+  std::uint64_t bits;
+  std::memcpy(&bits, &alpha, sizeof bits);
+  if (bits != key) {
+    value = std::tan(alpha);
+    key = bits;
+  }
+  return value;
+}
+
 template <typename T>
 ParScalar<T> WedgeLeverT(const DualWedgeParams& p) {
-  using std::tan;
-  return Par<T>(p.R_wb) * tan(Par<T>(p.alpha));
+  if constexpr (std::is_same_v<ParScalar<T>, double>) {
+    return Par<T>(p.R_wb) * TanOfWedgeAngle(p.alpha);
+  } else {
+    using std::tan;
+    return Par<T>(p.R_wb) * tan(Par<T>(p.alpha));
+  }
 }
 inline double WedgeLever(const DualWedgeParams& p) { return WedgeLeverT<double>(p); }
 

@@ -41,6 +41,7 @@ struct ActuatorCommandContext {
   int role = 0;                            // +1 on-coming, −1 off-going, 0: the slot's profile
   const ShiftPhase* phase = nullptr;       // the commanding phase when role != 0
   const ShiftCalibration* shift = nullptr; // the shift's calibration (limits, control, gains)
+  bool current_control = false;            // shift->control == "current", tested once per run
   ParScalar<T> tau{};                      // phase time t − t_start (SensAD: with dτ/dp)
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstring>
 #include <map>
 #include <set>
 #include <type_traits>
@@ -177,15 +178,21 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config, std::vector<Nam
     on_ = actuated_index(on[0], "shift.to_gear (its on-coming clutch)");
     off_ = actuated_index(off[0], "shift.from_gear (its off-going clutch)");
     seq_ = ShiftSequencer(&c_.shift);
+    shift_active_ = true;
+    current_control_ = sc.control == "current";
+    for (const ShiftPhase& ph : sc.phases)
+      phase_end_.push_back(ph.end_when == "offgoing_torque_zero"  ? PhaseEnd::kOffgoingTorqueZero
+                           : ph.end_when == "oncoming_slip_below" ? PhaseEnd::kOncomingSlipBelow
+                                                                  : PhaseEnd::kDuration);
   }
   root_act_ = 0;
   for (const auto& a : act_) root_act_ += a.unit->num_roots();
   root_shift_ = root_act_ + static_cast<int>(act_.size());
-  n_roots_ = root_shift_ + (seq_.active() ? kShiftRoots : 0);
+  n_roots_ = root_shift_ + (shift_active_ ? kShiftRoots : 0);
 }
 
 int PowertrainModel::Role(int actuated) const {
-  if (!seq_.active()) return 0;
+  if (!shift_active_) return 0;
   if (actuated == on_) return +1;
   if (actuated == off_) return -1;
   return 0;
@@ -197,6 +204,19 @@ T PowertrainModel::Capacity(int k, const T& F_n) const {
   const ClutchParams& cl = act_[k].unit->clutch_params();
   const T F_pos = ValueOf(F_n) > 0.0 ? F_n : T(0.0 * F_n);
   return Par<T>(cl.mu_s) * static_cast<double>(cl.N) * Par<T>(cl.R_cp) * F_pos;
+}
+
+PowertrainModel::PhaseEnd PowertrainModel::CurrentPhaseEnd() const {
+  // ShiftSequencer::end_condition() as the enum: before the command and after the last
+  // phase, the duration (no condition).
+  if (!seq_.commanded() || seq_.done()) return PhaseEnd::kDuration;
+  return phase_end_[seq_.phase()];
+}
+
+bool PowertrainModel::MemoHit(double t, const double* x) const {
+  if (!memo_.valid || memo_.t != t) return false;
+  // Bits, not values: −0.0 and 0.0 may give different results (a sign taken of a slip).
+  return std::memcmp(memo_.x, x, sizeof(double) * first_energy_) == 0;
 }
 
 int PowertrainModel::HeldCount() const {
@@ -226,6 +246,7 @@ ActuatorCommandContext<T> PowertrainModel::CommandContext(int k, double t, const
   c.t = t;
   c.zero = zero;
   c.shift = &c_.shift;
+  c.current_control = current_control_;
   const int role = Role(k);
   if (role != 0 && seq_.commanded()) {
     c.role = role;
@@ -237,7 +258,7 @@ ActuatorCommandContext<T> PowertrainModel::CommandContext(int k, double t, const
 
 template <typename T>
 void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
-                               SignalRow<T>* sig) const {
+                               SignalRow<T>* sig, EvalMemo* memo) const {
   const T& omega_e = x[kOmegaE];
   const T* q = x + iq_;
   const T& twist = x[itwist_];
@@ -337,6 +358,14 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
   JerkFilterRhs(a_v, x[ijerk_], x[ijerk_ + 1], &xdot[ijerk_], &xdot[ijerk_ + 1]);
   xdot[ijerk2_] = x[ijerk_ + 1] * x[ijerk_ + 1];
 
+  if constexpr (std::is_same_v<T, double>) {
+    if (memo) {
+      std::copy(T_c, T_c + na, memo->T_c);
+      std::copy(F_n, F_n + na, memo->F_n);
+      std::copy(slip, slip + na, memo->slip);
+      std::copy(cmd, cmd + na, memo->cmd);
+    }
+  }
   if (aux) {
     aux->T_c.assign(T_c, T_c + na);
     aux->F_n.assign(F_n, F_n + na);
@@ -389,7 +418,17 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
 
 template <typename T>
 void PowertrainModel::Eval(double t, const T* x, T* xdot) const {
-  EvalImpl<T>(t, x, xdot, nullptr, nullptr);
+  if constexpr (std::is_same_v<T, double>) {
+    // Keep what the roots need (EvalMemo): CVODE's root functions at t_n follow the
+    // quadratures' evaluation at the same (t_n, y_n).
+    memo_.valid = false;
+    EvalImpl<double>(t, x, xdot, nullptr, nullptr, &memo_);
+    std::memcpy(memo_.x, x, sizeof(double) * first_energy_);
+    memo_.t = t;
+    memo_.valid = true;
+  } else {
+    EvalImpl<T>(t, x, xdot, nullptr, nullptr);
+  }
 }
 template void PowertrainModel::Eval<double>(double, const double*, double*) const;
 template void PowertrainModel::Eval<AD>(double, const AD*, AD*) const;
@@ -414,6 +453,38 @@ template <typename T>
 void PowertrainModel::RootsT(double t, const T* x, T* g) {
   using std::abs;
   constexpr bool kDouble = std::is_same_v<T, double>;
+  // Stick/slip: a held clutch breaks away when λ² exceeds its capacity², a slipping one
+  // sticks when d·slip falls through 0 (stick_slip law) or, with the smooth law, counts as
+  // locked when slip² falls below lock_slip². λ and F_n come from an evaluation of the model
+  // at (t, x): on double the one the quadratures just ran there (EvalMemo), else a new one.
+  const PhaseEnd end = CurrentPhaseEnd();
+  const bool need_aux = HeldCount() > 0 || end == PhaseEnd::kOffgoingTorqueZero;
+  const T* T_c = nullptr;
+  const T* F_n = nullptr;
+  const T* cmd = nullptr;  // each actuator's command at t, when the evaluation ran
+  AuxT<T> local;
+  if constexpr (kDouble) {
+    if (MemoHit(t, x)) {
+      cmd = memo_.cmd;
+    } else if (need_aux) {
+      memo_.valid = false;
+      scratch_xdot_.resize(n_);
+      EvalImpl<double>(t, x, scratch_xdot_.data(), nullptr, nullptr, &memo_);
+      std::memcpy(memo_.x, x, sizeof(double) * first_energy_);
+      memo_.t = t;
+      memo_.valid = true;
+      cmd = memo_.cmd;
+    }
+    T_c = memo_.T_c;
+    F_n = memo_.F_n;
+  } else {
+    if (need_aux) {
+      std::vector<T> xdot(n_);
+      EvalImpl<T>(t, x, xdot.data(), &local, nullptr);
+      T_c = local.T_c.data();
+      F_n = local.F_n.data();
+    }
+  }
   int r = 0;
   {
     // Each actuator's roots with its command at t (the controller derivatives are scratch).
@@ -421,37 +492,22 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
     const T zero0 = 0.0 * x[kOmegaE];
     for (std::size_t k = 0; k < act_.size(); ++k) {
       const Actuated& a = act_[k];
-      const T cmd = a.unit->Command(CommandContext<T>(static_cast<int>(k), t, zero0), x, u_dot);
-      a.unit->Roots(x, cmd, g + r);
+      const T c = cmd ? cmd[k]
+                      : a.unit->Command(CommandContext<T>(static_cast<int>(k), t, zero0), x, u_dot);
+      a.unit->Roots(x, c, g + r);
       r += a.unit->num_roots();
-    }
-  }
-  // Stick/slip: a held clutch breaks away when λ² exceeds its capacity², a slipping one
-  // sticks when d·slip falls through 0 (stick_slip law) or, with the smooth law, counts as
-  // locked when slip² falls below lock_slip².
-  const bool need_aux = HeldCount() > 0 || seq_.end_condition() == "offgoing_torque_zero";
-  AuxT<T> local;
-  AuxT<T>* aux = &local;
-  if constexpr (kDouble) aux = &scratch_aux_;  // Roots() runs every step: no allocation
-  if (need_aux) {
-    if constexpr (kDouble) {
-      scratch_xdot_.resize(n_);
-      EvalImpl<double>(t, x, scratch_xdot_.data(), aux, nullptr);
-    } else {
-      std::vector<T> xdot(n_);
-      EvalImpl<T>(t, x, xdot.data(), aux, nullptr);
     }
   }
   const T zero = 0.0 * x[kOmegaE];
   // A constant as a SensAD needs the derivative layout of the seeded scope (KnownGradient): an
   // AutoDiff operand without derivatives inside an expression silently drops them (this lost
   // every lock time's dτ/dp in runs without a shift).
-  const auto lock = seq_.active() ? Par<T>(c_.shift.lock_slip) : KnownGradient<T>(1.0 * kRpm, {});
+  const auto lock = shift_active_ ? Par<T>(c_.shift.lock_slip) : KnownGradient<T>(1.0 * kRpm, {});
   for (std::size_t k = 0; k < act_.size(); ++k) {
     const Actuated& a = act_[k];
     if (a.held) {
-      const T cap = Capacity<T>(static_cast<int>(k), aux->F_n[k]);
-      g[root_act_ + k] = cap * cap - aux->T_c[k] * aux->T_c[k];
+      const T cap = Capacity<T>(static_cast<int>(k), F_n[k]);
+      g[root_act_ + k] = cap * cap - T_c[k] * T_c[k];
     } else if (a.unit->clutch_params().smooth()) {
       const T s = Dot(S_, a.clutch, x + iq_, d_);
       g[root_act_ + k] = s * s - lock * lock;
@@ -459,7 +515,7 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
       g[root_act_ + k] = double(a.dir) * Dot(S_, a.clutch, x + iq_, d_);
     }
   }
-  if (seq_.active()) {
+  if (shift_active_) {
     T* gs = g + root_shift_;
     double gd[kShiftRoots];
     seq_.Roots(t, gd);
@@ -478,10 +534,9 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
         gs[0] = since - Par<T>(c_.shift.phases[ph].duration);
       }
     }
-    const std::string& cond = seq_.end_condition();
-    if (cond == "offgoing_torque_zero") {
-      gs[1] = abs(aux->T_c[off_]) - kTorqueZero;
-    } else if (cond == "oncoming_slip_below") {
+    if (end == PhaseEnd::kOffgoingTorqueZero) {
+      gs[1] = abs(T_c[off_]) - kTorqueZero;
+    } else if (end == PhaseEnd::kOncomingSlipBelow) {
       const T s = Dot(S_, act_[on_].clutch, x + iq_, d_);
       const auto thr = Par<T>(c_.shift.slip_threshold);
       gs[1] = s * s - thr * thr;
@@ -550,6 +605,7 @@ bool PowertrainModel::OnRoots(double t, double* x, const int* dirs) {
 
 template <typename T>
 bool PowertrainModel::OnRootsT(double t, T* x, const int* dirs) {
+  memo_.valid = false;  // the modes switch
   bool changed = false;
   int r = 0;
   T u_dot[kMaxStates];
@@ -605,7 +661,7 @@ bool PowertrainModel::OnRootsT(double t, T* x, const int* dirs) {
       events_.push_back({t, name, "slip reverses", 0.0});
     }
   }
-  if (seq_.active()) {
+  if (shift_active_) {
     // ds[2], a kink of the phase's command profiles, needs nothing here: stopping on it is the
     // point (the integrator restarts after every root).
     const int* ds = dirs + root_shift_;
@@ -677,6 +733,7 @@ bool PowertrainModel::ReducedInertiaInverse(SensAD Mi[2][2]) const {
 }
 
 void PowertrainModel::OnRestart(double t, const double* x) {
+  memo_.valid = false;  // directions and actuator modes may switch
   // A slip phase's direction follows its slip at every restart (a safety net: a zero slip
   // that CVODE could not report as a crossing). Only a slip beyond the rounding of s = S q
   // counts: just after a break-away the slip is zero up to that rounding (≈ 1e-13 rad/s at
@@ -697,11 +754,12 @@ void PowertrainModel::OnRestart(double t, const double* x) {
 
 std::vector<double> PowertrainModel::InitialState() {
   std::vector<double> x(n_, 0.0);
+  memo_.valid = false;
   seq_.Reset();
   lock_time_ = release_time_ = -1.0;
   for (auto& a : act_) a.held = false;
   std::vector<std::string> held = c_.held;
-  if (seq_.active() && std::find(held.begin(), held.end(),
+  if (shift_active_ && std::find(held.begin(), held.end(),
                                  c_.gearbox.clutches[act_[off_].clutch].name) == held.end())
     held.push_back(c_.gearbox.clutches[act_[off_].clutch].name);  // the gear before the shift
   for (const auto& h : held)
@@ -862,7 +920,7 @@ std::vector<Metric> PowertrainModel::FinalMetrics(const double* x) const {
 
 ShiftTimeline PowertrainModel::timeline() const {
   ShiftTimeline tl;
-  if (!seq_.active()) return tl;
+  if (!shift_active_) return tl;
   tl.active = true;
   tl.oncoming = c_.gearbox.clutches[act_[on_].clutch].name;
   tl.offgoing = c_.gearbox.clutches[act_[off_].clutch].name;

@@ -137,8 +137,10 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
 
   // The RHS; it can also fill `aux` and append the signal row (same code path, so plotted
   // signals and integrated dynamics can never disagree).
+  struct EvalMemo;
   template <typename T>
-  void EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux, SignalRow<T>* signals) const;
+  void EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux, SignalRow<T>* signals,
+                EvalMemo* memo = nullptr) const;
   // The phase time t − t_start of the commanding phase; with SensAD its start carries dτ/dp.
   template <typename T>
   ParScalar<T> PhaseTimeT(double t) const;
@@ -188,6 +190,29 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
   // on different threads share nothing.
   Aux scratch_aux_;
   std::vector<double> scratch_xdot_;
+  // The lean right-hand side (issue 24). What the last plain evaluation (Eval<double>, or the
+  // one Roots() ran) found at (t, x): CVODE evaluates its root functions at t_n with the very
+  // y_n at which the quadratures have just evaluated the RHS, so a held clutch's reaction λ,
+  // F_n and every actuator's command are taken from there instead of running the model again.
+  // Keyed on t and the bits of the non-quadrature states (the RHS reads no quadrature);
+  // dropped at every mode switch (OnRootsT, OnRestart, InitialState), the only changes of
+  // what EvalImpl computes at a given (t, x, p) within a run. Per instance, as the scratch.
+  struct EvalMemo {
+    bool valid = false;
+    double t = 0.0;
+    double x[kMaxStates];
+    double T_c[kMaxStates], F_n[kMaxStates], slip[kMaxStates], cmd[kMaxStates];
+  };
+  mutable EvalMemo memo_;
+  bool MemoHit(double t, const double* x) const;
+  // Constants of the configuration the per-call code would otherwise test as strings
+  // (issue 24: no string work per call), fixed at construction as the rest of the structure.
+  bool shift_active_ = false;   // seq_.active(): shift.kind != none
+  bool current_control_ = false;  // shift.control == current
+  // Per phase: its end is a condition (end_when), not only its duration.
+  enum class PhaseEnd { kDuration, kOffgoingTorqueZero, kOncomingSlipBelow };
+  std::vector<PhaseEnd> phase_end_;
+  PhaseEnd CurrentPhaseEnd() const;
 };
 
 }  // namespace wedgeshift

@@ -77,7 +77,7 @@ T WedgeActuator::CommandT(const ActuatorCommandContext<T>& c, const T* x, T* xi_
   // a parameter either way (issue 7: d/d current_limit_A, d/d I_max_A where it binds).
   const bool own = shift.current_limit > 0 && !(p.I_max < shift.current_limit);
   const ParScalar<T> I_lim = own ? Par<T>(shift.current_limit) : Par<T>(p.I_max);
-  if (shift.control == "current") {
+  if (c.current_control) {
     const T I = T(c.role > 0 ? ProfileAtTime<T>(ph.oncoming_current, tau)
                              : ProfileAtTime<T>(ph.offgoing_current, tau)) + c.zero;
     const T WI = W * I;
