@@ -405,6 +405,10 @@ GearAnalysis AnalyzeGear(const GearboxSpec& spec, const GearSpec& gear) {
   return AnalyzeValidGear(spec, gear);
 }
 
+GearAnalysis AnalyzeGearOfValidSpec(const GearboxSpec& spec, const GearSpec& gear) {
+  return AnalyzeValidGear(spec, gear);
+}
+
 namespace {
 GearAnalysis AnalyzeValidGear(const GearboxSpec& spec, const GearSpec& gear) {
   const std::string what = "gear '" + gear.name + "'";

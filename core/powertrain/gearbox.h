@@ -180,6 +180,11 @@ struct GearAnalysis {
 // Throws InputError if the gear does not leave exactly one DOF, or its equilibrium has no
 // unique output torque.
 GearAnalysis AnalyzeGear(const GearboxSpec& spec, const GearSpec& gear);
+// The same for a spec that has already passed GearboxSpec::Validate (a model's, which
+// GearboxKinematics::Build validated): AnalyzeGear validates the whole spec first, which
+// analyses every gear, and a run's shift metrics ask for two ratios (issue 24: twice 12 gears
+// per simulation).
+GearAnalysis AnalyzeGearOfValidSpec(const GearboxSpec& spec, const GearSpec& gear);
 std::vector<GearAnalysis> AnalyzeAllGears(const GearboxSpec& spec);
 
 }  // namespace wedgeshift

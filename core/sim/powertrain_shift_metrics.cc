@@ -17,8 +17,10 @@ ShiftMetricInputs MetricInputs(const PowertrainConfig& pc) {
   ShiftMetricInputs in;
   in.kind = pc.shift.kind;
   in.time_limit = pc.shift.time_limit;
-  in.ratio_from = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
-  in.ratio_to = AnalyzeGear(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
+  // The model validated the gearbox when it was built (GearboxKinematics::Build).
+  in.ratio_from =
+      AnalyzeGearOfValidSpec(pc.gearbox, FindGear(pc.gearbox, pc.shift.from_gear)).ratio;
+  in.ratio_to = AnalyzeGearOfValidSpec(pc.gearbox, FindGear(pc.gearbox, pc.shift.to_gear)).ratio;
   return in;
 }
 
