@@ -281,22 +281,15 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   // history instead of a CVodeReInit at order 1 (issue 24). At a root CVODE's last step may
   // reach past t, so the RHS there must be the same function: the unchanged root functions
   // say no mode switched (every mode switch of the models changes a root function).
-  std::vector<double> x_minus(n), f_minus(n), f_plus(n);
-  std::vector<double> g_minus(std::max(nroots, 1)), g_plus(std::max(nroots, 1));
-  auto jumps = [&](double te, const std::function<void()>& apply) {
+  cvode_support::SwitchCheck check(system, n);
+  auto jumps = [&](double te, bool after_root, const std::function<void()>& apply) {
     if (options.restart_at_kinks || !system.InputsContinuousInTime()) {
       apply();
       return true;
     }
-    x_minus.assign(data.full.begin(), data.full.end());
-    system.Rhs(te, y, f_minus.data());
-    if (nroots > 0) system.Roots(te, y, g_minus.data());
+    check.Before(te, y);
     apply();
-    if (!std::equal(x_minus.begin(), x_minus.end(), data.full.begin())) return true;
-    system.Rhs(te, y, f_plus.data());
-    if (nroots > 0) system.Roots(te, y, g_plus.data());
-    return !cvode_support::ContinuousWithinRounding(f_minus.data(), f_plus.data(), n) ||
-           !std::equal(g_minus.begin(), g_minus.end(), g_plus.begin());
+    return check.Jumped(te, y, after_root);
   };
 
   double t = t0;
@@ -335,7 +328,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     if (flag == CV_ROOT_RETURN) {
       CVodeGetRootInfo(s.mem, dirs.data());
       ++base.events;
-      restart_now = jumps(t, [&] { system.OnRoots(t, y, dirs.data()); });
+      restart_now = jumps(t, true, [&] { system.OnRoots(t, y, dirs.data()); });
       if (!at_stop) {
         if (restart_now) {
           restart(t);
@@ -363,7 +356,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     if (next_bp + 1 == breakpoints.size() && last_emitted < t - eps_t) emit(t);
     if (next_bp + 1 == breakpoints.size()) break;
     ++next_bp;
-    restart_now = jumps(t, [&] { system.OnBreakpoint(t, y); }) || restart_now;
+    restart_now = jumps(t, false, [&] { system.OnBreakpoint(t, y); }) || restart_now;
     if (restart_now) {
       restart(t);
     } else {

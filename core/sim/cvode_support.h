@@ -10,11 +10,13 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <cvodes/cvodes.h>
 
 #include "core/common/error.h"
 #include "core/sim/cvode_integrator.h"
+#include "core/sim/ode_system.h"
 
 namespace wedgeshift::cvode_support {
 
@@ -75,6 +77,50 @@ inline bool ContinuousWithinRounding(const double* f_minus, const double* f_plus
   }
   return true;
 }
+
+// A switch at te (the model's OnRoots or OnBreakpoint) is a stop without a restart when it
+// changes neither the state, nor the right-hand side beyond rounding, nor the root functions
+// (every mode switch of the models changes a root function): a kink of a piecewise-linear
+// command. Both drivers decide with this one rule, so a plain run and a sensitivity run take
+// the same stops and restarts (issue 24). Before() just before the switch, Jumped() after it;
+// buffers sized once.
+class SwitchCheck {
+ public:
+  SwitchCheck(OdeSystem& system, int n)
+      : system_(system), nroots_(system.num_roots()), x_(n), f_minus_(n), f_plus_(n),
+        g_minus_(std::max(nroots_, 1)), g_plus_(std::max(nroots_, 1)),
+        g_after_(std::max(nroots_, 1)) {}
+  void Before(double te, const double* x) {
+    std::copy(x, x + x_.size(), x_.begin());
+    system_.Rhs(te, x, f_minus_.data());
+    if (nroots_ > 0) system_.Roots(te, x, g_minus_.data());
+  }
+  // after_root: the stop is a root CVODE returned. Then a root function that is exactly 0 at
+  // te and still 0 just after (at te + δ, the same x: a root function constant at 0) also
+  // needs the restart: going on, CVODE's next call would find it 0 at t and at t + smallh
+  // (cvRcheck2: "Root found at and very near t", flag −22, seen on the shipped 1→2 shifts at a
+  // break-away), where CVodeReInit's first check masks a root that starts at 0. A kink's root
+  // t − t_k is 0 at the kink only and does not count.
+  bool Jumped(double te, const double* x, bool after_root) {
+    if (!std::equal(x_.begin(), x_.end(), x)) return true;
+    system_.Rhs(te, x, f_plus_.data());
+    if (nroots_ > 0) system_.Roots(te, x, g_plus_.data());
+    if (after_root && std::find(g_plus_.begin(), g_plus_.begin() + nroots_, 0.0) !=
+                          g_plus_.begin() + nroots_) {
+      system_.Roots(te + 1e-13 * std::max(1.0, std::abs(te)), x, g_after_.data());
+      for (int i = 0; i < nroots_; ++i)
+        if (g_plus_[i] == 0.0 && g_after_[i] == 0.0) return true;
+    }
+    return !ContinuousWithinRounding(f_minus_.data(), f_plus_.data(),
+                                     static_cast<int>(x_.size())) ||
+           !std::equal(g_minus_.begin(), g_minus_.end(), g_plus_.begin());
+  }
+
+ private:
+  OdeSystem& system_;
+  int nroots_;
+  std::vector<double> x_, f_minus_, f_plus_, g_minus_, g_plus_, g_after_;
+};
 
 // Adds the counters of the CVODE session since its last (re)initialisation.
 inline void Accumulate(void* mem, SolverStats* s) {

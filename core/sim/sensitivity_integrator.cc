@@ -356,6 +356,31 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   };
 
   double* y = d.full.data();
+  // solver.restart_at_kinks false: a switch that leaves the state, its sensitivities, the
+  // right-hand side and the root functions as they were is a stop that keeps CVODE's history,
+  // by the plain driver's rule (cvode_support::SwitchCheck), so both runs take the same stops
+  // and restarts and the sensitivities stay those of the plain run's solution (issue 24: with
+  // only the plain run continuing, a fit's Jacobians and its residuals disagreed). The
+  // sensitivities' own right-hand side f_x s + f_p may still kink or step there (a command's
+  // slope enters f_p through a moving phase start); the error test on them
+  // (solver.sensitivity_error_control) then chooses the steps after the stop.
+  const bool may_continue = !options.restart_at_kinks && system.InputsContinuousInTime();
+  cvode_support::SwitchCheck check(system, n);
+  std::vector<double> S_minus;
+  auto before_switch = [&](double te) {
+    if (!may_continue) return;
+    check.Before(te, y);
+    S_minus = S;
+  };
+  // After the switch (and its sensitivity jump): true = re-initialise CVODE; false = the stop
+  // changed nothing, CVODE goes on from the state and sensitivities it holds.
+  auto restart_needed = [&](double te) {  // after a root
+    if (!may_continue) return true;
+    if (check.Jumped(te, y, true)) return true;
+    for (std::size_t i = 0; i < S.size(); ++i)
+      if (!(S[i] == S_minus[i])) return true;  // values: s + 0·dτ may turn −0 into +0
+    return false;
+  };
   const bool sampling = sample_dt > 0;
   long sample_index = 0;
   auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
@@ -402,6 +427,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       ++base.solver.events;
       int r = 0;
       while (r < nroots && dirs[r] == 0) ++r;
+      before_switch(t);
       system.Rhs(t, y, f_minus.data());
       seed_state(f_minus.data());
       std::vector<double> dtau(np, 0.0);
@@ -431,11 +457,17 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       for (int i = 0; i < n; ++i) d.full[i] = d.ad_x[i].value();
       apply_jump(t, dtau);
       if (on_event) on_event(t, dirs.data(), dtau, y, S.data());
-      restart(t);
+      const bool restart_now = restart_needed(t);
       if (!at_stop) {
-        Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", d);
+        if (restart_now) {
+          restart(t);
+          Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", d);
+        } else {
+          ++base.solver.continued;
+        }
         continue;
       }
+      if (restart_now) restart(t);  // at the stop: the breakpoint below decides on its own
     }
     if (sampling && !at_stop) {
       emit(t);
@@ -457,6 +489,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       dtau[k] = Der(bps[next_bp], k);
       moves = moves || dtau[k] != 0.0;
     }
+    before_switch(t);
     system.Rhs(t, y, f_minus.data());
     ++next_bp;
     system.OnBreakpoint(t, y);
@@ -464,7 +497,14 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       seed_state(f_minus.data());  // identity reset: x⁺' = s⁻, R_x f⁻ = f⁻
       apply_jump(t, dtau);
     }
-    restart(t);
+    // A moving knot of a continuous command: s⁺ − s⁻ = (f⁻ − f⁺) dτ/dp is rounding, which a
+    // continuation leaves out (S_minus stays CVODE's).
+    if (!may_continue || check.Jumped(t, y, false)) {
+      restart(t);
+    } else {
+      if (moves) S = S_minus;
+      ++base.solver.continued;
+    }
     Check(CVodeSetStopTime(s.mem, bps[next_bp].value()), "CVodeSetStopTime", d);
   }
   SensitivityStats out = current();

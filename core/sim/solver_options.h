@@ -17,11 +17,13 @@ struct SolverOptions {
   bool sensitivity_error_control = true;
   // Where a switch leaves the state, the right-hand side and the root functions continuous (a
   // kink of a piecewise-linear command, core/sim/cvode_integrator.h): false = a stop only,
-  // CVODE keeps its step and order history (14 % cheaper per 1→2 shift); true = a CVodeReInit
-  // at order 1 there too. Default true: continuing moves results within the solver tolerance,
-  // but the sensitivity integrator still restarts at every switch, and with the two
-  // disagreeing the shipped dyno fit ended in a wrong basin (s² 9.2 instead of 0.91); sampled
-  // jerk also moved more (issue 24 note).
+  // CVODE keeps its step and order history; true = a CVodeReInit at order 1 there too. The
+  // plain and the sensitivity integrators decide by the same rule (cvode_support::SwitchCheck),
+  // so a fit's Jacobians and residuals come from the same stops. Default true (issue 24,
+  // session 9): on the 1→2 shift false saves 2.4 % of the RHS evaluations (1356 against 1389;
+  // 5 of 19 stops continue, the others switch a mode or sit on a root that stays 0), and it
+  // moves sampled extremes (a raw-jerk peak 0.5 %, a held block's T_fw minimum 0.16 N·m) and
+  // friction work up to 3e-4 relative, more than rtol.
   bool restart_at_kinks = true;
 
   template <class Archive>
@@ -39,8 +41,8 @@ struct SolverOptions {
                   false});
     a->Visit(Flag{"restart_at_kinks", &restart_at_kinks,
                   "re-initialise CVODE at order 1 at every kink of a command too, not only where "
-                  "the state or the right-hand side jumps (default true; false: 14 % cheaper, "
-                  "results within the solver tolerance)",
+                  "the state or the right-hand side jumps (default true; false: the 1->2 shift "
+                  "takes 2 % fewer RHS evaluations, sampled extremes move up to 0.5 %)",
                   false});
   }
 };

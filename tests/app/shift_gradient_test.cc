@@ -207,5 +207,33 @@ TEST(ShiftGradient, ValuesEqualThePlainRun) {
         << m.name;
 }
 
+// Issue 24: with solver.restart_at_kinks false the sensitivity run goes on at a kink of a
+// command as the plain run does (one rule for both, cvode_support::SwitchCheck): the same
+// events, the same stops without a restart, the plain run's values, and gradients that match
+// finite differences of the continuing plain runs (before, only the plain run continued, and
+// a fit's Jacobians and residuals came from different step sequences).
+TEST(ShiftGradient, ContinuingAtKinksBothRunsTakeTheSameStops) {
+  Scenario sc = Load("a_shift_only_1_2");
+  sc.solver.restart_at_kinks = false;
+  const SimulateOutcome r = Simulate(sc);
+  ASSERT_TRUE(r.ok()) << r.error;
+  const std::vector<std::string> wrt = {kP + "wedge_actuators[0].hardware.alpha_deg",
+                                        kP + "shift.phases.fill.duration_s",
+                                        kP + "shift.phases.inertia.oncoming_force.F_n_N[1]"};
+  const std::vector<std::string> metrics = {"shift.shift_time_s", "shift.jerk_rms_m_s3",
+                                            "shift.friction_energy.CB26_J"};
+  GradientRequest rq;
+  rq.wrt = wrt;
+  rq.metrics = metrics;
+  const GradientResult g = ComputeGradient(sc, rq);
+  EXPECT_GT(r.result.stats.continued, 0);
+  EXPECT_EQ(g.stats.solver.continued, r.result.stats.continued);
+  EXPECT_EQ(g.stats.solver.events, r.result.stats.events);
+  for (const MetricGradient& m : g.metrics)
+    EXPECT_NEAR(m.value, r.result.MetricValue(m.name), 1e-6 * std::max(1.0, std::abs(m.value)))
+        << m.name;
+  ExpectMatchesFd(sc, wrt, metrics);
+}
+
 }  // namespace
 }  // namespace wedgeshift
