@@ -25,11 +25,21 @@ const char* ModeWord(int mode) {
 
 }  // namespace
 
-DrivelineModel::DrivelineModel(const DrivelineConfig& config, const std::string& where)
-    : config_(config) {
+namespace {
+const DrivelineConfig& Validated(const DrivelineConfig& config, const std::string& where) {
   config.Validate(where);
+  return config;
+}
+}  // namespace
+
+DrivelineModel::DrivelineModel(const DrivelineConfig& config_in, const std::string& where)
+    : config_(Validated(config_in, where).WithComponentElements()) {
+  const DrivelineConfig& config = config_;
   n_ = static_cast<int>(config.members.size());
   nc_ = static_cast<int>(config.clutches.size());
+  ne_ = static_cast<int>(config.engines.size());
+  ncv_ = static_cast<int>(config.converters.size());
+  nv_ = static_cast<int>(config.vehicles.size());
   if (nc_ > 63)
     throw InputError(where + ".clutches: " + std::to_string(nc_) +
                      " clutches; allowed: at most 63");
@@ -39,6 +49,14 @@ DrivelineModel::DrivelineModel(const DrivelineConfig& config, const std::string&
     shaft_ref_.push_back({config.MemberIndex(s.a, where), config.MemberIndex(s.b, where)});
   for (const DrivelineTorque& tq : config.torques)
     torque_member_.push_back(config.MemberIndex(tq.member, where));
+  for (const DrivelineEngine& e : config.engines)
+    engine_member_.push_back(config.MemberIndex(e.member, where));
+  for (const DrivelineConverter& c : config.converters)
+    converter_ref_.push_back({config.MemberIndex(c.pump, where),
+                              config.MemberIndex(c.turbine, where)});
+  for (const DrivelineVehicle& v : config.vehicles)
+    vehicle_member_.push_back(config.MemberIndex(v.member, where));
+  for (int k = 0; k < nc_; ++k) locked_.push_back(config.IsLocked(k));
   mode_.assign(nc_, kFree);
 }
 
@@ -70,12 +88,35 @@ double DrivelineModel::Slip(int k, const double* x) const {
 }
 
 template <typename T>
-void DrivelineModel::Torques(double t, const T* x, T* tau, T* clutch_T) const {
+void DrivelineModel::Torques(double t, const T* x, T* tau, T* clutch_T, T* power) const {
   const T* phi = x;
   const T* w = x + n_;
   for (int i = 0; i < n_; ++i) tau[i] = T(0.0) + 0.0 * w[i];
   for (std::size_t j = 0; j < torque_member_.size(); ++j)
     tau[torque_member_[j]] += config_.torques[j].torque(t);
+  // The components (driveline_sources.h), through the powertrain's own models.
+  int q = 0;
+  for (int j = 0; j < ne_; ++j, ++q) {
+    const DrivelineEngine& e = config_.engines[j];
+    const int m = engine_member_[j];
+    const T throttle = T(e.throttle(t)) + 0.0 * w[m];
+    const T T_e = EngineTorque(e.data, w[m], throttle);  // eq A.1
+    tau[m] += T_e;
+    if (power) power[q] = T_e * w[m];
+  }
+  for (int j = 0; j < ncv_; ++j, ++q) {
+    const MemberRef r = converter_ref_[j];
+    const ConverterTorques<T> tc = TorqueConverter(config_.converters[j].data, w[r.a], w[r.b]);
+    tau[r.a] -= tc.T_p;  // eqs A.2–A.4: the pump absorbs T_p, the turbine delivers T_t
+    tau[r.b] += tc.T_t;
+    if (power) power[q] = tc.T_p * w[r.a] - tc.T_t * w[r.b];
+  }
+  for (int j = 0; j < nv_; ++j, ++q) {
+    const int m = vehicle_member_[j];
+    const T T_L = RoadLoadTorque(config_.vehicles[j].data, w[m]);  // eq A.30
+    tau[m] -= T_L;
+    if (power) power[q] = -T_L * w[m];
+  }
   for (std::size_t j = 0; j < shaft_ref_.size(); ++j) {
     const DrivelineShaft& s = config_.shafts[j];
     const MemberRef r = shaft_ref_[j];
@@ -103,9 +144,8 @@ void DrivelineModel::Torques(double t, const T* x, T* tau, T* clutch_T) const {
 
 template <typename T>
 void DrivelineModel::Eval(double t, const T* x, T* xdot) const {
-  T tau[kMaxDrivelineMembers];
-  std::vector<T> clutch_T(nc_);
-  Torques<T>(t, x, tau, clutch_T.data());
+  std::vector<T> tau(n_), clutch_T(nc_), power(num_components());
+  Torques<T>(t, x, tau.data(), clutch_T.data(), power.data());
   const Eigen::MatrixXd& P = Kin().acceleration_map();
   const T* w = x + n_;
   for (int i = 0; i < n_; ++i) {
@@ -131,6 +171,7 @@ void DrivelineModel::Eval(double t, const T* x, T* xdot) const {
     damp += config_.shafts[j].d * dw * dw;
   }
   xdot[2 * n_ + nc_ + 1] = damp;
+  for (int j = 0; j < num_components(); ++j) xdot[component_index(j)] = power[j];
 }
 
 template void DrivelineModel::Eval<double>(double, const double*, double*) const;
@@ -141,12 +182,12 @@ void DrivelineModel::StateScales(double* scale) const {
 }
 
 std::vector<double> DrivelineModel::ClutchTorques(double t, const double* x) const {
-  double tau[kMaxDrivelineMembers];
-  std::vector<double> T(nc_);
-  Torques<double>(t, x, tau, T.data());
+  std::vector<double> tau(n_), T(nc_);
+  Torques<double>(t, x, tau.data(), T.data());
   const DrivelineKinematics& kin = Kin();
   if (!kin.stuck_clutches().empty()) {
-    const Eigen::VectorXd r = kin.reaction_map() * Eigen::Map<const Eigen::VectorXd>(tau, n_);
+    const Eigen::VectorXd r =
+        kin.reaction_map() * Eigen::Map<const Eigen::VectorXd>(tau.data(), n_);
     for (std::size_t i = 0; i < kin.stuck_clutches().size(); ++i)
       T[kin.stuck_clutches()[i]] = r(static_cast<int>(i));
   }
@@ -156,6 +197,10 @@ std::vector<double> DrivelineModel::ClutchTorques(double t, const double* x) con
 void DrivelineModel::Roots(double t, const double* x, double* g) {
   const std::vector<double> T = ClutchTorques(t, x);
   for (int k = 0; k < nc_; ++k) {
+    if (locked_[k]) {  // rigid: no event of its own
+      for (int i = 0; i < 4; ++i) g[4 * k + i] = 1.0;
+      continue;
+    }
     const int md = mode_[k];
     g[4 * k + 0] = (md == kForward || md == kBackward) ? Slip(k, x) : 1.0;
     const double cap = Capacity(k, t);
@@ -175,6 +220,10 @@ bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
   const double zero_tol = 1e-10 * wmax;
   std::vector<bool> candidate(nc_, false), forced(nc_, false);
   for (int k = 0; k < nc_; ++k) {
+    if (locked_[k]) {
+      candidate[k] = true;
+      continue;
+    }
     if (!(Fn(k, te) > 0.0)) {
       mode_[k] = kFree;
       continue;
@@ -213,7 +262,7 @@ bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
     int worst = -1;
     double worst_ratio = 1.0 + kCapTol;
     for (int k = 0; k < nc_; ++k) {
-      if (mode_[k] != kStuck) continue;
+      if (mode_[k] != kStuck || locked_[k]) continue;
       const double cap = Capacity(k, te);
       const double ratio = forced[k] ? std::numeric_limits<double>::infinity()
                                      : std::abs(T[k]) / std::max(cap, 1e-300);
@@ -278,6 +327,9 @@ std::vector<double> DrivelineModel::Breakpoints() const {
     for (double t : c.fn.Breakpoints()) bp.push_back(t);
   for (const DrivelineTorque& tq : config_.torques)
     for (double t : tq.torque.Breakpoints()) bp.push_back(t);
+  for (const DrivelineEngine& e : config_.engines)
+    if (e.throttle.time.size() > 1)
+      for (double t : e.throttle.breakpoints()) bp.push_back(t);
   std::sort(bp.begin(), bp.end());
   bp.erase(std::unique(bp.begin(), bp.end()), bp.end());
   return bp;
@@ -292,6 +344,16 @@ std::vector<std::string> DrivelineModel::SignalNames() const {
     names.push_back(c.name + "_torque_Nm");
     names.push_back(c.name + "_fn_N");
   }
+  for (const DrivelineEngine& e : config_.engines) names.push_back(e.name + "_torque_Nm");
+  for (const DrivelineConverter& c : config_.converters) {
+    names.push_back(c.name + "_pump_torque_Nm");
+    names.push_back(c.name + "_turbine_torque_Nm");
+  }
+  for (const DrivelineVehicle& v : config_.vehicles) {
+    names.push_back(v.name + "_shaft_torque_Nm");
+    names.push_back(v.name + "_road_load_Nm");
+    names.push_back(v.name + "_speed_kmh");
+  }
   return names;
 }
 
@@ -305,6 +367,26 @@ std::vector<double> DrivelineModel::Signals(double t, const double* x) const {
     row.push_back(Slip(k, x));
     row.push_back(T[k]);
     row.push_back(std::max(0.0, Fn(k, t)));
+  }
+  const double* w = x + n_;
+  for (int j = 0; j < ne_; ++j) {
+    const DrivelineEngine& e = config_.engines[j];
+    row.push_back(EngineTorque(e.data, w[engine_member_[j]], e.throttle(t)));
+  }
+  for (int j = 0; j < ncv_; ++j) {
+    const MemberRef r = converter_ref_[j];
+    const ConverterTorques<double> tc =
+        TorqueConverter(config_.converters[j].data, w[r.a], w[r.b]);
+    row.push_back(tc.T_p);
+    row.push_back(tc.T_t);
+  }
+  const std::size_t first_vehicle_shaft = shaft_ref_.size() - nv_;
+  for (int j = 0; j < nv_; ++j) {
+    const VehicleParams& p = config_.vehicles[j].data;
+    const MemberRef r = shaft_ref_[first_vehicle_shaft + j];
+    row.push_back(ShaftTorque(p, x[r.a] - x[r.b], w[r.a] - w[r.b]));  // eq A.31
+    row.push_back(RoadLoadTorque(p, w[vehicle_member_[j]]));
+    row.push_back(VehicleSpeed_kmh(p, w[vehicle_member_[j]]));
   }
   return row;
 }
@@ -336,7 +418,22 @@ std::vector<Metric> DrivelineModel::FinalMetrics(const double* x) const {
   }
   const double d_ke = KineticEnergy(x) - (x0_.empty() ? 0.0 : KineticEnergy(x0_.data()));
   const double d_pe = SpringEnergy(x) - (x0_.empty() ? 0.0 : SpringEnergy(x0_.data()));
-  const double work = x[external_work_index()];
+  // The engines and road loads are external work; the converters' losses a dissipation.
+  double work = x[external_work_index()], converter_loss = 0.0;
+  int q = 0;
+  for (int j = 0; j < ne_; ++j, ++q) {
+    m.push_back({"engine." + config_.engines[j].name + ".work_J", x[component_index(q)]});
+    work += x[component_index(q)];
+  }
+  for (int j = 0; j < ncv_; ++j, ++q) {
+    m.push_back({"converter." + config_.converters[j].name + ".loss_J", x[component_index(q)]});
+    converter_loss += x[component_index(q)];
+  }
+  for (int j = 0; j < nv_; ++j, ++q) {
+    m.push_back({"vehicle." + config_.vehicles[j].name + ".road_load_work_J",
+                 x[component_index(q)]});
+    work += x[component_index(q)];
+  }
   const double damp = x[damping_loss_index()];
   m.push_back({"driveline.external_work_J", work});
   m.push_back({"driveline.kinetic_energy_change_J", d_ke});
@@ -344,8 +441,9 @@ std::vector<Metric> DrivelineModel::FinalMetrics(const double* x) const {
   m.push_back({"driveline.friction_work_J", friction});
   m.push_back({"driveline.damping_loss_J", damp});
   m.push_back({"driveline.lock_loss_J", lock_loss_});
+  if (ncv_ > 0) m.push_back({"driveline.converter_loss_J", converter_loss});
   m.push_back({"driveline.energy_balance_residual_J",
-               work - d_ke - d_pe - friction - damp - lock_loss_});
+               work - d_ke - d_pe - friction - damp - lock_loss_ - converter_loss});
   m.push_back({"driveline.events", static_cast<double>(events_.size())});
   return m;
 }

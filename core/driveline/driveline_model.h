@@ -40,13 +40,14 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
  public:
   static constexpr int kBackward = -1, kStuck = 0, kForward = 1, kFree = 2;
 
-  // Validates the config (throws InputError naming `where`'s keys).
+  // Validates the config (throws InputError naming `where`'s keys) and keeps its copy with
+  // the components' elements (DrivelineConfig::WithComponentElements).
   explicit DrivelineModel(const DrivelineConfig& config, const std::string& where = "driveline");
-  DrivelineModel(const DrivelineModel&) = delete;  // points into `config`
+  DrivelineModel(const DrivelineModel&) = delete;  // the kinematics cache is per model
   DrivelineModel& operator=(const DrivelineModel&) = delete;
 
-  int size() const override { return 2 * n_ + nc_ + 2; }
-  int num_quadratures() const override { return nc_ + 2; }
+  int size() const override { return 2 * n_ + nc_ + 2 + num_components(); }
+  int num_quadratures() const override { return nc_ + 2 + num_components(); }
   template <typename T>
   void Eval(double t, const T* x, T* xdot) const;
 
@@ -87,6 +88,11 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   int friction_work_index(int k) const { return 2 * n_ + k; }
   int external_work_index() const { return 2 * n_ + nc_; }
   int damping_loss_index() const { return 2 * n_ + nc_ + 1; }
+  // One quadrature per source/load component (driveline_sources.h), in the order engines,
+  // converters, vehicles: the engine's work ∫T_e ω dt, the converter's loss
+  // ∫(T_p ω_p − T_t ω_t) dt, the road load's work ∫−T_L ω_v dt.
+  int component_index(int j) const { return 2 * n_ + nc_ + 2 + j; }
+  int num_components() const { return ne_ + ncv_ + nv_; }
 
  private:
   struct MemberRef {
@@ -96,8 +102,9 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   const DrivelineKinematics& KinFor(std::uint64_t mask) const;
   std::uint64_t StuckMask() const;
   // τ of every member (n) in the current modes; T of every clutch (nc; 0 when stuck or free).
+  // Powers of the components (component_index order) when `power` is not null.
   template <typename T>
-  void Torques(double t, const T* x, T* tau, T* clutch_T) const;
+  void Torques(double t, const T* x, T* tau, T* clutch_T, T* power = nullptr) const;
   double Fn(int k, double t) const { return config_.clutches[k].fn(t); }
   double Capacity(int k, double t) const;
   double Slip(int k, const double* x) const;
@@ -106,10 +113,12 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   bool Resolve(double t, const double* x, double* x_out, const std::vector<bool>& slip_zero,
                const std::vector<bool>& break_away);
 
-  const DrivelineConfig& config_;
-  int n_ = 0, nc_ = 0;
-  std::vector<MemberRef> clutch_ref_, shaft_ref_;
+  const DrivelineConfig config_;  // with the components' elements
+  int n_ = 0, nc_ = 0, ne_ = 0, ncv_ = 0, nv_ = 0;
+  std::vector<MemberRef> clutch_ref_, shaft_ref_, converter_ref_;
+  std::vector<int> engine_member_, vehicle_member_;
   std::vector<int> torque_member_;
+  std::vector<bool> locked_;  // per clutch: DrivelineConfig::locked
   std::vector<int> mode_;
   mutable std::map<std::uint64_t, DrivelineKinematics> kin_;
   std::vector<ModelEvent> events_;

@@ -80,10 +80,6 @@ int DrivelineConfig::MemberIndex(const std::string& name, const std::string& whe
 void DrivelineConfig::Validate(const std::string& where) const {
   if (members.empty())
     throw InputError(FieldWhere(where, "members") + ": empty; allowed: at least one member");
-  if (static_cast<int>(members.size()) > kMaxDrivelineMembers)
-    throw InputError(FieldWhere(where, "members") + ": " + std::to_string(members.size()) +
-                     " members; allowed: at most " + std::to_string(kMaxDrivelineMembers) +
-                     " (the Jacobian's capacity, core/common/autodiff.h)");
   std::set<std::string> names;
   for (std::size_t i = 0; i < members.size(); ++i) {
     const std::string& n = members[i].name;
@@ -101,7 +97,8 @@ void DrivelineConfig::Validate(const std::string& where) const {
   auto unique = [&](const std::string& n, const std::string& key) {
     if (n.empty() || !element_names.insert(n).second)
       throw InputError(key + ": '" + n + "' is empty or used twice among shafts, gears, "
-                                         "planetary sets and clutches; allowed: a unique name");
+                                         "planetary sets, clutches, engines, converters and "
+                                         "vehicles; allowed: a unique name");
   };
   for (std::size_t i = 0; i < shafts.size(); ++i) {
     const DrivelineShaft& s = shafts[i];
@@ -151,20 +148,71 @@ void DrivelineConfig::Validate(const std::string& where) const {
     member(torques[i].member, Indexed(where, "torques", i, "member"), false);
     torques[i].torque.Validate(Indexed(where, "torques", i, "torque"));
   }
+  for (std::size_t i = 0; i < engines.size(); ++i) {
+    const DrivelineEngine& e = engines[i];
+    unique(e.name, Indexed(where, "engines", i, "name"));
+    member(e.member, Indexed(where, "engines", i, "member"), false);
+    e.data.Validate(Indexed(where, "engines", i, "data"));
+  }
+  for (std::size_t i = 0; i < converters.size(); ++i) {
+    const DrivelineConverter& c = converters[i];
+    unique(c.name, Indexed(where, "converters", i, "name"));
+    const int p = member(c.pump, Indexed(where, "converters", i, "pump"), false);
+    const int t = member(c.turbine, Indexed(where, "converters", i, "turbine"), false);
+    if (p == t)
+      throw InputError(Indexed(where, "converters", i, "turbine") +
+                       ": the same member as pump; allowed: another member");
+    c.data.Validate(Indexed(where, "converters", i, "data"));
+  }
+  for (std::size_t i = 0; i < vehicles.size(); ++i) {
+    const DrivelineVehicle& v = vehicles[i];
+    unique(v.name, Indexed(where, "vehicles", i, "name"));
+    const int o = member(v.output, Indexed(where, "vehicles", i, "output"), false);
+    const int m = member(v.member, Indexed(where, "vehicles", i, "member"), false);
+    if (o == m)
+      throw InputError(Indexed(where, "vehicles", i, "member") +
+                       ": the same member as output; allowed: another member (the shaft k_v, "
+                       "c_v lies between them)");
+  }
 
-  // Every motion the gears leave must have inertia: then every stuck subset has too.
-  const Eigen::MatrixXd A = GearRows(*this);
+  std::set<std::string> locked_names;
+  for (std::size_t i = 0; i < locked.size(); ++i) {
+    const std::string key = FieldWhere(where, "locked[" + std::to_string(i) + "]");
+    std::size_t k = 0;
+    while (k < clutches.size() && clutches[k].name != locked[i]) ++k;
+    if (k == clutches.size())
+      throw InputError(key + ": unknown clutch '" + locked[i] + "'; allowed: a clutch name");
+    if (!locked_names.insert(locked[i]).second)
+      throw InputError(key + ": '" + locked[i] + "' listed twice; allowed: each clutch once");
+    const ForceSignal d;
+    const ForceSignal& fn = clutches[k].fn;
+    if (fn.kind != d.kind || fn.table.time != d.table.time || fn.table.value != d.table.value)
+      throw InputError(Indexed(where, "clutches", k, "fn") + ": clutch '" + locked[i] +
+                       "' is locked (never slips); allowed: no fn for a locked clutch");
+  }
+
+  // Every motion the gears and the locked clutches leave must have inertia (the components'
+  // included): then every stuck subset has too.
+  const DrivelineConfig full = WithComponentElements();
+  Eigen::MatrixXd A = GearRows(*this);
+  const int n_gear_rows = static_cast<int>(A.rows());
+  for (int k = 0; k < static_cast<int>(clutches.size()); ++k)
+    if (IsLocked(k)) {
+      A.conservativeResize(A.rows() + 1, Eigen::NoChange);
+      A.row(A.rows() - 1) = ClutchSlipRow(*this, k);
+    }
   const int n = static_cast<int>(members.size());
   const Eigen::MatrixXd G = NullSpace(A, n);
   Eigen::VectorXd J(n), w0(n);
   for (int i = 0; i < n; ++i) {
-    J(i) = members[i].J;
-    w0(i) = members[i].w0;
+    J(i) = full.members[i].J;
+    w0(i) = full.members[i].w0;
   }
   if (G.cols() == 0)
-    throw InputError(FieldWhere(where, "gears") + ": the gears and planetary sets lock every "
-                                                  "member (0 degrees of freedom); allowed: "
-                                                  "constraints that leave a motion");
+    throw InputError(FieldWhere(where, "gears") + ": the gears, planetary sets and locked "
+                                                  "clutches lock every member (0 degrees of "
+                                                  "freedom); allowed: constraints that leave "
+                                                  "a motion");
   const Eigen::MatrixXd Mr = G.transpose() * J.asDiagonal() * G;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Mr);
   if (eig.eigenvalues().minCoeff() <= 1e-12 * std::max(1.0, J.maxCoeff()))
@@ -172,8 +220,9 @@ void DrivelineConfig::Validate(const std::string& where) const {
                      ": a motion the gears allow has no inertia (members with J_kgm2 = 0 that "
                      "no constraint ties to a member with inertia); allowed: J_kgm2 > 0 on "
                      "every free member");
-  if (A.rows() > 0) {
-    const Eigen::VectorXd r = A * w0;
+  if (n_gear_rows > 0) {
+    // The gear rows only: the locked clutches' rows are met by the initial projection.
+    const Eigen::VectorXd r = A.topRows(n_gear_rows) * w0;
     for (int i = 0; i < r.size(); ++i)
       if (std::abs(r(i)) > 1e-9 * std::max(1.0, w0.cwiseAbs().maxCoeff())) {
         const int ng = static_cast<int>(gears.size());
@@ -186,6 +235,33 @@ void DrivelineConfig::Validate(const std::string& where) const {
                          "planetary set");
       }
   }
+}
+
+bool DrivelineConfig::IsLocked(int k) const {
+  for (const std::string& name : locked)
+    if (name == clutches[k].name) return true;
+  return false;
+}
+
+DrivelineConfig DrivelineConfig::WithComponentElements() const {
+  DrivelineConfig c = *this;
+  auto add_J = [&](const std::string& name, double J) {
+    for (DrivelineMember& m : c.members)
+      if (m.name == name) m.J += J;
+  };
+  for (const DrivelineEngine& e : engines) add_J(e.member, e.data.J_e);
+  for (const DrivelineConverter& cv : converters) add_J(cv.turbine, cv.data.J_t);
+  for (const DrivelineVehicle& v : vehicles) {
+    add_J(v.member, v.data.J_v);
+    DrivelineShaft s;  // eq A.31: T_v = k_v (θ_out − θ_v) + c_v (ω_out − ω_v), −on out, +on v
+    s.name = v.name;
+    s.a = v.output;
+    s.b = v.member;
+    s.c = v.data.k_v;
+    s.d = v.data.c_v;
+    c.shafts.push_back(s);
+  }
+  return c;
 }
 
 }  // namespace wedgeshift

@@ -17,15 +17,13 @@
 #include "core/common/field.h"
 #include "core/common/parameter_path.h"
 #include "core/common/profile.h"
+#include "core/driveline/driveline_sources.h"
 #include "core/powertrain/gearbox.h"
 
 namespace wedgeshift {
 
 // Name of the fixed frame: a clutch or shaft whose b is "ground" holds its member a.
 inline constexpr const char* kGroundMember = "ground";
-// At most this many members: the model's states (angle and speed of each member) must fit
-// the AutoDiff Jacobian's capacity (core/common/autodiff.h, kMaxStates = 40).
-inline constexpr int kMaxDrivelineMembers = 20;
 
 // Units of one signal: the key of its table column and of its offset/amplitude/height.
 struct TorqueUnits {
@@ -277,8 +275,13 @@ struct DrivelineClutch {
     ar->Visit(Quantity{"cgeo_m", &cgeo, kUnit, 1e-6, 100.0,
                        "geometry constant: T = μ cgeo F_n (N R_cp; MSL's cgeo)", false});
     ar->Visit(Nested<ForceSignal>{"fn", &fn,
-                                  "normal force F_n(t); the clutch is free where F_n ≤ 0"});
-    ar->Visit(Nested<FrictionLawSpec>{"friction", &friction, "friction law (hybrid stick/slip)"});
+                                  "normal force F_n(t); the clutch is free where F_n ≤ 0 "
+                                  "(default 0: always free; none for a locked clutch)",
+                                  false});
+    ar->Visit(Nested<FrictionLawSpec>{"friction", &friction,
+                                      "friction law (hybrid stick/slip; default coulomb, "
+                                      "mu 0.5; not read for a locked clutch)",
+                                      false});
   }
   bool is_brake() const { return b == kGroundMember; }
 };
@@ -302,6 +305,13 @@ struct DrivelineConfig {
   std::vector<PlanetarySet> planetary_sets;
   std::vector<DrivelineClutch> clutches;
   std::vector<DrivelineTorque> torques;
+  std::vector<DrivelineEngine> engines;
+  std::vector<DrivelineConverter> converters;
+  std::vector<DrivelineVehicle> vehicles;
+  // Clutches held rigidly for the whole run (a gear's clutches, as the powertrain's `locked`):
+  // always stuck, their reactions reported, never a break-away; their fn and friction are
+  // not read (fn must be left out).
+  std::vector<std::string> locked;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -312,12 +322,26 @@ struct DrivelineConfig {
                                       "simple planetary sets (MODEL.md §5)", false});
     a->Visit(NestedList<DrivelineClutch>{"clutches", &clutches, "clutches and brakes", false});
     a->Visit(NestedList<DrivelineTorque>{"torques", &torques, "external torques", false});
+    a->Visit(NestedList<DrivelineEngine>{"engines", &engines,
+                                         "engine maps on members (A.1)", false});
+    a->Visit(NestedList<DrivelineConverter>{"converters", &converters,
+                                            "torque converters between two members (A.2-A.4)",
+                                            false});
+    a->Visit(NestedList<DrivelineVehicle>{"vehicles", &vehicles,
+                                          "output shaft and road load (A.29-A.31)", false});
+    a->Visit(TextList{"locked", &locked,
+                      "clutches held rigidly (always stuck, never break away; no fn)", false});
   }
+  bool IsLocked(int k) const;
   // Names unique and not 'ground'; every referenced member exists; gear ratios not 0; table
-  // laws well formed; at most kMaxDrivelineMembers members; the free system (no clutch stuck)
+  // laws well formed; the components' references and data valid; the free system (no clutch stuck)
   // has a positive definite reduced inertia (every motion the gears leave has inertia); the
   // initial speeds satisfy the gear and planetary constraints.
   void Validate(const std::string& where) const;
+  // The driveline the model integrates: every component's inertia added to its member
+  // (driveline_sources.h) and every vehicle's output shaft appended to `shafts` under the
+  // vehicle's name. The components themselves stay (they give the torques).
+  DrivelineConfig WithComponentElements() const;
   int MemberIndex(const std::string& name, const std::string& where) const;  // −1: ground
 };
 

@@ -2,6 +2,7 @@
 // An OdeSystem whose RHS is written once, templated on the scalar (CRTP): the double
 // instantiation is CVODE's f, the AutoDiff instantiation gives the exact dense Jacobian
 // (no finite-difference columns, no hand-derived partials to keep in sync).
+#include <algorithm>
 #include <vector>
 
 #include "core/common/autodiff.h"
@@ -24,17 +25,29 @@ class AutoDiffOdeSystem : public Base {
   void Jacobian(double t, const double* x, double* J) override {
     const int n = self().size();
     const int m = n - self().num_quadratures();  // unknowns of the Newton system
-    if (m > kMaxStates)
-      throw SimulationError("model has " + std::to_string(m) + " states, AutoDiff capacity " +
-                            std::to_string(kMaxStates));
     ad_x_.resize(n);
     ad_f_.resize(n);
-    for (int i = 0; i < m; ++i) ad_x_[i] = AD(x[i], m, i);
-    for (int i = m; i < n; ++i) ad_x_[i] = AD(x[i]);  // quadratures: constants
-    self().template Eval<AD>(t, ad_x_.data(), ad_f_.data());
-    for (int i = 0; i < m; ++i) {
-      const auto& d = ad_f_[i].derivatives();
-      for (int j = 0; j < m; ++j) J[j * m + i] = d.size() == m ? d(j) : 0.0;
+    if (m <= kMaxStates) {  // one pass, every column seeded
+      for (int i = 0; i < m; ++i) ad_x_[i] = AD(x[i], m, i);
+      for (int i = m; i < n; ++i) ad_x_[i] = AD(x[i]);  // quadratures: constants
+      self().template Eval<AD>(t, ad_x_.data(), ad_f_.data());
+      for (int i = 0; i < m; ++i) {
+        const auto& d = ad_f_[i].derivatives();
+        for (int j = 0; j < m; ++j) J[j * m + i] = d.size() == m ? d(j) : 0.0;
+      }
+      return;
+    }
+    // More unknowns than the derivative vector holds: forward mode in chunks of kMaxStates
+    // columns, the other states held constant (the same exact Jacobian, ⌈m/kMaxStates⌉ passes).
+    for (int c0 = 0; c0 < m; c0 += kMaxStates) {
+      const int nc = std::min(kMaxStates, m - c0);
+      for (int i = 0; i < n; ++i)
+        ad_x_[i] = (i >= c0 && i < c0 + nc) ? AD(x[i], nc, i - c0) : AD(x[i]);
+      self().template Eval<AD>(t, ad_x_.data(), ad_f_.data());
+      for (int i = 0; i < m; ++i) {
+        const auto& d = ad_f_[i].derivatives();
+        for (int j = 0; j < nc; ++j) J[(c0 + j) * m + i] = d.size() == nc ? d(j) : 0.0;
+      }
     }
   }
 
