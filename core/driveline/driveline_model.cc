@@ -412,9 +412,19 @@ std::vector<Metric> DrivelineModel::FinalMetrics(const double* x) const {
   std::vector<Metric> m;
   double friction = 0.0;
   for (int k = 0; k < nc_; ++k) {
-    m.push_back({"clutch." + config_.clutches[k].name + ".friction_work_J",
-                 x[friction_work_index(k)]});
+    const std::string& name = config_.clutches[k].name;
+    m.push_back({"clutch." + name + ".friction_work_J", x[friction_work_index(k)]});
     friction += x[friction_work_index(k)];
+    // A clutch stuck at the end: when it locked for the last time (0 if stuck from the
+    // start), the shift time of an on-coming clutch. Absent for one that ends slipping or
+    // free, so a study's output on it fails the point instead of reading a made-up time.
+    if (mode_[k] == kStuck) {
+      double t_lock = 0.0;
+      for (const ModelEvent& e : events_)
+        if (e.actuator == name && (e.what == "lock" || e.what == "engage stuck"))
+          t_lock = e.time_s;
+      m.push_back({"clutch." + name + ".lock_time_s", t_lock});
+    }
   }
   const double d_ke = KineticEnergy(x) - (x0_.empty() ? 0.0 : KineticEnergy(x0_.data()));
   const double d_pe = SpringEnergy(x) - (x0_.empty() ? 0.0 : SpringEnergy(x0_.data()));

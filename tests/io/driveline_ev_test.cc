@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/error.h"
 #include "core/sim/simulate.h"
 #include "io/scenario_file.h"
 
@@ -36,6 +37,8 @@ TEST(DrivelineEv, TwoSpeedUpshiftShiftsFromFirstToSecond) {
   EXPECT_EQ(r.events[3].what, "lock");
   const double t_lock = r.events[3].time_s;
   EXPECT_LT(t_lock, 0.5);
+  EXPECT_EQ(r.MetricValue("clutch.C2.lock_time_s"), t_lock);  // the study's shift time
+  EXPECT_THROW(r.MetricValue("clutch.B1.lock_time_s"), InputError);  // ends free: absent
 
   const auto& rows = r.trajectory.rows;
   const int motor = r.trajectory.Column("motor_w_rad_s");

@@ -1,0 +1,26 @@
+# The second transmission's shift studied (issue 25): the two-speed EV gearbox's 1->2
+# (../scenarios/ev_two_speed_upshift_1_2.yaml) over the on-coming clutch C2's final normal
+# force and the motor torque. C2's lock time is the shift time; its friction work and the
+# peak output-shaft torque what the shift costs. A driveline scenario has no shift metrics
+# (jerk, phases) and no sensitivities yet, so this is a sampled study, not an optimisation
+# (`wedgeshift optimise` refuses a driveline scenario; docs/driveline.md, "Not yet").
+name: ev_two_speed_c2_force
+scenarios:
+  - label: ev12
+    file: ../scenarios/ev_two_speed_upshift_1_2.yaml
+variables:
+  - name: C2_fn_final_N
+    path: driveline.clutches.C2.fn.table.fn_N[2]      # the ramp's end value (5000 shipped)
+    range: {min: 3000, max: 7000}
+  - name: motor_torque_Nm
+    path: driveline.torques[0].torque.height_Nm       # 120 shipped
+    range: {min: 80, max: 160}
+sampler: {kind: full_factorial, grid_levels: 5}
+outputs:
+  - clutch.C2.lock_time_s
+  - clutch.C2.friction_work_J
+  - max.vehicle_shaft_torque_Nm
+  - driveline.energy_balance_residual_J
+objectives:
+  - {output: ev12.clutch.C2.lock_time_s, sense: min}
+  - {output: ev12.clutch.C2.friction_work_J, sense: min}
