@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 TEST(ShippedStudies, EveryStudyFileLoadsAndChecks) {
   const std::map<std::string, long> sizes = {{"alpha_n_shift_only_1_2", 1000}, {"alpha_n_1_2_and_5_6", 81},
                                              {"friction_robustness_1_2", 1024}, {"plates_kt_1_2", 25},
-                                             {"morris_screening_1_2", 120}, {"alpha_n_calibrated_1_2", 9}};
+                                             {"morris_screening_1_2", 120}, {"alpha_n_calibrated_1_2", 9},
+                                             {"ev_two_speed_c2_force", 25}};
   int n = 0;
   for (const auto& e : fs::directory_iterator(fs::path(WEDGESHIFT_SOURCE_DIR) / "data/studies")) {
     if (e.path().extension() != ".yaml") continue;
