@@ -22,6 +22,10 @@
 // whose break-away root fired comes first) is released into the slip direction sign(T), and
 // the rest re-solved. Several locks and break-aways may so happen at the same instant. A
 // released clutch starts to slip at μ(0) cgeo F_n (MSL: tau0; below the capacity peak · tau0).
+// A locked clutch (DrivelineConfig::locked) is a candidate that is never released and has no
+// roots. The sources and loads (engines, converters, vehicles: driveline_sources.h) add their
+// torques to τ through the powertrain's own functions; their inertias and the vehicles'
+// shafts are folded into the model's copy of the config (WithComponentElements).
 #include <cstdint>
 #include <map>
 #include <string>
