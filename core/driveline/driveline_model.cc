@@ -6,6 +6,8 @@
 
 #include "core/common/autodiff.h"
 #include "core/common/error.h"
+#include "core/sim/hydraulic_actuator.h"
+#include "core/sim/signal_row.h"
 
 namespace wedgeshift {
 namespace {
@@ -57,7 +59,63 @@ DrivelineModel::DrivelineModel(const DrivelineConfig& config_in, const std::stri
   for (const DrivelineVehicle& v : config.vehicles)
     vehicle_member_.push_back(config.MemberIndex(v.member, where));
   for (int k = 0; k < nc_; ++k) locked_.push_back(config.IsLocked(k));
+  // Actuators: dynamic states after the members, controller states after those, energy
+  // integrals after the other quadratures (sizes first, then the places).
+  for (const HydraulicActuatorSlot& h : config.hydraulic_actuators)
+    act_.push_back(std::make_unique<HydraulicActuator>(h));
+  for (int k = 0; k < nc_; ++k) act_of_.push_back(config.ActuatorOf(k));
+  for (const auto& a : act_) {
+    act_root_.push_back(4 * nc_ + nar_);
+    nas_ += a->num_states();
+    ncs_ += a->num_controller_states();
+    nes_ += a->num_energy_states();
+    nar_ += a->num_roots();
+  }
+  int st = actuator_state_index(), ctl = st + nas_, en = q0() + nc_ + 2 + num_components();
+  for (const auto& a : act_) {
+    a->Place({st, ctl, en});
+    st += a->num_states();
+    ctl += a->num_controller_states();
+    en += a->num_energy_states();
+  }
   mode_.assign(nc_, kFree);
+}
+
+template <typename T>
+ActuatorCommandContext<T> DrivelineModel::Context(double t, const T* x) const {
+  ActuatorCommandContext<T> c;
+  c.t = t;
+  c.zero = 0.0 * x[n_];
+  c.role = 0;  // the slot's own command profile (a driveline has no shift sequencer)
+  return c;
+}
+
+template <typename T>
+void DrivelineModel::ActuatorForces(double t, const T* x, T* F_n, T* xdot) const {
+  const T* w = x + n_;
+  std::vector<T> u_dot(std::max(1, ncs_));
+  for (int k = 0; k < nc_; ++k) {
+    const int a = act_of_[k];
+    if (a < 0) continue;
+    const MemberRef r = clutch_ref_[k];
+    const T slip = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
+    const T cmd = act_[a]->Command(Context<T>(t, x), x, u_dot.data());
+    // The piston's F_n depends on its own states only (no held reaction needed).
+    F_n[a] = act_[a]->Dynamics(x, cmd, slip, nullptr, xdot);
+  }
+}
+
+double DrivelineModel::Command(int a, double t, const double* x) const {
+  std::vector<double> u_dot(std::max(1, ncs_));
+  return act_[a]->Command(Context<double>(t, x), x, u_dot.data());
+}
+
+double DrivelineModel::Fn(int k, double t, const double* x) const {
+  const int a = act_of_[k];
+  if (a < 0) return config_.clutches[k].fn(t);
+  std::vector<double> F(act_.size()), xdot(size());
+  ActuatorForces<double>(t, x, F.data(), xdot.data());
+  return F[a];
 }
 
 std::uint64_t DrivelineModel::StuckMask() const {
@@ -77,9 +135,9 @@ const DrivelineKinematics& DrivelineModel::KinFor(std::uint64_t mask) const {
 
 const DrivelineKinematics& DrivelineModel::Kin() const { return KinFor(StuckMask()); }
 
-double DrivelineModel::Capacity(int k, double t) const {
+double DrivelineModel::Capacity(int k, double t, const double* x) const {
   const DrivelineClutch& c = config_.clutches[k];
-  return c.friction.StaticMu() * c.cgeo * Fn(k, t);
+  return c.friction.StaticMu() * c.cgeo * Fn(k, t, x);
 }
 
 double DrivelineModel::Slip(int k, const double* x) const {
@@ -88,9 +146,16 @@ double DrivelineModel::Slip(int k, const double* x) const {
 }
 
 template <typename T>
-void DrivelineModel::Torques(double t, const T* x, T* tau, T* clutch_T, T* power) const {
+void DrivelineModel::Torques(double t, const T* x, T* tau, T* clutch_T, T* power,
+                             T* xdot) const {
   const T* phi = x;
   const T* w = x + n_;
+  std::vector<T> F_act(act_.size());
+  if (!act_.empty()) {
+    std::vector<T> scratch;
+    if (!xdot) scratch.resize(size());
+    ActuatorForces<T>(t, x, F_act.data(), xdot ? xdot : scratch.data());
+  }
   for (int i = 0; i < n_; ++i) tau[i] = T(0.0) + 0.0 * w[i];
   for (std::size_t j = 0; j < torque_member_.size(); ++j)
     tau[torque_member_[j]] += config_.torques[j].torque(t);
@@ -135,7 +200,8 @@ void DrivelineModel::Torques(double t, const T* x, T* tau, T* clutch_T, T* power
     const T slip = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
     const double dir = md;
     // MSL's table_signs: μ read at dir · slip (≥ 0 in the mode, a few ulps below at a root).
-    const T Tc = dir * c.friction.Mu(T(dir * slip)) * (c.cgeo * Fn(k, t));
+    const T F_n = act_of_[k] >= 0 ? F_act[act_of_[k]] : T(c.fn(t)) + 0.0 * slip;
+    const T Tc = dir * c.friction.Mu(T(dir * slip)) * (c.cgeo * F_n);
     clutch_T[k] = Tc;
     tau[r.a] -= Tc;
     if (r.b >= 0) tau[r.b] += Tc;
@@ -145,7 +211,7 @@ void DrivelineModel::Torques(double t, const T* x, T* tau, T* clutch_T, T* power
 template <typename T>
 void DrivelineModel::Eval(double t, const T* x, T* xdot) const {
   std::vector<T> tau(n_), clutch_T(nc_), power(num_components());
-  Torques<T>(t, x, tau.data(), clutch_T.data(), power.data());
+  Torques<T>(t, x, tau.data(), clutch_T.data(), power.data(), xdot);
   const Eigen::MatrixXd& P = Kin().acceleration_map();
   const T* w = x + n_;
   for (int i = 0; i < n_; ++i) {
@@ -158,19 +224,19 @@ void DrivelineModel::Eval(double t, const T* x, T* xdot) const {
   for (int k = 0; k < nc_; ++k) {
     const MemberRef r = clutch_ref_[k];
     const T slip = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
-    xdot[2 * n_ + k] = clutch_T[k] * slip;
+    xdot[friction_work_index(k)] = clutch_T[k] * slip;
   }
   T ext = T(0.0);
   for (std::size_t j = 0; j < torque_member_.size(); ++j)
     ext += config_.torques[j].torque(t) * w[torque_member_[j]];
-  xdot[2 * n_ + nc_] = ext;
+  xdot[external_work_index()] = ext;
   T damp = T(0.0);
   for (std::size_t j = 0; j < shaft_ref_.size(); ++j) {
     const MemberRef r = shaft_ref_[j];
     const T dw = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
     damp += config_.shafts[j].d * dw * dw;
   }
-  xdot[2 * n_ + nc_ + 1] = damp;
+  xdot[damping_loss_index()] = damp;
   for (int j = 0; j < num_components(); ++j) xdot[component_index(j)] = power[j];
 }
 
@@ -179,6 +245,7 @@ template void DrivelineModel::Eval<AD>(double, const AD*, AD*) const;
 
 void DrivelineModel::StateScales(double* scale) const {
   for (int i = 0; i < size(); ++i) scale[i] = 1.0;
+  for (const auto& a : act_) a->StateScales(scale);
 }
 
 std::vector<double> DrivelineModel::ClutchTorques(double t, const double* x) const {
@@ -203,11 +270,13 @@ void DrivelineModel::Roots(double t, const double* x, double* g) {
     }
     const int md = mode_[k];
     g[4 * k + 0] = (md == kForward || md == kBackward) ? Slip(k, x) : 1.0;
-    const double cap = Capacity(k, t);
+    const double cap = Capacity(k, t, x);
     g[4 * k + 1] = md == kStuck ? cap - T[k] : 1.0;
     g[4 * k + 2] = md == kStuck ? cap + T[k] : 1.0;
-    g[4 * k + 3] = Fn(k, t);
+    g[4 * k + 3] = Fn(k, t, x);
   }
+  for (std::size_t a = 0; a < act_.size(); ++a)
+    act_[a]->Roots(x, Command(static_cast<int>(a), t, x), g + act_root_[a]);
 }
 
 bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
@@ -219,12 +288,23 @@ bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
   for (int i = 0; i < n_; ++i) wmax = std::max(wmax, std::abs(x[n_ + i]));
   const double zero_tol = 1e-10 * wmax;
   std::vector<bool> candidate(nc_, false), forced(nc_, false);
+  // An actuator's F_n is a state function that may sit at exactly 0 at its own event (a
+  // piston landing on the pack: F_n = k_pack (s − s_fill) from 0). Whether the clutch is
+  // engaged is read a moment ahead, x + kJustAfter ẋ: so a piston that has just touched
+  // engages, and one that has just lifted off is free.
+  std::vector<double> x_ahead;
+  if (!act_.empty()) {
+    x_ahead.assign(x, x + size());
+    std::vector<double> xdot(size());
+    Eval<double>(t, x, xdot.data());
+    for (int i = 0; i < size(); ++i) x_ahead[i] += kJustAfter * xdot[i];
+  }
   for (int k = 0; k < nc_; ++k) {
     if (locked_[k]) {
       candidate[k] = true;
       continue;
     }
-    if (!(Fn(k, te) > 0.0)) {
+    if (!(Fn(k, te, act_of_[k] >= 0 ? x_ahead.data() : x) > 0.0)) {
       mode_[k] = kFree;
       continue;
     }
@@ -263,7 +343,7 @@ bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
     double worst_ratio = 1.0 + kCapTol;
     for (int k = 0; k < nc_; ++k) {
       if (mode_[k] != kStuck || locked_[k]) continue;
-      const double cap = Capacity(k, te);
+      const double cap = Capacity(k, te, xp.data());
       const double ratio = forced[k] ? std::numeric_limits<double>::infinity()
                                      : std::abs(T[k]) / std::max(cap, 1e-300);
       if (ratio > worst_ratio && std::abs(T[k]) > 0.0) {
@@ -296,7 +376,12 @@ bool DrivelineModel::OnRoots(double t, double* x, const int* dirs) {
     slip_zero[k] = dirs[4 * k] != 0;
     brk[k] = dirs[4 * k + 1] != 0 || dirs[4 * k + 2] != 0;
   }
-  return Resolve(t, x, x, slip_zero, brk);
+  // The actuators' own switches first (their F_n may change mode), then the clutches'.
+  bool changed = false;
+  for (std::size_t a = 0; a < act_.size(); ++a)
+    changed |= act_[a]->OnRoots(t, x, Command(static_cast<int>(a), t, x),
+                                dirs + act_root_[a], &events_);
+  return Resolve(t, x, x, slip_zero, brk) || changed;
 }
 
 void DrivelineModel::OnBreakpoint(double t, const double* x) {
@@ -309,6 +394,7 @@ std::vector<double> DrivelineModel::InitialState() {
     x[kPhi + i] = config_.members[i].phi0;
     x[n_ + i] = config_.members[i].w0;
   }
+  for (const auto& a : act_) a->InitialState(x.data());
   mode_.assign(nc_, kFree);
   events_.clear();
   lock_loss_ = 0.0;
@@ -330,6 +416,7 @@ std::vector<double> DrivelineModel::Breakpoints() const {
   for (const DrivelineEngine& e : config_.engines)
     if (e.throttle.time.size() > 1)
       for (double t : e.throttle.breakpoints()) bp.push_back(t);
+  for (const auto& a : act_) a->AppendBreakpoints(&bp);
   std::sort(bp.begin(), bp.end());
   bp.erase(std::unique(bp.begin(), bp.end()), bp.end());
   return bp;
@@ -354,6 +441,14 @@ std::vector<std::string> DrivelineModel::SignalNames() const {
     names.push_back(v.name + "_road_load_Nm");
     names.push_back(v.name + "_speed_kmh");
   }
+  // The actuators' own columns (their names come with the values, SignalRow).
+  const std::vector<double> x(x0_.empty() ? std::vector<double>(size(), 0.0) : x0_);
+  std::vector<double> values;
+  SignalRow<double> row(&values, &names);
+  for (int k = 0; k < nc_; ++k)
+    if (act_of_[k] >= 0)
+      act_[act_of_[k]]->AddSignals(&row, x.data(), {0.0, 0.0, 0.0, 0.0, false,
+                                                    friction_work_index(k)});
   return names;
 }
 
@@ -366,7 +461,7 @@ std::vector<double> DrivelineModel::Signals(double t, const double* x) const {
     row.push_back(mode_[k]);
     row.push_back(Slip(k, x));
     row.push_back(T[k]);
-    row.push_back(std::max(0.0, Fn(k, t)));
+    row.push_back(std::max(0.0, Fn(k, t, x)));
   }
   const double* w = x + n_;
   for (int j = 0; j < ne_; ++j) {
@@ -387,6 +482,14 @@ std::vector<double> DrivelineModel::Signals(double t, const double* x) const {
     row.push_back(ShaftTorque(p, x[r.a] - x[r.b], w[r.a] - w[r.b]));  // eq A.31
     row.push_back(RoadLoadTorque(p, w[vehicle_member_[j]]));
     row.push_back(VehicleSpeed_kmh(p, w[vehicle_member_[j]]));
+  }
+  SignalRow<double> act_row(&row);
+  for (int k = 0; k < nc_; ++k) {
+    const int a = act_of_[k];
+    if (a < 0) continue;
+    const ActuatorPoint<double> pt{Command(a, t, x), Slip(k, x), Fn(k, t, x), T[k],
+                                   mode_[k] == kStuck, friction_work_index(k)};
+    act_[a]->AddSignals(&act_row, x, pt);
   }
   return row;
 }
@@ -455,6 +558,17 @@ std::vector<Metric> DrivelineModel::FinalMetrics(const double* x) const {
   m.push_back({"driveline.energy_balance_residual_J",
                work - d_ke - d_pe - friction - damp - lock_loss_ - converter_loss});
   m.push_back({"driveline.events", static_cast<double>(events_.size())});
+  // The actuators' metrics, but for those the driveline already wrote (the friction work).
+  for (int k = 0; k < nc_; ++k) {
+    if (act_of_[k] < 0) continue;
+    std::vector<Metric> am;
+    act_[act_of_[k]]->AppendFinalMetrics(x, friction_work_index(k), &am);
+    for (const Metric& a : am) {
+      bool dup = false;
+      for (const Metric& e : m) dup = dup || e.key == a.key;
+      if (!dup) m.push_back(a);
+    }
+  }
   return m;
 }
 

@@ -28,12 +28,14 @@
 // shafts are folded into the model's copy of the config (WithComponentElements).
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/driveline/driveline_kinematics.h"
 #include "core/driveline/driveline_spec.h"
 #include "core/sim/autodiff_system.h"
+#include "core/sim/clutch_actuator.h"
 #include "core/sim/model.h"
 #include "core/sim/model_event.h"
 #include "core/sim/sim_result.h"
@@ -50,13 +52,13 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   DrivelineModel(const DrivelineModel&) = delete;  // the kinematics cache is per model
   DrivelineModel& operator=(const DrivelineModel&) = delete;
 
-  int size() const override { return 2 * n_ + nc_ + 2 + num_components(); }
-  int num_quadratures() const override { return nc_ + 2 + num_components(); }
+  int size() const override { return q0() + nc_ + 2 + num_components() + nes_; }
+  int num_quadratures() const override { return nc_ + 2 + num_components() + nes_; }
   template <typename T>
   void Eval(double t, const T* x, T* xdot) const;
 
   void StateScales(double* scale) const override;
-  int num_roots() const override { return 4 * nc_; }
+  int num_roots() const override { return 4 * nc_ + nar_; }
   void Roots(double t, const double* x, double* g) override;
   bool OnRoots(double t, double* x, const int* dirs) override;
   // At a breakpoint the state may not change (OdeSystem): modes are resolved without the
@@ -89,13 +91,17 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
 
   static constexpr int kPhi = 0;
   int omega_index() const { return n_; }
-  int friction_work_index(int k) const { return 2 * n_ + k; }
-  int external_work_index() const { return 2 * n_ + nc_; }
-  int damping_loss_index() const { return 2 * n_ + nc_ + 1; }
+  // The actuators' states follow the members' (their dynamic states, then their controller
+  // states); then the quadratures, the actuators' energy integrals last.
+  int actuator_state_index() const { return 2 * n_; }
+  int q0() const { return 2 * n_ + nas_ + ncs_; }
+  int friction_work_index(int k) const { return q0() + k; }
+  int external_work_index() const { return q0() + nc_; }
+  int damping_loss_index() const { return q0() + nc_ + 1; }
   // One quadrature per source/load component (driveline_sources.h), in the order engines,
   // converters, vehicles: the engine's work ∫T_e ω dt, the converter's loss
   // ∫(T_p ω_p − T_t ω_t) dt, the road load's work ∫−T_L ω_v dt.
-  int component_index(int j) const { return 2 * n_ + nc_ + 2 + j; }
+  int component_index(int j) const { return q0() + nc_ + 2 + j; }
   int num_components() const { return ne_ + ncv_ + nv_; }
 
  private:
@@ -106,11 +112,20 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   const DrivelineKinematics& KinFor(std::uint64_t mask) const;
   std::uint64_t StuckMask() const;
   // τ of every member (n) in the current modes; T of every clutch (nc; 0 when stuck or free).
-  // Powers of the components (component_index order) when `power` is not null.
+  // Powers of the components (component_index order) when `power` is not null; the
+  // actuators' state derivatives into xdot when it is not null.
   template <typename T>
-  void Torques(double t, const T* x, T* tau, T* clutch_T, T* power = nullptr) const;
-  double Fn(int k, double t) const { return config_.clutches[k].fn(t); }
-  double Capacity(int k, double t) const;
+  void Torques(double t, const T* x, T* tau, T* clutch_T, T* power = nullptr,
+               T* xdot = nullptr) const;
+  // Every actuator's F_n at (t, x) (writing its state derivatives into xdot, size()).
+  template <typename T>
+  void ActuatorForces(double t, const T* x, T* F_n, T* xdot) const;
+  template <typename T>
+  ActuatorCommandContext<T> Context(double t, const T* x) const;
+  double Command(int a, double t, const double* x) const;
+  // F_n of clutch k: its signal, or its actuator's force at x.
+  double Fn(int k, double t, const double* x) const;
+  double Capacity(int k, double t, const double* x) const;
   double Slip(int k, const double* x) const;
   // Mode resolution at an event (see the header comment); projects the speeds when
   // x_out is not null. Returns true if x_out was changed.
@@ -123,6 +138,11 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   std::vector<int> engine_member_, vehicle_member_;
   std::vector<int> torque_member_;
   std::vector<bool> locked_;  // per clutch: DrivelineConfig::locked
+  // The clutches' actuators (core/sim/clutch_actuator.h), config order; per clutch its index
+  // or −1; each actuator's first root.
+  std::vector<std::unique_ptr<ClutchActuator>> act_;
+  std::vector<int> act_of_, act_root_;
+  int nas_ = 0, ncs_ = 0, nes_ = 0, nar_ = 0;
   std::vector<int> mode_;
   mutable std::map<std::uint64_t, DrivelineKinematics> kin_;
   std::vector<ModelEvent> events_;

@@ -191,6 +191,42 @@ void DrivelineConfig::Validate(const std::string& where) const {
                        "' is locked (never slips); allowed: no fn for a locked clutch");
   }
 
+  std::set<std::string> actuated;
+  for (std::size_t i = 0; i < hydraulic_actuators.size(); ++i) {
+    const HydraulicActuatorSlot& h = hydraulic_actuators[i];
+    const std::string key = Indexed(where, "hydraulic_actuators", i, "clutch");
+    std::size_t k = 0;
+    while (k < clutches.size() && clutches[k].name != h.clutch) ++k;
+    if (k == clutches.size())
+      throw InputError(key + ": unknown clutch '" + h.clutch + "'; allowed: a clutch name");
+    if (!actuated.insert(h.clutch).second)
+      throw InputError(key + ": clutch '" + h.clutch + "' has a second actuator; allowed: one "
+                                                       "actuator per clutch");
+    if (locked_names.count(h.clutch))
+      throw InputError(key + ": clutch '" + h.clutch + "' is locked; allowed: a clutch that "
+                                                       "may slip");
+    const DrivelineClutch d;
+    const DrivelineClutch& c = clutches[k];
+    const std::string set_by = "' takes it from " +
+                               FieldWhere(where, "hydraulic_actuators[" + std::to_string(i) +
+                                                     "].hardware") +
+                               "; allowed: leave it out";
+    if (c.fn.kind != d.fn.kind || c.fn.table.time != d.fn.table.time ||
+        c.fn.table.value != d.fn.table.value)
+      throw InputError(Indexed(where, "clutches", k, "fn") + ": clutch '" + c.name + set_by);
+    const FrictionLawSpec f;
+    if (c.cgeo != d.cgeo || c.friction.law != f.law || c.friction.mu != f.mu ||
+        c.friction.peak != f.peak)
+      throw InputError(Indexed(where, "clutches", k, "friction") + " / cgeo_m: clutch '" +
+                       c.name + set_by);
+    h.hardware.Validate(FieldWhere(where, "hydraulic_actuators[" + std::to_string(i) +
+                                              "].hardware"));
+    if (h.hardware.clutch.smooth())
+      throw InputError(FieldWhere(where, "hydraulic_actuators[" + std::to_string(i) +
+                                             "].hardware.clutch.friction_law") +
+                       ": smooth; allowed: stick_slip (a driveline has stick states)");
+  }
+
   // Every motion the gears and the locked clutches leave must have inertia (the components'
   // included): then every stuck subset has too.
   const DrivelineConfig full = WithComponentElements();
@@ -243,8 +279,27 @@ bool DrivelineConfig::IsLocked(int k) const {
   return false;
 }
 
+int DrivelineConfig::ActuatorOf(int k) const {
+  for (std::size_t i = 0; i < hydraulic_actuators.size(); ++i)
+    if (hydraulic_actuators[i].clutch == clutches[k].name) return static_cast<int>(i);
+  return -1;
+}
+
 DrivelineConfig DrivelineConfig::WithComponentElements() const {
   DrivelineConfig c = *this;
+  // A piston's clutch data is its clutch's friction: the slip law of MODEL.md §3 (the
+  // powertrain's stick_slip), T = μ N R_cp F_n (eq 20).
+  for (std::size_t k = 0; k < c.clutches.size(); ++k) {
+    const int i = ActuatorOf(static_cast<int>(k));
+    if (i < 0) continue;
+    const ClutchParams& p = hydraulic_actuators[i].hardware.clutch;
+    FrictionLawSpec& f = c.clutches[k].friction;
+    f.law = "hybrid";
+    f.mu_s = p.mu_s;
+    f.mu_k = p.mu_k;
+    f.varsigma = p.varsigma;
+    c.clutches[k].cgeo = p.N * p.R_cp;
+  }
   auto add_J = [&](const std::string& name, double J) {
     for (DrivelineMember& m : c.members)
       if (m.name == name) m.J += J;

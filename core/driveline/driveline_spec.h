@@ -19,6 +19,7 @@
 #include "core/common/profile.h"
 #include "core/driveline/driveline_sources.h"
 #include "core/powertrain/gearbox.h"
+#include "core/sim/actuator_slots.h"
 
 namespace wedgeshift {
 
@@ -312,6 +313,11 @@ struct DrivelineConfig {
   // always stuck, their reactions reported, never a break-away; their fn and friction are
   // not read (fn must be left out).
   std::vector<std::string> locked;
+  // Hydraulic pistons pressing clutches (the powertrain's slot format, core/sim/actuator_slots.h):
+  // the piston's F_n (core/actuator/hydraulic.h) replaces the clutch's fn, and its clutch data
+  // (hardware.clutch: μ_s, μ_k, ς, N, R_cp) is the clutch's friction (law hybrid,
+  // cgeo = N R_cp), so the clutch's own fn, friction and cgeo_m are left out.
+  std::vector<HydraulicActuatorSlot> hydraulic_actuators;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -331,8 +337,13 @@ struct DrivelineConfig {
                                           "output shaft and road load (A.29-A.31)", false});
     a->Visit(TextList{"locked", &locked,
                       "clutches held rigidly (always stuck, never break away; no fn)", false});
+    a->Visit(NestedList<HydraulicActuatorSlot>{"hydraulic_actuators", &hydraulic_actuators,
+                                               "hydraulic pistons giving a clutch's F_n "
+                                               "(the powertrain's slots)", false});
   }
   bool IsLocked(int k) const;
+  // Index of the hydraulic actuator on clutch k, −1 if none.
+  int ActuatorOf(int k) const;
   // Names unique and not 'ground'; every referenced member exists; gear ratios not 0; table
   // laws well formed; the components' references and data valid; the free system (no clutch stuck)
   // has a positive definite reduced inertia (every motion the gears leave has inertia); the
