@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "calib/yaml_util.h"
+#include "io/input_file.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 
@@ -17,9 +18,11 @@ std::string ExistingFile(const YAML::Node& n, const std::string& key, const std:
                          const std::string& problem_file) {
   const std::string name = ReadText(n, key, where);
   const std::string path = RelativeTo(problem_file, name);
-  std::error_code ec;  // the non-throwing query: a name the OS refuses is "no such file" too
-  if (!std::filesystem::exists(path, ec))
-    throw InputError(KeyWhere(where, key) + ": no such file '" + path + "' (names are relative "
+  // stat() through InputFileProblem: the reason (no such file, a directory, a name the OS
+  // refuses) rather than a bare "no such file"; the reader checks its own size limit after.
+  if (const std::string why = InputFileProblem(path, "an input file", kMaxLogFileBytes);
+      !why.empty())
+    throw InputError(KeyWhere(where, key) + ": " + why + ": '" + path + "' (names are relative "
                      "to " + problem_file + ")");
   return path;
 }

@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "io/input_file.h"
 #include "io/overrides.h"
 #include "io/scenario_file.h"
 #include "calib/resample.h"
@@ -57,8 +58,9 @@ SynthLogSummary WriteSynthLogs(const std::string& spec_file, const std::string& 
   CheckKeys(doc, f, {"scenario", "truth", "seed", "sample_rate_Hz", "jitter_s", "spike_fraction",
                      "spike_size", "spike_sign", "separator", "mapping", "time", "columns", "logs"});
   const std::string scenario = RelativeTo(f, ReadText(doc, "scenario", f));
-  if (std::error_code ec; !std::filesystem::exists(scenario, ec))
-    throw InputError(f + ": scenario: no such file '" + scenario + "'");
+  if (const std::string why = InputFileProblem(scenario, "a scenario file", kMaxConfigFileBytes);
+      !why.empty())
+    throw InputError(f + ": scenario: " + why + ": '" + scenario + "'");
   const int seed = ReadIntOr(doc, "seed", f, 0, 2000000000, 1);
   const double rate = ReadNumberOr(doc, "sample_rate_Hz", f, 1.0, 1e5, 1000.0);
   const double jitter = ReadNumberOr(doc, "jitter_s", f, 0.0, 1.0, 0.0);

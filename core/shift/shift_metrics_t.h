@@ -86,6 +86,7 @@ struct MetricT {
 // and a repeat is the same instant, not a neighbouring sample, when asking whether a peak
 // stands out from its neighbours.
 inline std::array<std::size_t, 2> Neighbours(const std::vector<double>& t, std::size_t at) {
+  if (at >= t.size()) return {t.size(), t.size()};
   std::size_t lo = at, hi = at;
   while (lo > 0 && t[lo - 1] == t[at]) --lo;
   while (hi + 1 < t.size() && t[hi + 1] == t[at]) ++hi;
@@ -458,9 +459,16 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
       // The worst tie-up is where one torque rises through the other (a kink of the smaller
       // of the two): between two rows where the smaller one changes clutch, it is at the
       // crossing of the two lines, above both rows (issue 20 §4: not snapped to the grid).
-      for (std::size_t j : Neighbours(t, i_tie)) {
-        if (j >= t.size() || t[j] < t_cmd || t[j] > t1) continue;
-        const std::size_t a = std::min(i_tie, j), b = std::max(i_tie, j);
+      // The segments run from the rows either side of the instant to its first row (the
+      // state before a switch) and from its last row (the state after it): never across the
+      // jump of an event, which is no crossing.
+      std::size_t lo = i_tie, hi = i_tie;
+      while (lo > 0 && t[lo - 1] == t[i_tie]) --lo;
+      while (hi + 1 < t.size() && t[hi + 1] == t[i_tie]) ++hi;
+      const std::array<std::array<std::size_t, 2>, 2> segments = {
+          {{lo == 0 ? t.size() : lo - 1, lo}, {hi, hi + 1}}};
+      for (const auto& [a, b] : segments) {
+        if (a >= t.size() || b >= t.size() || t[a] < t_cmd || t[b] > t1) continue;
         if (!(t[b] > t[a])) continue;
         const T da = T(abs(Ton[a]) - abs(Toff[a])), db = T(abs(Ton[b]) - abs(Toff[b]));
         if (!((ValueOf(da) < 0) != (ValueOf(db) < 0))) continue;

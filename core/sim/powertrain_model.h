@@ -188,7 +188,6 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
   std::vector<std::vector<double>> start_grad_;  // per phase start (phases + 1 entries)
   // Scratch of Roots() (called every step): no allocation per call. Per instance, so models
   // on different threads share nothing.
-  Aux scratch_aux_;
   std::vector<double> scratch_xdot_;
   // The lean right-hand side (issue 24). What the last plain evaluation (Eval<double>, or the
   // one Roots() ran) found at (t, x): CVODE evaluates its root functions at t_n with the very
@@ -196,7 +195,9 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
   // F_n and every actuator's command are taken from there instead of running the model again.
   // Keyed on t and the bits of the non-quadrature states (the RHS reads no quadrature);
   // dropped at every mode switch (OnRootsT, OnRestart, InitialState), the only changes of
-  // what EvalImpl computes at a given (t, x, p) within a run. Per instance, as the scratch.
+  // what EvalImpl computes at a given (t, x, p) within a run. Per instance, as the scratch:
+  // the const evaluations write it, so one model instance serves one thread at a time (as
+  // every caller does: each run builds its own model).
   struct EvalMemo {
     bool valid = false;
     double t = 0.0;
