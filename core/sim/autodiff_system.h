@@ -39,10 +39,14 @@ class AutoDiffOdeSystem : public Base {
     }
     // More unknowns than the derivative vector holds: forward mode in chunks of kMaxStates
     // columns, the other states held constant (the same exact Jacobian, ⌈m/kMaxStates⌉ passes).
+    // A constant carries a zero derivative vector of the chunk's length, not an empty one:
+    // Eigen's AutoDiff sums of scaled operands (a·x + b·y) do not make an empty vector
+    // coherent with a full one (a size mismatch, caught by the ASan build's Eigen asserts).
     for (int c0 = 0; c0 < m; c0 += kMaxStates) {
       const int nc = std::min(kMaxStates, m - c0);
       for (int i = 0; i < n; ++i)
-        ad_x_[i] = (i >= c0 && i < c0 + nc) ? AD(x[i], nc, i - c0) : AD(x[i]);
+        ad_x_[i] = (i >= c0 && i < c0 + nc) ? AD(x[i], nc, i - c0)
+                                             : AD(x[i], DerivVector::Zero(nc));
       self().template Eval<AD>(t, ad_x_.data(), ad_f_.data());
       for (int i = 0; i < m; ++i) {
         const auto& d = ad_f_[i].derivatives();
