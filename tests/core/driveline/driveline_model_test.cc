@@ -11,6 +11,7 @@
 
 #include "core/sim/simulate.h"
 #include "tests/core/test_support/expect_input_error.h"
+#include "tests/core/test_support/driveline_scenario.h"
 
 namespace wedgeshift {
 namespace {
@@ -31,15 +32,7 @@ DrivelineClutch Clutch(const std::string& name, const std::string& a, const std:
 }
 
 Scenario DrivelineScenario(const DrivelineConfig& d, double t_end) {
-  Scenario sc;
-  sc.name = "test";
-  sc.kind = "driveline";
-  sc.t_end = t_end;
-  sc.sample_rate = 1000.0;
-  sc.solver.rtol = 1e-9;
-  sc.solver.atol = 1e-11;
-  sc.driveline = d;
-  return sc;
+  return test_support::DrivelineScenario(d, t_end, 1000.0, 1e-9, 1e-11);
 }
 
 double At(const SimResult& r, const std::string& col, double t) {

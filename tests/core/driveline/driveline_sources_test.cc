@@ -11,6 +11,7 @@
 
 #include "core/sim/simulate.h"
 #include "tests/core/test_support/expect_input_error.h"
+#include "tests/core/test_support/driveline_scenario.h"
 
 namespace wedgeshift {
 namespace {
@@ -18,15 +19,7 @@ namespace {
 using test_support::ExpectInputError;
 
 Scenario DrivelineScenario(const DrivelineConfig& d, double t_end) {
-  Scenario sc;
-  sc.name = "test";
-  sc.kind = "driveline";
-  sc.t_end = t_end;
-  sc.sample_rate = 100.0;
-  sc.solver.rtol = 1e-10;
-  sc.solver.atol = 1e-12;
-  sc.driveline = d;
-  return sc;
+  return test_support::DrivelineScenario(d, t_end, 100.0);
 }
 
 double Last(const SimResult& r, const std::string& col) {

@@ -8,6 +8,7 @@
 #include "core/driveline/driveline_model.h"
 #include "core/sim/simulate.h"
 #include "tests/core/test_support/rk4.h"
+#include "tests/core/test_support/driveline_scenario.h"
 
 namespace wedgeshift {
 namespace {
@@ -57,15 +58,8 @@ TEST(FrictionLaw, HybridBreakAwayIsTorqueContinuous) {
   TorqueSignal ramp;
   ramp.table = Profile{{0.0, 2.0}, {0.0, 40.0}};
   d.torques = {{"J", ramp}};
-  Scenario sc;
-  sc.name = "hybrid";
-  sc.kind = "driveline";
-  sc.t_end = 1.0;
-  sc.sample_rate = 1000.0;
-  sc.solver.rtol = 1e-10;
-  sc.solver.atol = 1e-12;
-  sc.driveline = d;
-  const SimulateOutcome out = Simulate(sc);
+  const SimulateOutcome out =
+      Simulate(test_support::DrivelineScenario(d, 1.0, 1000.0, 1e-10, 1e-12, "hybrid"));
   ASSERT_TRUE(out.ok()) << out.error;
   ASSERT_EQ(out.result.events.size(), 1u);
   EXPECT_NEAR(out.result.events[0].time_s, 0.5, 1e-9);

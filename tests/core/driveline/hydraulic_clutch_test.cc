@@ -16,6 +16,7 @@
 #include "core/common/field.h"
 #include "core/sim/simulate.h"
 #include "tests/core/test_support/expect_input_error.h"
+#include "tests/core/test_support/driveline_scenario.h"
 
 namespace wedgeshift {
 namespace {
@@ -60,15 +61,8 @@ TEST(HydraulicClutch, BrakeSlowsTheDiscAsTheClosedForm) {
   ASSERT_GT(t_stop, 0.1);
   ASSERT_LT(t_stop, 0.5);
 
-  Scenario sc;
-  sc.name = "hydraulic_brake";
-  sc.kind = "driveline";
-  sc.t_end = 0.6;
-  sc.sample_rate = 100.0;
-  sc.solver.rtol = 1e-10;
-  sc.solver.atol = 1e-12;
-  sc.driveline = d;
-  const SimulateOutcome out = Simulate(sc);
+  const SimulateOutcome out = Simulate(
+      test_support::DrivelineScenario(d, 0.6, 100.0, 1e-10, 1e-12, "hydraulic_brake"));
   ASSERT_TRUE(out.ok()) << out.error;
   const SimResult& r = out.result;
   const int w = r.trajectory.Column("disc_w_rad_s");

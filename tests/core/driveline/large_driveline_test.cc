@@ -8,6 +8,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include "tests/core/test_support/driveline_scenario.h"
 
 #include "core/common/autodiff.h"
 #include "core/sim/simulate.h"
@@ -77,14 +78,7 @@ TEST(LargeDriveline, ChunkedJacobianMatchesFiniteDifferences) {
 // ∫₀ᵗ 3 sin(4π s) ds = 3 (1 − cos 4πt) / (4π); and the energy balance closes.
 TEST(LargeDriveline, ThirtyMembersKeepMomentumAndEnergy) {
   const int n = 30;
-  Scenario sc;
-  sc.name = "chain";
-  sc.kind = "driveline";
-  sc.t_end = 0.3;
-  sc.sample_rate = 100.0;
-  sc.solver.rtol = 1e-9;
-  sc.solver.atol = 1e-11;
-  sc.driveline = Chain(n);
+  const Scenario sc = test_support::DrivelineScenario(Chain(n), 0.3, 100.0, 1e-9, 1e-11, "chain");
   const SimulateOutcome out = Simulate(sc);
   ASSERT_TRUE(out.ok()) << out.error;
   const SimResult& r = out.result;

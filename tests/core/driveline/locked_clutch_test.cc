@@ -8,6 +8,7 @@
 
 #include "core/sim/simulate.h"
 #include "tests/core/test_support/expect_input_error.h"
+#include "tests/core/test_support/driveline_scenario.h"
 
 namespace wedgeshift {
 namespace {
@@ -31,15 +32,8 @@ TEST(LockedClutch, HoldsAPlanetarySetsRingAtAnyLoad) {
   TorqueSignal ramp;
   ramp.table = Profile{{0.0, 1.0}, {0.0, 4e5}};
   d.torques = {{"sun", ramp}};
-  Scenario sc;
-  sc.name = "locked";
-  sc.kind = "driveline";
-  sc.t_end = 1.0;
-  sc.sample_rate = 10.0;
-  sc.solver.rtol = 1e-10;
-  sc.solver.atol = 1e-12;
-  sc.driveline = d;
-  const SimulateOutcome out = Simulate(sc);
+  const SimulateOutcome out =
+      Simulate(test_support::DrivelineScenario(d, 1.0, 10.0, 1e-10, 1e-12, "locked"));
   ASSERT_TRUE(out.ok()) << out.error;
   EXPECT_TRUE(out.result.events.empty());
   const SimResult& r = out.result;
