@@ -53,7 +53,9 @@ class ShiftWindow {
 // time. std::min / std::max as before: a NaN sample leaves the extremes as they were.
 class SignalExtremes {
  public:
-  void Add(const std::vector<double>& r) {
+  // `is_final`: the row may be the final one (false for a row at an event, EventRowTap: in
+  // the extremes, while the last output row stays the final).
+  void Add(const std::vector<double>& r, bool is_final = true) {
     if (lo_.empty()) {
       lo_.assign(r.size(), std::numeric_limits<double>::infinity());
       hi_.assign(r.size(), -std::numeric_limits<double>::infinity());
@@ -62,14 +64,7 @@ class SignalExtremes {
       lo_[c] = std::min(lo_[c], r[c]);
       hi_[c] = std::max(hi_[c], r[c]);
     }
-    last_ = r;
-  }
-  // A row at an event (EventRowTap): in the extremes, not the final value (the last output
-  // row is the final).
-  void AddEventRow(const std::vector<double>& r) {
-    const std::vector<double> last = last_;
-    Add(r);
-    if (!last.empty()) last_ = last;
+    if (is_final || last_.empty()) last_ = r;
   }
   void Metrics(const std::vector<std::string>& columns, std::vector<Metric>* m) const {
     if (lo_.empty()) return;
@@ -178,7 +173,7 @@ SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt
   try {
     if (opt.sink) opt.sink->Begin(columns);
     EventRowTap ode(model, [&](double t, const std::vector<double>& row, bool before_switch) {
-      extremes.AddEventRow(row);
+      extremes.Add(row, /*is_final=*/false);
       // The state before the switch that opens the window (the shift command) is the state
       // before the shift: not a row of the window.
       if (!(before_switch && t <= span.t_begin)) shift_rows.Add(row);
