@@ -224,5 +224,53 @@ TEST(SensitivityAnalytic, ClutchLockJumpTermIsNotNegligible) {
   EXPECT_GT(std::abs((f1 - fp) * (-p.w10 / (a * a)) * p.F * (1 / p.J1 + 1 / p.J2)), 1.0);
 }
 
+// ---- A step input at a knot time that is a parameter: ẋ = u(t), u = a before τ and b after
+// (a command that steps at a breakpoint), x(0) = 0. x(T) = a τ + b (T − τ), so
+// ∂x/∂a = τ, ∂x/∂b = T − τ, ∂x/∂τ = a − b. The RHS does not read τ: the whole ∂x/∂τ is the
+// breakpoint's jump term (f⁻ − f⁺) dτ/dp, which must use the knot's derivative for ITS
+// parameter (issue 21 §6: dτ/dp_k taken for parameter 0 went unnoticed). τ is the last of
+// three parameters, so a derivative read for any other index is 0 and the test fails.
+struct StepParams {
+  double a = 2.0, b = -3.0, tau = 0.4;
+};
+
+class StepAtKnot : public AutoDiffOdeSystem<StepAtKnot, SensitivitySystem> {
+ public:
+  explicit StepAtKnot(const StepParams& p) : p_(p) {}
+  int size() const override { return 1; }
+  template <typename T>
+  void Eval(double, const T* x, T* xdot) const {
+    xdot[0] = (after_ ? Par<T>(p_.b) : Par<T>(p_.a)) + 0.0 * x[0];
+  }
+  void StateScales(double* s) const override { s[0] = 1.0; }
+  int num_roots() const override { return 0; }
+  void Roots(double, const double*, double*) override {}
+  bool OnRoots(double, double*, const int*) override { return false; }
+  void OnBreakpoint(double, const double*) override { after_ = true; }
+  void RhsAD(double t, const SensAD* x, SensAD* xdot) override { Eval<SensAD>(t, x, xdot); }
+  void RootsAD(double, const SensAD*, SensAD*) override {}
+  void OnRootsAD(double, SensAD*, const int*) override {}
+  std::vector<SensAD> BreakpointsAD() const override { return {Par<SensAD>(p_.tau)}; }
+  std::vector<SensAD> InitialStateAD() const override { return {SensAD(0.0)}; }
+
+ private:
+  const StepParams& p_;
+  bool after_ = false;
+};
+
+TEST(SensitivityAnalytic, StepAtAMovingKnotTimeGivesItsOwnDerivative) {
+  StepParams p;
+  StepAtKnot model(p);
+  std::vector<double> x{0.0}, S;
+  const std::vector<const double*> params{&p.a, &p.b, &p.tau};
+  const double t_f = 1.0;
+  IntegrateSensitivities(model, params, {p.a, p.b, p.tau}, 0.0, t_f, x, S, Tight(), 0.0, nullptr, nullptr);
+  EXPECT_NEAR(x[0], p.a * p.tau + p.b * (t_f - p.tau), 1e-10);
+  ASSERT_EQ(S.size(), 3u);
+  EXPECT_NEAR(S[0], p.tau, 1e-9) << "dx/da";
+  EXPECT_NEAR(S[1], t_f - p.tau, 1e-9) << "dx/db";
+  EXPECT_NEAR(S[2], p.a - p.b, 1e-9) << "dx/dtau: the breakpoint's jump term";
+}
+
 }  // namespace
 }  // namespace wedgeshift
