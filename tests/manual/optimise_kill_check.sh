@@ -3,6 +3,7 @@
 # ctest (it runs for minutes and its kill moments are random). From the repository root:
 #
 #   tests/manual/optimise_kill_check.sh build/app/wedgeshift [KILLS=20] [TEARS=5] [WRITERS=20]
+#   SOLVER=auto tests/manual/optimise_kill_check.sh ...   # the default solver (no --solver flag)
 #
 # 1. KILLS runs killed (SIGKILL) at a random moment (uniform in the first 60 % of the reference
 #    run, mostly inside the evaluations), each then rerun to the end: the rerun's
@@ -20,7 +21,15 @@ kills=${2:-20}
 tears=${3:-5}
 writers=${4:-20}
 work=$(mktemp -d /tmp/wedgeshift_kill_check.XXXXXX)
-args="optimise data/optim/upshift_1_2_slope_a.yaml --solver nlopt:LN_COBYLA --max-evaluations 150 --jobs 2"
+# SOLVER: an NLopt algorithm with a 150-evaluation cap (default nlopt:LN_COBYLA), or `auto`: the
+# problem file's own solver (no `solver:` section: the default global-then-local search, whose
+# stages run on both threads), uncapped.
+solver=${SOLVER:-nlopt:LN_COBYLA}
+if [ "$solver" = auto ]; then
+  args="optimise data/optim/upshift_1_2_slope_a.yaml --jobs 2"
+else
+  args="optimise data/optim/upshift_1_2_slope_a.yaml --solver $solver --max-evaluations 150 --jobs 2"
+fi
 
 same() {  # same DIR: DIR's answer is the reference's
   cmp -s "$work/ref/calibration.yaml" "$1/calibration.yaml" || return 1
