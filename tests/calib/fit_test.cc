@@ -1,6 +1,7 @@
 // The Ceres fit on synthetic logs (calib/fit.h): the truth inside the 95 % intervals, their
 // coverage over noise seeds, robust loss against spikes, an unidentifiable pair named with its
 // partner, a log with a gap, and the problem file's one-line errors.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -315,6 +316,33 @@ TEST(Fit, LogWithAGapAndASensorOffsetFits) {
   for (const FitBlockResult& b : r.blocks)
     if (b.signal == "F_n_N")
       for (double t : b.time) EXPECT_FALSE(t > 0.2005 && t < 0.2495) << t;
+}
+
+// `wedgeshift fit` itself, on two threads (issue 21 §5: the sanitizer stage runs this test, so
+// the tool's Ceres path with its threaded residuals and Jacobians runs under ASan+UBSan too):
+// exit 0, its summary converged on the synthetic log's truth within the 95 % intervals.
+TEST(Fit, ThroughTheToolOnTwoThreadsFindsTheTruth) {
+  const std::string d = Dir("tool");
+  Synth syn;
+  syn.seed = 2;  // the noise of Fit.RecoversTheTruthInsideItsIntervals (seed 1 puts k_wp at 3σ)
+  MakeLog(d, syn);
+  const std::string cmd = std::string(WEDGESHIFT_CLI) + " fit " + MakeProblem(d, Problem{}) +
+                          " --threads 2 --quiet --out " + d + "/out > " + d + "/stdout.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << std::ifstream(d + "/stdout.txt").rdbuf();
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(d + "/out/summary.json"));
+  EXPECT_TRUE(s.at("converged").get<bool>());
+  EXPECT_LT(s.at("cost_final").get<double>(), s.at("cost_initial").get<double>());
+  const std::pair<const char*, double> truth[] = {{"bench.actuator.k_wp_N_per_m", 1.2e6},
+                                                  {"bench.actuator.S_wb0_m", 0.0021}};
+  for (const auto& [name, value] : truth) {
+    const auto p = std::find_if(s.at("parameters").begin(), s.at("parameters").end(),
+                                [&](const nlohmann::json& q) { return q.at("name") == name; });
+    ASSERT_NE(p, s.at("parameters").end()) << name;
+    EXPECT_LE(p->at("ci95")[0].get<double>(), value) << name;
+    EXPECT_GE(p->at("ci95")[1].get<double>(), value) << name;
+  }
+  for (const char* f : {"fitted.yaml", "residuals.csv", "report.html"})
+    EXPECT_TRUE(std::filesystem::exists(d + "/out/" + f)) << f;
 }
 
 TEST(Fit, OutputsOpenAndFittedYamlIsADerivedScenario) {
