@@ -4,12 +4,16 @@
 // and event times that carry dτ/dp, the same code gives each metric's exact gradient. Sample
 // times stay double (the grid does not move); which sample is a peak or inside the window is
 // decided on values, so a metric is differentiable where that choice does not change under a
-// small perturbation: a peak must stand out from its neighbours (`smooth` says whether it does).
+// small perturbation: a peak must stand out from its neighbours or be a plateau whose rows all
+// move as one (`smooth` says whether it is). The rows at an event carry the event's motion in
+// their time column (time_s: dτ/dp, core/sim/gradient.cc), so a time read at an event row (a
+// plateau that starts at a lock or a stick) is differentiable too.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/common/interp.h"
@@ -93,6 +97,56 @@ inline std::array<std::size_t, 2> Neighbours(const std::vector<double>& t, std::
   return {lo == 0 ? t.size() : lo - 1, hi + 1};
 }
 
+// Row i is one of the two rows of an event (the same time as a row next to it).
+inline bool IsEventRow(const std::vector<double>& t, std::size_t i) {
+  return (i > 0 && t[i - 1] == t[i]) || (i + 1 < t.size() && t[i + 1] == t[i]);
+}
+
+// a and b move alike under the parameters: equal derivatives within 1e-6 of the larger (always
+// for a plain scalar: there is nothing to compare).
+template <typename T>
+bool MovesAsOne(const T& a, const T& b) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return true;
+  } else {
+    const auto& da = a.derivatives();
+    const auto& db = b.derivatives();
+    const auto n = std::max(da.size(), db.size());
+    double big = 0.0, diff = 0.0;
+    for (decltype(da.size()) k = 0; k < n; ++k) {
+      const double x = k < da.size() ? da(k) : 0.0, y = k < db.size() ? db(k) : 0.0;
+      big = std::max({big, std::abs(x), std::abs(y)});
+      diff = std::max(diff, std::abs(x - y));
+    }
+    return diff <= 1e-6 * big;
+  }
+}
+
+// Whether an extremum found at row `at` (a(j): the value compared at row j, v or |v|) is
+// differentiable: every row next to it in [t0, t1] whose a is within 1e-7 of a(at) (a plateau:
+// a held block's force, a current at its limit) must move as one with it, so the extremum moves
+// with them whichever row a perturbation picks; a peak that stands out from its neighbours is
+// differentiable. The two rows of an event are one instant (Neighbours), not compared. *first:
+// the plateau's first row (`at` when the peak stands out).
+template <typename T, typename A>
+bool ExtremumIsDifferentiable(const std::vector<double>& t, const std::vector<T>& v,
+                              std::size_t at, double t0, double t1, A a,
+                              std::size_t* first = nullptr) {
+  if (first) *first = at;
+  if (at >= t.size()) return true;
+  const double peak = a(at);
+  const double tol = 1e-7 * std::max(std::abs(peak), 1e-12);
+  const auto flat = [&](std::size_t j) { return t[j] >= t0 && t[j] <= t1 && std::abs(a(j) - peak) <= tol; };
+  bool ok = true;
+  for (std::size_t j = at; j > 0 && flat(j - 1); --j) {
+    if (t[j - 1] != t[at]) ok = ok && MovesAsOne(v[j - 1], v[at]);
+    if (first) *first = j - 1;
+  }
+  for (std::size_t j = at + 1; j < t.size() && flat(j); ++j)
+    if (t[j] != t[at]) ok = ok && MovesAsOne(v[j], v[at]);
+  return ok;
+}
+
 template <typename T>
 T ValueAtT(const std::vector<double>& t, const std::vector<T>& v, const T& time, const T& zero) {
   if (t.empty()) return zero;
@@ -117,10 +171,10 @@ T ValueAtT(const std::vector<double>& t, const std::vector<T>& v, const T& time,
 // Only where the signal is smooth there: the second differences at at−1 and at+1 must agree
 // with the one at `at` within half of it (a kink, e.g. at a lock, has a second difference at
 // `at` only; the parabola would overshoot it).
+// *t_vertex: the vertex's time with its derivatives (set only where the peak was refined).
 template <typename T>
 T RefinedExtremumT(const std::vector<double>& t, const std::vector<T>& v, std::size_t at,
-                   double t0, double t1, double s, double* t_vertex = nullptr) {
-  if (t_vertex) *t_vertex = at < t.size() ? t[at] : 0.0;
+                   double t0, double t1, double s, T* t_vertex = nullptr) {
   if (at < 2 || at + 2 >= t.size() || t[at - 2] < t0 || t[at + 2] > t1) return v[at];
   for (std::size_t k = at - 1; k <= at + 2; ++k) {
     const double h = t[k] - t[k - 1], h0 = t[at] - t[at - 1];
@@ -135,7 +189,7 @@ T RefinedExtremumT(const std::vector<double>& t, const std::vector<T>& v, std::s
   if (std::abs(cm - c0) > 0.5 * std::abs(c0) || std::abs(cp - c0) > 0.5 * std::abs(c0)) return v[at];
   const T delta = 0.5 * (ym - yp) / curv;  // vertex offset in steps
   if (!(std::abs(ValueOf(delta)) <= 1.0)) return v[at];
-  if (t_vertex) *t_vertex = t[at] + ValueOf(delta) * (t[at] - t[at - 1]);
+  if (t_vertex) *t_vertex = T(delta * (t[at] - t[at - 1]) + t[at]);
   const T top = y0 - 0.25 * (ym - yp) * delta;
   return s * top;
 }
@@ -179,16 +233,9 @@ T PeakAbsT(const std::vector<double>& t, const std::vector<T>& v, double t0, dou
       (ValueOf(v[at - 1]) > 0) == (ValueOf(v[at]) > 0) &&
       (ValueOf(v[at + 1]) > 0) == (ValueOf(v[at]) > 0))
     p = Bigger(p, T(abs(RefinedExtremumT(t, v, at, t0, t1, ValueOf(v[at]) >= 0 ? 1.0 : -1.0))));
-  if (smooth) {
-    *smooth = true;
-    if (at < t.size()) {
-      const double peak = ValueOf(p);
-      const double tol = 1e-7 * std::max(std::abs(peak), 1e-12);
-      for (std::size_t j : Neighbours(t, at))
-        if (j < t.size() && t[j] >= t0 && t[j] <= t1 && peak - std::abs(ValueOf(v[j])) <= tol)
-          *smooth = false;
-    }
-  }
+  if (smooth)
+    *smooth = ExtremumIsDifferentiable(t, v, at, t0, t1,
+                                       [&](std::size_t j) { return std::abs(ValueOf(v[j])); });
   return p;
 }
 
@@ -221,11 +268,14 @@ std::vector<T> DerivativeT(const std::vector<double>& t, const std::vector<T>& y
 
 // First time at or after t0 where y reaches `level`: the first row that reaches it, moved back
 // to the crossing of the line through it and the row before (when that row is at or after t0
-// and below the level), so the time does not snap to the output grid (issue 20 §4). A value,
-// not differentiated (callers flag it); −1 if never.
+// and below the level), so the time does not snap to the output grid (issue 20 §4). tT: the
+// rows' times on T (an event row's moves with the event). The crossing moves with the rows'
+// values, the level and their times; a time read at a lone sample does not (*smooth false),
+// at an event row it does. c(−1) if never.
 template <typename T>
-double FirstReachT(const std::vector<double>& t, const std::vector<T>& y, double t0,
-                   const T& level, const T& zero) {
+T FirstReachT(const std::vector<double>& t, const std::vector<T>& tT, const std::vector<T>& y,
+              double t0, const T& level, const T& zero, bool* smooth) {
+  *smooth = true;
   const T y0 = ValueAtT(t, y, T(zero + t0), zero);
   const bool rising = ValueOf(level) >= ValueOf(y0);
   const double L = ValueOf(level);
@@ -235,11 +285,14 @@ double FirstReachT(const std::vector<double>& t, const std::vector<T>& y, double
     if (!(rising ? yi >= L : yi <= L)) continue;
     if (i > 0 && t[i - 1] >= t0 && t[i] > t[i - 1]) {
       const double ya = ValueOf(y[i - 1]);
-      if (rising ? ya < L : ya > L) return t[i - 1] + (L - ya) / (yi - ya) * (t[i] - t[i - 1]);
+      if (rising ? ya < L : ya > L)
+        return T(tT[i - 1] + (level - y[i - 1]) / (y[i] - y[i - 1]) * (tT[i] - tT[i - 1]));
     }
-    return t[i];
+    *smooth = IsEventRow(t, i);
+    return tT[i];
   }
-  return -1.0;
+  *smooth = false;
+  return T(zero - 1.0);
 }
 
 // The columns ShiftMetricsT reads (kept next to it: a caller that builds only these columns,
@@ -322,22 +375,16 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
       T_min = Smaller(T_min, Tv[i]);
       T_max = Bigger(T_max, Tv[i]);
     }
-  const auto stands_out = [&](std::size_t at, bool low) {
-    if (at >= t.size()) return true;
-    const double v = ValueOf(Tv[at]);
-    const double tol = 1e-7 * std::max(std::abs(v), 1e-12);
-    for (std::size_t j : Neighbours(t, at))
-      if (j < t.size() && t[j] >= t_cmd && t[j] <= t1 &&
-          (low ? ValueOf(Tv[j]) - v : v - ValueOf(Tv[j])) <= tol)
-        return false;
-    return true;
+  const auto stands_out = [&](std::size_t at) {
+    return ExtremumIsDifferentiable(t, Tv, at, t_cmd, t1,
+                                    [&](std::size_t j) { return ValueOf(Tv[j]); });
   };
   if (i_min < t.size()) T_min = Smaller(T_min, RefinedExtremumT(t, Tv, i_min, t_cmd, t1, -1.0));
   if (i_max < t.size()) T_max = Bigger(T_max, RefinedExtremumT(t, Tv, i_max, t_cmd, t1, +1.0));
   m.push_back({"shift.output_torque_pre_Nm", T_pre});
-  m.push_back({"shift.output_torque_dip_Nm", Bigger(zero, T(T_pre - T_min)), stands_out(i_min, true)});
+  m.push_back({"shift.output_torque_dip_Nm", Bigger(zero, T(T_pre - T_min)), stands_out(i_min)});
   m.push_back({"shift.output_torque_overshoot_Nm", Bigger(zero, T(T_max - T_pre)),
-               stands_out(i_max, false)});
+               stands_out(i_max)});
 
   // Energies over the window, per clutch.
   T peak_I = zero;
@@ -382,36 +429,49 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
     const double te_end = std::min(phase_end, t1);
     const auto& F = tr.Series(tl.oncoming + "_F_n_N");
     const T F0 = ValueAtT(t, F, teT, zero);
+    // Row times on T (time_s; an event row's moves with its event), for the times below.
+    std::vector<T> tT_own;
+    if (!tr.Has("time_s"))
+      for (double ti : t) tT_own.push_back(c(ti));
+    const std::vector<T>& tT = tr.Has("time_s") ? tr.Series("time_s") : tT_own;
     T Fp = F0;
-    double tp = te;
+    T tp = teT;
+    bool F_smooth = true, tp_smooth = false;
     std::size_t at = t.size();
     for (std::size_t i = 0; i < t.size(); ++i)
       if (t[i] >= te && t[i] <= te_end && ValueOf(F[i]) > ValueOf(Fp)) {
         Fp = F[i];
-        tp = t[i];
         at = i;
       }
-    bool s = true;
     if (at < t.size()) {
-      const double tol = 1e-7 * std::max(std::abs(ValueOf(Fp)), 1e-12);
-      for (std::size_t j : Neighbours(t, at))
-        if (j < t.size() && t[j] >= te && t[j] <= te_end && ValueOf(Fp) - ValueOf(F[j]) <= tol)
-          s = false;
-      // Between samples (RefinedExtremumT): the peak's value and its time, off the grid.
-      double tv = tp;
+      // The peak's value and time: refined between samples (RefinedExtremumT: the vertex,
+      // moving with the samples where the peak stands out); else, on a plateau (a held
+      // block's force), its first row, whose time moves where that is an event row (the
+      // plateau starts at the block's stick) when the plateau moves as one; else the peak
+      // row's (a time that does not move).
+      std::size_t first = at;
+      F_smooth = ExtremumIsDifferentiable(t, F, at, te, te_end,
+                                          [&](std::size_t j) { return ValueOf(F[j]); }, &first);
+      T tv = tT[at];
       const T Fr = RefinedExtremumT(t, F, at, te, te_end, +1.0, &tv);
       if (ValueOf(Fp) < ValueOf(Fr)) {
         Fp = Fr;
         tp = tv;
+        tp_smooth = F_smooth;
+      } else if (F_smooth) {
+        tp = tT[first];
+        tp_smooth = IsEventRow(t, first);
+      } else {
+        tp = tT[at];  // rows within 1e-7 that move apart: the peak's row is not decided
       }
     }
     m.push_back({"shift.end_phase.F_n_start_N", F0});
-    m.push_back({"shift.end_phase.F_n_peak_N", Fp, s});
-    // Times of samples (the peak's, the 90 % crossing's) minus the phase start: they move
-    // only through te (a sample time itself does not move).
-    m.push_back({"shift.end_phase.time_to_peak_s", T(c(tp) - teT), false});
-    const double t90 = FirstReachT(t, F, te, T(F0 + 0.9 * (Fp - F0)), zero);
-    if (t90 >= 0) m.push_back({"shift.end_phase.rise_time_90_s", T(c(t90) - teT), false});
+    m.push_back({"shift.end_phase.F_n_peak_N", Fp, F_smooth});
+    m.push_back({"shift.end_phase.time_to_peak_s", T(tp - teT), tp_smooth});
+    bool t90_smooth = true;
+    const T t90 = FirstReachT(t, tT, F, te, T(F0 + 0.9 * (Fp - F0)), zero, &t90_smooth);
+    if (ValueOf(t90) >= 0)
+      m.push_back({"shift.end_phase.rise_time_90_s", T(t90 - teT), t90_smooth && F_smooth});
   }
 
   // Engine flare: upshift, input speed above its value at the command; downshift, above the
@@ -429,13 +489,8 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
     if (ValueOf(flare) < ValueOf(excess[i])) i_flare = i;
     flare = Bigger(flare, excess[i]);
   }
-  bool flare_smooth = true;
-  if (i_flare < t.size()) {
-    const double v = ValueOf(flare), tol = 1e-7 * std::max(std::abs(v), 1e-12);
-    for (std::size_t j : Neighbours(t, i_flare))
-      if (j < t.size() && t[j] >= t_cmd && t[j] <= t1 && v - ValueOf(excess[j]) <= tol)
-        flare_smooth = false;
-  }
+  const bool flare_smooth = ExtremumIsDifferentiable(
+      t, excess, i_flare, t_cmd, t1, [&](std::size_t j) { return ValueOf(excess[j]); });
   m.push_back({"shift.engine_flare_rpm", flare, flare_smooth});
 
   // Tie-up: both clutches carrying torque at once (the smaller of the two, at its worst).

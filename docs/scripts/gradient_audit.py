@@ -3,18 +3,19 @@
 differences at random points of an optimiser problem's box.
 
     docs/scripts/gradient_audit.py --tool build/app/wedgeshift data/optim/upshift_1_2_slope_a.yaml \
-        [--points 20] [--seed 1] [--csv runs/gradient_audit.csv]
+        [--points 20] [--seed 1] [--fd-steps 1e-4,1e-6] [--csv runs/gradient_audit.csv]
 
 For each of POINTS uniform random points of the problem's variable box (seeded), one
 `wedgeshift gradient` run of the problem's scenario with the point's values `--set`, every
-numeric shift metric of the scenario, every variable, at solver.rtol 1e-10 / atol 1e-12, with
-central differences at relative steps 1e-4 and 1e-6 (`--fd-steps`). Each (metric, variable)
-entry is classed as
-  agree        exact within 1e-4 (relative) of the difference at either step, or both
+numeric shift metric of the scenario, every variable, at solver.rtol 1e-10 / atol 1e-12 (--rtol), with
+central differences at the relative steps of --fd-steps (default 1e-4 and 1e-6; the issue's
+"several steps": e.g. 1e-3,1e-4,1e-5,1e-6). Each (metric, variable) entry is classed as
+  agree        exact within 1e-4 (relative) of the difference at one of the steps, or both
                negligible (|∂m/∂p| × the variable's range below 1e-8 of the metric's scale);
   flagged      the gradient command reports the metric not differentiable there;
-  fd_unstable  the two differences disagree with each other by more than 1e-3 (an event moves
-               across the step, a kink: the difference is not a derivative there);
+  fd_unstable  no two of the differences agree with each other within 1e-3 (an event moves
+               across the step, a kink, or the solver's noise over a small step: the
+               difference is not a derivative there);
   disagree     anything else: a wrong exact gradient, or a metric that should be flagged.
 Prints the counts and every `disagree` entry; writes every entry to --csv. Exit 0.
 """
@@ -46,12 +47,15 @@ def main():
     ap.add_argument("--points", type=int, default=20)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--csv", default="")
+    ap.add_argument("--fd-steps", default="1e-4,1e-6", help="relative steps, comma-separated")
+    ap.add_argument("--rtol", type=float, default=1e-10, help="solver.rtol of every run (atol 1e-2 of it)")
     a = ap.parse_args()
     with open(a.problem) as f:
         prob = yaml.safe_load(f)
     scenario = os.path.join(os.path.dirname(a.problem), prob["scenario"])
     vars_ = [(v["parameter"], float(v["lower"]), float(v["upper"])) for v in prob["variables"]]
-    tight = ["--set", "solver.rtol=1e-10", "--set", "solver.atol=1e-12"]
+    tight = ["--set", f"solver.rtol={a.rtol!r}", "--set", f"solver.atol={a.rtol * 1e-2!r}"]
+    steps = [float(v) for v in a.fd_steps.split(",")]
     rng = random.Random(a.seed)
     counts = {"agree": 0, "flagged": 0, "fd_unstable": 0, "disagree": 0}
     rows, bad, skipped = [], [], 0
@@ -69,7 +73,7 @@ def main():
                 m = json.load(f)
             metrics = [p for p in leaves("shift", m.get("shift", {})) if p not in SKIP]
         cmd = [a.tool, "gradient", scenario, "--wrt", ",".join(n for n, _, _ in vars_),
-               "--metrics", ",".join(metrics), "--fd-steps", "1e-4,1e-6", "--json"] + tight + sets
+               "--metrics", ",".join(metrics), "--fd-steps", a.fd_steps, "--json"] + tight + sets
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             print(f"point {k}: gradient failed ({r.stderr.strip().splitlines()[-1:]}); skipped")
@@ -80,36 +84,39 @@ def main():
             scale = max(abs(m.get("value", 0.0)), 1e-6)
             for name, lo, hi in vars_:
                 if not m.get("differentiable", False):
-                    cls, ex, f4, f6 = "flagged", None, None, None
+                    cls, ex, fd = "flagged", None, [None] * len(steps)
                 else:
                     ex = m["gradient"][name]
-                    fds = {round(-__import__("math").log10(d["relative_step"])): d["gradient"][name]
-                           for d in m.get("finite_differences", [])}
-                    f4, f6 = fds.get(4), fds.get(6)
+                    by_step = {d["relative_step"]: d["gradient"][name]
+                               for d in m.get("finite_differences", [])}
+                    fd = [by_step[min(by_step, key=lambda r: abs(r / h - 1))] for h in steps]
                     neg = lambda v: abs(v) * (hi - lo) <= 1e-8 * scale
                     def close(u, v, tol):
                         return abs(u - v) <= tol * max(abs(u), abs(v)) or (neg(u) and neg(v))
-                    if close(ex, f4, 1e-4) or close(ex, f6, 1e-4):
+                    if any(close(ex, f, 1e-4) for f in fd):
                         cls = "agree"
-                    elif not close(f4, f6, 1e-3):
+                    elif not any(close(fd[i], fd[j], 1e-3)
+                                 for i in range(len(fd)) for j in range(i + 1, len(fd))):
                         cls = "fd_unstable"
                     else:
                         cls = "disagree"
-                        bad.append((k, m["name"], name, ex, f4, f6))
+                        bad.append((k, m["name"], name, ex, fd))
                 counts[cls] += 1
-                rows.append([k, m["name"], name, cls, ex, f4, f6, m.get("note", "")])
+                rows.append([k, m["name"], name, cls, ex] + fd + [m.get("note", "")])
     total = sum(counts.values())
     print(f"{a.problem}: {a.points - skipped} points x {len(metrics or [])} metrics x "
           f"{len(vars_)} variables = {total} entries")
     for c, n in counts.items():
         print(f"  {c:12s} {n:6d}  {100.0 * n / max(total, 1):6.2f} %")
-    for k, mn, vn, ex, f4, f6 in bad:
-        print(f"  disagree: point {k} {mn} d/d {vn}: exact {ex:.6g}, FD 1e-4 {f4:.6g}, FD 1e-6 {f6:.6g}")
+    for k, mn, vn, ex, fd in bad:
+        print(f"  disagree: point {k} {mn} d/d {vn}: exact {ex:.6g}, " +
+              ", ".join(f"FD {h:g} {f:.6g}" for h, f in zip(steps, fd)))
     if a.csv:
         os.makedirs(os.path.dirname(a.csv) or ".", exist_ok=True)
         with open(a.csv, "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["point", "metric", "variable", "class", "exact", "fd_1e-4", "fd_1e-6", "note"])
+            w.writerow(["point", "metric", "variable", "class", "exact"] +
+                       [f"fd_{h:g}" for h in steps] + ["note"])
             w.writerows(rows)
     return 0
 

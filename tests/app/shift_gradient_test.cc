@@ -136,6 +136,28 @@ TEST(ShiftGradient, FlagsAndSampleTimesAreReportedNotDifferentiable) {
   EXPECT_TRUE(g.metrics[2].differentiable);
 }
 
+// Issue 20 §4: where the on-coming block sticks in the end phase its force is a plateau that
+// starts at the stick (a point of the 1->2 problem's box, the gradient audit's first): the
+// plateau's peak, its time (the stick's) and the 90 % crossing before it are differentiable
+// and match differences.
+TEST(ShiftGradient, PlateauPeaksTheirTimesAndTheCrossingMatchFiniteDifferences) {
+  Scenario sc;
+  LoadScenarioFile(kScenarios + "a_shift_only_1_2.yaml", &sc,
+                   Overrides::Parse({"solver.rtol=1e-10", "solver.atol=1e-12",
+                                     kP + "shift.phases.torque.duration_s=0.0836",
+                                     kP + "shift.phases.torque.oncoming_force.F_n_N[1]=1062.7",
+                                     kP + "shift.phases.inertia.oncoming_force.F_n_N[0]=1316.5",
+                                     kP + "shift.phases.inertia.oncoming_force.F_n_N[1]=1084.6",
+                                     kP + "shift.phases.inertia.oncoming_force.time_s[1]=0.1537",
+                                     kP + "shift.phases.inertia.oncoming_force.F_n_N[2]=1788.9"}));
+  ExpectMatchesFd(sc,
+                  {kP + "shift.phases.torque.duration_s",
+                   kP + "shift.phases.inertia.oncoming_force.F_n_N[0]",
+                   kP + "shift.phases.inertia.oncoming_force.F_n_N[2]"},
+                  {"shift.end_phase.F_n_peak_N", "shift.end_phase.time_to_peak_s",
+                   "shift.end_phase.rise_time_90_s"});
+}
+
 TEST(ShiftGradient, InertiasAndMapsMatchFiniteDifferences) {
   // The reduced inertia M(p) = Gᵀ diag(J_m) G + J_t r_inᵀ r_in + J_out r_outᵀ r_out on SensAD
   // when one of them is seeded (RHS, held reaction λ, lock projection), and the converter's

@@ -119,5 +119,86 @@ TEST(ShiftMetricsT, DoubleInstantiationIsComputeShiftMetrics) {
   }
 }
 
+// The on-coming force of an end phase from te = 0.3 s: a ramp F = 1000 + k (t − te), k = 10 kN/s,
+// until its block sticks at τ = 0.3505 s (two event rows at τ, whose time column carries
+// dτ/dp = 1), then the plateau P = 1000 + k (τ − te) (its rows move with k dτ/dp). So
+// F_n_peak = P with dP/dp = k; time_to_peak = τ − te with d/dp = 1; the 90 % crossing lies on
+// the ramp at te + 0.9 (τ − te) with d/dp = 0.9 (the level moves, the ramp does not).
+// `plateau_slopes`: the plateau rows' dF/dp alternate between k and this times k.
+struct EndPhase {
+  std::vector<std::string> columns = {"time_s", "vehicle_jerk_m_s3", "output_torque_Nm",
+                                      "input_speed_rpm", "output_speed_rpm", "CB26_F_n_N"};
+  std::vector<std::vector<SensAD>> rows;
+  static constexpr double te = 0.3, tau = 0.3505, k = 1e4;
+  explicit EndPhase(double plateau_slopes = 1.0) {
+    const auto d = [](double a) {
+      SensDerivVector v(1);
+      v << a;
+      return v;
+    };
+    const double P = 1000 + k * (tau - te);
+    const auto row = [&](double t, double dt, double F, double dF) {
+      rows.push_back({SensAD(t, d(dt)), SensAD(0.0, d(0)), SensAD(300.0, d(0)), SensAD(2000, d(0)),
+                      SensAD(1000, d(0)), SensAD(F, d(dF))});
+    };
+    int n = 0;
+    for (int i = 0; i <= 1000; ++i) {
+      const double t = i * 1e-3;
+      if (t > tau && rows.size() > 0 && rows.back()[0].value() < tau) {
+        row(tau, 1.0, P, k);  // the stick: the state just before and just after, one instant
+        row(tau, 1.0, P, k);
+      }
+      if (t < tau) row(t, 0.0, t < te ? 1000.0 : 1000 + k * (t - te), 0.0);
+      else row(t, 0.0, P, (n++ % 2 == 0) ? k : plateau_slopes * k);
+    }
+  }
+};
+
+std::vector<shift_metrics_t::MetricT<SensAD>> EndPhaseMetrics(const EndPhase& s) {
+  ShiftTimeline tl;
+  tl.active = true;
+  tl.oncoming = "CB26";
+  tl.offgoing = "CB1R";
+  tl.command_time = 0.1;
+  tl.lock_time = 0.6;
+  tl.phase_names = {"end"};
+  tl.phase_starts = {EndPhase::te};
+  const SensDerivVector z = SensDerivVector::Zero(1);
+  shift_metrics_t::Times<SensAD> tm{SensAD(0.1, z), SensAD(0.6, z), SensAD(-1.0, z),
+                                    {SensAD(EndPhase::te, z)}};
+  shift_metrics_t::Table<SensAD> table{&s.columns, &s.rows, SensAD(0.0, z)};
+  ShiftMetricInputs in;
+  in.kind = "upshift";
+  in.after_lock = 0.2;
+  return ShiftMetricsT<SensAD>(table, tl, tm, in);
+}
+
+// Issue 20 §4: a peak on a plateau (a held block's force) is differentiable when the plateau
+// moves as one, and its time is the plateau's first row, an event row whose time moves.
+TEST(ShiftMetricsT, APlateauFromAStickIsDifferentiableWithItsTimeAndTheCrossing) {
+  const auto m = EndPhaseMetrics(EndPhase());
+  const auto& peak = Find(m, "shift.end_phase.F_n_peak_N");
+  EXPECT_TRUE(peak.smooth);
+  EXPECT_DOUBLE_EQ(peak.value.value(), 1000 + EndPhase::k * (EndPhase::tau - EndPhase::te));
+  EXPECT_NEAR(peak.value.derivatives()(0), EndPhase::k, 1e-9);
+  const auto& tp = Find(m, "shift.end_phase.time_to_peak_s");
+  EXPECT_TRUE(tp.smooth);
+  EXPECT_NEAR(tp.value.value(), EndPhase::tau - EndPhase::te, 1e-15);
+  EXPECT_NEAR(tp.value.derivatives()(0), 1.0, 1e-12);
+  const auto& t90 = Find(m, "shift.end_phase.rise_time_90_s");
+  EXPECT_TRUE(t90.smooth);
+  EXPECT_NEAR(t90.value.value(), 0.9 * (EndPhase::tau - EndPhase::te), 1e-12);
+  EXPECT_NEAR(t90.value.derivatives()(0), 0.9, 1e-9);
+}
+
+// A plateau whose rows move differently (every other row at half the rate): the peak jumps
+// between rows under a perturbation, so it is flagged, and so is its time.
+TEST(ShiftMetricsT, APlateauThatDoesNotMoveAsOneIsFlagged) {
+  const auto m = EndPhaseMetrics(EndPhase(0.5));
+  EXPECT_FALSE(Find(m, "shift.end_phase.F_n_peak_N").smooth);
+  EXPECT_FALSE(Find(m, "shift.end_phase.time_to_peak_s").smooth);
+  EXPECT_FALSE(Find(m, "shift.end_phase.rise_time_90_s").smooth);
+}
+
 }  // namespace
 }  // namespace wedgeshift
