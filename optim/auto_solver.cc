@@ -22,24 +22,33 @@
 //     costs 20-80 evaluations where the start is feasible, so 8 cost about 4 x 12 n samples.
 //  3. restart, the finalists only (round 2: basin 0 and the best others by their local round,
 //     kAutoFinalists (3) in all: the round-1 order is not the final one either, session 9's
-//     upshift_1_2_15pct is won by the second best of round 1 and upshift_1_2_30pct by the third): the local method restarted from its own answer while a restart
-//     gains more than kRestartGain of the objective, within the basin's local share
-//     (kLocalShare) of max_evaluations.
-//  4. ipopt, the finalists: only where the metrics are differentiable at that basin's incumbent
-//     (an exact gradient on the same event path as the plain run: Tracker's "another path"
-//     check), Ipopt with exact gradients only, in a trust box of ±kTrust of each range around
-//     the incumbent; at the first point it cannot differentiate it stops (hands over) instead
-//     of walking on with differences. It gets at most kIpoptShare of the basin's budget and
-//     kIpoptIterations iterations.
+//     upshift_1_2_15pct is won by the second best of round 1 and upshift_1_2_30pct by the
+//     third): the local method restarted from its own answer while a restart gains more
+//     than kRestartGain of the objective, within the basin's local share (kLocalShare) of
+//     max_evaluations.
+//  4. ipopt: basin 0 (always: it is the `starts` 1 run) and, of the other finalists, the one
+//     whose restarts ended best, where that beats basin 0's restarts (session 10: Ipopt on
+//     every finalist changed no benchmark or held-out answer; its gain is the last 0.01-0.1 %
+//     of the best basin, and it costs sensitivity runs). Only where the metrics are
+//     differentiable at that basin's incumbent (an exact gradient on the same event path as
+//     the plain run: Tracker's "another path" check), Ipopt with exact gradients only, in a
+//     trust box of ±kTrust of each range around the incumbent; at the first point it cannot
+//     differentiate it stops (hands over) instead of walking on with differences. It gets at
+//     most kIpoptShare of the basin's budget and kIpoptIterations iterations.
 //
-// Rounds 1 and 2 each run their basins in parallel, as many at once as the problem takes
-// callers (NlpProblem::concurrency: the shift problem's `jobs`), each basin on its own forked
-// Tracker, absorbed in basin order: the answer, the counts and history.csv do not depend on the
-// thread count. A basin's stages depend only on its start and the seed, and basin 0 is always a
-// finalist, so `starts` k evaluates every point `starts` 1 does: never a worse answer. The
-// answer is the best feasible point evaluated in any stage (the Tracker's).
+// Rounds 1 and 2 share one pool (core/common/parallel_for.h), as many basins at once as the
+// problem takes callers (NlpProblem::concurrency: the shift problem's `jobs`): basin 0's
+// restarts start as soon as a lane is free after the last local run was handed out (no
+// barrier); the other finalists' restarts wait for every local run, the other finalist's
+// Ipopt stage for every restart. Each basin runs on its own forked Tracker, absorbed in basin
+// order: the answer, the counts and history.csv do not depend on the thread count or on which
+// item finished first. A basin's stages depend only on its start and the seed, and basin 0 is
+// always a finalist with its restarts and Ipopt stage, so `starts` k evaluates every point
+// `starts` 1 does: never a worse answer. The answer is the best feasible point evaluated in
+// any stage (the Tracker's).
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
 #include <mutex>
 #include <numeric>
@@ -147,11 +156,10 @@ void LocalRound(Tracker* t, const std::vector<double>& ys, std::size_t b, const 
   out->stages.push_back(t->EndStage("local", b, "nlopt:" + LocalMethod(o), s));
 }
 
-// The finalists' second round: the local method restarted from its own answer (stage
-// "restart"), then Ipopt with exact gradients where the metrics are differentiable at the
-// basin's incumbent (stage "ipopt").
-void Refine(Tracker* t, std::size_t b, const OptimOptions& o, BasinOutcome* out) {
-  const std::size_t n = t->n();
+// A finalist's second round: the local method restarted from its own answer (stage
+// "restart").
+void Restart(Tracker* t, std::size_t b, const OptimOptions& o, BasinOutcome* out) {
+  if (out->stages.empty()) return;  // its local item threw (the run rethrows it)
   const StageResult first = out->stages.front();
   // Restart from the polish's own answer while the last run gained more than kRestartGain: a
   // trust-region method on a piecewise-smooth objective shrinks its region at an event-path
@@ -161,7 +169,6 @@ void Refine(Tracker* t, std::size_t b, const OptimOptions& o, BasinOutcome* out)
   t->BeginStage();
   std::string rs;
   std::size_t restarts = 0;
-  StageResult best = first;
   if (!first.feasible || first.x.empty()) {
     rs = "skipped: no feasible point to restart from";
   } else if (first.status.rfind("failed", 0) == 0) {
@@ -186,11 +193,26 @@ void Refine(Tracker* t, std::size_t b, const OptimOptions& o, BasinOutcome* out)
       y = t->ToY(x);
     }
   }
-  const StageResult restart = t->EndStage("restart", b, "nlopt:" + LocalMethod(o), rs);
-  out->stages.push_back(restart);
-  if (restart.feasible && !restart.x.empty() && restart.value.f < best.value.f) best = restart;
+  out->stages.push_back(t->EndStage("restart", b, "nlopt:" + LocalMethod(o), rs));
+}
 
-  // 3. Ipopt with exact gradients, where the metrics are differentiable at the incumbent.
+// The basin's best feasible stage so far (its local round or restarts), or null.
+const StageResult* BasinBest(const BasinOutcome& out) {
+  const StageResult* best = nullptr;
+  for (const StageResult& s : out.stages)
+    if ((s.name == "local" || s.name == "restart") && s.feasible && !s.x.empty() &&
+        (!best || s.value.f < best->value.f))
+      best = &s;
+  return best;
+}
+
+// Stage "ipopt": Ipopt with exact gradients where the metrics are differentiable at the
+// basin's incumbent; `skip`: the reason it does not run (another finalist is better).
+void IpoptStage(Tracker* t, std::size_t b, const OptimOptions& o, BasinOutcome* out,
+                const std::string& skip) {
+  const std::size_t n = t->n();
+  const StageResult* incumbent = BasinBest(*out);
+  const std::vector<double> xi = incumbent ? incumbent->x : std::vector<double>{};
   t->set_budget(std::min(out->basin_end,
                          t->spent() + static_cast<std::size_t>(kIpoptShare * o.max_evaluations)));
   t->BeginStage();
@@ -198,12 +220,14 @@ void Refine(Tracker* t, std::size_t b, const OptimOptions& o, BasinOutcome* out)
   if (!IpoptPossible(*t, o)) {
     is = o.gradients == "exact" ? "skipped: the problem has no exact gradients"
                                 : "skipped: gradients: finite_difference";
-  } else if (!best.feasible || best.x.empty()) {
+  } else if (!skip.empty()) {
+    is = "skipped: " + skip;
+  } else if (xi.empty()) {
     is = "skipped: no feasible incumbent";
   } else if (!t->budget_left()) {
     is = "skipped: no budget left";
   } else {
-    const std::vector<double> yi = t->ToY(best.x);
+    const std::vector<double> yi = t->ToY(xi);
     std::vector<double> df, dg;
     t->set_exact_only(true);
     if (!t->Gradients(yi.data(), &df, &dg)) {
@@ -320,27 +344,108 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
   }
   std::vector<BasinOutcome> out(nb);
   const std::size_t lanes = std::max<std::size_t>(1, std::min(nb, t->concurrency()));
-  ParallelFor(nb, lanes, [&](std::size_t b, std::size_t) {
-    LocalRound(&bt[b], cand[chosen[b]].y, b, o, &out[b]);
-  });
   // The finalists: basin 0 (so `starts` k refines every point `starts` 1 does) and the best
-  // others by their local round, kAutoFinalists in all.
-  std::vector<std::size_t> finalists = {0}, rest;
-  for (std::size_t b = 1; b < nb; ++b) rest.push_back(b);
+  // nf - 1 others by their local round.
+  const std::size_t nf = std::min(nb, kAutoFinalists);
   const auto round_value = [&](std::size_t b) {
+    PointValue v;
+    if (out[b].stages.empty()) return v;  // its local item threw: no basin
     const StageResult& l = out[b].stages.front();
-    PointValue v = l.value;
+    v = l.value;
     if (l.x.empty()) v.ok = false;
     return v;
   };
-  std::stable_sort(rest.begin(), rest.end(), [&](std::size_t a, std::size_t b) {
-    return Better(*t, round_value(a), round_value(b));
+  // One pool for both rounds. Items, handed out in this order: 0 .. nb-1 the basins' local
+  // runs (round 1); nb basin 0's restarts and Ipopt stage (what `starts` 1 runs after its
+  // local run); nb+1 .. nb+nf-1 the other finalists' restarts, which wait for every local run
+  // (they choose the finalists); the last, Ipopt on the other finalist whose restarts ended
+  // best where that beats basin 0's restarts, which waits for every restart. Ipopt's gain is
+  // the last 0.01-0.1 %: it pays on the best basin only (session 10: no benchmark or held-out
+  // answer changed against Ipopt on every finalist). So a lane that finishes its last local
+  // run goes on with basin 0's restarts instead of idling at a barrier. An item waits only for
+  // items handed out before it, which are under way: no deadlock on any number of lanes.
+  struct Sync {
+    std::mutex m;
+    std::condition_variable cv;
+    std::size_t locals_done = 0, restarts_done = 0;
+    bool local0_done = false;  // basin 0's local item ended
+    bool chosen = false;
+    std::vector<std::size_t> others;
+    bool have0 = false;
+    double best0 = 0.0;  // basin 0's best after its restarts (its outcome is written on)
+  } sy;
+  // Counts an item as ended, also when it throws (later items wait for the count).
+  const auto counted = [&sy](std::size_t* count, const auto& body, bool* flag = nullptr) {
+    const auto end = [&] {
+      std::lock_guard<std::mutex> lock(sy.m);
+      ++*count;
+      if (flag) *flag = true;
+      sy.cv.notify_all();
+    };
+    try {
+      body();
+    } catch (...) {
+      end();
+      throw;
+    }
+    end();
+  };
+  const std::size_t items = nb + nf + (nf > 1 ? 1 : 0);
+  ParallelFor(items, std::min(lanes, items), [&](std::size_t k, std::size_t) {
+    if (k < nb) {
+      counted(&sy.locals_done, [&] { LocalRound(&bt[k], cand[chosen[k]].y, k, o, &out[k]); },
+              k == 0 ? &sy.local0_done : nullptr);
+      return;
+    }
+    std::unique_lock<std::mutex> lock(sy.m);
+    if (k == nb) {
+      sy.cv.wait(lock, [&] { return sy.local0_done; });
+      lock.unlock();
+      counted(&sy.restarts_done, [&] {
+        Restart(&bt[0], 0, o, &out[0]);
+        if (const StageResult* s = BasinBest(out[0])) {
+          std::lock_guard<std::mutex> l(sy.m);
+          sy.have0 = true;
+          sy.best0 = s->value.f;
+        }
+      });
+      IpoptStage(&bt[0], 0, o, &out[0], "");
+      return;
+    }
+    sy.cv.wait(lock, [&] { return sy.locals_done == nb; });
+    if (!sy.chosen) {
+      std::vector<std::size_t> rest;
+      for (std::size_t b = 1; b < nb; ++b) rest.push_back(b);
+      std::stable_sort(rest.begin(), rest.end(), [&](std::size_t a, std::size_t b) {
+        return Better(*t, round_value(a), round_value(b));
+      });
+      sy.others.assign(rest.begin(), rest.begin() + (nf - 1));
+      std::sort(sy.others.begin(), sy.others.end());
+      sy.chosen = true;
+    }
+    const std::vector<std::size_t> others = sy.others;
+    if (k < nb + nf) {
+      lock.unlock();
+      const std::size_t b = others[k - nb - 1];
+      counted(&sy.restarts_done, [&] { Restart(&bt[b], b, o, &out[b]); });
+      return;
+    }
+    sy.cv.wait(lock, [&] { return sy.restarts_done == nf; });
+    std::size_t polish = 0;
+    double polish_f = sy.have0 ? sy.best0 : std::numeric_limits<double>::infinity();
+    lock.unlock();
+    for (std::size_t b : others) {
+      const StageResult* s = BasinBest(out[b]);
+      if (s && s->value.f < polish_f) {
+        polish = b;
+        polish_f = s->value.f;
+      }
+    }
+    for (std::size_t b : others)
+      IpoptStage(&bt[b], b, o, &out[b],
+                 b == polish ? std::string()
+                             : "basin " + std::to_string(polish) + "'s restarts ended better");
   });
-  for (std::size_t k = 0; k < rest.size() && finalists.size() < kAutoFinalists; ++k)
-    finalists.push_back(rest[k]);
-  std::sort(finalists.begin(), finalists.end());
-  ParallelFor(finalists.size(), std::min(lanes, finalists.size()),
-              [&](std::size_t k, std::size_t) { Refine(&bt[finalists[k]], finalists[k], o, &out[finalists[k]]); });
   for (std::size_t b = 0; b < nb; ++b) {
     t->Absorb(bt[b]);
     *iterations += out[b].iterations;

@@ -35,8 +35,8 @@ struct OptimOptions {
   double fd_step = 1e-3;           // central-difference step, fraction of (upper - lower)
   // ipopt, nlopt: 1: from the initial point only; k: + (k-1) LHS points. auto: the basins
   // raced (the best k distinct points of the initial point and the samples, one local run
-  // each; kAutoFinalists of them restarted and given to Ipopt). 0: the solver's default (1;
-  // auto: kAutoBasins).
+  // each; kAutoFinalists of them restarted, basin 0 and the best of them given to Ipopt).
+  // 0: the solver's default (1; auto: kAutoBasins).
   std::size_t starts = 0;
   unsigned seed = 1;               // LHS seed
   bool derivative_test = false;    // Ipopt's first-order derivative checker

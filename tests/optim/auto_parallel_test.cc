@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -200,6 +201,42 @@ TEST(AutoParallel, TheFinalistsAreBasinZeroAndTheBestOfTheLocalRound) {
   EXPECT_EQ(finalists, expected);
 }
 
+// Ipopt runs on basin 0 (the `starts` 1 run) and on the other finalist whose restarts ended
+// best, only where that beats basin 0's; the other finalists' Ipopt stages say why they were
+// skipped.
+TEST(AutoParallel, IpoptPolishesBasinZeroAndTheBestFinalistOnly) {
+  for (std::size_t starts : {0u, 3u, 4u}) {
+    FourWells p(2, true, 2.0);
+    const OptimResult r = Optimise(&p, Auto(starts));
+    ASSERT_TRUE(r.feasible) << r.status;
+    std::map<std::size_t, double> best;  // finalist -> best of its local and restart stages
+    std::map<std::size_t, std::string> ipopt;
+    for (const StageResult& s : r.stages) {
+      if ((s.name == "local" || s.name == "restart") && s.feasible) {
+        auto it = best.find(s.start);
+        if (it == best.end()) it = best.emplace(s.start, s.value.f).first;
+        it->second = std::min(it->second, s.value.f);
+      }
+      if (s.name == "ipopt") ipopt[s.start] = s.status;
+    }
+    const std::string at = "starts " + std::to_string(starts);
+    ASSERT_EQ(ipopt.size(), std::min<std::size_t>(kAutoFinalists, starts ? starts : kAutoBasins)) << at;
+    ASSERT_TRUE(ipopt.count(0)) << at;
+    EXPECT_EQ(ipopt[0].rfind("skipped: basin", 0), std::string::npos) << at << ": " << ipopt[0];
+    std::size_t polish = 0;
+    for (const auto& [b, status] : ipopt)
+      if (b != 0 && best.count(b) && best[b] < (polish == 0 ? best[0] : best[polish])) polish = b;
+    for (const auto& [b, status] : ipopt) {
+      if (b == 0) continue;
+      if (b == polish)
+        EXPECT_EQ(status.rfind("skipped: basin", 0), std::string::npos) << at << " basin " << b;
+      else
+        EXPECT_EQ(status, "skipped: basin " + std::to_string(polish) + "'s restarts ended better")
+            << at << " basin " << b;
+    }
+  }
+}
+
 // The race's local round stops at half of a basin's local share for the first four basins and
 // at a quarter for the later ones (the worse samples): with 20 evaluations per basin (Ipopt
 // possible: a local share of 16) the first four may spend 8 each, the others 4.
@@ -223,16 +260,40 @@ TEST(AutoParallel, TheLaterBasinsStopTheirLocalRoundEarlier) {
   EXPECT_GT(later, 0u) << "the test needs more than four basins";
 }
 
-TEST(AutoParallel, MoreBasinsNeverWorse) {
-  FourWells p1(2);
-  const OptimResult one = Optimise(&p1, Auto(1));
-  ASSERT_TRUE(one.feasible);
-  for (std::size_t k : {2u, 3u, 8u, 32u}) {
-    FourWells p(2);
-    const OptimResult r = Optimise(&p, Auto(k));
-    ASSERT_TRUE(r.feasible) << k;
-    EXPECT_LE(r.value.f, one.value.f) << "starts " << k;
-    EXPECT_EQ(r.failed_starts, 0u);
+// `starts` k runs the `starts` 1 run inside it: basin 0 (the best sample or the start) with
+// its local round, restarts and Ipopt stage at the same points and the same cost, so the
+// answer is never worse (issue 22: --starts 1..32 never worse than --starts 1).
+void ExpectBasinZeroOfOneStart(const OptimResult& one, const OptimResult& r, const std::string& at) {
+  std::vector<const StageResult*> a, b;
+  for (const StageResult& s : one.stages)
+    if (s.name != "sample") a.push_back(&s);
+  for (const StageResult& s : r.stages)
+    if (s.name != "sample" && s.start == 0) b.push_back(&s);
+  ASSERT_EQ(a.size(), 3u) << at << ": one basin: local, restart, ipopt";
+  ASSERT_EQ(a.size(), b.size()) << at;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k]->name, b[k]->name) << at;
+    EXPECT_EQ(a[k]->status, b[k]->status) << at << " " << a[k]->name;
+    EXPECT_EQ(a[k]->x, b[k]->x) << at << " " << a[k]->name;
+    EXPECT_EQ(a[k]->evaluations, b[k]->evaluations) << at << " " << a[k]->name;
+    EXPECT_EQ(a[k]->exact_gradients, b[k]->exact_gradients) << at << " " << a[k]->name;
+  }
+  EXPECT_LE(r.value.f, one.value.f) << at;
+  EXPECT_EQ(r.failed_starts, 0u) << at;
+}
+
+TEST(AutoParallel, MoreBasinsRunTheOneBasinRunAndAreNeverWorse) {
+  for (bool gradients : {true, false}) {
+    FourWells p1(2, gradients, 2.0);
+    const OptimResult one = Optimise(&p1, Auto(1));
+    ASSERT_TRUE(one.feasible);
+    for (std::size_t k : {2u, 3u, 8u, 32u}) {
+      FourWells p(2, gradients, 2.0);
+      const OptimResult r = Optimise(&p, Auto(k));
+      ASSERT_TRUE(r.feasible) << k;
+      ExpectBasinZeroOfOneStart(one, r, "starts " + std::to_string(k) + ", gradients " +
+                                            std::to_string(gradients));
+    }
   }
 }
 
@@ -286,6 +347,25 @@ TEST(AutoParallel, ShiftProblemTwoThreadsEqualOne) {
   EXPECT_EQ(a.exact_gradients, b.exact_gradients);
   EXPECT_EQ(a.status, b.status);
   EXPECT_LT(a.value.f, a.value0.f) << "auto improves on the hand calibration";
+}
+
+// The same on the shipped 1->2 problem (a small budget): `starts` 4 runs the `starts` 1 run's
+// basin inside it and ends no worse.
+TEST(AutoParallel, ShiftProblemMoreStartsRunTheOneStartRun) {
+  namespace fs = std::filesystem;
+  const std::string file =
+      (fs::path(WEDGESHIFT_SOURCE_DIR) / "data/optim/upshift_1_2_slope_a.yaml").string();
+  const ProblemFile pf = LoadProblemFile(file);
+  OptimOptions o;
+  o.samples = 12;
+  o.max_evaluations = 30;
+  o.starts = 1;
+  ShiftProblem p1(pf, file, 2), p4(pf, file, 2);
+  const OptimResult one = Optimise(&p1, o);
+  o.starts = 4;
+  const OptimResult four = Optimise(&p4, o);
+  ASSERT_TRUE(one.feasible) << one.status;
+  ExpectBasinZeroOfOneStart(one, four, "shift problem, starts 4");
 }
 
 }  // namespace
