@@ -180,7 +180,8 @@ TEST(AutoParallel, FindsTheGlobalWellFromTheWorstStart) {
 }
 
 // The finalists (restart and ipopt stages) are basin 0 and the best others by their local
-// round's answer (feasible first), kAutoFinalists in all.
+// round's answer (feasible first), kAutoFinalists in all, a third only within 1 % of the
+// round's best.
 TEST(AutoParallel, TheFinalistsAreBasinZeroAndTheBestOfTheLocalRound) {
   FourWells p(2, true, 2.0);
   const OptimResult r = Optimise(&p, Auto(0));
@@ -195,8 +196,15 @@ TEST(AutoParallel, TheFinalistsAreBasinZeroAndTheBestOfTheLocalRound) {
   ASSERT_GE(round.size() + 1, kAutoFinalists) << "the test needs more basins than finalists";
   std::stable_sort(round.begin(), round.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
+  // After the first other, a finalist only within 1 % of the local round's best (basin 0's
+  // included).
+  double round_best = round.front().first;
+  for (const StageResult& s : r.stages)
+    if (s.name == "local" && s.start == 0 && s.feasible) round_best = std::min(round_best, s.value.f);
   std::vector<std::size_t> expected = {0};
-  for (std::size_t k = 0; k + 1 < kAutoFinalists; ++k) expected.push_back(round[k].second);
+  for (std::size_t k = 0; k + 1 < kAutoFinalists; ++k)
+    if (k == 0 || round[k].first <= round_best + 0.01 * std::max(1.0, std::abs(round_best)))
+      expected.push_back(round[k].second);
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(finalists, expected);
 }
@@ -211,6 +219,7 @@ TEST(AutoParallel, IpoptPolishesBasinZeroAndTheBestFinalistOnly) {
     ASSERT_TRUE(r.feasible) << r.status;
     std::map<std::size_t, double> best;  // finalist -> best of its local and restart stages
     std::map<std::size_t, std::string> ipopt;
+    std::vector<std::size_t> restarts;
     for (const StageResult& s : r.stages) {
       if ((s.name == "local" || s.name == "restart") && s.feasible) {
         auto it = best.find(s.start);
@@ -218,9 +227,10 @@ TEST(AutoParallel, IpoptPolishesBasinZeroAndTheBestFinalistOnly) {
         it->second = std::min(it->second, s.value.f);
       }
       if (s.name == "ipopt") ipopt[s.start] = s.status;
+      if (s.name == "restart") restarts.push_back(s.start);
     }
     const std::string at = "starts " + std::to_string(starts);
-    ASSERT_EQ(ipopt.size(), std::min<std::size_t>(kAutoFinalists, starts ? starts : kAutoBasins)) << at;
+    ASSERT_EQ(ipopt.size(), restarts.size()) << at << ": an ipopt stage per finalist";
     ASSERT_TRUE(ipopt.count(0)) << at;
     EXPECT_EQ(ipopt[0].rfind("skipped: basin", 0), std::string::npos) << at << ": " << ipopt[0];
     std::size_t polish = 0;
