@@ -27,8 +27,8 @@
 //     than kRestartGain of the objective, within the basin's local share (kLocalShare) of
 //     max_evaluations.
 //  4. ipopt: basin 0 (always: it is the `starts` 1 run) and, of the other finalists, the one
-//     whose restarts ended best, where that beats basin 0's restarts (session 10: Ipopt on
-//     every finalist changed no benchmark or held-out answer; its gain is the last 0.01-0.1 %
+//     whose restarts ended best, where that beats basin 0's restarts (session 10: against Ipopt
+//     on every finalist, no benchmark or held-out answer moved by more than 1e-6; its gain is the last 0.01-0.1 %
 //     of the best basin, and it costs sensitivity runs). Only where the metrics are
 //     differentiable at that basin's incumbent (an exact gradient on the same event path as
 //     the plain run: Tracker's "another path" check), Ipopt with exact gradients only, in a
@@ -365,8 +365,7 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
   // local run); nb+1 .. nb+nf-1 the other finalists' restarts, which wait for every local run
   // (they choose the finalists); the last, Ipopt on the other finalist whose restarts ended
   // best where that beats basin 0's restarts, which waits for every restart. Ipopt's gain is
-  // the last 0.01-0.1 %: it pays on the best basin only (session 10: no benchmark or held-out
-  // answer changed against Ipopt on every finalist). So a lane that finishes its last local
+  // the last 0.01-0.1 %: it pays on the best basin only (see 4. above). So a lane that finishes its last local
   // run goes on with basin 0's restarts instead of idling at a barrier. An item waits only for
   // items handed out before it, which are under way: no deadlock on any number of lanes.
   struct Sync {
