@@ -15,6 +15,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "core/common/error.h"
+#include "core/sim/cvode_stop_loop.h"
 #include "core/sim/cvode_support.h"
 #include "core/sim/dense_linear_solver.h"
 #include "core/sim/serial_vector_ops.h"
@@ -117,14 +118,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
 
   // Only the breakpoints strictly inside (t0, t_end) matter; the end is a stop of its own.
   const double eps_t = cvode_support::StopTolerance(t_end);
-  breakpoints.erase(std::remove_if(breakpoints.begin(), breakpoints.end(),
-                                   [&](double b) { return b <= t0 + eps_t || b >= t_end - eps_t; }),
-                    breakpoints.end());
-  std::sort(breakpoints.begin(), breakpoints.end());
-  breakpoints.erase(std::unique(breakpoints.begin(), breakpoints.end(),
-                                [&](double a, double b) { return b - a < eps_t; }),
-                    breakpoints.end());
-  breakpoints.push_back(t_end);
+  cvode_support::MakeStops(&breakpoints, t0, t_end, eps_t, t_end, [](double b) { return b; });
 
   const int nq = system.num_quadratures();
   const int m = n - nq;
@@ -173,12 +167,8 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   if (!s.LS) throw SimulationError("could not allocate the dense linear solver");
   Check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver", data);
   Check(CVodeSetJacFn(s.mem, JacCallback), "CVodeSetJacFn", data);
-  Check(CVodeSetMaxOrd(s.mem, options.max_order), "CVodeSetMaxOrd", data);
-  if (options.max_step > 0) Check(CVodeSetMaxStep(s.mem, options.max_step), "CVodeSetMaxStep", data);
-  if (options.initial_step > 0)
-    Check(CVodeSetInitStep(s.mem, options.initial_step), "CVodeSetInitStep", data);
+  cvode_support::SetStepOptions(s.mem, options, data);
   const int nroots = system.num_roots();
-  std::vector<int> dirs(std::max(nroots, 1), 0);
   if (nroots > 0) Check(CVodeRootInit(s.mem, nroots, RootCallback), "CVodeRootInit", data);
 
   // The counters of the CVODE calls since the last CVodeReInit (which zeroes them) are added
@@ -262,17 +252,6 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     std::copy(last_good.begin(), last_good.end(), x.begin());
   }};
   double* y = data.full.data();
-  const bool sampling = sample_dt > 0;
-  long sample_index = 0;
-  auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
-  double last_emitted = t0;
-  auto emit = [&](double te) {
-    if (observer) observer(te, y);
-    last_emitted = te;
-  };
-  emit(t0);
-  if (sampling) sample_index = 1;
-
   // In a model whose time inputs are continuous (OdeSystem::InputsContinuousInTime: piecewise-
   // linear profiles, whose knots are kinks; pchip would be C¹ and need no stop at all), a
   // switch (the model's OnRoots or OnBreakpoint at t) that changes neither the state, nor the
@@ -292,25 +271,9 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     return check.Jumped(te, y, after_root);
   };
 
-  double t = t0;
-  std::size_t next_bp = 0;
-  Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
-  while (true) {
-    const double stop = breakpoints[next_bp];
-    // Samples due at the current time (an event can land exactly on one): emit the state
-    // after the switch, so CVODE is never asked to integrate over a zero interval.
-    while (sampling && t > t0 && sample_time(sample_index) <= t + eps_t &&
-           sample_time(sample_index) < stop - eps_t) {
-      emit(t);
-      ++sample_index;
-    }
-    double tout = stop;
-    if (sampling) {
-      const double ts = sample_time(sample_index);
-      if (ts < stop - eps_t) tout = ts;
-    }
-    set_budget(t, tout);
-    const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
+  cvode_support::StopLoopDriver driver;
+  driver.set_budget = set_budget;
+  driver.returned = [&](int flag, double t) {
     stepped = true;
     if (flag < 0) {
       failed_at_tn = true;
@@ -319,51 +282,20 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     }
     sync();
     last_good.assign(data.full.begin(), data.full.end());
-    // A root within rounding of the stop is at the stop (issue 20 §5): CVODE's root time may
-    // lie a few ulps either side of a breakpoint or t_end at the same instant (0.01 + 0.1
-    // against 0.11); restarting there and then asking for the stop would be a stop behind t
-    // or an empty interval.
-    const bool at_stop = flag == CV_TSTOP_RETURN || t >= stop - eps_t;
-    bool restart_now = false;
-    if (flag == CV_ROOT_RETURN) {
-      CVodeGetRootInfo(s.mem, dirs.data());
-      ++base.events;
-      restart_now = jumps(t, true, [&] { system.OnRoots(t, y, dirs.data()); });
-      if (!at_stop) {
-        if (restart_now) {
-          restart(t);
-          Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", data);
-        } else {
-          ++base.continued;
-        }
-        continue;
-      }
-    }
-    // CV_SUCCESS at a sample time, or the stop time.
-    if (sampling && !at_stop) {
-      emit(t);
-      ++sample_index;
-      continue;
-    }
-    // At a breakpoint or the end: emit the samples that coincide with it.
-    if (sampling) {
-      while (sample_time(sample_index) <= t + eps_t) {
-        emit(t);
-        ++sample_index;
-      }
-    }
-    // The end is always the last row, even when sample_dt does not divide the duration.
-    if (next_bp + 1 == breakpoints.size() && last_emitted < t - eps_t) emit(t);
-    if (next_bp + 1 == breakpoints.size()) break;
-    ++next_bp;
-    restart_now = jumps(t, false, [&] { system.OnBreakpoint(t, y); }) || restart_now;
-    if (restart_now) {
-      restart(t);
-    } else {
-      ++base.continued;
-    }
-    Check(CVodeSetStopTime(s.mem, breakpoints[next_bp]), "CVodeSetStopTime", data);
-  }
+  };
+  driver.root = [&](double t, const int* dirs) {
+    ++base.events;
+    return jumps(t, true, [&] { system.OnRoots(t, y, dirs); });
+  };
+  driver.breakpoint = [&](double t, std::size_t, bool restart_pending) {
+    return jumps(t, false, [&] { system.OnBreakpoint(t, y); }) || restart_pending;
+  };
+  driver.restart = restart;
+  driver.continued = [&] { ++base.continued; };
+  driver.emit = [&](double te) {
+    if (observer) observer(te, y);
+  };
+  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, breakpoints, nroots, data, driver);
   *stats_out = current();
   sync();
   std::copy(data.full.begin(), data.full.end(), x.begin());

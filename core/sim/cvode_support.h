@@ -17,6 +17,7 @@
 #include "core/common/error.h"
 #include "core/sim/cvode_integrator.h"
 #include "core/sim/ode_system.h"
+#include "core/sim/solver_options.h"
 
 namespace wedgeshift::cvode_support {
 
@@ -121,6 +122,14 @@ class SwitchCheck {
   int nroots_;
   std::vector<double> x_, f_minus_, f_plus_, g_minus_, g_plus_, g_after_;
 };
+
+// The step controls of solver: (BDF order, largest and first step) on a created session.
+inline void SetStepOptions(void* mem, const SolverOptions& options, const Errors& e) {
+  Check(CVodeSetMaxOrd(mem, options.max_order), "CVodeSetMaxOrd", e);
+  if (options.max_step > 0) Check(CVodeSetMaxStep(mem, options.max_step), "CVodeSetMaxStep", e);
+  if (options.initial_step > 0)
+    Check(CVodeSetInitStep(mem, options.initial_step), "CVodeSetInitStep", e);
+}
 
 // Adds the counters of the CVODE session since its last (re)initialisation.
 inline void Accumulate(void* mem, SolverStats* s) {

@@ -12,6 +12,7 @@
 
 #include "core/common/error.h"
 #include "core/common/parameter_seed.h"
+#include "core/sim/cvode_stop_loop.h"
 #include "core/sim/cvode_support.h"
 #include "core/sim/dense_linear_solver.h"
 #include "core/sim/serial_vector_ops.h"
@@ -243,19 +244,13 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     ParameterSeedScope seeds(params, 0, np, read);
     bps = system.BreakpointsAD();
   }
-  const double eps_t = cvode_support::StopTolerance(t_end);
-  bps.erase(std::remove_if(bps.begin(), bps.end(),
-                           [&](const SensAD& b) {
-                             return b.value() <= t0 + eps_t || b.value() >= t_end - eps_t;
-                           }),
-            bps.end());
-  std::sort(bps.begin(), bps.end(), [](const SensAD& a, const SensAD& b) { return a.value() < b.value(); });
   // Coinciding breakpoints (two profiles kinking at once): one stop; their time derivatives
   // can differ only if knots of different profiles move (then the jump uses the first).
-  bps.erase(std::unique(bps.begin(), bps.end(),
-                        [&](const SensAD& a, const SensAD& b) { return b.value() - a.value() < eps_t; }),
-            bps.end());
-  bps.push_back(SensAD(t_end));
+  const double eps_t = cvode_support::StopTolerance(t_end);
+  cvode_support::MakeStops(&bps, t0, t_end, eps_t, SensAD(t_end),
+                           [](const SensAD& b) { return b.value(); });
+  std::vector<double> stops(bps.size());
+  for (std::size_t i = 0; i < bps.size(); ++i) stops[i] = bps[i].value();
 
   Data d;
   d.read = read;
@@ -314,11 +309,8 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   s.LS->ops->free = BlockFree;
   Check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver", d);
   Check(CVodeSetJacFn(s.mem, Jac), "CVodeSetJacFn", d);
-  Check(CVodeSetMaxOrd(s.mem, options.max_order), "CVodeSetMaxOrd", d);
-  if (options.max_step > 0) Check(CVodeSetMaxStep(s.mem, options.max_step), "CVodeSetMaxStep", d);
-  if (options.initial_step > 0) Check(CVodeSetInitStep(s.mem, options.initial_step), "CVodeSetInitStep", d);
+  cvode_support::SetStepOptions(s.mem, options, d);
   const int nroots = system.num_roots();
-  std::vector<int> dirs(std::max(nroots, 1), 0);
   if (nroots > 0) Check(CVodeRootInit(s.mem, nroots, Root), "CVodeRootInit", d);
 
   SensitivityStats base;
@@ -383,144 +375,97 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       if (!(S[i] == S_minus[i])) return true;  // values: s + 0·dτ may turn −0 into +0
     return false;
   };
-  const bool sampling = sample_dt > 0;
-  long sample_index = 0;
-  auto sample_time = [&](long k) { return t0 + static_cast<double>(k) * sample_dt; };
-  double last_emitted = t0;
-  auto emit = [&](double te) {
-    if (observer) observer(te, y, [&]() -> const double* { return S.data(); });
-    last_emitted = te;
+  cvode_support::StopLoopDriver driver;
+  driver.set_budget = [&](double t, double) {
+    long used = 0;
+    CVodeGetNumSteps(s.mem, &used);
+    const long left = static_cast<long>(options.max_steps) - base.solver.steps - used;
+    if (left <= 0)
+      throw SimulationError("solver.max_steps = " + std::to_string(options.max_steps) +
+                            " steps used up at t = " + FormatTime(t) +
+                            " s (sensitivity run); raise solver.max_steps");
+    Check(CVodeSetMaxNumSteps(s.mem, left), "CVodeSetMaxNumSteps", d);
   };
-  emit(t0);
-  if (sampling) sample_index = 1;
-
-  double t = t0;
-  std::size_t next_bp = 0;
-  Check(CVodeSetStopTime(s.mem, bps[next_bp].value()), "CVodeSetStopTime", d);
-  while (true) {
-    const double stop = bps[next_bp].value();
-    while (sampling && t > t0 && sample_time(sample_index) <= t + eps_t &&
-           sample_time(sample_index) < stop - eps_t) {
-      emit(t);
-      ++sample_index;
-    }
-    double tout = stop;
-    if (sampling) {
-      const double ts = sample_time(sample_index);
-      if (ts < stop - eps_t) tout = ts;
-    }
-    {
-      long used = 0;
-      CVodeGetNumSteps(s.mem, &used);
-      const long left = static_cast<long>(options.max_steps) - base.solver.steps - used;
-      if (left <= 0)
-        throw SimulationError("solver.max_steps = " + std::to_string(options.max_steps) +
-                              " steps used up at t = " + FormatTime(t) +
-                              " s (sensitivity run); raise solver.max_steps");
-      Check(CVodeSetMaxNumSteps(s.mem, left), "CVodeSetMaxNumSteps", d);
-    }
-    const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
+  driver.returned = [&](int flag, double t) {
     if (flag < 0) Check(flag, "at t = " + FormatTime(t) + " s: CVode", d);
     load();
-    // A root within rounding of the stop is at the stop (issue 20 §5; as in Integrate).
-    const bool at_stop = flag == CV_TSTOP_RETURN || t >= stop - eps_t;
-    if (flag == CV_ROOT_RETURN) {
-      CVodeGetRootInfo(s.mem, dirs.data());
-      ++base.solver.events;
-      int r = 0;
-      while (r < nroots && dirs[r] == 0) ++r;
-      before_switch(t);
-      system.Rhs(t, y, f_minus.data());
-      seed_state(f_minus.data());
-      std::vector<double> dtau(np, 0.0);
-      {
-        // dg/dt along the trajectory is g_x f⁻ + g_t: g_t (a root with explicit time, e.g. a
-        // phase timer t − t_end) by central differences of the plain root functions in t at
-        // fixed x (they are linear or smooth in t there).
-        const double h = 1e-7 * std::max(1.0, std::abs(t));
-        std::vector<double> g_hi(std::max(nroots, 1)), g_lo(std::max(nroots, 1));
-        system.Roots(t + h, y, g_hi.data());
-        system.Roots(t - h, y, g_lo.data());
-        const double g_t = (g_hi[r] - g_lo[r]) / (2.0 * h);
-        ParameterSeedScope seeds(params, 0, np + 1, read);
-        std::vector<SensAD> g(std::max(nroots, 1));
-        system.RootsAD(t, d.ad_x.data(), g.data());
-        const double gf = Der(g[r], np) + g_t;  // g_x f⁻ + g_t
-        double gs_max = 0.0;
-        for (int k = 0; k < np; ++k) gs_max = std::max(gs_max, std::abs(Der(g[r], k)));
-        if (std::abs(gf) > 1e-300 && std::isfinite(gf)) {
-          for (int k = 0; k < np; ++k) dtau[k] = -Der(g[r], k) / gf;
-        } else if (gs_max > 0.0) {
-          ++base.tangential_events;
-        }
-        if (event_rows) {  // D⁻ = S⁻ + f⁻ dτᵀ
-          event_D.resize(S.size());
-          for (int k = 0; k < np; ++k)
-            for (int i = 0; i < n; ++i) event_D[k * n + i] = S[k * n + i] + f_minus[i] * dtau[k];
-          event_rows(t, y, event_D.data(), dtau, true);
-        }
-        system.SetEventTimeGradient(dtau);
-        system.OnRootsAD(t, d.ad_x.data(), dirs.data());
+  };
+  driver.root = [&](double t, const int* dirs) {
+    ++base.solver.events;
+    int r = 0;
+    while (r < nroots && dirs[r] == 0) ++r;
+    before_switch(t);
+    system.Rhs(t, y, f_minus.data());
+    seed_state(f_minus.data());
+    std::vector<double> dtau(np, 0.0);
+    {
+      // dg/dt along the trajectory is g_x f⁻ + g_t: g_t (a root with explicit time, e.g. a
+      // phase timer t − t_end) by central differences of the plain root functions in t at
+      // fixed x (they are linear or smooth in t there).
+      const double h = 1e-7 * std::max(1.0, std::abs(t));
+      std::vector<double> g_hi(std::max(nroots, 1)), g_lo(std::max(nroots, 1));
+      system.Roots(t + h, y, g_hi.data());
+      system.Roots(t - h, y, g_lo.data());
+      const double g_t = (g_hi[r] - g_lo[r]) / (2.0 * h);
+      ParameterSeedScope seeds(params, 0, np + 1, read);
+      std::vector<SensAD> g(std::max(nroots, 1));
+      system.RootsAD(t, d.ad_x.data(), g.data());
+      const double gf = Der(g[r], np) + g_t;  // g_x f⁻ + g_t
+      double gs_max = 0.0;
+      for (int k = 0; k < np; ++k) gs_max = std::max(gs_max, std::abs(Der(g[r], k)));
+      if (std::abs(gf) > 1e-300 && std::isfinite(gf)) {
+        for (int k = 0; k < np; ++k) dtau[k] = -Der(g[r], k) / gf;
+      } else if (gs_max > 0.0) {
+        ++base.tangential_events;
       }
-      for (int i = 0; i < n; ++i) d.full[i] = d.ad_x[i].value();
-      apply_jump(t, dtau);
-      if (event_rows) {  // D⁺ = S⁺ + f⁺ dτᵀ: the jump map's total derivative
+      if (event_rows) {  // D⁻ = S⁻ + f⁻ dτᵀ
+        event_D.resize(S.size());
         for (int k = 0; k < np; ++k)
-          for (int i = 0; i < n; ++i)
-            event_D[k * n + i] = Der(d.ad_x[i], k) + Der(d.ad_x[i], np) * dtau[k];
-        event_rows(t, y, event_D.data(), dtau, false);
+          for (int i = 0; i < n; ++i) event_D[k * n + i] = S[k * n + i] + f_minus[i] * dtau[k];
+        event_rows(t, y, event_D.data(), dtau, true);
       }
-      if (on_event) on_event(t, dirs.data(), dtau, y, S.data());
-      const bool restart_now = restart_needed(t);
-      if (!at_stop) {
-        if (restart_now) {
-          restart(t);
-          Check(CVodeSetStopTime(s.mem, stop), "CVodeSetStopTime", d);
-        } else {
-          ++base.solver.continued;
-        }
-        continue;
-      }
-      if (restart_now) restart(t);  // at the stop: the breakpoint below decides on its own
+      system.SetEventTimeGradient(dtau);
+      system.OnRootsAD(t, d.ad_x.data(), dirs);
     }
-    if (sampling && !at_stop) {
-      emit(t);
-      ++sample_index;
-      continue;
+    for (int i = 0; i < n; ++i) d.full[i] = d.ad_x[i].value();
+    apply_jump(t, dtau);
+    if (event_rows) {  // D⁺ = S⁺ + f⁺ dτᵀ: the jump map's total derivative
+      for (int k = 0; k < np; ++k)
+        for (int i = 0; i < n; ++i)
+          event_D[k * n + i] = Der(d.ad_x[i], k) + Der(d.ad_x[i], np) * dtau[k];
+      event_rows(t, y, event_D.data(), dtau, false);
     }
-    if (sampling) {
-      while (sample_time(sample_index) <= t + eps_t) {
-        emit(t);
-        ++sample_index;
-      }
-    }
-    if (next_bp + 1 == bps.size() && last_emitted < t - eps_t) emit(t);
-    if (next_bp + 1 == bps.size()) break;
-    // A breakpoint: identity reset, a possible mode switch, and τ moves with its knots.
+    if (on_event) on_event(t, dirs, dtau, y, S.data());
+    return restart_needed(t);
+  };
+  // A breakpoint: identity reset, a possible mode switch, and τ moves with its knots.
+  driver.breakpoint = [&](double t, std::size_t index, bool restart_pending) {
     std::vector<double> dtau(np, 0.0);
     bool moves = false;
     for (int k = 0; k < np; ++k) {
-      dtau[k] = Der(bps[next_bp], k);
+      dtau[k] = Der(bps[index], k);
       moves = moves || dtau[k] != 0.0;
     }
     before_switch(t);
     system.Rhs(t, y, f_minus.data());
-    ++next_bp;
     system.OnBreakpoint(t, y);
     if (moves) {
       seed_state(f_minus.data());  // identity reset: x⁺' = s⁻, R_x f⁻ = f⁻
       apply_jump(t, dtau);
     }
     // A moving knot of a continuous command: s⁺ − s⁻ = (f⁻ − f⁺) dτ/dp is rounding, which a
-    // continuation leaves out (S_minus stays CVODE's).
-    if (!may_continue || check.Jumped(t, y, false)) {
-      restart(t);
-    } else {
-      if (moves) S = S_minus;
-      ++base.solver.continued;
-    }
-    Check(CVodeSetStopTime(s.mem, bps[next_bp].value()), "CVodeSetStopTime", d);
-  }
+    // continuation (or a restart a root at the same instant asked for) leaves out (S_minus
+    // stays CVODE's).
+    const bool jumped = !may_continue || check.Jumped(t, y, false);
+    if (!jumped && moves) S = S_minus;
+    return jumped || restart_pending;
+  };
+  driver.restart = restart;
+  driver.continued = [&] { ++base.solver.continued; };
+  driver.emit = [&](double te) {
+    if (observer) observer(te, y, [&]() -> const double* { return S.data(); });
+  };
+  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, stops, nroots, d, driver);
   SensitivityStats out = current();
   std::copy(d.full.begin(), d.full.end(), x.begin());
   return out;

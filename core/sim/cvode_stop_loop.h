@@ -1,0 +1,63 @@
+#pragma once
+// The one event/breakpoint/sample loop of both CVODE drivers (issue 19: the plain Integrate,
+// core/sim/cvode_integrator.cc, and IntegrateSensitivities, core/sim/sensitivity_integrator.cc,
+// as SUNDIALS' cvsRoberts_FSA_dns.c runs one CVode loop with or without sensitivities). The
+// loop owns the times: which stop comes next, which samples are due, when CVODE is asked to
+// go on, and whether a switch is followed by a CVodeReInit or by a stop that keeps CVODE's
+// history. What happens at each of those points (the step budget, syncing the state out of
+// CVODE, a root's mode switch and, with sensitivities, their jump, a breakpoint, a restart, a
+// sample row) is the driver's, through the hooks of StopLoopDriver (called once per CVode call, not per
+// step: their indirection costs nothing next to the steps).
+#include <algorithm>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include <nvector/nvector_serial.h>
+
+#include "core/sim/cvode_support.h"
+
+namespace wedgeshift::cvode_support {
+
+struct StopLoopDriver {
+  // Before every CVode call to tout, from the current t: the call's step limit.
+  std::function<void(double t, double tout)> set_budget;
+  // After every CVode call, returning flag at t: throws on a failed call (flag < 0), else the
+  // driver's state is that of CVODE at t.
+  std::function<void(int flag, double t)> returned;
+  // A root CVODE returned at t (dirs: which roots crossed, as CVodeGetRootInfo gives them):
+  // the mode switch; true when CVODE must be re-initialised after it.
+  std::function<bool(double t, const int* dirs)> root;
+  // Breakpoint `index` (of the stops) reached at t: the model's switch there. restart_pending:
+  // a root at the same instant already asked for a restart. True = re-initialise CVODE.
+  std::function<bool(double t, std::size_t index, bool restart_pending)> breakpoint;
+  std::function<void(double t)> restart;  // CVodeReInit from the driver's state at t
+  std::function<void()> continued;        // a switch that needed no restart (a stop only)
+  std::function<void(double t)> emit;     // a sample row at t
+};
+
+// Keeps the breakpoints strictly inside (t0, t_end), sorted, those closer than eps_t as one
+// (the first of them), and appends `end` (t_end) as the last stop. time(b) is b's time.
+template <class T, class TimeOf>
+void MakeStops(std::vector<T>* stops, double t0, double t_end, double eps_t, T end, TimeOf time) {
+  stops->erase(std::remove_if(stops->begin(), stops->end(),
+                              [&](const T& b) {
+                                return time(b) <= t0 + eps_t || time(b) >= t_end - eps_t;
+                              }),
+               stops->end());
+  std::sort(stops->begin(), stops->end(),
+            [&](const T& a, const T& b) { return time(a) < time(b); });
+  stops->erase(std::unique(stops->begin(), stops->end(),
+                           [&](const T& a, const T& b) { return time(b) - time(a) < eps_t; }),
+               stops->end());
+  stops->push_back(end);
+}
+
+// Runs CVODE (mem, solving into y) from t0 through every stop in `stops` (MakeStops; the last
+// is t_end), sampling at t0, t0 + sample_dt, ... (sample_dt <= 0: t0 and t_end only) and at
+// the end. nroots: the model's root functions. Exceptions of the driver propagate.
+void RunStopLoop(void* mem, N_Vector y, double t0, double sample_dt, double eps_t,
+                 const std::vector<double>& stops, int nroots, const Errors& errors,
+                 const StopLoopDriver& driver);
+
+}  // namespace wedgeshift::cvode_support
