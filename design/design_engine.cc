@@ -9,12 +9,12 @@
 #include <limits>
 #include <set>
 
-#include <nlopt.hpp>
 
 #include "core/common/error.h"
 #include "core/common/parallel_for.h"
 #include "core/common/pareto.h"
 #include "design/design_store.h"
+#include "optim/nlopt_solver.h"
 #include "core/common/samplers.h"
 
 namespace wedgeshift {
@@ -358,10 +358,8 @@ struct Stage {
   }
 };
 
-double StageObjective(unsigned n, const double* u, double* grad, void* data) {
-  (void)n;
-  (void)grad;  // derivative-free algorithms only
-  Stage* s = static_cast<Stage*>(data);
+// f of the stage at u; f + penalty · Σ max(0, g) for an algorithm without constraints.
+double StageObjective(Stage* s, const double* u) {
   ++s->calls;
   const DesignRecord& r = s->ev->Evaluate(s->ToX(u));
   const double f = r.ok ? s->objective(r) : kNaN;
@@ -372,67 +370,45 @@ double StageObjective(unsigned n, const double* u, double* grad, void* data) {
   return f + s->penalty * pen;
 }
 
-struct ConstraintData {
-  Stage* stage;
-  std::size_t index;
-};
-
-double StageConstraint(unsigned, const double* u, double*, void* data) {
-  auto* c = static_cast<ConstraintData*>(data);
-  const DesignRecord& r = c->stage->ev->Evaluate(c->stage->ToX(u));
-  const std::vector<double> g = c->stage->constraints(r);
-  return c->index < g.size() && std::isfinite(g[c->index]) ? g[c->index] : kFailedViolation;
-}
-
-nlopt::algorithm AlgorithmOf(const std::string& name) {
-  if (name == "GN_DIRECT_L") return nlopt::GN_DIRECT_L;
-  if (name == "GN_CRS2_LM") return nlopt::GN_CRS2_LM;
-  if (name == "GN_ISRES") return nlopt::GN_ISRES;
-  if (name == "LN_COBYLA") return nlopt::LN_COBYLA;
-  if (name == "LN_BOBYQA") return nlopt::LN_BOBYQA;
+// design solver: the outer algorithms (design/design_problem.h).
+void CheckOuterAlgorithm(const std::string& name) {
+  for (const char* a : {"GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES", "LN_COBYLA", "LN_BOBYQA"})
+    if (name == a) return;
   throw InputError("design solver: '" + name +
                    "' is not an outer algorithm; allowed: GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, "
                    "LN_COBYLA, LN_BOBYQA, none");
 }
 
+// One stage on optim's NLopt back end (optim/nlopt_solver.h), in the unit box: xtol_rel 1e-4,
+// a first step of 0.15 for COBYLA and BOBYQA, the constraints NLopt's own (tolerance 0) where
+// the algorithm takes them and the penalty of StageObjective where not, and one seed (12345)
+// for CRS2 and ISRES, so that a resumed design replays the same path.
 std::string RunStage(Stage* s, const std::string& algorithm, std::size_t max_calls,
                      const std::vector<double>& u0, std::size_t num_constraints) {
   if (algorithm == "none" || max_calls == 0 || s->free.empty()) return "skipped";
-  const nlopt::algorithm a = AlgorithmOf(algorithm);
-  s->native_constraints = a == nlopt::GN_ISRES || a == nlopt::LN_COBYLA;
-  nlopt::opt opt(a, static_cast<unsigned>(s->free.size()));
-  opt.set_lower_bounds(std::vector<double>(s->free.size(), 0.0));
-  opt.set_upper_bounds(std::vector<double>(s->free.size(), 1.0));
-  opt.set_min_objective(StageObjective, s);
-  std::vector<ConstraintData> cd(num_constraints);
-  if (s->native_constraints)
-    for (std::size_t j = 0; j < num_constraints; ++j) {
-      cd[j] = {s, j};
-      opt.add_inequality_constraint(StageConstraint, &cd[j], 0.0);
-    }
-  opt.set_maxeval(static_cast<int>(max_calls));
-  opt.set_xtol_rel(1e-4);
-  if (a == nlopt::LN_COBYLA || a == nlopt::LN_BOBYQA)
-    opt.set_initial_step(std::vector<double>(s->free.size(), 0.15));
+  CheckOuterAlgorithm(algorithm);
+  const std::size_t n = s->free.size();
+  s->native_constraints = NloptHandlesInequalities(algorithm);
+  NloptProblem p;
+  p.lower.assign(n, 0.0);
+  p.upper.assign(n, 1.0);
+  p.num_constraints = num_constraints;
+  p.objective = [s](const double* u, double*) { return StageObjective(s, u); };
+  p.constraints = [s, num_constraints](const double* u, double* g, double*) {
+    const DesignRecord& r = s->ev->Evaluate(s->ToX(u));
+    const std::vector<double> v = s->constraints(r);
+    for (std::size_t j = 0; j < num_constraints; ++j)
+      g[j] = j < v.size() && std::isfinite(v[j]) ? v[j] : kFailedViolation;
+  };
+  NloptSettings o;
+  o.algorithm = algorithm;
+  o.max_evaluations = max_calls;
+  o.xtol_rel = 1e-4;
+  if (algorithm == "LN_COBYLA" || algorithm == "LN_BOBYQA") o.initial_step.assign(n, 0.15);
+  o.seed = 12345;
+  o.auglag_for_constraints = false;
   std::vector<double> u = u0;
-  double f = 0;
-  nlopt::srand(12345);  // CRS2, ISRES: the same path every run (resume replays it)
-  try {
-    const nlopt::result r = opt.optimize(u, f);
-    switch (r) {
-      case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-      case nlopt::XTOL_REACHED: return "XTOL_REACHED";
-      case nlopt::FTOL_REACHED: return "FTOL_REACHED";
-      case nlopt::SUCCESS: return "SUCCESS";
-      default: return "nlopt result " + std::to_string(static_cast<int>(r));
-    }
-  } catch (const nlopt::roundoff_limited&) {
-    return "ROUNDOFF_LIMITED";
-  } catch (const nlopt::forced_stop&) {
-    return "FORCED_STOP";
-  } catch (const std::runtime_error& e) {
-    return std::string("FAILURE: ") + e.what();
-  }
+  return RunNloptBackend(p, o, &u).status;
 }
 
 std::vector<double> ToU(const std::vector<DesignVariableInfo>& vars, const std::vector<std::size_t>& free,
@@ -467,7 +443,7 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
   const auto vars = model.variables();
   // Unknown algorithms fail before any evaluation.
   for (const std::string& a : {s.global, s.local})
-    if (a != "none" && a != "sampled") AlgorithmOf(a);
+    if (a != "none" && a != "sampled") CheckOuterAlgorithm(a);
   DesignResult res;
   ev->set_stage("paper design");
   res.paper = &ev->Evaluate(model.paper_design());

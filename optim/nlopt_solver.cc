@@ -1,9 +1,12 @@
-// NLopt (2.7, C++ API) on the NlpProblem, the algorithm chosen by name. Derivative-based ones
+// NLopt (2.7, C++ API): the one back end (optim/nlopt_solver.h), and optim's solver
+// `nlopt:ALGORITHM` on it, over the NlpProblem, the algorithm chosen by name. Derivative-based ones
 // (LD_*) get the Tracker's gradients (exact where the problem has them, else central finite
 // differences); algorithms without inequality
 // constraints (BOBYQA, DIRECT_L, ...) run inside AUGLAG. A point that cannot be evaluated is
 // handed to NLopt as f = 1e6 with every g_j = +1e3 (clearly infeasible; the Tracker never
 // reports it as an answer).
+#include "optim/nlopt_solver.h"
+
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -32,11 +35,32 @@ bool HandlesInequalities(nlopt_algorithm a) {
   }
 }
 
-bool NeedsGradient(const std::string& name) { return name.rfind("LD_", 0) == 0 || name.rfind("GD_", 0) == 0; }
+// NLopt's C callbacks on the NloptProblem (exceptions go through nlopt.hpp's own handling:
+// forced_stop ends the run, anything else is rethrown by optimize()).
+struct BackendData {
+  const NloptProblem* problem = nullptr;
+  std::size_t calls = 0;
+};
+
+double BackendObjective(unsigned, const double* y, double* grad, void* data) {
+  auto* d = static_cast<BackendData*>(data);
+  const double f = d->problem->objective(y, grad);
+  ++d->calls;
+  return f;
+}
+
+void BackendConstraints(unsigned, double* result, unsigned, const double* y, double* grad,
+                        void* data) {
+  static_cast<BackendData*>(data)->problem->constraints(y, result, grad);
+}
+
+std::string ResultName(nlopt::result r) {
+  const char* s = nlopt_result_to_string(static_cast<nlopt_result>(r));
+  return s ? s : "UNKNOWN";
+}
 
 struct Ctx {
   Tracker* t = nullptr;
-  bool gradient = false;
   std::size_t calls = 0;
   std::vector<double> df, dg;
   std::vector<double> grad_at;
@@ -48,35 +72,6 @@ void Grad(Ctx* c, const double* y) {
   if (yy == c->grad_at) return;
   c->grad_at = yy;
   c->grad_ok = c->t->Gradients(y, &c->df, &c->dg);
-}
-
-double Objective(unsigned n, const double* y, double* grad, void* data) {
-  Ctx* c = static_cast<Ctx*>(data);
-  if (!c->t->budget_left()) throw nlopt::forced_stop();
-  const PointValue v = c->t->Value(y);
-  ++c->calls;
-  c->t->Iterate(y, c->calls);
-  if (grad) {
-    Grad(c, y);
-    for (unsigned i = 0; i < n; ++i) grad[i] = c->grad_ok ? c->df[i] : 0.0;
-  }
-  return v.ok ? v.f : kFailF;
-}
-
-void Constraints(unsigned m, double* result, unsigned n, const double* y, double* grad,
-                 void* data) {
-  Ctx* c = static_cast<Ctx*>(data);
-  const PointValue v = c->t->Value(y);
-  for (unsigned j = 0; j < m; ++j) result[j] = v.ok ? v.g[j] : kFailG;
-  if (grad) {
-    Grad(c, y);
-    for (unsigned k = 0; k < m * n; ++k) grad[k] = c->grad_ok ? c->dg[k] : 0.0;
-  }
-}
-
-std::string ResultName(nlopt::result r) {
-  const char* s = nlopt_result_to_string(static_cast<nlopt_result>(r));
-  return s ? s : "UNKNOWN";
 }
 
 }  // namespace
@@ -91,45 +86,112 @@ void CheckNloptAlgorithm(const std::string& algorithm) {
 std::string RunNlopt(Tracker* t, const std::vector<double>& y0, const OptimOptions& o,
                      const std::string& algorithm, std::size_t* iterations) {
   CheckNloptAlgorithm(algorithm);
-  const nlopt_algorithm a = nlopt_algorithm_from_string(algorithm.c_str());
   const unsigned n = static_cast<unsigned>(t->n());
   const unsigned m = static_cast<unsigned>(t->m());
-  const bool wrap = m > 0 && !HandlesInequalities(a);
   Ctx ctx;
   ctx.t = t;
-  ctx.gradient = NeedsGradient(algorithm);
+  NloptProblem p;
+  p.lower = t->ylo();
+  p.upper = t->yhi();
+  p.num_constraints = m;
+  p.objective = [&](const double* y, double* grad) {
+    if (!t->budget_left()) throw nlopt::forced_stop();
+    const PointValue v = t->Value(y);
+    ++ctx.calls;
+    t->Iterate(y, ctx.calls);
+    if (grad) {
+      Grad(&ctx, y);
+      for (unsigned i = 0; i < n; ++i) grad[i] = ctx.grad_ok ? ctx.df[i] : 0.0;
+    }
+    return v.ok ? v.f : kFailF;
+  };
+  p.constraints = [&](const double* y, double* result, double* grad) {
+    const PointValue v = t->Value(y);
+    for (unsigned j = 0; j < m; ++j) result[j] = v.ok ? v.g[j] : kFailG;
+    if (grad) {
+      Grad(&ctx, y);
+      for (unsigned k = 0; k < m * n; ++k) grad[k] = ctx.grad_ok ? ctx.dg[k] : 0.0;
+    }
+  };
+  NloptSettings s;
+  s.algorithm = algorithm;
+  s.max_evaluations = o.max_evaluations;
+  s.xtol_rel = o.tol;
+  s.ftol_rel = o.tol;
+  s.constraint_tol = o.constraint_tol * 0.1;
+  if (o.initial_step > 0) {
+    s.initial_step.resize(n);
+    for (unsigned i = 0; i < n; ++i) s.initial_step[i] = o.initial_step * (t->yhi()[i] - t->ylo()[i]);
+  }
+  s.seed = o.seed;
+  s.forced_stop_status = "MAXEVAL_REACHED (evaluation budget)";
+  std::vector<double> y = y0;
+  const NloptOutcome out = RunNloptBackend(p, s, &y);
+  *iterations = ctx.calls;
+  return out.status;
+}
+
+}  // namespace optim_internal
+
+void CheckSolverNameAt(const std::string& where, const std::string& solver, bool allow_auto) {
+  if ((allow_auto && solver == "auto") || solver == "ipopt") return;
+  if (solver.rfind("nlopt:", 0) != 0)
+    throw InputError(where + ": '" + solver + "' is not a solver; allowed: " +
+                     (allow_auto ? "auto, " : "") +
+                     "ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
+  const std::string algorithm = solver.substr(6);
+  const std::vector<std::string> names = NloptAlgorithmNames();
+  if (std::find(names.begin(), names.end(), algorithm) == names.end())
+    throw InputError(where + ": '" + solver + "' is not a solver: unknown NLopt algorithm" +
+                     DidYouMean(algorithm, names) + "; allowed: " + JoinList(names));
+}
+
+bool NloptHandlesInequalities(const std::string& algorithm) {
+  return optim_internal::HandlesInequalities(nlopt_algorithm_from_string(algorithm.c_str()));
+}
+
+NloptOutcome RunNloptBackend(const NloptProblem& problem, const NloptSettings& settings,
+                             std::vector<double>* y) {
+  using optim_internal::BackendData;
+  const std::string& algorithm = settings.algorithm;
+  optim_internal::CheckNloptAlgorithm(algorithm);
+  const nlopt_algorithm a = nlopt_algorithm_from_string(algorithm.c_str());
+  const unsigned n = static_cast<unsigned>(problem.lower.size());
+  const unsigned m = static_cast<unsigned>(problem.num_constraints);
+  const bool native = optim_internal::HandlesInequalities(a);
+  const bool wrap = m > 0 && !native && settings.auglag_for_constraints;
+  const bool constrain = m > 0 && (native || wrap);
+  BackendData data;
+  data.problem = &problem;
   // The stochastic algorithms (GN_ISRES, GN_CRS2_LM, MLSL, ESCH, STOGO_RAND) seed from the
-  // clock unless told: seed them from solver.seed, so a rerun (and a killed run's replay from
-  // the cache) takes the same path. Only them: NLopt's generator is shared by the thread, and a
-  // caller's own stochastic search around this one (design's outer stage) keeps its stream.
+  // clock unless told: seed them, so a rerun (and a killed run's replay from a cache or a
+  // store) takes the same path. Only them: NLopt's generator is shared by the thread, and a
+  // caller's own stochastic search around this one keeps its stream.
   for (const char* r : {"ISRES", "CRS", "MLSL", "ESCH", "STOGO_RAND"})
     if (algorithm.find(r) != std::string::npos) {
-      nlopt::srand(o.seed);
+      nlopt::srand(settings.seed);
       break;
     }
   nlopt::opt sub(static_cast<nlopt::algorithm>(a), n);
   nlopt::opt outer(wrap ? nlopt::AUGLAG : static_cast<nlopt::algorithm>(a), n);
   nlopt::opt& opt = outer;
   const auto setup = [&](nlopt::opt& x) {
-    x.set_lower_bounds(t->ylo());
-    x.set_upper_bounds(t->yhi());
-    x.set_ftol_rel(o.tol);
-    x.set_xtol_rel(o.tol);
-    x.set_maxeval(static_cast<int>(o.max_evaluations));
+    x.set_lower_bounds(problem.lower);
+    x.set_upper_bounds(problem.upper);
+    x.set_ftol_rel(settings.ftol_rel);
+    x.set_xtol_rel(settings.xtol_rel);
+    x.set_maxeval(static_cast<int>(settings.max_evaluations));
   };
   setup(outer);
-  if (o.initial_step > 0) {
-    std::vector<double> dy(n);
-    for (unsigned i = 0; i < n; ++i) dy[i] = o.initial_step * (t->yhi()[i] - t->ylo()[i]);
-    (wrap ? sub : outer).set_initial_step(dy);
-  }
+  if (!settings.initial_step.empty()) (wrap ? sub : outer).set_initial_step(settings.initial_step);
   if (wrap) {
     setup(sub);
     outer.set_local_optimizer(sub);
   }
-  outer.set_min_objective(Objective, &ctx);
-  if (m > 0) outer.add_inequality_mconstraint(Constraints, &ctx, std::vector<double>(m, o.constraint_tol * 0.1));
-  std::vector<double> y = y0;
+  outer.set_min_objective(optim_internal::BackendObjective, &data);
+  if (constrain)
+    outer.add_inequality_mconstraint(optim_internal::BackendConstraints, &data,
+                                     std::vector<double>(m, settings.constraint_tol));
   double f = 0.0;
   std::string status;
   // NLopt 2.7.1's AUGLAG(BOBYQA) can stop with "invalid argument" in mid-run, from a start
@@ -139,17 +201,17 @@ std::string RunNlopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
   // outright (no evaluation yet) is the caller's error.
   for (int attempt = 0;; ++attempt) {
     try {
-      status = ResultName(opt.optimize(y, f));
+      status = optim_internal::ResultName(opt.optimize(*y, f));
     } catch (const nlopt::forced_stop&) {
-      status = "MAXEVAL_REACHED (evaluation budget)";
+      status = settings.forced_stop_status;
     } catch (const nlopt::roundoff_limited&) {
       status = "ROUNDOFF_LIMITED";  // COBYLA after reaching the optimum (TOOLCHAIN.md)
     } catch (const std::invalid_argument& e) {
-      if (ctx.calls == 0 || attempt > 0) throw InputError("nlopt:" + algorithm + ": " + e.what());
+      if (data.calls == 0 || attempt > 0) throw InputError("nlopt:" + algorithm + ": " + e.what());
       std::vector<double> dy(n);
       for (unsigned i = 0; i < n; ++i) {
-        y[i] = std::min(t->yhi()[i], std::max(t->ylo()[i], y[i]));
-        dy[i] = 0.05 * (t->yhi()[i] - t->ylo()[i]);
+        (*y)[i] = std::min(problem.upper[i], std::max(problem.lower[i], (*y)[i]));
+        dy[i] = 0.05 * (problem.upper[i] - problem.lower[i]);
       }
       (wrap ? sub : outer).set_initial_step(dy);
       if (wrap) outer.set_local_optimizer(sub);
@@ -160,11 +222,8 @@ std::string RunNlopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
     if (attempt > 0) status += " (restarted once after NLopt's invalid argument)";
     break;
   }
-  *iterations = ctx.calls;
-  return (wrap ? "AUGLAG(" + algorithm + "): " : "") + status;
+  return {(wrap ? "AUGLAG(" + algorithm + "): " : "") + status, data.calls};
 }
-
-}  // namespace optim_internal
 
 std::vector<std::string> NloptAlgorithmNames() {
   // The ones that fit: bound-constrained, no equality-only or Hessian-based algorithms.
