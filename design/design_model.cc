@@ -11,6 +11,7 @@
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 #include "optim/shift_problem.h"
+#include "optim/nlopt_solver.h"
 #include "optim/solver.h"
 #include "core/common/parameter_path.h"
 
@@ -207,20 +208,14 @@ ActuatorDesignModel::ActuatorDesignModel(const DesignProblemFile& problem, const
       const double* h = FindMetric(nominal.result.metrics, "final." + slot.clutch + "_held");
       s->held_at_end.push_back(h != nullptr && *h > 0.5);
     }
+    // The shift's own solver section, with the design's inner solver, budget and one start.
     OptimOptions& o = s->options;
+    o = OptimOptionsOf(s->pf.solver);
     o.solver = pf_.solver.inner;
     o.max_evaluations = static_cast<std::size_t>(ds.max_evaluations > 0 ? ds.max_evaluations
                                                                         : pf_.solver.inner_evaluations);
-    o.max_iterations = static_cast<std::size_t>(s->pf.solver.max_iterations);
-    o.tol = s->pf.solver.tol;
-    o.constraint_tol = s->pf.solver.constraint_tol;
-    o.fd_step = s->pf.solver.fd_step;
     o.starts = 1;
-    bool known = o.solver == "ipopt";
-    for (const std::string& a : NloptAlgorithmNames()) known = known || o.solver == "nlopt:" + a;
-    if (!known)
-      throw InputError(file_ + ": solver.inner: '" + o.solver +
-                       "' is not a solver; allowed: ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
+    CheckSolverNameAt(file_ + ": solver.inner", o.solver, /*allow_auto=*/false);
     shifts_.push_back(std::move(s));
   }
   const std::vector<double> paper = paper_design();

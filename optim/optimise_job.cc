@@ -126,21 +126,14 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
     if (!args.Validate(&why)) throw InputError("optimise: " + why);
   }
   ProblemFile pf = LoadProblemFile(args.problem);
-  OptimOptions o;
-  o.solver = args.solver.empty() ? pf.solver.name : args.solver;
+  OptimOptions o = OptimOptionsOf(pf.solver);  // solver.local: checked by LoadProblemFile
+  if (!args.solver.empty()) o.solver = args.solver;
   CheckSolverName(o.solver, args.solver.empty() ? args.problem + ": solver.name" : "--solver");
-  o.samples = static_cast<std::size_t>(args.samples > 0 ? args.samples : pf.solver.samples);
-  o.auto_local = pf.solver.local;  // checked by LoadProblemFile
-  o.max_evaluations = static_cast<std::size_t>(args.max_evaluations > 0 ? args.max_evaluations
-                                                                        : pf.solver.max_evaluations);
-  o.max_iterations = static_cast<std::size_t>(pf.solver.max_iterations);
-  o.tol = pf.solver.tol;
-  o.constraint_tol = pf.solver.constraint_tol;
-  o.fd_step = pf.solver.fd_step;
-  o.gradients = args.gradients.empty() ? pf.solver.gradients : args.gradients;
+  if (args.samples > 0) o.samples = static_cast<std::size_t>(args.samples);
+  if (args.max_evaluations > 0) o.max_evaluations = static_cast<std::size_t>(args.max_evaluations);
+  if (!args.gradients.empty()) o.gradients = args.gradients;
   CheckGradientMode(o.gradients);  // before any simulation: a one-line error naming the flag
-  o.starts = static_cast<std::size_t>(args.starts > 0 ? args.starts : pf.solver.starts);
-  o.seed = static_cast<unsigned>(pf.solver.seed);
+  if (args.starts > 0) o.starts = static_cast<std::size_t>(args.starts);
   const std::size_t jobs = ThreadCount(args.jobs);
   const std::string dir = args.out_dir.empty() ? "runs/optim/" + pf.name : args.out_dir;
 

@@ -23,6 +23,7 @@
 #include "core/common/hash.h"
 #include "core/common/parallel_for.h"
 #include "core/sim/gradient.h"
+#include "optim/nlopt_solver.h"
 #include "optim/solver.h"
 
 namespace wedgeshift {
@@ -63,19 +64,8 @@ void ProblemFile::Validate(const std::string& where) const {
         throw InputError(FieldWhere(where, IndexKey("operating_points", i) + ".name") + ": '" +
                          operating_points[i].name + "' is already operating_points[" +
                          std::to_string(j) + "]");
-  if (solver.name != "auto" && solver.name != "ipopt" && solver.name.rfind("nlopt:", 0) != 0)
-    throw InputError(FieldWhere(where, "solver.name") + ": '" + solver.name +
-                     "' is not a solver; allowed: auto, ipopt, nlopt:<ALGORITHM> (e.g. "
-                     "nlopt:LN_BOBYQA)");
   // The algorithm too, here: the solver would blame a --solver flag that was never given.
-  if (solver.name.rfind("nlopt:", 0) == 0) {
-    const std::string algorithm = solver.name.substr(6);
-    const std::vector<std::string> names = NloptAlgorithmNames();
-    if (std::find(names.begin(), names.end(), algorithm) == names.end())
-      throw InputError(FieldWhere(where, "solver.name") + ": '" + solver.name +
-                       "': unknown NLopt algorithm" + DidYouMean(algorithm, names) +
-                       "; allowed: " + JoinList(names));
-  }
+  CheckSolverNameAt(FieldWhere(where, "solver.name"), solver.name);
   if (!solver.local.empty()) {
     const std::vector<std::string> names = NloptAlgorithmNames();
     if (std::find(names.begin(), names.end(), solver.local) == names.end())
@@ -154,6 +144,22 @@ ProblemFile LoadProblemFile(const std::string& path) {
                        v.parameter + " is outside [lower, upper]; widen them or give initial");
   }
   return pf;
+}
+
+OptimOptions OptimOptionsOf(const SolverSection& s) {
+  OptimOptions o;
+  o.solver = s.name;
+  o.max_evaluations = static_cast<std::size_t>(s.max_evaluations);
+  o.samples = static_cast<std::size_t>(s.samples);
+  o.auto_local = s.local;
+  o.max_iterations = static_cast<std::size_t>(s.max_iterations);
+  o.tol = s.tol;
+  o.constraint_tol = s.constraint_tol;
+  o.fd_step = s.fd_step;
+  o.gradients = s.gradients;
+  o.starts = static_cast<std::size_t>(s.starts);
+  o.seed = static_cast<unsigned>(s.seed);
+  return o;
 }
 
 void TuneAllocatorForManyRuns() {

@@ -34,6 +34,7 @@
 #include "optim/evaluation_cache.h"
 #include "optim/nlp.h"
 #include "optim/problem_file.h"
+#include "optim/solver.h"
 
 namespace wedgeshift {
 
@@ -41,6 +42,11 @@ namespace wedgeshift {
 // base scenario (bounds inside the parameter's own range) and every operating point loaded.
 // Throws InputError "<file>: <key>: ...".
 ProblemFile LoadProblemFile(const std::string& path);
+
+// The optimiser's options from a problem file's solver section, every key of it: the one copy
+// of solver: (optimise, a study's nested calibration, a design's calibrations per shift), each
+// caller then overriding what its own flags or file say (--solver, solver.inner, ...).
+OptimOptions OptimOptionsOf(const SolverSection& s);
 
 // glibc keeps freed trajectory rows for reuse instead of returning them to the system after each
 // run (raises M_TRIM_THRESHOLD and M_MMAP_THRESHOLD): issue 6 measured 3.9 -> 1.5 µs per 1 kHz

@@ -9,6 +9,7 @@
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 #include "core/common/samplers.h"
+#include "optim/nlopt_solver.h"
 #include "optim/solver_internal.h"
 
 namespace wedgeshift {
@@ -23,12 +24,7 @@ void CheckGradientMode(const std::string& mode) {
 }
 
 void CheckSolverName(const std::string& solver, const std::string& what) {
-  if (solver == "auto" || solver == "ipopt") return;
-  if (solver.rfind("nlopt:", 0) != 0)
-    throw InputError(what + " " + solver +
-                     ": unknown solver; allowed: auto, ipopt, nlopt:<ALGORITHM> (e.g. "
-                     "nlopt:LN_BOBYQA)");
-  optim_internal::CheckNloptAlgorithm(solver.substr(6));
+  CheckSolverNameAt(what, solver);  // the one check (optim/nlopt_solver.h)
 }
 
 OptimResult Optimise(NlpProblem* problem, const OptimOptions& o, const ProgressFn& progress) {

@@ -7,6 +7,7 @@
 
 #include "core/common/error.h"
 #include "optim/shift_problem.h"
+#include "optim/nlopt_solver.h"
 #include "optim/solver.h"
 
 namespace wedgeshift {
@@ -48,26 +49,13 @@ CalibrationHook MakeNestedCalibration(const StudySpec& spec,
                      ": operating_points: not allowed in a study's calibration problem (the "
                      "study's scenarios are its operating points); remove them");
   OptimOptions& o = n->options;
-  const SolverSection& s = n->pf.solver;
-  o.solver = cal.solver.empty() ? s.name : cal.solver;
-  o.max_evaluations = static_cast<std::size_t>(cal.max_evaluations > 0 ? cal.max_evaluations
-                                                                       : s.max_evaluations);
-  o.max_iterations = static_cast<std::size_t>(s.max_iterations);
-  o.tol = s.tol;
-  o.constraint_tol = s.constraint_tol;
-  o.fd_step = s.fd_step;
-  o.gradients = s.gradients;
-  o.starts = static_cast<std::size_t>(s.starts);
-  o.seed = static_cast<unsigned>(s.seed);
-  bool known = o.solver == "ipopt" || o.solver == "auto";
-  if (o.solver.rfind("nlopt:", 0) == 0)
-    for (const std::string& a : NloptAlgorithmNames()) known = known || o.solver == "nlopt:" + a;
-  if (!known)
-    throw InputError(spec.file + ": calibration" + (cal.solver.empty() ? ".problem: " + n->file +
-                                                                              ": solver.name"
-                                                                        : std::string(".solver")) +
-                     ": '" + o.solver +
-                     "' is not a solver; allowed: auto, ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
+  o = OptimOptionsOf(n->pf.solver);
+  if (!cal.solver.empty()) o.solver = cal.solver;
+  if (cal.max_evaluations > 0) o.max_evaluations = static_cast<std::size_t>(cal.max_evaluations);
+  CheckSolverNameAt(spec.file + ": calibration" +
+                        (cal.solver.empty() ? ".problem: " + n->file + ": solver.name"
+                                            : std::string(".solver")),
+                    o.solver);
   // Every base scenario must carry the free variables and produce the metrics.
   for (std::size_t j = 0; j < base_scenarios.size(); ++j) {
     try {
