@@ -37,16 +37,7 @@ class KeyLister {
   KeyLister(std::string prefix, std::vector<KeyRow>* rows)
       : prefix_(std::move(prefix)), rows_(rows) {}
 
-  void Visit(const Quantity& f);
-  void Visit(const Count& f);
-  void Visit(const Flag& f);
-  void Visit(const Text& f);
-  void Visit(const Choice& f);
-  void Visit(const Series& f);
-  void Visit(const Grid& f);
-  void Visit(const TextList& f);
-  void Visit(const OverrideMap& f);
-  void Visit(const ProfileField& f);
+  WEDGESHIFT_FIELD_VISITS()  // core/common/field.h: one Visit per field descriptor
   void Visit(const Nested<NoKeys>&) {}  // never visited with kListsAllKeys; no keys anyway
 
   template <class S>

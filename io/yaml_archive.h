@@ -207,16 +207,7 @@ class YamlReader {
     }
   }
 
-  void Visit(const Quantity& f);
-  void Visit(const Count& f);
-  void Visit(const Flag& f);
-  void Visit(const Text& f);
-  void Visit(const Choice& f);
-  void Visit(const Series& f);
-  void Visit(const Grid& f);
-  void Visit(const TextList& f);
-  void Visit(const OverrideMap& f);
-  void Visit(const ProfileField& f);
+  WEDGESHIFT_FIELD_VISITS()  // core/common/field.h: one Visit per field descriptor
   // A section the scenario's kind does not read (core/common/field.h NoKeys).
   void Visit(const Nested<NoKeys>& f);
 
@@ -362,16 +353,7 @@ class YamlWriter {
     *e_ << YAML::EndMap;
   }
 
-  void Visit(const Quantity& f);
-  void Visit(const Count& f);
-  void Visit(const Flag& f);
-  void Visit(const Text& f);
-  void Visit(const Choice& f);
-  void Visit(const Series& f);
-  void Visit(const Grid& f);
-  void Visit(const TextList& f);
-  void Visit(const OverrideMap& f);
-  void Visit(const ProfileField& f);
+  WEDGESHIFT_FIELD_VISITS()  // core/common/field.h: one Visit per field descriptor
 
   template <class S>
   void Visit(const Nested<S>& f) {

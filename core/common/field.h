@@ -168,4 +168,15 @@ struct ProfileField {
   bool required = true;
 };
 
+// The descriptors above that an archive takes one by one, listed once: a file-format archive
+// (io/yaml_archive.h's reader and writer, io/key_reference.h's lister) declares its Visit of
+// each with WEDGESHIFT_FIELD_VISITS() and defines them in its .cc, so a new descriptor is one
+// entry here and the build names every archive that does not handle it yet. (Nested,
+// NestedList and NoKeys are templates or special cases each archive writes inline.)
+#define WEDGESHIFT_FOR_EACH_FIELD(X) \
+  X(Quantity) X(Count) X(Flag) X(Text) X(Choice) X(Series) X(Grid) X(TextList) X(OverrideMap) \
+  X(ProfileField)
+#define WEDGESHIFT_DECLARE_FIELD_VISIT(Field) void Visit(const Field& f);
+#define WEDGESHIFT_FIELD_VISITS() WEDGESHIFT_FOR_EACH_FIELD(WEDGESHIFT_DECLARE_FIELD_VISIT)
+
 }  // namespace wedgeshift
