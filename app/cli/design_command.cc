@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "app/cli/job_options.h"
 #include "design/design_job.h"
 #include "design/design_model.h"
 #include "design/design_mpi.h"
@@ -27,12 +28,11 @@ std::function<int()> AddDesignCommand(CLI::App& app) {
       "design", "Optimise the actuator design (alpha, n, ...; problem file: data/design/*.yaml), "
                 "each design judged with its own robust calibrations; write design.yaml, "
                 "calibrations/, pareto.csv, summary.json, report.html to --out");
-  sub->add_option("PROBLEM", args->problem, "design problem YAML (e.g. data/design/actuator_alpha_n.yaml)")
-      ->required()->check(CLI::ExistingFile);
-  sub->add_option("--out", args->out_dir, "output folder (default runs/design/<problem name>)");
-  sub->add_option("--jobs", args->jobs, "threads (the designs of a sampled batch and the shifts of a design in parallel; "
-                  "default: every core; under mpirun: per rank, default 1)")
-      ->check(CLI::Range(1, 1024));
+  AddInputAndOut(sub, "PROBLEM", &args->problem,
+                 "design problem YAML (e.g. data/design/actuator_alpha_n.yaml)", &args->out_dir,
+                 "output folder (default runs/design/<problem name>)");
+  AddJobs(sub, &args->jobs, "threads (the designs of a sampled batch and the shifts of a design in parallel; "
+          "default: every core; under mpirun: per rank, default 1)");
   sub->add_flag("--restart", args->restart,
                 "discard the stored designs of a different problem (DIR.designs.sqlite)");
   return [sub, args]() {

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli/job_options.h"
 #include "calib/fit_job.h"
 #include "calib/fit_problem.h"
 #include "calib/paper_losses.h"
@@ -98,9 +99,8 @@ void AddCalibCommands(CLI::App& app) {
   CLI::App* f = app.add_subcommand(
       "fit", "Fit model parameters to bench/dyno logs (Ceres) with confidence intervals; write "
              "fitted.yaml, summary.json, residuals.csv, report.html");
-  f->add_option("PROBLEM", fit->problem, "fit problem YAML (e.g. data/fits/bench_fit.yaml)")
-      ->required()->check(CLI::ExistingFile);
-  f->add_option("--out", fit->out_dir, "output folder (default runs/fit_<problem name>)");
+  AddInputAndOut(f, "PROBLEM", &fit->problem, "fit problem YAML (e.g. data/fits/bench_fit.yaml)",
+                 &fit->out_dir, "output folder (default runs/fit_<problem name>)");
   f->add_option("--threads", fit->threads, "simulations run in parallel (default: the problem's "
                                            "solver.threads, 0 = all cores)");
   f->add_flag("--quiet", fit->quiet, "no progress lines");

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "app/cli/job_options.h"
 #include "io/progress.h"
 #include "optim/optimise_batch.h"
 #include "optim/optimise_job.h"
@@ -40,16 +41,15 @@ std::function<int()> AddOptimiseCommand(CLI::App& app) {
       "optimise", "Optimise a shift calibration (problem file: data/optim/*.yaml); write "
                   "calibration.yaml, scenario.yaml, calibration.dcm, history.csv, summary.json, "
                   "report.html to --out");
-  sub->add_option("PROBLEM", args->problem, "optimisation problem YAML (e.g. data/optim/upshift_1_2_slope_a.yaml)")
-      ->required()->check(CLI::ExistingFile);
-  sub->add_option("--out", args->out_dir, "output folder (default runs/optim/<problem name>)");
+  AddInputAndOut(sub, "PROBLEM", &args->problem,
+                 "optimisation problem YAML (e.g. data/optim/upshift_1_2_slope_a.yaml)",
+                 &args->out_dir, "output folder (default runs/optim/<problem name>)");
   sub->add_option("--solver", args->solver,
                   "auto (space-filling samples, local polish of the best basins, Ipopt where "
                   "differentiable), ipopt or nlopt:ALGORITHM (LN_BOBYQA, LN_COBYLA, LD_SLSQP, "
                   "LD_MMA, GN_ISRES, GN_DIRECT_L, ...); default: the problem file's solver.name "
                   "(auto without one)");
-  sub->add_option("--jobs", args->jobs, "threads evaluating points in parallel (default: every core)")
-      ->check(CLI::Range(1, 1024));
+  AddJobs(sub, &args->jobs, "threads evaluating points in parallel (default: every core)");
   sub->add_option("--max-evaluations", args->max_evaluations,
                   "simulations per start (default: the problem file's solver.max_evaluations)")
       ->check(CLI::Range(1, 10000000));

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <thread>
 
+#include "app/cli/job_options.h"
 #include "core/common/parallel_for.h"
 #include "io/progress.h"
 #include "io/run_output.h"
@@ -27,12 +28,10 @@ StudyCommands AddStudyCommands(CLI::App& app) {
       "threads (--jobs) or MPI ranks (mpirun -np K wedgeshift study ...), store the results in "
       "DIR/results.sqlite (resumable: rerun the same command), export results.csv, pareto.csv, "
       "sensitivity.csv and report.html");
-  c.study->add_option("STUDY", c.study_file, "study YAML file (e.g. data/studies/alpha_n_1_2_and_5_6.yaml; format in data/studies/README.md)")
-      ->required()->check(CLI::ExistingFile);
-  c.study->add_option("--out", c.out_dir, "output folder (default runs/<study file name>)");
-  c.study->add_option("--jobs", c.jobs,
-                      "worker threads (default: every core); under mpirun each rank uses one")
-      ->check(CLI::Range(1, 1024));
+  AddInputAndOut(c.study, "STUDY", &c.study_file,
+                 "study YAML file (e.g. data/studies/alpha_n_1_2_and_5_6.yaml; format in data/studies/README.md)",
+                 &c.out_dir, "output folder (default runs/<study file name>)");
+  AddJobs(c.study, &c.jobs, "worker threads (default: every core); under mpirun each rank uses one");
   c.study->add_flag("--restart", c.restart,
                     "discard the results already in DIR/results.sqlite and start again (needed "
                     "when the study file changed)");
