@@ -229,6 +229,8 @@ TEST(ShiftGradient, ContinuingAtKinksBothRunsTakeTheSameStops) {
   EXPECT_GT(r.result.stats.continued, 0);
   EXPECT_EQ(g.stats.solver.continued, r.result.stats.continued);
   EXPECT_EQ(g.stats.solver.events, r.result.stats.events);
+  // One stop loop for both (core/sim/cvode_stop_loop.h): the same restarts too.
+  EXPECT_EQ(g.stats.solver.restarts, r.result.stats.restarts);
   for (const MetricGradient& m : g.metrics)
     EXPECT_NEAR(m.value, r.result.MetricValue(m.name), 1e-6 * std::max(1.0, std::abs(m.value)))
         << m.name;

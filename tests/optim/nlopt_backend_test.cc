@@ -103,5 +103,31 @@ TEST(NloptBackend, AForcedStopEndsTheRunWithTheCallersStatusAndTheNameIsChecked)
   }
 }
 
+// The one solver-name check of the files (optimise's solver.name, a design's solver.inner, a
+// study's calibration solver).
+TEST(SolverName, OneCheckForEveryFile) {
+  EXPECT_NO_THROW(CheckSolverNameAt("p.yaml: solver.name", "auto"));
+  EXPECT_NO_THROW(CheckSolverNameAt("p.yaml: solver.name", "ipopt"));
+  EXPECT_NO_THROW(CheckSolverNameAt("p.yaml: solver.name", "nlopt:LN_COBYLA"));
+  auto message = [](const std::string& solver, bool allow_auto) {
+    try {
+      CheckSolverNameAt("d.yaml: solver.inner", solver, allow_auto);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("auto", false),
+            "d.yaml: solver.inner: 'auto' is not a solver; allowed: ipopt, nlopt:<ALGORITHM> "
+            "(e.g. nlopt:LN_BOBYQA)");
+  EXPECT_EQ(message("cobyla", true),
+            "d.yaml: solver.inner: 'cobyla' is not a solver; allowed: auto, ipopt, "
+            "nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
+  const std::string bad = message("nlopt:LN_BOBYQAX", true);
+  EXPECT_EQ(bad.rfind("d.yaml: solver.inner: 'nlopt:LN_BOBYQAX' is not a solver: unknown NLopt "
+                      "algorithm (did you mean LN_BOBYQA?); allowed: LN_BOBYQA, ", 0), 0u)
+      << bad;
+}
+
 }  // namespace
 }  // namespace wedgeshift

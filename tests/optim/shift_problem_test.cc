@@ -133,3 +133,38 @@ TEST(ProblemFiles, EveryShippedProblemLoads) {
 
 }  // namespace
 }  // namespace wedgeshift
+
+namespace wedgeshift {
+namespace {
+
+// The one copy of a problem file's solver: section into the optimiser's options: every key
+// arrives (the design's copy once dropped gradients and seed, issue 19).
+TEST(ProblemFiles, OptimOptionsOfCopiesEverySolverKey) {
+  SolverSection s;
+  s.name = "nlopt:LN_COBYLA";
+  s.max_evaluations = 77;
+  s.samples = 33;
+  s.local = "LN_SBPLX";
+  s.max_iterations = 9;
+  s.tol = 2e-5;
+  s.constraint_tol = 3e-7;
+  s.fd_step = 4e-4;
+  s.starts = 5;
+  s.seed = 6;
+  s.gradients = "finite_difference";
+  const OptimOptions o = OptimOptionsOf(s);
+  EXPECT_EQ(o.solver, "nlopt:LN_COBYLA");
+  EXPECT_EQ(o.max_evaluations, 77u);
+  EXPECT_EQ(o.samples, 33u);
+  EXPECT_EQ(o.auto_local, "LN_SBPLX");
+  EXPECT_EQ(o.max_iterations, 9u);
+  EXPECT_EQ(o.tol, 2e-5);
+  EXPECT_EQ(o.constraint_tol, 3e-7);
+  EXPECT_EQ(o.fd_step, 4e-4);
+  EXPECT_EQ(o.starts, 5u);
+  EXPECT_EQ(o.seed, 6u);
+  EXPECT_EQ(o.gradients, "finite_difference");
+}
+
+}  // namespace
+}  // namespace wedgeshift
