@@ -12,6 +12,7 @@
 
 #include "core/common/error.h"
 #include "core/common/parallel_for.h"
+#include "core/common/parameter_path.h"
 #include "core/common/pareto.h"
 #include "design/design_store.h"
 #include "optim/nlopt_solver.h"
@@ -372,11 +373,11 @@ double StageObjective(Stage* s, const double* u) {
 
 // design solver: the outer algorithms (design/design_problem.h).
 void CheckOuterAlgorithm(const std::string& name) {
-  for (const char* a : {"GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES", "LN_COBYLA", "LN_BOBYQA"})
-    if (name == a) return;
-  throw InputError("design solver: '" + name +
-                   "' is not an outer algorithm; allowed: GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, "
-                   "LN_COBYLA, LN_BOBYQA, none");
+  std::vector<std::string> names = DesignGlobalAlgorithms();
+  names.insert(names.end(), DesignLocalAlgorithms().begin(), DesignLocalAlgorithms().end());
+  if (std::find(names.begin(), names.end(), name) != names.end()) return;
+  throw InputError("design solver: '" + name + "' is not an outer algorithm; allowed: " +
+                   JoinList(names) + ", none");
 }
 
 // One stage on optim's NLopt back end (optim/nlopt_solver.h), in the unit box: xtol_rel 1e-4,

@@ -172,6 +172,18 @@ struct ParetoSection {
   }
 };
 
+// The NLopt algorithms of the design's outer stages, listed once (the file's allowed values and
+// SolveDesign's check): derivative-free, as a design has no gradients; each runs on optim's
+// NLopt back end (optim/nlopt_solver.h), a penalty where it takes no constraints.
+inline const std::vector<std::string>& DesignGlobalAlgorithms() {
+  static const std::vector<std::string> names = {"GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES"};
+  return names;
+}
+inline const std::vector<std::string>& DesignLocalAlgorithms() {
+  static const std::vector<std::string> names = {"LN_COBYLA", "LN_BOBYQA"};
+  return names;
+}
+
 struct DesignSolverSection {
   std::string global = "GN_DIRECT_L";
   int global_evaluations = 24;
@@ -185,7 +197,12 @@ struct DesignSolverSection {
   double penalty = 100.0;  // objective + penalty · Σ violations, for algorithms without constraints
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(Choice{"global", &global, {"sampled", "GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES", "none"},
+    std::vector<std::string> globals = {"sampled"};
+    globals.insert(globals.end(), DesignGlobalAlgorithms().begin(), DesignGlobalAlgorithms().end());
+    globals.push_back("none");
+    std::vector<std::string> locals = DesignLocalAlgorithms();
+    locals.push_back("none");
+    a->Visit(Choice{"global", &global, globals,
                     "global stage: sampled (a batch of designs evaluated in parallel, threads or "
                     "MPI ranks) or NLopt (one design at a time)", false});
     a->Visit(Count{"global_evaluations", &global_evaluations, 0, 100000,
@@ -194,7 +211,7 @@ struct DesignSolverSection {
                     "global: sampled: scrambled Sobol' points or a Latin hypercube", false});
     a->Visit(Count{"sampler_seed", &sampler_seed, 0, 1000000000,
                    "global: sampled: the sampler's seed", false});
-    a->Visit(Choice{"local", &local, {"LN_COBYLA", "LN_BOBYQA", "none"},
+    a->Visit(Choice{"local", &local, locals,
                     "local polish (NLopt) from the best global design", false});
     a->Visit(Count{"local_evaluations", &local_evaluations, 0, 100000,
                    "designs evaluated by the local polish", false});
