@@ -135,7 +135,7 @@ struct SolverSection {
                       "central-difference step as a fraction of (upper - lower)", false});
     a->Visit(Count{"starts", &starts, 0, 1000,
                    "multi-start: the initial point plus starts-1 seeded Latin-hypercube points "
-                   "(auto: the distinct basins raced, 3 of them refined); 0: the solver's default (1; auto: 8)",
+                   "(auto: the distinct basins raced, up to 3 of them refined); 0: the solver's default (1; auto: 8)",
                    false});
     a->Visit(Count{"seed", &seed, 0, 1000000000, "seed of the multi-start points", false});
     a->Visit(Quantity{"min_knot_gap_s", &min_knot_gap, kUnit, 1e-6, 1.0,

@@ -54,7 +54,7 @@ std::function<int()> AddOptimiseCommand(CLI::App& app) {
                   "simulations per start (default: the problem file's solver.max_evaluations)")
       ->check(CLI::Range(1, 10000000));
   sub->add_option("--starts", args->starts,
-                  "multi-start count; auto: the distinct basins raced, 3 of them refined (default: solver.starts; auto: 8)")
+                  "multi-start count; auto: the distinct basins raced, up to 3 of them refined (default: solver.starts; auto: 8)")
       ->check(CLI::Range(1, 1000));
   sub->add_option("--samples", args->samples,
                   "auto: points of the space-filling stage (default: solver.samples; 0 there: "
