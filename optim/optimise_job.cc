@@ -85,10 +85,24 @@ nlohmann::ordered_json PointJson(const ShiftProblem& p, const std::vector<double
 
 }  // namespace
 
+namespace {
+// A driveline's calibration.yaml: its clutches (their normal-force signals are the shift).
+struct DrivelineCalibration {
+  std::vector<DrivelineClutch> clutches;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NestedList<DrivelineClutch>{"clutches", &clutches, "the driveline's clutches"});
+  }
+};
+}  // namespace
+
 std::vector<std::string> OptimiseFolderFiles(const ShiftProblem& problem) {
   std::vector<std::string> f = {"calibration.yaml", "scenario.yaml", "calibration.dcm",
                                 "history.csv",      "summary.json",  "report.html",
                                 "evaluations.csv",  "runs/"};
+  // A driveline's calibration is its clutches' normal-force signals, not a powertrain shift's
+  // maps: no DCM export.
+  if (problem.scenario_kind() == "driveline") f.erase(f.begin() + 2);
   for (std::size_t k = 1; k < problem.num_points(); ++k)
     f.push_back("scenario_" + problem.point_name(k) + ".yaml");
   return f;
@@ -145,6 +159,22 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   const std::string dir = args.out_dir.empty() ? "runs/optim/" + pf.name : args.out_dir;
 
   ShiftProblem problem(pf, args.problem, jobs);
+  // A model without sensitivities (kind: driveline): a solver that takes exact gradients is
+  // refused before any simulation, naming the key; auto runs its derivative-free stages
+  // (sample, local, restart) and skips its exact-gradient stage, and says so.
+  if (!problem.HasGradients()) {
+    const bool takes_gradients = o.solver == "ipopt" || o.solver.rfind("nlopt:LD_", 0) == 0;
+    if (takes_gradients && o.gradients == "exact")
+      throw InputError((args.gradients.empty() ? args.problem + ": solver.gradients" : std::string("--gradients")) +
+                       " = exact" + (args.gradients.empty() && pf.solver.gradients == "exact" ? " (the default)" : "") +
+                       ": " + problem.gradients_off_reason() + "; " + o.solver +
+                       " cannot have them: give gradients: finite_difference "
+                       "(--gradients finite_difference) or solver auto");
+    if (o.solver == "auto" && observer.message)
+      observer.message(pf.name + ": " + problem.gradients_off_reason() +
+                       ": solver auto runs its sample, local and restart stages and skips its "
+                       "exact-gradient (ipopt) stage\n");
+  }
   // Lock and stage the folder before any simulation: a second writer is refused at once, and a
   // reader sees the previous complete folder until the new one replaces it as a whole.
   AtomicDir outdir(dir, OptimiseFolderFiles(problem));
@@ -198,15 +228,21 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   // Outputs, from the best feasible point (or the least violation when none).
   const std::vector<double>& x = r.x.empty() ? r.x0 : r.x;
   const Scenario best = problem.ScenarioAt(x, 0);
-  WriteYamlFile(outdir.Path("calibration.yaml"), best.powertrain.shift);
+  const bool driveline = problem.scenario_kind() == "driveline";
+  if (driveline)
+    WriteYamlFile(outdir.Path("calibration.yaml"), DrivelineCalibration{best.driveline.clutches});
+  else
+    WriteYamlFile(outdir.Path("calibration.yaml"), best.powertrain.shift);
   WriteYamlFile(outdir.Path("scenario.yaml"), best);
   for (std::size_t k = 1; k < problem.num_points(); ++k)
     WriteYamlFile(outdir.Path("scenario_" + problem.point_name(k) + ".yaml"), problem.ScenarioAt(x, k));
-  DcmOptions dcm;
-  dcm.comment = "wedgeshift optimise " + args.problem + " (" + r.solver + ")\n" +
-                "shift calibration " + best.powertrain.shift.name + ": status " + r.status +
-                (r.feasible ? "" : " -- NO FEASIBLE POINT");
-  WriteTextFile(outdir.Path("calibration.dcm"), CalibrationDcm(best.powertrain.shift, dcm));
+  if (!driveline) {
+    DcmOptions dcm;
+    dcm.comment = "wedgeshift optimise " + args.problem + " (" + r.solver + ")\n" +
+                  "shift calibration " + best.powertrain.shift.name + ": status " + r.status +
+                  (r.feasible ? "" : " -- NO FEASIBLE POINT");
+    WriteTextFile(outdir.Path("calibration.dcm"), CalibrationDcm(best.powertrain.shift, dcm));
+  }
   {
     std::ostringstream h;
     h << "start,iteration,evaluations,objective,max_violation,best_feasible_objective,wall_time_s,"
@@ -229,6 +265,7 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   s["simulations_from_cache"] = problem.cache_hits();
   // Gradient cost (optim/solver.h): sensitivity runs and central-difference gradients.
   s["gradients"] = r.gradients;
+  if (!problem.HasGradients()) s["exact_gradients_unavailable"] = problem.gradients_off_reason();
   s["exact_gradients"] = r.exact_gradients;
   s["fd_gradients"] = r.fd_gradients;
   s["fd_fallbacks"] = r.fd_fallbacks;

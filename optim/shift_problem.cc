@@ -23,6 +23,7 @@
 #include "core/common/hash.h"
 #include "core/common/parallel_for.h"
 #include "core/sim/gradient.h"
+#include "core/sim/model_factory.h"
 #include "optim/solver.h"
 
 namespace wedgeshift {
@@ -229,6 +230,15 @@ void ShiftProblem::Init(std::size_t jobs) {
   };
   for (const ObjectiveTerm& t : pf.objective) add_metric(t.metric);
   for (const MetricConstraint& c : pf.constraints) add_metric(c.metric);
+  // A scenario kind without sensitivities (a driveline): no exact gradients from the start,
+  // said once here rather than found by the first gradient request.
+  const std::vector<std::string> with_sens = ModelKinds(/*with_sensitivities=*/true);
+  if (std::find(with_sens.begin(), with_sens.end(), points_[0].kind) == with_sens.end()) {
+    gradients_off_reason_ = "kind '" + points_[0].kind +
+                            "' has no sensitivities (exact gradients: " + JoinList(with_sens) +
+                            ")";
+    gradients_off_ = true;
+  }
   if (jobs < 1) jobs = 1;
   for (std::size_t t = 0; t < jobs; ++t) {
     auto s = std::make_unique<Slot>();

@@ -107,6 +107,8 @@ class ShiftProblem : public NlpProblem {
   };
   Detail DetailAt(const std::vector<double>& x, std::size_t k) const;
   const ProblemFile& problem() const { return pf_; }
+  // The base scenario's kind ("bench", "powertrain", "driveline").
+  const std::string& scenario_kind() const { return points_[0].kind; }
   std::size_t cache_hits() const { return cache_hits_; }
 
  private:

@@ -6,6 +6,7 @@
 
 #include "core/common/autodiff.h"
 #include "core/common/error.h"
+#include "core/common/parameter_path.h"
 #include "core/sim/hydraulic_actuator.h"
 #include "core/sim/signal_row.h"
 
@@ -440,6 +441,7 @@ std::vector<std::string> DrivelineModel::SignalNames() const {
     names.push_back(v.name + "_shaft_torque_Nm");
     names.push_back(v.name + "_road_load_Nm");
     names.push_back(v.name + "_speed_kmh");
+    names.push_back(v.name + "_accel_m_s2");
   }
   // The actuators' own columns (their names come with the values, SignalRow).
   const std::vector<double> x(x0_.empty() ? std::vector<double>(size(), 0.0) : x0_);
@@ -476,12 +478,21 @@ std::vector<double> DrivelineModel::Signals(double t, const double* x) const {
     row.push_back(tc.T_t);
   }
   const std::size_t first_vehicle_shaft = shaft_ref_.size() - nv_;
+  // The vehicles' accelerations a_v = ω̇_v R_tr / i_d from the model's own ω̇ (eq A.30 with
+  // everything else on the member), not a difference of sampled speeds: the shift metrics'
+  // jerk differences it once (driveline_shift.h).
+  std::vector<double> xdot;
+  if (nv_ > 0) {
+    xdot.assign(size(), 0.0);
+    Eval(t, x, xdot.data());
+  }
   for (int j = 0; j < nv_; ++j) {
     const VehicleParams& p = config_.vehicles[j].data;
     const MemberRef r = shaft_ref_[first_vehicle_shaft + j];
     row.push_back(ShaftTorque(p, x[r.a] - x[r.b], w[r.a] - w[r.b]));  // eq A.31
     row.push_back(RoadLoadTorque(p, w[vehicle_member_[j]]));
     row.push_back(VehicleSpeed_kmh(p, w[vehicle_member_[j]]));
+    row.push_back(xdot[n_ + vehicle_member_[j]] * p.R_tr / p.i_d);
   }
   SignalRow<double> act_row(&row);
   for (int k = 0; k < nc_; ++k) {
@@ -570,6 +581,38 @@ std::vector<Metric> DrivelineModel::FinalMetrics(const double* x) const {
     }
   }
   return m;
+}
+
+void DrivelineModel::CheckRun(double t_end) const {
+  const DrivelineShift& sh = config_.shift;
+  if (sh.active() && !(sh.command_time < t_end))
+    throw InputError("driveline.shift.command_time_s = " + FormatRounded(sh.command_time) +
+                     " s is not before t_end_s = " + FormatRounded(t_end) +
+                     " s: the shift would not be in the run; lower command_time_s or raise "
+                     "t_end_s");
+}
+
+MetricWindow DrivelineModel::metric_window() const {
+  MetricWindow w;
+  const DrivelineShift& sh = config_.shift;
+  if (!sh.active()) return w;
+  w.active = true;
+  w.t_begin = sh.command_time;
+  w.t_cap = sh.command_time + sh.time_limit + sh.after_lock;
+  w.what = "the shift window (driveline.shift.time_limit_s = " + FormatRounded(sh.time_limit) +
+           " s + after_lock_s = " + FormatRounded(sh.after_lock) + " s)";
+  w.key_to_lower = "driveline.shift.time_limit_s";
+  return w;
+}
+
+void DrivelineModel::AppendWindowMetrics(const Trajectory& window, double t_end,
+                                         std::vector<Metric>* metrics, std::string* error) const {
+  const DrivelineShift& sh = config_.shift;
+  if (!sh.active()) return;
+  int k = 0;
+  while (k < nc_ && config_.clutches[k].name != sh.oncoming) ++k;
+  const ShiftTimeline tl = DrivelineShiftTimeline(sh, events_, k < nc_ && mode_[k] == kStuck);
+  for (Metric& m : DrivelineShiftMetrics(window, sh, tl, t_end, error)) metrics->push_back(m);
 }
 
 }  // namespace wedgeshift

@@ -78,6 +78,12 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   // friction work + damping loss + lock loss.
   std::vector<Metric> FinalMetrics(const double* x) const override;
   const std::vector<ModelEvent>& events() const override { return events_; }
+  // The shift metrics (DrivelineConfig::shift, core/driveline/driveline_shift.h) over the
+  // window [command, command + time_limit + after_lock]; no sensitivities, so no AD form.
+  void CheckRun(double t_end) const override;
+  MetricWindow metric_window() const override;
+  void AppendWindowMetrics(const Trajectory& window, double t_end, std::vector<Metric>* metrics,
+                           std::string* error) const override;
 
   // For tests and signals.
   const std::vector<int>& modes() const { return mode_; }

@@ -227,6 +227,32 @@ void DrivelineConfig::Validate(const std::string& where) const {
                        ": smooth; allowed: stick_slip (a driveline has stick states)");
   }
 
+  if (shift.active()) {
+    const std::string sw = FieldWhere(where, "shift");
+    const auto clutch = [&](const std::string& name, const char* key) {
+      std::size_t k = 0;
+      while (k < clutches.size() && clutches[k].name != name) ++k;
+      if (k == clutches.size())
+        throw InputError(FieldWhere(sw, key) + ": unknown clutch '" + name +
+                         "'; allowed: a clutch name");
+      if (locked_names.count(name))
+        throw InputError(FieldWhere(sw, key) + ": clutch '" + name +
+                         "' is locked; allowed: a clutch that may slip");
+    };
+    clutch(shift.oncoming, "oncoming");
+    if (!shift.offgoing.empty()) clutch(shift.offgoing, "offgoing");
+    if (shift.offgoing == shift.oncoming)
+      throw InputError(FieldWhere(sw, "offgoing") + ": the same clutch as oncoming; allowed: "
+                                                    "another clutch");
+    std::size_t v = 0;
+    while (v < vehicles.size() && vehicles[v].name != shift.vehicle) ++v;
+    if (v == vehicles.size())
+      throw InputError(FieldWhere(sw, "vehicle") + ": unknown vehicle '" + shift.vehicle +
+                       "'; allowed: a name under vehicles");
+    member(shift.input, FieldWhere(sw, "input"), false);
+    member(shift.output, FieldWhere(sw, "output"), false);
+  }
+
   // Every motion the gears and the locked clutches leave must have inertia (the components'
   // included): then every stuck subset has too.
   const DrivelineConfig full = WithComponentElements();

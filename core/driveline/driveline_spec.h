@@ -17,6 +17,7 @@
 #include "core/common/field.h"
 #include "core/common/parameter_path.h"
 #include "core/common/profile.h"
+#include "core/driveline/driveline_shift.h"
 #include "core/driveline/driveline_sources.h"
 #include "core/powertrain/gearbox.h"
 #include "core/sim/actuator_slots.h"
@@ -318,6 +319,8 @@ struct DrivelineConfig {
   // (hardware.clutch: μ_s, μ_k, ς, N, R_cp) is the clutch's friction (law hybrid,
   // cgeo = N R_cp), so the clutch's own fn, friction and cgeo_m are left out.
   std::vector<HydraulicActuatorSlot> hydraulic_actuators;
+  // The shift the run measures (driveline_shift.h): the shift metrics over its window.
+  DrivelineShift shift;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -340,6 +343,9 @@ struct DrivelineConfig {
     a->Visit(NestedList<HydraulicActuatorSlot>{"hydraulic_actuators", &hydraulic_actuators,
                                                "hydraulic pistons giving a clutch's F_n "
                                                "(the powertrain's slots)", false});
+    a->Visit(Nested<DrivelineShift>{"shift", &shift,
+                                    "the shift the run measures: its shift.* metrics "
+                                    "(docs/driveline.md)", false});
   }
   bool IsLocked(int k) const;
   // Index of the hydraulic actuator on clutch k, −1 if none.

@@ -45,3 +45,13 @@ driveline:
     - {member: motor, torque: {kind: step, height_Nm: 120, start_time_s: 0}}
   vehicles:
     - {name: vehicle, output: carrier, member: wheel, data: ../vehicle/table2.yaml}
+  # The shift the run measures: the shift.* metrics (shift time, output-torque dip and
+  # overshoot, jerk, flare, tie-up) over [0.2 s, C2's lock + 0.3 s] (docs/driveline.md).
+  shift:
+    oncoming: C2
+    offgoing: B1
+    command_time_s: 0.2
+    vehicle: vehicle            # its shaft torque T_v is the output torque
+    input: motor
+    output: carrier
+    time_limit_s: 0.4           # shift.completed: C2 locked within 0.4 s of the command
