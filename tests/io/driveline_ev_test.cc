@@ -2,7 +2,10 @@
 // a two-speed EV gearbox (one planetary set, brake B1 for 1st, clutch C2 for 2nd) on the
 // paper's vehicle through the driveline's vehicle component. Checked: the shift's events in
 // order, the gear ratios before and after (1 + K = 3, then 1), the 1st-gear reaction of B1
-// against the planetary set's statics, the start at 30 km/h, and the energy balance.
+// against the planetary set's statics, the start at 30 km/h, and the energy balance; the
+// file's shift section: the shift metrics' times against the events, the vehicle
+// acceleration column against eq A.30, the output-torque dip against the samples.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -59,6 +62,42 @@ TEST(DrivelineEv, TwoSpeedUpshiftShiftsFromFirstToSecond) {
   EXPECT_NEAR(r.MetricValue("driveline.energy_balance_residual_J"), 0.0,
               1e-6 * r.MetricValue("driveline.external_work_J"));
   EXPECT_LT(r.MetricValue("vehicle.vehicle.road_load_work_J"), 0.0);
+}
+
+TEST(DrivelineEv, ShiftMetricsFollowTheEventsAndTheSamples) {
+  Scenario sc;
+  LoadScenarioFile(kFile, &sc);
+  const SimulateOutcome out = Simulate(sc);
+  ASSERT_TRUE(out.ok()) << out.error;
+  const SimResult& r = out.result;
+  ASSERT_EQ(r.events.size(), 4u);
+  const double t_cmd = 0.2, t_release = r.events[1].time_s, t_lock = r.events[3].time_s;
+  EXPECT_EQ(r.MetricValue("shift.completed"), 1.0);
+  EXPECT_NEAR(r.MetricValue("shift.shift_time_s"), t_lock - t_cmd, 1e-15);
+  EXPECT_NEAR(r.MetricValue("shift.offgoing_release_s"), t_release - t_cmd, 1e-15);
+  EXPECT_NEAR(r.MetricValue("shift.window_end_s"), t_lock + 0.3, 1e-15);
+
+  // a_v = ω̇_v R_tr / i_d with J_v ω̇_v = T_v − T_L (eq A.30: the wheel member is the
+  // vehicle's inertia alone, J_kgm2 0 in the file).
+  const VehicleParams& p = sc.driveline.vehicles[0].data;
+  const Trajectory& tr = r.trajectory;
+  const int a = tr.Column("vehicle_accel_m_s2"), Tv = tr.Column("vehicle_shaft_torque_Nm"),
+            TL = tr.Column("vehicle_road_load_Nm");
+  for (const auto& row : tr.rows)
+    EXPECT_NEAR(row[a], (row[Tv] - row[TL]) / p.J_v * p.R_tr / p.i_d, 1e-9) << row[0];
+
+  // The dip: the pre-shift torque less the lowest in the window; the 1 kHz samples (no event
+  // rows) are never lower than the metric's minimum, and close to it.
+  double pre = 0.0, lowest = 1e300;
+  for (const auto& row : tr.rows) {
+    if (std::abs(row[0] - t_cmd) < 1e-9) pre = row[Tv];
+    if (row[0] >= t_cmd && row[0] <= t_lock + 0.3) lowest = std::min(lowest, row[Tv]);
+  }
+  EXPECT_NEAR(r.MetricValue("shift.output_torque_pre_Nm"), pre, 1e-9);
+  const double dip = r.MetricValue("shift.output_torque_dip_Nm");
+  EXPECT_GE(dip, pre - lowest - 1e-9);
+  EXPECT_LT(dip, pre - lowest + 1.0);
+  EXPECT_GT(dip, 100.0);  // the torque phase's hole
 }
 
 }  // namespace
