@@ -583,8 +583,8 @@ GradientResult ComputeGradient(const Scenario& scenario, const GradientRequest& 
   if (request.wrt.empty()) throw InputError("--wrt: give at least one parameter");
   const std::vector<std::string> kinds = ModelKinds(/*with_sensitivities=*/true);
   if (std::find(kinds.begin(), kinds.end(), scenario.kind) == kinds.end())
-    throw InputError("gradient: kind '" + scenario.kind + "' is not a model; allowed: " +
-                     JoinList(kinds));
+    throw InputError("gradient: kind '" + scenario.kind +
+                     "' has no sensitivities; allowed: " + JoinList(kinds));
   auto sc = std::make_unique<Scenario>(scenario);  // the model and the refs point into it
   GradientResult out;
   for (const std::string& p : request.wrt) {

@@ -1,8 +1,9 @@
 // The one Model interface and its factory (core/sim/model.h, model_factory.h, issue 19) on
 // the shipped scenarios of each kind: the factory builds the kind's model, only bench and
-// powertrain carry sensitivities, only a powertrain shift has a metric window, the signal
-// row through the interface is the model's own, and an unknown kind is refused naming the
-// kinds there are.
+// powertrain carry sensitivities, a powertrain shift and a driveline with a shift section
+// have a metric window, the signal row through the interface is the model's own, and an
+// unknown kind is refused naming the kinds there are (and a gradient of a kind without
+// sensitivities names the kinds that have them).
 #include "core/sim/model_factory.h"
 
 #include <string>
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/error.h"
+#include "core/sim/gradient.h"
 #include "core/sim/simulate.h"
 #include "io/scenario_file.h"
 
@@ -39,7 +41,8 @@ TEST(ModelFactory, BuildsEachShippedKind) {
   for (const Case& c : {Case{"f_bench_slope_a", "bench", true, false},
                         Case{"a_shift_only_1_2", "powertrain", true, true},
                         Case{"gear1_throttle_steps", "powertrain", true, false},
-                        Case{"coupled_clutches", "driveline", false, false}}) {
+                        Case{"coupled_clutches", "driveline", false, false},
+                        Case{"ev_two_speed_upshift_1_2", "driveline", false, true}}) {
     SCOPED_TRACE(c.stem);
     const Scenario sc = Load(c.stem);
     ASSERT_EQ(sc.kind, c.kind);
@@ -82,6 +85,36 @@ TEST(ModelFactory, UnknownKindNamesTheKindsThereAre) {
               "kind: 'bnech' is not a model; allowed: bench, powertrain, driveline");
   }
   EXPECT_THROW((void)Simulate(sc), InputError);
+}
+
+TEST(ModelFactory, GradientOfAKindWithoutSensitivitiesNamesTheKindsWithThem) {
+  const Scenario sc = Load("ev_two_speed_upshift_1_2");
+  GradientRequest req;
+  req.wrt = {"driveline.clutches.C2.fn.table.fn_N[1]"};
+  try {
+    (void)ComputeGradient(sc, req);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "gradient: kind 'driveline' has no sensitivities; allowed: bench, powertrain");
+  }
+}
+
+TEST(ModelFactory, DrivelineShiftWindowAndCommandOutsideTheRun) {
+  Scenario sc = Load("ev_two_speed_upshift_1_2");
+  const MetricWindow w = MakeModel(sc)->metric_window();
+  EXPECT_DOUBLE_EQ(w.t_begin, 0.2);
+  EXPECT_DOUBLE_EQ(w.t_cap, 0.2 + 0.4 + 0.3);  // command + time_limit_s + after_lock_s
+  EXPECT_EQ(w.key_to_lower, "driveline.shift.time_limit_s");
+  sc.t_end = 0.2;
+  try {
+    (void)Simulate(sc);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "driveline.shift.command_time_s = 0.2 s is not before t_end_s = 0.2 s: the shift "
+              "would not be in the run; lower command_time_s or raise t_end_s");
+  }
 }
 
 TEST(ModelFactory, ShiftCommandOutsideTheRunIsRefusedBeforeIntegrating) {
