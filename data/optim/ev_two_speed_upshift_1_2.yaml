@@ -1,5 +1,5 @@
 # Optimise the second transmission's shift (issue 25): the two-speed EV gearbox's power-on
-# 1->2 (../scenarios/ev_two_speed_upshift_1_2.yaml, a driveline, ~10 ms per evaluation).
+# 1->2 (../scenarios/ev_two_speed_upshift_1_2.yaml, a driveline, ~2-3 ms CPU per evaluation).
 # The free variables are the on-coming clutch C2's normal-force ramp (its level at the knee,
 # the knee's time, its final level) and the off-going brake B1's release (when its force
 # starts to fall and when it is gone). A driveline has no sensitivities: the default solver

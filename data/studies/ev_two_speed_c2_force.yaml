@@ -1,9 +1,9 @@
 # The second transmission's shift studied (issue 25): the two-speed EV gearbox's 1->2
 # (../scenarios/ev_two_speed_upshift_1_2.yaml) over the on-coming clutch C2's final normal
-# force and the motor torque. C2's lock time is the shift time; its friction work and the
-# peak output-shaft torque what the shift costs. A driveline scenario has no shift metrics
-# (jerk, phases) and no sensitivities yet, so this is a sampled study, not an optimisation
-# (`wedgeshift optimise` refuses a driveline scenario; docs/driveline.md, "Not yet").
+# force and the motor torque. C2's lock time is the shift time; its friction work, the
+# peak output-shaft torque and the scenario's shift metrics (driveline.shift: the jerk, the
+# output torque's dip) what the shift costs. The same shift optimised:
+# ../optim/ev_two_speed_upshift_1_2.yaml (`wedgeshift optimise`, docs/driveline.md).
 name: ev_two_speed_c2_force
 scenarios:
   - label: ev12
@@ -20,6 +20,8 @@ outputs:
   - clutch.C2.lock_time_s
   - clutch.C2.friction_work_J
   - max.vehicle_shaft_torque_Nm
+  - shift.jerk_rms_m_s3
+  - shift.output_torque_dip_Nm
   - driveline.energy_balance_residual_J
 objectives:
   - {output: ev12.clutch.C2.lock_time_s, sense: min}
