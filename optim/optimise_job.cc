@@ -83,9 +83,6 @@ nlohmann::ordered_json PointJson(const ShiftProblem& p, const std::vector<double
   return j;
 }
 
-}  // namespace
-
-namespace {
 // A driveline's calibration.yaml: its clutches (their normal-force signals are the shift).
 struct DrivelineCalibration {
   std::vector<DrivelineClutch> clutches;
@@ -164,10 +161,10 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   // (sample, local, restart) and skips its exact-gradient stage, and says so.
   if (!problem.HasGradients()) {
     const bool takes_gradients = o.solver == "ipopt" || o.solver.rfind("nlopt:LD_", 0) == 0;
+    const std::string key = args.gradients.empty() ? args.problem + ": solver.gradients = exact"
+                                                   : std::string("--gradients = exact");
     if (takes_gradients && o.gradients == "exact")
-      throw InputError((args.gradients.empty() ? args.problem + ": solver.gradients" : std::string("--gradients")) +
-                       " = exact" + (args.gradients.empty() && pf.solver.gradients == "exact" ? " (the default)" : "") +
-                       ": " + problem.gradients_off_reason() + "; " + o.solver +
+      throw InputError(key + ": " + problem.gradients_off_reason() + "; " + o.solver +
                        " cannot have them: give gradients: finite_difference "
                        "(--gradients finite_difference) or solver auto");
     if (o.solver == "auto" && observer.message)

@@ -15,8 +15,9 @@
 // of the objective's and constraints' metrics; the knot-order constraints are linear (constant
 // gradients). A point where a metric is not differentiable (or the sensitivity run fails) comes
 // back not exact and the solvers difference it; a request the gradient code rejects as a whole
-// (a metric or parameter it does not know, an unsupported scenario kind) switches exact
-// gradients off for the problem (HasGradients() false from then on, the reason kept). Gradient
+// (a metric or parameter it does not know) switches exact gradients off for the problem
+// (HasGradients() false from then on, the reason kept); a scenario kind without
+// sensitivities (kind: driveline) has them off from the start, with the reason. Gradient
 // runs are not written to the evaluation cache (a resumed run recomputes them, deterministic).
 #include <atomic>
 #include <condition_variable>

@@ -104,7 +104,7 @@ TEST_F(DrivelineOptimise, ExactGradientsAreRefusedNamingTheKey) {
   ShiftOptimisationOptions o = Options("ipopt");
   o.solver = "ipopt";
   EXPECT_EQ(Refusal(o), kProblem +
-                            ": solver.gradients = exact (the default): kind 'driveline' has no "
+                            ": solver.gradients = exact: kind 'driveline' has no "
                             "sensitivities (exact gradients: bench, powertrain); ipopt cannot "
                             "have them: give gradients: finite_difference (--gradients "
                             "finite_difference) or solver auto");
