@@ -8,6 +8,7 @@
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
 #include "core/sim/hydraulic_actuator.h"
+#include "core/sim/wedge_actuator.h"
 #include "core/sim/signal_row.h"
 
 namespace wedgeshift {
@@ -64,6 +65,9 @@ DrivelineModel::DrivelineModel(const DrivelineConfig& config_in, const std::stri
   // integrals after the other quadratures (sizes first, then the places).
   for (const HydraulicActuatorSlot& h : config.hydraulic_actuators)
     act_.push_back(std::make_unique<HydraulicActuator>(h));
+  for (std::size_t i = 0; i < config.wedge_actuators.size(); ++i)
+    act_.push_back(std::make_unique<WedgeActuator>(
+        config.wedge_actuators[i], where + ".wedge_actuators[" + std::to_string(i) + "]"));
   for (int k = 0; k < nc_; ++k) act_of_.push_back(config.ActuatorOf(k));
   for (const auto& a : act_) {
     act_root_.push_back(4 * nc_ + nar_);
@@ -101,8 +105,11 @@ void DrivelineModel::ActuatorForces(double t, const T* x, T* F_n, T* xdot) const
     const MemberRef r = clutch_ref_[k];
     const T slip = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
     const T cmd = act_[a]->Command(Context<T>(t, x), x, u_dot.data());
-    // The piston's F_n depends on its own states only (no held reaction needed).
-    F_n[a] = act_[a]->Dynamics(x, cmd, slip, nullptr, xdot);
+    // A stuck clutch holds its plate: a dual wedge's block then slides or sticks on a plate at
+    // rest (its held interface, MODEL.md §3), which needs no value of the reaction (a non-null
+    // pointer says "held"); a piston's F_n depends on its own states only.
+    const T no_reaction = 0.0 * slip;
+    F_n[a] = act_[a]->Dynamics(x, cmd, slip, mode_[k] == kStuck ? &no_reaction : nullptr, xdot);
   }
 }
 
@@ -367,6 +374,13 @@ bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
     else if (old[k] == kStuck) what = std::string("break-away ") + ModeWord(mode_[k]);
     else what = std::string("reverse ") + ModeWord(mode_[k]);
     events_.push_back({t, config_.clutches[k].name, what, T[k]});
+    // The actuator learns when its clutch starts or stops holding (a dual wedge's block
+    // starts its held interface, WedgeUnit; a piston ignores it).
+    const int a = act_of_[k];
+    if (a >= 0 && (mode_[k] == kStuck) != (old[k] == kStuck)) {
+      const double* xs = xp.data();
+      act_[a]->OnClutchHeld(mode_[k] == kStuck, xs, Command(a, te, xs));
+    }
   }
   return changed;
 }
@@ -382,11 +396,20 @@ bool DrivelineModel::OnRoots(double t, double* x, const int* dirs) {
   for (std::size_t a = 0; a < act_.size(); ++a)
     changed |= act_[a]->OnRoots(t, x, Command(static_cast<int>(a), t, x),
                                 dirs + act_root_[a], &events_);
-  return Resolve(t, x, x, slip_zero, brk) || changed;
+  changed = Resolve(t, x, x, slip_zero, brk) || changed;
+  RestartActuators(t, x);
+  return changed;
+}
+
+void DrivelineModel::RestartActuators(double t, const double* x) {
+  // Each actuator sees the command about to act, just after t (a dual wedge resting on the
+  // neutral takes the slope it drives, WedgeUnit::ResetMode), as the powertrain's OnRestart.
+  for (auto& a : act_) a->OnRestart(Context<double>(t + kJustAfter, x), x);
 }
 
 void DrivelineModel::OnBreakpoint(double t, const double* x) {
   Resolve(t, x, nullptr, std::vector<bool>(nc_, false), std::vector<bool>(nc_, false));
+  RestartActuators(t, x);
 }
 
 std::vector<double> DrivelineModel::InitialState() {
@@ -401,6 +424,12 @@ std::vector<double> DrivelineModel::InitialState() {
   lock_loss_ = 0.0;
   const std::vector<bool> none(nc_, false);
   Resolve(0.0, x.data(), x.data(), none, none);
+  // Every actuator starts its clutch's held state with the first command (just after t0).
+  for (int k = 0; k < nc_; ++k)
+    if (act_of_[k] >= 0)
+      act_[act_of_[k]]->OnClutchHeld(mode_[k] == kStuck, x.data(),
+                                     Command(act_of_[k], kJustAfter, x.data()));
+  RestartActuators(0.0, x.data());
   // The initial modes are the start, not events.
   events_.clear();
   lock_loss_ = 0.0;

@@ -137,6 +137,8 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   // x_out is not null. Returns true if x_out was changed.
   bool Resolve(double t, const double* x, double* x_out, const std::vector<bool>& slip_zero,
                const std::vector<bool>& break_away);
+  // Every actuator's OnRestart at a restart time t (an event, a breakpoint, the start).
+  void RestartActuators(double t, const double* x);
 
   const DrivelineConfig config_;  // with the components' elements
   int n_ = 0, nc_ = 0, ne_ = 0, ncv_ = 0, nv_ = 0;

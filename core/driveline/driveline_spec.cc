@@ -191,26 +191,27 @@ void DrivelineConfig::Validate(const std::string& where) const {
                        "' is locked (never slips); allowed: no fn for a locked clutch");
   }
 
+  // Every actuator slot (hydraulic pistons, dual wedges): its clutch exists, is not locked and
+  // has no second actuator, and leaves fn, friction and cgeo_m to the actuator's data.
   std::set<std::string> actuated;
-  for (std::size_t i = 0; i < hydraulic_actuators.size(); ++i) {
-    const HydraulicActuatorSlot& h = hydraulic_actuators[i];
-    const std::string key = Indexed(where, "hydraulic_actuators", i, "clutch");
+  const auto check_slot = [&](const char* list, std::size_t i, const std::string& clutch,
+                              const auto& hardware) {
+    const std::string slot = FieldWhere(where, std::string(list) + "[" + std::to_string(i) + "]");
+    const std::string key = FieldWhere(slot, "clutch");
     std::size_t k = 0;
-    while (k < clutches.size() && clutches[k].name != h.clutch) ++k;
+    while (k < clutches.size() && clutches[k].name != clutch) ++k;
     if (k == clutches.size())
-      throw InputError(key + ": unknown clutch '" + h.clutch + "'; allowed: a clutch name");
-    if (!actuated.insert(h.clutch).second)
-      throw InputError(key + ": clutch '" + h.clutch + "' has a second actuator; allowed: one "
-                                                       "actuator per clutch");
-    if (locked_names.count(h.clutch))
-      throw InputError(key + ": clutch '" + h.clutch + "' is locked; allowed: a clutch that "
-                                                       "may slip");
+      throw InputError(key + ": unknown clutch '" + clutch + "'; allowed: a clutch name");
+    if (!actuated.insert(clutch).second)
+      throw InputError(key + ": clutch '" + clutch + "' has a second actuator; allowed: one "
+                                                     "actuator per clutch");
+    if (locked_names.count(clutch))
+      throw InputError(key + ": clutch '" + clutch + "' is locked; allowed: a clutch that "
+                                                     "may slip");
     const DrivelineClutch d;
     const DrivelineClutch& c = clutches[k];
-    const std::string set_by = "' takes it from " +
-                               FieldWhere(where, "hydraulic_actuators[" + std::to_string(i) +
-                                                     "].hardware") +
-                               "; allowed: leave it out";
+    const std::string set_by =
+        "' takes it from " + FieldWhere(slot, "hardware") + "; allowed: leave it out";
     if (c.fn.kind != d.fn.kind || c.fn.table.time != d.fn.table.time ||
         c.fn.table.value != d.fn.table.value)
       throw InputError(Indexed(where, "clutches", k, "fn") + ": clutch '" + c.name + set_by);
@@ -219,12 +220,17 @@ void DrivelineConfig::Validate(const std::string& where) const {
         c.friction.peak != f.peak)
       throw InputError(Indexed(where, "clutches", k, "friction") + " / cgeo_m: clutch '" +
                        c.name + set_by);
-    h.hardware.Validate(FieldWhere(where, "hydraulic_actuators[" + std::to_string(i) +
-                                              "].hardware"));
-    if (h.hardware.clutch.smooth())
-      throw InputError(FieldWhere(where, "hydraulic_actuators[" + std::to_string(i) +
-                                             "].hardware.clutch.friction_law") +
+    hardware.Validate(FieldWhere(slot, "hardware"));
+    if (hardware.clutch.smooth())
+      throw InputError(FieldWhere(slot, "hardware.clutch.friction_law") +
                        ": smooth; allowed: stick_slip (a driveline has stick states)");
+  };
+  for (std::size_t i = 0; i < hydraulic_actuators.size(); ++i)
+    check_slot("hydraulic_actuators", i, hydraulic_actuators[i].clutch,
+               hydraulic_actuators[i].hardware);
+  for (std::size_t i = 0; i < wedge_actuators.size(); ++i) {
+    check_slot("wedge_actuators", i, wedge_actuators[i].clutch, wedge_actuators[i].hardware);
+    wedge_actuators[i].Validate(FieldWhere(where, "wedge_actuators[" + std::to_string(i) + "]"));
   }
 
   if (shift.active()) {
@@ -306,19 +312,27 @@ bool DrivelineConfig::IsLocked(int k) const {
 }
 
 int DrivelineConfig::ActuatorOf(int k) const {
-  for (std::size_t i = 0; i < hydraulic_actuators.size(); ++i)
-    if (hydraulic_actuators[i].clutch == clutches[k].name) return static_cast<int>(i);
+  const int nh = static_cast<int>(hydraulic_actuators.size());
+  for (int i = 0; i < nh; ++i)
+    if (hydraulic_actuators[i].clutch == clutches[k].name) return i;
+  for (std::size_t i = 0; i < wedge_actuators.size(); ++i)
+    if (wedge_actuators[i].clutch == clutches[k].name) return nh + static_cast<int>(i);
   return -1;
+}
+
+const ClutchParams& DrivelineConfig::ActuatorClutch(int i) const {
+  const int nh = static_cast<int>(hydraulic_actuators.size());
+  return i < nh ? hydraulic_actuators[i].hardware.clutch : wedge_actuators[i - nh].hardware.clutch;
 }
 
 DrivelineConfig DrivelineConfig::WithComponentElements() const {
   DrivelineConfig c = *this;
-  // A piston's clutch data is its clutch's friction: the slip law of MODEL.md §3 (the
-  // powertrain's stick_slip), T = μ N R_cp F_n (eq 20).
+  // An actuator's clutch data (a piston's, a dual wedge's) is its clutch's friction: the slip
+  // law of MODEL.md §3 (the powertrain's stick_slip), T = μ N R_cp F_n (eq 20).
   for (std::size_t k = 0; k < c.clutches.size(); ++k) {
     const int i = ActuatorOf(static_cast<int>(k));
     if (i < 0) continue;
-    const ClutchParams& p = hydraulic_actuators[i].hardware.clutch;
+    const ClutchParams& p = ActuatorClutch(i);
     FrictionLawSpec& f = c.clutches[k].friction;
     f.law = "hybrid";
     f.mu_s = p.mu_s;

@@ -319,6 +319,10 @@ struct DrivelineConfig {
   // (hardware.clutch: μ_s, μ_k, ς, N, R_cp) is the clutch's friction (law hybrid,
   // cgeo = N R_cp), so the clutch's own fn, friction and cgeo_m are left out.
   std::vector<HydraulicActuatorSlot> hydraulic_actuators;
+  // Dual-wedge actuators pressing clutches (the powertrain's slots: hardware, orientation, the
+  // current profile, the block's initial state): the actuator's F_n (core/actuator/
+  // dual_wedge.h) replaces the clutch's fn, its clutch data the friction, as for a piston.
+  std::vector<WedgeActuatorSlot> wedge_actuators;
   // The shift the run measures (driveline_shift.h): the shift metrics over its window.
   DrivelineShift shift;
 
@@ -343,13 +347,18 @@ struct DrivelineConfig {
     a->Visit(NestedList<HydraulicActuatorSlot>{"hydraulic_actuators", &hydraulic_actuators,
                                                "hydraulic pistons giving a clutch's F_n "
                                                "(the powertrain's slots)", false});
+    a->Visit(NestedList<WedgeActuatorSlot>{"wedge_actuators", &wedge_actuators,
+                                           "dual-wedge actuators giving a clutch's F_n "
+                                           "(the powertrain's slots; current profile)", false});
     a->Visit(Nested<DrivelineShift>{"shift", &shift,
                                     "the shift the run measures: its shift.* metrics "
                                     "(docs/driveline.md)", false});
   }
   bool IsLocked(int k) const;
-  // Index of the hydraulic actuator on clutch k, −1 if none.
+  // Index of the actuator on clutch k (pistons first, then wedges), −1 if none.
   int ActuatorOf(int k) const;
+  // The clutch data of actuator i (hydraulic pistons first, then the dual wedges).
+  const ClutchParams& ActuatorClutch(int i) const;
   // Names unique and not 'ground'; every referenced member exists; gear ratios not 0; table
   // laws well formed; the components' references and data valid; the free system (no clutch stuck)
   // has a positive definite reduced inertia (every motion the gears leave has inertia); the
