@@ -6,8 +6,7 @@
 #   B1: ring ┤case                  2nd: clutch C2 locks sun to carrier, 1 : 1
 #   C2: sun ─ carrier
 # The motor is a torque source (120 N·m); the clutches' normal forces are prescribed ramps
-# (the normal force from a dual-wedge actuator is not yet a driveline component: see
-# docs/driveline.md, "Not yet"). Capacities at 5 kN: μ_s cgeo F_n = 0.14 · 0.8 · 5000 = 560 N·m,
+# (a dual wedge on a clutch, `wedge_actuators:`, follows a current profile: docs/driveline.md). Capacities at 5 kN: μ_s cgeo F_n = 0.14 · 0.8 · 5000 = 560 N·m,
 # against the ring's 1st-gear reaction K · 120 = 240 N·m.
 # Start: 30 km/h in 1st (carrier ω = 30/3.6 · i_d / R_tr = 102.707 rad/s, motor 3 × that).
 # Shift: C2 fills from 0.2 s (torque phase), B1 released over 0.2-0.3 s; C2 locks: 2nd.
