@@ -15,8 +15,9 @@
 // of the objective's and constraints' metrics; the knot-order constraints are linear (constant
 // gradients). A point where a metric is not differentiable (or the sensitivity run fails) comes
 // back not exact and the solvers difference it; a request the gradient code rejects as a whole
-// (a metric or parameter it does not know, an unsupported scenario kind) switches exact
-// gradients off for the problem (HasGradients() false from then on, the reason kept). Gradient
+// (a metric or parameter it does not know) switches exact gradients off for the problem
+// (HasGradients() false from then on, the reason kept); a scenario kind without
+// sensitivities (kind: driveline) has them off from the start, with the reason. Gradient
 // runs are not written to the evaluation cache (a resumed run recomputes them, deterministic).
 #include <atomic>
 #include <condition_variable>
@@ -113,6 +114,8 @@ class ShiftProblem : public NlpProblem {
   };
   Detail DetailAt(const std::vector<double>& x, std::size_t k) const;
   const ProblemFile& problem() const { return pf_; }
+  // The base scenario's kind ("bench", "powertrain", "driveline").
+  const std::string& scenario_kind() const { return points_[0].kind; }
   std::size_t cache_hits() const { return cache_hits_; }
 
  private:

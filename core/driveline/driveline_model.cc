@@ -6,7 +6,9 @@
 
 #include "core/common/autodiff.h"
 #include "core/common/error.h"
+#include "core/common/parameter_path.h"
 #include "core/sim/hydraulic_actuator.h"
+#include "core/sim/wedge_actuator.h"
 #include "core/sim/signal_row.h"
 
 namespace wedgeshift {
@@ -63,6 +65,9 @@ DrivelineModel::DrivelineModel(const DrivelineConfig& config_in, const std::stri
   // integrals after the other quadratures (sizes first, then the places).
   for (const HydraulicActuatorSlot& h : config.hydraulic_actuators)
     act_.push_back(std::make_unique<HydraulicActuator>(h));
+  for (std::size_t i = 0; i < config.wedge_actuators.size(); ++i)
+    act_.push_back(std::make_unique<WedgeActuator>(
+        config.wedge_actuators[i], where + ".wedge_actuators[" + std::to_string(i) + "]"));
   for (int k = 0; k < nc_; ++k) act_of_.push_back(config.ActuatorOf(k));
   for (const auto& a : act_) {
     act_root_.push_back(4 * nc_ + nar_);
@@ -100,8 +105,11 @@ void DrivelineModel::ActuatorForces(double t, const T* x, T* F_n, T* xdot) const
     const MemberRef r = clutch_ref_[k];
     const T slip = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
     const T cmd = act_[a]->Command(Context<T>(t, x), x, u_dot.data());
-    // The piston's F_n depends on its own states only (no held reaction needed).
-    F_n[a] = act_[a]->Dynamics(x, cmd, slip, nullptr, xdot);
+    // A stuck clutch holds its plate: a dual wedge's block then slides or sticks on a plate at
+    // rest (its held interface, MODEL.md §3), which needs no value of the reaction (a non-null
+    // pointer says "held"); a piston's F_n depends on its own states only.
+    const T no_reaction = 0.0 * slip;
+    F_n[a] = act_[a]->Dynamics(x, cmd, slip, mode_[k] == kStuck ? &no_reaction : nullptr, xdot);
   }
 }
 
@@ -366,6 +374,13 @@ bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
     else if (old[k] == kStuck) what = std::string("break-away ") + ModeWord(mode_[k]);
     else what = std::string("reverse ") + ModeWord(mode_[k]);
     events_.push_back({t, config_.clutches[k].name, what, T[k]});
+    // The actuator learns when its clutch starts or stops holding (a dual wedge's block
+    // starts its held interface, WedgeUnit; a piston ignores it).
+    const int a = act_of_[k];
+    if (a >= 0 && (mode_[k] == kStuck) != (old[k] == kStuck)) {
+      const double* xs = xp.data();
+      act_[a]->OnClutchHeld(mode_[k] == kStuck, xs, Command(a, te, xs));
+    }
   }
   return changed;
 }
@@ -381,11 +396,20 @@ bool DrivelineModel::OnRoots(double t, double* x, const int* dirs) {
   for (std::size_t a = 0; a < act_.size(); ++a)
     changed |= act_[a]->OnRoots(t, x, Command(static_cast<int>(a), t, x),
                                 dirs + act_root_[a], &events_);
-  return Resolve(t, x, x, slip_zero, brk) || changed;
+  changed = Resolve(t, x, x, slip_zero, brk) || changed;
+  RestartActuators(t, x);
+  return changed;
+}
+
+void DrivelineModel::RestartActuators(double t, const double* x) {
+  // Each actuator sees the command about to act, just after t (a dual wedge resting on the
+  // neutral takes the slope it drives, WedgeUnit::ResetMode), as the powertrain's OnRestart.
+  for (auto& a : act_) a->OnRestart(Context<double>(t + kJustAfter, x), x);
 }
 
 void DrivelineModel::OnBreakpoint(double t, const double* x) {
   Resolve(t, x, nullptr, std::vector<bool>(nc_, false), std::vector<bool>(nc_, false));
+  RestartActuators(t, x);
 }
 
 std::vector<double> DrivelineModel::InitialState() {
@@ -400,6 +424,12 @@ std::vector<double> DrivelineModel::InitialState() {
   lock_loss_ = 0.0;
   const std::vector<bool> none(nc_, false);
   Resolve(0.0, x.data(), x.data(), none, none);
+  // Every actuator starts its clutch's held state with the first command (just after t0).
+  for (int k = 0; k < nc_; ++k)
+    if (act_of_[k] >= 0)
+      act_[act_of_[k]]->OnClutchHeld(mode_[k] == kStuck, x.data(),
+                                     Command(act_of_[k], kJustAfter, x.data()));
+  RestartActuators(0.0, x.data());
   // The initial modes are the start, not events.
   events_.clear();
   lock_loss_ = 0.0;
@@ -440,6 +470,7 @@ std::vector<std::string> DrivelineModel::SignalNames() const {
     names.push_back(v.name + "_shaft_torque_Nm");
     names.push_back(v.name + "_road_load_Nm");
     names.push_back(v.name + "_speed_kmh");
+    names.push_back(v.name + "_accel_m_s2");
   }
   // The actuators' own columns (their names come with the values, SignalRow).
   const std::vector<double> x(x0_.empty() ? std::vector<double>(size(), 0.0) : x0_);
@@ -476,12 +507,21 @@ std::vector<double> DrivelineModel::Signals(double t, const double* x) const {
     row.push_back(tc.T_t);
   }
   const std::size_t first_vehicle_shaft = shaft_ref_.size() - nv_;
+  // The vehicles' accelerations a_v = ω̇_v R_tr / i_d from the model's own ω̇ (eq A.30 with
+  // everything else on the member), not a difference of sampled speeds: the shift metrics'
+  // jerk differences it once (driveline_shift.h).
+  std::vector<double> xdot;
+  if (nv_ > 0) {
+    xdot.assign(size(), 0.0);
+    Eval(t, x, xdot.data());
+  }
   for (int j = 0; j < nv_; ++j) {
     const VehicleParams& p = config_.vehicles[j].data;
     const MemberRef r = shaft_ref_[first_vehicle_shaft + j];
     row.push_back(ShaftTorque(p, x[r.a] - x[r.b], w[r.a] - w[r.b]));  // eq A.31
     row.push_back(RoadLoadTorque(p, w[vehicle_member_[j]]));
     row.push_back(VehicleSpeed_kmh(p, w[vehicle_member_[j]]));
+    row.push_back(xdot[n_ + vehicle_member_[j]] * p.R_tr / p.i_d);
   }
   SignalRow<double> act_row(&row);
   for (int k = 0; k < nc_; ++k) {
@@ -570,6 +610,38 @@ std::vector<Metric> DrivelineModel::FinalMetrics(const double* x) const {
     }
   }
   return m;
+}
+
+void DrivelineModel::CheckRun(double t_end) const {
+  const DrivelineShift& sh = config_.shift;
+  if (sh.active() && !(sh.command_time < t_end))
+    throw InputError("driveline.shift.command_time_s = " + FormatRounded(sh.command_time) +
+                     " s is not before t_end_s = " + FormatRounded(t_end) +
+                     " s: the shift would not be in the run; lower command_time_s or raise "
+                     "t_end_s");
+}
+
+MetricWindow DrivelineModel::metric_window() const {
+  MetricWindow w;
+  const DrivelineShift& sh = config_.shift;
+  if (!sh.active()) return w;
+  w.active = true;
+  w.t_begin = sh.command_time;
+  w.t_cap = sh.command_time + sh.time_limit + sh.after_lock;
+  w.what = "the shift window (driveline.shift.time_limit_s = " + FormatRounded(sh.time_limit) +
+           " s + after_lock_s = " + FormatRounded(sh.after_lock) + " s)";
+  w.key_to_lower = "driveline.shift.time_limit_s";
+  return w;
+}
+
+void DrivelineModel::AppendWindowMetrics(const Trajectory& window, double t_end,
+                                         std::vector<Metric>* metrics, std::string* error) const {
+  const DrivelineShift& sh = config_.shift;
+  if (!sh.active()) return;
+  int k = 0;
+  while (k < nc_ && config_.clutches[k].name != sh.oncoming) ++k;
+  const ShiftTimeline tl = DrivelineShiftTimeline(sh, events_, k < nc_ && mode_[k] == kStuck);
+  for (Metric& m : DrivelineShiftMetrics(window, sh, tl, t_end, error)) metrics->push_back(m);
 }
 
 }  // namespace wedgeshift

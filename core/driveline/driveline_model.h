@@ -78,6 +78,12 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   // friction work + damping loss + lock loss.
   std::vector<Metric> FinalMetrics(const double* x) const override;
   const std::vector<ModelEvent>& events() const override { return events_; }
+  // The shift metrics (DrivelineConfig::shift, core/driveline/driveline_shift.h) over the
+  // window [command, command + time_limit + after_lock]; no sensitivities, so no AD form.
+  void CheckRun(double t_end) const override;
+  MetricWindow metric_window() const override;
+  void AppendWindowMetrics(const Trajectory& window, double t_end, std::vector<Metric>* metrics,
+                           std::string* error) const override;
 
   // For tests and signals.
   const std::vector<int>& modes() const { return mode_; }
@@ -131,6 +137,8 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   // x_out is not null. Returns true if x_out was changed.
   bool Resolve(double t, const double* x, double* x_out, const std::vector<bool>& slip_zero,
                const std::vector<bool>& break_away);
+  // Every actuator's OnRestart at a restart time t (an event, a breakpoint, the start).
+  void RestartActuators(double t, const double* x);
 
   const DrivelineConfig config_;  // with the components' elements
   int n_ = 0, nc_ = 0, ne_ = 0, ncv_ = 0, nv_ = 0;
