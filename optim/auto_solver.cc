@@ -352,14 +352,11 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
   // The finalists: basin 0 (so `starts` k refines every point `starts` 1 does) and the best
   // nf - 1 others by their local round.
   const std::size_t nf = std::min(nb, kAutoFinalists);
-  const auto round_value = [&](std::size_t b) {
-    PointValue v;
-    if (out[b].stages.empty()) return v;  // its local item threw: no basin
-    const StageResult& l = out[b].stages.front();
-    v = l.value;
-    if (l.x.empty()) v.ok = false;
-    return v;
-  };
+  // Each basin's local-round value, taken by its own item when its local run ends: basin 0's
+  // restarts may already be appending to out[0].stages while the finalists are chosen, so the
+  // chooser reads these, never out[b] (ThreadSanitizer found that race).
+  std::vector<PointValue> round_of(nb);  // default (no basin) where a local item threw
+  const auto round_value = [&](std::size_t b) { return round_of[b]; };
   // One pool for both rounds. Items, handed out in this order: 0 .. nb-1 the basins' local
   // runs (round 1); nb basin 0's restarts and Ipopt stage (what `starts` 1 runs after its
   // local run); nb+1 .. nb+nf-1 the other finalists' restarts, which wait for every local run
@@ -397,7 +394,15 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
   const std::size_t items = nb + nf + (nf > 1 ? 1 : 0);
   ParallelFor(items, std::min(lanes, items), [&](std::size_t k, std::size_t) {
     if (k < nb) {
-      counted(&sy.locals_done, [&] { LocalRound(&bt[k], cand[chosen[k]].y, k, o, &out[k]); },
+      counted(&sy.locals_done,
+              [&] {
+                LocalRound(&bt[k], cand[chosen[k]].y, k, o, &out[k]);
+                if (!out[k].stages.empty()) {
+                  const StageResult& l = out[k].stages.front();
+                  round_of[k] = l.value;
+                  if (l.x.empty()) round_of[k].ok = false;
+                }
+              },
               k == 0 ? &sy.local0_done : nullptr);
       return;
     }
