@@ -21,10 +21,24 @@ namespace {
 const std::string kFile =
     std::string(WEDGESHIFT_SOURCE_DIR) + "/data/scenarios/ev_two_speed_upshift_1_2.yaml";
 
-TEST(DrivelineEv, TwoSpeedUpshiftShiftsFromFirstToSecond) {
+// The shipped EV scenario and its run, simulated once for the tests that read them.
+struct EvCase {
   Scenario sc;
-  LoadScenarioFile(kFile, &sc);
-  const SimulateOutcome out = Simulate(sc);
+  SimulateOutcome out;
+};
+const EvCase& EvRun() {
+  static const EvCase ev = [] {
+    EvCase e;
+    LoadScenarioFile(kFile, &e.sc);
+    e.out = Simulate(e.sc);
+    return e;
+  }();
+  return ev;
+}
+
+TEST(DrivelineEv, TwoSpeedUpshiftShiftsFromFirstToSecond) {
+  const Scenario& sc = EvRun().sc;
+  const SimulateOutcome& out = EvRun().out;
   ASSERT_TRUE(out.ok()) << out.error;
   const SimResult& r = out.result;
   ASSERT_EQ(r.events.size(), 4u);
@@ -65,9 +79,8 @@ TEST(DrivelineEv, TwoSpeedUpshiftShiftsFromFirstToSecond) {
 }
 
 TEST(DrivelineEv, ShiftMetricsFollowTheEventsAndTheSamples) {
-  Scenario sc;
-  LoadScenarioFile(kFile, &sc);
-  const SimulateOutcome out = Simulate(sc);
+  const Scenario& sc = EvRun().sc;
+  const SimulateOutcome& out = EvRun().out;
   ASSERT_TRUE(out.ok()) << out.error;
   const SimResult& r = out.result;
   ASSERT_EQ(r.events.size(), 4u);

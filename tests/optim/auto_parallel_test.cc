@@ -335,12 +335,16 @@ TEST(AutoParallel, TheProgressLineCountsEveryBasin) {
   }
 }
 
+// The shipped 1->2 problem file (data/optim/upshift_1_2_slope_a.yaml).
+std::string ShippedOneTwoProblem() {
+  return (std::filesystem::path(WEDGESHIFT_SOURCE_DIR) / "data/optim/upshift_1_2_slope_a.yaml")
+      .string();
+}
+
 // The shift problem on two threads (two basins at once, each on its own leased slot) gives
 // the one-thread run: same calibration, objective, counts.
 TEST(AutoParallel, ShiftProblemTwoThreadsEqualOne) {
-  namespace fs = std::filesystem;
-  const std::string file =
-      (fs::path(WEDGESHIFT_SOURCE_DIR) / "data/optim/upshift_1_2_slope_a.yaml").string();
+  const std::string file = ShippedOneTwoProblem();
   const ProblemFile pf = LoadProblemFile(file);
   OptimOptions o;
   o.samples = 12;
@@ -362,9 +366,7 @@ TEST(AutoParallel, ShiftProblemTwoThreadsEqualOne) {
 // The same on the shipped 1->2 problem (a small budget): `starts` 4 runs the `starts` 1 run's
 // basin inside it and ends no worse.
 TEST(AutoParallel, ShiftProblemMoreStartsRunTheOneStartRun) {
-  namespace fs = std::filesystem;
-  const std::string file =
-      (fs::path(WEDGESHIFT_SOURCE_DIR) / "data/optim/upshift_1_2_slope_a.yaml").string();
+  const std::string file = ShippedOneTwoProblem();
   const ProblemFile pf = LoadProblemFile(file);
   OptimOptions o;
   o.samples = 12;
