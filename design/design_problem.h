@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "core/common/field.h"
+#include "optim/solver.h"
 
 namespace wedgeshift {
 
@@ -184,6 +185,13 @@ inline const std::vector<std::string>& DesignLocalAlgorithms() {
   return names;
 }
 
+// solver.inner's doc: the solver registry's nestable back ends (optim/solver_backend.h).
+inline const char* InnerSolverDoc() {
+  static const std::string doc =
+      "calibration solver per shift: " + SolverNamesHelp(/*nested_only=*/true);
+  return doc.c_str();
+}
+
 struct DesignSolverSection {
   std::string global = "GN_DIRECT_L";
   int global_evaluations = 24;
@@ -215,8 +223,7 @@ struct DesignSolverSection {
                     "local polish (NLopt) from the best global design", false});
     a->Visit(Count{"local_evaluations", &local_evaluations, 0, 100000,
                    "designs evaluated by the local polish", false});
-    a->Visit(Text{"inner", &inner, "calibration solver per shift (ipopt or nlopt:<ALGORITHM>)",
-                  false});
+    a->Visit(Text{"inner", &inner, InnerSolverDoc(), false});
     a->Visit(Count{"inner_evaluations", &inner_evaluations, 1, 100000,
                    "calibration evaluations per shift and design (each runs every case)", false});
     a->Visit(Quantity{"constraint_tol", &constraint_tol, kUnit, 0.0, 1.0,

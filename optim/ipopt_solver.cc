@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "optim/solver_backend.h"
 #include "optim/solver_internal.h"
 
 namespace wedgeshift {
@@ -229,6 +230,26 @@ std::string RunIpopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
   *iterations = nlp->iterations();
   if (checker_output) *checker_output = checker.str();
   return StatusName(s);
+}
+
+// The back end `ipopt` (registered in solver_registry.cc): one run per start.
+const SolverBackend& IpoptBackend() {
+  static const SolverBackend b = [] {
+    SolverBackend s;
+    s.name = "ipopt";
+    s.summary = "interior point, exact gradients where the problem has them";
+    s.takes_gradients = [](const std::string&) { return true; };
+    s.run = [](const BackendRun& run, OptimResult* r) {
+      return RunStarts(
+          run, "ipopt",
+          [&](const std::vector<double>& y0, std::size_t* it) {
+            return RunIpopt(run.t, y0, *run.o, it, &r->derivative_test_output);
+          },
+          r);
+    };
+    return s;
+  }();
+  return b;
 }
 
 }  // namespace optim_internal

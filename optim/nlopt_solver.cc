@@ -14,6 +14,7 @@
 
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
+#include "optim/solver_backend.h"
 #include "optim/solver_internal.h"
 
 namespace wedgeshift {
@@ -131,20 +132,33 @@ std::string RunNlopt(Tracker* t, const std::vector<double>& y0, const OptimOptio
   return out.status;
 }
 
-}  // namespace optim_internal
-
-void CheckSolverNameAt(const std::string& where, const std::string& solver, bool allow_auto) {
-  if ((allow_auto && solver == "auto") || solver == "ipopt") return;
-  if (solver.rfind("nlopt:", 0) != 0)
-    throw InputError(where + ": '" + solver + "' is not a solver; allowed: " +
-                     (allow_auto ? "auto, " : "") +
-                     "ipopt, nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)");
-  const std::string algorithm = solver.substr(6);
-  const std::vector<std::string> names = NloptAlgorithmNames();
-  if (std::find(names.begin(), names.end(), algorithm) == names.end())
-    throw InputError(where + ": '" + solver + "' is not a solver: unknown NLopt algorithm" +
-                     DidYouMean(algorithm, names) + "; allowed: " + JoinList(names));
+// The back end `nlopt:<ALGORITHM>` (registered in solver_registry.cc): one run per start.
+const SolverBackend& NloptBackend() {
+  static const SolverBackend b = [] {
+    SolverBackend s;
+    s.name = "nlopt:";
+    s.pattern = "nlopt:<ALGORITHM>";
+    s.example = "nlopt:LN_BOBYQA";
+    s.summary = "NLopt, AUGLAG around an algorithm without constraint support, gradients for LD_";
+    s.arguments = NloptAlgorithmNames;
+    s.argument_kind = "NLopt algorithm";
+    s.takes_gradients = [](const std::string& algorithm) {
+      return algorithm.rfind("LD_", 0) == 0 || algorithm.rfind("GD_", 0) == 0;
+    };
+    s.run = [](const BackendRun& run, OptimResult* r) {
+      return RunStarts(
+          run, "nlopt:" + run.argument,
+          [&](const std::vector<double>& y0, std::size_t* it) {
+            return RunNlopt(run.t, y0, *run.o, run.argument, it);
+          },
+          r);
+    };
+    return s;
+  }();
+  return b;
 }
+
+}  // namespace optim_internal
 
 bool NloptHandlesInequalities(const std::string& algorithm) {
   return optim_internal::HandlesInequalities(nlopt_algorithm_from_string(algorithm.c_str()));

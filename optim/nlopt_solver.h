@@ -45,13 +45,6 @@ struct NloptOutcome {
   std::size_t calls = 0;  // objective evaluations that returned
 };
 
-// The one check of a solver name from a file (an optimiser problem's solver.name, a design's
-// solver.inner, a study's calibration solver): auto (unless !allow_auto), ipopt or
-// nlopt:<ALGORITHM> of NloptAlgorithmNames(). `where` names the file and key; the InputError
-// is "<where>: 'X' is not a solver; allowed: ..." and, for an unknown algorithm,
-// "<where>: 'nlopt:X' is not a solver: unknown NLopt algorithm (did you mean ...); allowed: ...".
-void CheckSolverNameAt(const std::string& where, const std::string& solver, bool allow_auto = true);
-
 // Whether NLopt 2.7's `algorithm` takes inequality constraints itself.
 bool NloptHandlesInequalities(const std::string& algorithm);
 

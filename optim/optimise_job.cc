@@ -153,7 +153,7 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   // refused before any simulation, naming the key; auto runs its derivative-free stages
   // (sample, local, restart) and skips its exact-gradient stage, and says so.
   if (!problem.HasGradients()) {
-    const bool takes_gradients = o.solver == "ipopt" || o.solver.rfind("nlopt:LD_", 0) == 0;
+    const bool takes_gradients = SolverTakesGradients(o.solver);
     const std::string key = args.gradients.empty() ? args.problem + ": solver.gradients = exact"
                                                    : std::string("--gradients = exact");
     if (takes_gradients && o.gradients == "exact")

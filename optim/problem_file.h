@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "core/common/field.h"
+#include "optim/solver.h"
 
 namespace wedgeshift {
 
@@ -114,10 +115,7 @@ struct SolverSection {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(Text{"name", &name,
-                  "auto (default: space-filling samples, local polish of the best basins, Ipopt "
-                  "where differentiable), ipopt or nlopt:<ALGORITHM> (e.g. nlopt:LN_BOBYQA)",
-                  false});
+    a->Visit(Text{"name", &name, SolverNamesHelp().c_str(), false});  // the registry's list
     a->Visit(Count{"max_evaluations", &max_evaluations, 1, 1000000,
                    "simulations per start (auto: per basin), finite-difference points included "
                    "(a gradient stencil begun under the cap is completed)", false});

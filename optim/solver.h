@@ -132,9 +132,31 @@ constexpr std::size_t kAutoFinalists = 3;
 // auto's local method (measured against LN_BOBYQA inside AUGLAG, optim/README.md).
 constexpr const char* kAutoLocal = "LN_BOBYQA";
 
-// The accepted solver names ("auto", "ipopt", "nlopt:<ALGORITHM>"); throws InputError naming
-// `what` (e.g. "--solver" or "file: solver.name") and the allowed ones.
+// The solver names, read from the back-end registry (optim/solver_backend.h: auto, ipopt,
+// nlopt:<ALGORITHM> today). A new back end is its own file plus one line of
+// WEDGESHIFT_SOLVER_BACKENDS (optim/solver_registry.cc); every function below follows.
+
+// The one check of a solver name, from a flag or a file (an optimiser problem's solver.name, a
+// design's solver.inner, a study's calibration solver). allow_auto false: only the back ends
+// that may run nested in another job's loop (every one but auto). `where` names the flag or the
+// file and key; the InputError is "<where>: 'X' is not a solver; allowed: ..." and, for an
+// unknown argument of a family, "<where>: 'nlopt:X' is not a solver: unknown NLopt algorithm
+// (did you mean ...); allowed: ...".
+void CheckSolverNameAt(const std::string& where, const std::string& solver, bool allow_auto = true);
+// The same, `what` after the name (kept for its callers).
 void CheckSolverName(const std::string& solver, const std::string& what);
+
+// Every name the check accepts ("auto", "ipopt", "nlopt:LN_BOBYQA", ...), in registry order.
+std::vector<std::string> SolverNames(bool nested_only = false);
+
+// The registered solvers for --solver and the docs of solver.name / solver.inner: "auto (...),
+// ipopt (...) or nlopt:<ALGORITHM> (...; NLopt algorithm: LN_BOBYQA, ...)". Static storage (a
+// field descriptor keeps the pointer).
+const std::string& SolverNamesHelp(bool nested_only = false);
+
+// Whether `solver` asks the problem for gradients (ipopt, nlopt:LD_*): refused with
+// gradients: exact on a model without sensitivities. False for an unknown name.
+bool SolverTakesGradients(const std::string& solver);
 
 // The NLopt algorithms accepted after "nlopt:" (for messages and --help).
 std::vector<std::string> NloptAlgorithmNames();

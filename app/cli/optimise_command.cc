@@ -8,6 +8,7 @@
 #include "optim/optimise_batch.h"
 #include "optim/optimise_job.h"
 #include "optim/shift_problem.h"
+#include "optim/solver.h"
 
 namespace wedgeshift {
 namespace {
@@ -45,10 +46,8 @@ std::function<int()> AddOptimiseCommand(CLI::App& app) {
                  "optimisation problem YAML (e.g. data/optim/upshift_1_2_slope_a.yaml)",
                  &args->out_dir, "output folder (default runs/optim/<problem name>)");
   sub->add_option("--solver", args->solver,
-                  "auto (space-filling samples, local polish of the best basins, Ipopt where "
-                  "differentiable), ipopt or nlopt:ALGORITHM (LN_BOBYQA, LN_COBYLA, LD_SLSQP, "
-                  "LD_MMA, GN_ISRES, GN_DIRECT_L, ...); default: the problem file's solver.name "
-                  "(auto without one)");
+                  SolverNamesHelp() + "; default: the problem file's solver.name (auto without "
+                  "one)");
   AddJobs(sub, &args->jobs, "threads evaluating points in parallel (default: every core)");
   sub->add_option("--max-evaluations", args->max_evaluations,
                   "simulations per start (default: the problem file's solver.max_evaluations)")

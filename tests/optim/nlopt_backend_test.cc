@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "optim/solver.h"
 
 namespace wedgeshift {
 namespace {
