@@ -239,6 +239,7 @@ const SolverBackend& IpoptBackend() {
     s.name = "ipopt";
     s.summary = "interior point, exact gradients where the problem has them";
     s.takes_gradients = [](const std::string&) { return true; };
+    s.budget = MultiStartBudget;
     s.run = [](const BackendRun& run, OptimResult* r) {
       return RunStarts(
           run, "ipopt",

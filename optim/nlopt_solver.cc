@@ -145,6 +145,7 @@ const SolverBackend& NloptBackend() {
     s.takes_gradients = [](const std::string& algorithm) {
       return algorithm.rfind("LD_", 0) == 0 || algorithm.rfind("GD_", 0) == 0;
     };
+    s.budget = MultiStartBudget;
     s.run = [](const BackendRun& run, OptimResult* r) {
       return RunStarts(
           run, "nlopt:" + run.argument,

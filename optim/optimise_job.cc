@@ -160,10 +160,9 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
       throw InputError(key + ": " + problem.gradients_off_reason() + "; " + o.solver +
                        " cannot have them: give gradients: finite_difference "
                        "(--gradients finite_difference) or solver auto");
-    if (o.solver == "auto" && observer.message)
-      observer.message(pf.name + ": " + problem.gradients_off_reason() +
-                       ": solver auto runs its sample, local and restart stages and skips its "
-                       "exact-gradient (ipopt) stage\n");
+    const std::string note = SolverNoteWithoutGradients(o.solver);
+    if (!note.empty() && observer.message)
+      observer.message(pf.name + ": " + problem.gradients_off_reason() + ": " + note + "\n");
   }
   // Lock and stage the folder before any simulation: a second writer is refused at once, and a
   // reader sees the previous complete folder until the new one replaces it as a whole.
@@ -188,11 +187,7 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
                      " failed the checksum (torn or altered) and will be recomputed\n");
 
   // The budget: the ETA is an upper bound.
-  const std::size_t starts = o.starts > 0 ? o.starts : o.solver == "auto" ? kAutoBasins : 1;
-  const long budget = static_cast<long>(
-      o.max_evaluations * starts + (o.solver != "auto"   ? 0
-                                    : o.samples > 0     ? o.samples
-                                                        : kAutoSamplesPerVariable * problem.num_variables()));
+  const long budget = static_cast<long>(SolverBudget(o, problem.num_variables()));
   ProgressFn report_progress;
   HistoryRow last;
   if (observer.progress) {

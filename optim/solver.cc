@@ -63,6 +63,10 @@ std::string RunStarts(const BackendRun& run, const std::string& method, const St
   return status;
 }
 
+std::size_t MultiStartBudget(const OptimOptions& o, std::size_t) {
+  return o.max_evaluations * (o.starts > 0 ? o.starts : 1);
+}
+
 }  // namespace optim_internal
 
 OptimResult Optimise(NlpProblem* problem, const OptimOptions& o, const ProgressFn& progress) {

@@ -154,6 +154,11 @@ std::vector<std::string> SolverNames(bool nested_only = false);
 // field descriptor keeps the pointer).
 const std::string& SolverNamesHelp(bool nested_only = false);
 
+// The most evaluations Optimise() may spend with `o` on n variables (the ETA's total).
+std::size_t SolverBudget(const OptimOptions& o, std::size_t num_variables);
+// What o.solver says when it runs on a model without sensitivities (empty: nothing).
+std::string SolverNoteWithoutGradients(const std::string& solver);
+
 // Whether `solver` asks the problem for gradients (ipopt, nlopt:LD_*): refused with
 // gradients: exact on a model without sensitivities. False for an unknown name.
 bool SolverTakesGradients(const std::string& solver);

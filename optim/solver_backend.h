@@ -45,6 +45,12 @@ struct SolverBackend {
   // Whether the solver written with `argument` asks the problem for gradients (refused with
   // gradients: exact on a model without sensitivities).
   std::function<bool(const std::string& argument)> takes_gradients;
+  // The most evaluations a run with `o` on n variables may spend (the progress bar's total):
+  // o.max_evaluations per start, what the back end adds.
+  std::function<std::size_t(const OptimOptions& o, std::size_t n)> budget;
+  // What it says when the model has no sensitivities and it goes on without them (empty:
+  // nothing to say; a back end that takes gradients is refused instead).
+  std::string without_gradients;
   // The solve after the initial point: fills r's stages, iterations, failed_starts and
   // derivative_test_output as it goes and returns the status word (OptimResult::status).
   std::function<std::string(const BackendRun& run, OptimResult* r)> run;
@@ -67,6 +73,9 @@ using StartFn = std::function<std::string(const std::vector<double>& y0, std::si
 // goes on. Returns the joined status ("start k: ..." when there are several).
 std::string RunStarts(const BackendRun& run, const std::string& method, const StartFn& start,
                       OptimResult* r);
+
+// RunStarts' budget: o.max_evaluations per start (o.starts, 0: one).
+std::size_t MultiStartBudget(const OptimOptions& o, std::size_t num_variables);
 
 }  // namespace optim_internal
 }  // namespace wedgeshift

@@ -102,6 +102,17 @@ const std::string& SolverNamesHelp(bool nested_only) {
   return nested_only ? nested : all;
 }
 
+std::size_t SolverBudget(const OptimOptions& o, std::size_t num_variables) {
+  const optim_internal::SolverBackend* b = optim_internal::FindSolverBackend(o.solver, nullptr);
+  if (b == nullptr) throw InputError("--solver " + o.solver + ": not a solver");
+  return b->budget(o, num_variables);
+}
+
+std::string SolverNoteWithoutGradients(const std::string& solver) {
+  const optim_internal::SolverBackend* b = optim_internal::FindSolverBackend(solver, nullptr);
+  return b ? b->without_gradients : std::string();
+}
+
 bool SolverTakesGradients(const std::string& solver) {
   std::string argument;
   const optim_internal::SolverBackend* b = optim_internal::FindSolverBackend(solver, &argument);

@@ -113,6 +113,27 @@ TEST(SolverRegistry, WhichSolversTakeGradients) {
   EXPECT_FALSE(SolverTakesGradients("nonsense"));
 }
 
+// The ETA's total: per start for ipopt and nlopt:, per basin plus the samples for auto (the
+// formula optimise_job.cc had before the registry).
+TEST(SolverRegistry, BudgetAndNoteWithoutGradients) {
+  OptimOptions o;
+  o.max_evaluations = 100;
+  o.solver = "ipopt";
+  EXPECT_EQ(SolverBudget(o, 3), 100u);
+  o.starts = 4;
+  o.solver = "nlopt:LN_COBYLA";
+  EXPECT_EQ(SolverBudget(o, 3), 400u);
+  o.solver = "auto";
+  EXPECT_EQ(SolverBudget(o, 3), 400u + kAutoSamplesPerVariable * 3);
+  o.starts = 0;
+  o.samples = 7;
+  EXPECT_EQ(SolverBudget(o, 3), 100u * kAutoBasins + 7);
+  EXPECT_NE(SolverNoteWithoutGradients("auto").find("skips its exact-gradient (ipopt) stage"),
+            std::string::npos);
+  EXPECT_EQ(SolverNoteWithoutGradients("ipopt"), "");
+  for (const SolverBackend* b : SolverBackends()) EXPECT_TRUE(b->budget) << b->name;
+}
+
 // The help text of --solver and solver.name names every back end and every NLopt algorithm.
 TEST(SolverRegistry, HelpListsEveryBackEnd) {
   const std::string help = SolverNamesHelp();
