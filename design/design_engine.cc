@@ -16,7 +16,7 @@
 #include "core/common/pareto.h"
 #include "design/design_store.h"
 #include "optim/nlopt_solver.h"
-#include "core/common/samplers.h"
+#include "core/common/sampler_registry.h"
 
 namespace wedgeshift {
 namespace {
@@ -461,12 +461,13 @@ DesignResult SolveDesign(DesignEvaluator* ev) {
     // One batch of space-filling designs over the bounds, evaluated in parallel.
     const int d = static_cast<int>(vars.size());
     const long n = static_cast<long>(s.global_evaluations);
-    if (s.sampler == "sobol" && d > kSobolMaxDims)
-      throw InputError("design solver: sampler sobol takes at most " + std::to_string(kSobolMaxDims) +
-                       " design variables (this problem has " + std::to_string(d) + "); use lhs");
-    const UnitPoints u = n == 0 ? UnitPoints{}
-                         : s.sampler == "lhs" ? LatinHypercube(d, n, s.sampler_seed, 1)
-                                              : SobolPoints(d, n, true, s.sampler_seed);
+    const SamplerKind* kind = FindSamplerKind(s.sampler);
+    if (kind != nullptr && kind->max_dims > 0 && d > kind->max_dims)
+      throw InputError("design solver: sampler " + s.sampler + " takes at most " +
+                       std::to_string(kind->max_dims) + " design variables (this problem has " +
+                       std::to_string(d) + "); use lhs");
+    const UnitPoints u =
+        n == 0 ? UnitPoints{} : SpaceFillingBatch(s.sampler, d, n, s.sampler_seed);
     std::vector<std::vector<double>> xs;
     for (const auto& p : u) {
       std::vector<double> x(vars.size());

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "core/common/field.h"
+#include "core/common/sampler_registry.h"
 #include "optim/solver.h"
 
 namespace wedgeshift {
@@ -192,6 +193,18 @@ inline const char* InnerSolverDoc() {
   return doc.c_str();
 }
 
+// solver.sampler's doc: the sampler registry's space-filling kinds (core/common/sampler_registry.h).
+inline const char* SampledDoc() {
+  static const std::string doc = [] {
+    std::string s = "global: sampled: a space-filling batch with the kind's defaults: ";
+    for (const std::string& k : SamplerKindNames(/*batch_only=*/true))
+      s += (k == SamplerKindNames(true).front() ? "" : ", ") + k + " (" +
+           FindSamplerKind(k)->title + ")";
+    return s;
+  }();
+  return doc.c_str();
+}
+
 struct DesignSolverSection {
   std::string global = "GN_DIRECT_L";
   int global_evaluations = 24;
@@ -215,8 +228,8 @@ struct DesignSolverSection {
                     "MPI ranks) or NLopt (one design at a time)", false});
     a->Visit(Count{"global_evaluations", &global_evaluations, 0, 100000,
                    "designs evaluated by the global stage (sampled: the batch size)", false});
-    a->Visit(Choice{"sampler", &sampler, {"sobol", "lhs"},
-                    "global: sampled: scrambled Sobol' points or a Latin hypercube", false});
+    a->Visit(Choice{"sampler", &sampler, SamplerKindNames(/*batch_only=*/true), SampledDoc(),
+                    false});
     a->Visit(Count{"sampler_seed", &sampler_seed, 0, 1000000000,
                    "global: sampled: the sampler's seed", false});
     a->Visit(Choice{"local", &local, locals,

@@ -9,7 +9,7 @@
 
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
-#include "core/common/samplers.h"
+#include "core/common/sampler_registry.h"
 #include "optim/solver_backend.h"
 
 namespace wedgeshift {
@@ -36,9 +36,10 @@ std::string RunStarts(const BackendRun& run, const std::string& method, const St
   NlpProblem* problem = run.problem;
   std::vector<std::vector<double>> starts = {*run.y0};
   if (o.starts > 1)
-    for (const auto& x : ScaleToBox(LatinHypercube(static_cast<int>(problem->lower().size()),
-                                                   static_cast<long>(o.starts - 1), o.seed, 1),
-                                    problem->lower(), problem->upper()))
+    for (const auto& x :
+         ScaleToBox(SpaceFillingBatch("lhs", static_cast<int>(problem->lower().size()),
+                                      static_cast<long>(o.starts - 1), o.seed),
+                    problem->lower(), problem->upper()))
       starts.push_back(t.ToY(problem->Repair(x)));
   std::string status;
   for (std::size_t k = 0; k < starts.size(); ++k) {

@@ -29,24 +29,8 @@ double VariableValue(const StudyVariable& v, double u) {
 StudyDesign BuildDesign(const StudySpec& spec) {
   StudyDesign d;
   const int dims = static_cast<int>(spec.variables.size());
-  const StudySampler& s = spec.sampler;
-  if (s.kind == "full_factorial") {
-    std::vector<int> counts;
-    std::vector<bool> endpoints;
-    for (const StudyVariable& v : spec.variables) {
-      counts.push_back(v.kind == "levels" ? static_cast<int>(v.levels.size()) : s.grid_levels);
-      endpoints.push_back(v.kind == "range");
-    }
-    d.u = FullFactorial(counts, endpoints);
-  } else if (s.kind == "lhs") {
-    d.u = LatinHypercube(dims, s.points, s.seed, s.maximin_candidates);
-  } else if (s.kind == "sobol") {
-    d.u = SobolPoints(dims, s.points, s.scramble, s.seed);
-  } else if (s.kind == "morris") {
-    d.u = MorrisTrajectories(dims, s.points, s.morris_levels, s.seed, &d.morris_changed);
-  } else {
-    d.u = SaltelliDesign(dims, s.points, s.scramble, s.seed);
-  }
+  // The registry's kind (core/common/sampler_registry.h); morris fills morris_changed.
+  d.u = SamplePoints(spec.sampler, SamplerGridOf(spec), &d.morris_changed);
   d.values.resize(d.u.size(), std::vector<double>(dims));
   for (std::size_t i = 0; i < d.u.size(); ++i)
     for (int k = 0; k < dims; ++k) d.values[i][k] = VariableValue(spec.variables[k], d.u[i][k]);

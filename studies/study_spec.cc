@@ -199,64 +199,60 @@ StudyVariable ReadVariable(const YAML::Node& n, const Ctx& c) {
 // instead of a bad_alloc (or a minute of silence) in BuildDesign.
 void CheckDesignSize(const StudySpec& spec, const Ctx& c) {
   const StudySampler& s = spec.sampler;
-  const double dims = static_cast<double>(spec.variables.size());
-  double points = static_cast<double>(s.points);
+  const SamplerKind& kind = *FindSamplerKind(s.kind);  // ReadSampler checked the name
   std::string how = "sampler.points = " + std::to_string(s.points);
-  if (s.kind == "full_factorial") {
-    points = 1.0;
-    how = "the product of the variables' levels (sampler.grid_levels = " +
-          std::to_string(s.grid_levels) + " for a range, or the length of variables[i].levels)";
-    for (const StudyVariable& v : spec.variables)
-      points *= v.kind == "levels" ? static_cast<double>(v.levels.size()) : s.grid_levels;
-  } else if (s.kind == "morris") {
-    points *= dims + 1.0;
-    how += " trajectories x (" + std::to_string(spec.variables.size()) + " variables + 1)";
-  } else if (s.kind == "saltelli") {
-    points *= dims + 2.0;
-    how += " base rows x (" + std::to_string(spec.variables.size()) + " variables + 2)";
-  }
+  const double points = kind.size(s, SamplerGridOf(spec), &how);
   if (points > static_cast<double>(kMaxStudyPoints))
     c.Fail("the design has " + FormatRounded(points) + " points (" + how +
            "), above the limit of " + std::to_string(kMaxStudyPoints) +
            " points a study may hold; use fewer levels or points");
-  // Maximin LHS compares every pair of points of every candidate.
-  if (s.kind == "lhs" && s.maximin_candidates > 1 && s.points > kMaxMaximinPoints)
-    c.Sub("maximin_candidates")
-        .Fail("maximin needs every pair of points: at most " + std::to_string(kMaxMaximinPoints) +
-              " points with maximin_candidates > 1 (sampler.points = " +
-              std::to_string(s.points) + "); use maximin_candidates: 1 for more points");
+  if (kind.check) {
+    const std::pair<std::string, std::string> bad = kind.check(s);
+    if (!bad.first.empty()) c.Sub(bad.first).Fail(bad.second);
+  }
 }
 
+// The options every kind may read, in the registry's order (the first error is the first
+// option's); an option the kind does not read is an error naming the kinds that do.
 StudySampler ReadSampler(const YAML::Node& n, const Ctx& c) {
   StudySampler s;
-  CheckKeys(n, c, {"kind", "points", "seed", "maximin_candidates", "grid_levels",
-                   "morris_levels", "scramble", "bootstrap"});
-  s.kind = OneOf(Required(n, c, "kind"), c.Sub("kind"),
-                 {"full_factorial", "lhs", "sobol", "morris", "saltelli"});
-  auto only = [&](const char* key, std::vector<std::string> kinds) {
-    if (!n[key]) return false;
-    for (const std::string& k : kinds)
-      if (k == s.kind) return true;
-    c.Sub(key).Fail("not used by kind: " + s.kind + " (only by " + JoinList(kinds) + ")");
-  };
-  if (s.kind != "full_factorial") s.points = Int(Required(n, c, "points"), c.Sub("points"), 1, 10000000);
-  else if (n["points"]) c.Sub("points").Fail("not used by kind: full_factorial (use grid_levels or levels)");
-  if (n["seed"]) s.seed = static_cast<std::uint64_t>(Int(n["seed"], c.Sub("seed"), 0, 2147483647));
-  if (only("maximin_candidates", {"lhs"}))
-    s.maximin_candidates = static_cast<int>(Int(n["maximin_candidates"], c.Sub("maximin_candidates"), 1, 1000));
-  if (only("grid_levels", {"full_factorial"}))
-    s.grid_levels = static_cast<int>(Int(n["grid_levels"], c.Sub("grid_levels"), 2, 10000));
-  if (only("morris_levels", {"morris"})) {
-    s.morris_levels = static_cast<int>(Int(n["morris_levels"], c.Sub("morris_levels"), 2, 1000));
-    if (s.morris_levels % 2) c.Sub("morris_levels").Fail("must be even (Morris' step p/(2(p-1)))");
+  std::vector<std::string> keys = {"kind"};
+  for (const SamplerOption& o : SamplerOptions()) keys.push_back(o.key);
+  CheckKeys(n, c, keys);
+  s.kind = OneOf(Required(n, c, "kind"), c.Sub("kind"), SamplerKindNames());
+  const SamplerKind& kind = *FindSamplerKind(s.kind);
+  for (const SamplerOption& o : SamplerOptions()) {
+    const Ctx k = c.Sub(o.key);
+    if (!kind.Uses(o.key)) {
+      if (n[o.key])
+        k.Fail("not used by kind: " + s.kind + " (" +
+               (o.required ? kind.without_points
+                           : "only by " + JoinList(SamplerKindsUsing(o.key))) +
+               ")");
+      continue;
+    }
+    if (!o.required && !n[o.key]) continue;
+    const YAML::Node v = o.required ? Required(n, c, o.key) : n[o.key];
+    const long value = o.boolean ? (Bool(v, k) ? 1 : 0) : Int(v, k, o.min, o.max);
+    if (o.check) {
+      const std::string bad = o.check(value);
+      if (!bad.empty()) k.Fail(bad);
+    }
+    o.set(&s, value);
   }
-  if (only("scramble", {"sobol", "saltelli"})) s.scramble = Bool(n["scramble"], c.Sub("scramble"));
-  if (only("bootstrap", {"saltelli"}))
-    s.bootstrap = static_cast<int>(Int(n["bootstrap"], c.Sub("bootstrap"), 10, 100000));
   return s;
 }
 
 }  // namespace
+
+SamplerGrid SamplerGridOf(const StudySpec& spec) {
+  SamplerGrid g;
+  for (const StudyVariable& v : spec.variables) {
+    g.levels.push_back(v.kind == "levels" ? static_cast<int>(v.levels.size()) : 0);
+    g.endpoints.push_back(v.kind == "range");
+  }
+  return g;
+}
 
 std::vector<std::string> StudySpec::OutputColumns() const {
   std::vector<std::string> out;
@@ -319,12 +315,11 @@ StudySpec ParseStudyText(const std::string& text, const std::string& file) {
   }
 
   spec.sampler = ReadSampler(Required(doc, root, "sampler"), root.Sub("sampler"));
-  if (spec.sampler.kind == "saltelli" || spec.sampler.kind == "sobol")
-    if (2 * spec.variables.size() > 21 && spec.sampler.kind == "saltelli")
-      root.Sub("variables").Fail("saltelli supports at most 10 variables (" +
-                                 std::to_string(spec.variables.size()) + " given)");
-  if (spec.sampler.kind == "sobol" && spec.variables.size() > 21)
-    root.Sub("variables").Fail("sobol supports at most 21 variables");
+  const int max_dims = FindSamplerKind(spec.sampler.kind)->max_dims;
+  if (max_dims > 0 && spec.variables.size() > static_cast<std::size_t>(max_dims))
+    root.Sub("variables").Fail(spec.sampler.kind + " supports at most " +
+                               std::to_string(max_dims) + " variables (" +
+                               std::to_string(spec.variables.size()) + " given)");
   CheckDesignSize(spec, root.Sub("sampler"));
 
   spec.outputs = StrList(Required(doc, root, "outputs"), root.Sub("outputs"));

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/common/sampler_registry.h"
+
 namespace wedgeshift {
 
 // One base scenario; every point is evaluated on each of them.
@@ -31,22 +33,14 @@ struct StudyVariable {
   bool integer = false;             // levels only: the paths are integer counts
 };
 
-// Bounds checked when the study file is read (issue 21 §3): the design's points (a grid's
-// product of levels; Morris' r (d + 1); Saltelli's N (d + 2)), and the points of a maximin
-// Latin hypercube (every pair is compared, per candidate).
+// Bound checked when the study file is read (issue 21 §3): the design's points (a grid's
+// product of levels; Morris' r (d + 1); Saltelli's N (d + 2); SamplerKind::size). The points
+// of a maximin Latin hypercube: kMaxMaximinPoints (core/common/sampler_registry.h).
 constexpr long kMaxStudyPoints = 1000000;
-constexpr long kMaxMaximinPoints = 20000;
 
-struct StudySampler {
-  std::string kind;        // full_factorial | lhs | sobol | morris | saltelli
-  long points = 0;         // lhs, sobol: points; saltelli: base samples N; morris: trajectories r
-  std::uint64_t seed = 1;
-  int maximin_candidates = 1;  // lhs: keep the best of this many designs (1: plain LHS)
-  int grid_levels = 5;         // full_factorial: values per range/distribution variable
-  int morris_levels = 4;       // morris: grid levels p (even)
-  bool scramble = true;        // sobol, saltelli
-  int bootstrap = 500;         // saltelli: bootstrap resamples for the intervals
-};
+// The `sampler:` section: a kind of the sampler registry and its settings
+// (core/common/sampler_registry.h, where the kinds and their options are described once).
+using StudySampler = SamplerSettings;
 
 struct StudyObjective {
   std::string output;  // a column: "<label>.<output>"
@@ -93,5 +87,9 @@ struct StudySpec {
 StudySpec LoadStudyFile(const std::string& path);
 // Same, from text held in memory (the copy kept in results.sqlite); `file` names it.
 StudySpec ParseStudyText(const std::string& text, const std::string& file);
+
+// What the sampler sees of the variables: a `levels` variable's own count (0 for the others:
+// a grid takes sampler.grid_levels), end points on a grid for a range.
+SamplerGrid SamplerGridOf(const StudySpec& spec);
 
 }  // namespace wedgeshift

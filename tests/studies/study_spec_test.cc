@@ -126,6 +126,35 @@ TEST(StudySpec, ErrorsNameTheFileAndKey) {
             std::string::npos);
 }
 
+// The sampler section is read from the registry (core/common/sampler_registry.h): every kind
+// is accepted by name, an unknown kind lists the registered ones, and an option a kind does
+// not read names the kinds that do (or, for points, what sizes the kind instead).
+TEST(StudySpec, SamplerSectionFollowsTheRegistry) {
+  const std::string section = "sampler: {kind: lhs, points: 8}";
+  EXPECT_EQ(Error(Replace(kBase, section, "sampler: {kind: grid, points: 8}")),
+            "s.yaml: sampler.kind: 'grid' is not allowed; allowed: full_factorial, lhs, sobol, "
+            "morris, saltelli");
+  for (const SamplerKind* kind : SamplerKinds()) {
+    const std::string points = kind->Uses("points") ? ", points: 4" : "";
+    const std::string plain = "sampler: {kind: " + kind->name + points + "}";
+    EXPECT_EQ(Error(Replace(kBase, section, plain)), "") << plain;
+    EXPECT_EQ(ParseStudyText(Replace(kBase, section, plain), "s.yaml").sampler.kind, kind->name);
+    for (const SamplerOption& o : SamplerOptions()) {
+      if (kind->Uses(o.key)) continue;
+      const std::string value = o.boolean ? "true" : std::to_string(o.min);
+      const std::string text = Replace(
+          kBase, section, "sampler: {kind: " + kind->name + points + ", " + o.key + ": " + value + "}");
+      std::string users;
+      for (const std::string& k : SamplerKindsUsing(o.key)) users += (users.empty() ? "" : ", ") + k;
+      EXPECT_EQ(Error(text), "s.yaml: sampler." + o.key + ": not used by kind: " + kind->name +
+                                 " (" + (o.required ? kind->without_points : "only by " + users) + ")")
+          << text;
+    }
+  }
+  EXPECT_EQ(Error(Replace(kBase, section, "sampler: {kind: full_factorial, points: 8}")),
+            "s.yaml: sampler.points: not used by kind: full_factorial (use grid_levels or levels)");
+}
+
 TEST(StudySpec, MissingFileIsOneLine) {
   try {
     LoadStudyFile("/nonexistent/s.yaml");
