@@ -6,7 +6,7 @@
 // on a 12-variable 1->2 problem) and Ipopt's gradient steps cross into other event paths.
 // Hence these stages, every one recorded (OptimResult::stages, summary.json "stages"):
 //
-//  1. sample: `samples` Latin-hypercube points over the box (core/common/samplers.h LatinHypercube,
+//  1. sample: `samples` Latin-hypercube points over the box (SpaceFillingBatch("lhs"), core/common/sampler_registry.h,
 //     repaired onto the knot order), evaluated as one batch by the problem's parallel
 //     EvaluateMany (every slot/thread of the shift problem busy).
 //  2. local, per basin (round 1): the best `starts` (default kAutoBasins) distinct points of
@@ -55,7 +55,7 @@
 #include <sstream>
 
 #include "core/common/parallel_for.h"
-#include "core/common/samplers.h"
+#include "core/common/sampler_registry.h"
 #include "core/common/parameter_path.h"
 #include "optim/solver_internal.h"
 
@@ -278,8 +278,8 @@ std::string RunAuto(Tracker* t, const std::vector<double>& y0, const OptimOption
   cand.push_back({y0, t->Value(y0.data())});
   {
     std::vector<std::vector<double>> ys;
-    for (const auto& x : ScaleToBox(LatinHypercube(static_cast<int>(t->xlo().size()),
-                                                   static_cast<long>(samples), o.seed, 1),
+    for (const auto& x : ScaleToBox(SpaceFillingBatch("lhs", static_cast<int>(t->xlo().size()),
+                                                      static_cast<long>(samples), o.seed),
                                     t->xlo(), t->xhi()))
       ys.push_back(t->ToY(t->Repair(x)));
     t->set_budget(t->spent() + ys.size());
