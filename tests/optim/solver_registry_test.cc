@@ -74,7 +74,10 @@ TEST(SolverRegistry, UnknownNameListsTheRegisteredOnes) {
 // SolverNames() is what the check accepts: every back end, every family argument.
 TEST(SolverRegistry, EveryNameIsAccepted) {
   const std::vector<std::string> names = SolverNames();
-  EXPECT_EQ(names.size(), 2 + NloptAlgorithmNames().size());
+  std::size_t expected = 0;
+  for (const SolverBackend* b : SolverBackends()) expected += b->arguments ? b->arguments().size() : 1;
+  EXPECT_EQ(names.size(), expected);
+  EXPECT_EQ(names.size(), 2 + NloptAlgorithmNames().size());  // today: auto, ipopt, nlopt:*
   for (const std::string& n : names) EXPECT_EQ(MessageOf(n), "no error") << n;
   for (const std::string& n : SolverNames(/*nested_only=*/true)) {
     EXPECT_NE(n, "auto");
