@@ -29,6 +29,8 @@
 #include <vector>
 
 #include "core/common/field.h"
+#include "core/common/sampler_registry.h"
+#include "optim/solver.h"
 
 namespace wedgeshift {
 
@@ -184,6 +186,25 @@ inline const std::vector<std::string>& DesignLocalAlgorithms() {
   return names;
 }
 
+// solver.inner's doc: the solver registry's nestable back ends (optim/solver_backend.h).
+inline const char* InnerSolverDoc() {
+  static const std::string doc =
+      "calibration solver per shift: " + SolverNamesHelp(/*nested_only=*/true);
+  return doc.c_str();
+}
+
+// solver.sampler's doc: the sampler registry's space-filling kinds (core/common/sampler_registry.h).
+inline const char* SampledDoc() {
+  static const std::string doc = [] {
+    std::string s = "global: sampled: a space-filling batch with the kind's defaults: ";
+    for (const std::string& k : SamplerKindNames(/*batch_only=*/true))
+      s += (k == SamplerKindNames(true).front() ? "" : ", ") + k + " (" +
+           FindSamplerKind(k)->title + ")";
+    return s;
+  }();
+  return doc.c_str();
+}
+
 struct DesignSolverSection {
   std::string global = "GN_DIRECT_L";
   int global_evaluations = 24;
@@ -207,16 +228,15 @@ struct DesignSolverSection {
                     "MPI ranks) or NLopt (one design at a time)", false});
     a->Visit(Count{"global_evaluations", &global_evaluations, 0, 100000,
                    "designs evaluated by the global stage (sampled: the batch size)", false});
-    a->Visit(Choice{"sampler", &sampler, {"sobol", "lhs"},
-                    "global: sampled: scrambled Sobol' points or a Latin hypercube", false});
+    a->Visit(Choice{"sampler", &sampler, SamplerKindNames(/*batch_only=*/true), SampledDoc(),
+                    false});
     a->Visit(Count{"sampler_seed", &sampler_seed, 0, 1000000000,
                    "global: sampled: the sampler's seed", false});
     a->Visit(Choice{"local", &local, locals,
                     "local polish (NLopt) from the best global design", false});
     a->Visit(Count{"local_evaluations", &local_evaluations, 0, 100000,
                    "designs evaluated by the local polish", false});
-    a->Visit(Text{"inner", &inner, "calibration solver per shift (ipopt or nlopt:<ALGORITHM>)",
-                  false});
+    a->Visit(Text{"inner", &inner, InnerSolverDoc(), false});
     a->Visit(Count{"inner_evaluations", &inner_evaluations, 1, 100000,
                    "calibration evaluations per shift and design (each runs every case)", false});
     a->Visit(Quantity{"constraint_tol", &constraint_tol, kUnit, 0.0, 1.0,
