@@ -287,6 +287,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
     ++base.events;
     return jumps(t, true, [&] { system.OnRoots(t, y, dirs); });
   };
+  driver.monitor = [&](double t, const int*) { system.OnMonitorRoot(t, y); };
   driver.breakpoint = [&](double t, std::size_t, bool restart_pending) {
     return jumps(t, false, [&] { system.OnBreakpoint(t, y); }) || restart_pending;
   };
@@ -295,7 +296,8 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   driver.emit = [&](double te) {
     if (observer) observer(te, y);
   };
-  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, breakpoints, nroots, data, driver);
+  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, breakpoints, nroots,
+                             system.first_monitor_root(), data, driver);
   *stats_out = current();
   sync();
   std::copy(data.full.begin(), data.full.end(), x.begin());

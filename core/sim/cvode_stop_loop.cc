@@ -5,8 +5,8 @@
 namespace wedgeshift::cvode_support {
 
 void RunStopLoop(void* mem, N_Vector y, double t0, double sample_dt, double eps_t,
-                 const std::vector<double>& stops, int nroots, const Errors& errors,
-                 const StopLoopDriver& driver) {
+                 const std::vector<double>& stops, int nroots, int first_monitor,
+                 const Errors& errors, const StopLoopDriver& driver) {
   std::vector<int> dirs(std::max(nroots, 1), 0);
   const bool sampling = sample_dt > 0;
   long sample_index = 0;
@@ -48,7 +48,15 @@ void RunStopLoop(void* mem, N_Vector y, double t0, double sample_dt, double eps_
     bool restart_now = false;
     if (flag == CV_ROOT_RETURN) {
       CVodeGetRootInfo(mem, dirs.data());
-      restart_now = driver.root(t, dirs.data());
+      const bool switches =
+          std::any_of(dirs.begin(), dirs.begin() + std::min(first_monitor, nroots),
+                      [](int d) { return d != 0; });
+      if (!switches) {
+        // Monitors only: a row at the extremum, CVODE goes on from where it is.
+        driver.monitor(t, dirs.data());
+        if (!at_stop) continue;
+      }
+      if (switches) restart_now = driver.root(t, dirs.data());
       if (!at_stop) {
         if (restart_now) {
           driver.restart(t);

@@ -28,6 +28,9 @@ struct StopLoopDriver {
   // A root CVODE returned at t (dirs: which roots crossed, as CVodeGetRootInfo gives them):
   // the mode switch; true when CVODE must be re-initialised after it.
   std::function<bool(double t, const int* dirs)> root;
+  // A root CVODE returned at t on monitor roots only (OdeSystem::first_monitor_root): an
+  // extremum of a signal, no switch. CVODE goes on with no restart.
+  std::function<void(double t, const int* dirs)> monitor;
   // Breakpoint `index` (of the stops) reached at t: the model's switch there. restart_pending:
   // a root at the same instant already asked for a restart. True = re-initialise CVODE.
   std::function<bool(double t, std::size_t index, bool restart_pending)> breakpoint;
@@ -55,9 +58,10 @@ void MakeStops(std::vector<T>* stops, double t0, double t_end, double eps_t, T e
 
 // Runs CVODE (mem, solving into y) from t0 through every stop in `stops` (MakeStops; the last
 // is t_end), sampling at t0, t0 + sample_dt, ... (sample_dt <= 0: t0 and t_end only) and at
-// the end. nroots: the model's root functions. Exceptions of the driver propagate.
+// the end. nroots: the model's root functions, those from first_monitor on monitors
+// (driver.monitor). Exceptions of the driver propagate.
 void RunStopLoop(void* mem, N_Vector y, double t0, double sample_dt, double eps_t,
-                 const std::vector<double>& stops, int nroots, const Errors& errors,
-                 const StopLoopDriver& driver);
+                 const std::vector<double>& stops, int nroots, int first_monitor,
+                 const Errors& errors, const StopLoopDriver& driver);
 
 }  // namespace wedgeshift::cvode_support

@@ -403,8 +403,15 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
       },
       &read,
       [&](double t, const double* xs, const double* D, const std::vector<double>& dtau,
-          bool before_switch) {
-        if (before_switch) {
+          EventRowSide side) {
+        if (side == EventRowSide::kMonitor) {
+          // An extremum (a monitor root): the plain run's two equal rows (EventRowTap).
+          event_gradient(t, xs, D, dtau, false, post_g.data(), post_v.data());
+          window_row(t, add_event_row(t, post_v.data(), post_g.data()));
+          window_row(t, add_event_row(t, post_v.data(), post_g.data()));
+          return;
+        }
+        if (side == EventRowSide::kBefore) {
           events_before_switch = model.events().size();
           event_gradient(t, xs, D, dtau, true, pending_g.data(), pending_v.data());
           return;

@@ -26,6 +26,13 @@ class OdeSystem {
   virtual bool OnRoots(double t, double* x, const int* dirs) = 0;
   // Re-evaluate modes from the state after a restart at a breakpoint (inputs kinked).
   virtual void OnBreakpoint(double /*t*/, const double* /*x*/) {}
+  // The roots from first_monitor_root() on are monitors, not switches (issue 20 §4: "peaks
+  // located exactly, a root of the derivative"): a root of a signal's time derivative marks
+  // its extremum. They change no mode: the integrator stops there without a restart, keeping
+  // CVODE's history, calls OnMonitorRoot instead of OnRoots, and counts no event. A root of
+  // a switch at the same instant is handled as a switch (its OnRoots ignores the monitors).
+  virtual int first_monitor_root() const { return num_roots(); }
+  virtual void OnMonitorRoot(double /*t*/, const double* /*x*/) {}
   // True when every input the right-hand side reads as a function of t is continuous in t
   // (piecewise-linear Profiles: a breakpoint or a kink is a kink, never a step). Only then may
   // the integrator treat a switch that changes neither x, nor f(t, x), nor the root functions

@@ -188,7 +188,8 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config, std::vector<Nam
   root_act_ = 0;
   for (const auto& a : act_) root_act_ += a.unit->num_roots();
   root_shift_ = root_act_ + static_cast<int>(act_.size());
-  n_roots_ = root_shift_ + (shift_active_ ? kShiftRoots : 0);
+  root_monitor_ = root_shift_ + kShiftRoots;
+  n_roots_ = root_shift_ + (shift_active_ ? kShiftRoots + kMonitorRoots : 0);
 }
 
 int PowertrainModel::Role(int actuated) const {
@@ -379,11 +380,9 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
     // The raw jerk from the state derivative: J_v ω̈_v = Ṫ_v − T_L'(ω_v) ω̇_v,
     // Ṫ_v = k_v Δω + c_v Δω̇ (A.29–A.31). It steps (and a_v's steps make it a Dirac pulse) at
     // a lock or break-away: the shift metrics use the filtered jerk instead.
-    T omega_out_dot = 0.0 * omega_e;
-    for (int j = 0; j < d_; ++j) omega_out_dot = omega_out_dot + r_out_(j) * xdot[iq_ + j];
     const double h = 1e-6 * std::max(1.0, std::abs(ValueOf(omega_v)));
     const T dTL = (RoadLoadTorque(vp, T(omega_v + h)) - RoadLoadTorque(vp, T(omega_v - h))) / (2 * h);
-    const T T_v_dot = Par<T>(vp.k_v) * dw + Par<T>(vp.c_v) * (omega_out_dot - xdot[iv_]);
+    const T T_v_dot = OutputTorqueRate<T>(xdot);
     const T jerk = (T_v_dot - dTL * xdot[iv_]) / Par<T>(vp.J_v) * R_tr / i_d;
     const T v_kmh = omega_v * R_tr / i_d * 3.6;
     const auto c = [](double v) { return T(v); };
@@ -424,6 +423,7 @@ void PowertrainModel::Eval(double t, const T* x, T* xdot) const {
     memo_.valid = false;
     EvalImpl<double>(t, x, xdot, nullptr, nullptr, &memo_);
     std::memcpy(memo_.x, x, sizeof(double) * first_energy_);
+    std::memcpy(memo_.xdot, xdot, sizeof(double) * n_);
     memo_.t = t;
     memo_.valid = true;
   } else {
@@ -458,11 +458,15 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
   // locked when slip² falls below lock_slip². λ and F_n come from an evaluation of the model
   // at (t, x): on double the one the quadratures just ran there (EvalMemo), else a new one.
   const PhaseEnd end = CurrentPhaseEnd();
-  const bool need_aux = HeldCount() > 0 || end == PhaseEnd::kOffgoingTorqueZero;
+  // The monitor roots need ẋ (and F_n) from the command on.
+  const bool monitors = shift_active_ && seq_.commanded();
+  const bool need_aux = HeldCount() > 0 || end == PhaseEnd::kOffgoingTorqueZero || monitors;
   const T* T_c = nullptr;
   const T* F_n = nullptr;
+  const T* f = nullptr;    // ẋ at (t, x), when the evaluation ran
   const T* cmd = nullptr;  // each actuator's command at t, when the evaluation ran
   AuxT<T> local;
+  std::vector<T> local_xdot;
   if constexpr (kDouble) {
     if (MemoHit(t, x)) {
       cmd = memo_.cmd;
@@ -471,18 +475,21 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
       scratch_xdot_.resize(n_);
       EvalImpl<double>(t, x, scratch_xdot_.data(), nullptr, nullptr, &memo_);
       std::memcpy(memo_.x, x, sizeof(double) * first_energy_);
+      std::memcpy(memo_.xdot, scratch_xdot_.data(), sizeof(double) * n_);
       memo_.t = t;
       memo_.valid = true;
       cmd = memo_.cmd;
     }
     T_c = memo_.T_c;
     F_n = memo_.F_n;
+    f = memo_.xdot;
   } else {
     if (need_aux) {
-      std::vector<T> xdot(n_);
-      EvalImpl<T>(t, x, xdot.data(), &local, nullptr);
+      local_xdot.resize(n_);
+      EvalImpl<T>(t, x, local_xdot.data(), &local, nullptr);
       T_c = local.T_c.data();
       F_n = local.F_n.data();
+      f = local_xdot.data();
     }
   }
   int r = 0;
@@ -541,6 +548,55 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
       const auto thr = Par<T>(c_.shift.slip_threshold);
       gs[1] = s * s - thr * thr;
     }
+    T* gm = g + root_monitor_;
+    if (monitors) {
+      MonitorRootsT<T>(t, x, f, F_n[on_], gm);
+    } else {
+      for (int i = 0; i < kMonitorRoots; ++i) gm[i] = zero + 1.0;  // before the command
+    }
+  }
+}
+
+template <typename T>
+T PowertrainModel::OutputTorqueRate(const T* xdot) const {
+  const VehicleParams& vp = c_.vehicle;
+  T omega_out_dot = 0.0 * xdot[kOmegaE];
+  for (int j = 0; j < d_; ++j) omega_out_dot = omega_out_dot + r_out_(j) * xdot[iq_ + j];
+  return Par<T>(vp.k_v) * xdot[itwist_] + Par<T>(vp.c_v) * (omega_out_dot - xdot[iv_]);
+}
+
+template <typename T>
+void PowertrainModel::MonitorRootsT(double t, const T* x, const T* xdot, const T& F_n_on,
+                                    T* g) const {
+  // A root function exactly 0 over an interval would stop CVODE at every step ("root found at
+  // and very near t"); a flat signal has no extremum to locate, so +0 is taken as positive.
+  const auto nonzero = [](T v) { return ValueOf(v) == 0.0 ? T(v + 1e-300) : v; };
+  g[0] = nonzero(OutputTorqueRate<T>(xdot));
+  // Ḟ_n of the on-coming clutch in the last phase (the end phase of the metrics), by a forward
+  // difference along the trajectory, (F_n(t + h, x + h f) − F_n(t, x)) / h: F_n is the
+  // actuator's (any kind, through ClutchActuator). Its root lies h/2 = 5e-8 s (at t ≈ 1 s)
+  // before Ḟ_n's, the same in the plain and the sensitivity runs, so the metric it locates is
+  // smooth and its gradient exact; h = 1e-7 s keeps the rounding of the difference 1e-8 of
+  // Ḟ_n (at h = 1e-9 s the time of a flat peak moved by 4 % of its derivative between runs).
+  const int n_ph = static_cast<int>(c_.shift.phases.size());
+  if (seq_.done() || seq_.phase() != n_ph - 1) {
+    g[1] = T(0.0 * x[kOmegaE] + 1.0);
+    return;
+  }
+  const double h = 1e-7 * std::max(1.0, std::abs(t));
+  if constexpr (std::is_same_v<T, double>) {
+    scratch_x2_.resize(n_);
+    scratch_xdot2_.resize(n_);
+    for (int i = 0; i < n_; ++i) scratch_x2_[i] = x[i] + h * xdot[i];
+    EvalMemo at;  // F_n there (no allocation: the memo's arrays)
+    EvalImpl<double>(t + h, scratch_x2_.data(), scratch_xdot2_.data(), nullptr, nullptr, &at);
+    g[1] = nonzero((at.F_n[on_] - F_n_on) / h);
+  } else {
+    std::vector<T> x2(n_), xdot2(n_);
+    for (int i = 0; i < n_; ++i) x2[i] = x[i] + h * xdot[i];
+    AuxT<T> at;
+    EvalImpl<T>(t + h, x2.data(), xdot2.data(), &at, nullptr);
+    g[1] = nonzero(T((at.F_n[on_] - F_n_on) / h));
   }
 }
 

@@ -65,6 +65,12 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
 
   void StateScales(double* scale) const override;
   int num_roots() const override { return n_roots_; }
+  // With a shift, the last kMonitorRoots roots mark the extrema the shift metrics read
+  // (issue 20 §4, MODEL.md §4: "peaks located exactly (a root of the derivative)"), from the
+  // command on: Ṫ_v, whose roots are the output torque's dip and overshoot, and, in the last
+  // phase, Ḟ_n of the on-coming clutch (the end phase's peak and its time).
+  static constexpr int kMonitorRoots = 2;
+  int first_monitor_root() const override { return shift_active_ ? root_monitor_ : n_roots_; }
   void Roots(double t, const double* x, double* g) override;
   bool OnRoots(double t, double* x, const int* dirs) override;
   void OnBreakpoint(double t, const double* x) override;
@@ -155,6 +161,12 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
   void RootsT(double t, const T* x, T* g);
   template <typename T>
   bool OnRootsT(double t, T* x, const int* dirs);
+  // The monitor roots (kMonitorRoots) at (t, x) with ẋ and the on-coming F_n there.
+  template <typename T>
+  void MonitorRootsT(double t, const T* x, const T* xdot, const T& F_n_on, T* g) const;
+  // Ṫ_v = k_v (ω_out − ω_v) + c_v (ω̇_out − ω̇_v) (A.29–A.31), from ẋ.
+  template <typename T>
+  T OutputTorqueRate(const T* xdot) const;
   template <typename T>
   bool TryLock(int k, double t, T* x);
   void OnRestart(double t, const double* x);
@@ -174,7 +186,7 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
   int on_ = -1, off_ = -1;      // actuated indices of the shift's clutches
   double lock_time_ = -1.0, release_time_ = -1.0;
   int zero_slip0_ = -1;         // actuated clutch whose zero slip fixed the initial speeds
-  int n_ = 0, n_roots_ = 0, root_act_ = 0, root_shift_ = 0;
+  int n_ = 0, n_roots_ = 0, root_act_ = 0, root_shift_ = 0, root_monitor_ = 0;
   int first_energy_ = 0;        // energies and friction work from here on (quadratures)
   int ijerk_ = 0;               // jerk filter states a_f, j (core/shift/jerk_filter.h)
   int ijerk2_ = 0;              // quadrature ∫ j² dt
@@ -189,6 +201,7 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
   // Scratch of Roots() (called every step): no allocation per call. Per instance, so models
   // on different threads share nothing.
   std::vector<double> scratch_xdot_;
+  mutable std::vector<double> scratch_x2_, scratch_xdot2_;  // the Ḟ_n monitor's x + h f
   // The lean right-hand side (issue 24). What the last plain evaluation (Eval<double>, or the
   // one Roots() ran) found at (t, x): CVODE evaluates its root functions at t_n with the very
   // y_n at which the quadratures have just evaluated the RHS, so a held clutch's reaction λ,
@@ -203,6 +216,7 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
     double t = 0.0;
     double x[kMaxStates];
     double T_c[kMaxStates], F_n[kMaxStates], slip[kMaxStates], cmd[kMaxStates];
+    double xdot[kMaxStates];  // f(t, x) (the monitor roots read it)
   };
   mutable EvalMemo memo_;
   bool MemoHit(double t, const double* x) const;

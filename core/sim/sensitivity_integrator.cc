@@ -390,6 +390,38 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     if (flag < 0) Check(flag, "at t = " + FormatTime(t) + " s: CVode", d);
     load();
   };
+  // dτ/dp of root r at t = −(g_x s + g_p)/(g_x f⁻ + g_t), the state seeded (seed_state) with
+  // S and the direction f⁻.
+  auto event_time_gradient = [&](double t, int r) {
+    std::vector<double> dtau(np, 0.0);
+    // dg/dt along the trajectory is g_x f⁻ + g_t: g_t (a root with explicit time, e.g. a
+    // phase timer t − t_end) by central differences of the plain root functions in t at
+    // fixed x (they are linear or smooth in t there).
+    const double h = 1e-7 * std::max(1.0, std::abs(t));
+    std::vector<double> g_hi(std::max(nroots, 1)), g_lo(std::max(nroots, 1));
+    system.Roots(t + h, y, g_hi.data());
+    system.Roots(t - h, y, g_lo.data());
+    const double g_t = (g_hi[r] - g_lo[r]) / (2.0 * h);
+    ParameterSeedScope seeds(params, 0, np + 1, read);
+    std::vector<SensAD> g(std::max(nroots, 1));
+    system.RootsAD(t, d.ad_x.data(), g.data());
+    const double gf = Der(g[r], np) + g_t;  // g_x f⁻ + g_t
+    double gs_max = 0.0;
+    for (int k = 0; k < np; ++k) gs_max = std::max(gs_max, std::abs(Der(g[r], k)));
+    if (std::abs(gf) > 1e-300 && std::isfinite(gf)) {
+      for (int k = 0; k < np; ++k) dtau[k] = -Der(g[r], k) / gf;
+    } else if (gs_max > 0.0) {
+      ++base.tangential_events;
+    }
+    return dtau;
+  };
+  // D = S + f dτᵀ: the state's total derivative at a moving time.
+  auto moving_time_D = [&](const double* f, const std::vector<double>& dtau) {
+    event_D.resize(S.size());
+    for (int k = 0; k < np; ++k)
+      for (int i = 0; i < n; ++i) event_D[k * n + i] = S[k * n + i] + f[i] * dtau[k];
+    return event_D.data();
+  };
   driver.root = [&](double t, const int* dirs) {
     ++base.solver.events;
     int r = 0;
@@ -397,33 +429,11 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
     before_switch(t);
     system.Rhs(t, y, f_minus.data());
     seed_state(f_minus.data());
-    std::vector<double> dtau(np, 0.0);
+    const std::vector<double> dtau = event_time_gradient(t, r);
     {
-      // dg/dt along the trajectory is g_x f⁻ + g_t: g_t (a root with explicit time, e.g. a
-      // phase timer t − t_end) by central differences of the plain root functions in t at
-      // fixed x (they are linear or smooth in t there).
-      const double h = 1e-7 * std::max(1.0, std::abs(t));
-      std::vector<double> g_hi(std::max(nroots, 1)), g_lo(std::max(nroots, 1));
-      system.Roots(t + h, y, g_hi.data());
-      system.Roots(t - h, y, g_lo.data());
-      const double g_t = (g_hi[r] - g_lo[r]) / (2.0 * h);
       ParameterSeedScope seeds(params, 0, np + 1, read);
-      std::vector<SensAD> g(std::max(nroots, 1));
-      system.RootsAD(t, d.ad_x.data(), g.data());
-      const double gf = Der(g[r], np) + g_t;  // g_x f⁻ + g_t
-      double gs_max = 0.0;
-      for (int k = 0; k < np; ++k) gs_max = std::max(gs_max, std::abs(Der(g[r], k)));
-      if (std::abs(gf) > 1e-300 && std::isfinite(gf)) {
-        for (int k = 0; k < np; ++k) dtau[k] = -Der(g[r], k) / gf;
-      } else if (gs_max > 0.0) {
-        ++base.tangential_events;
-      }
-      if (event_rows) {  // D⁻ = S⁻ + f⁻ dτᵀ
-        event_D.resize(S.size());
-        for (int k = 0; k < np; ++k)
-          for (int i = 0; i < n; ++i) event_D[k * n + i] = S[k * n + i] + f_minus[i] * dtau[k];
-        event_rows(t, y, event_D.data(), dtau, true);
-      }
+      if (event_rows)  // D⁻ = S⁻ + f⁻ dτᵀ
+        event_rows(t, y, moving_time_D(f_minus.data(), dtau), dtau, EventRowSide::kBefore);
       system.SetEventTimeGradient(dtau);
       system.OnRootsAD(t, d.ad_x.data(), dirs);
     }
@@ -433,10 +443,20 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
       for (int k = 0; k < np; ++k)
         for (int i = 0; i < n; ++i)
           event_D[k * n + i] = Der(d.ad_x[i], k) + Der(d.ad_x[i], np) * dtau[k];
-      event_rows(t, y, event_D.data(), dtau, false);
+      event_rows(t, y, event_D.data(), dtau, EventRowSide::kAfter);
     }
     if (on_event) on_event(t, dirs, dtau, y, S.data());
     return restart_needed(t);
+  };
+  // A monitor root (an extremum, no switch): its row, at a time that moves as dτ/dp.
+  driver.monitor = [&](double t, const int* dirs) {
+    if (!event_rows) return;
+    int r = 0;
+    while (r < nroots && dirs[r] == 0) ++r;
+    system.Rhs(t, y, f_minus.data());
+    seed_state(f_minus.data());
+    const std::vector<double> dtau = event_time_gradient(t, r);
+    event_rows(t, y, moving_time_D(f_minus.data(), dtau), dtau, EventRowSide::kMonitor);
   };
   // A breakpoint: identity reset, a possible mode switch, and τ moves with its knots.
   driver.breakpoint = [&](double t, std::size_t index, bool restart_pending) {
@@ -465,7 +485,8 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   driver.emit = [&](double te) {
     if (observer) observer(te, y, [&]() -> const double* { return S.data(); });
   };
-  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, stops, nroots, d, driver);
+  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, stops, nroots,
+                             system.first_monitor_root(), d, driver);
   SensitivityStats out = current();
   std::copy(d.full.begin(), d.full.end(), x.begin());
   return out;

@@ -46,9 +46,12 @@ using EventObserver = std::function<void(double t, const int* dirs,
 // Twice per handled root (issue 20 §4, the metric window's event rows): just before the switch
 // with x⁻ and just after it with x⁺, each with the total derivative of the state at the moving
 // event time, D[k * n + i] = d x_i(τ(p)±)/dp_k = S±[k * n + i] + f±_i dτ/dp_k, and dτ/dp.
+// Once per monitor root (OdeSystem::first_monitor_root: a signal's extremum, no switch), kMonitor,
+// with D = S + f dτ/dp at its moving time.
+enum class EventRowSide { kBefore, kAfter, kMonitor };
 using EventRowObserver = std::function<void(double t, const double* x, const double* D,
                                             const std::vector<double>& dtau_dp,
-                                            bool before_switch)>;
+                                            EventRowSide side)>;
 
 struct SensitivityStats {
   SolverStats solver;

@@ -110,6 +110,16 @@ class EventRowTap : public OdeSystem {
   }
   void OnBreakpoint(double t, const double* x) override { in_.OnBreakpoint(t, x); }
   bool InputsContinuousInTime() const override { return in_.InputsContinuousInTime(); }
+  // A signal's extremum (a monitor root): its row, twice as at an event (the rows of one
+  // instant, before and after a switch that changes nothing), so the metrics read it as a
+  // row whose time moves with the parameters (shift_metrics_t.h IsEventRow).
+  int first_monitor_root() const override { return in_.first_monitor_root(); }
+  void OnMonitorRoot(double t, const double* x) override {
+    in_.OnMonitorRoot(t, x);
+    const std::vector<double> row = model_.Signals(t, x);
+    add_(t, row, true);
+    add_(t, row, false);
+  }
 
  private:
   Model& model_;

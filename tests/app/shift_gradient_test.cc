@@ -123,17 +123,28 @@ TEST(ShiftGradient, PhaseStartsMoveWithTheTimerExactly) {
   EXPECT_NEAR(g.metrics[1].gradient[0], 1.0, 1e-9);
 }
 
-TEST(ShiftGradient, FlagsAndSampleTimesAreReportedNotDifferentiable) {
+TEST(ShiftGradient, FlagsAreReportedNotDifferentiable) {
   const Scenario sc = Load("a_shift_only_1_2");
   GradientRequest rq;
   rq.wrt = {kP + "engine.J_e_kgm2"};
-  rq.metrics = {"shift.completed", "shift.end_phase.time_to_peak_s", "shift.shift_time_s"};
+  rq.metrics = {"shift.completed", "shift.shift_time_s"};
   const GradientResult g = ComputeGradient(sc, rq);
   EXPECT_FALSE(g.metrics[0].differentiable);
   EXPECT_NE(g.metrics[0].note.find("flag"), std::string::npos) << g.metrics[0].note;
   EXPECT_TRUE(g.metrics[0].gradient.empty());
-  EXPECT_FALSE(g.metrics[1].differentiable);
-  EXPECT_TRUE(g.metrics[2].differentiable);
+  EXPECT_TRUE(g.metrics[1].differentiable);
+}
+
+// Issue 20 §4: the end phase's force peak, its time and the output torque's dip and overshoot
+// are located exactly (monitor roots of Ḟ_n and Ṫ_v, core/sim/powertrain_model.h), so their
+// times move with the parameters as event times do (dτ/dp = −(ġ_x s + ġ_p)/g̈): once a time
+// read at the nearest sample, flagged not differentiable.
+TEST(ShiftGradient, LocatedPeaksAndTheirTimesMatchFiniteDifferences) {
+  ExpectMatchesFd(Load("a_shift_only_1_2"),
+                  {kP + "engine.J_e_kgm2", kP + "shift.phases.fill.duration_s",
+                   kP + "shift.phases.inertia.oncoming_force.F_n_N[1]"},
+                  {"shift.end_phase.F_n_peak_N", "shift.end_phase.time_to_peak_s",
+                   "shift.output_torque_dip_Nm", "shift.output_torque_overshoot_Nm"});
 }
 
 // Issue 20 §4: where the on-coming block sticks in the end phase its force is a plateau that

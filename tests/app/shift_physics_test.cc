@@ -123,19 +123,13 @@ TEST(ShiftPhysics, BreakAwayIsNotFollowedByASpuriousSwitch) {
 // Issue 20 §4: the shift metrics of (a), (c), (d), (e) agree at 1 kHz and 20 kHz output to
 // 0.5 % (a metric near zero: to 0.5 % of the larger of its two values or 1e-6 absolute). The
 // extremes on an event are exact at any rate: the metric window carries the rows just before
-// and just after every switch (core/sim/simulate.cc, EventRowTap); a 90 % crossing is
-// interpolated between rows, the worst tie-up is at the crossing of the two clutch torques.
-// Two remain, named here so the gap is visible (to 5 %, not 0.5 %):
-// - (d)'s output-torque overshoot: a smooth peak 0.5 ms after CB26 opens, narrower than the
-//   1 kHz grid and not parabolic over it (17.61 against 18.48 N·m);
-// - (a)'s end-phase time to the peak: the force has a flat top after the block sticks, and a
-//   0.02 N bump before it decides where the peak is (5.43 against 5.34 ms).
-double RateTolerance(const std::string& stem, const std::string& key) {
-  if ((stem == "d_downshift_2_1_slope_a" && key == "shift.output_torque_overshoot_Nm") ||
-      (stem == "a_upshift_1_2_slope_a" && key == "shift.end_phase.time_to_peak_s"))
-    return 5e-2;
-  return 5e-3;
-}
+// and just after every switch (core/sim/simulate.cc, EventRowTap); the extrema between rows
+// are located by monitor roots of Ṫ_v and of the end phase's Ḟ_n (their rows join the window
+// the same way); a 90 % crossing is interpolated between rows, the worst tie-up is at the
+// crossing of the two clutch torques. (Before the monitors, (d)'s overshoot, a peak narrower
+// than the 1 kHz grid, was 17.61 against 18.48 N·m, and (a)'s time to the end-phase peak
+// 5.43 against 5.34 ms.)
+double RateTolerance(const std::string&, const std::string&) { return 5e-3; }
 
 TEST(ShiftPhysics, ShiftMetricsDoNotDependOnTheOutputRate) {
   for (const std::string stem : {"a_upshift_1_2_slope_a", "c_upshift_1_2_hydraulic",
