@@ -17,6 +17,13 @@ central differences at the relative steps of --fd-steps (default 1e-4 and 1e-6; 
                across the step, a kink, or the solver's noise over a small step: the
                difference is not a derivative there);
   disagree     anything else: a wrong exact gradient, or a metric that should be flagged.
+With --explain, every fd_unstable and disagree entry is re-run by `simulate` at the point
+moved by ± each step in its variable, and counted as
+  event_order  when the sequence of events (actuator, what) of one of those runs differs from
+               the point's own: the difference spans a change of the event sequence, where
+               the metric is not one smooth function (issue 20 §4's "explained by an
+               event-order change");
+what is left in fd_unstable and disagree is not explained that way.
 Prints the counts and every `disagree` entry; writes every entry to --csv. Exit 0.
 """
 import argparse
@@ -49,6 +56,9 @@ def main():
     ap.add_argument("--csv", default="")
     ap.add_argument("--fd-steps", default="1e-4,1e-6", help="relative steps, comma-separated")
     ap.add_argument("--rtol", type=float, default=1e-10, help="solver.rtol of every run (atol 1e-2 of it)")
+    ap.add_argument("--explain", action="store_true",
+                    help="re-run the fd_unstable and disagree entries' difference points and class "
+                         "those whose event sequence changes as event_order")
     a = ap.parse_args()
     with open(a.problem) as f:
         prob = yaml.safe_load(f)
@@ -57,7 +67,34 @@ def main():
     tight = ["--set", f"solver.rtol={a.rtol!r}", "--set", f"solver.atol={a.rtol * 1e-2!r}"]
     steps = [float(v) for v in a.fd_steps.split(",")]
     rng = random.Random(a.seed)
-    counts = {"agree": 0, "flagged": 0, "fd_unstable": 0, "disagree": 0}
+    counts = {"agree": 0, "flagged": 0, "event_order": 0, "fd_unstable": 0, "disagree": 0}
+    event_cache = {}
+
+    def events_at(sets):
+        key = tuple(sets)
+        if key not in event_cache:
+            out = "/tmp/gradient_audit_explain"
+            r = subprocess.run([a.tool, "simulate", scenario, "--out", out] + tight + sets,
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                event_cache[key] = ("failed",)
+            else:
+                with open(os.path.join(out, "metrics.json")) as f:
+                    ev = json.load(f).get("events", [])
+                event_cache[key] = tuple((e["actuator"], e["what"]) for e in ev)
+        return event_cache[key]
+
+    def event_order_changes(x, j):
+        base = [s_ for (n, _, _), v in zip(vars_, x) for s_ in ("--set", f"{n}={v!r}")]
+        ref = events_at(base)
+        for h in steps:
+            for sign in (+1.0, -1.0):
+                xs = list(x)
+                xs[j] = x[j] + sign * (h * abs(x[j]) if x[j] != 0 else h)
+                moved = [s_ for (n, _, _), v in zip(vars_, xs) for s_ in ("--set", f"{n}={v!r}")]
+                if events_at(moved) != ref:
+                    return True
+        return False
     rows, bad, skipped = [], [], 0
     metrics = None
     for k in range(a.points):
@@ -100,6 +137,11 @@ def main():
                         cls = "fd_unstable"
                     else:
                         cls = "disagree"
+                    if cls in ("fd_unstable", "disagree") and a.explain:
+                        j = [n for n, _, _ in vars_].index(name)
+                        if event_order_changes(x, j):
+                            cls = "event_order"
+                    if cls == "disagree":
                         bad.append((k, m["name"], name, ex, fd))
                 counts[cls] += 1
                 rows.append([k, m["name"], name, cls, ex] + fd + [m.get("note", "")])
