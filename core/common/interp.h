@@ -109,12 +109,11 @@ V PchipKnotSlope(const std::vector<double>& x, const Y& y, std::size_t k) {
 }
 
 // The cubic Hermite segment on [x[i], x[i+1]] through the values y(i), y(i+1) with the
-// pchip slopes there, at v inside the segment.
-template <typename T, typename Y>
-T PchipOnInterval(const std::vector<double>& x, const Y& y, std::size_t i, const T& v) {
-  using V = decltype(y(i));
+// slopes d0, d1 there, at v inside the segment.
+template <typename T, typename Y, typename V>
+T HermiteOnInterval(const std::vector<double>& x, const Y& y, std::size_t i, const T& v,
+                    const V& d0, const V& d1) {
   const double h = x[i + 1] - x[i];
-  const V d0 = PchipKnotSlope<V>(x, y, i), d1 = PchipKnotSlope<V>(x, y, i + 1);
   const T t = (v - x[i]) / h;
   const T t2 = t * t, t3 = t2 * t;
   const T h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t, h01 = 3.0 * t2 - 2.0 * t3,
@@ -122,7 +121,25 @@ T PchipOnInterval(const std::vector<double>& x, const Y& y, std::size_t i, const
   return h00 * y(i) + h10 * (h * d0) + h01 * y(i + 1) + h11 * (h * d1);
 }
 
+// The pchip segment: HermiteOnInterval with the pchip slopes at x[i] and x[i+1].
+template <typename T, typename Y>
+T PchipOnInterval(const std::vector<double>& x, const Y& y, std::size_t i, const T& v) {
+  using V = decltype(y(i));
+  const V d0 = PchipKnotSlope<V>(x, y, i), d1 = PchipKnotSlope<V>(x, y, i + 1);
+  return HermiteOnInterval(x, y, i, v, d0, d1);
+}
+
 }  // namespace interp_internal
+
+// The pchip knot slopes of a table, every knot: what Pchip1D computes at each call, once per
+// table (issue 24: the engine and converter maps' slopes were 6 % of a shift's instructions).
+inline std::vector<double> PchipKnotSlopes(const std::vector<double>& x,
+                                           const std::vector<double>& y) {
+  std::vector<double> d(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k)
+    d[k] = interp_internal::PchipKnotSlope<double>(x, [&](std::size_t i) { return y[i]; }, k);
+  return d;
+}
 
 // y(v) by monotone piecewise cubic (pchip) interpolation: through every table point, C¹
 // inside the table, monotone on each interval where the data are, no overshoot of the
@@ -130,8 +147,10 @@ T PchipOnInterval(const std::vector<double>& x, const Y& y, std::size_t i, const
 // With T = SensAD and one of the table's values y seeded (core/common/parameter_seed.h), the
 // values are read through Par: the result carries ∂y/∂y_k (issue 7: converter and engine
 // tables as parameters); otherwise the double arithmetic.
+// slopes: PchipKnotSlopes(x, y), or null (computed here); the same value bit for bit.
 template <typename T>
-T Pchip1D(const std::vector<double>& x, const std::vector<double>& y, const T& v) {
+T Pchip1D(const std::vector<double>& x, const std::vector<double>& y, const T& v,
+          const std::vector<double>* slopes = nullptr) {
   const double vv = ValueOf(v);
   const std::size_t n = x.size() - 1;
   if constexpr (std::is_same_v<T, SensAD>) {
@@ -144,8 +163,10 @@ T Pchip1D(const std::vector<double>& x, const std::vector<double>& y, const T& v
   }
   if (vv <= x[0]) return T(y[0]) + 0.0 * v;
   if (vv >= x[n]) return T(y[n]) + 0.0 * v;
-  return interp_internal::PchipOnInterval(x, [&](std::size_t i) { return y[i]; },
-                                          FindInterval(x, vv), v);
+  const auto yv = [&](std::size_t i) { return y[i]; };
+  const std::size_t i = FindInterval(x, vv);
+  if (slopes) return interp_internal::HermiteOnInterval(x, yv, i, v, (*slopes)[i], (*slopes)[i + 1]);
+  return interp_internal::PchipOnInterval(x, yv, i, v);
 }
 
 // Slope dy/dv of Pchip1D at a table point k (the cubic's end slope there).
@@ -159,17 +180,20 @@ inline double Pchip1DKnotSlope(const std::vector<double>& x, const std::vector<d
 // Through every grid point and C¹ inside the grid (in v the knot slopes follow the row values
 // continuously; they are only C⁰ in u where a column's secant slopes change sign, where the
 // pchip puts a flat knot). Each query clamped to its axis range.
+// row_slopes: PchipKnotSlopes(x, z[r]) of every row, or null; the same value bit for bit.
 template <typename T>
 T Pchip2D(const std::vector<double>& x, const std::vector<double>& y,
-          const std::vector<std::vector<double>>& z, const T& u, const T& v) {
+          const std::vector<std::vector<double>>& z, const T& u, const T& v,
+          const std::vector<std::vector<double>>* row_slopes = nullptr) {
   const double vv = ValueOf(v);
   const std::size_t m = y.size() - 1;
-  if (vv <= y[0]) return Pchip1D(x, z[0], u) + 0.0 * v;
-  if (vv >= y[m]) return Pchip1D(x, z[m], u) + 0.0 * v;
+  const auto slopes = [&](std::size_t r) { return row_slopes ? &(*row_slopes)[r] : nullptr; };
+  if (vv <= y[0]) return Pchip1D(x, z[0], u, slopes(0)) + 0.0 * v;
+  if (vv >= y[m]) return Pchip1D(x, z[m], u, slopes(m)) + 0.0 * v;
   const std::size_t j = FindInterval(y, vv);
   const std::size_t r0 = j > 0 ? j - 1 : 0, r1 = std::min(m, j + 2);
   T row[4];
-  for (std::size_t r = r0; r <= r1; ++r) row[r - r0] = Pchip1D(x, z[r], u);
+  for (std::size_t r = r0; r <= r1; ++r) row[r - r0] = Pchip1D(x, z[r], u, slopes(r));
   // Rows outside r0..r1 are never asked for: PchipKnotSlope at knots j, j+1 reads j−1..j+2.
   return interp_internal::PchipOnInterval(y, [&](std::size_t r) -> T { return row[r - r0]; },
                                           j, v);

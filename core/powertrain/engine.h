@@ -38,10 +38,20 @@ struct EngineParams {
 // does not cut its step at every map line it crosses (bilinear interpolation had a slope jump
 // there); monotone in speed and throttle where the map is. Clamped at the map edges
 // (constant beyond: below the first speed point the map's first column holds).
+// row_slopes: the map rows' pchip knot slopes (EngineMapSlopes(p)), or null; the same value.
 template <typename T>
-T EngineTorque(const EngineParams& p, const T& omega_e, const T& throttle) {
-  const T torque = Pchip2D(p.speed, p.throttle, p.torque, omega_e, throttle);
+T EngineTorque(const EngineParams& p, const T& omega_e, const T& throttle,
+               const std::vector<std::vector<double>>* row_slopes = nullptr) {
+  const T torque = Pchip2D(p.speed, p.throttle, p.torque, omega_e, throttle, row_slopes);
   return torque;
+}
+
+// The knot slopes of every throttle row of the map along speed (PchipKnotSlopes): computed
+// once per run instead of at every evaluation (issue 24).
+inline std::vector<std::vector<double>> EngineMapSlopes(const EngineParams& p) {
+  std::vector<std::vector<double>> s;
+  for (const auto& row : p.torque) s.push_back(PchipKnotSlopes(p.speed, row));
+  return s;
 }
 
 }  // namespace wedgeshift

@@ -73,11 +73,21 @@ T CapacityTail(const TorqueConverterParams& p, const T& lambda, const P& K_last,
 }
 }  // namespace converter_internal
 
+// The pchip knot slopes of the converter's two tables (PchipKnotSlopes), computed once per
+// run instead of at every evaluation (issue 24); the functions below take them or null.
+struct ConverterSlopes {
+  std::vector<double> K_factor, torque_ratio;
+};
+inline ConverterSlopes ConverterTableSlopes(const TorqueConverterParams& p) {
+  return {PchipKnotSlopes(p.lambda, p.K_factor), PchipKnotSlopes(p.lambda, p.torque_ratio)};
+}
+
 template <typename T>
-T CapacityFactor(const TorqueConverterParams& p, const T& lambda) {
+T CapacityFactor(const TorqueConverterParams& p, const T& lambda,
+                 const ConverterSlopes* slopes = nullptr) {
   const double lam_last = p.lambda.back();
   if (ValueOf(lambda) <= lam_last) {
-    const T K = Pchip1D(p.lambda, p.K_factor, lambda);
+    const T K = Pchip1D(p.lambda, p.K_factor, lambda, slopes ? &slopes->K_factor : nullptr);
     const T C = 1.0 / (K * K);
     return C;
   }
@@ -91,15 +101,16 @@ T CapacityFactor(const TorqueConverterParams& p, const T& lambda) {
     }
   }
   const double K_last = p.K_factor.back();
-  const double dK = Pchip1DKnotSlope(p.lambda, p.K_factor, last);
+  const double dK = slopes ? slopes->K_factor[last] : Pchip1DKnotSlope(p.lambda, p.K_factor, last);
   return converter_internal::CapacityTail(p, lambda, K_last, dK);
 }
 
 // Torque ratio t(λ), a monotone cubic (Pchip1D) through the table, clamped at both ends
 // (t = t(λ_last) up to λ = 1; C¹ there when the table ends flat, as converter_k15 does).
 template <typename T>
-T TorqueRatio(const TorqueConverterParams& p, const T& lambda) {
-  const T t = Pchip1D(p.lambda, p.torque_ratio, lambda);
+T TorqueRatio(const TorqueConverterParams& p, const T& lambda,
+              const ConverterSlopes* slopes = nullptr) {
+  const T t = Pchip1D(p.lambda, p.torque_ratio, lambda, slopes ? &slopes->torque_ratio : nullptr);
   return t;
 }
 
@@ -124,7 +135,7 @@ inline constexpr double kConverterStillSpeed = 1e-6;
 //    driven backwards).
 template <typename T>
 ConverterTorques<T> TorqueConverter(const TorqueConverterParams& p, const T& omega_p,
-                                    const T& omega_t) {
+                                    const T& omega_t, const ConverterSlopes* slopes = nullptr) {
   using std::abs;
   const double wp = ValueOf(omega_p), wt = ValueOf(omega_t);
   if (abs(wp) < kConverterStillSpeed && abs(wt) < kConverterStillSpeed) {
@@ -134,7 +145,7 @@ ConverterTorques<T> TorqueConverter(const TorqueConverterParams& p, const T& ome
   if (wp < 0.0) {
     const T neg_p = -omega_p;
     const T neg_t = -omega_t;
-    const ConverterTorques<T> r = TorqueConverter(p, neg_p, neg_t);
+    const ConverterTorques<T> r = TorqueConverter(p, neg_p, neg_t, slopes);
     const T T_p = -r.T_p;
     const T T_t = -r.T_t;
     return ConverterTorques<T>{T_p, T_t};
@@ -151,14 +162,14 @@ ConverterTorques<T> TorqueConverter(const TorqueConverterParams& p, const T& ome
   }
   if (wt <= wp) {
     const T lambda = omega_t / omega_p;
-    const T C = CapacityFactor(p, lambda);
-    const T t = TorqueRatio(p, lambda);
+    const T C = CapacityFactor(p, lambda, slopes);
+    const T t = TorqueRatio(p, lambda, slopes);
     const T T_p = C * omega_p * omega_p;
     const T T_t = t * T_p;
     return ConverterTorques<T>{T_p, T_t};
   }
   const T inv_lambda = omega_p / omega_t;
-  const T C = CapacityFactor(p, inv_lambda);
+  const T C = CapacityFactor(p, inv_lambda, slopes);
   const T T_p = -(C * omega_t * omega_t);
   return ConverterTorques<T>{T_p, T_p};
 }

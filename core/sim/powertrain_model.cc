@@ -58,6 +58,7 @@ PowertrainModel::PowertrainModel(const PowertrainConfig& config)
 
 PowertrainModel::PowertrainModel(const PowertrainConfig& config, std::vector<NamedActuator> extra)
     : c_(config), kin_(BuildKinematics(config)) {
+  RefreshMapSlopes();
   const std::string where = "powertrain";
   d_ = kin_.dof();
   r_in_ = kin_.input_row();
@@ -269,8 +270,11 @@ void PowertrainModel::EvalImpl(double t, const T* x, T* xdot, AuxT<T>* aux,
 
   // Engine and converter (A.1–A.6): pump on the crankshaft, turbine on the gearbox input.
   const T throttle = T(ProfileAt<T>(c_.throttle, t)) + 0.0 * omega_e;
-  const T T_e = EngineTorque(c_.engine, omega_e, throttle);
-  const ConverterTorques<T> tc = TorqueConverter(c_.converter, omega_e, omega_in);
+  const T T_e = EngineTorque(c_.engine, omega_e, throttle,
+                             engine_slopes_.empty() ? nullptr : &engine_slopes_);
+  const ConverterTorques<T> tc =
+      TorqueConverter(c_.converter, omega_e, omega_in,
+                      converter_slopes_.K_factor.empty() ? nullptr : &converter_slopes_);
   xdot[kOmegaE] = (T_e - tc.T_p) / Par<T>(c_.engine.J_e);
 
   // Shaft and vehicle (A.29–A.31).
@@ -808,7 +812,21 @@ void PowertrainModel::OnRestart(double t, const double* x) {
     act_[k].unit->OnRestart(CommandContext<double>(static_cast<int>(k), t + kJustAfter, 0.0), x);
 }
 
+void PowertrainModel::RefreshMapSlopes() {
+  // Only for tables the interpolation can read (validated ones: ≥ 2 points, rows as long as
+  // the axis); otherwise the slopes stay empty and the maps compute their own (as before).
+  const EngineParams& e = c_.engine;
+  bool engine_ok = e.speed.size() >= 2;
+  for (const auto& row : e.torque) engine_ok = engine_ok && row.size() == e.speed.size();
+  engine_slopes_ = engine_ok ? EngineMapSlopes(e) : std::vector<std::vector<double>>{};
+  const TorqueConverterParams& cv = c_.converter;
+  const bool converter_ok = cv.lambda.size() >= 2 && cv.K_factor.size() == cv.lambda.size() &&
+                            cv.torque_ratio.size() == cv.lambda.size();
+  converter_slopes_ = converter_ok ? ConverterTableSlopes(cv) : ConverterSlopes{};
+}
+
 std::vector<double> PowertrainModel::InitialState() {
+  RefreshMapSlopes();
   std::vector<double> x(n_, 0.0);
   memo_.valid = false;
   seq_.Reset();

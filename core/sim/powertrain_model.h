@@ -176,6 +176,11 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
   int HeldCount() const;
 
   const PowertrainConfig& c_;
+  // The maps' pchip knot slopes (issue 24), from the config's tables at construction and again
+  // at every run's start (InitialState), so a table changed in the config between runs holds.
+  std::vector<std::vector<double>> engine_slopes_;
+  ConverterSlopes converter_slopes_;
+  void RefreshMapSlopes();
   GearboxKinematics kin_;
   int d_ = 1;
   Eigen::MatrixXd Minv_;        // d × d

@@ -156,5 +156,33 @@ TEST(Pchip2D, ClampedBeyondTheGrid) {
   EXPECT_NEAR(g.f, Pchip1D(kV, std::vector<double>{-20, 2, 41, 58, 80}, 0.6), 1e-12);
 }
 
+// Issue 24: the knot slopes computed once per table (PchipKnotSlopes, the engine map's rows
+// and the converter's tables in PowertrainModel) give the value of the per-call evaluation
+// bit for bit, with its AutoDiff derivatives, inside, at the knots and beyond both ends.
+TEST(Pchip1D, PrecomputedKnotSlopesGiveTheSameValueBitForBit) {
+  const std::vector<double> d = PchipKnotSlopes(kX, kY);
+  ASSERT_EQ(d.size(), kX.size());
+  for (double v = -0.7; v <= 9.8; v += 0.0137) {
+    EXPECT_EQ(Pchip1D(kX, kY, v, &d), Pchip1D(kX, kY, v)) << v;
+    const AD a = Pchip1D(kX, kY, AD(v, 1, 0), &d), b = Pchip1D(kX, kY, AD(v, 1, 0));
+    EXPECT_EQ(a.value(), b.value()) << v;
+    EXPECT_EQ(a.derivatives()(0), b.derivatives()(0)) << v;
+  }
+  for (double v : kX) EXPECT_EQ(Pchip1D(kX, kY, v, &d), Pchip1D(kX, kY, v)) << v;
+}
+
+TEST(Pchip2D, PrecomputedRowSlopesGiveTheSameValueBitForBit) {
+  std::vector<std::vector<double>> rows;
+  for (const auto& r : kZ) rows.push_back(PchipKnotSlopes(kU, r));
+  for (double u = -0.3; u <= 4.4; u += 0.071)
+    for (double v = -0.1; v <= 1.1; v += 0.043) {
+      EXPECT_EQ(Pchip2D(kU, kV, kZ, u, v, &rows), Pchip2D(kU, kV, kZ, u, v)) << u << " " << v;
+      const AD a = Pchip2D(kU, kV, kZ, AD(u, 2, 0), AD(v, 2, 1), &rows);
+      const AD b = Pchip2D(kU, kV, kZ, AD(u, 2, 0), AD(v, 2, 1));
+      EXPECT_EQ(a.derivatives()(0), b.derivatives()(0)) << u << " " << v;
+      EXPECT_EQ(a.derivatives()(1), b.derivatives()(1)) << u << " " << v;
+    }
+}
+
 }  // namespace
 }  // namespace wedgeshift
