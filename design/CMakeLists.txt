@@ -1,16 +1,15 @@
 # wedgeshift_design: actuator design optimisation (issue 10): design problem files, the nested
-# robust calibration per shift (optim/), the SQLite store of evaluated designs, the global stage
+# robust calibration per shift (optim/), the store of evaluated designs (io/sqlite_store.h), the global stage
 # (a sampled batch through the threaded or MPI runner, or NLopt through optim's back end,
 # optim/nlopt_solver.h), the local polish and the
 # epsilon-constraint Pareto sweep. Depends on optim + studies + core + io.
-find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 file(GLOB DESIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(wedgeshift_design STATIC ${DESIGN_SOURCES})
 # wedgeshift::design (headers: design/*.h).
 wedgeshift_install_library(wedgeshift_design design)
 target_link_libraries(wedgeshift_design PUBLIC wedgeshift_optim wedgeshift_studies wedgeshift_io
-                      wedgeshift_core PRIVATE SQLite::SQLite3 Threads::Threads)
+                      wedgeshift_core PRIVATE Threads::Threads)
 target_compile_options(wedgeshift_design PRIVATE -Wall -Wextra)
 
 # `mpirun -n K wedgeshift design ...` (design_mpi.h): one TU of its own, like the studies' MPI

@@ -1,7 +1,5 @@
 #include "design/design_store.h"
 
-#include <sqlite3.h>
-
 #include <cmath>
 #include <limits>
 
@@ -91,7 +89,7 @@ DesignRecord RecordFromJson(const std::string& text) {
 }
 
 DesignStore::DesignStore(const std::string& path, const std::string& problem_hash, bool restart)
-    : store_(path, "design store") {
+    : store_(path, "design store", {"designs"}) {
   store_.Exec("CREATE TABLE IF NOT EXISTS designs(key TEXT PRIMARY KEY, seq INTEGER, record TEXT, "
               "evaluations INTEGER)");
   const std::string stored = store_.Meta("problem_hash");
@@ -105,40 +103,28 @@ DesignStore::DesignStore(const std::string& path, const std::string& problem_has
   store_.SetMeta("problem_hash", problem_hash);
 }
 
+// One row, one statement: SQLite commits it on its own, so a design is stored whole or not.
 void DesignStore::Put(const std::string& key, const DesignRecord& r) {
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(store_.db(),
-                     "INSERT INTO designs(key, seq, record, evaluations) VALUES(?, ?, ?, 1) "
-                     "ON CONFLICT(key) DO UPDATE SET record=excluded.record, "
-                     "evaluations=evaluations+1",
-                     -1, &st, nullptr);
-  const std::string text = RecordToJson(r);
-  sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(st, 2, static_cast<sqlite3_int64>(r.seq));
-  sqlite3_bind_text(st, 3, text.c_str(), -1, SQLITE_TRANSIENT);
-  const int rc = sqlite3_step(st);
-  sqlite3_finalize(st);
-  if (rc != SQLITE_DONE) store_.Fail();
+  store_
+      .Prepare("INSERT INTO designs(key, seq, record, evaluations) VALUES(?, ?, ?, 1) "
+               "ON CONFLICT(key) DO UPDATE SET record=excluded.record, "
+               "evaluations=evaluations+1")
+      .BindText(1, key)
+      .BindInt(2, static_cast<long long>(r.seq))
+      .BindText(3, RecordToJson(r))
+      .Run();
 }
 
 std::vector<std::pair<std::string, DesignRecord>> DesignStore::All() const {
   std::vector<std::pair<std::string, DesignRecord>> out;
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(store_.db(), "SELECT key, record FROM designs ORDER BY seq", -1, &st, nullptr);
-  while (sqlite3_step(st) == SQLITE_ROW)
-    out.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)),
-                     RecordFromJson(reinterpret_cast<const char*>(sqlite3_column_text(st, 1))));
-  sqlite3_finalize(st);
+  SqliteStatement st = store_.Prepare("SELECT key, record FROM designs ORDER BY seq");
+  while (st.Step()) out.emplace_back(st.Text(0), RecordFromJson(st.Text(1)));
   return out;
 }
 
 long DesignStore::TotalWrites() const {
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(store_.db(), "SELECT COALESCE(SUM(evaluations), 0) FROM designs", -1, &st, nullptr);
-  long n = 0;
-  if (sqlite3_step(st) == SQLITE_ROW) n = static_cast<long>(sqlite3_column_int64(st, 0));
-  sqlite3_finalize(st);
-  return n;
+  SqliteStatement st = store_.Prepare("SELECT COALESCE(SUM(evaluations), 0) FROM designs");
+  return st.Step() ? static_cast<long>(st.Int(0)) : 0;
 }
 
 }  // namespace wedgeshift

@@ -1,12 +1,11 @@
 # wedgeshift_studies: design trade studies (study files, samplers, evaluation, SQLite store,
-# analysis, report). Depends on core + io + SQLite. MPI lives in wedgeshift_studies_mpi (the
+# analysis, report). Depends on core + io (whose sqlite_store.h is the only SQLite user). MPI lives in wedgeshift_studies_mpi (the
 # study's MPI runner and the coordinator/worker loop it shares with design's,
 # mpi/mpi_farm.h), so everything else builds without it.
-find_package(SQLite3 REQUIRED)
 file(GLOB STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(wedgeshift_studies STATIC ${STUDIES_SOURCES})
 wedgeshift_install_library(wedgeshift_studies studies)  # include root, install, wedgeshift::studies
-target_link_libraries(wedgeshift_studies PUBLIC wedgeshift_io wedgeshift_core PRIVATE SQLite::SQLite3)
+target_link_libraries(wedgeshift_studies PUBLIC wedgeshift_io wedgeshift_core)
 target_compile_options(wedgeshift_studies PRIVATE -Wall -Wextra)
 find_package(Threads REQUIRED)
 target_link_libraries(wedgeshift_studies PUBLIC Threads::Threads)

@@ -1,7 +1,5 @@
 #include "studies/study_store.h"
 
-#include <sqlite3.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,7 +45,7 @@ const std::string& WithParentFolder(const std::string& path) {
 }  // namespace
 
 StudyStore::StudyStore(const std::string& path)
-    : store_(WithParentFolder(path), "results store"), cache_(new Cache) {
+    : store_(WithParentFolder(path), "results store", {"results"}), cache_(new Cache) {
   cache_->inputs = JsonList(Meta("inputs"));
   cache_->outputs = JsonList(Meta("outputs"));
 }
@@ -61,7 +59,7 @@ std::string StudyStore::Meta(const std::string& key) const { return store_.Meta(
 void StudyStore::Initialise(const std::string& hash, const std::string& study_file,
                             const std::string& text, const std::vector<std::string>& inputs,
                             const std::vector<std::string>& outputs, long points) {
-  Exec("BEGIN");
+  SqliteTransaction tx(store_);
   Exec("DROP TABLE IF EXISTS results");
   std::string sql =
       "CREATE TABLE results(point INTEGER PRIMARY KEY, status TEXT NOT NULL, reason TEXT, "
@@ -78,20 +76,20 @@ void StudyStore::Initialise(const std::string& hash, const std::string& study_fi
   put("points", std::to_string(points));
   put("evaluations_stored", "0");
   put("study_hash", hash);  // last: a store without it is not initialised
-  Exec("COMMIT");
+  tx.Commit();
   cache_->inputs = inputs;
   cache_->outputs = outputs;
 }
 
 std::vector<long> StudyStore::DonePoints() const {
   std::vector<long> out;
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(store_.db(), "SELECT point FROM results ORDER BY point", -1, &st, nullptr);
-  while (sqlite3_step(st) == SQLITE_ROW) out.push_back(sqlite3_column_int64(st, 0));
-  sqlite3_finalize(st);
+  SqliteStatement st = store_.Prepare("SELECT point FROM results ORDER BY point");
+  while (st.Step()) out.push_back(static_cast<long>(st.Int(0)));
   return out;
 }
 
+// All rows and the evaluations counter in one transaction: a run killed at any moment stores
+// each point whole or not at all.
 void StudyStore::Write(const std::vector<EvalResult>& rows,
                        const std::vector<std::vector<double>>& inputs) {
   if (rows.empty()) return;
@@ -104,41 +102,23 @@ void StudyStore::Write(const std::vector<EvalResult>& rows,
                           ") ON CONFLICT(point) DO UPDATE SET evaluations = evaluations + 1, "
                           "status = excluded.status, reason = excluded.reason, "
                           "wall_time_s = excluded.wall_time_s, rank = excluded.rank";
-  Exec("BEGIN");
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(store_.db(), sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
-    const std::string msg = sqlite3_errmsg(store_.db());
-    Exec("ROLLBACK");
-    throw InputError(path() + ": results store: " + msg);
-  }
-  auto real = [&](int i, double v) {
-    if (std::isnan(v)) sqlite3_bind_null(st, i);
-    else sqlite3_bind_double(st, i, v);
-  };
+  SqliteTransaction tx(store_);
+  SqliteStatement st = store_.Prepare(sql);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const EvalResult& e = rows[r];
-    sqlite3_bind_int64(st, 1, e.point);
-    sqlite3_bind_text(st, 2, StatusName(e.status), -1, SQLITE_STATIC);
-    if (e.reason.empty()) sqlite3_bind_null(st, 3);
-    else sqlite3_bind_text(st, 3, e.reason.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_double(st, 4, e.wall_time_s);
-    sqlite3_bind_int(st, 5, e.rank);
+    st.BindInt(1, e.point).BindText(2, StatusName(e.status));
+    if (e.reason.empty()) st.BindNull(3);
+    else st.BindText(3, e.reason);
+    st.BindReal(4, e.wall_time_s).BindInt(5, e.rank);
     int i = 6;
-    for (double v : inputs[r]) real(i++, v);
-    for (double v : e.outputs) real(i++, v);
-    if (sqlite3_step(st) != SQLITE_DONE) {
-      const std::string msg = sqlite3_errmsg(store_.db());
-      sqlite3_finalize(st);
-      Exec("ROLLBACK");
-      throw InputError(path() + ": results store: " + msg);
-    }
-    sqlite3_reset(st);
-    sqlite3_clear_bindings(st);
+    for (double v : inputs[r]) st.BindReal(i++, v);
+    for (double v : e.outputs) st.BindReal(i++, v);
+    st.Run();
+    st.Reset();
   }
-  sqlite3_finalize(st);
   Exec("UPDATE meta SET value = CAST(value AS INTEGER) + " + std::to_string(rows.size()) +
        " WHERE key = 'evaluations_stored'");
-  Exec("COMMIT");
+  tx.Commit();
 }
 
 std::vector<std::string> StudyStore::InputNames() const { return cache_->inputs; }
@@ -152,27 +132,20 @@ std::vector<StoredRow> StudyStore::ReadAll() const {
   for (const std::string& c : in) sql += ", " + Ident(c);
   for (const std::string& c : out) sql += ", " + Ident(c);
   sql += " FROM results ORDER BY point";
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(store_.db(), sql.c_str(), -1, &st, nullptr) != SQLITE_OK)
-    store_.Fail();
-  auto real = [&](int i) {
-    return sqlite3_column_type(st, i) == SQLITE_NULL ? std::numeric_limits<double>::quiet_NaN()
-                                                     : sqlite3_column_double(st, i);
-  };
-  while (sqlite3_step(st) == SQLITE_ROW) {
+  SqliteStatement st = store_.Prepare(sql);
+  while (st.Step()) {
     StoredRow r;
-    r.point = sqlite3_column_int64(st, 0);
-    r.status = reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
-    if (sqlite3_column_text(st, 2)) r.reason = reinterpret_cast<const char*>(sqlite3_column_text(st, 2));
-    r.wall_time_s = sqlite3_column_double(st, 3);
-    r.rank = sqlite3_column_int(st, 4);
-    r.evaluations = sqlite3_column_int(st, 5);
+    r.point = static_cast<long>(st.Int(0));
+    r.status = st.Text(1);
+    r.reason = st.Text(2);
+    r.wall_time_s = st.IsNull(3) ? 0.0 : st.Real(3);
+    r.rank = static_cast<int>(st.Int(4));
+    r.evaluations = static_cast<int>(st.Int(5));
     int i = 6;
-    for (std::size_t k = 0; k < in.size(); ++k) r.inputs.push_back(real(i++));
-    for (std::size_t k = 0; k < out.size(); ++k) r.outputs.push_back(real(i++));
+    for (std::size_t k = 0; k < in.size(); ++k) r.inputs.push_back(st.Real(i++));
+    for (std::size_t k = 0; k < out.size(); ++k) r.outputs.push_back(st.Real(i++));
     rows.push_back(std::move(r));
   }
-  sqlite3_finalize(st);
   return rows;
 }
 
