@@ -11,6 +11,7 @@
 
 
 #include "core/common/error.h"
+#include "core/common/batch_runner.h"
 #include "core/common/parallel_for.h"
 #include "core/common/parameter_path.h"
 #include "core/common/pareto.h"
@@ -212,8 +213,9 @@ DesignBatchRunner ThreadBatchRunner(std::size_t threads) {
   threads = std::max<std::size_t>(1, threads);
   return [threads](const DesignModel& model, const std::vector<DesignJob>& jobs,
                    const std::function<void(std::size_t, DesignRecord)>& done) {
-    // The (design, task) pairs, design-major, on `threads` workers; the worker finishing a
-    // design's last task adds the statics and hands the record over (one at a time).
+    // The (design, task) pairs, design-major, on `threads` workers (core/common/batch_runner.h);
+    // the worker finishing a design's last task adds the statics and emits the record, which
+    // `done` receives on this thread.
     const std::size_t nt = model.task_names().size();
     std::vector<DesignRecord> recs(jobs.size());
     std::vector<std::atomic<std::size_t>> left(jobs.size());
@@ -222,23 +224,32 @@ DesignBatchRunner ThreadBatchRunner(std::size_t threads) {
       recs[i].tasks.resize(nt);
       left[i] = nt;
     }
-    std::mutex mu;
-    const std::size_t pairs = jobs.size() * nt;
     auto finish = [&](std::size_t i) {
       DesignRecord& r = recs[i];
       r.statics = model.Statics(r.x);
       for (std::size_t t = 0; t < nt; ++t)
         if (!r.tasks[t].ok && r.reason.empty()) r.reason = model.task_names()[t] + ": " + r.tasks[t].reason;
-      std::lock_guard<std::mutex> lock(mu);
-      done(i, std::move(r));
     };
-    if (nt == 0)
-      for (std::size_t i = 0; i < jobs.size(); ++i) finish(i);
-    ParallelFor(pairs, threads, [&](std::size_t k, std::size_t) {
-      const std::size_t i = k / nt, t = k % nt;
-      recs[i].tasks[t] = model.EvaluateTask(t, jobs[i].x, jobs[i].warm[t]);
-      if (--left[i] == 0) finish(i);
-    });
+    if (nt == 0) {
+      for (std::size_t i = 0; i < jobs.size(); ++i) {
+        finish(i);
+        done(i, std::move(recs[i]));
+      }
+      return;
+    }
+    RunInBatches<std::size_t>(
+        jobs.size() * nt, threads,
+        [&](std::size_t k, std::size_t, const std::function<void(std::size_t)>& emit) {
+          const std::size_t i = k / nt, t = k % nt;
+          recs[i].tasks[t] = model.EvaluateTask(t, jobs[i].x, jobs[i].warm[t]);
+          if (--left[i] == 0) {
+            finish(i);
+            emit(i);
+          }
+        },
+        [&](std::vector<std::size_t>& finished) {
+          for (std::size_t i : finished) done(i, std::move(recs[i]));
+        });
   };
 }
 

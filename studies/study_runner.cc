@@ -5,18 +5,15 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <filesystem>
+#include <functional>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "core/common/error.h"
-#include "core/common/parallel_for.h"
+#include "core/common/batch_runner.h"
 #include "studies/progress.h"
 #include "studies/study_report.h"
 
@@ -113,62 +110,21 @@ StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
 
   const std::vector<long>& pending = study->pending;
   const std::size_t jobs = static_cast<std::size_t>(std::max(1, opt.jobs));
-  std::mutex mu;
-  std::condition_variable cv;
-  std::vector<EvalResult> queue;
-  bool running = true;
-  std::string worker_error;
-  std::atomic<bool> stop{false};
-
-  // The evaluations on the shared pool (core/common/parallel_for.h), run from one background
-  // thread while this one stores the finished batches; one EvalContext per worker.
+  // The evaluations on the shared pool, the finished batches stored on this thread
+  // (core/common/batch_runner.h); one EvalContext per worker.
   std::vector<std::unique_ptr<EvalContext>> contexts(jobs);
-  std::thread pool([&] {
-    try {
-      ParallelFor(pending.size(), jobs, [&](std::size_t k, std::size_t worker) {
-        if (stop) return;
+  long done = s.done_before;
+  RunInBatches<EvalResult>(
+      pending.size(), jobs,
+      [&](std::size_t k, std::size_t worker, const std::function<void(EvalResult)>& emit) {
         if (!contexts[worker]) contexts[worker] = std::make_unique<EvalContext>(*study->evaluator);
         const long point = pending[k];
-        EvalResult r = contexts[worker]->Evaluate(point, study->design.values[point]);
-        std::lock_guard<std::mutex> lock(mu);
-        queue.push_back(std::move(r));
-        cv.notify_one();
+        emit(contexts[worker]->Evaluate(point, study->design.values[point]));
+      },
+      [&](std::vector<EvalResult>& batch) {
+        if (!batch.empty()) StoreBatch(study, batch, &s, &done);
+        ReportStudyProgress(opt, s, done, false);
       });
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(mu);
-      if (worker_error.empty()) worker_error = e.what();
-    }
-    std::lock_guard<std::mutex> lock(mu);
-    running = false;
-    cv.notify_one();
-  });
-
-  long done = s.done_before;
-  // On an error here (the store cannot be written) stop the workers before unwinding: a
-  // joinable std::thread must not be destroyed.
-  struct JoinOnExit {
-    std::thread* pool;
-    std::atomic<bool>* stop;
-    ~JoinOnExit() {
-      stop->store(true);
-      if (pool->joinable()) pool->join();
-    }
-  } join_on_exit{&pool, &stop};
-  for (;;) {
-    std::vector<EvalResult> batch;
-    bool finished = false;
-    {
-      std::unique_lock<std::mutex> lock(mu);
-      cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return !queue.empty() || !running; });
-      batch.swap(queue);
-      finished = !running && batch.empty();
-    }
-    if (!batch.empty()) StoreBatch(study, batch, &s, &done);
-    if (finished) break;
-    ReportStudyProgress(opt, s, done, false);
-  }
-  pool.join();
-  if (!worker_error.empty()) throw InputError(worker_error);
   ReportStudyProgress(opt, s, done, true);
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
