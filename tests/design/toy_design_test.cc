@@ -22,6 +22,8 @@
 #include "design/design_engine.h"
 #include "design/design_model.h"
 #include "design/design_store.h"
+#include "studies/study_store.h"
+#include "tests/core/test_support/expect_input_error.h"
 #include "optim/nlp.h"
 #include "optim/solver.h"
 #include "core/common/samplers.h"
@@ -263,6 +265,25 @@ TEST(ToyDesign, StoreRefusesAnotherProblem) {
   }
   { DesignStore c(p, "bbbb", true); }
   std::filesystem::remove(p);
+}
+
+// designs.sqlite and results.sqlite are both io/sqlite_store.h stores: a results store given
+// as the design store is refused in one line naming it, and left as it was.
+TEST(ToyDesign, StoreRefusesAStudysResultsStore) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("wedgeshift_design_kind_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string p = (dir / "results.sqlite").string();
+  {
+    StudyStore study(p);
+    study.Initialise("h", "s.yaml", "text", {"x"}, {"y"}, 1);
+  }
+  test_support::ExpectInputError([&] { DesignStore d(p, "toy", false); },
+                                 {p + ": not a design store (it holds the table 'results'"});
+  StudyStore again(p);
+  EXPECT_EQ(again.Meta("study_hash"), "h");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ToyDesign, RecordJsonRoundTripsExactly) {

@@ -25,6 +25,7 @@
 #include "studies/study_runner.h"
 #include "studies/study_spec.h"
 #include "studies/study_store.h"
+#include "io/sqlite_store.h"
 #include "tests/core/test_support/expect_input_error.h"
 
 namespace wedgeshift {
@@ -235,6 +236,23 @@ TEST(StudyDesignSize, GridsAndPointCountsAreBoundedBeforeTheDesignIsBuilt) {
   ExpectInputError([&] { ParseStudyText(base + "sampler: {kind: saltelli, points: 300000}\n", "s.yaml"); },
                    {"s.yaml", "sampler", "1.2e+06 points", "(2 variables + 2)"});
   EXPECT_NO_THROW(ParseStudyText(base + "sampler: {kind: full_factorial, grid_levels: 1000}\n", "s.yaml"));
+}
+
+// results.sqlite is an io/sqlite_store.h store: a file of another kind (a design run's
+// designs.sqlite) or one that is not SQLite is refused in one line naming it, before the
+// study's Initialise could drop its tables.
+TEST_F(StudyReportTest, StoreRefusesAnotherKindOfFileNamingIt) {
+  const std::string p = (dir_ / "results.sqlite").string();
+  {
+    SqliteStore designs(p, "design store", {"designs"});
+    designs.Exec("CREATE TABLE designs(key TEXT PRIMARY KEY, seq INTEGER, record TEXT, evaluations INTEGER)");
+  }
+  test_support::ExpectInputError([&] { StudyStore s(p); },
+                                 {p + ": not a results store (it holds the table 'designs'"});
+  fs::remove(p);
+  std::ofstream(p) << "point,x,y\n0,1,2\n";
+  test_support::ExpectInputError([&] { StudyStore s(p); },
+                                 {p + ": not a results store or a damaged one (file is not a database)"});
 }
 
 }  // namespace
