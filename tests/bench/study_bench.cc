@@ -60,5 +60,32 @@ void BM_StudyStoreWrite(benchmark::State& state) {
 }
 BENCHMARK(BM_StudyStoreWrite)->Arg(1)->Arg(16)->Unit(benchmark::kMicrosecond);
 
+// Opening a results store of state.range(0) rows (a resumed study): the checks on opening
+// (io/sqlite_store.h: PRAGMA quick_check, the kind's tables) and the meta read.
+void BM_StudyStoreOpen(benchmark::State& state) {
+  const long n = state.range(0);
+  const StudySpec spec = LoadStudyFile(kStudy);
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("wedgeshift_store_open_bench_" + std::to_string(::getpid()) + ".sqlite")).string();
+  std::filesystem::remove(path);
+  {
+    StudyStore store(path);
+    store.Initialise("bench", kStudy, spec.text, spec.InputColumns(), spec.OutputColumns(), n);
+    std::vector<EvalResult> rows(n);
+    std::vector<std::vector<double>> inputs(n, std::vector<double>{10.0, 164.0});
+    for (long i = 0; i < n; ++i) {
+      rows[i].point = i;
+      rows[i].outputs.assign(spec.OutputColumns().size(), 0.123456789 * i);
+    }
+    store.Write(rows, inputs);
+  }
+  for (auto _ : state) {
+    StudyStore store(path);
+    benchmark::DoNotOptimize(store.initialised());
+  }
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext);
+}
+BENCHMARK(BM_StudyStoreOpen)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace wedgeshift
