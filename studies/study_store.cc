@@ -83,6 +83,9 @@ void StudyStore::Initialise(const std::string& hash, const std::string& study_fi
 
 std::vector<long> StudyStore::DonePoints() const {
   std::vector<long> out;
+  // A store not initialised yet (a run killed between creating the file and Initialise, which
+  // is one transaction) has no results table and holds no point.
+  if (!initialised()) return out;
   SqliteStatement st = store_.Prepare("SELECT point FROM results ORDER BY point");
   while (st.Step()) out.push_back(static_cast<long>(st.Int(0)));
   return out;

@@ -255,5 +255,15 @@ TEST_F(StudyReportTest, StoreRefusesAnotherKindOfFileNamingIt) {
                                  {p + ": not a results store or a damaged one (file is not a database)"});
 }
 
+// A run killed after creating results.sqlite but before Initialise (one transaction) leaves a
+// store with only its meta table: it holds no point, and resuming from it starts afresh.
+TEST_F(StudyReportTest, AStoreKilledBeforeInitialiseHoldsNoPoint) {
+  const std::string p = (dir_ / "results.sqlite").string();
+  { StudyStore created(p); }
+  StudyStore s(p);
+  EXPECT_FALSE(s.initialised());
+  EXPECT_TRUE(s.DonePoints().empty());
+}
+
 }  // namespace
 }  // namespace wedgeshift
