@@ -215,7 +215,7 @@ DesignBatchRunner ThreadBatchRunner(std::size_t threads) {
                    const std::function<void(std::size_t, DesignRecord)>& done) {
     // The (design, task) pairs, design-major, on `threads` workers (core/common/batch_runner.h);
     // the worker finishing a design's last task adds the statics and emits the record, which
-    // `done` receives on this thread.
+    // `done` receives (and stores) on this thread before that worker takes another pair.
     const std::size_t nt = model.task_names().size();
     std::vector<DesignRecord> recs(jobs.size());
     std::vector<std::atomic<std::size_t>> left(jobs.size());
@@ -249,7 +249,8 @@ DesignBatchRunner ThreadBatchRunner(std::size_t threads) {
         },
         [&](std::vector<std::size_t>& finished) {
           for (std::size_t i : finished) done(i, std::move(recs[i]));
-        });
+        },
+        /*wait_for_delivery=*/true);  // stored before its worker goes on (design_store.h)
   };
 }
 

@@ -12,7 +12,10 @@
 //       [&](std::vector<Row>& batch) { store.Write(batch); ReportProgress(); });
 //
 // `work` may emit nothing (a part of a point whose other parts are still running) or several
-// results. `deliver` is called on the calling thread at least every `tick` while work runs,
+// results. With `wait_for_delivery`, emit returns only once `deliver` has had the result (a
+// design is in its store before its worker takes the next item: a kill loses only the items
+// being computed); without, a worker goes on at once (a study's points are stored a batch
+// at a time). `deliver` is called on the calling thread at least every `tick` while work runs,
 // with the results emitted since the last call (possibly none: a progress refresh), and once
 // more with the last ones. An exception in `deliver` stops the hand-out and is rethrown once the
 // pool has stopped; the first exception in `work` is rethrown as InputError after every
@@ -38,18 +41,21 @@ void RunInBatches(
     std::size_t n, std::size_t threads,
     const std::function<void(std::size_t k, std::size_t worker, const std::function<void(R)>& emit)>&
         work,
-    const std::function<void(std::vector<R>& batch)>& deliver,
+    const std::function<void(std::vector<R>& batch)>& deliver, bool wait_for_delivery = false,
     std::chrono::milliseconds tick = std::chrono::milliseconds(200)) {
   std::mutex mu;
-  std::condition_variable cv;
+  std::condition_variable cv, acked;
   std::vector<R> queue;
-  bool running = true;
+  bool running = true, abandoned = false;
+  std::size_t emitted = 0, delivered = 0;  // results are delivered in the order emitted
   std::string worker_error;
   std::atomic<bool> stop{false};
   const std::function<void(R)> emit = [&](R r) {
-    std::lock_guard<std::mutex> lock(mu);
+    std::unique_lock<std::mutex> lock(mu);
     queue.push_back(std::move(r));
+    const std::size_t mine = ++emitted;
     cv.notify_one();
+    if (wait_for_delivery) acked.wait(lock, [&] { return delivered >= mine || abandoned; });
   };
   std::thread pool([&] {
     try {
@@ -66,14 +72,23 @@ void RunInBatches(
   });
   // On an error in `deliver` (the store cannot be written) stop the workers before unwinding:
   // a joinable std::thread must not be destroyed.
+  // A worker waiting for its delivery is released (nothing more will be delivered).
   struct JoinOnExit {
     std::thread* pool;
     std::atomic<bool>* stop;
+    std::mutex* mu;
+    bool* abandoned;
+    std::condition_variable* acked;
     ~JoinOnExit() {
       stop->store(true);
+      {
+        std::lock_guard<std::mutex> lock(*mu);
+        *abandoned = true;
+      }
+      acked->notify_all();
       if (pool->joinable()) pool->join();
     }
-  } join_on_exit{&pool, &stop};
+  } join_on_exit{&pool, &stop, &mu, &abandoned, &acked};
   for (;;) {
     std::vector<R> batch;
     bool finished = false;
@@ -85,6 +100,11 @@ void RunInBatches(
     }
     if (finished) break;
     deliver(batch);
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      delivered += batch.size();
+    }
+    acked.notify_all();
   }
   pool.join();
   if (!worker_error.empty()) throw InputError(worker_error);

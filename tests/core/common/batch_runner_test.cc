@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -86,12 +88,48 @@ TEST(RunInBatches, ADeliverErrorStopsTheWorkAndIsRethrown) {
         [](std::vector<long>& batch) {
           if (!batch.empty()) throw InputError("results.sqlite: results store: disk I/O error");
         },
-        std::chrono::milliseconds(1));
+        false, std::chrono::milliseconds(1));
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "results.sqlite: results store: disk I/O error");
   }
   EXPECT_GE(ran.load(), 1);  // it returned, the pool joined (no std::terminate)
+}
+
+TEST(RunInBatches, WithWaitForDeliveryEmitReturnsOnlyOnceDelivered) {
+  for (std::size_t threads : {1u, 3u}) {
+    std::mutex mu;
+    std::set<long> delivered;
+    std::atomic<int> early{0};
+    RunInBatches<long>(
+        60, threads,
+        [&](std::size_t k, std::size_t, const Emit& emit) {
+          emit(static_cast<long>(k));
+          std::lock_guard<std::mutex> lock(mu);
+          if (delivered.count(static_cast<long>(k)) == 0) ++early;  // the worker went on first
+        },
+        [&](std::vector<long>& batch) {
+          std::lock_guard<std::mutex> lock(mu);
+          delivered.insert(batch.begin(), batch.end());
+        },
+        true);
+    EXPECT_EQ(early.load(), 0) << threads;
+    EXPECT_EQ(delivered.size(), 60u);
+  }
+}
+
+TEST(RunInBatches, ADeliverErrorReleasesWorkersWaitingForDelivery) {
+  try {
+    RunInBatches<long>(
+        1000, 3, [](std::size_t k, std::size_t, const Emit& emit) { emit(static_cast<long>(k)); },
+        [](std::vector<long>& batch) {
+          if (!batch.empty()) throw InputError("designs.sqlite: design store: disk I/O error");
+        },
+        true);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "designs.sqlite: design store: disk I/O error");  // and no hang
+  }
 }
 
 }  // namespace
