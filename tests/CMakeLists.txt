@@ -134,6 +134,7 @@ gtest_discover_tests(design_tests DISCOVERY_TIMEOUT 60)
 #              AutoParallel.* (auto's basins polished in parallel: slot leasing, forked trackers),
 #              AllShiftsBatch.OneDcm... (`optimise` batch, --jobs 2, through the TSan tool)
 #   calib      ExactJacobian.* and Fit.Multistart... (fit residuals and Jacobians, 2 threads)
+#   core       RunInBatches.* (the batch runner study and design share: delivery, errors)
 #   studies    StudyCli.JobsOneAndTwo... (`study --jobs 2`, through the TSan tool)
 #   design     ToyDesign.SampledBatchOnThreads... (in process) and DesignBatchCli.Threads...
 #              (`design --jobs 2`, through the TSan tool)
@@ -143,6 +144,7 @@ gtest_discover_tests(design_tests DISCOVERY_TIMEOUT 60)
 if(WEDGESHIFT_SANITIZE STREQUAL "thread")
   add_executable(concurrency_tests
     ${CMAKE_CURRENT_SOURCE_DIR}/app/shift_scenarios_test.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/core/common/batch_runner_test.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/optim/shift_problem_test.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/optim/auto_parallel_test.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/optim/all_shifts_batch_test.cc
