@@ -19,6 +19,8 @@
 // with respect to the seeded parameters, core/common/parameter_seed.h). Virtual functions
 // cannot be templates, so the interface has one overload per scalar, and an implementation
 // writes each once as a template and forwards the overloads to it (the macros at the end).
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,6 +65,23 @@ struct ActuatorStates {
   int state = 0;       // first dynamic state
   int controller = 0;  // first controller state (e.g. a tracking integral)
   int energy = 0;      // first energy integral (a quadrature)
+};
+
+// An actuator's run state outside x (ClutchActuator::SaveRunState), each kind its own.
+struct ActuatorRunState {
+  virtual ~ActuatorRunState() = default;
+};
+
+// The run state of an actuator kind: its fields in S, checked back to S on restore.
+template <class S>
+struct ActuatorRunStateOf : ActuatorRunState {
+  explicit ActuatorRunStateOf(S s) : saved(std::move(s)) {}
+  S saved;
+  static const S& From(const ActuatorRunState& state, const std::string& clutch) {
+    const auto* s = dynamic_cast<const ActuatorRunStateOf<S>*>(&state);
+    if (!s) throw std::invalid_argument("actuator on " + clutch + ": a saved run state of another kind");
+    return s->saved;
+  }
 };
 
 class ClutchActuator {
@@ -130,6 +149,15 @@ class ClutchActuator {
   virtual bool OnShiftCommand(const ActuatorCommandContext<SensAD>& c, SensAD* x, double slip) = 0;
   // At every (re)start of the integration, with the command's context just after it.
   virtual void OnRestart(const ActuatorCommandContext<double>& /*c*/, const double* /*x*/) {}
+
+  // --- A run saved part-way (core/sim/simulate.h, RunSnapshot) --------------------------
+  // Its modes and whatever its switches set (outside x), and putting them back into an
+  // actuator of the same kind and slot just set up by InitialState (std::invalid_argument for
+  // another kind). nullptr (the default): it cannot be saved, so neither can the run.
+  virtual std::shared_ptr<const ActuatorRunState> SaveRunState() const { return nullptr; }
+  virtual void RestoreRunState(const ActuatorRunState& /*state*/) {
+    throw std::invalid_argument("actuator on " + clutch_name() + " saves no run state");
+  }
 
   // --- Results ---------------------------------------------------------------------------
   // Final metrics ("clutch.<name>.…"); work: the state index of the clutch's friction work.

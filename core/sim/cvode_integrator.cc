@@ -109,7 +109,17 @@ struct CvodeSession {
 void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,
                const SolverOptions& options, double sample_dt, std::vector<double> breakpoints,
                const SampleObserver& observer, SolverStats* stats_out) {
+  Integrate(system, t0, t_end, x, options, sample_dt, std::move(breakpoints), observer,
+            stats_out, IntegrateCheckpoint{});
+}
+
+void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,
+               const SolverOptions& options, double sample_dt, std::vector<double> breakpoints,
+               const SampleObserver& observer, SolverStats* stats_out,
+               const IntegrateCheckpoint& checkpoint) {
   *stats_out = SolverStats{};
+  const IntegratorSnapshot* resume = checkpoint.resume;
+  if (resume) x = resume->x;
   const int n = system.size();
   if (static_cast<int>(x.size()) != n)
     throw SimulationError("initial state has " + std::to_string(x.size()) + " entries, model " +
@@ -119,6 +129,11 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   // Only the breakpoints strictly inside (t0, t_end) matter; the end is a stop of its own.
   const double eps_t = cvode_support::StopTolerance(t_end);
   cvode_support::MakeStops(&breakpoints, t0, t_end, eps_t, t_end, [](double b) { return b; });
+  if (resume && breakpoints != resume->stops)
+    throw SimulationError("a saved run does not fit this one: its stops (input breakpoints) "
+                          "differ");
+  // CVODE starts at the saved root's time when resuming (the loop's t0 stays the run's).
+  const double t_start = resume ? resume->at.t : t0;
 
   const int nq = system.num_quadratures();
   const int m = n - nq;
@@ -147,7 +162,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   s.mem = CVodeCreate(CV_BDF, s.ctx);
   if (!s.mem) throw SimulationError("CVodeCreate failed");
   CVodeSetErrHandlerFn(s.mem, cvode_support::Handler, static_cast<cvode_support::Errors*>(&data));
-  Check(CVodeInit(s.mem, RhsCallback, t0, s.y), "CVodeInit", data);
+  Check(CVodeInit(s.mem, RhsCallback, t_start, s.y), "CVodeInit", data);
   Check(CVodeSVtolerances(s.mem, options.rtol, s.abstol), "CVodeSVtolerances", data);
   Check(CVodeSetUserData(s.mem, &data), "CVodeSetUserData", data);
   if (nq > 0) {
@@ -173,7 +188,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
 
   // The counters of the CVODE calls since the last CVodeReInit (which zeroes them) are added
   // to `base`, the counters before it; events and restarts are counted in `base` directly.
-  SolverStats base;
+  SolverStats base = resume ? resume->stats : SolverStats{};
   auto current = [&]() {
     SolverStats c = base;
     Accumulate(s.mem, &c);
@@ -215,7 +230,7 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
 
   // The whole state at the current time: the ODE part from CVODE, the quadratures from
   // CVodeGetQuad (interpolated to the same time).
-  bool stepped = false;
+  bool stepped = resume != nullptr;  // the quadratures of a resumed run are the snapshot's
   auto sync = [&]() {
     const double* yy = N_VGetArrayPointer(s.y);
     std::copy(yy, yy + m, data.full.begin());
@@ -295,7 +310,18 @@ void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& 
   driver.emit = [&](double te) {
     if (observer) observer(te, y);
   };
-  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, breakpoints, nroots, data, driver);
+  // Saving (IntegrateCheckpoint): only where every switch restarts CVODE, so that nothing of
+  // its history crosses the saved one.
+  bool save_pending = !resume && checkpoint.save_here &&
+                      (options.restart_at_kinks || !system.InputsContinuousInTime());
+  if (save_pending)
+    driver.at_root = [&](const StopLoopPosition& at) {
+      if (!save_pending || !checkpoint.save_here(at.t, at.dirs.data())) return;
+      save_pending = false;
+      checkpoint.saved(IntegratorSnapshot{at, data.full, current(), breakpoints});
+    };
+  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, breakpoints, nroots, data, driver,
+                             resume ? &resume->at : nullptr);
   *stats_out = current();
   sync();
   std::copy(data.full.begin(), data.full.end(), x.begin());

@@ -8,6 +8,7 @@
 
 #include "core/sim/ode_system.h"
 #include "core/sim/solver_options.h"
+#include "core/sim/stop_loop_position.h"
 
 namespace wedgeshift {
 
@@ -41,6 +42,39 @@ using SampleObserver = std::function<void(double t, const double* x)>;
 void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,
                const SolverOptions& options, double sample_dt, std::vector<double> breakpoints,
                const SampleObserver& observer, SolverStats* stats);
+
+// A run saved at a root return, before its switch (IntegrateCheckpoint): the whole state
+// there (quadratures included, as the switch sees it), the counters up to it, where the loop
+// stands, and the run's stops (a run that goes on from it must have the same).
+struct IntegratorSnapshot {
+  StopLoopPosition at;
+  std::vector<double> x;
+  SolverStats stats;
+  std::vector<double> stops;
+};
+
+// Saving a run at one root and going on from there. A run resumed from a snapshot is
+// bit-identical to the run it was saved from continued, because the saved switch restarts
+// CVODE (CVodeReInit: order 1, a new first step, a new Jacobian, the counters of the next
+// leg from zero), so nothing of CVODE's history crosses it: the resumed run sets up a fresh
+// CVODE at the root's time on the saved state and takes up the switch there (tests/core/sim/
+// run_snapshot_test.cc). Saving is offered only where every switch restarts
+// (solver.restart_at_kinks, or a system whose inputs can step, OdeSystem::InputsContinuousInTime).
+struct IntegrateCheckpoint {
+  // Asked at every root return (t, dirs of the crossings) before the switch, until it says
+  // true once: save the run here. Empty: never save.
+  std::function<bool(double t, const int* dirs)> save_here;
+  // Receives the snapshot (during the run, before the switch it saved).
+  std::function<void(IntegratorSnapshot&& snapshot)> saved;
+  // Not null: go on from this snapshot (read only; any number of runs at once) instead of
+  // starting at t0 from x. t0, t_end, sample_dt, the options and the breakpoints must be the
+  // run's that saved it; x is ignored (the snapshot's is used) and comes back as x(t_end).
+  const IntegratorSnapshot* resume = nullptr;
+};
+void Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,
+               const SolverOptions& options, double sample_dt, std::vector<double> breakpoints,
+               const SampleObserver& observer, SolverStats* stats,
+               const IntegrateCheckpoint& checkpoint);
 
 // The same, returning the counters (nothing of a failed run comes back but the exception).
 SolverStats Integrate(OdeSystem& system, double t0, double t_end, std::vector<double>& x,

@@ -16,6 +16,7 @@
 #include <nvector/nvector_serial.h>
 
 #include "core/sim/cvode_support.h"
+#include "core/sim/stop_loop_position.h"
 
 namespace wedgeshift::cvode_support {
 
@@ -34,6 +35,9 @@ struct StopLoopDriver {
   std::function<void(double t)> restart;  // CVodeReInit from the driver's state at t
   std::function<void()> continued;        // a switch that needed no restart (a stop only)
   std::function<void(double t)> emit;     // a sample row at t
+  // Optional: at every root return, before root() switches anything, where the loop is (a
+  // run saved there goes on with RunStopLoop's `from`, core/sim/stop_loop_position.h).
+  std::function<void(const StopLoopPosition& at)> at_root;
 };
 
 // Keeps the breakpoints strictly inside (t0, t_end), sorted, those closer than eps_t as one
@@ -56,8 +60,12 @@ void MakeStops(std::vector<T>* stops, double t0, double t_end, double eps_t, T e
 // Runs CVODE (mem, solving into y) from t0 through every stop in `stops` (MakeStops; the last
 // is t_end), sampling at t0, t0 + sample_dt, ... (sample_dt <= 0: t0 and t_end only) and at
 // the end. nroots: the model's root functions. Exceptions of the driver propagate.
+// from (not null): go on from a root return an earlier run's at_root reported, in a CVODE
+// set up at from->t on the state there: the loop takes up that root (root(), restart or not,
+// the rest of the instant) as the earlier run did after at_root, with the same t0, sample
+// grid and stops; nothing before from->t is emitted again.
 void RunStopLoop(void* mem, N_Vector y, double t0, double sample_dt, double eps_t,
                  const std::vector<double>& stops, int nroots, const Errors& errors,
-                 const StopLoopDriver& driver);
+                 const StopLoopDriver& driver, const StopLoopPosition* from = nullptr);
 
 }  // namespace wedgeshift::cvode_support

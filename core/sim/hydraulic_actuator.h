@@ -27,6 +27,13 @@ class HydraulicActuator final : public ClutchActuator {
   void AppendBreakpoints(std::vector<double>* b) const override;
   void AppendBreakpointsAD(std::vector<SensAD>* b) const override;
   int num_roots() const override { return kHydraulicRoots; }
+  // Its run state is the piston's mode (fill, filled, at the stop).
+  std::shared_ptr<const ActuatorRunState> SaveRunState() const override {
+    return std::make_shared<ActuatorRunStateOf<HydraulicMode>>(unit_.mode);
+  }
+  void RestoreRunState(const ActuatorRunState& state) override {
+    unit_.mode = ActuatorRunStateOf<HydraulicMode>::From(state, slot_.clutch);
+  }
   void AppendFinalMetrics(const double* x, int work, std::vector<Metric>* m) const override;
   void AppendFinalStateMetrics(int work,
                                std::vector<std::pair<std::string, int>>* m) const override;

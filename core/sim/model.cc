@@ -1,5 +1,7 @@
 #include "core/sim/model.h"
 
+#include <stdexcept>
+
 #include "core/common/error.h"
 #include "core/shift/shift_metrics_t.h"
 
@@ -12,6 +14,10 @@ void Model::Signals(double t, const double* x, std::vector<double>* values,
 
 void Model::Signals(double, const SensAD*, std::vector<SensAD>*, std::vector<SensAD>*) const {
   throw SimulationError("this model has no parametric sensitivities (no SensAD signal row)");
+}
+
+void Model::RestoreRunState(const ModelRunState&) {
+  throw std::invalid_argument("this model saves no run state (Model::SaveRunState)");
 }
 
 std::vector<shift_metrics_t::MetricT<SensAD>> Model::WindowMetricsAD(

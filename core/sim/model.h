@@ -18,6 +18,7 @@
 // Virtual functions cannot be templates, so the signal row has one overload per scalar (as
 // core/sim/clutch_actuator.h); each model writes it once as a template and forwards.
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,6 +47,12 @@ struct MetricWindow {
   // ("the shift window (powertrain.shift.time_limit_s = 2 s + 0.3 s)"), and the key to lower.
   std::string what;
   std::string key_to_lower;
+};
+
+// What a model keeps of a run outside the state vector (modes, stick/slip, the events so
+// far), saved at a snapshot of the run (core/sim/simulate.h, RunSnapshot): each model its own.
+struct ModelRunState {
+  virtual ~ModelRunState() = default;
 };
 
 class Model {
@@ -98,6 +105,17 @@ class Model {
   virtual std::vector<shift_metrics_t::MetricT<SensAD>> WindowMetricsAD(
       const std::vector<std::string>& columns, const std::vector<std::vector<SensAD>>& series,
       const std::vector<const double*>& params, double t_end) const;
+
+  // --- Saving a run part-way (core/sim/simulate.h, RunSnapshot) --------------------------
+  // True at the root return (t, dirs: the crossings, before their switch) where a run may be
+  // saved: the first instant at which the inputs a calibration problem varies can act (the
+  // powertrain: the shift command). Default: none.
+  virtual bool IsSnapshotRoot(double /*t*/, const int* /*dirs*/) const { return false; }
+  // The run state outside x, at such a root; nullptr: this model cannot be saved.
+  virtual std::shared_ptr<const ModelRunState> SaveRunState() const { return nullptr; }
+  // Puts a saved run state back, into a model of the same structure just set up by
+  // InitialState(); throws std::invalid_argument for a state of another model or structure.
+  virtual void RestoreRunState(const ModelRunState& /*state*/);
 
   // The metrics `gradient` reports when none are asked for (core/sim/gradient.h).
   virtual std::vector<std::string> DefaultGradientMetrics() const { return {}; }

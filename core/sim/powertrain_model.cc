@@ -3,6 +3,7 @@
 #include "core/shift/jerk_filter.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 #include <limits>
 #include <cstring>
@@ -832,6 +833,66 @@ std::vector<double> PowertrainModel::InitialState() {
   release_grad_.clear();
   start_grad_.assign(c_.shift.phases.size() + 1, {});
   return x;
+}
+
+// Before the shift command's switch: the sequencer is where Reset() left it (InitialState,
+// so a restored model's own is right, and it holds pointers into its own calibration); the
+// memo is an exact cache of (t, x) within one mode, dropped on restore.
+struct PowertrainModel::RunState : ModelRunState {
+  std::vector<bool> held;
+  std::vector<int> dir;
+  std::vector<std::shared_ptr<const ActuatorRunState>> units;
+  double lock_time = -1.0, release_time = -1.0;
+  int zero_slip0 = -1;
+  std::vector<ModelEvent> events;
+  std::vector<double> event_dtau, lock_grad, release_grad;
+  std::vector<std::vector<double>> start_grad;
+};
+
+bool PowertrainModel::IsSnapshotRoot(double /*t*/, const int* dirs) const {
+  return shift_active_ && !seq_.commanded() && dirs[root_shift_] > 0;  // timer root: t − t_cmd
+}
+
+std::shared_ptr<const ModelRunState> PowertrainModel::SaveRunState() const {
+  if (seq_.commanded()) return nullptr;  // only before the command (RunState)
+  auto s = std::make_shared<RunState>();
+  for (const Actuated& a : act_) {
+    s->held.push_back(a.held);
+    s->dir.push_back(a.dir);
+    s->units.push_back(a.unit->SaveRunState());
+    if (!s->units.back()) return nullptr;
+  }
+  s->lock_time = lock_time_;
+  s->release_time = release_time_;
+  s->zero_slip0 = zero_slip0_;
+  s->events = events_;
+  s->event_dtau = event_dtau_;
+  s->lock_grad = lock_grad_;
+  s->release_grad = release_grad_;
+  s->start_grad = start_grad_;
+  return s;
+}
+
+void PowertrainModel::RestoreRunState(const ModelRunState& state) {
+  const auto* s = dynamic_cast<const RunState*>(&state);
+  if (!s || s->held.size() != act_.size() || s->start_grad.size() != start_grad_.size())
+    throw std::invalid_argument("a saved powertrain run state of another structure");
+  if (seq_.commanded())
+    throw std::invalid_argument("a powertrain run state restores only before the shift command");
+  for (std::size_t k = 0; k < act_.size(); ++k) {
+    act_[k].held = s->held[k];
+    act_[k].dir = s->dir[k];
+    act_[k].unit->RestoreRunState(*s->units[k]);
+  }
+  lock_time_ = s->lock_time;
+  release_time_ = s->release_time;
+  zero_slip0_ = s->zero_slip0;
+  events_ = s->events;
+  event_dtau_ = s->event_dtau;
+  lock_grad_ = s->lock_grad;
+  release_grad_ = s->release_grad;
+  start_grad_ = s->start_grad;
+  memo_.valid = false;
 }
 
 std::vector<SensAD> PowertrainModel::InitialStateAD() const {

@@ -108,6 +108,11 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
       const std::vector<std::string>& columns, const std::vector<std::vector<SensAD>>& series,
       const std::vector<const double*>& params, double t_end) const override;
   std::vector<std::string> DefaultGradientMetrics() const override;
+  // A run may be saved at the shift command's root, before its switch (Model): nothing of the
+  // shift's phases (their durations, profiles, conditions) acts before it.
+  bool IsSnapshotRoot(double t, const int* dirs) const override;
+  std::shared_ptr<const ModelRunState> SaveRunState() const override;
+  void RestoreRunState(const ModelRunState& state) override;
   const GearboxKinematics& kinematics() const { return kin_; }
   ShiftTimeline timeline() const;
 
@@ -214,6 +219,7 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
   enum class PhaseEnd { kDuration, kOffgoingTorqueZero, kOncomingSlipBelow };
   std::vector<PhaseEnd> phase_end_;
   PhaseEnd CurrentPhaseEnd() const;
+  struct RunState;  // SaveRunState's: every member above that a run changes (the .cc)
 };
 
 }  // namespace wedgeshift

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <deque>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <new>
+#include <stdexcept>
 
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
@@ -15,10 +17,7 @@
 #include "core/sim/model_factory.h"
 
 namespace wedgeshift {
-namespace {
-
-// Bytes of one stored row: the doubles plus the vector and the heap block that hold them.
-double RowBytes(std::size_t columns) { return 8.0 * static_cast<double>(columns) + 40.0; }
+namespace simulate_detail {
 
 // The rows the shift metrics need (simulate.h): the last two samples before the command, then
 // every sample up to command + time_limit + after_lock.
@@ -78,6 +77,69 @@ class SignalExtremes {
  private:
   std::vector<double> lo_, hi_, last_;
 };
+
+}  // namespace simulate_detail
+
+using simulate_detail::ShiftWindow;
+using simulate_detail::SignalExtremes;
+
+struct RunSnapshot::Data {
+  IntegratorSnapshot integrator;
+  std::shared_ptr<const ModelRunState> model;
+  SignalExtremes extremes;
+  ShiftWindow shift_rows;
+  bool has_rows = false;
+  std::vector<std::vector<double>> rows;
+  double t_last = 0.0;
+  double wall_time_s = 0.0;
+  // What a run from it must share (RunSnapshot's checks).
+  std::vector<std::string> columns;
+  std::vector<double> x0;
+  double t_end = 0.0, sample_rate = 0.0;
+  SolverOptions solver;
+  MetricWindow window;
+};
+
+RunSnapshot::RunSnapshot(std::unique_ptr<Data> data) : data_(std::move(data)) {}
+RunSnapshot::~RunSnapshot() = default;
+double RunSnapshot::time_s() const { return data_->integrator.at.t; }
+double RunSnapshot::wall_time_s() const { return data_->wall_time_s; }
+bool RunSnapshot::has_rows() const { return data_->has_rows; }
+
+namespace {
+
+// Bytes of one stored row: the doubles plus the vector and the heap block that hold them.
+double RowBytes(std::size_t columns) { return 8.0 * static_cast<double>(columns) + 40.0; }
+
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+bool SameSolver(const SolverOptions& a, const SolverOptions& b) {
+  return a.rtol == b.rtol && a.atol == b.atol && a.max_step == b.max_step &&
+         a.initial_step == b.initial_step && a.max_steps == b.max_steps &&
+         a.max_order == b.max_order && a.restart_at_kinks == b.restart_at_kinks;
+}
+
+// What Simulate can check of a run from a snapshot (RunSnapshot): the rest is the caller's.
+void CheckFits(const RunSnapshot::Data& d, const Scenario& sc, const SimulateOptions& opt,
+               const std::vector<std::string>& columns, const std::vector<double>& x0,
+               const MetricWindow& w) {
+  const auto differs = [&](const std::string& what) {
+    throw std::invalid_argument("scenario '" + sc.name + "' does not fit the saved run: its " +
+                                what + " differs");
+  };
+  if (d.columns != columns) differs("signal columns (model structure)");
+  if (!SameBits(d.x0, x0)) differs("initial state x(0)");
+  if (d.t_end != sc.t_end) differs("t_end_s");
+  if (d.sample_rate != sc.sample_rate) differs("sample_rate_Hz");
+  if (!SameSolver(d.solver, sc.solver)) differs("solver section");
+  if (d.window.active != w.active || d.window.t_begin != w.t_begin || d.window.t_cap != w.t_cap)
+    differs("metric window (shift command, time_limit_s)");
+  if ((opt.keep_rows || opt.sink) && !d.has_rows)
+    throw std::invalid_argument("a run from a snapshot without rows cannot keep or stream rows");
+}
 
 // The model's OdeSystem, with a tap on its switches (issue 20 §4): at every root where the
 // model records an event (a lock, a break-away, a phase start, ...; a root that switches
@@ -164,14 +226,46 @@ SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt
   const std::vector<std::string>& columns = r.trajectory.columns;
   CheckMemory(sc, opt, columns.size(), span);
   std::vector<double> x = model.InitialState();
-  SignalExtremes extremes;
-  ShiftWindow shift_rows(span.t_begin, span.t_cap);
-  if (opt.keep_rows) r.trajectory.rows.reserve(static_cast<std::size_t>(
-      std::min(sc.t_end * sc.sample_rate + 2.0, 1e6)));
-  double t_last = 0.0;
+  // A run from a snapshot: the model and the accumulators as they were at its root.
+  const RunSnapshot::Data* from = opt.resume ? &opt.resume->data() : nullptr;
+  if (from) {
+    CheckFits(*from, sc, opt, columns, x, span);
+    model.RestoreRunState(*from->model);
+  }
+  SignalExtremes extremes = from ? from->extremes : SignalExtremes{};
+  ShiftWindow shift_rows = from ? from->shift_rows : ShiftWindow(span.t_begin, span.t_cap);
+  if (opt.keep_rows) {
+    if (from) r.trajectory.rows = from->rows;
+    r.trajectory.rows.reserve(static_cast<std::size_t>(
+        std::min(sc.t_end * sc.sample_rate + 2.0, 1e6)));
+  }
+  double t_last = from ? from->t_last : 0.0;
   const auto start = std::chrono::steady_clock::now();
+  IntegrateCheckpoint checkpoint;
+  checkpoint.resume = from ? &from->integrator : nullptr;
+  if (opt.save_snapshot) {
+    *opt.save_snapshot = nullptr;
+    const std::vector<double> x0 = x;
+    checkpoint.save_here = [&model](double t, const int* dirs) {
+      return model.IsSnapshotRoot(t, dirs);
+    };
+    checkpoint.saved = [&, x0](IntegratorSnapshot&& at) {
+      std::shared_ptr<const ModelRunState> state = model.SaveRunState();
+      if (!state) return;  // this model cannot be saved: no snapshot
+      auto d = std::make_unique<RunSnapshot::Data>(RunSnapshot::Data{
+          std::move(at), std::move(state), extremes, shift_rows, opt.keep_rows,
+          opt.keep_rows ? r.trajectory.rows : std::vector<std::vector<double>>{}, t_last,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+          columns, x0, sc.t_end, sc.sample_rate, sc.solver, span});
+      *opt.save_snapshot = std::make_shared<const RunSnapshot>(std::move(d));
+    };
+  }
   try {
-    if (opt.sink) opt.sink->Begin(columns);
+    if (opt.sink) {
+      opt.sink->Begin(columns);
+      if (from)
+        for (const std::vector<double>& row : from->rows) opt.sink->Row(row);
+    }
     EventRowTap ode(model, [&](double t, const std::vector<double>& row, bool before_switch) {
       extremes.Add(row, /*is_final=*/false);
       // The state before the switch that opens the window (the shift command) is the state
@@ -188,7 +282,7 @@ SimulateOutcome Run(Model& model, const Scenario& sc, const SimulateOptions& opt
                 // Exactly sized (Signals() reserves room for any model): 4× less memory.
                 if (opt.keep_rows) r.trajectory.rows.emplace_back(row.begin(), row.end());
               },
-              &r.stats);
+              &r.stats, checkpoint);
   } catch (const std::bad_alloc&) {
     out.error = "out of memory at t = " + FormatRounded(t_last) + " s (" +
                 std::to_string(r.trajectory.rows.size()) +

@@ -11,6 +11,7 @@
 // before the command to command + time_limit_s + ShiftMetricInputs::after_lock (or the end of
 // the run, if earlier), which is all a shift that completes within its limit can use.
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,33 @@ class RowSink {
   virtual void Row(const std::vector<double>& row) = 0;
 };
 
+// A run saved part-way: everything a run carries at the model's snapshot root
+// (Model::IsSnapshotRoot; the powertrain: the shift command), just before its switch — the
+// CVODE state and quadratures, the counters, where the sample loop stands, the model's modes
+// and events (Model::SaveRunState), the metric accumulators (extremes, the shift window's
+// rows) and, if the saving run kept them, the rows so far. Read only once saved: any number
+// of runs, on any threads, may go on from one snapshot at once.
+//
+// A run from a snapshot is bit-identical to the full run of its scenario (rows, events,
+// metrics; tests/core/sim/run_snapshot_test.cc) when that scenario differs from the saved one
+// only in what acts from the snapshot's switch on (for the powertrain: the shift's phases).
+// That is the caller's rule to keep (optim/shift_problem.cc); Simulate checks what it can —
+// the same model structure, columns, x(0), stops, sample grid, t_end, solver options and
+// metric window — and throws std::invalid_argument where the scenario does not fit.
+class RunSnapshot {
+ public:
+  struct Data;  // core/sim/simulate.cc
+  explicit RunSnapshot(std::unique_ptr<Data> data);
+  ~RunSnapshot();
+  double time_s() const;              // the saved root's time
+  double wall_time_s() const;         // what the saving run had spent to get there
+  bool has_rows() const;              // the rows before time_s() are in it
+  const Data& data() const { return *data_; }
+
+ private:
+  std::unique_ptr<Data> data_;
+};
+
 struct SimulateOptions {
   // Store every row in result.trajectory.rows. Off: the trajectory comes back with its
   // columns and no rows; the metrics are the same.
@@ -47,6 +75,14 @@ struct SimulateOptions {
   // front as rows × (8 bytes × columns + 40 bytes per row). A scenario that needs more is
   // refused with an InputError naming t_end_s and sample_rate_Hz (and time_limit_s).
   std::size_t max_stored_bytes = std::size_t(2) << 30;  // 2 GiB
+  // Not null: save the run at the model's snapshot root into *save_snapshot (RunSnapshot).
+  // It stays null where there is nothing to save: no such root before t_end, a model or
+  // actuator that saves no run state, or solver.restart_at_kinks = false (a switch there
+  // would not restart CVODE, so its history would cross the snapshot).
+  std::shared_ptr<const RunSnapshot>* save_snapshot = nullptr;
+  // Not null: go on from this snapshot instead of simulating from t = 0 (RunSnapshot for the
+  // scenarios that fit). With keep_rows or a sink the snapshot must have its rows.
+  const RunSnapshot* resume = nullptr;
 };
 
 // Throws InputError for an inconsistent scenario (before any integration), e.g. a shift

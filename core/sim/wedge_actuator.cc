@@ -50,6 +50,19 @@ void WedgeActuator::InitialState(double* x) {
   held_ = false;
 }
 
+std::shared_ptr<const ActuatorRunState> WedgeActuator::SaveRunState() const {
+  return std::make_shared<ActuatorRunStateOf<RunState>>(
+      RunState{unit_.mode, unit_.switch_loss, W_cmd_, held_});
+}
+
+void WedgeActuator::RestoreRunState(const ActuatorRunState& state) {
+  const RunState& s = ActuatorRunStateOf<RunState>::From(state, slot_.clutch);
+  unit_.mode = s.mode;
+  unit_.switch_loss = s.switch_loss;
+  W_cmd_ = s.W_cmd;
+  held_ = s.held;
+}
+
 void WedgeActuator::InitialStateAD(SensAD* x) const {
   x[unit_.state] = Par<SensAD>(slot_.theta_wb0);
   x[unit_.state + 1] = Par<SensAD>(slot_.theta_wb_dot0);

@@ -39,6 +39,8 @@ class WedgeActuator final : public ClutchActuator {
   void AppendFinalStateMetrics(int work,
                                std::vector<std::pair<std::string, int>>* m) const override;
   int commanded_slope() const override { return W_cmd_; }
+  std::shared_ptr<const ActuatorRunState> SaveRunState() const override;
+  void RestoreRunState(const ActuatorRunState& state) override;
 
   WEDGESHIFT_CLUTCH_ACTUATOR_OVERRIDES
 
@@ -63,6 +65,13 @@ class WedgeActuator final : public ClutchActuator {
   }
   template <typename T>
   bool OnShiftCommandT(const ActuatorCommandContext<T>& c, T* x, double slip);
+  // What SaveRunState keeps: every field below that a run changes.
+  struct RunState {
+    DualWedgeMode mode;
+    double switch_loss = 0.0;
+    int W_cmd = 1;
+    bool held = false;
+  };
   const WedgeActuatorSlot& slot_;
   WedgeUnit unit_;
   int xi_ = 0;      // state index of the tracking integral
