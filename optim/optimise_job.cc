@@ -165,6 +165,12 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
                        ": solver auto runs its sample, local and restart stages and skips its "
                        "exact-gradient (ipopt) stage\n");
   }
+  if (observer.message)
+    observer.message(pf.name + (problem.launch_shared()
+                                    ? ": launch shared: every evaluation goes on from the shift "
+                                      "command at t = " + FormatRounded(problem.launch_time_s()) + " s\n"
+                                    : ": launch not shared: " + problem.launch_not_shared_reason() +
+                                          "; full runs\n"));
   // Lock and stage the folder before any simulation: a second writer is refused at once, and a
   // reader sees the previous complete folder until the new one replaces it as a whole.
   AtomicDir outdir(dir, OptimiseFolderFiles(problem));
@@ -260,6 +266,13 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   s["fd_gradients"] = r.fd_gradients;
   s["fd_fallbacks"] = r.fd_fallbacks;
   if (!r.fallback_reason.empty()) s["fallback_reason"] = r.fallback_reason;
+  // The launch shared (optim/launch_snapshot.h): the plain evaluations went on from the shift
+  // command's snapshot (bit-identical to full runs), or why not.
+  s["launch_shared"] = problem.launch_shared();
+  if (problem.launch_shared())
+    s["launch_time_s"] = problem.launch_time_s();
+  else
+    s["launch_not_shared_reason"] = problem.launch_not_shared_reason();
   s["iterations"] = r.iterations;
   s["wall_time_s"] = r.wall_time_s;
   s["cpu_time_s"] = r.cpu_time_s;

@@ -24,6 +24,7 @@
 #include "core/common/parallel_for.h"
 #include "core/sim/gradient.h"
 #include "core/sim/model_factory.h"
+#include "optim/launch_snapshot.h"
 #include "optim/nlopt_solver.h"
 #include "optim/solver.h"
 
@@ -259,6 +260,40 @@ void ShiftProblem::Init(std::size_t jobs) {
   slot_busy_.assign(slots_.size(), false);
 }
 
+void ShiftProblem::ShareLaunch() const {
+  std::call_once(launch_once_, [this] { ShareLaunchOnce(); });
+}
+
+void ShiftProblem::ShareLaunchOnce() const {
+  launch_not_shared_ = LaunchNotSharedReason(variable_names());
+  if (!launch_not_shared_.empty()) return;
+  // One run of each point's base scenario, saved at its shift command: the free variables
+  // do not act before it, so their values there do not matter.
+  for (std::size_t k = 0; k < points_.size() && launch_not_shared_.empty(); ++k) {
+    const std::string at = points_.size() > 1 ? " at " + point_names_[k] : "";
+    std::shared_ptr<const RunSnapshot> snap;
+    SimulateOptions so;
+    so.keep_rows = false;
+    so.save_snapshot = &snap;
+    try {
+      Simulate(points_[k], so);
+    } catch (const std::exception& e) {
+      launch_not_shared_ = "the launch run" + at + " failed: " + e.what();
+    }
+    if (launch_not_shared_.empty() && !snap)
+      launch_not_shared_ = "the run" + at + " has no point to share it at (no shift command "
+                           "before t_end_s, a model or actuator that saves no run state, or "
+                           "solver.restart_at_kinks = false)";
+    launch_.push_back(std::move(snap));
+  }
+  if (!launch_not_shared_.empty()) launch_.clear();
+}
+
+double ShiftProblem::launch_time_s() const {
+  ShareLaunch();
+  return launch_.empty() ? 0.0 : launch_[0]->time_s();
+}
+
 ShiftProblem::~ShiftProblem() = default;
 
 std::vector<std::string> ShiftProblem::variable_names() const {
@@ -336,6 +371,8 @@ PointValue ShiftProblem::EvaluateIn(Slot* slot, const std::vector<double>& x) co
       // depend on it, core/sim/simulate.h).
       SimulateOptions so;
       so.keep_rows = false;
+      // From the shared launch (optim/launch_snapshot.h): bit-identical to the full run.
+      if (!launch_.empty()) so.resume = launch_[k].get();
       out = Simulate(sc, so);
     } catch (const InputError& e) {
       pv.reason = std::string("rejected") + at + ": " + e.what();
@@ -463,6 +500,7 @@ std::vector<PointValue> ShiftProblem::EvaluateMany(const std::vector<std::vector
       }
     }
   }
+  if (!todo.empty()) ShareLaunch();  // before the slots' threads read it
   ForEachOnSlots(todo.size(), [&](Slot* slot, std::size_t w) {
     out[todo[w]] = EvaluateIn(slot, xs[todo[w]]);
   });

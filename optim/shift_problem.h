@@ -117,6 +117,20 @@ class ShiftProblem : public NlpProblem {
   // The base scenario's kind ("bench", "powertrain", "driveline").
   const std::string& scenario_kind() const { return points_[0].kind; }
   std::size_t cache_hits() const { return cache_hits_; }
+  // The launch shared (optim/launch_snapshot.h): every operating point's launch simulated once,
+  // and every plain evaluation going on from the shift command (the sensitivity runs of the
+  // exact gradients stay full runs). launch_time_s: the first point's command time.
+  // Decided (and the launches run) once, by the first evaluation or the first of these calls;
+  // safe from any number of threads.
+  bool launch_shared() const {
+    ShareLaunch();
+    return launch_not_shared_.empty();
+  }
+  double launch_time_s() const;
+  const std::string& launch_not_shared_reason() const {
+    ShareLaunch();
+    return launch_not_shared_;
+  }
 
  private:
   struct Slot;
@@ -126,6 +140,8 @@ class ShiftProblem : public NlpProblem {
     std::string name;
   };
   void Init(std::size_t jobs);
+  void ShareLaunch() const;  // fills launch_ (or launch_not_shared_), once
+  void ShareLaunchOnce() const;
   PointValue EvaluateIn(Slot* slot, const std::vector<double>& x) const;
   PointGradient GradientIn(Slot* slot, const std::vector<double>& x);
 
@@ -153,6 +169,11 @@ class ShiftProblem : public NlpProblem {
   std::unique_ptr<EvaluationCache> cache_file_;
   std::string cache_error_;
   std::size_t cache_hits_ = 0;
+  // Per operating point, the run saved at its shift command (read only: every slot's thread
+  // goes on from it at once); empty when the launch is not shared, and why.
+  mutable std::once_flag launch_once_;
+  mutable std::vector<std::shared_ptr<const RunSnapshot>> launch_;
+  mutable std::string launch_not_shared_;
   std::vector<std::string> gradient_metrics_;  // objective and constraint metrics, once each
   std::atomic<bool> gradients_off_{false};
   mutable std::mutex gradients_mutex_;
