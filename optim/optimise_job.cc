@@ -165,12 +165,11 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
                        ": solver auto runs its sample, local and restart stages and skips its "
                        "exact-gradient (ipopt) stage\n");
   }
-  if (observer.message)
-    observer.message(pf.name + (problem.launch_shared()
-                                    ? ": launch shared: every evaluation goes on from the shift "
-                                      "command at t = " + FormatRounded(problem.launch_time_s()) + " s\n"
-                                    : ": launch not shared: " + problem.launch_not_shared_reason() +
-                                          "; full runs\n"));
+  // The launch shared: said here; where it is not (the usual case outside the launch
+  // problems), summary.json's launch_not_shared_reason says why.
+  if (observer.message && problem.launch_shared())
+    observer.message(pf.name + ": launch shared: every evaluation goes on from the shift command "
+                     "at t = " + FormatRounded(problem.launch_time_s()) + " s\n");
   // Lock and stage the folder before any simulation: a second writer is refused at once, and a
   // reader sees the previous complete folder until the new one replaces it as a whole.
   AtomicDir outdir(dir, OptimiseFolderFiles(problem));
