@@ -268,8 +268,10 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   // The launch shared (optim/launch_snapshot.h): the plain evaluations went on from the shift
   // command's snapshot (bit-identical to full runs), or why not.
   s["launch_shared"] = problem.launch_shared();
-  if (problem.launch_shared())
+  if (problem.launch_shared()) {
     s["launch_time_s"] = problem.launch_time_s();
+    s["launch_shared_by_sensitivity_runs"] = problem.launch_shared_by_gradients();
+  }
   else
     s["launch_not_shared_reason"] = problem.launch_not_shared_reason();
   s["iterations"] = r.iterations;

@@ -289,6 +289,29 @@ void ShiftProblem::ShareLaunchOnce() const {
   if (!launch_not_shared_.empty()) launch_.clear();
 }
 
+void ShiftProblem::ShareLaunchWithGradients(const GradientRequest& req) {
+  std::call_once(gradient_launch_once_, [&] {
+    if (!launch_shared()) return;
+    // One sensitivity run of each point's base, saved at its shift command: before it the
+    // sensitivities to the (shift-phase) variables are zero whatever their values.
+    std::vector<std::shared_ptr<const GradientSnapshot>> snaps;
+    for (const Scenario& base : points_) {
+      std::shared_ptr<const GradientSnapshot> snap;
+      GradientRequest save = req;
+      save.save_snapshot = &snap;
+      try {
+        ComputeGradient(base, save);
+      } catch (const std::exception&) {
+        return;  // full sensitivity runs (the point's own run reports any error)
+      }
+      if (!snap) return;
+      snaps.push_back(std::move(snap));
+    }
+    gradient_launch_ = std::move(snaps);
+    gradient_launch_ready_ = true;
+  });
+}
+
 double ShiftProblem::launch_time_s() const {
   ShareLaunch();
   return launch_.empty() ? 0.0 : launch_[0]->time_s();
@@ -560,6 +583,7 @@ PointGradient ShiftProblem::GradientIn(Slot* slot, const std::vector<double>& x)
   GradientRequest req;
   for (const FreeVariable& v : pf_.variables) req.wrt.push_back(v.parameter);
   req.metrics = gradient_metrics_;
+  ShareLaunchWithGradients(req);
   double f = 0.0;
   for (std::size_t k = 0; k < slot->scenarios.size(); ++k) {
     Scenario& sc = slot->scenarios[k];
@@ -573,7 +597,10 @@ PointGradient ShiftProblem::GradientIn(Slot* slot, const std::vector<double>& x)
       return not_exact(pv.reason);  // the plain evaluation says so again, with the same reason
     }
     try {
-      gr = ComputeGradient(sc, req);
+      // From the shared launch when there is one: bit-identical to the full sensitivity run.
+      GradientRequest from = req;
+      if (gradient_launch_ready_) from.resume = gradient_launch_[k].get();
+      gr = ComputeGradient(sc, from);
     } catch (const InputError& e) {
       // The request itself (a metric, parameter or scenario kind the gradient code does not
       // take): no point will do better, so exact gradients end here for this problem.

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "core/common/parameter_path.h"
+#include "core/sim/gradient.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulate.h"
 #include "optim/evaluation_cache.h"
@@ -127,6 +128,9 @@ class ShiftProblem : public NlpProblem {
     return launch_not_shared_.empty();
   }
   double launch_time_s() const;
+  // The sensitivity runs share it too (their own snapshot per point, saved by one sensitivity
+  // run of the base at the first gradient request; false before that or where it failed).
+  bool launch_shared_by_gradients() const { return gradient_launch_ready_.load(); }
   const std::string& launch_not_shared_reason() const {
     ShareLaunch();
     return launch_not_shared_;
@@ -171,6 +175,11 @@ class ShiftProblem : public NlpProblem {
   std::size_t cache_hits_ = 0;
   // Per operating point, the run saved at its shift command (read only: every slot's thread
   // goes on from it at once); empty when the launch is not shared, and why.
+  // The same for the sensitivity runs (GradientIn), with the request they all make.
+  void ShareLaunchWithGradients(const GradientRequest& req);
+  std::once_flag gradient_launch_once_;
+  std::vector<std::shared_ptr<const GradientSnapshot>> gradient_launch_;
+  std::atomic<bool> gradient_launch_ready_{false};
   mutable std::once_flag launch_once_;
   mutable std::vector<std::shared_ptr<const RunSnapshot>> launch_;
   mutable std::string launch_not_shared_;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -188,9 +190,47 @@ std::vector<shift_metrics_t::MetricT<SensAD>> WindowMetricGradients(
   return model.WindowMetricsAD(sub_cols, series, addr, t_end);
 }
 
+}  // namespace
+
+struct GradientSnapshot::Data {
+  SensitivitySnapshot integ;
+  std::shared_ptr<const ModelRunState> model;
+  // RunSensitivities' accumulators at the root.
+  RowStore rows;
+  std::vector<double> times;
+  std::vector<char> event_row;
+  std::vector<double> peak_value;
+  std::vector<std::size_t> window, before;
+  std::vector<EventRecord> events;
+  std::size_t seen_events = 0, events_before_switch = 0;
+  // What a run from it must share.
+  std::vector<std::string> cols, wrt;
+  std::vector<int> slot;
+  std::vector<double> x0;
+  double t_end = 0.0, sample_rate = 0.0;
+  SolverOptions solver;
+  bool window_active = false;
+  double t_begin = 0.0, t_cap = 0.0;
+};
+
+GradientSnapshot::GradientSnapshot(std::unique_ptr<Data> data) : data_(std::move(data)) {}
+GradientSnapshot::~GradientSnapshot() = default;
+double GradientSnapshot::time_s() const { return data_->integ.at.t; }
+
+namespace {
+
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
 void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& sc,
                       GradientResult* out, const std::vector<Spec>& specs, bool keep_rows,
-                      double max_stored_bytes) {
+                      double max_stored_bytes,
+                      std::shared_ptr<const GradientSnapshot>* save_snapshot,
+                      const GradientSnapshot* resume_from) {
+  if ((save_snapshot || resume_from) && keep_rows)
+    throw std::invalid_argument("gradient: a snapshot run keeps no signal gradients");
   const std::vector<ParameterRef>& refs = out->parameters;
   const int np = static_cast<int>(refs.size());
   std::vector<const double*> addr;
@@ -392,6 +432,61 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
       window.push_back(r);
     }
   };
+  // A run from a snapshot: the model and every accumulator as they were at its root.
+  std::vector<std::string> wrt;
+  for (const ParameterRef& r : refs) wrt.push_back(r.path);
+  const GradientSnapshot::Data* from = resume_from ? &resume_from->data() : nullptr;
+  if (from) {
+    const auto differs = [&](const std::string& what) {
+      throw std::invalid_argument("gradient: scenario '" + sc.name +
+                                  "' does not fit the saved run: its " + what + " differs");
+    };
+    if (from->cols != cols) differs("signal columns (model structure)");
+    if (from->wrt != wrt) differs("parameters");
+    if (from->slot != slot) differs("metrics (the kept gradient columns)");
+    if (!SameBits(from->x0, x)) differs("initial state x(0)");
+    if (from->t_end != sc.t_end || from->sample_rate != sc.sample_rate)
+      differs("t_end_s or sample_rate_Hz");
+    const SolverOptions& a = from->solver;
+    const SolverOptions& b = sc.solver;
+    if (!(a.rtol == b.rtol && a.atol == b.atol && a.max_step == b.max_step &&
+          a.initial_step == b.initial_step && a.max_steps == b.max_steps &&
+          a.max_order == b.max_order && a.restart_at_kinks == b.restart_at_kinks &&
+          a.sensitivity_error_control == b.sensitivity_error_control))
+      differs("solver section");
+    if (from->window_active != span.active || from->t_begin != span.t_begin ||
+        from->t_cap != span.t_cap)
+      differs("metric window");
+    model.RestoreRunState(*from->model);
+    rows = from->rows;
+    rows.Reserve(static_cast<std::size_t>(sc.t_end * sc.sample_rate) + 64);
+    times = from->times;
+    event_row = from->event_row;
+    peak_value = from->peak_value;
+    window = from->window;
+    before = from->before;
+    events = from->events;
+    seen_events = from->seen_events;
+    events_before_switch = from->events_before_switch;
+  }
+  SensitivityCheckpoint checkpoint;
+  checkpoint.resume = from ? &from->integ : nullptr;
+  if (save_snapshot) {
+    *save_snapshot = nullptr;
+    const std::vector<double> x0 = x;
+    checkpoint.save_here = [&model](double t, const int* dirs) {
+      return model.IsSnapshotRoot(t, dirs);
+    };
+    checkpoint.saved = [&, x0](SensitivitySnapshot&& at) {
+      std::shared_ptr<const ModelRunState> state = model.SaveRunState();
+      if (!state) return;
+      auto d = std::make_unique<GradientSnapshot::Data>(GradientSnapshot::Data{
+          std::move(at), std::move(state), rows, times, event_row, peak_value, window, before,
+          events, seen_events, events_before_switch, cols, wrt, slot, x0, sc.t_end,
+          sc.sample_rate, sc.solver, span.active, span.t_begin, span.t_cap});
+      *save_snapshot = std::make_shared<const GradientSnapshot>(std::move(d));
+    };
+  }
   out->stats = IntegrateSensitivities(
       system, addr, scale, 0.0, sc.t_end, x, S, sc.solver, 1.0 / sc.sample_rate,
       [&](double t, const double* xs, const std::function<const double*()>& Ss) {
@@ -415,7 +510,8 @@ void RunSensitivities(Model& model, SensitivitySystem& system, const Scenario& s
         const std::size_t r = add_event_row(t, pending_v.data(), pending_g.data());
         if (!(span.active && t <= span.t_begin)) window_row(t, r);
         window_row(t, add_event_row(t, post_v.data(), post_g.data()));
-      });
+      },
+      checkpoint);
   for (int k = 0; k < np; ++k)
     if (!read[k]) out->unread.push_back(refs[k].path);
   out->wall_time_s =
@@ -603,7 +699,8 @@ GradientResult ComputeGradient(const Scenario& scenario, const GradientRequest& 
   for (const std::string& m : names)
     specs.push_back(Parse(m, model->SignalNames(), model->FinalStateMetrics()));
   RunSensitivities(*model, *model->sensitivity_system(), *sc, &out, specs,
-                   request.keep_signal_gradients, request.max_stored_bytes);
+                   request.keep_signal_gradients, request.max_stored_bytes,
+                   request.save_snapshot, request.resume);
   // The refs point into *sc, which dies here: keep path, units and ranges only.
   for (ParameterRef& r : out.parameters) {
     r.value = nullptr;

@@ -21,6 +21,7 @@
 //   actuator.electrical_energy_J, clutch.friction_work_J).
 // Gradients are per key unit of each parameter (d metric / d alpha_deg, per degree), the units
 // `--set` uses.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,25 @@
 #include "core/sim/sim_result.h"
 
 namespace wedgeshift {
+
+// A sensitivity run saved at the model's snapshot root (core/sim/simulate.h, RunSnapshot:
+// the powertrain's shift command), read only once saved. A gradient run from it is
+// bit-identical to the full one when its scenario differs only in what acts from that root
+// on and it asks for the same parameters and metrics (the caller's rule: the sensitivities
+// are then zero before the root); what ComputeGradient can see (the model's columns, x(0),
+// the parameters' paths, the kept gradient columns, the grid, solver and window) it checks,
+// throwing std::invalid_argument.
+class GradientSnapshot {
+ public:
+  struct Data;  // core/sim/gradient.cc
+  explicit GradientSnapshot(std::unique_ptr<Data> data);
+  ~GradientSnapshot();
+  double time_s() const;
+  const Data& data() const { return *data_; }
+
+ private:
+  std::unique_ptr<Data> data_;
+};
 
 struct GradientRequest {
   std::vector<std::string> wrt;      // dotted parameter paths (as `--set`), ≥ 1
@@ -41,6 +61,11 @@ struct GradientRequest {
   // with an InputError naming t_end_s and sample_rate_Hz (issue 21 §3). `gradient
   // --max-memory-GB` sets it.
   double max_stored_bytes = 2.0 * (1 << 30);  // 2 GiB
+  // Not null: save the run at the model's snapshot root into *save_snapshot (it stays null
+  // where there is none, as SimulateOptions::save_snapshot). Not with keep_signal_gradients.
+  std::shared_ptr<const GradientSnapshot>* save_snapshot = nullptr;
+  // Not null: go on from this snapshot (GradientSnapshot for what fits).
+  const GradientSnapshot* resume = nullptr;
 };
 
 struct MetricGradient {

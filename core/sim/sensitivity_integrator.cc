@@ -214,7 +214,10 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
                                         std::vector<double>& S, const SolverOptions& options,
                                         double sample_dt, const SensitivityObserver& observer,
                                         const EventObserver& on_event, std::vector<char>* read,
-                                        const EventRowObserver& event_rows) {
+                                        const EventRowObserver& event_rows,
+                                        const SensitivityCheckpoint& checkpoint) {
+  const SensitivitySnapshot* resume = checkpoint.resume;
+  if (resume) x = resume->x;
   const int n = system.size();
   const int nq = system.num_quadratures();
   const int m = n - nq;
@@ -251,6 +254,15 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
                            [](const SensAD& b) { return b.value(); });
   std::vector<double> stops(bps.size());
   for (std::size_t i = 0; i < bps.size(); ++i) stops[i] = bps[i].value();
+  if (resume) {
+    if (stops != resume->stops || resume->S.size() != S.size() ||
+        (read && resume->read.size() != read->size()))
+      throw SimulationError("a saved sensitivity run does not fit this one (its stops, states "
+                            "or parameters differ)");
+    S = resume->S;
+    if (read)
+      for (std::size_t k = 0; k < read->size(); ++k) (*read)[k] = (*read)[k] || resume->read[k];
+  }
 
   Data d;
   d.read = read;
@@ -294,7 +306,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   s.mem = CVodeCreate(CV_BDF, s.ctx);
   if (!s.mem) throw SimulationError("CVodeCreate failed");
   CVodeSetErrHandlerFn(s.mem, cvode_support::Handler, static_cast<cvode_support::Errors*>(&d));
-  Check(CVodeInit(s.mem, Rhs, t0, s.y), "CVodeInit", d);
+  Check(CVodeInit(s.mem, Rhs, resume ? resume->at.t : t0, s.y), "CVodeInit", d);
   Check(CVodeWFtolerances(s.mem, ErrorWeights), "CVodeWFtolerances", d);
   Check(CVodeSetUserData(s.mem, &d), "CVodeSetUserData", d);
   s.A = NewCompiledDenseMatrix(m, m, s.ctx);  // CVLS's copy and I − γJ, compiled
@@ -313,7 +325,11 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   const int nroots = system.num_roots();
   if (nroots > 0) Check(CVodeRootInit(s.mem, nroots, Root), "CVodeRootInit", d);
 
-  SensitivityStats base;
+  SensitivityStats base = resume ? resume->stats : SensitivityStats{};
+  if (resume) {
+    base.sens_rhs_evals = 0;  // current() takes them from d.evals
+    d.evals = resume->evals;
+  }
   auto current = [&]() {
     SensitivityStats c = base;
     Accumulate(s.mem, &c);
@@ -465,7 +481,20 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
   driver.emit = [&](double te) {
     if (observer) observer(te, y, [&]() -> const double* { return S.data(); });
   };
-  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, stops, nroots, d, driver);
+  // Saving (SensitivityCheckpoint): only where every switch restarts CVODES (may_continue
+  // false), so that nothing of its history crosses the saved one.
+  bool save_pending = !resume && checkpoint.save_here && !may_continue;
+  if (save_pending)
+    driver.at_root = [&](const StopLoopPosition& at) {
+      if (!save_pending || !checkpoint.save_here(at.t, at.dirs.data())) return;
+      save_pending = false;
+      SensitivitySnapshot snap{at, d.full, S, current(), d.evals,
+                               read ? *read : std::vector<char>{}, stops};
+      snap.stats.sens_rhs_evals = 0;
+      checkpoint.saved(std::move(snap));
+    };
+  cvode_support::RunStopLoop(s.mem, s.y, t0, sample_dt, eps_t, stops, nroots, d, driver,
+                             resume ? &resume->at : nullptr);
   SensitivityStats out = current();
   std::copy(d.full.begin(), d.full.end(), x.begin());
   return out;

@@ -64,6 +64,26 @@ struct SensitivityStats {
 // every event. read (optional, params.size() entries): set to 1 for each parameter the model
 // read through Par in any evaluation (one never read has a silent zero derivative).
 // Throws SimulationError on failure.
+// A sensitivity run saved at a root return before its switch, and resumed from there, as
+// IntegrateCheckpoint (core/sim/cvode_integrator.h) for the plain run: the state, its
+// sensitivities S, the counters, which parameters were read so far, where the loop stands and
+// its stops. Bit-identical for the same reason (the saved switch restarts CVODES).
+struct SensitivitySnapshot {
+  StopLoopPosition at;
+  std::vector<double> x, S;
+  SensitivityStats stats;
+  long evals = 0;
+  std::vector<char> read;
+  std::vector<double> stops;
+};
+struct SensitivityCheckpoint {
+  std::function<bool(double t, const int* dirs)> save_here;  // as IntegrateCheckpoint's
+  std::function<void(SensitivitySnapshot&& snapshot)> saved;
+  // Not null: go on from it (the same system structure, parameters, t0, t_end, sample_dt,
+  // options and stops as the run that saved it); x and S come back at t_end.
+  const SensitivitySnapshot* resume = nullptr;
+};
+
 SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
                                         const std::vector<const double*>& params,
                                         const std::vector<double>& param_scale, double t0,
@@ -72,6 +92,7 @@ SensitivityStats IntegrateSensitivities(SensitivitySystem& system,
                                         double sample_dt, const SensitivityObserver& observer,
                                         const EventObserver& on_event,
                                         std::vector<char>* read = nullptr,
-                                        const EventRowObserver& event_rows = {});
+                                        const EventRowObserver& event_rows = {},
+                                        const SensitivityCheckpoint& checkpoint = {});
 
 }  // namespace wedgeshift

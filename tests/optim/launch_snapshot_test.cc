@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/parameter_path.h"
+#include "core/sim/gradient.h"
 #include "core/sim/simulate.h"
 #include "io/overrides.h"
 #include "io/scenario_file.h"
@@ -147,6 +148,71 @@ TEST(LaunchSnapshot, NoSnapshotWhereSwitchesNeedNotRestart) {
   save.save_snapshot = &snap;
   ASSERT_TRUE(Simulate(Load("g_dyno_1_2_15pct.yaml", {"solver.restart_at_kinks=false"}), save).ok());
   EXPECT_FALSE(snap);
+}
+
+// The sensitivity run (GradientSnapshot): every metric's value and gradient, the events and
+// the counters bitwise, from the base's snapshot, for calibrations that differ after it.
+void ExpectIdentical(const GradientResult& a, const GradientResult& b) {
+  ASSERT_EQ(a.metrics.size(), b.metrics.size());
+  for (std::size_t m = 0; m < a.metrics.size(); ++m) {
+    const MetricGradient& ma = a.metrics[m];
+    const MetricGradient& mb = b.metrics[m];
+    SCOPED_TRACE(ma.name);
+    EXPECT_EQ(ma.name, mb.name);
+    EXPECT_TRUE(SameBits(ma.value, mb.value)) << ma.value << " vs " << mb.value;
+    EXPECT_EQ(ma.differentiable, mb.differentiable);
+    EXPECT_EQ(ma.note, mb.note);
+    ASSERT_EQ(ma.gradient.size(), mb.gradient.size());
+    for (std::size_t k = 0; k < ma.gradient.size(); ++k)
+      EXPECT_TRUE(SameBits(ma.gradient[k], mb.gradient[k]))
+          << k << ": " << ma.gradient[k] << " vs " << mb.gradient[k];
+  }
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (std::size_t e = 0; e < a.events.size(); ++e) {
+    EXPECT_TRUE(SameBits(a.events[e].time_s, b.events[e].time_s)) << e;
+    EXPECT_EQ(a.events[e].what, b.events[e].what) << e;
+  }
+  EXPECT_EQ(a.unread, b.unread);
+  EXPECT_EQ(a.stats.solver.steps, b.stats.solver.steps);
+  EXPECT_EQ(a.stats.solver.rhs_evals, b.stats.solver.rhs_evals);
+  EXPECT_EQ(a.stats.solver.restarts, b.stats.solver.restarts);
+  EXPECT_EQ(a.stats.sens_rhs_evals, b.stats.sens_rhs_evals);
+  EXPECT_EQ(a.stats.jumps, b.stats.jumps);
+}
+
+TEST(LaunchSnapshot, DynoSensitivityRunResumedIsTheFullRun) {
+  GradientRequest req;
+  req.wrt = {"powertrain.shift.phases.torque.duration_s",
+             "powertrain.shift.phases.torque.oncoming_force.F_n_N[1]",
+             "powertrain.shift.phases.inertia.oncoming_force.F_n_N[0]",
+             "powertrain.shift.phases.inertia.oncoming_force.time_s[1]"};
+  req.metrics = {"shift.shift_time_s", "shift.jerk_rms_m_s3", "shift.friction_energy.CB26_J",
+                 "shift.peak_current_A", "shift.output_torque_dip_Nm", "shift.engine_flare_rpm",
+                 "shift.tie_up_torque_Nm", "max.CB26_F_n_N"};
+  std::shared_ptr<const GradientSnapshot> snap;
+  GradientRequest save = req;
+  save.save_snapshot = &snap;
+  const Scenario base = Load("g_dyno_1_2_15pct.yaml");
+  const GradientResult saved = ComputeGradient(base, save);
+  ASSERT_TRUE(snap);
+  EXPECT_GT(snap->time_s(), 1.0);
+  ExpectIdentical(saved, ComputeGradient(base, req));
+  for (const std::vector<std::string>& v :
+       std::vector<std::vector<std::string>>{{},
+                                             {"powertrain.shift.phases.torque.duration_s=0.2",
+                                              "powertrain.shift.phases.torque.oncoming_force.F_n_N[1]=300"},
+                                             {"powertrain.shift.phases.inertia.oncoming_force.time_s[1]=0.05"}}) {
+    SCOPED_TRACE(v.empty() ? std::string("no change") : JoinList(v));
+    const Scenario sc = Load("g_dyno_1_2_15pct.yaml", v);
+    GradientRequest from = req;
+    from.resume = snap.get();
+    ExpectIdentical(ComputeGradient(sc, req), ComputeGradient(sc, from));
+  }
+  // Another parameter set is refused.
+  GradientRequest other = req;
+  other.wrt.pop_back();
+  other.resume = snap.get();
+  EXPECT_THROW(ComputeGradient(base, other), std::invalid_argument);
 }
 
 }  // namespace
