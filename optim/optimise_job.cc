@@ -164,6 +164,11 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
     if (!note.empty() && observer.message)
       observer.message(pf.name + ": " + problem.gradients_off_reason() + ": " + note + "\n");
   }
+  // The launch shared: said here; where it is not (the usual case outside the launch
+  // problems), summary.json's launch_not_shared_reason says why.
+  if (observer.message && problem.launch_shared())
+    observer.message(pf.name + ": launch shared: every evaluation goes on from the shift command "
+                     "at t = " + FormatRounded(problem.launch_time_s()) + " s\n");
   // Lock and stage the folder before any simulation: a second writer is refused at once, and a
   // reader sees the previous complete folder until the new one replaces it as a whole.
   AtomicDir outdir(dir, OptimiseFolderFiles(problem));
@@ -255,6 +260,15 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   s["fd_gradients"] = r.fd_gradients;
   s["fd_fallbacks"] = r.fd_fallbacks;
   if (!r.fallback_reason.empty()) s["fallback_reason"] = r.fallback_reason;
+  // The launch shared (optim/launch_snapshot.h): the plain evaluations went on from the shift
+  // command's snapshot (bit-identical to full runs), or why not.
+  s["launch_shared"] = problem.launch_shared();
+  if (problem.launch_shared()) {
+    s["launch_time_s"] = problem.launch_time_s();
+    s["launch_shared_by_sensitivity_runs"] = problem.launch_shared_by_gradients();
+  }
+  else
+    s["launch_not_shared_reason"] = problem.launch_not_shared_reason();
   s["iterations"] = r.iterations;
   s["wall_time_s"] = r.wall_time_s;
   s["cpu_time_s"] = r.cpu_time_s;
