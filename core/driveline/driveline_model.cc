@@ -78,33 +78,64 @@ DrivelineModel::DrivelineModel(const DrivelineConfig& config_in, const std::stri
   }
   int st = actuator_state_index(), ctl = st + nas_, en = q0() + nc_ + 2 + num_components();
   for (const auto& a : act_) {
+    act_ctl_.push_back(ctl);
     a->Place({st, ctl, en});
     st += a->num_states();
     ctl += a->num_controller_states();
     en += a->num_energy_states();
   }
-  mode_.assign(nc_, kFree);
+  for (int k = 0; k < nc_; ++k) mode_.push_back(locked_[k] ? kStuck : kFree);
+  root_shift_ = 4 * nc_ + nar_;
+  const DrivelineShift& sh = config.shift;
+  if (sh.sequenced()) {  // validated: both clutches exist and have an actuator
+    for (int k = 0; k < nc_; ++k) {
+      if (config.clutches[k].name == sh.oncoming) on_clutch_ = k;
+      if (config.clutches[k].name == sh.offgoing) off_clutch_ = k;
+    }
+    on_act_ = act_of_[on_clutch_];
+    off_act_ = act_of_[off_clutch_];
+    seq_ = ShiftSequencer(&sh.calibration);
+    sequenced_ = true;
+    current_control_ = sh.calibration.control == "current";
+    for (const ShiftPhase& ph : sh.calibration.phases)
+      phase_end_.push_back(ph.end_when == "offgoing_torque_zero"  ? PhaseEnd::kOffgoingTorqueZero
+                           : ph.end_when == "oncoming_slip_below" ? PhaseEnd::kOncomingSlipBelow
+                                                                  : PhaseEnd::kDuration);
+  }
+}
+
+int DrivelineModel::Role(int a) const {
+  if (!sequenced_) return 0;
+  return a == on_act_ ? +1 : a == off_act_ ? -1 : 0;
 }
 
 template <typename T>
-ActuatorCommandContext<T> DrivelineModel::Context(double t, const T* x) const {
+ActuatorCommandContext<T> DrivelineModel::Context(int a, double t, const T* x) const {
   ActuatorCommandContext<T> c;
   c.t = t;
   c.zero = 0.0 * x[n_];
-  c.role = 0;  // the slot's own command profile (a driveline has no shift sequencer)
+  c.shift = &config_.shift.calibration;
+  c.current_control = current_control_;
+  const int role = Role(a);
+  if (role != 0 && seq_.commanded()) {  // before the command: the slot's own profile
+    c.role = role;
+    c.phase = &seq_.command_phase();
+    c.tau = seq_.PhaseTime(t);
+  }
   return c;
 }
 
 template <typename T>
 void DrivelineModel::ActuatorForces(double t, const T* x, T* F_n, T* xdot) const {
   const T* w = x + n_;
-  std::vector<T> u_dot(std::max(1, ncs_));
   for (int k = 0; k < nc_; ++k) {
     const int a = act_of_[k];
     if (a < 0) continue;
     const MemberRef r = clutch_ref_[k];
     const T slip = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
-    const T cmd = act_[a]->Command(Context<T>(t, x), x, u_dot.data());
+    // ξ and the other controller states sit at the actuator's first controller state (a
+    // dual wedge's tracking integral, written only in a sequenced shift's position control).
+    const T cmd = act_[a]->Command(Context<T>(a, t, x), x, xdot + act_ctl_[a]);
     // A stuck clutch holds its plate: a dual wedge's block then slides or sticks on a plate at
     // rest (its held interface, MODEL.md §3), which needs no value of the reaction (a non-null
     // pointer says "held"); a piston's F_n depends on its own states only.
@@ -115,7 +146,7 @@ void DrivelineModel::ActuatorForces(double t, const T* x, T* F_n, T* xdot) const
 
 double DrivelineModel::Command(int a, double t, const double* x) const {
   std::vector<double> u_dot(std::max(1, ncs_));
-  return act_[a]->Command(Context<double>(t, x), x, u_dot.data());
+  return act_[a]->Command(Context<double>(a, t, x), x, u_dot.data());
 }
 
 double DrivelineModel::Fn(int k, double t, const double* x) const {
@@ -277,7 +308,13 @@ void DrivelineModel::Roots(double t, const double* x, double* g) {
       continue;
     }
     const int md = mode_[k];
-    g[4 * k + 0] = (md == kForward || md == kBackward) ? Slip(k, x) : 1.0;
+    // dir · slip: positive while it slips its way; only a falling crossing is a lock attempt
+    // (OnRoots). Just after a break-away the slip is zero up to the rounding of the
+    // projection (≈ 1e-13 rad/s) and of either sign: a root on the slip itself saw it "cross"
+    // at once and re-locked the clutch, which then held past its capacity (seen on the
+    // off-going CB1R of the paper's 1->2; the powertrain's root is d · slip for the same
+    // reason, PowertrainModel::RootsT).
+    g[4 * k + 0] = (md == kForward || md == kBackward) ? md * Slip(k, x) : 1.0;
     const double cap = Capacity(k, t, x);
     g[4 * k + 1] = md == kStuck ? cap - T[k] : 1.0;
     g[4 * k + 2] = md == kStuck ? cap + T[k] : 1.0;
@@ -285,6 +322,21 @@ void DrivelineModel::Roots(double t, const double* x, double* g) {
   }
   for (std::size_t a = 0; a < act_.size(); ++a)
     act_[a]->Roots(x, Command(static_cast<int>(a), t, x), g + act_root_[a]);
+  if (sequenced_) {
+    // The sequencer's phase timer and kink roots, and the phase's end condition as the
+    // powertrain's (PowertrainModel::RootsT): the off-going torque (its reaction while stuck)
+    // falling to kOffgoingTorqueZeroNm, or the on-coming slip below slip_threshold.
+    double* gs = g + root_shift_;
+    seq_.Roots(t, gs);
+    const PhaseEnd end = !seq_.commanded() || seq_.done() ? PhaseEnd::kDuration
+                                                          : phase_end_[seq_.phase()];
+    if (end == PhaseEnd::kOffgoingTorqueZero) {
+      gs[1] = std::abs(T[off_clutch_]) - kOffgoingTorqueZeroNm;
+    } else if (end == PhaseEnd::kOncomingSlipBelow) {
+      const double s = Slip(on_clutch_, x), thr = config_.shift.calibration.slip_threshold;
+      gs[1] = s * s - thr * thr;
+    }
+  }
 }
 
 bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
@@ -388,7 +440,7 @@ bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
 bool DrivelineModel::OnRoots(double t, double* x, const int* dirs) {
   std::vector<bool> slip_zero(nc_, false), brk(nc_, false);
   for (int k = 0; k < nc_; ++k) {
-    slip_zero[k] = dirs[4 * k] != 0;
+    slip_zero[k] = dirs[4 * k] < 0;  // dir · slip fell to 0 (Roots)
     brk[k] = dirs[4 * k + 1] != 0 || dirs[4 * k + 2] != 0;
   }
   // The actuators' own switches first (their F_n may change mode), then the clutches'.
@@ -397,14 +449,58 @@ bool DrivelineModel::OnRoots(double t, double* x, const int* dirs) {
     changed |= act_[a]->OnRoots(t, x, Command(static_cast<int>(a), t, x),
                                 dirs + act_root_[a], &events_);
   changed = Resolve(t, x, x, slip_zero, brk) || changed;
+  if (sequenced_) {
+    // ds[2], a kink of the phase's command profiles, needs nothing: stopping on it is the
+    // point (the integrator restarts after every root).
+    const int* ds = dirs + root_shift_;
+    if (ds[0] > 0 || ds[1] < 0) changed = AdvanceShift(t, x, ds[1] < 0) || changed;
+  }
   RestartActuators(t, x);
   return changed;
+}
+
+bool DrivelineModel::AdvanceShift(double t, double* x, bool condition) {
+  // The powertrain's step (PowertrainModel::OnRootsT), on the driveline's actuators.
+  const ShiftCalibration& cal = config_.shift.calibration;
+  const bool was_commanded = seq_.commanded();
+  seq_.Advance(t);
+  for (int i : seq_.skipped())  // zero-length phases (ShiftSequencer::Advance)
+    events_.push_back({t, "shift", "phase skipped (duration_s = 0): " + cal.phases[i].name, 0.0});
+  bool changed = false;
+  if (!was_commanded) {
+    // Each actuator with a role starts its shift commands at phase time 0 (the dual wedge:
+    // the slope rule of paper §4.1 on its clutch's slip now, a bumpless tracking start).
+    for (int a : {on_act_, off_act_}) {
+      ActuatorCommandContext<double> c0 = Context<double>(a, t, x);
+      c0.tau = 0.0;
+      const int k = a == on_act_ ? on_clutch_ : off_clutch_;
+      changed = act_[a]->OnShiftCommand(c0, x, Slip(k, x)) || changed;
+    }
+  }
+  const std::string what = seq_.done() ? std::string("shift phases done")
+                                       : "phase starts: " + seq_.command_phase().name;
+  events_.push_back({t, "shift", what, condition ? 1.0 : 0.0});
+  return changed;
+}
+
+ShiftTimeline DrivelineModel::timeline() const {
+  const DrivelineShift& sh = config_.shift;
+  int k = 0;
+  while (k < nc_ && config_.clutches[k].name != sh.oncoming) ++k;
+  ShiftTimeline tl = DrivelineShiftTimeline(sh, events_, k < nc_ && mode_[k] == kStuck);
+  if (sequenced_) {
+    for (const ShiftPhase& p : sh.calibration.phases) tl.phase_names.push_back(p.name);
+    tl.phase_starts = seq_.phase_starts();
+    tl.oncoming_slope = act_[on_act_]->commanded_slope();
+  }
+  return tl;
 }
 
 void DrivelineModel::RestartActuators(double t, const double* x) {
   // Each actuator sees the command about to act, just after t (a dual wedge resting on the
   // neutral takes the slope it drives, WedgeUnit::ResetMode), as the powertrain's OnRestart.
-  for (auto& a : act_) a->OnRestart(Context<double>(t + kJustAfter, x), x);
+  for (std::size_t a = 0; a < act_.size(); ++a)
+    act_[a]->OnRestart(Context<double>(static_cast<int>(a), t + kJustAfter, x), x);
 }
 
 void DrivelineModel::OnBreakpoint(double t, const double* x) {
@@ -419,9 +515,13 @@ std::vector<double> DrivelineModel::InitialState() {
     x[n_ + i] = config_.members[i].w0;
   }
   for (const auto& a : act_) a->InitialState(x.data());
-  mode_.assign(nc_, kFree);
+  // The locked clutches are stuck from the start: Resolve's look-ahead (an actuated clutch's
+  // F_n a moment ahead) evaluates the model in these modes, and with a locked clutch free a
+  // motion of massless members would have no inertia.
+  for (int k = 0; k < nc_; ++k) mode_[k] = locked_[k] ? kStuck : kFree;
   events_.clear();
   lock_loss_ = 0.0;
+  seq_.Reset();
   const std::vector<bool> none(nc_, false);
   Resolve(0.0, x.data(), x.data(), none, none);
   // Every actuator starts its clutch's held state with the first command (just after t0).
@@ -472,6 +572,7 @@ std::vector<std::string> DrivelineModel::SignalNames() const {
     names.push_back(v.name + "_speed_kmh");
     names.push_back(v.name + "_accel_m_s2");
   }
+  if (sequenced_) names.push_back("shift_phase");  // 0 before the command, then 1, 2, …
   // The actuators' own columns (their names come with the values, SignalRow).
   const std::vector<double> x(x0_.empty() ? std::vector<double>(size(), 0.0) : x0_);
   std::vector<double> values;
@@ -523,6 +624,7 @@ std::vector<double> DrivelineModel::Signals(double t, const double* x) const {
     row.push_back(VehicleSpeed_kmh(p, w[vehicle_member_[j]]));
     row.push_back(xdot[n_ + vehicle_member_[j]] * p.R_tr / p.i_d);
   }
+  if (sequenced_) row.push_back(static_cast<double>(seq_.phase() + 1));
   SignalRow<double> act_row(&row);
   for (int k = 0; k < nc_; ++k) {
     const int a = act_of_[k];
@@ -638,10 +740,8 @@ void DrivelineModel::AppendWindowMetrics(const Trajectory& window, double t_end,
                                          std::vector<Metric>* metrics, std::string* error) const {
   const DrivelineShift& sh = config_.shift;
   if (!sh.active()) return;
-  int k = 0;
-  while (k < nc_ && config_.clutches[k].name != sh.oncoming) ++k;
-  const ShiftTimeline tl = DrivelineShiftTimeline(sh, events_, k < nc_ && mode_[k] == kStuck);
-  for (Metric& m : DrivelineShiftMetrics(window, sh, tl, t_end, error)) metrics->push_back(m);
+  for (Metric& m : DrivelineShiftMetrics(window, sh, timeline(), t_end, error))
+    metrics->push_back(m);
 }
 
 }  // namespace wedgeshift

@@ -11,7 +11,7 @@
 //
 // Clutch modes as MSL's PartialFriction numbers them: −1 backward slip, 0 stuck, +1 forward
 // slip, 2 free (F_n ≤ 0). Slip = ω_a − ω_b. Events (CVODE roots, four per clutch):
-//   slipping: slip crosses 0            → try to lock;
+//   slipping: dir · slip falls to 0     → try to lock (a rise is no lock: rounding after a break-away);
 //   stuck:    T − cap or T + cap crosses 0 (cap = static μ · cgeo · F_n) → break away;
 //   any:      F_n crosses 0             → free / engaged;
 // plus a stop at every breakpoint of the inputs (table knots, steps, a sine's start).
@@ -34,6 +34,8 @@
 
 #include "core/driveline/driveline_kinematics.h"
 #include "core/driveline/driveline_spec.h"
+#include "core/shift/shift_sequencer.h"
+#include "core/shift/shift_timeline.h"
 #include "core/sim/autodiff_system.h"
 #include "core/sim/clutch_actuator.h"
 #include "core/sim/model.h"
@@ -58,7 +60,9 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   void Eval(double t, const T* x, T* xdot) const;
 
   void StateScales(double* scale) const override;
-  int num_roots() const override { return 4 * nc_ + nar_; }
+  // Four per clutch, the actuators' own, then the shift sequencer's (kShiftRoots) when
+  // driveline.shift has a calibration.
+  int num_roots() const override { return root_shift_ + (sequenced_ ? kShiftRoots : 0); }
   void Roots(double t, const double* x, double* g) override;
   bool OnRoots(double t, double* x, const int* dirs) override;
   // At a breakpoint the state may not change (OdeSystem): modes are resolved without the
@@ -94,6 +98,9 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   double KineticEnergy(const double* x) const;
   double SpringEnergy(const double* x) const;
   double LockLoss() const { return lock_loss_; }
+  // What the shift did: the clutch events (DrivelineShiftTimeline) and, with a calibration,
+  // the sequencer's phase starts and the on-coming actuator's slope.
+  ShiftTimeline timeline() const;
 
   static constexpr int kPhi = 0;
   int omega_index() const { return n_; }
@@ -126,8 +133,14 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   // Every actuator's F_n at (t, x) (writing its state derivatives into xdot, size()).
   template <typename T>
   void ActuatorForces(double t, const T* x, T* F_n, T* xdot) const;
+  // What actuator a's command depends on at t: its role in the sequenced shift (+1
+  // on-coming, −1 off-going, 0 its slot's profile), the commanding phase and the phase time.
   template <typename T>
-  ActuatorCommandContext<T> Context(double t, const T* x) const;
+  ActuatorCommandContext<T> Context(int a, double t, const T* x) const;
+  int Role(int a) const;
+  // The sequencer's step at an event: its timer or end condition fired (ShiftSequencer::
+  // Advance, the actuators' OnShiftCommand at the command). True if x changed.
+  bool AdvanceShift(double t, double* x, bool condition);
   double Command(int a, double t, const double* x) const;
   // F_n of clutch k: its signal, or its actuator's force at x.
   double Fn(int k, double t, const double* x) const;
@@ -150,12 +163,22 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   // or −1; each actuator's first root.
   std::vector<std::unique_ptr<ClutchActuator>> act_;
   std::vector<int> act_of_, act_root_;
+  std::vector<int> act_ctl_;  // each actuator's first controller state
   int nas_ = 0, ncs_ = 0, nes_ = 0, nar_ = 0;
   std::vector<int> mode_;
   mutable std::map<std::uint64_t, DrivelineKinematics> kin_;
   std::vector<ModelEvent> events_;
   double lock_loss_ = 0.0;
   std::vector<double> x0_;
+  // The shift sequencer (driveline.shift.calibration), as the powertrain's (core/sim/
+  // powertrain_model.h): it points into config_ (a member: the model is not copied).
+  ShiftSequencer seq_;
+  bool sequenced_ = false, current_control_ = false;
+  int root_shift_ = 0;                      // its first root
+  int on_clutch_ = -1, off_clutch_ = -1;    // clutch indices of the shift
+  int on_act_ = -1, off_act_ = -1;          // their actuators
+  enum class PhaseEnd { kDuration, kOffgoingTorqueZero, kOncomingSlipBelow };
+  std::vector<PhaseEnd> phase_end_;         // per phase: its end condition
 };
 
 }  // namespace wedgeshift

@@ -1,5 +1,6 @@
 #include "core/driveline/driveline_shift.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/field.h"
@@ -20,6 +21,15 @@ Trajectory DrivelineShiftTrajectory(const Trajectory& window, const DrivelineShi
     out.columns.push_back(c + "_F_n_N");
     from.push_back(c + "_fn_N");
     to.push_back(1.0);
+    // An actuator's own columns (core/sim/clutch_actuator.h AddSignals), where the clutch
+    // has one: the energies and the motor current the powertrain's metrics read.
+    for (const char* own : {"_friction_work_J", "_electrical_energy_J", "_current_A"})
+      if (std::find(window.columns.begin(), window.columns.end(), c + own) !=
+          window.columns.end()) {
+        out.columns.push_back(c + own);
+        from.push_back(c + own);
+        to.push_back(1.0);
+      }
   }
   out.columns.push_back("vehicle_accel_m_s2");
   from.push_back(s.vehicle + "_accel_m_s2");

@@ -11,10 +11,21 @@
 // model's own (<vehicle>_accel_m_s2, from ω̇), whose central difference over the window's rows
 // is the jerk (a driveline has no jerk filter state: the powertrain's fallback), the input
 // and output speeds the named members', the clutches' torques and normal forces their own.
+//
+// With `calibration` (a ShiftCalibration, the powertrain's shift file: phases, control,
+// tracking gains) the powertrain's own shift sequencer (core/shift/shift_sequencer.h) drives
+// the on-coming and off-going clutches' actuators through their ClutchActuator interface
+// (core/sim/clutch_actuator.h): the slope rule at the command, the phases' current or
+// desired-F_n profiles, position tracking, the phases' end conditions. Its command time, kind
+// and time limit must equal this section's (one shift, one window); its from_gear/to_gear are
+// labels only (the clutches are oncoming/offgoing).
 #include <string>
 #include <vector>
 
+#include "core/common/error.h"
 #include "core/common/field.h"
+#include "core/common/parameter_path.h"
+#include "core/shift/shift_calibration.h"
 #include "core/shift/shift_metrics.h"
 #include "core/shift/shift_timeline.h"
 #include "core/sim/model_event.h"
@@ -32,8 +43,10 @@ struct DrivelineShift {
   std::string output;         // member: the output speed (a downshift's target speed)
   double time_limit = 1.0;    // s after the command for shift.completed
   double after_lock = 0.3;    // s of the window kept after the lock
+  ShiftCalibration calibration;  // kind none: no sequencer (the actuators follow their slots)
 
   bool active() const { return !oncoming.empty(); }
+  bool sequenced() const { return active() && calibration.active(); }
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -53,8 +66,53 @@ struct DrivelineShift {
                       false});
     a->Visit(Quantity{"after_lock_s", &after_lock, kUnit, 0.0, 10.0,
                       "time of the metric window after the on-coming clutch's lock", false});
+    a->Visit(Nested<ShiftCalibration>{"calibration", &calibration,
+                                      "the shift sequencer's calibration (a powertrain shift "
+                                      "file): drives the on-coming and off-going actuators",
+                                      false});
   }
+  // The sequencer's section against this one (command time, kind, time limit, actuators on
+  // both clutches); throws InputError naming the keys. actuated(name): the clutch has one.
+  template <class HasActuator>
+  void ValidateCalibration(const std::string& where, const HasActuator& actuated) const;
 };
+
+template <class HasActuator>
+void DrivelineShift::ValidateCalibration(const std::string& where,
+                                         const HasActuator& actuated) const {
+  if (!sequenced()) return;
+  const std::string cw = FieldWhere(where, "calibration");
+  calibration.Validate(cw);
+  const auto differs = [&](const char* ckey, const std::string& cv, const char* key,
+                           const std::string& v) {
+    throw InputError(FieldWhere(cw, ckey) + " = " + cv + " differs from " +
+                     FieldWhere(where, key) + " = " + v +
+                     ": the sequencer's shift is the one the metrics measure; allowed: equal "
+                     "values");
+  };
+  if (calibration.kind != kind) differs("kind", calibration.kind, "kind", kind);
+  if (calibration.command_time != command_time)
+    differs("command_time_s", FormatRounded(calibration.command_time), "command_time_s",
+            FormatRounded(command_time));
+  if (calibration.time_limit != time_limit)
+    differs("time_limit_s", FormatRounded(calibration.time_limit), "time_limit_s",
+            FormatRounded(time_limit));
+  if (offgoing.empty())
+    throw InputError(FieldWhere(where, "offgoing") +
+                     ": missing; with calibration the sequencer commands an off-going clutch "
+                     "too (a clutch-to-clutch shift)");
+  for (const std::string* c : {&oncoming, &offgoing})
+    if (!actuated(*c))
+      throw InputError(FieldWhere(where, c == &oncoming ? "oncoming" : "offgoing") +
+                       ": clutch '" + *c +
+                       "' has no actuator; with calibration the sequencer commands the "
+                       "shift's actuators (allowed: a clutch under wedge_actuators or "
+                       "hydraulic_actuators)");
+  if (!(command_time > 0.0))
+    throw InputError(FieldWhere(where, "command_time_s") + " = " + FormatRounded(command_time) +
+                     " s: with calibration the command must come after the start (> 0 s; the "
+                     "slope rule of paper §4.1 reads the slip at the command)");
+}
 
 // The window's rows (the driveline's columns, time_s first) in the columns the shift metrics
 // read: time_s, output_torque_Nm, vehicle_accel_m_s2, input_speed_rpm, output_speed_rpm, and

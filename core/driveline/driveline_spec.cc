@@ -257,6 +257,7 @@ void DrivelineConfig::Validate(const std::string& where) const {
                        "'; allowed: a name under vehicles");
     member(shift.input, FieldWhere(sw, "input"), false);
     member(shift.output, FieldWhere(sw, "output"), false);
+    shift.ValidateCalibration(sw, [&](const std::string& c) { return actuated.count(c) > 0; });
   }
 
   // Every motion the gears and the locked clutches leave must have inertia (the components'

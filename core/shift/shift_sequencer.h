@@ -23,6 +23,9 @@ inline constexpr int kShiftRoots = 3;
 // Phases shorter than this (s) are skipped: duration_s = 0 is allowed, and an optimiser that
 // drives a duration to 0 gets the shift without that phase.
 inline constexpr double kShortestPhase = 1e-9;
+// Torque-phase end (end_when: offgoing_torque_zero): the off-going clutch's torque has fallen
+// to this (N·m); root |T_off| − kOffgoingTorqueZeroNm (powertrain and driveline alike).
+inline constexpr double kOffgoingTorqueZeroNm = 1.0;
 
 class ShiftSequencer {
  public:

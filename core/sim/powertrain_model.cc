@@ -38,9 +38,6 @@ T Dot(const Eigen::RowVectorXd& r, const T* q, int d) {
   return s;
 }
 
-// Torque-phase end: the off-going torque has fallen to this (N·m).
-constexpr double kTorqueZero = 1.0;
-
 }  // namespace
 
 namespace {
@@ -535,7 +532,7 @@ void PowertrainModel::RootsT(double t, const T* x, T* g) {
       }
     }
     if (end == PhaseEnd::kOffgoingTorqueZero) {
-      gs[1] = abs(T_c[off_]) - kTorqueZero;
+      gs[1] = abs(T_c[off_]) - kOffgoingTorqueZeroNm;
     } else if (end == PhaseEnd::kOncomingSlipBelow) {
       const T s = Dot(S_, act_[on_].clutch, x + iq_, d_);
       const auto thr = Par<T>(c_.shift.slip_threshold);
