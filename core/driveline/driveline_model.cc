@@ -7,6 +7,7 @@
 #include "core/common/autodiff.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
+#include "core/shift/jerk_filter.h"
 #include "core/sim/hydraulic_actuator.h"
 #include "core/sim/wedge_actuator.h"
 #include "core/sim/signal_row.h"
@@ -76,7 +77,13 @@ DrivelineModel::DrivelineModel(const DrivelineConfig& config_in, const std::stri
     nes_ += a->num_energy_states();
     nar_ += a->num_roots();
   }
-  int st = actuator_state_index(), ctl = st + nas_, en = q0() + nc_ + 2 + num_components();
+  if (config.shift.active()) {  // validated: the vehicle exists
+    while (config.vehicles[++jerk_vehicle_].name != config.shift.vehicle) {}
+    nj_ = 2;
+    njq_ = 1;
+  }
+  int st = actuator_state_index(), ctl = st + nas_,
+      en = q0() + nc_ + 2 + num_components() + njq_;
   for (const auto& a : act_) {
     act_ctl_.push_back(ctl);
     a->Place({st, ctl, en});
@@ -277,6 +284,16 @@ void DrivelineModel::Eval(double t, const T* x, T* xdot) const {
   }
   xdot[damping_loss_index()] = damp;
   for (int j = 0; j < num_components(); ++j) xdot[component_index(j)] = power[j];
+  if (nj_ > 0) {
+    // The shift-quality jerk: the vehicle's acceleration (eq A.30, a_v = ω̇_v R_tr / i_d)
+    // through the powertrain's filter (core/shift/jerk_filter.h); the jerk is a state, its
+    // square a quadrature. It does not feed back.
+    const VehicleParams& p = config_.vehicles[jerk_vehicle_].data;
+    const T a_v = xdot[n_ + vehicle_member_[jerk_vehicle_]] * (p.R_tr / p.i_d);
+    const int ij = jerk_index();
+    JerkFilterRhs(a_v, x[ij], x[ij + 1], &xdot[ij], &xdot[ij + 1]);
+    xdot[jerk_sq_index()] = x[ij + 1] * x[ij + 1];
+  }
 }
 
 template void DrivelineModel::Eval<double>(double, const double*, double*) const;
@@ -285,6 +302,11 @@ template void DrivelineModel::Eval<AD>(double, const AD*, AD*) const;
 void DrivelineModel::StateScales(double* scale) const {
   for (int i = 0; i < size(); ++i) scale[i] = 1.0;
   for (const auto& a : act_) a->StateScales(scale);
+  if (nj_ > 0) {  // as the powertrain's (PowertrainModel::StateScales)
+    scale[jerk_index()] = 1.0;       // m/s²
+    scale[jerk_index() + 1] = 10.0;  // m/s³
+    scale[jerk_sq_index()] = 100.0;  // m²/s⁵
+  }
 }
 
 std::vector<double> DrivelineModel::ClutchTorques(double t, const double* x) const {
@@ -530,6 +552,14 @@ std::vector<double> DrivelineModel::InitialState() {
       act_[act_of_[k]]->OnClutchHeld(mode_[k] == kStuck, x.data(),
                                      Command(act_of_[k], kJustAfter, x.data()));
   RestartActuators(0.0, x.data());
+  if (nj_ > 0) {
+    // The jerk filter at rest on the initial acceleration (the powertrain's start).
+    std::vector<double> xdot(size());
+    Eval<double>(0.0, x.data(), xdot.data());
+    const VehicleParams& p = config_.vehicles[jerk_vehicle_].data;
+    x[jerk_index()] = xdot[n_ + vehicle_member_[jerk_vehicle_]] * p.R_tr / p.i_d;
+    x[jerk_index() + 1] = 0.0;
+  }
   // The initial modes are the start, not events.
   events_.clear();
   lock_loss_ = 0.0;
@@ -571,6 +601,12 @@ std::vector<std::string> DrivelineModel::SignalNames() const {
     names.push_back(v.name + "_road_load_Nm");
     names.push_back(v.name + "_speed_kmh");
     names.push_back(v.name + "_accel_m_s2");
+  }
+  if (nj_ > 0) {  // the shift vehicle's filtered acceleration and jerk (jerk_filter.h)
+    const std::string& v = config_.vehicles[jerk_vehicle_].name;
+    names.push_back(v + "_accel_filtered_m_s2");
+    names.push_back(v + "_jerk_m_s3");
+    names.push_back(v + "_jerk_sq_integral_m2_s5");
   }
   if (sequenced_) names.push_back("shift_phase");  // 0 before the command, then 1, 2, …
   // The actuators' own columns (their names come with the values, SignalRow).
@@ -623,6 +659,11 @@ std::vector<double> DrivelineModel::Signals(double t, const double* x) const {
     row.push_back(RoadLoadTorque(p, w[vehicle_member_[j]]));
     row.push_back(VehicleSpeed_kmh(p, w[vehicle_member_[j]]));
     row.push_back(xdot[n_ + vehicle_member_[j]] * p.R_tr / p.i_d);
+  }
+  if (nj_ > 0) {
+    row.push_back(x[jerk_index()]);
+    row.push_back(x[jerk_index() + 1]);
+    row.push_back(x[jerk_sq_index()]);
   }
   if (sequenced_) row.push_back(static_cast<double>(seq_.phase() + 1));
   SignalRow<double> act_row(&row);

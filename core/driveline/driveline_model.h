@@ -2,9 +2,10 @@
 // The generic driveline as an ODE with modes (issue 25), for the one CVODE adapter
 // (core/sim/cvode_integrator.h).
 //
-// State: every member's angle φ and speed ω (all n of them, whatever the DOF), then the
+// State: every member's angle φ and speed ω (all n of them, whatever the DOF), the
+// actuators' dynamic and controller states, with a shift the jerk filter's a_f and j, then the
 // quadratures: each clutch's friction work, the work of the external torques, the shafts'
-// damping loss. Within a mode the speeds stay on the constraints of the stuck set because
+// damping loss, the components' powers, with a shift ∫ j² dt, the actuators' energies. Within a mode the speeds stay on the constraints of the stuck set because
 // ω̇ = P τ lies in null(A) (core/driveline/driveline_kinematics.h); at every mode switch they
 // are projected back on them (ω ← P M ω: momentum kept, the few ulps of slip a located lock
 // leaves are removed, their kinetic energy counted in lock_loss_J).
@@ -54,8 +55,8 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   DrivelineModel(const DrivelineModel&) = delete;  // the kinematics cache is per model
   DrivelineModel& operator=(const DrivelineModel&) = delete;
 
-  int size() const override { return q0() + nc_ + 2 + num_components() + nes_; }
-  int num_quadratures() const override { return nc_ + 2 + num_components() + nes_; }
+  int size() const override { return q0() + num_quadratures(); }
+  int num_quadratures() const override { return nc_ + 2 + num_components() + njq_ + nes_; }
   template <typename T>
   void Eval(double t, const T* x, T* xdot) const;
 
@@ -107,7 +108,12 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   // The actuators' states follow the members' (their dynamic states, then their controller
   // states); then the quadratures, the actuators' energy integrals last.
   int actuator_state_index() const { return 2 * n_; }
-  int q0() const { return 2 * n_ + nas_ + ncs_; }
+  // With a shift (driveline.shift), the jerk filter of the shift's vehicle (core/shift/
+  // jerk_filter.h, MODEL.md §4, as the powertrain's): its states a_f, j after the
+  // controllers' and its ∫ j² dt after the components' quadratures; −1 without.
+  int jerk_index() const { return nj_ > 0 ? 2 * n_ + nas_ + ncs_ : -1; }
+  int jerk_sq_index() const { return njq_ > 0 ? q0() + nc_ + 2 + num_components() : -1; }
+  int q0() const { return 2 * n_ + nas_ + ncs_ + nj_; }
   int friction_work_index(int k) const { return q0() + k; }
   int external_work_index() const { return q0() + nc_; }
   int damping_loss_index() const { return q0() + nc_ + 1; }
@@ -165,6 +171,8 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   std::vector<int> act_of_, act_root_;
   std::vector<int> act_ctl_;  // each actuator's first controller state
   int nas_ = 0, ncs_ = 0, nes_ = 0, nar_ = 0;
+  int nj_ = 0, njq_ = 0;   // the jerk filter's states (2) and quadrature (1), with a shift
+  int jerk_vehicle_ = -1;  // the shift's vehicle (index into the vehicles)
   std::vector<int> mode_;
   mutable std::map<std::uint64_t, DrivelineKinematics> kin_;
   std::vector<ModelEvent> events_;

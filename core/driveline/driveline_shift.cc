@@ -34,6 +34,15 @@ Trajectory DrivelineShiftTrajectory(const Trajectory& window, const DrivelineShi
   out.columns.push_back("vehicle_accel_m_s2");
   from.push_back(s.vehicle + "_accel_m_s2");
   to.push_back(1.0);
+  // The model's filtered jerk and its square's integral (DrivelineModel's jerk filter,
+  // core/shift/jerk_filter.h): with them the metrics read the jerk as the powertrain's do.
+  for (const char* j : {"_jerk_m_s3", "_jerk_sq_integral_m2_s5"})
+    if (std::find(window.columns.begin(), window.columns.end(), s.vehicle + j) !=
+        window.columns.end()) {
+      out.columns.push_back(std::string("vehicle") + j);
+      from.push_back(s.vehicle + j);
+      to.push_back(1.0);
+    }
   std::vector<int> col;
   for (const std::string& f : from) col.push_back(window.Column(f));
   out.rows.reserve(window.rows.size());

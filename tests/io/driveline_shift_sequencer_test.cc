@@ -90,32 +90,56 @@ TEST(DrivelineShiftSequencer, PhaseTimesAndEventsMatchThePowertrains) {
   EXPECT_NEAR(first(r.d, "CB1R", "force<0"), first(r.p, "CB1R", "force<0"), 1e-6);
 }
 
-TEST(DrivelineShiftSequencer, EveryShiftMetricMatchesThePowertrains) {
-  const Runs& r = TightRuns();
-  const auto mp = ShiftMetrics(r.p), md = ShiftMetrics(r.d);
-  ASSERT_GT(mp.size(), 25u);
+// Worst relative difference of the shift metrics (every one the powertrain reports), each
+// within `tol`; *which names the worst.
+double CompareShiftMetrics(const SimResult& p, const SimResult& d, double tol, std::string* which) {
+  const auto mp = ShiftMetrics(p), md = ShiftMetrics(d);
+  EXPECT_GT(mp.size(), 25u);
   double worst = 0.0;
-  std::string which;
   for (const auto& [key, vp] : mp) {
-    ASSERT_TRUE(md.count(key)) << key << " missing on the driveline";
-    if (key.rfind("shift.jerk", 0) == 0) continue;  // the powertrain's is filtered (MODEL.md §4)
+    if (!md.count(key)) {
+      ADD_FAILURE() << key << " missing on the driveline";
+      continue;
+    }
     // Relative to the value, with a floor for values near zero (the phases' starts: s; the
     // CB1R friction energy: 0.16 J of a 3.5 kJ shift).
     const double floor = key.find("_J") != std::string::npos ? 1e-3 : 1e-9;
     const double rel = std::abs(md.at(key) - vp) / std::max(std::abs(vp), floor);
     if (rel > worst) {
       worst = rel;
-      which = key;
+      *which = key;
     }
-    EXPECT_LT(rel, 1e-6) << key << ": powertrain " << vp << ", driveline " << md.at(key);
+    EXPECT_LT(rel, tol) << key << ": powertrain " << vp << ", driveline " << md.at(key);
   }
+  return worst;
+}
+
+TEST(DrivelineShiftSequencer, EveryShiftMetricMatchesThePowertrains) {
+  const Runs& r = TightRuns();
+  std::string which;
+  const double worst = CompareShiftMetrics(r.p, r.d, 1e-6, &which);
   char text[96];
   std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
   RecordProperty("worst_relative", text);
+  const auto md = ShiftMetrics(r.d);
   // It is the paper's shift: completed on Slope A, in about 0.42 s.
   EXPECT_EQ(md.at("shift.completed"), 1.0);
   EXPECT_EQ(md.at("shift.oncoming_slope_W"), 1.0);
   EXPECT_NEAR(md.at("shift.shift_time_s"), 0.4215, 1e-3);
+}
+
+// The whole of scenario (a), the launch from rest and the shift at 3.09 s, at the files' own
+// tolerances (CVODE defaults): the two integrations' error control differs, so the bound is
+// looser (5.8e-5 seen, the end phase's time to peak).
+TEST(DrivelineShiftSequencer, PaperScenarioAFromRestAtTheShippedTolerances) {
+  const SimResult p = RunAt("a_upshift_1_2_slope_a", SolverOptions{}.rtol, SolverOptions{}.atol);
+  const SimResult d =
+      RunAt("a_upshift_1_2_slope_a_driveline", SolverOptions{}.rtol, SolverOptions{}.atol);
+  std::string which;
+  const double worst = CompareShiftMetrics(p, d, 1e-3, &which);
+  char text[96];
+  std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
+  RecordProperty("worst_relative", text);
 }
 
 TEST(DrivelineShiftSequencer, EnergyBalanceClosesOnItsSources) {
