@@ -83,7 +83,8 @@ nlohmann::ordered_json PointJson(const ShiftProblem& p, const std::vector<double
   return j;
 }
 
-// A driveline's calibration.yaml: its clutches (their normal-force signals are the shift).
+// A driveline's calibration.yaml: its clutches (their normal-force signals are the shift), or
+// with driveline.shift.calibration that shift file (as a powertrain's).
 struct DrivelineCalibration {
   std::vector<DrivelineClutch> clutches;
   template <class Archive>
@@ -219,7 +220,9 @@ ShiftOptimisationSummary RunShiftOptimisation(const ShiftOptimisationOptions& ar
   const std::vector<double>& x = r.x.empty() ? r.x0 : r.x;
   const Scenario best = problem.ScenarioAt(x, 0);
   const bool driveline = problem.scenario_kind() == "driveline";
-  if (driveline)
+  if (driveline && best.driveline.shift.sequenced())  // the sequencer's shift file (issue 25)
+    WriteYamlFile(outdir.Path("calibration.yaml"), best.driveline.shift.calibration);
+  else if (driveline)
     WriteYamlFile(outdir.Path("calibration.yaml"), DrivelineCalibration{best.driveline.clutches});
   else
     WriteYamlFile(outdir.Path("calibration.yaml"), best.powertrain.shift);

@@ -1,37 +1,39 @@
 # Optimise the second transmission's shift (issue 25): the two-speed EV gearbox's power-on
-# 1->2 (../scenarios/ev_two_speed_upshift_1_2.yaml, a driveline, ~2-3 ms CPU per evaluation).
-# The free variables are the on-coming clutch C2's normal-force ramp (its level at the knee,
-# the knee's time, its final level) and the off-going brake B1's release (when its force
-# starts to fall and when it is gone). A driveline has no sensitivities: the default solver
-# (auto) runs its sample, local and restart stages and skips its exact-gradient stage;
-# `--solver ipopt` needs `--gradients finite_difference` (docs/driveline.md).
+# 1->2 with dual wedges on both clutches (../scenarios/ev_two_speed_wedge_upshift_1_2.yaml, a
+# driveline; the powertrain's shift sequencer drives the wedges through
+# ../shifts/ev_two_speed_upshift_1_2.yaml, position tracking). The free variables are the
+# calibration's desired forces and ramp times: the on-coming C2's force at the end of the
+# fill, its ramp in the torque phase (level and time), its level at the end of the inertia
+# phase, and how fast the off-going B1 is released. A driveline has no sensitivities: the
+# default solver (auto) runs its sample, local and restart stages and skips its
+# exact-gradient stage; `--solver ipopt` needs `--gradients finite_difference`
+# (docs/driveline.md).
 #
-# Objective: weight * metric / reference, the references being the shipped ramps' values, so
-# the shipped calibration scores 1 per term (3 in all). The jerk is the central difference of
-# the driveline's vehicle acceleration over the output rows (no jerk filter: it depends on
-# sample_rate_Hz where the acceleration turns within a sample; docs/driveline.md).
+# Objective: weight * metric / reference, the references being the shipped calibration's
+# values, so it scores 1 per term (3 in all). The jerk is the filtered one (the jerk filter
+# states of MODEL.md §4, as the powertrain's), independent of sample_rate_Hz.
 name: ev_two_speed_upshift_1_2
-scenario: ../scenarios/ev_two_speed_upshift_1_2.yaml
+scenario: ../scenarios/ev_two_speed_wedge_upshift_1_2.yaml
 variables:
-  - parameter: "driveline.clutches.C2.fn.table.fn_N[1]"     # N at the knee (2500 shipped)
-    lower: 500
-    upper: 8000
-  - parameter: "driveline.clutches.C2.fn.table.time_s[1]"   # s, the knee (0.25)
-    lower: 0.21
-    upper: 0.39
-  - parameter: "driveline.clutches.C2.fn.table.fn_N[2]"     # N from 0.4 s on (5000)
-    lower: 1000
-    upper: 8000
-  - parameter: "driveline.clutches.B1.fn.table.time_s[0]"   # s, B1 starts to release (0.2)
-    lower: 0.2                                              # not before the command
-    upper: 0.35
-  - parameter: "driveline.clutches.B1.fn.table.time_s[1]"   # s, B1 free (0.3)
-    lower: 0.2
-    upper: 0.5
+  - parameter: "driveline.shift.calibration.phases.fill.oncoming_force.F_n_N[1]"
+    lower: 0                                               # N, C2 at the fill's end (400)
+    upper: 1500
+  - parameter: "driveline.shift.calibration.phases.torque.oncoming_force.F_n_N[1]"
+    lower: 500                                             # N, C2 at the torque ramp's end (2500)
+    upper: 5000
+  - parameter: "driveline.shift.calibration.phases.torque.oncoming_force.time_s[1]"
+    lower: 0.02                                            # s, that ramp's length (0.08)
+    upper: 0.15
+  - parameter: "driveline.shift.calibration.phases.torque.offgoing_force.time_s[1]"
+    lower: 0.02                                            # s, B1's release ramp (0.08)
+    upper: 0.15
+  - parameter: "driveline.shift.calibration.phases.inertia.oncoming_force.F_n_N[1]"
+    lower: 1000                                            # N, C2 at the inertia phase's end (3000)
+    upper: 6000
 objective:
-  - {metric: clutch.C2.friction_work_J, reference: 4110, weight: 1}   # J, on-coming clutch heat
-  - {metric: shift.shift_time_s, reference: 0.12, weight: 1}          # s, command to C2's lock
-  - {metric: shift.jerk_rms_m_s3, reference: 77, weight: 1}           # m/s³, over the window
+  - {metric: clutch.C2.friction_work_J, reference: 3270, weight: 1}   # J, on-coming clutch heat
+  - {metric: shift.shift_time_s, reference: 0.2026, weight: 1}        # s, command to C2's lock
+  - {metric: shift.jerk_rms_m_s3, reference: 13.32, weight: 1}        # m/s³, over the window
 constraints:
   - {metric: shift.shift_time_s, max: 0.3}                # C2 locks within 0.3 s (a point
                                                           # where it never locks fails)

@@ -1,9 +1,13 @@
 // `wedgeshift optimise` on a driveline (issue 25): the shipped two-speed EV 1->2 problem
-// (data/optim/ev_two_speed_upshift_1_2.yaml) at a tiny budget improves on the shipped ramps and
+// (data/optim/ev_two_speed_upshift_1_2.yaml: its dual wedges driven by the shift sequencer,
+// the calibration's desired forces the variables) at a tiny budget improves on the shipped
+// calibration and
 // ends feasible, re-checked on a fresh simulation of DIR/scenario.yaml; the auto solver says
 // that it skips its exact-gradient stage; a solver that takes exact gradients is refused before
 // any simulation with a message naming the key; finite differences are taken.
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -56,7 +60,7 @@ TEST_F(DrivelineOptimise, AutoAtATinyBudgetImprovesAndIsFeasible) {
   const ShiftOptimisationSummary s = RunShiftOptimisation(Options("auto"), obs);
   const OptimResult& r = s.result;
   ASSERT_TRUE(r.feasible) << r.infeasible_reason;
-  EXPECT_LT(r.value.f, 0.9 * r.value0.f);  // the shipped ramps score 3 (1 per term)
+  EXPECT_LT(r.value.f, 0.95 * r.value0.f);  // the shipped calibration scores 3 (1 per term); 2.80 seen
   EXPECT_NEAR(r.value0.f, 3.0, 0.01);
   EXPECT_EQ(r.exact_gradients, 0u);
   EXPECT_EQ(r.gradients, "none");
@@ -75,6 +79,13 @@ TEST_F(DrivelineOptimise, AutoAtATinyBudgetImprovesAndIsFeasible) {
   // The answer re-simulated from the folder: the constraints hold and it is the value reported.
   EXPECT_TRUE(fs::exists(dir_ / "auto" / "calibration.yaml"));
   EXPECT_FALSE(fs::exists(dir_ / "auto" / "calibration.dcm"));  // no powertrain maps
+  // calibration.yaml is the sequencer's shift file (driveline.shift.calibration).
+  const std::string cal = [&] {
+    std::ifstream in(dir_ / "auto" / "calibration.yaml");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  EXPECT_NE(cal.find("phases:"), std::string::npos) << cal;
+  EXPECT_NE(cal.find("oncoming_force:"), std::string::npos) << cal;
   Scenario sc;
   LoadScenarioFile((dir_ / "auto" / "scenario.yaml").string(), &sc);
   const SimulateOutcome o = Simulate(sc);
@@ -85,9 +96,9 @@ TEST_F(DrivelineOptimise, AutoAtATinyBudgetImprovesAndIsFeasible) {
   EXPECT_LE(m.MetricValue("shift.output_torque_dip_Nm"), 600.0);
   EXPECT_LE(m.MetricValue("shift.output_torque_overshoot_Nm"), 50.0);
   EXPECT_LE(m.MetricValue("shift.engine_flare_rpm"), 300.0);
-  const double f = m.MetricValue("clutch.C2.friction_work_J") / 4110.0 +
-                   m.MetricValue("shift.shift_time_s") / 0.12 +
-                   m.MetricValue("shift.jerk_rms_m_s3") / 77.0;
+  const double f = m.MetricValue("clutch.C2.friction_work_J") / 3270.0 +
+                   m.MetricValue("shift.shift_time_s") / 0.2026 +
+                   m.MetricValue("shift.jerk_rms_m_s3") / 13.32;
   EXPECT_NEAR(f, r.value.f, 1e-9 * r.value0.f);
 }
 
@@ -115,7 +126,7 @@ TEST_F(DrivelineOptimise, ExactGradientsAreRefusedNamingTheKey) {
                         "gradients: finite_difference (--gradients finite_difference) or solver "
                         "auto");
   EXPECT_FALSE(fs::exists(dir_ / "ipopt"));  // refused before the folder is made
-  // With differences it runs (and gets somewhere from the shipped ramps).
+  // With differences it runs (and gets somewhere from the shipped calibration).
   o.solver = "ipopt";
   o.gradients = "finite_difference";
   o.max_evaluations = 30;
