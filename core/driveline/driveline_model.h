@@ -27,6 +27,11 @@
 // roots. The sources and loads (engines, converters, vehicles: driveline_sources.h) add their
 // torques to τ through the powertrain's own functions; their inertias and the vehicles'
 // shafts are folded into the model's copy of the config (WithComponentElements).
+// With driveline.shift.calibration the powertrain's ShiftSequencer (core/shift/
+// shift_sequencer.h) commands the shift's two actuators as in PowertrainModel: their roles in
+// the ActuatorCommandContext, its three roots (phase timer, end condition, command kinks)
+// after the actuators', OnShiftCommand at the command (the slope rule of paper §4.1, a
+// bumpless tracking start), the phases' starts in the timeline.
 #include <cstdint>
 #include <map>
 #include <memory>

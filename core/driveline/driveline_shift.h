@@ -8,9 +8,11 @@
 //
 // The driveline's columns are mapped onto the metrics' (DrivelineShiftTrajectory): the output
 // torque is the named vehicle's shaft torque T_v (eq A.31), the vehicle acceleration the
-// model's own (<vehicle>_accel_m_s2, from ω̇), whose central difference over the window's rows
-// is the jerk (a driveline has no jerk filter state: the powertrain's fallback), the input
-// and output speeds the named members', the clutches' torques and normal forces their own.
+// model's own (<vehicle>_accel_m_s2, from ω̇), the jerk the model's jerk-filter state of that
+// vehicle (<vehicle>_jerk_m_s3 and its square's integral, core/shift/jerk_filter.h, as the
+// powertrain's; a window without those columns falls back to the acceleration's central
+// difference), the input and output speeds the named members', the clutches' torques and
+// normal forces their own, and an actuator's energies and current where it has them.
 //
 // With `calibration` (a ShiftCalibration, the powertrain's shift file: phases, control,
 // tracking gains) the powertrain's own shift sequencer (core/shift/shift_sequencer.h) drives
