@@ -103,7 +103,10 @@ double CompareShiftMetrics(const SimResult& p, const SimResult& d, double tol, s
     }
     // Relative to the value, with a floor for values near zero (the phases' starts: s; the
     // CB1R friction energy: 0.16 J of a 3.5 kJ shift).
-    const double floor = key.find("_J") != std::string::npos ? 1e-3 : 1e-9;
+    // The 2->1's flare is 1e-10 rpm: zero.
+    const bool abs_floor = key.find("_J") != std::string::npos ||
+                           key.find("_rpm") != std::string::npos;
+    const double floor = abs_floor ? 1e-3 : 1e-9;
     const double rel = std::abs(md.at(key) - vp) / std::max(std::abs(vp), floor);
     if (rel > worst) {
       worst = rel;
@@ -140,6 +143,26 @@ TEST(DrivelineShiftSequencer, PaperScenarioAFromRestAtTheShippedTolerances) {
   char text[96];
   std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
   RecordProperty("worst_relative", text);
+}
+
+// The paper's power-off 2->1 (scenario (d)), a driveline derived from scenario (a)'s: a
+// downshift (its phase order fill, inertia, torque, end; the flare above 1st's speed).
+TEST(DrivelineShiftSequencer, DownshiftTwoOneMatchesThePowertrains) {
+  const SimResult p = RunAt("d_downshift_2_1_slope_a", 1e-10, 1e-12);
+  const SimResult d = RunAt("d_downshift_2_1_slope_a_driveline", 1e-10, 1e-12);
+  std::string which;
+  const double worst = CompareShiftMetrics(p, d, 1e-6, &which);
+  char text[96];
+  std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
+  RecordProperty("worst_relative", text);
+  EXPECT_EQ(d.MetricValue("shift.completed"), 1.0);
+  EXPECT_EQ(d.MetricValue("shift.oncoming_slope_W"), 1.0);
+  const auto ep = ShiftEvents(p), ed = ShiftEvents(d);
+  ASSERT_EQ(ep.size(), ed.size());
+  for (std::size_t i = 0; i < ep.size(); ++i) {
+    EXPECT_EQ(ep[i].second, ed[i].second);
+    EXPECT_NEAR(ep[i].first, ed[i].first, 1e-6);
+  }
 }
 
 TEST(DrivelineShiftSequencer, EnergyBalanceClosesOnItsSources) {
