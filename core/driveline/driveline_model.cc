@@ -324,6 +324,9 @@ std::vector<double> DrivelineModel::ClutchTorques(double t, const double* x) con
 
 void DrivelineModel::Roots(double t, const double* x, double* g) {
   const std::vector<double> T = ClutchTorques(t, x);
+  double wmax = 1.0;
+  for (int i = 0; i < n_; ++i) wmax = std::max(wmax, std::abs(x[n_ + i]));
+  const double slip_delta = 1e-10 * wmax;
   for (int k = 0; k < nc_; ++k) {
     if (locked_[k]) {  // rigid: no event of its own
       for (int i = 0; i < 4; ++i) g[4 * k + i] = 1.0;
@@ -336,7 +339,11 @@ void DrivelineModel::Roots(double t, const double* x, double* g) {
     // at once and re-locked the clutch, which then held past its capacity (seen on the
     // off-going CB1R of the paper's 1->2; the powertrain's root is d · slip for the same
     // reason, PowertrainModel::RootsT).
-    g[4 * k + 0] = (md == kForward || md == kBackward) ? md * Slip(k, x) : 1.0;
+    // The root is offset by δ = 1e-10 max(1, max|ω|), Resolve's zero-slip tolerance: the
+    // slip grows from the rounding only as t² after a break-away near the capacity, and a root
+    // on dir · slip itself crossed and re-crossed zero in that noise, each crossing a CVODE
+    // root return (seen: the 5->6's C35R, 200000 steps within 1e-8 s).
+    g[4 * k + 0] = (md == kForward || md == kBackward) ? md * Slip(k, x) + slip_delta : 1.0;
     const double cap = Capacity(k, t, x);
     g[4 * k + 1] = md == kStuck ? cap - T[k] : 1.0;
     g[4 * k + 2] = md == kStuck ? cap + T[k] : 1.0;

@@ -12,7 +12,7 @@
 //
 // Clutch modes as MSL's PartialFriction numbers them: −1 backward slip, 0 stuck, +1 forward
 // slip, 2 free (F_n ≤ 0). Slip = ω_a − ω_b. Events (CVODE roots, four per clutch):
-//   slipping: dir · slip falls to 0     → try to lock (a rise is no lock: rounding after a break-away);
+//   slipping: dir · slip + δ falls to 0 → try to lock (δ = 1e-10 max|ω|; a rise is no lock);
 //   stuck:    T − cap or T + cap crosses 0 (cap = static μ · cgeo · F_n) → break away;
 //   any:      F_n crosses 0             → free / engaged;
 // plus a stop at every breakpoint of the inputs (table knots, steps, a sine's start).

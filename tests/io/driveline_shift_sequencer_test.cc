@@ -103,10 +103,11 @@ double CompareShiftMetrics(const SimResult& p, const SimResult& d, double tol, s
     }
     // Relative to the value, with a floor for values near zero (the phases' starts: s; the
     // CB1R friction energy: 0.16 J of a 3.5 kJ shift).
-    // The 2->1's flare is 1e-10 rpm: zero.
-    const bool abs_floor = key.find("_J") != std::string::npos ||
-                           key.find("_rpm") != std::string::npos;
-    const double floor = abs_floor ? 1e-3 : 1e-9;
+    // And 1 rpm for a speed: the power-off 2->1 has no flare (1.6e-10 rpm on the powertrain,
+    // 7.8e-7 on the driveline, whose lock root fires at a slip of 1e-10 max|ω|).
+    const double floor = key.find("_J") != std::string::npos     ? 1e-3
+                         : key.find("_rpm") != std::string::npos ? 1.0
+                                                                 : 1e-9;
     const double rel = std::abs(md.at(key) - vp) / std::max(std::abs(vp), floor);
     if (rel > worst) {
       worst = rel;
@@ -163,6 +164,26 @@ TEST(DrivelineShiftSequencer, DownshiftTwoOneMatchesThePowertrains) {
     EXPECT_EQ(ep[i].second, ed[i].second);
     EXPECT_NEAR(ep[i].first, ed[i].first, 1e-6);
   }
+}
+
+// The paper's 5->6 (scenario (e)): the rotating clutch C35R off-going, CB26 on Slope B. Its
+// C35R breaks away near its capacity, where the slip grows from the rounding as t²: the lock
+// root's offset (DrivelineModel::Roots) keeps that noise from being thousands of roots.
+TEST(DrivelineShiftSequencer, UpshiftFiveSixMatchesThePowertrains) {
+  const SimResult p = RunAt("e_upshift_5_6_slope_b", 1e-10, 1e-12);
+  const SimResult d = RunAt("e_upshift_5_6_slope_b_driveline", 1e-10, 1e-12);
+  std::string which;
+  const double worst = CompareShiftMetrics(p, d, 1e-6, &which);
+  char text[96];
+  std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
+  RecordProperty("worst_relative", text);
+  EXPECT_EQ(d.MetricValue("shift.completed"), 1.0);
+  EXPECT_EQ(d.MetricValue("shift.oncoming_slope_W"), -1.0);  // Slope B, as the paper's 5->6
+  // At the file's own tolerances too (it spent its whole step budget there before).
+  const SimResult s = RunAt("e_upshift_5_6_slope_b_driveline", SolverOptions{}.rtol,
+                            SolverOptions{}.atol);
+  EXPECT_EQ(s.MetricValue("shift.completed"), 1.0);
+  EXPECT_LT(s.stats.steps, 5000);
 }
 
 TEST(DrivelineShiftSequencer, EnergyBalanceClosesOnItsSources) {
