@@ -7,6 +7,7 @@
 #include "core/common/autodiff.h"
 #include "core/common/error.h"
 #include "core/common/parameter_path.h"
+#include "core/shift/jerk_filter.h"
 #include "core/sim/hydraulic_actuator.h"
 #include "core/sim/wedge_actuator.h"
 #include "core/sim/signal_row.h"
@@ -76,35 +77,72 @@ DrivelineModel::DrivelineModel(const DrivelineConfig& config_in, const std::stri
     nes_ += a->num_energy_states();
     nar_ += a->num_roots();
   }
-  int st = actuator_state_index(), ctl = st + nas_, en = q0() + nc_ + 2 + num_components();
+  if (config.shift.active()) {  // validated: the vehicle exists
+    while (config.vehicles[++jerk_vehicle_].name != config.shift.vehicle) {}
+    nj_ = 2;
+    njq_ = 1;
+  }
+  int st = actuator_state_index(), ctl = st + nas_,
+      en = q0() + nc_ + 2 + num_components() + njq_;
   for (const auto& a : act_) {
+    act_ctl_.push_back(ctl);
     a->Place({st, ctl, en});
     st += a->num_states();
     ctl += a->num_controller_states();
     en += a->num_energy_states();
   }
-  mode_.assign(nc_, kFree);
+  for (int k = 0; k < nc_; ++k) mode_.push_back(locked_[k] ? kStuck : kFree);
+  root_shift_ = 4 * nc_ + nar_;
+  const DrivelineShift& sh = config.shift;
+  if (sh.sequenced()) {  // validated: both clutches exist and have an actuator
+    for (int k = 0; k < nc_; ++k) {
+      if (config.clutches[k].name == sh.oncoming) on_clutch_ = k;
+      if (config.clutches[k].name == sh.offgoing) off_clutch_ = k;
+    }
+    on_act_ = act_of_[on_clutch_];
+    off_act_ = act_of_[off_clutch_];
+    seq_ = ShiftSequencer(&sh.calibration);
+    sequenced_ = true;
+    current_control_ = sh.calibration.control == "current";
+    for (const ShiftPhase& ph : sh.calibration.phases)
+      phase_end_.push_back(ph.end_when == "offgoing_torque_zero"  ? PhaseEnd::kOffgoingTorqueZero
+                           : ph.end_when == "oncoming_slip_below" ? PhaseEnd::kOncomingSlipBelow
+                                                                  : PhaseEnd::kDuration);
+  }
+}
+
+int DrivelineModel::Role(int a) const {
+  if (!sequenced_) return 0;
+  return a == on_act_ ? +1 : a == off_act_ ? -1 : 0;
 }
 
 template <typename T>
-ActuatorCommandContext<T> DrivelineModel::Context(double t, const T* x) const {
+ActuatorCommandContext<T> DrivelineModel::Context(int a, double t, const T* x) const {
   ActuatorCommandContext<T> c;
   c.t = t;
   c.zero = 0.0 * x[n_];
-  c.role = 0;  // the slot's own command profile (a driveline has no shift sequencer)
+  c.shift = &config_.shift.calibration;
+  c.current_control = current_control_;
+  const int role = Role(a);
+  if (role != 0 && seq_.commanded()) {  // before the command: the slot's own profile
+    c.role = role;
+    c.phase = &seq_.command_phase();
+    c.tau = seq_.PhaseTime(t);
+  }
   return c;
 }
 
 template <typename T>
 void DrivelineModel::ActuatorForces(double t, const T* x, T* F_n, T* xdot) const {
   const T* w = x + n_;
-  std::vector<T> u_dot(std::max(1, ncs_));
   for (int k = 0; k < nc_; ++k) {
     const int a = act_of_[k];
     if (a < 0) continue;
     const MemberRef r = clutch_ref_[k];
     const T slip = r.b >= 0 ? T(w[r.a] - w[r.b]) : T(w[r.a]);
-    const T cmd = act_[a]->Command(Context<T>(t, x), x, u_dot.data());
+    // ξ and the other controller states sit at the actuator's first controller state (a
+    // dual wedge's tracking integral, written only in a sequenced shift's position control).
+    const T cmd = act_[a]->Command(Context<T>(a, t, x), x, xdot + act_ctl_[a]);
     // A stuck clutch holds its plate: a dual wedge's block then slides or sticks on a plate at
     // rest (its held interface, MODEL.md §3), which needs no value of the reaction (a non-null
     // pointer says "held"); a piston's F_n depends on its own states only.
@@ -115,7 +153,7 @@ void DrivelineModel::ActuatorForces(double t, const T* x, T* F_n, T* xdot) const
 
 double DrivelineModel::Command(int a, double t, const double* x) const {
   std::vector<double> u_dot(std::max(1, ncs_));
-  return act_[a]->Command(Context<double>(t, x), x, u_dot.data());
+  return act_[a]->Command(Context<double>(a, t, x), x, u_dot.data());
 }
 
 double DrivelineModel::Fn(int k, double t, const double* x) const {
@@ -246,6 +284,16 @@ void DrivelineModel::Eval(double t, const T* x, T* xdot) const {
   }
   xdot[damping_loss_index()] = damp;
   for (int j = 0; j < num_components(); ++j) xdot[component_index(j)] = power[j];
+  if (nj_ > 0) {
+    // The shift-quality jerk: the vehicle's acceleration (eq A.30, a_v = ω̇_v R_tr / i_d)
+    // through the powertrain's filter (core/shift/jerk_filter.h); the jerk is a state, its
+    // square a quadrature. It does not feed back.
+    const VehicleParams& p = config_.vehicles[jerk_vehicle_].data;
+    const T a_v = xdot[n_ + vehicle_member_[jerk_vehicle_]] * (p.R_tr / p.i_d);
+    const int ij = jerk_index();
+    JerkFilterRhs(a_v, x[ij], x[ij + 1], &xdot[ij], &xdot[ij + 1]);
+    xdot[jerk_sq_index()] = x[ij + 1] * x[ij + 1];
+  }
 }
 
 template void DrivelineModel::Eval<double>(double, const double*, double*) const;
@@ -254,6 +302,11 @@ template void DrivelineModel::Eval<AD>(double, const AD*, AD*) const;
 void DrivelineModel::StateScales(double* scale) const {
   for (int i = 0; i < size(); ++i) scale[i] = 1.0;
   for (const auto& a : act_) a->StateScales(scale);
+  if (nj_ > 0) {  // as the powertrain's (PowertrainModel::StateScales)
+    scale[jerk_index()] = 1.0;       // m/s²
+    scale[jerk_index() + 1] = 10.0;  // m/s³
+    scale[jerk_sq_index()] = 100.0;  // m²/s⁵
+  }
 }
 
 std::vector<double> DrivelineModel::ClutchTorques(double t, const double* x) const {
@@ -271,13 +324,26 @@ std::vector<double> DrivelineModel::ClutchTorques(double t, const double* x) con
 
 void DrivelineModel::Roots(double t, const double* x, double* g) {
   const std::vector<double> T = ClutchTorques(t, x);
+  double wmax = 1.0;
+  for (int i = 0; i < n_; ++i) wmax = std::max(wmax, std::abs(x[n_ + i]));
+  const double slip_delta = 1e-10 * wmax;
   for (int k = 0; k < nc_; ++k) {
     if (locked_[k]) {  // rigid: no event of its own
       for (int i = 0; i < 4; ++i) g[4 * k + i] = 1.0;
       continue;
     }
     const int md = mode_[k];
-    g[4 * k + 0] = (md == kForward || md == kBackward) ? Slip(k, x) : 1.0;
+    // dir · slip: positive while it slips its way; only a falling crossing is a lock attempt
+    // (OnRoots). Just after a break-away the slip is zero up to the rounding of the
+    // projection (≈ 1e-13 rad/s) and of either sign: a root on the slip itself saw it "cross"
+    // at once and re-locked the clutch, which then held past its capacity (seen on the
+    // off-going CB1R of the paper's 1->2; the powertrain's root is d · slip for the same
+    // reason, PowertrainModel::RootsT).
+    // The root is offset by δ = 1e-10 max(1, max|ω|), Resolve's zero-slip tolerance: the
+    // slip grows from the rounding only as t² after a break-away near the capacity, and a root
+    // on dir · slip itself crossed and re-crossed zero in that noise, each crossing a CVODE
+    // root return (seen: the 5->6's C35R, 200000 steps within 1e-8 s).
+    g[4 * k + 0] = (md == kForward || md == kBackward) ? md * Slip(k, x) + slip_delta : 1.0;
     const double cap = Capacity(k, t, x);
     g[4 * k + 1] = md == kStuck ? cap - T[k] : 1.0;
     g[4 * k + 2] = md == kStuck ? cap + T[k] : 1.0;
@@ -285,6 +351,21 @@ void DrivelineModel::Roots(double t, const double* x, double* g) {
   }
   for (std::size_t a = 0; a < act_.size(); ++a)
     act_[a]->Roots(x, Command(static_cast<int>(a), t, x), g + act_root_[a]);
+  if (sequenced_) {
+    // The sequencer's phase timer and kink roots, and the phase's end condition as the
+    // powertrain's (PowertrainModel::RootsT): the off-going torque (its reaction while stuck)
+    // falling to kOffgoingTorqueZeroNm, or the on-coming slip below slip_threshold.
+    double* gs = g + root_shift_;
+    seq_.Roots(t, gs);
+    const PhaseEnd end = !seq_.commanded() || seq_.done() ? PhaseEnd::kDuration
+                                                          : phase_end_[seq_.phase()];
+    if (end == PhaseEnd::kOffgoingTorqueZero) {
+      gs[1] = std::abs(T[off_clutch_]) - kOffgoingTorqueZeroNm;
+    } else if (end == PhaseEnd::kOncomingSlipBelow) {
+      const double s = Slip(on_clutch_, x), thr = config_.shift.calibration.slip_threshold;
+      gs[1] = s * s - thr * thr;
+    }
+  }
 }
 
 bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
@@ -388,7 +469,7 @@ bool DrivelineModel::Resolve(double t, const double* x, double* x_out,
 bool DrivelineModel::OnRoots(double t, double* x, const int* dirs) {
   std::vector<bool> slip_zero(nc_, false), brk(nc_, false);
   for (int k = 0; k < nc_; ++k) {
-    slip_zero[k] = dirs[4 * k] != 0;
+    slip_zero[k] = dirs[4 * k] < 0;  // dir · slip fell to 0 (Roots)
     brk[k] = dirs[4 * k + 1] != 0 || dirs[4 * k + 2] != 0;
   }
   // The actuators' own switches first (their F_n may change mode), then the clutches'.
@@ -397,14 +478,58 @@ bool DrivelineModel::OnRoots(double t, double* x, const int* dirs) {
     changed |= act_[a]->OnRoots(t, x, Command(static_cast<int>(a), t, x),
                                 dirs + act_root_[a], &events_);
   changed = Resolve(t, x, x, slip_zero, brk) || changed;
+  if (sequenced_) {
+    // ds[2], a kink of the phase's command profiles, needs nothing: stopping on it is the
+    // point (the integrator restarts after every root).
+    const int* ds = dirs + root_shift_;
+    if (ds[0] > 0 || ds[1] < 0) changed = AdvanceShift(t, x, ds[1] < 0) || changed;
+  }
   RestartActuators(t, x);
   return changed;
+}
+
+bool DrivelineModel::AdvanceShift(double t, double* x, bool condition) {
+  // The powertrain's step (PowertrainModel::OnRootsT), on the driveline's actuators.
+  const ShiftCalibration& cal = config_.shift.calibration;
+  const bool was_commanded = seq_.commanded();
+  seq_.Advance(t);
+  for (int i : seq_.skipped())  // zero-length phases (ShiftSequencer::Advance)
+    events_.push_back({t, "shift", "phase skipped (duration_s = 0): " + cal.phases[i].name, 0.0});
+  bool changed = false;
+  if (!was_commanded) {
+    // Each actuator with a role starts its shift commands at phase time 0 (the dual wedge:
+    // the slope rule of paper §4.1 on its clutch's slip now, a bumpless tracking start).
+    for (int a : {on_act_, off_act_}) {
+      ActuatorCommandContext<double> c0 = Context<double>(a, t, x);
+      c0.tau = 0.0;
+      const int k = a == on_act_ ? on_clutch_ : off_clutch_;
+      changed = act_[a]->OnShiftCommand(c0, x, Slip(k, x)) || changed;
+    }
+  }
+  const std::string what = seq_.done() ? std::string("shift phases done")
+                                       : "phase starts: " + seq_.command_phase().name;
+  events_.push_back({t, "shift", what, condition ? 1.0 : 0.0});
+  return changed;
+}
+
+ShiftTimeline DrivelineModel::timeline() const {
+  const DrivelineShift& sh = config_.shift;
+  int k = 0;
+  while (k < nc_ && config_.clutches[k].name != sh.oncoming) ++k;
+  ShiftTimeline tl = DrivelineShiftTimeline(sh, events_, k < nc_ && mode_[k] == kStuck);
+  if (sequenced_) {
+    for (const ShiftPhase& p : sh.calibration.phases) tl.phase_names.push_back(p.name);
+    tl.phase_starts = seq_.phase_starts();
+    tl.oncoming_slope = act_[on_act_]->commanded_slope();
+  }
+  return tl;
 }
 
 void DrivelineModel::RestartActuators(double t, const double* x) {
   // Each actuator sees the command about to act, just after t (a dual wedge resting on the
   // neutral takes the slope it drives, WedgeUnit::ResetMode), as the powertrain's OnRestart.
-  for (auto& a : act_) a->OnRestart(Context<double>(t + kJustAfter, x), x);
+  for (std::size_t a = 0; a < act_.size(); ++a)
+    act_[a]->OnRestart(Context<double>(static_cast<int>(a), t + kJustAfter, x), x);
 }
 
 void DrivelineModel::OnBreakpoint(double t, const double* x) {
@@ -419,9 +544,13 @@ std::vector<double> DrivelineModel::InitialState() {
     x[n_ + i] = config_.members[i].w0;
   }
   for (const auto& a : act_) a->InitialState(x.data());
-  mode_.assign(nc_, kFree);
+  // The locked clutches are stuck from the start: Resolve's look-ahead (an actuated clutch's
+  // F_n a moment ahead) evaluates the model in these modes, and with a locked clutch free a
+  // motion of massless members would have no inertia.
+  for (int k = 0; k < nc_; ++k) mode_[k] = locked_[k] ? kStuck : kFree;
   events_.clear();
   lock_loss_ = 0.0;
+  seq_.Reset();
   const std::vector<bool> none(nc_, false);
   Resolve(0.0, x.data(), x.data(), none, none);
   // Every actuator starts its clutch's held state with the first command (just after t0).
@@ -430,6 +559,14 @@ std::vector<double> DrivelineModel::InitialState() {
       act_[act_of_[k]]->OnClutchHeld(mode_[k] == kStuck, x.data(),
                                      Command(act_of_[k], kJustAfter, x.data()));
   RestartActuators(0.0, x.data());
+  if (nj_ > 0) {
+    // The jerk filter at rest on the initial acceleration (the powertrain's start).
+    std::vector<double> xdot(size());
+    Eval<double>(0.0, x.data(), xdot.data());
+    const VehicleParams& p = config_.vehicles[jerk_vehicle_].data;
+    x[jerk_index()] = xdot[n_ + vehicle_member_[jerk_vehicle_]] * p.R_tr / p.i_d;
+    x[jerk_index() + 1] = 0.0;
+  }
   // The initial modes are the start, not events.
   events_.clear();
   lock_loss_ = 0.0;
@@ -472,6 +609,13 @@ std::vector<std::string> DrivelineModel::SignalNames() const {
     names.push_back(v.name + "_speed_kmh");
     names.push_back(v.name + "_accel_m_s2");
   }
+  if (nj_ > 0) {  // the shift vehicle's filtered acceleration and jerk (jerk_filter.h)
+    const std::string& v = config_.vehicles[jerk_vehicle_].name;
+    names.push_back(v + "_accel_filtered_m_s2");
+    names.push_back(v + "_jerk_m_s3");
+    names.push_back(v + "_jerk_sq_integral_m2_s5");
+  }
+  if (sequenced_) names.push_back("shift_phase");  // 0 before the command, then 1, 2, …
   // The actuators' own columns (their names come with the values, SignalRow).
   const std::vector<double> x(x0_.empty() ? std::vector<double>(size(), 0.0) : x0_);
   std::vector<double> values;
@@ -523,6 +667,12 @@ std::vector<double> DrivelineModel::Signals(double t, const double* x) const {
     row.push_back(VehicleSpeed_kmh(p, w[vehicle_member_[j]]));
     row.push_back(xdot[n_ + vehicle_member_[j]] * p.R_tr / p.i_d);
   }
+  if (nj_ > 0) {
+    row.push_back(x[jerk_index()]);
+    row.push_back(x[jerk_index() + 1]);
+    row.push_back(x[jerk_sq_index()]);
+  }
+  if (sequenced_) row.push_back(static_cast<double>(seq_.phase() + 1));
   SignalRow<double> act_row(&row);
   for (int k = 0; k < nc_; ++k) {
     const int a = act_of_[k];
@@ -638,10 +788,8 @@ void DrivelineModel::AppendWindowMetrics(const Trajectory& window, double t_end,
                                          std::vector<Metric>* metrics, std::string* error) const {
   const DrivelineShift& sh = config_.shift;
   if (!sh.active()) return;
-  int k = 0;
-  while (k < nc_ && config_.clutches[k].name != sh.oncoming) ++k;
-  const ShiftTimeline tl = DrivelineShiftTimeline(sh, events_, k < nc_ && mode_[k] == kStuck);
-  for (Metric& m : DrivelineShiftMetrics(window, sh, tl, t_end, error)) metrics->push_back(m);
+  for (Metric& m : DrivelineShiftMetrics(window, sh, timeline(), t_end, error))
+    metrics->push_back(m);
 }
 
 }  // namespace wedgeshift

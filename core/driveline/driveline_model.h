@@ -2,16 +2,17 @@
 // The generic driveline as an ODE with modes (issue 25), for the one CVODE adapter
 // (core/sim/cvode_integrator.h).
 //
-// State: every member's angle φ and speed ω (all n of them, whatever the DOF), then the
+// State: every member's angle φ and speed ω (all n of them, whatever the DOF), the
+// actuators' dynamic and controller states, with a shift the jerk filter's a_f and j, then the
 // quadratures: each clutch's friction work, the work of the external torques, the shafts'
-// damping loss. Within a mode the speeds stay on the constraints of the stuck set because
+// damping loss, the components' powers, with a shift ∫ j² dt, the actuators' energies. Within a mode the speeds stay on the constraints of the stuck set because
 // ω̇ = P τ lies in null(A) (core/driveline/driveline_kinematics.h); at every mode switch they
 // are projected back on them (ω ← P M ω: momentum kept, the few ulps of slip a located lock
 // leaves are removed, their kinetic energy counted in lock_loss_J).
 //
 // Clutch modes as MSL's PartialFriction numbers them: −1 backward slip, 0 stuck, +1 forward
 // slip, 2 free (F_n ≤ 0). Slip = ω_a − ω_b. Events (CVODE roots, four per clutch):
-//   slipping: slip crosses 0            → try to lock;
+//   slipping: dir · slip + δ falls to 0 → try to lock (δ = 1e-10 max|ω|; a rise is no lock);
 //   stuck:    T − cap or T + cap crosses 0 (cap = static μ · cgeo · F_n) → break away;
 //   any:      F_n crosses 0             → free / engaged;
 // plus a stop at every breakpoint of the inputs (table knots, steps, a sine's start).
@@ -26,6 +27,11 @@
 // roots. The sources and loads (engines, converters, vehicles: driveline_sources.h) add their
 // torques to τ through the powertrain's own functions; their inertias and the vehicles'
 // shafts are folded into the model's copy of the config (WithComponentElements).
+// With driveline.shift.calibration the powertrain's ShiftSequencer (core/shift/
+// shift_sequencer.h) commands the shift's two actuators as in PowertrainModel: their roles in
+// the ActuatorCommandContext, its three roots (phase timer, end condition, command kinks)
+// after the actuators', OnShiftCommand at the command (the slope rule of paper §4.1, a
+// bumpless tracking start), the phases' starts in the timeline.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -34,6 +40,8 @@
 
 #include "core/driveline/driveline_kinematics.h"
 #include "core/driveline/driveline_spec.h"
+#include "core/shift/shift_sequencer.h"
+#include "core/shift/shift_timeline.h"
 #include "core/sim/autodiff_system.h"
 #include "core/sim/clutch_actuator.h"
 #include "core/sim/model.h"
@@ -52,13 +60,15 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   DrivelineModel(const DrivelineModel&) = delete;  // the kinematics cache is per model
   DrivelineModel& operator=(const DrivelineModel&) = delete;
 
-  int size() const override { return q0() + nc_ + 2 + num_components() + nes_; }
-  int num_quadratures() const override { return nc_ + 2 + num_components() + nes_; }
+  int size() const override { return q0() + num_quadratures(); }
+  int num_quadratures() const override { return nc_ + 2 + num_components() + njq_ + nes_; }
   template <typename T>
   void Eval(double t, const T* x, T* xdot) const;
 
   void StateScales(double* scale) const override;
-  int num_roots() const override { return 4 * nc_ + nar_; }
+  // Four per clutch, the actuators' own, then the shift sequencer's (kShiftRoots) when
+  // driveline.shift has a calibration.
+  int num_roots() const override { return root_shift_ + (sequenced_ ? kShiftRoots : 0); }
   void Roots(double t, const double* x, double* g) override;
   bool OnRoots(double t, double* x, const int* dirs) override;
   // At a breakpoint the state may not change (OdeSystem): modes are resolved without the
@@ -94,13 +104,21 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   double KineticEnergy(const double* x) const;
   double SpringEnergy(const double* x) const;
   double LockLoss() const { return lock_loss_; }
+  // What the shift did: the clutch events (DrivelineShiftTimeline) and, with a calibration,
+  // the sequencer's phase starts and the on-coming actuator's slope.
+  ShiftTimeline timeline() const;
 
   static constexpr int kPhi = 0;
   int omega_index() const { return n_; }
   // The actuators' states follow the members' (their dynamic states, then their controller
   // states); then the quadratures, the actuators' energy integrals last.
   int actuator_state_index() const { return 2 * n_; }
-  int q0() const { return 2 * n_ + nas_ + ncs_; }
+  // With a shift (driveline.shift), the jerk filter of the shift's vehicle (core/shift/
+  // jerk_filter.h, MODEL.md §4, as the powertrain's): its states a_f, j after the
+  // controllers' and its ∫ j² dt after the components' quadratures; −1 without.
+  int jerk_index() const { return nj_ > 0 ? 2 * n_ + nas_ + ncs_ : -1; }
+  int jerk_sq_index() const { return njq_ > 0 ? q0() + nc_ + 2 + num_components() : -1; }
+  int q0() const { return 2 * n_ + nas_ + ncs_ + nj_; }
   int friction_work_index(int k) const { return q0() + k; }
   int external_work_index() const { return q0() + nc_; }
   int damping_loss_index() const { return q0() + nc_ + 1; }
@@ -126,8 +144,14 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   // Every actuator's F_n at (t, x) (writing its state derivatives into xdot, size()).
   template <typename T>
   void ActuatorForces(double t, const T* x, T* F_n, T* xdot) const;
+  // What actuator a's command depends on at t: its role in the sequenced shift (+1
+  // on-coming, −1 off-going, 0 its slot's profile), the commanding phase and the phase time.
   template <typename T>
-  ActuatorCommandContext<T> Context(double t, const T* x) const;
+  ActuatorCommandContext<T> Context(int a, double t, const T* x) const;
+  int Role(int a) const;
+  // The sequencer's step at an event: its timer or end condition fired (ShiftSequencer::
+  // Advance, the actuators' OnShiftCommand at the command). True if x changed.
+  bool AdvanceShift(double t, double* x, bool condition);
   double Command(int a, double t, const double* x) const;
   // F_n of clutch k: its signal, or its actuator's force at x.
   double Fn(int k, double t, const double* x) const;
@@ -150,12 +174,24 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   // or −1; each actuator's first root.
   std::vector<std::unique_ptr<ClutchActuator>> act_;
   std::vector<int> act_of_, act_root_;
+  std::vector<int> act_ctl_;  // each actuator's first controller state
   int nas_ = 0, ncs_ = 0, nes_ = 0, nar_ = 0;
+  int nj_ = 0, njq_ = 0;   // the jerk filter's states (2) and quadrature (1), with a shift
+  int jerk_vehicle_ = -1;  // the shift's vehicle (index into the vehicles)
   std::vector<int> mode_;
   mutable std::map<std::uint64_t, DrivelineKinematics> kin_;
   std::vector<ModelEvent> events_;
   double lock_loss_ = 0.0;
   std::vector<double> x0_;
+  // The shift sequencer (driveline.shift.calibration), as the powertrain's (core/sim/
+  // powertrain_model.h): it points into config_ (a member: the model is not copied).
+  ShiftSequencer seq_;
+  bool sequenced_ = false, current_control_ = false;
+  int root_shift_ = 0;                      // its first root
+  int on_clutch_ = -1, off_clutch_ = -1;    // clutch indices of the shift
+  int on_act_ = -1, off_act_ = -1;          // their actuators
+  enum class PhaseEnd { kDuration, kOffgoingTorqueZero, kOncomingSlipBelow };
+  std::vector<PhaseEnd> phase_end_;         // per phase: its end condition
 };
 
 }  // namespace wedgeshift
