@@ -365,6 +365,28 @@ void DrivelineModel::Roots(double t, const double* x, double* g) {
       const double s = Slip(on_clutch_, x), thr = config_.shift.calibration.slip_threshold;
       gs[1] = s * s - thr * thr;
     }
+    // The monitors, from the command on, as the powertrain's (PowertrainModel::MonitorRootsT,
+    // the same formulas): Ṫ_v of the shift vehicle's shaft (eq A.31, linear in x: the shaft
+    // law applied to ẋ), and in the last phase the forward difference of the on-coming F_n
+    // along the trajectory, h = 1e-7 s × max(1, t). +0 counts as positive.
+    double* gm = gs + kShiftRoots;
+    gm[0] = gm[1] = 1.0;
+    if (seq_.commanded()) {
+      const auto nonzero = [](double v) { return v == 0.0 ? v + 1e-300 : v; };
+      monitor_xdot_.resize(size());
+      Eval(t, x, monitor_xdot_.data());
+      const double* f = monitor_xdot_.data();
+      const VehicleParams& p = config_.vehicles[jerk_vehicle_].data;
+      const MemberRef r = shaft_ref_[shaft_ref_.size() - nv_ + jerk_vehicle_];
+      gm[0] = nonzero(ShaftTorque(p, f[r.a] - f[r.b], f[n_ + r.a] - f[n_ + r.b]));
+      const int n_ph = static_cast<int>(config_.shift.calibration.phases.size());
+      if (!seq_.done() && seq_.phase() == n_ph - 1) {
+        const double h = 1e-7 * std::max(1.0, std::abs(t));
+        monitor_x2_.resize(size());
+        for (int i = 0; i < size(); ++i) monitor_x2_[i] = x[i] + h * f[i];
+        gm[1] = nonzero((Fn(on_clutch_, t + h, monitor_x2_.data()) - Fn(on_clutch_, t, x)) / h);
+      }
+    }
   }
 }
 

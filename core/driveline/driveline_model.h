@@ -66,9 +66,15 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   void Eval(double t, const T* x, T* xdot) const;
 
   void StateScales(double* scale) const override;
-  // Four per clutch, the actuators' own, then the shift sequencer's (kShiftRoots) when
-  // driveline.shift has a calibration.
-  int num_roots() const override { return root_shift_ + (sequenced_ ? kShiftRoots : 0); }
+  // Four per clutch, the actuators' own, then the shift sequencer's (kShiftRoots) and its
+  // monitors (kShiftMonitorRoots, as the powertrain's: the extrema of the output torque and of
+  // the end phase's F_n) when driveline.shift has a calibration.
+  int num_roots() const override {
+    return root_shift_ + (sequenced_ ? kShiftRoots + kShiftMonitorRoots : 0);
+  }
+  int first_monitor_root() const override {
+    return sequenced_ ? root_shift_ + kShiftRoots : num_roots();
+  }
   void Roots(double t, const double* x, double* g) override;
   bool OnRoots(double t, double* x, const int* dirs) override;
   // At a breakpoint the state may not change (OdeSystem): modes are resolved without the
@@ -180,6 +186,7 @@ class DrivelineModel final : public AutoDiffOdeSystem<DrivelineModel>, public Mo
   int jerk_vehicle_ = -1;  // the shift's vehicle (index into the vehicles)
   std::vector<int> mode_;
   mutable std::map<std::uint64_t, DrivelineKinematics> kin_;
+  std::vector<double> monitor_xdot_, monitor_x2_;  // Roots' scratch (the monitors)
   std::vector<ModelEvent> events_;
   double lock_loss_ = 0.0;
   std::vector<double> x0_;

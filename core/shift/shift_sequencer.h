@@ -20,6 +20,10 @@
 namespace wedgeshift {
 
 inline constexpr int kShiftRoots = 3;
+// The monitor roots of a model with a shift (OdeSystem::first_monitor_root), after its
+// sequencer's: Ṫ_v of the shift's output shaft, and Ḟ_n of the on-coming clutch in the last
+// phase, whose zeros are the extrema the shift metrics read (issue 20 §4).
+inline constexpr int kShiftMonitorRoots = 2;
 // Phases shorter than this (s) are skipped: duration_s = 0 is allowed, and an optimiser that
 // drives a duration to 0 gets the shift without that phase.
 inline constexpr double kShortestPhase = 1e-9;

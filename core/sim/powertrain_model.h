@@ -69,7 +69,7 @@ class PowertrainModel final : public SensitivityModel<PowertrainModel> {
   // (issue 20 §4, MODEL.md §4: "peaks located exactly (a root of the derivative)"), from the
   // command on: Ṫ_v, whose roots are the output torque's dip and overshoot, and, in the last
   // phase, Ḟ_n of the on-coming clutch (the end phase's peak and its time).
-  static constexpr int kMonitorRoots = 2;
+  static constexpr int kMonitorRoots = kShiftMonitorRoots;
   int first_monitor_root() const override { return shift_active_ ? root_monitor_ : n_roots_; }
   void Roots(double t, const double* x, double* g) override;
   bool OnRoots(double t, double* x, const int* dirs) override;
