@@ -20,10 +20,10 @@ SqliteStore::SqliteStore(const std::string& path, const std::string& what,
   }
   sqlite3_busy_timeout(db_, 5000);
   try {
-    // The first read of the file: an empty file becomes a new store, anything that is not
-    // SQLite (a CSV, a truncated header) fails here with "file is not a database".
-    Exec("PRAGMA journal_mode=WAL");
-    // A damaged file (truncated pages, overwritten bytes) is refused now rather than mid-run.
+    // The first read of the file: anything that is not SQLite (a CSV, a truncated header)
+    // fails here with "file is not a database"; a damaged file (truncated pages, overwritten
+    // bytes) is refused now rather than mid-run. Nothing is written before the checks (the
+    // journal mode is a change to the file's header: it comes after them).
     SqliteStatement check = Prepare("PRAGMA quick_check(1)");
     std::string verdict = check.Step() ? check.Text(0) : "no answer";
     if (verdict != "ok") {
@@ -59,6 +59,7 @@ SqliteStore::SqliteStore(const std::string& path, const std::string& what,
     }
     throw;
   }
+  Exec("PRAGMA journal_mode=WAL");  // an empty file becomes a new store
   Exec("PRAGMA synchronous=NORMAL");
   Exec("CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT)");
 }

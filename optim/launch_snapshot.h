@@ -4,7 +4,8 @@
 // command (core/sim/simulate.h, RunSnapshot), and every evaluation goes on from there. The run
 // from the snapshot is bit-identical to the full run (tests/optim/launch_snapshot_test.cc),
 // so the answers, the cache and the golden outputs do not move; on the dyno problems (a 8 s
-// launch before a ~1.5 s shift) an evaluation costs a sixth of a full run.
+// launch before a ~1.5 s shift) an evaluation costs about 0.3 of a full run (optim/README.md:
+// ≈ 4 ms against ≈ 14 ms).
 //
 // The rule is by the variable's key path, and conservative: only the shift's phases —
 // powertrain.shift.phases.<phase>.duration_s and the knots (times and values) of the phase's

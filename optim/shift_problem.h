@@ -120,7 +120,8 @@ class ShiftProblem : public NlpProblem {
   std::size_t cache_hits() const { return cache_hits_; }
   // The launch shared (optim/launch_snapshot.h): every operating point's launch simulated once,
   // and every plain evaluation going on from the shift command (the sensitivity runs of the
-  // exact gradients stay full runs). launch_time_s: the first point's command time.
+  // exact gradients too, from their own snapshot: launch_shared_by_gradients).
+  // launch_time_s: the first point's command time.
   // Decided (and the launches run) once, by the first evaluation or the first of these calls;
   // safe from any number of threads.
   bool launch_shared() const {

@@ -119,7 +119,11 @@ StudySummary RunStudyThreads(PreparedStudy* study, const StudyOptions& opt) {
       [&](std::size_t k, std::size_t worker, const std::function<void(EvalResult)>& emit) {
         if (!contexts[worker]) contexts[worker] = std::make_unique<EvalContext>(*study->evaluator);
         const long point = pending[k];
-        emit(contexts[worker]->Evaluate(point, study->design.values[point]));
+        try {
+          emit(contexts[worker]->Evaluate(point, study->design.values[point]));
+        } catch (const std::exception& e) {
+          throw InputError(e.what());  // as the study reported a failed evaluation before
+        }
       },
       [&](std::vector<EvalResult>& batch) {
         if (!batch.empty()) StoreBatch(study, batch, &s, &done);

@@ -18,7 +18,7 @@
 // at a time). `deliver` is called on the calling thread at least every `tick` while work runs,
 // with the results emitted since the last call (possibly none: a progress refresh), and once
 // more with the last ones. An exception in `deliver` stops the hand-out and is rethrown once the
-// pool has stopped; the first exception in `work` is rethrown as InputError after every
+// pool has stopped; the first exception in `work` is rethrown, as it was thrown, after every
 // result emitted before it was delivered.
 #include <atomic>
 #include <chrono>
@@ -48,7 +48,7 @@ void RunInBatches(
   std::vector<R> queue;
   bool running = true, abandoned = false;
   std::size_t emitted = 0, delivered = 0;  // results are delivered in the order emitted
-  std::string worker_error;
+  std::exception_ptr worker_error;
   std::atomic<bool> stop{false};
   const std::function<void(R)> emit = [&](R r) {
     std::unique_lock<std::mutex> lock(mu);
@@ -62,9 +62,9 @@ void RunInBatches(
       ParallelFor(n, threads, [&](std::size_t k, std::size_t worker) {
         if (!stop) work(k, worker, emit);
       });
-    } catch (const std::exception& e) {
+    } catch (...) {  // any exception: a std::thread must not let one escape
       std::lock_guard<std::mutex> lock(mu);
-      if (worker_error.empty()) worker_error = e.what();
+      if (!worker_error) worker_error = std::current_exception();
     }
     std::lock_guard<std::mutex> lock(mu);
     running = false;
@@ -107,7 +107,7 @@ void RunInBatches(
     acked.notify_all();
   }
   pool.join();
-  if (!worker_error.empty()) throw InputError(worker_error);
+  if (worker_error) std::rethrow_exception(worker_error);
 }
 
 }  // namespace wedgeshift

@@ -215,8 +215,9 @@ T HermiteAtT(const std::vector<double>& t, const std::vector<T>& Q, const std::v
   return Q.back();
 }
 
-// Peak |v| over t0 <= t <= t1 (refined between samples, RefinedExtremumT) and whether it
-// stands out from its neighbours in the window.
+// Peak |v| over t0 <= t <= t1 and whether it stands out from its neighbours in the window.
+// A peak the model locates (a monitor root's two rows, core/sim/powertrain_model.h) is read
+// as that row; between uniform samples it is refined (RefinedExtremumT).
 template <typename T>
 T PeakAbsT(const std::vector<double>& t, const std::vector<T>& v, double t0, double t1,
            const T& zero, bool* smooth) {
@@ -444,11 +445,12 @@ std::vector<MetricT<T>> ShiftMetricsT(const Table<T>& tr, const ShiftTimeline& t
         at = i;
       }
     if (at < t.size()) {
-      // The peak's value and time: refined between samples (RefinedExtremumT: the vertex,
-      // moving with the samples where the peak stands out); else, on a plateau (a held
-      // block's force), its first row, whose time moves where that is an event row (the
-      // plateau starts at the block's stick) when the plateau moves as one; else the peak
-      // row's (a time that does not move).
+      // The peak's value and time: a located extremum (the Ḟ_n monitor root's two rows,
+      // core/sim/powertrain_model.h: an event row whose time moves with dτ/dp) is read as
+      // that row; between uniform samples refined (RefinedExtremumT: the vertex, moving with
+      // the samples where the peak stands out); on a plateau (a held block's force) its first
+      // row, whose time moves where that is an event row (the plateau starts at the block's
+      // stick) when the plateau moves as one; else the peak row's (a time that does not move).
       std::size_t first = at;
       F_smooth = ExtremumIsDifferentiable(t, F, at, te, te_end,
                                           [&](std::size_t j) { return ValueOf(F[j]); }, &first);

@@ -57,9 +57,9 @@ struct IntegratorSnapshot {
 // bit-identical to the run it was saved from continued, because the saved switch restarts
 // CVODE (CVodeReInit: order 1, a new first step, a new Jacobian, the counters of the next
 // leg from zero), so nothing of CVODE's history crosses it: the resumed run sets up a fresh
-// CVODE at the root's time on the saved state and takes up the switch there (tests/core/sim/
-// run_snapshot_test.cc). Saving is offered only where every switch restarts
-// (solver.restart_at_kinks, or a system whose inputs can step, OdeSystem::InputsContinuousInTime).
+// CVODE at the root's time on the saved state and takes up the switch there
+// (tests/core/sim/integrator_checkpoint_test.cc). Saving is offered only where every switch
+// restarts (solver.restart_at_kinks, or a system whose inputs can step, OdeSystem::InputsContinuousInTime).
 struct IntegrateCheckpoint {
   // Asked at every root return (t, dirs of the crossings) before the switch, until it says
   // true once: save the run here. Empty: never save.

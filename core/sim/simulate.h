@@ -46,7 +46,7 @@ class RowSink {
 // of runs, on any threads, may go on from one snapshot at once.
 //
 // A run from a snapshot is bit-identical to the full run of its scenario (rows, events,
-// metrics; tests/core/sim/run_snapshot_test.cc) when that scenario differs from the saved one
+// metrics; tests/optim/launch_snapshot_test.cc) when that scenario differs from the saved one
 // only in what acts from the snapshot's switch on (for the powertrain: the shift's phases).
 // That is the caller's rule to keep (optim/shift_problem.cc); Simulate checks what it can —
 // the same model structure, columns, x(0), stops, sample grid, t_end, solver options and

@@ -70,7 +70,7 @@ TEST(RunInBatches, AWorkErrorComesBackAfterTheResultsBeforeIt) {
         },
         [&](std::vector<long>& batch) { got.insert(got.end(), batch.begin(), batch.end()); });
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const std::runtime_error& e) {  // the worker's own exception, its type kept
     EXPECT_STREQ(e.what(), "point 5: solver diverged");
   }
   EXPECT_EQ(got, (std::vector<long>{0, 1, 2, 3, 4}));  // stored, none after the error
