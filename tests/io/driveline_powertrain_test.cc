@@ -18,21 +18,14 @@
 #include "core/common/field.h"
 #include "core/sim/simulate.h"
 #include "io/scenario_file.h"
+#include "tests/io/test_support/shipped_run.h"
 
 namespace wedgeshift {
 namespace {
 
 const std::string kDir = std::string(WEDGESHIFT_SOURCE_DIR) + "/data/scenarios/";
-
-SimResult RunAt(const std::string& stem, double rtol, double atol) {
-  Scenario sc;
-  LoadScenarioFile(kDir + stem + ".yaml", &sc);
-  sc.solver.rtol = rtol;
-  sc.solver.atol = atol;
-  const SimulateOutcome out = Simulate(sc);
-  EXPECT_TRUE(out.ok()) << stem << ": " << out.error;
-  return out.result;
-}
+using test_support::RecordWorstRelative;
+using test_support::RunShippedAt;
 
 struct Pair {
   const char* powertrain;
@@ -76,14 +69,12 @@ double WorstRelative(const SimResult& p, const SimResult& d, std::string* which)
 }
 
 TEST(DrivelinePowertrain, LaunchAsADrivelineMatchesThePowertrainKind) {
-  const SimResult p = RunAt("launch_50pct", 1e-10, 1e-12);
-  const SimResult d = RunAt("launch_50pct_driveline", 1e-10, 1e-12);
+  const SimResult p = RunShippedAt("launch_50pct", 1e-10, 1e-12);
+  const SimResult d = RunShippedAt("launch_50pct_driveline", 1e-10, 1e-12);
   ASSERT_FALSE(p.trajectory.rows.empty());
   std::string which;
   const double worst = WorstRelative(p, d, &which);
-  char text[64];
-  std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
-  RecordProperty("worst_relative", text);
+  RecordWorstRelative(worst, which);
   EXPECT_LT(worst, 1e-6) << "worst column: " << which;
   // The launch is not trivial: the turbine passes 3000 rpm by 3.09 s (MODEL.md §6: ≈ 3700).
   EXPECT_GT(d.trajectory.rows.back()[d.trajectory.Column("S2_w_rad_s")] / kRpm, 3000.0);
@@ -97,13 +88,11 @@ TEST(DrivelinePowertrain, LaunchAsADrivelineMatchesThePowertrainKind) {
 // their error control only: recorded, and bounded loosely.
 TEST(DrivelinePowertrain, LaunchAtTheShippedTolerances) {
   const SolverOptions defaults;
-  const SimResult p = RunAt("launch_50pct", defaults.rtol, defaults.atol);
-  const SimResult d = RunAt("launch_50pct_driveline", defaults.rtol, defaults.atol);
+  const SimResult p = RunShippedAt("launch_50pct", defaults.rtol, defaults.atol);
+  const SimResult d = RunShippedAt("launch_50pct_driveline", defaults.rtol, defaults.atol);
   std::string which;
   const double worst = WorstRelative(p, d, &which);
-  char text[64];
-  std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
-  RecordProperty("worst_relative", text);
+  RecordWorstRelative(worst, which);
   EXPECT_LT(worst, 1e-3) << "worst column: " << which;
 }
 

@@ -19,21 +19,15 @@
 #include "core/sim/simulate.h"
 #include "io/overrides.h"
 #include "io/scenario_file.h"
+#include "tests/io/test_support/shipped_run.h"
 
 namespace wedgeshift {
 namespace {
 
 const std::string kDir = std::string(WEDGESHIFT_SOURCE_DIR) + "/data/scenarios/";
 
-SimResult RunAt(const std::string& stem, double rtol, double atol) {
-  Scenario sc;
-  LoadScenarioFile(kDir + stem + ".yaml", &sc);
-  sc.solver.rtol = rtol;
-  sc.solver.atol = atol;
-  const SimulateOutcome out = Simulate(sc);
-  EXPECT_TRUE(out.ok()) << stem << ": " << out.error;
-  return out.result;
-}
+using test_support::RecordWorstRelative;
+using test_support::RunShippedAt;
 
 std::map<std::string, double> ShiftMetrics(const SimResult& r) {
   std::map<std::string, double> m;
@@ -53,8 +47,8 @@ struct Runs {
   SimResult p, d;
 };
 const Runs& TightRuns() {
-  static const Runs r{RunAt("a_shift_only_1_2", 1e-10, 1e-12),
-                      RunAt("a_shift_only_1_2_driveline", 1e-10, 1e-12)};
+  static const Runs r{RunShippedAt("a_shift_only_1_2", 1e-10, 1e-12),
+                      RunShippedAt("a_shift_only_1_2_driveline", 1e-10, 1e-12)};
   return r;
 }
 
@@ -122,9 +116,7 @@ TEST(DrivelineShiftSequencer, EveryShiftMetricMatchesThePowertrains) {
   const Runs& r = TightRuns();
   std::string which;
   const double worst = CompareShiftMetrics(r.p, r.d, 1e-6, &which);
-  char text[96];
-  std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
-  RecordProperty("worst_relative", text);
+  RecordWorstRelative(worst, which);
   const auto md = ShiftMetrics(r.d);
   // It is the paper's shift: completed on Slope A, in about 0.42 s.
   EXPECT_EQ(md.at("shift.completed"), 1.0);
@@ -136,26 +128,22 @@ TEST(DrivelineShiftSequencer, EveryShiftMetricMatchesThePowertrains) {
 // tolerances (CVODE defaults): the two integrations' error control differs, so the bound is
 // looser (5.8e-5 seen, the end phase's time to peak).
 TEST(DrivelineShiftSequencer, PaperScenarioAFromRestAtTheShippedTolerances) {
-  const SimResult p = RunAt("a_upshift_1_2_slope_a", SolverOptions{}.rtol, SolverOptions{}.atol);
+  const SimResult p = RunShippedAt("a_upshift_1_2_slope_a", SolverOptions{}.rtol, SolverOptions{}.atol);
   const SimResult d =
-      RunAt("a_upshift_1_2_slope_a_driveline", SolverOptions{}.rtol, SolverOptions{}.atol);
+      RunShippedAt("a_upshift_1_2_slope_a_driveline", SolverOptions{}.rtol, SolverOptions{}.atol);
   std::string which;
   const double worst = CompareShiftMetrics(p, d, 1e-3, &which);
-  char text[96];
-  std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
-  RecordProperty("worst_relative", text);
+  RecordWorstRelative(worst, which);
 }
 
 // The paper's power-off 2->1 (scenario (d)), a driveline derived from scenario (a)'s: a
 // downshift (its phase order fill, inertia, torque, end; the flare above 1st's speed).
 TEST(DrivelineShiftSequencer, DownshiftTwoOneMatchesThePowertrains) {
-  const SimResult p = RunAt("d_downshift_2_1_slope_a", 1e-10, 1e-12);
-  const SimResult d = RunAt("d_downshift_2_1_slope_a_driveline", 1e-10, 1e-12);
+  const SimResult p = RunShippedAt("d_downshift_2_1_slope_a", 1e-10, 1e-12);
+  const SimResult d = RunShippedAt("d_downshift_2_1_slope_a_driveline", 1e-10, 1e-12);
   std::string which;
   const double worst = CompareShiftMetrics(p, d, 1e-6, &which);
-  char text[96];
-  std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
-  RecordProperty("worst_relative", text);
+  RecordWorstRelative(worst, which);
   EXPECT_EQ(d.MetricValue("shift.completed"), 1.0);
   EXPECT_EQ(d.MetricValue("shift.oncoming_slope_W"), 1.0);
   const auto ep = ShiftEvents(p), ed = ShiftEvents(d);
@@ -170,17 +158,15 @@ TEST(DrivelineShiftSequencer, DownshiftTwoOneMatchesThePowertrains) {
 // C35R breaks away near its capacity, where the slip grows from the rounding as t²: the lock
 // root's offset (DrivelineModel::Roots) keeps that noise from being thousands of roots.
 TEST(DrivelineShiftSequencer, UpshiftFiveSixMatchesThePowertrains) {
-  const SimResult p = RunAt("e_upshift_5_6_slope_b", 1e-10, 1e-12);
-  const SimResult d = RunAt("e_upshift_5_6_slope_b_driveline", 1e-10, 1e-12);
+  const SimResult p = RunShippedAt("e_upshift_5_6_slope_b", 1e-10, 1e-12);
+  const SimResult d = RunShippedAt("e_upshift_5_6_slope_b_driveline", 1e-10, 1e-12);
   std::string which;
   const double worst = CompareShiftMetrics(p, d, 1e-6, &which);
-  char text[96];
-  std::snprintf(text, sizeof text, "%.3e (%s)", worst, which.c_str());
-  RecordProperty("worst_relative", text);
+  RecordWorstRelative(worst, which);
   EXPECT_EQ(d.MetricValue("shift.completed"), 1.0);
   EXPECT_EQ(d.MetricValue("shift.oncoming_slope_W"), -1.0);  // Slope B, as the paper's 5->6
   // At the file's own tolerances too (it spent its whole step budget there before).
-  const SimResult s = RunAt("e_upshift_5_6_slope_b_driveline", SolverOptions{}.rtol,
+  const SimResult s = RunShippedAt("e_upshift_5_6_slope_b_driveline", SolverOptions{}.rtol,
                             SolverOptions{}.atol);
   EXPECT_EQ(s.MetricValue("shift.completed"), 1.0);
   EXPECT_LT(s.stats.steps, 5000);

@@ -15,6 +15,7 @@
 #include "core/sim/cvode_integrator.h"
 #include "core/sim/sensitivity_integrator.h"
 #include "core/sim/sensitivity_system.h"
+#include "tests/core/test_support/tight_solver.h"
 
 namespace wedgeshift {
 namespace {
@@ -60,13 +61,7 @@ class Oscillator : public AutoDiffOdeSystem<Oscillator, SensitivitySystem> {
   bool monitor_;
 };
 
-SolverOptions Tight() {
-  SolverOptions o;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  o.max_steps = 200000;
-  return o;
-}
+using test_support::Tight;
 
 constexpr double kEnd = 2.0;  // 4 extrema at ω = 7 (π/7 = 0.449 s apart)
 

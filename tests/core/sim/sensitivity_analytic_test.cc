@@ -12,17 +12,12 @@
 #include "core/sim/autodiff_system.h"
 #include "core/sim/sensitivity_integrator.h"
 #include "core/sim/sensitivity_system.h"
+#include "tests/core/test_support/tight_solver.h"
 
 namespace wedgeshift {
 namespace {
 
-SolverOptions Tight() {
-  SolverOptions o;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  o.max_steps = 200000;
-  return o;
-}
+using test_support::Tight;
 
 // ---- Bouncing ball: ḣ = v, v̇ = −g; at h = 0 falling, v⁺ = −e v⁻. --------------------------
 struct BallParams {
